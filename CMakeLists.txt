@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.25)
+project(lazo VERSION 0.1 LANGUAGES C CXX)
+
+# One source tree, two build trees: this one for the ATmega328P when configured with
+# cmake/avr-gcc.cmake, otherwise the host tree, which also builds the AVR tree as a sub-build so
+# that the HIL tests always have the current .hex.
+if(CMAKE_SYSTEM_PROCESSOR STREQUAL "avr")
+  set(CMAKE_CXX_STANDARD 14)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS ON)
+  add_subdirectory(firmware)
+  return()
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+include(ExternalProject)
+ExternalProject_Add(firmware_avr
+  SOURCE_DIR ${PROJECT_SOURCE_DIR}
+  BINARY_DIR ${PROJECT_BINARY_DIR}/avr
+  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/avr-gcc.cmake
+             -DCMAKE_BUILD_TYPE=MinSizeRel
+  BUILD_ALWAYS ON
+  INSTALL_COMMAND ""
+  USES_TERMINAL_BUILD ON)
+set(LAZO_FIRMWARE_DIR ${PROJECT_BINARY_DIR}/avr/firmware)
+set(LAZO_FIRMWARE_HEX ${LAZO_FIRMWARE_DIR}/lazo.hex)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SIMAVR REQUIRED IMPORTED_TARGET simavr)
+find_library(LIBELF elf REQUIRED)
+
+# The portable control core, compiled by the host compiler exactly as the firmware uses it.
+add_library(lazo_core STATIC firmware/core/application.cpp firmware/core/telemetry.cpp)
+target_include_directories(lazo_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(lazo_core PRIVATE -std=c++14)
+
+# The core must stay portable: no AVR header, no HAL implementation.
+add_custom_target(core_portability ALL
+  COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/firmware/core
+          -P ${PROJECT_SOURCE_DIR}/cmake/check_core_portable.cmake
+  COMMENT "Checking that firmware/core includes no AVR header or HAL implementation")
+
+add_subdirectory(host)
+add_subdirectory(hal/host)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

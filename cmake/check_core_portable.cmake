@@ -1,0 +1,13 @@
+# cmake -DDIR=firmware/core -P check_core_portable.cmake
+file(GLOB_RECURSE sources "${DIR}/*.hpp" "${DIR}/*.cpp" "${DIR}/*.h")
+foreach(f IN LISTS sources)
+  file(STRINGS "${f}" includes REGEX "^[ \t]*#[ \t]*include")
+  foreach(line IN LISTS includes)
+    if(line MATCHES "[<\"](avr/|util/|hal/avr|hal/host)")
+      message(FATAL_ERROR "${f}: the portable core must not include `${line}`")
+    endif()
+    if(line MATCHES "<([^>]+)>" AND NOT CMAKE_MATCH_1 MATCHES "^(stdint|stddef)\\.h$")
+      message(FATAL_ERROR "${f}: the portable core includes only <stdint.h>/<stddef.h>: `${line}`")
+    endif()
+  endforeach()
+endforeach()

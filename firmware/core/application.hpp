@@ -1,0 +1,68 @@
+#pragma once
+/// The seed's controller (001, Listing 1) as tasks on the sample tick:
+///   every 500 ms  poll the mode switch (pin 7: HIGH potentiometer, LOW square wave)
+///   every 6 s     toggle the square wave (3.5 V first, then 1 V), in square-wave mode only
+///   every 100 ms  PI step: r, y (A2) -> u (pin 6)
+///   every 100 ms  telemetry line r/y/u
+/// Tasks that change the reference run before the PI step of the same tick, so a half period of
+/// the square wave is exactly 60 samples.
+#include <stdint.h>
+
+#include "hal/hal.hpp"
+#include "controller_config.hpp"
+#include "difference_equation.hpp"
+#include "reference.hpp"
+#include "scheduler.hpp"
+
+namespace lazo {
+namespace core {
+
+struct ControllerGains {
+  int16_t e0Q15 = controller_constants::kGainE0Q15;
+  int16_t e1Q15 = controller_constants::kGainE1Q15;
+};
+
+/// What the last PI step used and produced, for telemetry and tests.
+struct LoopSnapshot {
+  int16_t referenceQ4 = 0;
+  uint16_t outputCounts = 0;
+  uint8_t pwmCounts = 0;
+};
+
+struct LoopCounters {
+  uint32_t samples = 0;          ///< PI steps run
+  uint32_t missedSamples = 0;    ///< ticks that never reached the loop
+  uint32_t linesQueued = 0;      ///< telemetry lines handed to the UART
+  uint32_t linesDropped = 0;     ///< telemetry lines dropped whole because the UART buffer was full
+};
+
+template <AntiWindup kMode>
+class Application {
+ public:
+  explicit Application(ControllerGains gains = ControllerGains());
+
+  /// Runs the tasks due at this sample. Called once per sample from the main loop.
+  void onSample(const hal::Sample& sample);
+
+  const LoopSnapshot& snapshot() const { return snapshot_; }
+  const LoopCounters& counters() const { return counters_; }
+  ReferenceMode mode() const { return mode_; }
+
+ private:
+  enum Task : uint8_t { kPollSwitch, kToggleSquare, kControl, kTelemetry, kTaskCount };
+  static const TaskSpec kTaskTable[kTaskCount];
+
+  void control(const hal::Sample& sample);
+  void sendTelemetry();
+
+  DifferenceEquation<CountsArithmetic, 2, kMode> pi_;
+  Scheduler<kTaskCount> scheduler_;
+  SquareWave square_;
+  ReferenceMode mode_ = ReferenceMode::kSquareWave;
+  LoopSnapshot snapshot_;
+  LoopCounters counters_;
+  uint32_t lastTick_ = 0;
+};
+
+}  // namespace core
+}  // namespace lazo

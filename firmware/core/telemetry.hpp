@@ -1,0 +1,24 @@
+#pragma once
+/// Telemetry line of the seed (Arduino Serial Plotter format): "r:1.00\ty:0.98\tu:1.23\r\n",
+/// volts with two decimals, rounded half up as Arduino's Serial.print(float, 2) does.
+#include <stdint.h>
+
+namespace lazo {
+namespace core {
+
+constexpr uint8_t kTelemetryLineMax = 24;  ///< "r:5.00\ty:5.00\tu:5.00\r\n" is 22 bytes
+
+/// SignalQ4 (ADC counts * 16, 1 count = 5/1023 V) to hundredths of a volt, rounded.
+uint16_t centivoltsFromSignalQ4(int16_t q4);
+/// ADC counts (5/1023 V) to hundredths of a volt, rounded.
+uint16_t centivoltsFromAdc(uint16_t counts);
+/// PWM counts (5/255 V) to hundredths of a volt, rounded.
+uint16_t centivoltsFromPwm(uint8_t counts);
+
+/// Writes the line into out (kTelemetryLineMax bytes), returns its length. Values >= 10 V are
+/// clipped to 9.99 (never reached: the signals are 0..5 V).
+uint8_t formatTelemetryLine(char* out, uint16_t rCentivolts, uint16_t yCentivolts,
+                            uint16_t uCentivolts);
+
+}  // namespace core
+}  // namespace lazo

@@ -1,0 +1,25 @@
+# Host libraries, one per folder, and the `lazo` command.
+add_library(lazo_lti STATIC lti/state_space.cpp)
+target_include_directories(lazo_lti PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lazo_lti PUBLIC Eigen3::Eigen)
+
+add_library(lazo_plant STATIC plant/rc_ladder.cpp)
+target_link_libraries(lazo_plant PUBLIC lazo_lti)
+
+add_library(lazo_analysis STATIC analysis/step_metrics.cpp)
+target_include_directories(lazo_analysis PUBLIC ${PROJECT_SOURCE_DIR})
+
+add_library(lazo_telemetry STATIC telemetry/telemetry_parser.cpp telemetry/csv.cpp)
+target_include_directories(lazo_telemetry PUBLIC ${PROJECT_SOURCE_DIR})
+
+add_library(lazo_sim STATIC sim/scenario.cpp sim/host_run.cpp sim/edge_report.cpp
+            sim/telemetry_plot.cpp sim/run_outputs.cpp)
+target_link_libraries(lazo_sim PUBLIC lazo_hal_host lazo_analysis lazo_telemetry lazo_plot
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_subdirectory(cli)
+
+add_library(lazo_plot STATIC plot/plot.cpp)
+target_include_directories(lazo_plot PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lazo_plot PUBLIC nlohmann_json::nlohmann_json)
+target_compile_definitions(lazo_plot PRIVATE LAZO_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")

@@ -1,0 +1,70 @@
+#include "host/analysis/step_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace lazo {
+namespace analysis {
+
+StepMetrics stepMetrics(const std::vector<double>& t, const std::vector<double>& y, double tStep,
+                        double initial, double target, const StepMetricsOptions& options) {
+  if (t.size() != y.size()) throw std::invalid_argument("step metrics: t and y differ in length");
+  if (target == initial) throw std::invalid_argument("step metrics: the step has no height");
+  size_t first = 0;
+  while (first < t.size() && t[first] < tStep) ++first;
+  if (first == t.size()) throw std::invalid_argument("step metrics: no sample after the step");
+  for (size_t i = first + 1; i < t.size(); ++i) {
+    if (!(t[i] > t[i - 1])) throw std::invalid_argument("step metrics: time must increase");
+  }
+
+  StepMetrics m;
+  m.initial = initial;
+  m.target = target;
+  m.finalValue = y.back();
+  m.steadyStateError = target - m.finalValue;
+  const double direction = target > initial ? 1.0 : -1.0;
+
+  double center = target, halfWidth = options.band * std::fabs(target);
+  if (options.basis == SettlingBand::kFinalValue) {
+    center = m.finalValue;
+    halfWidth = options.band * std::fabs(m.finalValue);
+  } else if (options.basis == SettlingBand::kSpan) {
+    center = m.finalValue;
+    halfWidth = options.band * std::fabs(m.finalValue - initial);
+  }
+
+  m.peak = y[first];
+  m.peakTime = t[first] - tStep;
+  double lowest = y[first];
+  std::optional<size_t> lastOutside;
+  std::optional<double> tLow, tHigh;
+  const double span = target - initial;
+  for (size_t i = first; i < t.size(); ++i) {
+    if (direction * (y[i] - m.peak) > 0) {
+      m.peak = y[i];
+      m.peakTime = t[i] - tStep;
+    }
+    if (direction * (y[i] - lowest) < 0) lowest = y[i];
+    if (std::fabs(y[i] - center) > halfWidth) lastOutside = i;
+    const double progress = (y[i] - initial) / span;
+    if (!tLow && progress >= options.riseLow) tLow = t[i];
+    if (!tHigh && progress >= options.riseHigh) tHigh = t[i];
+  }
+  if (!lastOutside) {
+    m.settlingTime = t[first] - tStep;
+  } else if (*lastOutside + 1 < t.size()) {
+    m.settlingTime = t[*lastOutside + 1] - tStep;
+  }
+  if (tLow && tHigh) m.riseTime = *tHigh - *tLow;
+  m.overshoot = std::max(0.0, direction * (m.peak - target));
+  m.overshootPercentOfTarget = 100.0 * m.overshoot / std::fabs(target);
+  const double finalSpan = std::fabs(m.finalValue - initial);
+  m.overshootPercentOfSpan =
+      finalSpan > 0 ? 100.0 * std::max(0.0, direction * (m.peak - m.finalValue)) / finalSpan : 0;
+  m.undershoot = std::max(0.0, -direction * (lowest - initial));
+  return m;
+}
+
+}  // namespace analysis
+}  // namespace lazo

@@ -1,0 +1,48 @@
+#pragma once
+/// Step-response metrics of sampled signals (seed's figures, MATLAB/Octave stepinfo, python-control).
+#include <optional>
+#include <vector>
+
+namespace lazo {
+namespace analysis {
+
+/// What the 2 % band is measured around and relative to.
+enum class SettlingBand {
+  kTarget,      ///< |y - target| <= band |target|: the seed's square-wave edges (001, Fig. 11)
+  kFinalValue,  ///< |y - yf| <= band |yf|: the seed's Simulink steps ("2 % of the final value")
+  kSpan,        ///< |y - yf| <= band |yf - yi|: MATLAB/Octave stepinfo
+};
+
+struct StepMetricsOptions {
+  double band = 0.02;
+  SettlingBand basis = SettlingBand::kTarget;
+  double riseLow = 0.1;  ///< rise time from riseLow to riseHigh of the span
+  double riseHigh = 0.9;
+};
+
+struct StepMetrics {
+  double initial = 0;     ///< yi, the value before the step
+  double target = 0;      ///< the reference after the step
+  double finalValue = 0;  ///< yf, the last sample of the window
+  /// Time from the step to the first sample after which every sample stays in the band (no
+  /// interpolation, as python-control); empty when the last sample is outside the band.
+  std::optional<double> settlingTime;
+  std::optional<double> riseTime;  ///< empty when the span is never crossed
+  double peak = 0;                 ///< extreme value in the step's direction
+  double peakTime = 0;             ///< from the step
+  double overshoot = 0;            ///< beyond the target in the step's direction, >= 0 (V)
+  double overshootPercentOfTarget = 0;  ///< seed's convention: 100 overshoot / |target|
+  double overshootPercentOfSpan = 0;    ///< MATLAB's: 100 (peak - yf) / |yf - yi|, >= 0
+  double undershoot = 0;  ///< excursion against the step's direction below yi, >= 0
+  double steadyStateError = 0;  ///< target - yf
+};
+
+/// Metrics of y(t) over the window from tStep to the end of t; samples before tStep are ignored.
+/// Throws std::invalid_argument for mismatched or empty vectors, a non-increasing time, or a step
+/// with target == initial.
+StepMetrics stepMetrics(const std::vector<double>& t, const std::vector<double>& y, double tStep,
+                        double initial, double target,
+                        const StepMetricsOptions& options = StepMetricsOptions());
+
+}  // namespace analysis
+}  // namespace lazo

@@ -1,0 +1,3 @@
+add_executable(lazo main.cpp ${PROJECT_SOURCE_DIR}/host/sim/sim_command.cpp)
+target_link_libraries(lazo PRIVATE lazo_sim CLI11::CLI11)
+target_compile_definitions(lazo PRIVATE LAZO_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")

@@ -1,0 +1,13 @@
+#pragma once
+/// Each subcommand registers itself on the top-level app; its callback throws
+/// std::runtime_error / std::invalid_argument with a message naming what was wrong, which main()
+/// prints as one line with a non-zero exit.
+#include <CLI/CLI.hpp>
+
+namespace lazo {
+namespace cli {
+
+void addSimCommand(CLI::App& app);  // host/sim/sim_command.cpp
+
+}  // namespace cli
+}  // namespace lazo

@@ -1,0 +1,23 @@
+// The `lazo` command: one subcommand per tool, each registered by the library that owns it.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "host/cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"lazo: PI control of the seed's RC plant on an Arduino UNO, in simulation and on "
+               "the bench"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "lazo 0.1");
+  lazo::cli::addSimCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "lazo: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

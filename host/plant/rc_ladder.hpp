@@ -1,0 +1,43 @@
+#pragma once
+/// The seed's plant (001): two RC stages in cascade, u on R1, y across C2.
+///   C1 dv1/dt = (u - v1)/R1 - (v1 - v2)/R2,   C2 dv2/dt = (v1 - v2)/R2,   y = v2
+///   H(s) = 1 / (R1 R2 C1 C2 s^2 + (R1 C1 + R1 C2 + R2 C2) s + 1)
+#include <Eigen/Dense>
+
+#include "host/lti/state_space.hpp"
+
+namespace lazo {
+namespace plant {
+
+struct RcLadder {
+  double r1 = 9960;     ///< Ohm (seed's measured value)
+  double r2 = 9860;     ///< Ohm
+  double c1 = 94.5e-6;  ///< F
+  double c2 = 94.7e-6;  ///< F
+
+  /// Throws std::invalid_argument naming the component that is not positive and finite.
+  void validate() const;
+  /// x = [v1, v2] (V), u = input voltage (V), y = v2 (V).
+  lti::StateSpace model() const;
+  /// Denominator coefficients {s^2, s, 1} of H(s).
+  Eigen::Vector3d denominator() const;
+};
+
+/// The plant integrated exactly for piecewise-constant inputs (no fixed-step integration).
+class PlantSimulator {
+ public:
+  explicit PlantSimulator(const lti::StateSpace& model);
+  /// Holds input u (V) for dt (s).
+  void advance(double dt, double u);
+  double output() const;
+  const Eigen::VectorXd& state() const { return x_; }
+  void setState(const Eigen::VectorXd& x);
+
+ private:
+  lti::ZohPropagator propagator_;
+  Eigen::VectorXd x_;
+  Eigen::VectorXd u_;
+};
+
+}  // namespace plant
+}  // namespace lazo

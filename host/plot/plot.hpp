@@ -1,0 +1,41 @@
+#pragma once
+/// PNG plots: lazo describes a figure as JSON and tools/lazo_plot.py (matplotlib) draws it.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace lazo {
+namespace plot {
+
+struct Series {
+  std::vector<double> x, y;
+  std::string label;
+  std::string style = "-";  ///< matplotlib format string
+  bool step = false;        ///< zero-order-hold staircase
+  std::string color;
+};
+
+struct Panel {
+  std::string ylabel, xlabel, title;
+  std::string xscale = "linear", yscale = "linear";
+  std::vector<Series> series;
+  nlohmann::json hlines = nlohmann::json::array();  ///< [{"y":..,"label":..,"style":..}]
+  nlohmann::json vlines = nlohmann::json::array();  ///< [{"x":..,"label":..}]
+  nlohmann::json points = nlohmann::json::array();  ///< [{"x":..,"y":..,"label":..,"marker":"o"}]
+  nlohmann::json bands = nlohmann::json::array();   ///< [{"y0":..,"y1":..,"label":..}]
+  nlohmann::json extra = nlohmann::json::object();  ///< merged in: xlim, ylim, aspect_equal...
+};
+
+struct Figure {
+  std::string title;
+  std::vector<Panel> panels;
+  bool sharex = true;
+  double width = 10, height = 0;  ///< inches; 0: 3.2 per panel
+};
+
+/// Writes the PNG at path (via a JSON file next to it, removed afterwards). Throws
+/// std::runtime_error with the reason when the plot cannot be made.
+void render(const Figure& figure, const std::string& path);
+
+}  // namespace plot
+}  // namespace lazo

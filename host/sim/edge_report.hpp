@@ -1,0 +1,44 @@
+#pragma once
+/// Per-edge metrics of a telemetry record (square-wave or potentiometer steps), and the seed's
+/// figures to compare them with (001, Fig. 11 Simulink, Fig. 12 bench; reference-numbers.md).
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "host/analysis/step_metrics.hpp"
+#include "host/telemetry/telemetry_parser.hpp"
+
+namespace lazo {
+namespace sim {
+
+struct Edge {
+  size_t first = 0, last = 0;  ///< records [first, last] belong to this edge
+  double t = 0;                ///< time of the first record with the new reference, s
+  double from = 0, to = 0;     ///< reference before and after, V
+  bool isStart = false;        ///< the run's first reference, from the plant's initial output
+  analysis::StepMetrics metrics;
+};
+
+/// Splits at every change of the reference by at least threshold volts; each edge ends where the
+/// next begins. Band: 2 % of the new reference (the seed's convention for these edges).
+std::vector<Edge> findEdges(const std::vector<telemetry::Record>& records, double threshold = 0.2);
+
+/// A seed figure for one kind of edge; empty fields: the seed gives none.
+struct SeedEdgeFigures {
+  std::string source;
+  std::optional<double> finalValue, settlingTime, overshootPercent;
+  bool neverSettles = false;
+};
+
+/// The seed's figures for a rising edge to 3.5 V or a falling one to 1 V (none for others).
+std::vector<SeedEdgeFigures> seedFiguresFor(const Edge& edge);
+
+nlohmann::json edgeToJson(const Edge& edge);
+/// A table of edges, each next to the seed's figures and, when given, a second run's edge
+/// (`otherName`, e.g. "host-native"), matched by order.
+std::string formatEdgeTable(const std::vector<Edge>& edges, const std::vector<Edge>* other = nullptr,
+                            const std::string& name = "lazo", const std::string& otherName = "");
+
+}  // namespace sim
+}  // namespace lazo

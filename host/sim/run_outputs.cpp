@@ -1,0 +1,103 @@
+#include "host/sim/run_outputs.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "host/sim/telemetry_plot.hpp"
+#include "host/telemetry/csv.hpp"
+
+namespace lazo {
+namespace sim {
+
+void RunOutputs::add(CLI::App& c) {
+  c.add_option("--csv", csv, "CSV output t,r,y,u (s, V)")->capture_default_str();
+  c.add_option("--lines", lines, "Telemetry lines as received")->capture_default_str();
+  c.add_option("--plot", plot, "PNG plot (reference, output, control)")->capture_default_str();
+  c.add_flag("--no-plot", noPlot, "Do not write the PNG");
+  c.add_flag("--json", json, "Print the metrics as JSON instead of text");
+  c.add_option("--edge-threshold", edgeThreshold, "Reference change that starts an edge, V")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+namespace {
+
+void makeParent(const std::string& path) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+}
+
+nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges) {
+  nlohmann::json j = {{"kind", run.kind},
+                      {"simulated_seconds", run.simulatedSeconds},
+                      {"wall_seconds", run.wallSeconds},
+                      {"lines", run.telemetry->records.size()},
+                      {"lines_malformed", run.telemetry->rejected.size()},
+                      {"lines_dropped", run.linesDropped},
+                      {"missed_samples", run.missedSamples},
+                      {"anti_windup", antiWindupName(run.scenario.antiWindup)},
+                      {"plant",
+                       {{"r1", run.scenario.plant.r1},
+                        {"r2", run.scenario.plant.r2},
+                        {"c1", run.scenario.plant.c1},
+                        {"c2", run.scenario.plant.c2}}}};
+  j["edges"] = nlohmann::json::array();
+  for (const auto& e : edges) j["edges"].push_back(edgeToJson(e));
+  j.update(run.extra);
+  return j;
+}
+
+}  // namespace
+
+void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
+  const auto& records = run.telemetry->records;
+  std::ostringstream text;
+  for (const auto& rec : records) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "r:%.2f\ty:%.2f\tu:%.2f\n", rec.r, rec.y, rec.u);
+    text << buf;
+  }
+  for (const auto& bad : run.telemetry->rejected) text << "# malformed: " << bad.text << "\n";
+  makeParent(lines);
+  telemetry::writeFileAtomically(lines, text.str());
+  makeParent(csv);
+  telemetry::writeCsv(csv, telemetry::recordsToTable(records));
+  if (!noPlot) {
+    makeParent(plot);
+    std::vector<TelemetryTrace> traces{{records, run.kind}};
+    if (other) traces.push_back({other->telemetry->records, other->kind});
+    plotTelemetry(traces, plot,
+                  title.empty() ? "lazo " + run.kind + ": PI on the RC plant (anti-windup " +
+                                      antiWindupName(run.scenario.antiWindup) + ")"
+                                : title);
+  }
+  const auto edges = findEdges(records, edgeThreshold);
+  std::vector<Edge> otherEdges;
+  if (other) otherEdges = findEdges(other->telemetry->records, edgeThreshold);
+  if (json) {
+    nlohmann::json j = summaryJson(run, edges);
+    if (other) j["compared_with"] = summaryJson(*other, otherEdges);
+    j["files"] = {{"csv", csv}, {"lines", lines}, {"plot", noPlot ? "" : plot}};
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::printf("%s run: %.1f s simulated in %.3f s wall (%.0fx real time), anti-windup %s\n",
+              run.kind.c_str(), run.simulatedSeconds, run.wallSeconds,
+              run.wallSeconds > 0 ? run.simulatedSeconds / run.wallSeconds : 0.0,
+              antiWindupName(run.scenario.antiWindup));
+  std::printf("telemetry: %zu lines, %zu malformed, %llu dropped, %llu samples missed\n",
+              records.size(), run.telemetry->rejected.size(),
+              static_cast<unsigned long long>(run.linesDropped),
+              static_cast<unsigned long long>(run.missedSamples));
+  if (!run.extraText.empty()) std::printf("%s", run.extraText.c_str());
+  std::printf("%s", formatEdgeTable(edges, other ? &otherEdges : nullptr, "lazo " + run.kind,
+                                    other ? "lazo " + other->kind : "")
+                        .c_str());
+  std::printf("wrote %s, %s%s%s\n", csv.c_str(), lines.c_str(), noPlot ? "" : ", ",
+              noPlot ? "" : plot.c_str());
+}
+
+}  // namespace sim
+}  // namespace lazo

@@ -1,0 +1,39 @@
+#pragma once
+/// What `lazo sim` and `lazo hil` write and print after a run: telemetry lines, CSV t,r,y,u, a PNG
+/// in the seed's layout, and per-edge metrics as text or JSON.
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host/sim/edge_report.hpp"
+#include "host/sim/scenario.hpp"
+#include "host/telemetry/telemetry_parser.hpp"
+
+namespace lazo {
+namespace sim {
+
+struct RunSummary {
+  std::string kind;  ///< "host-native" or "simavr"
+  Scenario scenario;
+  const telemetry::Telemetry* telemetry = nullptr;
+  double simulatedSeconds = 0, wallSeconds = 0;
+  uint64_t linesDropped = 0, missedSamples = 0;
+  nlohmann::json extra = nlohmann::json::object();  ///< kind-specific figures for --json
+  std::string extraText;                            ///< and for the text report
+};
+
+struct RunOutputs {
+  explicit RunOutputs(std::string stem)
+      : csv(stem + ".csv"), lines(stem + ".txt"), plot(stem + ".png") {}
+  std::string csv, lines, plot, title;
+  bool json = false;
+  bool noPlot = false;
+  double edgeThreshold = 0.2;
+  void add(CLI::App& command);
+  /// Writes the files and prints the report; `other` (may be null) is printed beside.
+  void write(const RunSummary& run, const RunSummary* other) const;
+};
+
+}  // namespace sim
+}  // namespace lazo

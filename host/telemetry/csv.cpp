@@ -1,0 +1,144 @@
+#include "host/telemetry/csv.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace lazo {
+namespace telemetry {
+
+namespace {
+
+std::vector<std::string> splitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) {
+    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\r')) cell.pop_back();
+    size_t start = 0;
+    while (start < cell.size() && cell[start] == ' ') ++start;
+    cells.push_back(cell.substr(start));
+  }
+  if (!line.empty() && line.back() == ',') cells.push_back("");
+  return cells;
+}
+
+}  // namespace
+
+const std::vector<double>& Table::column(const std::string& name) const {
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return columns[i];
+  }
+  std::string have;
+  for (const auto& n : names) have += (have.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("no column '" + name + "' (the file has: " + have + ")");
+}
+
+bool Table::has(const std::string& name) const {
+  for (const auto& n : names) {
+    if (n == name) return true;
+  }
+  return false;
+}
+
+Table readCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+  Table table;
+  std::string line;
+  size_t lineNumber = 0;
+  while (std::getline(in, line)) {
+    ++lineNumber;
+    if (line.empty() || line == "\r" || line[0] == '#') continue;
+    const auto cells = splitCells(line);
+    if (table.names.empty()) {
+      table.names = cells;
+      table.columns.assign(cells.size(), {});
+      continue;
+    }
+    if (cells.size() != table.names.size()) {
+      throw std::invalid_argument(path + ":" + std::to_string(lineNumber) + ": " +
+                                  std::to_string(cells.size()) + " cells, the header has " +
+                                  std::to_string(table.names.size()));
+    }
+    for (size_t i = 0; i < cells.size(); ++i) {
+      const char* start = cells[i].c_str();
+      char* end = nullptr;
+      const double v = std::strtod(start, &end);
+      if (cells[i].empty() || *end != '\0' || !std::isfinite(v)) {
+        throw std::invalid_argument(path + ":" + std::to_string(lineNumber) + ": column '" +
+                                    table.names[i] + "' is not a number: '" + cells[i] + "'");
+      }
+      table.columns[i].push_back(v);
+    }
+  }
+  if (table.names.empty()) throw std::invalid_argument(path + ": empty file, no header");
+  return table;
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    if (!out) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    out << text;
+    out.flush();
+    if (!out) {
+      std::remove(temporary.c_str());
+      throw std::runtime_error("cannot write " + path);
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  }
+}
+
+void writeCsv(const std::string& path, const Table& table, int digits) {
+  std::ostringstream out;
+  out << std::setprecision(digits);
+  for (size_t i = 0; i < table.names.size(); ++i) out << (i ? "," : "") << table.names[i];
+  out << "\n";
+  for (size_t row = 0; row < table.rows(); ++row) {
+    for (size_t i = 0; i < table.columns.size(); ++i) out << (i ? "," : "") << table.columns[i][row];
+    out << "\n";
+  }
+  writeFileAtomically(path, out.str());
+}
+
+Table recordsToTable(const std::vector<Record>& records) {
+  Table table{{"t", "r", "y", "u"}, std::vector<std::vector<double>>(4)};
+  for (const auto& rec : records) {
+    table.columns[0].push_back(rec.t);
+    table.columns[1].push_back(rec.r);
+    table.columns[2].push_back(rec.y);
+    table.columns[3].push_back(rec.u);
+  }
+  return table;
+}
+
+std::vector<Record> readRecords(const std::string& path) {
+  const Table table = readCsv(path);
+  const auto& t = table.column("t");
+  const auto& r = table.column("r");
+  const auto& y = table.column("y");
+  const auto& u = table.column("u");
+  std::vector<Record> records;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (i > 0 && !(t[i] > t[i - 1])) {
+      throw std::invalid_argument(path + ": time does not increase at data row " +
+                                  std::to_string(i + 1));
+    }
+    records.push_back({t[i], r[i], y[i], u[i]});
+  }
+  return records;
+}
+
+}  // namespace telemetry
+}  // namespace lazo

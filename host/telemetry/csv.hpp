@@ -1,0 +1,41 @@
+#pragma once
+/// CSV files of lazo: a header row of column names, then numeric rows. Written atomically (a
+/// temporary file renamed into place), read with messages that name the file, line and column.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "host/telemetry/telemetry_parser.hpp"
+
+namespace lazo {
+namespace telemetry {
+
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;  ///< columns[i] holds names[i]
+
+  /// The column called name; throws std::invalid_argument listing the columns there are.
+  const std::vector<double>& column(const std::string& name) const;
+  bool has(const std::string& name) const;
+  size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
+};
+
+/// Reads a numeric CSV. Throws std::runtime_error for an unreadable file, and
+/// std::invalid_argument for an empty file, a row with the wrong number of cells or a cell that
+/// is not a number (naming file, line and column).
+Table readCsv(const std::string& path);
+
+/// Writes columns as CSV with the given header and precision; atomic.
+void writeCsv(const std::string& path, const Table& table, int digits = 6);
+
+/// t,r,y,u (seconds and volts), the format of `lazo sim`, `lazo hil` and `lazo monitor`.
+Table recordsToTable(const std::vector<Record>& records);
+/// Reads a t,r,y,u file back; throws as readCsv, and std::invalid_argument when time does not
+/// increase.
+std::vector<Record> readRecords(const std::string& path);
+
+/// Writes text to path atomically (temporary file, then rename); throws std::runtime_error.
+void writeFileAtomically(const std::string& path, const std::string& text);
+
+}  // namespace telemetry
+}  // namespace lazo

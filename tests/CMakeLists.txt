@@ -1,0 +1,12 @@
+include(GoogleTest)
+
+# lazo_test(name sources... LIBS libs...): one GoogleTest executable, its tests discovered by ctest.
+function(lazo_test name)
+  cmake_parse_arguments(arg "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(host)

@@ -1,0 +1,2 @@
+lazo_test(core_tests difference_equation_test.cpp scheduler_test.cpp reference_test.cpp
+          telemetry_test.cpp LIBS lazo_core lazo_hal_host)

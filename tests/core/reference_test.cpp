@@ -1,0 +1,88 @@
+// Reference and switch logic against the seed's Listing 1: map(n, 0, 1023, 1000, 3500) / 1000,
+// square wave 3.5 V first, 6 s half period, switch polled every 500 ms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "firmware/core/application.hpp"
+#include "firmware/core/reference.hpp"
+#include "hal/host/host_board.hpp"
+
+namespace {
+
+using namespace lazo;
+
+double q4ToVolts(int16_t q4) { return q4 / 16.0 * 5.0 / 1023.0; }
+
+TEST(Reference, PotentiometerMapsZeroToOneVoltAndFullScaleToThreeAndAHalf) {
+  EXPECT_NEAR(q4ToVolts(core::potentiometerReferenceQ4(0)), 1.0, 0.5 / 16 * 5 / 1023);
+  EXPECT_NEAR(q4ToVolts(core::potentiometerReferenceQ4(1023)), 3.5, 0.5 / 16 * 5 / 1023);
+  // Linear in between, within the SignalQ4 rounding (half of 1/16 count).
+  for (uint16_t n = 0; n <= 1023; ++n) {
+    EXPECT_NEAR(q4ToVolts(core::potentiometerReferenceQ4(n)), 1.0 + 2.5 * n / 1023.0,
+                0.5 / 16 * 5 / 1023 + 1e-12);
+  }
+  EXPECT_EQ(core::potentiometerReferenceQ4(5000), core::potentiometerReferenceQ4(1023));
+}
+
+TEST(Reference, SquareWaveLevels) {
+  core::SquareWave w;
+  EXPECT_TRUE(w.isHigh());
+  EXPECT_NEAR(q4ToVolts(w.value()), 3.5, 0.5 / 16 * 5 / 1023);
+  w.toggle();
+  EXPECT_NEAR(q4ToVolts(w.value()), 1.0, 0.5 / 16 * 5 / 1023);
+}
+
+// The application on the host board: which reference did each PI step use?
+struct AppRun {
+  std::vector<int16_t> references;
+  std::vector<core::ReferenceMode> modes;
+};
+
+AppRun runApplication(uint32_t samples, std::function<bool(double)> switchHigh,
+                   std::function<double(double)> pot = nullptr) {
+  hal::host::BoardConfig config;
+  config.switchHigh = std::move(switchHigh);
+  config.potentiometer = std::move(pot);
+  hal::host::Board board(config);
+  hal::host::attach(&board);
+  core::Application<core::AntiWindup::kNone> app;
+  AppRun run;
+  for (uint32_t i = 0; i < samples; ++i) {
+    app.onSample(hal::waitForSample());
+    run.references.push_back(app.snapshot().referenceQ4);
+    run.modes.push_back(app.mode());
+  }
+  hal::host::attach(nullptr);
+  return run;
+}
+
+TEST(Reference, SquareWaveHalfPeriodIsExactlySixtySamplesHighFirst) {
+  const AppRun run = runApplication(1200, nullptr);
+  for (uint32_t k = 0; k < 1200; ++k) {
+    const bool high = (k / 60) % 2 == 0;
+    ASSERT_EQ(run.references[k], high ? core::kReferenceHighQ4 : core::kReferenceLowQ4) << k;
+  }
+}
+
+TEST(Reference, SwitchChangeIsPickedUpWithinHalfASecond) {
+  // Switch goes HIGH at 1.23 s and back LOW at 3.01 s; the poll runs every 5 samples.
+  const AppRun run = runApplication(50, [](double t) { return t >= 1.23 && t < 3.01; },
+                                 [](double) { return 2.5; });
+  size_t firstPot = 0, firstSquareAgain = 0;
+  for (size_t k = 0; k < run.modes.size(); ++k) {
+    if (!firstPot && run.modes[k] == core::ReferenceMode::kPotentiometer) firstPot = k;
+    if (firstPot && !firstSquareAgain && run.modes[k] == core::ReferenceMode::kSquareWave) {
+      firstSquareAgain = k;
+    }
+  }
+  EXPECT_EQ(firstPot, 15u);  // first poll at or after 1.23 s is at 1.5 s
+  EXPECT_LE(firstPot * 0.1 - 1.23, 0.5);
+  EXPECT_EQ(firstSquareAgain, 35u);
+  EXPECT_LE(firstSquareAgain * 0.1 - 3.01, 0.5);
+  // 2.5 V on A1 reads 512 counts: r = 1 + 2.5 * 512 / 1023 V.
+  EXPECT_NEAR(q4ToVolts(run.references[20]), 1.0 + 2.5 * 512 / 1023.0, 0.001);
+}
+
+}  // namespace

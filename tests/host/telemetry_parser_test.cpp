@@ -1,0 +1,51 @@
+#include "host/telemetry/telemetry_parser.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace {
+
+using namespace lazo::telemetry;
+
+TEST(TelemetryParser, ParsesTheSeedLine) {
+  auto rec = parseLine("r:1.00\ty:0.98\tu:1.23\r");
+  ASSERT_TRUE(rec);
+  EXPECT_DOUBLE_EQ(rec->r, 1.00);
+  EXPECT_DOUBLE_EQ(rec->y, 0.98);
+  EXPECT_DOUBLE_EQ(rec->u, 1.23);
+}
+
+TEST(TelemetryParser, RejectsMalformedLinesWithAReason) {
+  std::string why;
+  EXPECT_FALSE(parseLine("", &why));
+  EXPECT_FALSE(parseLine("r:1.00\ty:0.98", &why));
+  EXPECT_NE(why.find("tab"), std::string::npos);
+  EXPECT_FALSE(parseLine("r:1.00 y:0.98 u:1.23", &why));
+  EXPECT_FALSE(parseLine("r:1.00\ty:abc\tu:1.23", &why));
+  EXPECT_NE(why.find("'y'"), std::string::npos);
+  EXPECT_FALSE(parseLine("r:1.00\ty:0.98\tu:1.23x", &why));
+  EXPECT_NE(why.find("trailing"), std::string::npos);
+  EXPECT_FALSE(parseLine("r:1.\xff\ty:0.98\tu:1.23", &why));
+  EXPECT_FALSE(parseLine("y:1.00\tr:0.98\tu:1.23", &why));
+}
+
+TEST(LineAssembler, SplitsStreamsAndSurvivesGarbageAndPartialLines) {
+  LineAssembler a;
+  Telemetry t;
+  const std::string stream = std::string("\x00\x13garbage\r\nr:1.00\ty:0.98\tu:1.23\r\nr:1.0", 40) +
+                             std::string(200, 'x') + "\nr:3.50\ty:3.49\tu:1.00\n";
+  double time = 0;
+  for (char c : stream) {
+    if (auto line = a.feed(c, time)) t.add(*line);
+    time += 0.001;
+  }
+  if (auto line = a.flush()) t.add(*line);
+  ASSERT_EQ(t.records.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.records[1].r, 3.5);
+  // garbage line, the over-long line cut at kMaxLine, and its remainder
+  EXPECT_EQ(t.rejected.size(), 3u);
+  EXPECT_EQ(t.rejected[1].text.size(), LineAssembler::kMaxLine);
+}
+
+}  // namespace
