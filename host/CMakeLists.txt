@@ -1,5 +1,7 @@
 # Host libraries, one per folder, and the `lazo` command.
-add_library(lazo_lti STATIC lti/state_space.cpp)
+add_library(lazo_lti STATIC lti/state_space.cpp lti/polynomial.cpp lti/transfer_function.cpp
+            lti/conversions.cpp lti/discretize.cpp lti/frequency_response.cpp lti/root_locus.cpp
+            lti/simulation.cpp)
 target_include_directories(lazo_lti PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lazo_lti PUBLIC Eigen3::Eigen)
 
@@ -23,3 +25,12 @@ add_library(lazo_plot STATIC plot/plot.cpp)
 target_include_directories(lazo_plot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lazo_plot PUBLIC nlohmann_json::nlohmann_json)
 target_compile_definitions(lazo_plot PRIVATE LAZO_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
+add_subdirectory(design)
+
+add_library(lazo_hil STATIC hil/simavr_board.cpp hil/hil_timing.cpp hil/pty_bridge.cpp)
+target_link_libraries(lazo_hil PUBLIC lazo_plant lazo_hal_host lazo_telemetry PRIVATE PkgConfig::SIMAVR
+                      ${LIBELF})
+target_compile_definitions(lazo_hil PRIVATE LAZO_FIRMWARE_DIR="${LAZO_FIRMWARE_DIR}")
+add_dependencies(lazo_hil firmware_avr)
+add_subdirectory(cases)
+add_subdirectory(identify)

@@ -10,3 +10,5 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(host)
+add_subdirectory(lti)
+add_subdirectory(design)

@@ -66,5 +66,26 @@ StepMetrics stepMetrics(const std::vector<double>& t, const std::vector<double>&
   return m;
 }
 
+ControlEffort controlEffort(const std::vector<double>& t, const std::vector<double>& u,
+                            double tStep) {
+  if (t.size() != u.size()) throw std::invalid_argument("control effort: t and u differ in length");
+  size_t first = 0;
+  while (first < t.size() && t[first] < tStep) ++first;
+  if (first == t.size()) throw std::invalid_argument("control effort: no sample after the step");
+  ControlEffort c;
+  c.max = c.min = u[first];
+  c.peakTime = t[first] - tStep;
+  for (size_t i = first; i < t.size(); ++i) {
+    if (std::fabs(u[i]) > c.peak) {
+      c.peak = std::fabs(u[i]);
+      c.peakTime = t[i] - tStep;
+    }
+    c.max = std::max(c.max, u[i]);
+    c.min = std::min(c.min, u[i]);
+  }
+  c.finalValue = u.back();
+  return c;
+}
+
 }  // namespace analysis
 }  // namespace lazo

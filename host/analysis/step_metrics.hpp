@@ -37,6 +37,18 @@ struct StepMetrics {
   double steadyStateError = 0;  ///< target - yf
 };
 
+/// Peak control effort of a command u(t) over the window from tStep on (seed Fig. 7, 9).
+struct ControlEffort {
+  double peak = 0;      ///< max |u|, in u's units
+  double peakTime = 0;  ///< from the step, s
+  double max = 0;       ///< largest u
+  double min = 0;       ///< smallest u
+  double finalValue = 0;
+};
+/// Throws std::invalid_argument for mismatched lengths or no sample at or after tStep.
+ControlEffort controlEffort(const std::vector<double>& t, const std::vector<double>& u,
+                            double tStep = 0);
+
 /// Metrics of y(t) over the window from tStep to the end of t; samples before tStep are ignored.
 /// Throws std::invalid_argument for mismatched or empty vectors, a non-increasing time, or a step
 /// with target == initial.

@@ -8,6 +8,10 @@ namespace lazo {
 namespace cli {
 
 void addSimCommand(CLI::App& app);  // host/sim/sim_command.cpp
+void addHilCommand(CLI::App& app);  // host/hil/hil_command.cpp
+void addRlcCommand(CLI::App& app);       // host/cases/rlc_command.cpp
+void addMotorCommand(CLI::App& app);     // host/cases/motor_command.cpp
+void addIdentifyCommand(CLI::App& app);  // host/identify/identify_command.cpp
 
 }  // namespace cli
 }  // namespace lazo

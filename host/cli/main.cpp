@@ -11,6 +11,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "lazo 0.1");
   lazo::cli::addSimCommand(app);
+  lazo::cli::addHilCommand(app);
+  lazo::cli::addRlcCommand(app);
+  lazo::cli::addMotorCommand(app);
+  lazo::cli::addIdentifyCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -146,6 +146,17 @@ std::vector<StepSegment> findSteps(const std::vector<double>& t, const std::vect
   return steps;
 }
 
+StepSegment truncateSegment(const StepSegment& step, std::size_t end, const std::vector<double>& y) {
+  if (end <= step.onset || end > y.size()) {
+    throw std::invalid_argument("step segment: the cut lies outside the segment");
+  }
+  StepSegment s = step;
+  s.end = std::min(step.end, end);
+  const std::size_t len = s.end - s.onset;
+  s.yFinal = mean(y, s.end - std::max<std::size_t>(1, len / 20), s.end);
+  return s;
+}
+
 ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y,
                 const StepSegment& step, const ChenOptions& options) {
   if (step.end > t.size() || step.end > y.size() || step.onset >= step.end) {
@@ -204,11 +215,11 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y,
   };
 
   if (options.t1) {
-    fit.estimate = estimateAt(*options.t1, fit.y1, fit.y2, fit.y3);
     if (3 * *options.t1 > tau.back()) {
       throw std::invalid_argument("Chen: 3 t1 = " + num(3 * *options.t1) +
                                   " s lies beyond the step's segment (" + num(tau.back()) + " s)");
     }
+    fit.estimate = estimateAt(*options.t1, fit.y1, fit.y2, fit.y3);
     if (!fit.estimate.valid) {
       throw std::invalid_argument("Chen: t1 = " + num(*options.t1) +
                                   " s gives no valid estimate: " + fit.estimate.reason);

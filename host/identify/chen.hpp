@@ -61,6 +61,9 @@ struct StepSegment {
 std::vector<StepSegment> findSteps(const std::vector<double>& t, const std::vector<double>& u,
                                    const std::vector<double>& y);
 
+/// The segment cut at sample end (exclusive, > onset), its final value recomputed from y.
+StepSegment truncateSegment(const StepSegment& step, std::size_t end, const std::vector<double>& y);
+
 constexpr std::size_t kMinSamples = 20;  ///< fewer samples cannot carry a second-order step
 
 struct ChenOptions {

@@ -1,0 +1,556 @@
+// `lazo motor`: seed 000, items 4 to 6 on the DC motor. Where the seed's numbers do not follow
+// from its own models, the command prints what the model gives and says where the seed differs.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "host/cases/dc_motor.hpp"
+#include "host/cases/euler.hpp"
+#include "host/cases/motor_cases.hpp"
+#include "host/plot/plot.hpp"
+#include "host/telemetry/csv.hpp"
+
+namespace lazo {
+namespace cli {
+
+namespace {
+
+using nlohmann::json;
+
+std::string g(double v, int digits = 6) {
+  std::ostringstream s;
+  s << std::setprecision(digits) << v;
+  return s.str();
+}
+
+void addMotorOptions(CLI::App* c, cases::DcMotor& m) {
+  c->add_option("--ra", m.ra, "armature resistance Ra (Ohm)")->capture_default_str();
+  c->add_option("--la", m.la, "armature inductance La (H)")->capture_default_str();
+  c->add_option("--j", m.j, "inertia J (kg m^2)")->capture_default_str();
+  c->add_option("--b", m.b, "viscous friction B (N m s)")->capture_default_str();
+  c->add_option("--ki", m.ki, "back-EMF constant Ki (V s/rad)")->capture_default_str();
+  c->add_option("--km", m.km, "torque constant Km (N m/A)")->capture_default_str();
+}
+
+std::string motorText(const cases::DcMotor& m) {
+  return "Ra = " + g(m.ra, 5) + " Ohm, La = " + g(m.la, 5) + " H, J = " + g(m.j, 5) +
+         " kg m^2, B = " + g(m.b, 5) + " N m s, Ki = " + g(m.ki, 5) + " V s/rad, Km = " +
+         g(m.km, 5) + " N m/A";
+}
+
+json motorJson(const cases::DcMotor& m) {
+  return {{"Ra", m.ra}, {"La", m.la}, {"J", m.j}, {"B", m.b}, {"Ki", m.ki}, {"Km", m.km}};
+}
+
+std::string polesText(const Eigen::MatrixXd& a) {
+  std::string s;
+  for (const auto& p : cases::poles(a)) {
+    s += (s.empty() ? "" : ", ") + g(p.real(), 5);
+    if (p.imag() != 0) s += (p.imag() > 0 ? "+j" : "-j") + g(std::abs(p.imag()), 5);
+  }
+  return s;
+}
+
+void emit(bool asJson, const json& report, const std::string& text) {
+  if (asJson) std::cout << report.dump(2) << "\n";
+  else std::cout << text;
+}
+
+// ---- speed (item 4) -------------------------------------------------------------------------
+
+struct SpeedArgs {
+  cases::DcMotor motor = cases::DcMotor::classicCourse();
+  cases::SpeedRampOptions o;
+  double searchDuration = 2;
+  double searchRamp = 0;  // N m per step; 0: 1.25 stall torque over the search
+  bool noSearch = false;
+  std::string csv, png;
+  bool json = false;
+};
+
+void runSpeed(SpeedArgs a) {
+  const cases::DcMotor& m = a.motor;
+  m.validate();
+  const double stall = m.stallTorque(a.o.vmax);
+  const double bound = m.maxLoadAtSpeed(a.o.vmax, a.o.wref);
+  const cases::EulerStepCheck plantCheck = cases::checkEulerStep(m.model().a, a.o.h);
+  std::ostringstream t;
+  t << "lazo motor speed: item 4, PI speed control of the DC motor against a load-torque ramp\n"
+    << "  motor: " << motorText(m) << "\n"
+    << "  (the seed does not list the motor it used; the default is the classic course motor)\n"
+    << "  plant poles: " << polesText(m.model().a) << " 1/s; Euler bound h < "
+    << g(plantCheck.bound, 4) << " s; h = " << g(a.o.h) << " s\n"
+    << "  PI: Kp = " << g(a.o.kp) << ", Ki = " << g(a.o.ki)
+    << ", Kd = 0, as the seed's velocity form at Ts = h (A1 = Kp + Ki h/2, B1 = -Kp + Ki h/2), "
+       "|Va| <= " << g(a.o.vmax) << " V, reference " << g(a.o.wref) << " rad/s\n";
+  if (!plantCheck.stable) std::cerr << "lazo motor: " << plantCheck.warning << "\n";
+
+  auto progress = [](const char* what) {
+    return [what, last = -1](double f) mutable {
+      const int pct = static_cast<int>(f * 100);
+      if (pct / 10 != last / 10 || pct == 100) {
+        std::cerr << "\rlazo motor: " << what << " " << pct << " %" << std::flush;
+        if (pct == 100) std::cerr << "\n";
+        last = pct;
+      }
+    };
+  };
+  cases::SpeedRampOptions seedRun = a.o;
+  seedRun.progress = progress("seed's run");
+  const cases::SpeedRampResult seed = cases::simulateSpeedRamp(m, seedRun);
+  t << "  closed-loop Euler bound (unsaturated PI loop) h < " << g(seed.closedLoopEulerBound, 4)
+    << " s\n";
+  t << "Seed's scenario: TL += " << g(a.o.rampPerStep) << " N m every step for "
+    << g(a.o.duration * 1e3) << " ms (" << seed.steps << " steps)\n"
+    << "  TL reaches " << g(seed.finalTorque, 4) << " N m; speed at the end " << g(seed.finalSpeed, 5)
+    << " rad/s: " << (seed.reachedBand ? (seed.lossTime ? "the reference was lost" : "still holds the reference")
+                                       : "never reached the reference band")
+    << "\n";
+  json report = {{"motor", motorJson(m)},
+                 {"pi", {{"kp", a.o.kp}, {"ki", a.o.ki}, {"vmax", a.o.vmax}, {"wref", a.o.wref}}},
+                 {"h", a.o.h},
+                 {"plant_poles_euler_bound", plantCheck.bound},
+                 {"closed_loop_euler_bound", seed.closedLoopEulerBound},
+                 {"stall_torque", stall},
+                 {"steady_state_bound", bound},
+                 {"seed_run", {{"duration", a.o.duration}, {"ramp_per_step", a.o.rampPerStep},
+                               {"final_torque", seed.finalTorque}, {"final_speed", seed.finalSpeed},
+                               {"held", seed.reachedBand && !seed.lossTime}}},
+                 {"seed", {{"max_torque", 2.2e-5}}}};
+  const cases::SpeedRampResult* shown = &seed;
+  cases::SpeedRampResult search;
+  if (!a.noSearch) {
+    cases::SpeedRampOptions s = a.o;
+    s.duration = a.searchDuration;
+    const double steps = std::floor(s.duration / s.h);
+    s.rampPerStep = a.searchRamp > 0 ? a.searchRamp : 1.25 * stall / steps;
+    s.progress = progress("search run");
+    search = cases::simulateSpeedRamp(m, s);
+    shown = &search;
+    t << "Search: TL ramped by " << g(s.rampPerStep, 4) << " N m per step (" << g(s.rampPerStep / s.h, 4)
+      << " N m/s) to " << g(search.finalTorque, 4) << " N m over " << g(s.duration) << " s ("
+      << search.steps << " Euler steps)\n";
+    json sj = {{"duration", s.duration}, {"ramp_per_step", s.rampPerStep},
+               {"final_torque", search.finalTorque}};
+    if (search.lossTorque) {
+      t << "  the speed leaves the " << g(100 * s.band) << " % band of " << g(a.o.wref)
+        << " rad/s at t = " << g(*search.lossTime, 5) << " s, TL = " << g(*search.lossTorque, 5)
+        << " N m: the largest load torque held\n";
+      sj["loss_time"] = *search.lossTime;
+      sj["max_torque_held"] = *search.lossTorque;
+    } else {
+      t << "  the speed held the reference to the end (TL = " << g(search.finalTorque, 4) << " N m)\n";
+    }
+    if (search.zeroTorque) {
+      t << "  the speed crosses zero (the seed's criterion) at t = " << g(*search.zeroTime, 5)
+        << " s, TL = " << g(*search.zeroTorque, 5) << " N m\n";
+      sj["zero_time"] = *search.zeroTime;
+      sj["zero_torque"] = *search.zeroTorque;
+    }
+    report["search"] = sj;
+  }
+  t << "Bounds from the model: steady state at " << g(a.o.vmax) << " V and " << g(a.o.wref)
+    << " rad/s, Km (Vmax - Ki w)/Ra - B w = " << g(bound, 5)
+    << " N m; stall torque Km Vmax/Ra = " << g(stall, 5) << " N m\n"
+    << "Seed: TL,max ~ 2.2e-5 N m. It does not follow from its own description: its ramp (1e-12 N m "
+       "per 1e-7 s step for 25 ms) reaches only "
+    << g(2.5e-7, 3) << " N m, and its motor parameters are not given. With this motor the model "
+       "holds the speed up to about the steady-state bound above.\n";
+
+  if (!a.csv.empty()) {
+    telemetry::Table tab{{"t", "w", "tl", "va", "ia"}, {shown->t, shown->w, shown->tl, shown->va, shown->ia}};
+    telemetry::writeCsv(a.csv, tab, 10);
+    t << "wrote " << a.csv << "\n";
+    report["csv"] = a.csv;
+  }
+  if (!a.png.empty()) {
+    plot::Figure fig;
+    fig.title = "DC motor speed PI (seed 000, item 4)";
+    fig.sharex = false;
+    auto panels = [&](const cases::SpeedRampResult& r, const std::string& name) {
+      plot::Panel pw{"w (rad/s)", "", name};
+      pw.series.push_back({r.t, r.w, "w", "-", false, "tab:blue"});
+      pw.hlines.push_back({{"y", a.o.wref}, {"label", "reference"}, {"style", ":"}});
+      if (r.lossTime) pw.vlines.push_back({{"x", *r.lossTime}, {"label", "reference lost"}, {"style", "--"}});
+      plot::Panel pt{"TL (N m)", "t (s)", ""};
+      pt.series.push_back({r.t, r.tl, "TL", "-", false, "tab:purple"});
+      pt.hlines.push_back({{"y", bound}, {"label", "steady-state bound"}, {"style", "--"}});
+      plot::Panel pv{"Va (V)", "t (s)", ""};
+      pv.series.push_back({r.t, r.va, "Va", "-", false, "tab:green"});
+      fig.panels.push_back(pw);
+      fig.panels.push_back(pt);
+      fig.panels.push_back(pv);
+    };
+    if (!a.noSearch) panels(search, "search ramp");
+    panels(seed, "seed's ramp (25 ms)");
+    fig.height = 3.0 * double(fig.panels.size());
+    plot::render(fig, a.png);
+    t << "wrote " << a.png << "\n";
+    report["png"] = a.png;
+  }
+  emit(a.json, report, t.str());
+}
+
+// ---- log (item 5's missing data) ------------------------------------------------------------
+
+struct LogArgs {
+  cases::DcMotor motor = cases::DcMotor::seedIdentified();
+  cases::MotorLogOptions o;
+  std::string out;
+  bool json = false;
+};
+
+void runLog(const LogArgs& a) {
+  telemetry::writeCsv(a.out, cases::motorStepLog(a.motor, a.o), 10);
+  json report = {{"path", a.out}, {"motor", motorJson(a.motor)}, {"va", a.o.va},
+                 {"va_start", a.o.vaStart}, {"load_torque", a.o.loadTorque},
+                 {"load_start", a.o.loadStart}, {"dt", a.o.dt}, {"noise", a.o.noise}};
+  emit(a.json, report,
+       "wrote " + a.out + ": synthetic motor step log (t, va, tl, ia, w, theta), " + g(a.o.va) +
+           " V step at " + g(a.o.vaStart) + " s" +
+           (a.o.loadTorque != 0 ? ", load step " + g(a.o.loadTorque) + " N m at " + g(a.o.loadStart) + " s" : "") +
+           ", motor " + motorText(a.motor) +
+           ".\n  The seed's Curvas_Medidas_Motor_2025.xls is not included; identify this log with: "
+           "lazo motor identify --log " + a.out + "\n");
+}
+
+// ---- identify (item 5) ----------------------------------------------------------------------
+
+struct IdentifyArgs {
+  std::string log;
+  cases::MotorColumns columns;
+  std::optional<double> km;
+  identify::ChenOptions chen;
+  std::string csv, png;
+  bool json = false;
+};
+
+void runIdentify(const IdentifyArgs& a) {
+  if (a.log.empty()) throw std::invalid_argument("motor identify: --log FILE is required");
+  const telemetry::Table table = telemetry::readCsv(a.log);
+  const cases::MotorIdentification r = cases::identifyMotor(table, a.columns, a.km, a.chen);
+  const cases::DcMotor seed = cases::DcMotor::seedIdentified();
+  auto fitLine = [](const identify::ChenFit& f) {
+    const auto& e = f.estimate;
+    return "K = " + g(f.k, 5) + ", T1 = " + g(e.tau1, 5) + " s, T2 = " + g(e.tau2, 5) +
+           " s, T3 = " + g(e.tau3, 5) + " s (t1 = " + g(e.t1, 4) + " s, b = " + g(e.b, 3) +
+           ", alphas " + g(e.alpha1, 4) + ", " + g(e.alpha2, 4) + "; RMS " + g(100 * f.rmsRelative, 3) +
+           " % of |K A|)";
+  };
+  std::ostringstream t;
+  t << "lazo motor identify: item 5, Chen's three-point method on " << a.log << "\n"
+    << "  w/Va:  " << fitLine(r.speed) << "\n"
+    << "         the model's w/Va = Km/D(s) has no zero: its T3 is dropped, as the seed does\n"
+    << "  ia/Va: " << fitLine(r.current) << "\n"
+    << "  common denominator: from w " << g(r.speed.estimate.tau1 * r.speed.estimate.tau2, 5)
+    << " s^2 + " << g(r.speed.estimate.tau1 + r.speed.estimate.tau2, 5) << " s + 1, from ia "
+    << g(r.current.estimate.tau1 * r.current.estimate.tau2, 5) << " s^2 + "
+    << g(r.current.estimate.tau1 + r.current.estimate.tau2, 5) << " s + 1\n"
+    << "Physical parameters (from ia/Va's fit and w/Va's gain; scale D0 = Ra B + Km Ki = " << g(r.d0, 5)
+    << " from the " << r.scaleSource << "):\n";
+  const struct {
+    const char* name;
+    double lazo, seedValue;
+    const char* unit;
+  } rows[] = {{"Ra", r.motor.ra, seed.ra, "Ohm"},       {"La", r.motor.la, seed.la, "H"},
+              {"J", r.motor.j, seed.j, "kg m^2"},       {"B", r.motor.b, seed.b, "N m s"},
+              {"Ki", r.motor.ki, seed.ki, "V s/rad"},   {"Km", r.motor.km, seed.km, "N m/A"}};
+  t << "  " << std::left << std::setw(4) << "" << std::setw(14) << "lazo" << std::setw(12) << "seed"
+    << "unit\n";
+  json params = json::object();
+  for (const auto& row : rows) {
+    t << "  " << std::setw(4) << row.name << std::setw(14) << g(row.lazo, 5) << std::setw(12)
+      << g(row.seedValue, 5) << row.unit << "\n";
+    params[row.name] = {{"lazo", row.lazo}, {"seed", row.seedValue}};
+  }
+  t << std::right << "  the seed's own Ra = Va / ia(peak) on this log: " << g(r.raFromPeak, 5)
+    << " Ohm (exact only if the current peaked before the back-EMF built up)\n"
+    << "Notes: the seed's spreadsheet is not included, so 'seed' is the seed's result on its data "
+       "and 'lazo' is on this log (`lazo motor log` makes one from the seed's parameters by "
+       "default). The seed's numbers are not fully consistent: Ki = 3.765 V s/rad and Km = 0.2485 "
+       "N m/A should be equal in SI units for an ideal motor, and its eq. (20) writes w/Va with "
+       "numerator Km Ki where the model gives Km. Va alone fixes J, B and Km only up to D0; lazo "
+       "takes D0 from a load step in the log, from --km, or assumes Km = Ki.\n";
+  json report = {{"log", a.log},
+                 {"speed_fit", {{"K", r.speed.k}, {"T1", r.speed.estimate.tau1}, {"T2", r.speed.estimate.tau2},
+                                {"T3", r.speed.estimate.tau3}, {"t1", r.speed.estimate.t1},
+                                {"rms_relative", r.speed.rmsRelative}}},
+                 {"current_fit", {{"K", r.current.k}, {"T1", r.current.estimate.tau1},
+                                  {"T2", r.current.estimate.tau2}, {"T3", r.current.estimate.tau3},
+                                  {"t1", r.current.estimate.t1}, {"rms_relative", r.current.rmsRelative}}},
+                 {"parameters", params}, {"D0", r.d0}, {"scale_source", r.scaleSource},
+                 {"ra_from_peak", r.raFromPeak}};
+  const std::vector<double>& tt = table.column(a.columns.time);
+  const std::vector<double>& w = table.column(a.columns.w);
+  const std::vector<double>& ia = table.column(a.columns.ia);
+  std::vector<double> ts, ws, is;
+  for (std::size_t k = r.speed.step.onset; k < r.speed.step.end; ++k) {
+    ts.push_back(tt[k]);
+    ws.push_back(w[k]);
+    is.push_back(ia[k]);
+  }
+  if (!a.csv.empty()) {
+    telemetry::Table tab{{"t", "w", "w_model", "ia", "ia_model"}, {ts, ws, r.speed.model, is, r.current.model}};
+    telemetry::writeCsv(a.csv, tab, 10);
+    t << "wrote " << a.csv << "\n";
+    report["csv"] = a.csv;
+  }
+  if (!a.png.empty()) {
+    plot::Figure fig;
+    fig.title = "DC motor identification (seed 000, item 5), Chen three-point";
+    plot::Panel pw{"w (rad/s)", "", "w/Va"};
+    pw.series.push_back({ts, ws, "log", "-", false, "tab:blue"});
+    pw.series.push_back({ts, r.speed.model, "Chen model", "--", false, "tab:red"});
+    plot::Panel pi{"ia (A)", "t (s)", "ia/Va"};
+    pi.series.push_back({ts, is, "log", "-", false, "tab:blue"});
+    pi.series.push_back({ts, r.current.model, "Chen model", "--", false, "tab:red"});
+    fig.panels = {pw, pi};
+    plot::render(fig, a.png);
+    t << "wrote " << a.png << "\n";
+    report["png"] = a.png;
+  }
+  emit(a.json, report, t.str());
+}
+
+// ---- angle (item 6) -------------------------------------------------------------------------
+
+struct AngleArgs {
+  cases::DcMotor motor = cases::DcMotor::seedIdentified();
+  cases::AnglePidOptions o;
+  std::string gains = "both";
+  std::optional<double> kp, ki, kd;
+  std::string engine = "exact";
+  std::string csv, png;
+  bool json = false;
+};
+
+void runAngle(AngleArgs a) {
+  const cases::DcMotor& m = a.motor;
+  const lti::StateSpace sys = m.model();
+  const Eigen::Vector3d den = m.denominator();
+  a.o.engine = a.engine == "euler" ? cases::Engine::kEuler : cases::Engine::kExact;
+  struct Set {
+    std::string name;
+    double kp, ki, kd;
+  };
+  std::vector<Set> sets;
+  if (a.kp || a.ki || a.kd) {
+    sets.push_back({"custom", a.kp.value_or(0), a.ki.value_or(0), a.kd.value_or(0)});
+  } else {
+    if (a.gains == "suggested" || a.gains == "both") sets.push_back({"suggested", 0.1, 0.01, 5});
+    if (a.gains == "final" || a.gains == "both") sets.push_back({"final", 2000, 5000, 10});
+  }
+  const double euBound = cases::eulerStabilityBound(sys.a);
+  std::ostringstream t;
+  t << "lazo motor angle: item 6, discrete PID of the motor angle, reference " << g(a.o.ref)
+    << " rad, Ts = " << g(a.o.ts) << " s, |u| <= " << g(a.o.vmax) << " V, load " << g(a.o.loadTorque)
+    << " N m from " << g(a.o.loadStart) << " to " << g(a.o.loadEnd) << " s, " << g(a.o.duration)
+    << " s\n"
+    << "  motor: " << motorText(m) << "\n"
+    << "  D(s)/D0 = " << g(den(0) / den(2), 4) << " s^2 + " << g(den(1) / den(2), 4)
+    << " s + 1; poles " << polesText(sys.a) << " 1/s; Euler bound h < " << g(euBound, 4) << " s\n"
+    << "  plant engine: "
+    << (a.o.engine == cases::Engine::kExact
+            ? std::string("exact ZOH over each Ts (load edges at their own instants)")
+            : "Euler, step " + g(a.o.eulerStep) + " s")
+    << "; controller: the core's DifferenceEquation with the seed's A1, B1, C1, u(k-1) stored "
+       "after the clamp\n";
+  if (a.o.engine == cases::Engine::kEuler) {
+    const auto c = cases::checkEulerStep(sys.a, a.o.ts / std::ceil(a.o.ts / a.o.eulerStep - 1e-9));
+    if (!c.stable) std::cerr << "lazo motor: " << c.warning << "\n";
+  }
+  t << "  where the seed differs: it quotes G(s) = K/(0.01432 s^2 + 0.346 s + 1) with poles -17.9 "
+       "and -4.0 (that polynomial's roots are -3.36 and -20.8, and its parameters give the D(s) "
+       "above); its Euler bound 0.112 s follows from -17.9, but the fastest pole of its parameters is "
+    << g(cases::poles(sys.a).front().real(), 4)
+    << " 1/s, so Euler at its h = 10 ms diverges (try --engine euler --euler-step 0.01). Its "
+       "modmotor_ang drives the speed with Ki Va (the model: Km Va) and the load as -TL/J (the "
+       "model: -(Ra TL + La dTL/dt)/(J La)), which makes the load's static effect La/Ra = 1/"
+    << g(m.ra / m.la, 4) << " of the model's; lazo integrates the physical model.\n";
+  json report = {{"motor", motorJson(m)}, {"ts", a.o.ts}, {"ref", a.o.ref}, {"vmax", a.o.vmax},
+                 {"load", {{"torque", a.o.loadTorque}, {"start", a.o.loadStart}, {"end", a.o.loadEnd}}},
+                 {"euler_bound", euBound}, {"engine", a.engine}, {"runs", json::array()}};
+  plot::Figure fig;
+  fig.title = "DC motor angle PID (seed 000, item 6)";
+  plot::Panel pth{"theta (rad)", "", ""}, ptl{"TL (N m)", "", ""}, pu{"u (V)", "t (s)", ""};
+  pth.hlines.push_back({{"y", a.o.ref}, {"label", "reference"}, {"style", ":"}});
+  telemetry::Table tab{{"t"}, {}};
+  const char* colors[] = {"tab:blue", "tab:red", "tab:green"};
+  std::size_t idx = 0;
+  for (const auto& s : sets) {
+    cases::AnglePidOptions o = a.o;
+    o.kp = s.kp;
+    o.ki = s.ki;
+    o.kd = s.kd;
+    const cases::AnglePidResult r = cases::simulateAnglePid(m, o);
+    t << s.name << " gains Kp = " << g(s.kp) << ", Ki = " << g(s.ki) << ", Kd = " << g(s.kd)
+      << ": A1 = " << g(r.coefficients.a1) << ", B1 = " << g(r.coefficients.b1) << ", C1 = "
+      << g(r.coefficients.c1) << "\n";
+    json rj = {{"name", s.name}, {"kp", s.kp}, {"ki", s.ki}, {"kd", s.kd},
+               {"A1", r.coefficients.a1}, {"B1", r.coefficients.b1}, {"C1", r.coefficients.c1},
+               {"diverged", r.diverged}};
+    if (r.diverged) {
+      t << "  the simulation diverged at t = " << g(*r.divergedAt) << " s\n";
+      rj["diverged_at"] = *r.divergedAt;
+    } else {
+      if (r.beforeLoad) {
+        const auto& bm = *r.beforeLoad;
+        t << "  before the load: theta(" << g(a.o.loadStart) << " s) error " << g(r.errorAtLoad, 4)
+          << " rad; rise (10-90 %) "
+          << (bm.riseTime ? g(*bm.riseTime, 4) + " s" : std::string("not reached")) << "; settling ("
+          << g(100 * a.o.band) << " % of the reference) "
+          << (bm.settlingTime ? g(*bm.settlingTime, 4) + " s" : std::string("not within the window"))
+          << "; overshoot " << g(bm.overshootPercentOfTarget, 4) << " %\n";
+        rj["rise_time"] = bm.riseTime ? json(*bm.riseTime) : json(nullptr);
+        rj["settling_time"] = bm.settlingTime ? json(*bm.settlingTime) : json(nullptr);
+        rj["overshoot_percent"] = bm.overshootPercentOfTarget;
+      }
+      t << "  load: largest |theta - ref| " << g(r.maxDeviationLoad, 4) << " rad at t = "
+        << g(r.maxDeviationTime, 4) << " s; back within the band "
+        << (r.recoveryTime ? g(*r.recoveryTime, 4) + " s after the load ends" : std::string("never"))
+        << "; final error " << g(r.finalError, 4) << " rad; last second peak-to-peak "
+        << g(r.tailPeakToPeak, 4) << " rad; u saturated " << g(100 * r.saturatedFraction, 3)
+        << " % of the samples\n";
+      rj["error_at_load"] = r.errorAtLoad;
+      rj["max_deviation_load"] = r.maxDeviationLoad;
+      rj["recovery_time"] = r.recoveryTime ? json(*r.recoveryTime) : json(nullptr);
+      rj["final_error"] = r.finalError;
+      rj["tail_peak_to_peak"] = r.tailPeakToPeak;
+      rj["saturated_fraction"] = r.saturatedFraction;
+    }
+    report["runs"].push_back(rj);
+    const std::string c = colors[idx++ % 3];
+    pth.series.push_back({r.t, r.theta, s.name, "-", false, c});
+    pu.series.push_back({r.t, r.u, s.name, "-", true, c});
+    if (idx == 1) ptl.series.push_back({r.t, r.tl, "TL", "-", true, "tab:purple"});
+    if (tab.columns.empty() || tab.columns[0].empty()) {
+      tab.columns = {r.t};
+      tab.names = {"t"};
+    }
+    if (r.t.size() == tab.columns[0].size()) {
+      if (idx == 1) {
+        tab.names.push_back("tl");
+        tab.columns.push_back(r.tl);
+      }
+      tab.names.push_back("theta_" + s.name);
+      tab.columns.push_back(r.theta);
+      tab.names.push_back("u_" + s.name);
+      tab.columns.push_back(r.u);
+    }
+  }
+  t << "  seed: the suggested gains were 'very slow'; the final ones regulate 1 rad with a small "
+       "+-0.02 rad oscillation (the seed's figures; its data are not included)\n";
+  if (!a.csv.empty()) {
+    telemetry::writeCsv(a.csv, tab, 10);
+    t << "wrote " << a.csv << "\n";
+    report["csv"] = a.csv;
+  }
+  if (!a.png.empty()) {
+    fig.panels = {pth, ptl, pu};
+    plot::render(fig, a.png);
+    t << "wrote " << a.png << "\n";
+    report["png"] = a.png;
+  }
+  emit(a.json, report, t.str());
+}
+
+}  // namespace
+
+void addMotorCommand(CLI::App& app) {
+  CLI::App* motor = app.add_subcommand(
+      "motor", "DC motor case study (seed 000, items 4-6): speed PI against a load ramp, "
+               "identification from step logs, discrete PID angle control");
+  motor->require_subcommand(1);
+
+  auto sp = std::make_shared<SpeedArgs>();
+  CLI::App* s = motor->add_subcommand(
+      "speed", "item 4: largest load torque at which the PI holds the speed reference (Euler)");
+  addMotorOptions(s, sp->motor);
+  s->add_option("--kp", sp->o.kp, "PI proportional gain (V s/rad)")->capture_default_str();
+  s->add_option("--ki-pi", sp->o.ki, "PI integral gain (V/rad)")->capture_default_str();
+  s->add_option("--vmax", sp->o.vmax, "|Va| limit (V)")->capture_default_str();
+  s->add_option("--wref", sp->o.wref, "speed reference (rad/s)")->capture_default_str();
+  s->add_option("--h", sp->o.h, "Euler step (s)")->capture_default_str();
+  s->add_option("--duration", sp->o.duration, "seed's run length (s)")->capture_default_str();
+  s->add_option("--ramp-step", sp->o.rampPerStep, "seed's run: TL increment per step (N m)")
+      ->capture_default_str();
+  s->add_option("--band", sp->o.band, "'holds the reference': |w - wref| <= band wref")
+      ->capture_default_str();
+  s->add_option("--search-duration", sp->searchDuration, "search run length (s)")->capture_default_str();
+  s->add_option("--search-ramp-step", sp->searchRamp,
+                "search run: TL increment per step (N m); default reaches 1.25 stall torque");
+  s->add_flag("--no-search", sp->noSearch, "run the seed's scenario only");
+  s->add_option("--csv", sp->csv, "write t, w, tl, va, ia (decimated) of the search run");
+  s->add_option("--png", sp->png, "plot speed, load and Va");
+  s->add_flag("--json", sp->json, "print the report as JSON");
+  s->callback([sp] { runSpeed(*sp); });
+
+  auto lg = std::make_shared<LogArgs>();
+  CLI::App* l = motor->add_subcommand(
+      "log", "write a synthetic motor step log (item 5's spreadsheet is not included); default "
+             "motor: the seed's identified one");
+  addMotorOptions(l, lg->motor);
+  l->add_option("--out", lg->out, "CSV file to write")->required();
+  l->add_option("--va", lg->o.va, "Va step (V)")->capture_default_str();
+  l->add_option("--va-start", lg->o.vaStart, "Va step time (s)")->capture_default_str();
+  l->add_option("--load", lg->o.loadTorque, "load step (N m), 0: none")->capture_default_str();
+  l->add_option("--load-start", lg->o.loadStart, "load step time (s)")->capture_default_str();
+  l->add_option("--duration", lg->o.duration, "length (s)")->capture_default_str();
+  l->add_option("--dt", lg->o.dt, "sample period (s)")->capture_default_str();
+  l->add_option("--noise", lg->o.noise, "noise on ia and w, relative to their peaks")->capture_default_str();
+  l->add_option("--seed", lg->o.seed, "noise generator seed")->capture_default_str();
+  l->add_flag("--json", lg->json, "print the report as JSON");
+  l->callback([lg] { runLog(*lg); });
+
+  auto id = std::make_shared<IdentifyArgs>();
+  CLI::App* i = motor->add_subcommand(
+      "identify", "item 5: Chen on w/Va and ia/Va of a step log, then Ra, La, J, B, Ki, Km");
+  i->add_option("--log", id->log, "CSV log (as `lazo motor log` writes)")->required();
+  i->add_option("--time-column", id->columns.time, "time column")->capture_default_str();
+  i->add_option("--va-column", id->columns.va, "armature voltage column")->capture_default_str();
+  i->add_option("--ia-column", id->columns.ia, "armature current column")->capture_default_str();
+  i->add_option("--w-column", id->columns.w, "speed column")->capture_default_str();
+  i->add_option("--tl-column", id->columns.tl, "load torque column ('' for none)")->capture_default_str();
+  i->add_option("--km", id->km, "known torque constant (N m/A), fixes the scale of J, B, Km");
+  i->add_option("--t1", id->chen.t1, "Chen's t1 (s); default automatic");
+  i->add_option("--smooth", id->chen.smoothing, "moving average (samples) for noisy logs")
+      ->capture_default_str();
+  i->add_option("--csv", id->csv, "write t, w, w_model, ia, ia_model");
+  i->add_option("--png", id->png, "plot the fits");
+  i->add_flag("--json", id->json, "print the report as JSON");
+  i->callback([id] { runIdentify(*id); });
+
+  auto an = std::make_shared<AngleArgs>();
+  CLI::App* a = motor->add_subcommand(
+      "angle", "item 6: discrete PID (the seed's A1, B1, C1) of the angle with a load pulse; "
+               "default motor: the seed's identified one");
+  addMotorOptions(a, an->motor);
+  a->add_option("--gains", an->gains, "suggested (0.1, 0.01, 5), final (2000, 5000, 10) or both")
+      ->check(CLI::IsMember({"suggested", "final", "both"}))
+      ->capture_default_str();
+  a->add_option("--kp", an->kp, "custom Kp (replaces --gains)");
+  a->add_option("--ki-pid", an->ki, "custom Ki");
+  a->add_option("--kd", an->kd, "custom Kd");
+  a->add_option("--ts", an->o.ts, "controller period (s)")->capture_default_str();
+  a->add_option("--duration", an->o.duration, "simulated time (s)")->capture_default_str();
+  a->add_option("--ref", an->o.ref, "angle reference (rad)")->capture_default_str();
+  a->add_option("--vmax", an->o.vmax, "|u| limit (V)")->capture_default_str();
+  a->add_option("--load", an->o.loadTorque, "load pulse (N m)")->capture_default_str();
+  a->add_option("--load-start", an->o.loadStart, "load pulse start (s)")->capture_default_str();
+  a->add_option("--load-end", an->o.loadEnd, "load pulse end (s)")->capture_default_str();
+  a->add_option("--engine", an->engine, "plant integration: exact or euler")
+      ->check(CLI::IsMember({"exact", "euler"}))
+      ->capture_default_str();
+  a->add_option("--euler-step", an->o.eulerStep, "Euler step inside each Ts (s)")->capture_default_str();
+  a->add_option("--csv", an->csv, "write t, tl, theta and u of each gain set");
+  a->add_option("--png", an->png, "plot theta, TL and u");
+  a->add_flag("--json", an->json, "print the report as JSON");
+  a->callback([an] { runAngle(*an); });
+}
+
+}  // namespace cli
+}  // namespace lazo

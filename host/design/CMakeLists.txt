@@ -1,0 +1,1 @@
+# PI design from specs, Monte Carlo, firmware header, `lazo model` and `lazo design`.

@@ -1,0 +1,118 @@
+// `lazo hil`: the real firmware image in simavr against the simulated RC plant (the main job).
+#include <cstdio>
+#include <iostream>
+
+#include "host/cli/commands.hpp"
+#include "host/hil/hil_timing.hpp"
+#include "host/hil/simavr_board.hpp"
+#include "host/hil/pty_bridge.hpp"
+#include "host/sim/host_run.hpp"
+#include "host/sim/run_outputs.hpp"
+
+namespace lazo {
+namespace cli {
+
+namespace {
+
+std::string variantFor(core::AntiWindup mode) {
+  switch (mode) {
+    case core::AntiWindup::kClampState: return "lazo-clamp-state";
+    case core::AntiWindup::kConditional: return "lazo-conditional";
+    case core::AntiWindup::kNone: break;
+  }
+  return "lazo";
+}
+
+}  // namespace
+
+void addHilCommand(CLI::App& app) {
+  struct Options {
+    sim::ScenarioOptions scenario;
+    sim::RunOutputs outputs{"out/hil"};
+    std::string firmware, vcd;
+    bool noCompare = false, pty = false;
+    double pace = 1.0, silence = 1.0;
+    std::string ptyLink;
+  };
+  auto opts = std::make_shared<Options>();
+  CLI::App* c = app.add_subcommand(
+      "hil", "Run the real firmware (.hex) in simavr against the simulated RC plant: the seed's "
+             "square-wave experiment by default, compared with the host-native run and the seed");
+  opts->scenario.add(*c);
+  opts->outputs.add(*c);
+  c->add_option("--firmware", opts->firmware,
+                "Firmware image (.hex or .elf); default: this build's, for --anti-windup");
+  c->add_option("--vcd", opts->vcd, "Write a VCD trace (PD6, ADC triggers, UART, PD7) for GTKWave");
+  c->add_flag("--no-compare", opts->noCompare, "Skip the host-native run of the same scenario");
+  c->add_option("--silence-limit", opts->silence,
+                "Simulated seconds without a UART byte that count as a hung firmware")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c->add_flag("--pty", opts->pty,
+              "Expose the simulated UNO's UART as a pseudo-terminal, paced to wall time");
+  c->add_option("--pace", opts->pace, "With --pty: simulated seconds per wall second")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c->add_option("--pty-link", opts->ptyLink, "With --pty: also make this symlink to the pty");
+  c->callback([opts] {
+    const sim::Scenario scenario = opts->scenario.resolve();
+    hil::HilConfig config;
+    config.firmware = opts->firmware.empty()
+                          ? hil::defaultFirmwarePath(variantFor(scenario.antiWindup))
+                          : opts->firmware;
+    config.plant = scenario.plant.model();
+    config.initialState = Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial);
+    config.potentiometer = [p = scenario.potentiometer](double t) { return p.at(t); };
+    config.switchHigh = [p = scenario.switchHigh](double t) { return p.at(t) > 0.5; };
+    config.samples = scenario.samples();
+    config.vcdPath = opts->vcd;
+    config.silenceLimit = opts->silence;
+    std::unique_ptr<hil::PtyBridge> bridge;
+    if (opts->pty) {
+      bridge = std::make_unique<hil::PtyBridge>(opts->ptyLink);
+      std::printf("pty: %s (9600 baud telemetry, %.3gx real time)\n", bridge->name().c_str(),
+                  opts->pace);
+      std::fflush(stdout);
+      config.pace = opts->pace;
+      config.onUartByte = [b = bridge.get()](char c, double) { b->write(c); };
+    }
+    const hil::HilResult hil = hil::runHil(config);
+
+    sim::RunSummary run;
+    run.kind = "simavr";
+    run.scenario = scenario;
+    run.telemetry = &hil.telemetry;
+    run.simulatedSeconds = hil.simulatedSeconds();
+    run.wallSeconds = hil.wallSeconds;
+    const auto sampling = hil::periodStats(hil.outputSampleCycles, 100000.0);
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "firmware: %s\nsampling (A2 conversion starts): %zu periods, %.3f..%.3f us, "
+                  "largest deviation from the 100 ms grid %.3f us\n",
+                  config.firmware.c_str(), sampling.periods, sampling.minUs, sampling.maxUs,
+                  sampling.maxDeviationUs);
+    run.extraText = buf;
+    run.extra = {{"firmware", config.firmware},
+                 {"cycles", hil.cycles},
+                 {"sampling_periods", sampling.periods},
+                 {"sampling_period_min_us", sampling.minUs},
+                 {"sampling_period_max_us", sampling.maxUs},
+                 {"sampling_max_deviation_us", sampling.maxDeviationUs}};
+    if (opts->noCompare) {
+      opts->outputs.write(run, nullptr);
+      return;
+    }
+    const sim::RunResult host = sim::runHostNative(scenario);
+    sim::RunSummary other;
+    other.kind = "host-native";
+    other.scenario = scenario;
+    other.telemetry = &host.telemetry;
+    other.simulatedSeconds = host.simulatedSeconds;
+    other.linesDropped = host.counters.linesDropped;
+    other.missedSamples = host.counters.missedSamples;
+    opts->outputs.write(run, &other);
+  });
+}
+
+}  // namespace cli
+}  // namespace lazo

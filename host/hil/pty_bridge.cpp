@@ -1,0 +1,55 @@
+#include "host/hil/pty_bridge.hpp"
+
+#include <fcntl.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+
+namespace lazo {
+namespace hil {
+
+PtyBridge::PtyBridge(const std::string& link) : link_(link) {
+  master_ = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
+  if (master_ < 0 || grantpt(master_) != 0 || unlockpt(master_) != 0) {
+    throw std::runtime_error(std::string("pty: cannot open a pseudo-terminal: ") +
+                             std::strerror(errno));
+  }
+  name_ = ptsname(master_);
+  keepOpen_ = ::open(name_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+  termios tio;
+  if (keepOpen_ >= 0 && tcgetattr(keepOpen_, &tio) == 0) {
+    cfmakeraw(&tio);
+    cfsetispeed(&tio, B9600);
+    cfsetospeed(&tio, B9600);
+    tcsetattr(keepOpen_, TCSANOW, &tio);
+  }
+  if (!link_.empty()) {
+    ::unlink(link_.c_str());
+    if (::symlink(name_.c_str(), link_.c_str()) != 0) {
+      throw std::runtime_error("pty: cannot make the link " + link_ + ": " + std::strerror(errno));
+    }
+  }
+}
+
+PtyBridge::~PtyBridge() {
+  if (!link_.empty()) ::unlink(link_.c_str());
+  if (keepOpen_ >= 0) ::close(keepOpen_);
+  if (master_ >= 0) ::close(master_);
+}
+
+void PtyBridge::write(char c) {
+  if (::write(master_, &c, 1) != 1 && keepOpen_ >= 0) {
+    // Buffer full and nobody reading: drop the oldest bytes from our own end, as a UART would.
+    char sink[256];
+    while (::read(keepOpen_, sink, sizeof sink) > 0) {
+    }
+    (void)::write(master_, &c, 1);
+  }
+}
+
+}  // namespace hil
+}  // namespace lazo

@@ -1,0 +1,30 @@
+#pragma once
+/// A pseudo-terminal that carries the simulated UNO's UART, so a serial monitor can open it like
+/// a board's /dev/ttyACM0.
+#include <string>
+
+namespace lazo {
+namespace hil {
+
+class PtyBridge {
+ public:
+  /// Opens a pty in raw mode; `link` (optional) becomes a symlink to its slave. Throws
+  /// std::runtime_error when no pty can be had.
+  explicit PtyBridge(const std::string& link = "");
+  ~PtyBridge();
+  PtyBridge(const PtyBridge&) = delete;
+  PtyBridge& operator=(const PtyBridge&) = delete;
+
+  const std::string& name() const { return name_; }
+  /// Sends one byte to whoever has the slave open; bytes nobody reads are discarded when the
+  /// pty's buffer is full (as a UART with nobody listening).
+  void write(char c);
+
+ private:
+  int master_ = -1;
+  int keepOpen_ = -1;  // our own slave descriptor: the pty stays usable between clients
+  std::string name_, link_;
+};
+
+}  // namespace hil
+}  // namespace lazo

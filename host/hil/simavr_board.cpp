@@ -1,0 +1,386 @@
+#include "host/hil/simavr_board.hpp"
+
+#include <fcntl.h>
+#include <gelf.h>
+#include <libelf.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include "hal/host/uno_converters.hpp"
+#include "host/plant/rc_ladder.hpp"
+
+extern "C" {
+#include <avr_adc.h>
+#include <avr_ioport.h>
+#include <avr_uart.h>
+#include <sim_avr.h>
+#include <sim_elf.h>
+#include <sim_hex.h>
+#include <sim_irq.h>
+#include <sim_vcd_file.h>
+}
+
+#ifndef LAZO_FIRMWARE_DIR
+#error "LAZO_FIRMWARE_DIR names the folder of the built .hex files"
+#endif
+
+namespace lazo {
+namespace hil {
+
+namespace {
+
+constexpr uint8_t kOutputChannel = 2;
+constexpr uint8_t kPotentiometerChannel = 1;
+constexpr uint16_t kSpl = 0x5d;  // data-space addresses of the stack pointer
+constexpr uint16_t kSph = 0x5e;
+
+void quietLogger(avr_t*, const int level, const char* format, va_list ap) {
+  if (level > LOG_ERROR) return;  // simavr's "Loaded..." and friends
+  std::fprintf(stderr, "simavr: ");
+  std::vfprintf(stderr, format, ap);
+}
+
+bool endsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// Address of a function in an AVR .elf (byte address in flash), via libelf.
+uint32_t elfSymbolAddress(const std::string& path, const std::string& name) {
+  if (elf_version(EV_CURRENT) == EV_NONE) throw std::runtime_error("libelf: version mismatch");
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+  Elf* elf = elf_begin(fd, ELF_C_READ, nullptr);
+  uint32_t address = 0;
+  bool found = false;
+  Elf_Scn* section = nullptr;
+  while (elf && !found && (section = elf_nextscn(elf, section)) != nullptr) {
+    GElf_Shdr header;
+    if (!gelf_getshdr(section, &header) || header.sh_type != SHT_SYMTAB) continue;
+    Elf_Data* data = elf_getdata(section, nullptr);
+    const size_t count = header.sh_size / header.sh_entsize;
+    for (size_t i = 0; i < count && !found; ++i) {
+      GElf_Sym symbol;
+      if (!gelf_getsym(data, int(i), &symbol)) continue;
+      const char* symbolName = elf_strptr(elf, header.sh_link, symbol.st_name);
+      if (symbolName && name == symbolName) {
+        address = uint32_t(symbol.st_value);
+        found = true;
+      }
+    }
+  }
+  if (elf) elf_end(elf);
+  ::close(fd);
+  if (!found) throw std::runtime_error(path + ": no symbol " + name);
+  return address;
+}
+
+class Harness {
+ public:
+  explicit Harness(const HilConfig& config)
+      : config_(config), plant_(config.plant) {
+    if (config_.initialState.size() != 0) plant_.setState(config_.initialState);
+    load();
+    wire();
+  }
+  ~Harness() {
+    if (vcdOpen_) avr_vcd_stop(&vcd_);
+    if (vcdOpen_) avr_vcd_close(&vcd_);
+    if (avr_) {
+      avr_terminate(avr_);
+      std::free(avr_);
+    }
+  }
+  Harness(const Harness&) = delete;
+  Harness& operator=(const Harness&) = delete;
+
+  HilResult run();
+
+ private:
+  void load();
+  void wire();
+  double secondsAt(uint64_t cycle) const { return double(int64_t(cycle - result_.tick0Cycle)) / kCpuHz; }
+  void advancePlant() {
+    const uint64_t now = avr_->cycle;
+    if (started_ && now > plantCycle_) {
+      plant_.advance(double(now - plantCycle_) / kCpuHz, pinHigh_ ? hal::host::kSupplyVolts : 0.0);
+      plantCycle_ = now;
+    }
+  }
+  void setSwitch(bool high);
+
+  static void onPin(avr_irq_t*, uint32_t value, void* self);
+  static void onAdcTrigger(avr_irq_t*, uint32_t value, void* self);
+  static void onUart(avr_irq_t*, uint32_t value, void* self);
+
+  void receiveByte(char c, double t);
+
+  const HilConfig& config_;
+  plant::PlantSimulator plant_;
+  avr_t* avr_ = nullptr;
+  avr_irq_t* adcIrq_[8] = {};
+  avr_irq_t* switchIrq_ = nullptr;
+  avr_vcd_t vcd_{};
+  bool vcdOpen_ = false;
+  bool started_ = false;
+  bool pinHigh_ = false;
+  int switchLevel_ = -1;
+  uint64_t plantCycle_ = 0;
+  uint64_t pinChangeCycle_ = 0;
+  uint64_t lastActivityCycle_ = 0;
+  telemetry::LineAssembler assembler_;
+  HilResult result_;
+};
+
+void Harness::load() {
+  {
+    std::ifstream probe(config_.firmware, std::ios::binary);
+    if (!probe) {
+      throw std::runtime_error("firmware " + config_.firmware +
+                               " is missing or unreadable: build it with `cmake --build build` "
+                               "(or pass --firmware)");
+    }
+  }
+  avr_global_logger_set(quietLogger);
+  avr_ = avr_make_mcu_by_name("atmega328p");
+  if (!avr_) throw std::runtime_error("simavr has no atmega328p core");
+  avr_init(avr_);
+  elf_firmware_t f;
+  std::memset(&f, 0, sizeof f);
+  ihex_chunk_p chunks = nullptr;
+  if (endsWith(config_.firmware, ".elf")) {
+    if (elf_read_firmware(config_.firmware.c_str(), &f) != 0) {
+      throw std::runtime_error(config_.firmware + " is not a readable AVR .elf");
+    }
+  } else {
+    const int n = read_ihex_chunks(config_.firmware.c_str(), &chunks);
+    if (n <= 0) throw std::runtime_error(config_.firmware + " is not a readable Intel .hex file");
+    for (int i = 0; i < n; ++i) {
+      if (chunks[i].baseaddr < (1u << 20)) {
+        f.flash = chunks[i].data;
+        f.flashsize = chunks[i].size;
+        f.flashbase = chunks[i].baseaddr;
+      }
+    }
+    if (!f.flash || f.flashsize == 0) {
+      free_ihex_chunks(chunks);
+      throw std::runtime_error(config_.firmware + " holds no flash image");
+    }
+  }
+  std::strcpy(f.mmcu, "atmega328p");
+  f.frequency = uint32_t(kCpuHz);
+  f.vcc = f.avcc = f.aref = 5000;  // if avcc stayed 0 the ADC would silently use 3300 mV
+  avr_load_firmware(avr_, &f);
+  if (chunks) free_ihex_chunks(chunks);
+  // No usleep() to keep pace with wall time: idle sleep then costs almost nothing.
+  avr_->sleep = [](avr_t*, avr_cycle_count_t) {};
+  // UART poll-sleep and echo off (the poll-sleep flag alone costs a factor of 3 in speed).
+  uint32_t flags = 0;
+  avr_ioctl(avr_, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+}
+
+void Harness::wire() {
+  avr_irq_t* pd6 = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_PIN6);
+  avr_irq_register_notify(pd6, onPin, this);
+  avr_irq_t* trigger = avr_io_getirq(avr_, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_OUT_TRIGGER);
+  avr_irq_register_notify(trigger, onAdcTrigger, this);
+  for (int ch = 0; ch < 8; ++ch) adcIrq_[ch] = avr_io_getirq(avr_, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + ch);
+  avr_irq_t* uart = avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
+  avr_irq_register_notify(uart, onUart, this);
+  switchIrq_ = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_PIN7);
+  setSwitch(config_.switchHigh && config_.switchHigh(0.0));
+  if (!config_.vcdPath.empty()) {
+    if (avr_vcd_init(avr_, config_.vcdPath.c_str(), &vcd_, 1000) != 0) {
+      throw std::runtime_error("cannot write VCD trace " + config_.vcdPath);
+    }
+    avr_vcd_add_signal(&vcd_, pd6, 1, "PD6_pwm");
+    avr_vcd_add_signal(&vcd_, trigger, 32, "ADC_trigger_mux");
+    avr_vcd_add_signal(&vcd_, uart, 8, "UART0_tx");
+    avr_vcd_add_signal(&vcd_, switchIrq_, 1, "PD7_switch");
+    avr_vcd_start(&vcd_);
+    vcdOpen_ = true;
+  }
+}
+
+void Harness::setSwitch(bool high) {
+  if (switchLevel_ == int(high)) return;
+  switchLevel_ = int(high);
+  // SET_EXTERNAL makes the level survive the firmware's PORTD/DDRD writes; the IRQ sets PIND now.
+  avr_ioport_external_t e;
+  e.name = 'D';
+  e.mask = 0x80;
+  e.value = high ? 0x80 : 0;
+  avr_ioctl(avr_, AVR_IOCTL_IOPORT_SET_EXTERNAL('D'), &e);
+  avr_raise_irq(switchIrq_, high ? 1 : 0);
+}
+
+void Harness::onPin(avr_irq_t*, uint32_t value, void* param) {
+  auto* h = static_cast<Harness*>(param);
+  const bool high = value & 1;
+  if (high == h->pinHigh_) return;  // a PORTD write re-drives the same level
+  h->advancePlant();
+  const uint64_t now = h->avr_->cycle;
+  if (h->started_ && !h->result_.pinPeriods.empty()) {
+    PinPeriod& p = h->result_.pinPeriods.back();
+    if (h->pinHigh_) p.highCycles += now - h->pinChangeCycle_;
+    ++p.edges;
+  }
+  h->pinChangeCycle_ = now;
+  h->pinHigh_ = high;
+}
+
+void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
+  auto* h = static_cast<Harness*>(param);
+  union {
+    avr_adc_mux_t mux;
+    uint32_t v;
+  } e;
+  e.v = value;
+  const uint64_t now = h->avr_->cycle;
+  double volts = 0;
+  if (e.mux.src == kOutputChannel) {
+    if (!h->started_) {
+      h->started_ = true;
+      h->result_.tick0Cycle = now;
+      h->plantCycle_ = now;
+      h->pinChangeCycle_ = now;
+    }
+    h->advancePlant();
+    if (!h->result_.pinPeriods.empty() && h->pinHigh_) {
+      h->result_.pinPeriods.back().highCycles += now - h->pinChangeCycle_;
+    }
+    h->pinChangeCycle_ = now;
+    h->result_.pinPeriods.push_back({});
+    h->result_.outputSampleCycles.push_back(now);
+    volts = h->plant_.output();
+    const double t = h->secondsAt(now);
+    h->setSwitch(h->config_.switchHigh && h->config_.switchHigh(t));
+  } else if (e.mux.src == kPotentiometerChannel) {
+    h->result_.potSampleCycles.push_back(now);
+    const double t = h->started_ ? h->secondsAt(now) : 0.0;
+    volts = h->config_.potentiometer ? h->config_.potentiometer(t) : 0.0;
+  } else {
+    return;
+  }
+  // simavr 1.6 converts mV * 1023 / Vref; give it the millivolts that yield the UNO's code,
+  // floor(V * 1024 / Vref), so both runs see the same numbers.
+  const uint16_t code = hal::host::adcCode(volts);
+  const uint32_t millivolts = uint32_t(std::ceil(code * 5000.0 / 1023.0));
+  avr_raise_irq(h->adcIrq_[e.mux.src], millivolts);
+}
+
+void Harness::onUart(avr_irq_t*, uint32_t value, void* param) {
+  auto* h = static_cast<Harness*>(param);
+  h->lastActivityCycle_ = h->avr_->cycle;
+  ++h->result_.uartBytes;
+  h->receiveByte(char(value & 0xff), h->started_ ? h->secondsAt(h->avr_->cycle) : 0.0);
+}
+
+void Harness::receiveByte(char c, double t) {
+  if (config_.onUartByte) config_.onUartByte(c, t);
+  if (auto line = assembler_.feed(c, t)) result_.telemetry.add(*line);
+}
+
+HilResult Harness::run() {
+  const auto wallStart = std::chrono::steady_clock::now();
+  const uint64_t silence = uint64_t(config_.silenceLimit * kCpuHz);
+  const uint64_t tailCycles = uint64_t(0.06 * kCpuHz);  // the last line takes ~26 ms to send
+  const uint64_t cap = uint64_t((config_.samples * 0.1 + 5.0) * kCpuHz);
+  uint32_t profileEntry = 0;
+  if (!config_.profileSymbol.empty()) {
+    if (!endsWith(config_.firmware, ".elf")) {
+      throw std::runtime_error("profiling needs the .elf (symbols), not " + config_.firmware);
+    }
+    profileEntry = elfSymbolAddress(config_.firmware, config_.profileSymbol);
+  }
+  uint64_t profileStart = 0;
+  uint32_t profileReturn = UINT32_MAX;
+  std::vector<Event> events = config_.events;
+  size_t nextEvent = 0;
+  uint64_t paceCheck = 0;
+
+  for (;;) {
+    const int state = avr_run(avr_);
+    const uint64_t now = avr_->cycle;
+    if (state == cpu_Crashed) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "firmware crashed at pc 0x%04x, t = %.6f s (cycle %llu)",
+                    unsigned(avr_->pc), secondsAt(now), static_cast<unsigned long long>(now));
+      throw std::runtime_error(buf);
+    }
+    if (state == cpu_Done) {
+      throw std::runtime_error("firmware stopped (sleep with interrupts off, or a halt) at t = " +
+                               std::to_string(secondsAt(now)) + " s");
+    }
+    if (profileEntry) {
+      if (avr_->pc == profileEntry && profileReturn == UINT32_MAX) {
+        profileStart = now;
+        const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
+        profileReturn = 2u * ((uint32_t(avr_->data[sp + 1]) << 8) | avr_->data[sp + 2]);
+      } else if (avr_->pc == profileReturn) {
+        result_.profileCycles.push_back(now - profileStart);
+        profileReturn = UINT32_MAX;
+      }
+    }
+    if (started_ && nextEvent < events.size() &&
+        now >= result_.tick0Cycle + uint64_t(events[nextEvent].t * kCpuHz)) {
+      const Event& ev = events[nextEvent++];
+      if (ev.kind == Event::Kind::kReset) {
+        avr_reset(avr_);
+      } else {
+        for (char c : ev.bytes) receiveByte(c, secondsAt(now));
+      }
+      lastActivityCycle_ = now;
+    }
+    if (now - lastActivityCycle_ > silence) {
+      throw std::runtime_error("firmware printed nothing for " +
+                               std::to_string(config_.silenceLimit) + " s (simulated) at t = " +
+                               std::to_string(started_ ? secondsAt(now) : 0.0) + " s");
+    }
+    if (result_.outputSampleCycles.size() >= config_.samples &&
+        now > result_.outputSampleCycles[config_.samples - 1] + tailCycles) {
+      break;
+    }
+    if (now > cap) {
+      throw std::runtime_error("firmware took " + std::to_string(result_.outputSampleCycles.size()) +
+                               " samples of " + std::to_string(config_.samples) +
+                               " in the time allowed");
+    }
+    if (config_.pace > 0 && now > paceCheck) {
+      paceCheck = now + uint64_t(kCpuHz / 1000);  // keep pace at 1-ms resolution
+      const double simSeconds = double(now) / kCpuHz;
+      const auto due = wallStart + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                       std::chrono::duration<double>(simSeconds / config_.pace));
+      std::this_thread::sleep_until(due);
+    }
+  }
+  advancePlant();
+  if (auto line = assembler_.flush()) result_.telemetry.add(*line);
+  result_.telemetry.bytes = result_.uartBytes;
+  result_.cycles = avr_->cycle;
+  result_.wallSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  return std::move(result_);
+}
+
+}  // namespace
+
+HilResult runHil(const HilConfig& config) {
+  if (config.samples == 0) throw std::invalid_argument("HIL: at least one sample");
+  Harness harness(config);
+  return harness.run();
+}
+
+std::string defaultFirmwarePath(const std::string& variant) {
+  return std::string(LAZO_FIRMWARE_DIR) + "/" + variant + ".hex";
+}
+
+}  // namespace hil
+}  // namespace lazo

@@ -1,0 +1,74 @@
+#pragma once
+/// Hardware in the loop: the real firmware image runs in simavr 1.6 as an ATmega328P at 16 MHz
+/// (AVCC = AREF = 5 V) and a plant part closes the loop around it:
+///   PD6 (OC0A)  -> the plant input, the real PWM waveform integrated exactly between its edges
+///   ADC2        <- the plant output, computed at the instant each conversion starts
+///   ADC1        <- a potentiometer voltage profile, PD7 <- a switch level profile
+///   UART0       -> telemetry lines stamped with simulated time
+/// Time 0 is the first A2 sampling instant (tick 0): the plant is held at its initial state until
+/// then, as in the host-native run.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "host/lti/state_space.hpp"
+#include "host/telemetry/telemetry_parser.hpp"
+
+namespace lazo {
+namespace hil {
+
+constexpr double kCpuHz = 16e6;
+
+/// Something the harness does to the running board at a simulated time.
+struct Event {
+  enum class Kind { kInjectBytes, kReset } kind;
+  double t = 0;       ///< s from tick 0
+  std::string bytes;  ///< kInjectBytes: bytes mixed into the UART stream (as line noise would)
+};
+
+struct HilConfig {
+  std::string firmware;  ///< .hex or .elf
+  lti::StateSpace plant;
+  Eigen::VectorXd initialState;                 ///< empty: at rest
+  std::function<double(double)> potentiometer;  ///< V on A1 at t (s); empty: 0 V
+  std::function<bool(double)> switchHigh;       ///< pin 7 at t; empty: LOW
+  uint32_t samples = 480;                       ///< run until this many A2 samples, plus the line
+  double silenceLimit = 1.0;  ///< s of simulated time without a UART byte that count as a hang
+  std::string vcdPath;        ///< empty: no trace
+  /// Cycles from entering this function (ELF symbol, .elf only) to its return are measured.
+  std::string profileSymbol;
+  double pace = 0;  ///< > 0: simulated seconds per wall second (0: as fast as possible)
+  /// Called with each UART byte and its time (s); for the pty bridge.
+  std::function<void(char, double)> onUartByte;
+  std::vector<Event> events;
+};
+
+struct PinPeriod {
+  uint64_t highCycles = 0;  ///< PD6 high time within one 100-ms sample period
+  uint32_t edges = 0;
+};
+
+struct HilResult {
+  telemetry::Telemetry telemetry;
+  std::vector<uint64_t> outputSampleCycles;  ///< A2 conversion starts, absolute cycles
+  std::vector<uint64_t> potSampleCycles;     ///< A1 conversion starts
+  std::vector<PinPeriod> pinPeriods;         ///< PD6 per sample period (from each A2 sample)
+  std::vector<uint64_t> profileCycles;       ///< one per call of profileSymbol
+  uint64_t tick0Cycle = 0;
+  uint64_t cycles = 0;       ///< simulated cycles run
+  uint64_t uartBytes = 0;
+  double wallSeconds = 0;
+  double simulatedSeconds() const { return double(cycles - tick0Cycle) / kCpuHz; }
+};
+
+/// Runs the firmware. Throws std::runtime_error with a clear message for a missing or unreadable
+/// firmware, a crash, an unknown opcode, or a firmware that stops printing.
+HilResult runHil(const HilConfig& config);
+
+/// The firmware images built with this tree (lazo.hex, lazo-clamp-state.hex, ...).
+std::string defaultFirmwarePath(const std::string& variant = "lazo");
+
+}  // namespace hil
+}  // namespace lazo

@@ -1,0 +1,303 @@
+// `lazo identify`: Chen's three-point method on a step log (seed 000, items 2, 3 and 5), the
+// RLC's physical parameters, and the RC ladder (seed 001) recovered from its own open-loop step.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "host/identify/chen.hpp"
+#include "host/identify/rlc_parameters.hpp"
+#include "host/identify/step_log.hpp"
+#include "host/plant/rc_ladder.hpp"
+#include "host/plot/plot.hpp"
+#include "host/telemetry/csv.hpp"
+
+namespace lazo {
+namespace cli {
+
+namespace {
+
+using nlohmann::json;
+
+std::string g(double v, int digits = 6) {
+  std::ostringstream s;
+  s << std::setprecision(digits) << v;
+  return s.str();
+}
+
+struct IdentifyArgs {
+  std::string log;
+  std::string time = "t", input = "u", output = "y", current;
+  int step = 1;
+  std::optional<double> t1;
+  std::size_t smoothing = 1;
+  bool rlc = false;
+  bool ladder = false;
+  plant::RcLadder truth;
+  std::string csv, png;
+  bool json = false;
+  std::string writeLadderLog;
+  double ladderAmplitude = 1, ladderStepTime = 1, ladderDuration = 40, ladderDt = 0.05;
+};
+
+/// Roots of a2 s^2 + a1 s + 1 as time constants T1 >= T2 (real roots only).
+std::pair<double, double> timeConstants(const Eigen::Vector3d& den) {
+  const double disc = den(1) * den(1) - 4 * den(0) * den(2);
+  if (disc <= 0) throw std::invalid_argument("the true denominator has complex poles");
+  const double p1 = (-den(1) + std::sqrt(disc)) / (2 * den(0));
+  const double p2 = (-den(1) - std::sqrt(disc)) / (2 * den(0));
+  return {-1 / p1, -1 / p2};
+}
+
+void writeLadderLog(const IdentifyArgs& a) {
+  // The open-loop step of the seed-001 ladder in lazo's t,r,y,u format (r = u: no loop), the
+  // exact solution sampled every dt, so that `lazo identify` has a log of its own plant.
+  plant::PlantSimulator sim(a.truth.model());
+  telemetry::Table table{{"t", "r", "y", "u"}, std::vector<std::vector<double>>(4)};
+  const auto n = static_cast<long>(std::floor(a.ladderDuration / a.ladderDt + 1e-9));
+  for (long k = 0; k <= n; ++k) {
+    const double t = k * a.ladderDt;
+    const double u = t >= a.ladderStepTime - 1e-12 ? a.ladderAmplitude : 0.0;
+    table.columns[0].push_back(t);
+    table.columns[1].push_back(u);
+    table.columns[2].push_back(sim.output());
+    table.columns[3].push_back(u);
+    sim.advance(a.ladderDt, u);
+  }
+  telemetry::writeCsv(a.writeLadderLog, table, 10);
+}
+
+json fitJson(const identify::ChenFit& f) {
+  const auto& e = f.estimate;
+  return {{"step", {{"t0", f.step.t0}, {"u0", f.step.u0}, {"amplitude", f.step.amplitude},
+                    {"y0", f.step.y0}, {"y_final", f.step.yFinal}, {"samples", f.step.end - f.step.onset}}},
+          {"K", f.k}, {"t1", e.t1}, {"t1_automatic", f.automatic},
+          {"t1_candidates_valid", f.candidatesValid},
+          {"y1", f.y1}, {"y2", f.y2}, {"y3", f.y3}, {"k1", e.k1}, {"k2", e.k2}, {"k3", e.k3},
+          {"b", e.b}, {"alpha1", e.alpha1}, {"alpha2", e.alpha2}, {"beta", e.beta},
+          {"T1", e.tau1}, {"T2", e.tau2}, {"T3", e.tau3},
+          {"poles", {-1 / e.tau1, -1 / e.tau2}}, {"zero", e.tau3 != 0 ? -1 / e.tau3 : 0.0},
+          {"rms", f.rms}, {"rms_relative", f.rmsRelative}};
+}
+
+void printFit(std::ostream& out, const identify::ChenFit& f) {
+  const auto& e = f.estimate;
+  out << "  step at t0 = " << g(f.step.t0) << " s: u " << g(f.step.u0) << " -> "
+      << g(f.step.u0 + f.step.amplitude) << " (A = " << g(f.step.amplitude) << "), y "
+      << g(f.step.y0) << " -> " << g(f.step.yFinal) << ", K = (yf - y0)/A = " << g(f.k) << "\n";
+  out << "  t1 = " << g(e.t1) << " s ("
+      << (f.automatic ? "chosen automatically: smallest RMS error among " +
+                            std::to_string(f.candidatesValid) + " valid candidates"
+                      : std::string("given"))
+      << "); y(t1), y(2t1), y(3t1) = " << g(f.y1) << ", " << g(f.y2) << ", " << g(f.y3) << "\n";
+  out << "  k1, k2, k3 = " << g(e.k1) << ", " << g(e.k2) << ", " << g(e.k3) << "; b = " << g(e.b)
+      << " > 0; alpha1 = " << g(e.alpha1) << ", alpha2 = " << g(e.alpha2) << " in (0, 1); beta = "
+      << g(e.beta) << "\n";
+  out << "  G(s) = K (T3 s + 1) / ((T1 s + 1)(T2 s + 1)):  K = " << g(f.k) << ", T1 = " << g(e.tau1)
+      << " s, T2 = " << g(e.tau2) << " s, T3 = " << g(e.tau3) << " s\n";
+  out << "         = " << g(f.k) << " (" << g(e.tau3) << " s + 1) / (" << g(e.tau1 * e.tau2)
+      << " s^2 + " << g(e.tau1 + e.tau2) << " s + 1);  poles " << g(-1 / e.tau1) << ", "
+      << g(-1 / e.tau2) << " 1/s";
+  if (e.tau3 != 0) out << ", zero " << g(-1 / e.tau3) << " 1/s";
+  out << "\n  fit: RMS error of the model against the " << f.step.end - f.step.onset
+      << " samples of the step = " << g(f.rms, 4) << " (" << g(100 * f.rmsRelative, 3)
+      << " % of |K A|)\n";
+}
+
+void run(const IdentifyArgs& a) {
+  if (!a.writeLadderLog.empty()) {
+    writeLadderLog(a);
+    if (!a.json) {
+      std::cout << "wrote " << a.writeLadderLog << ": open-loop step of the RC ladder (R1 = "
+                << g(a.truth.r1) << ", R2 = " << g(a.truth.r2) << ", C1 = " << g(a.truth.c1)
+                << ", C2 = " << g(a.truth.c2) << "), " << g(a.ladderAmplitude) << " V at t = "
+                << g(a.ladderStepTime) << " s, dt = " << g(a.ladderDt) << " s\n";
+    }
+    if (a.log.empty()) return;
+  }
+  if (a.log.empty()) throw std::invalid_argument("identify: --log FILE is required");
+  const telemetry::Table table = telemetry::readCsv(a.log);
+  const identify::StepLog log = identify::stepLogFromTable(table, a.time, a.input, a.output, a.log);
+  const auto steps = identify::findSteps(log.t, log.u, log.y);
+  if (a.step < 1 || static_cast<std::size_t>(a.step) > steps.size()) {
+    throw std::invalid_argument("identify: --step " + std::to_string(a.step) + " but the log has " +
+                                std::to_string(steps.size()) + " step(s) in '" + a.input + "'");
+  }
+  const identify::StepSegment& step = steps[static_cast<std::size_t>(a.step - 1)];
+  identify::ChenOptions options;
+  options.t1 = a.t1;
+  options.smoothing = std::max<std::size_t>(1, a.smoothing);
+  const identify::ChenFit fit = identify::fitChen(log.t, log.y, step, options);
+
+  json report = {{"log", a.log}, {"columns", {{"time", a.time}, {"input", a.input}, {"output", a.output}}},
+                 {"samples", log.t.size()}, {"steps_found", steps.size()}, {"step_used", a.step},
+                 {"chen", fitJson(fit)}};
+  std::ostringstream text;
+  text << "lazo identify: " << a.log << ", input '" << a.input << "', output '" << a.output << "' ("
+       << log.t.size() << " samples, " << steps.size() << " step(s) found; fitting step " << a.step
+       << ")\n";
+  text << "Chen's three-point method:\n";
+  printFit(text, fit);
+
+  plot::Figure fig;
+  fig.title = "lazo identify: Chen three-point fit of " + a.log;
+  plot::Panel main;
+  main.ylabel = a.output;
+  main.xlabel = "t (s)";
+  std::vector<double> ts(log.t.begin() + long(step.onset), log.t.begin() + long(step.end));
+  std::vector<double> ys(log.y.begin() + long(step.onset), log.y.begin() + long(step.end));
+  main.series.push_back({ts, ys, "measured " + a.output, "-", false, "tab:blue"});
+  main.series.push_back({ts, fit.model, "Chen model (with zero)", "--", false, "tab:red"});
+  main.vlines.push_back({{"x", step.t0 + fit.estimate.t1}, {"label", "t1, 2t1, 3t1"}, {"style", ":"}});
+  main.vlines.push_back({{"x", step.t0 + 2 * fit.estimate.t1}, {"label", ""}, {"style", ":"}});
+  main.vlines.push_back({{"x", step.t0 + 3 * fit.estimate.t1}, {"label", ""}, {"style", ":"}});
+
+  telemetry::Table out{{"t", "u", "y", "model"}, std::vector<std::vector<double>>(4)};
+  for (std::size_t k = step.onset; k < step.end; ++k) {
+    out.columns[0].push_back(log.t[k]);
+    out.columns[1].push_back(log.u[k]);
+    out.columns[2].push_back(log.y[k]);
+    out.columns[3].push_back(fit.model[k - step.onset]);
+  }
+
+  std::optional<plot::Panel> second;
+  if (a.rlc) {
+    if (a.current.empty()) throw std::invalid_argument("identify: --rlc needs --current-column");
+    const std::vector<double>& i = table.column(a.current);
+    const auto cap = identify::capacitanceFromStep(log.t, log.y, i, step.onset, step.end);
+    const auto rlc = identify::rlcFromDenominator(fit.estimate.tau1, fit.estimate.tau2, cap.c);
+    text << "RLC physical parameters (item 2; vC/ve = 1/(L C s^2 + R C s + 1), zero dropped):\n"
+         << "  C = median of " << cap.samples << " pointwise i/(dvC/dt) (backward differences) = "
+         << g(cap.c * 1e6, 5) << " uF (interquartile spread " << g(100 * cap.spread, 3) << " %)\n"
+         << "  R = (T1 + T2)/C = " << g(rlc.r, 5) << " Ohm,  L = T1 T2 / C = " << g(rlc.l * 1e3, 5)
+         << " mH\n"
+         << "  seed (from its own measurements, which are not included): R = 282.3 Ohm, L = 29.4 mH,"
+            " C = 2.177 uF\n";
+    json rj = {{"C", cap.c}, {"C_samples", cap.samples}, {"C_spread", cap.spread}, {"R", rlc.r},
+               {"L", rlc.l}, {"seed", {{"R", 282.3}, {"L", 29.4e-3}, {"C", 2.177e-6}}}};
+    std::vector<double> theory;
+    for (double t : ts) {
+      theory.push_back(step.y0 + identify::chenModelStep(fit.k, fit.estimate.tau1, fit.estimate.tau2,
+                                                         0, step.amplitude, t - step.t0));
+    }
+    main.series.push_back({ts, theory, "1/(LC s^2 + RC s + 1), identified R, L, C", "-.", false,
+                           "tab:green"});
+    if (static_cast<std::size_t>(a.step) < steps.size()) {
+      const auto& next = steps[static_cast<std::size_t>(a.step)];
+      const auto check = identify::checkCurrent(log.t, log.y, i, cap.c, next.onset, next.end);
+      text << "Check on the next step (item 3) at t = " << g(next.t0) << " s (A = "
+           << g(next.amplitude) << "): i_est = C dvC/dt against the measured current\n"
+           << "  RMS error " << g(check.rms, 4) << " A (" << g(100 * check.rmsRelative, 3)
+           << " % of the peak), peak |i| measured " << g(check.peakMeasured, 5) << " A, estimated "
+           << g(check.peakEstimated, 5) << " A\n";
+      rj["check"] = {{"t0", next.t0}, {"amplitude", next.amplitude}, {"rms", check.rms},
+                     {"rms_relative", check.rmsRelative}, {"peak_measured", check.peakMeasured},
+                     {"peak_estimated", check.peakEstimated}};
+      plot::Panel p;
+      p.ylabel = "i (A)";
+      p.xlabel = "t (s)";
+      p.title = "item 3: current on the next step, measured vs C dvC/dt";
+      p.series.push_back({check.tMid, check.measured, "measured i", "-", false, "tab:blue"});
+      p.series.push_back({check.tMid, check.estimated, "C dvC/dt (backward differences)", "--",
+                          false, "tab:orange"});
+      second = p;
+    } else {
+      text << "  (no following step in the log: item 3's check is skipped)\n";
+    }
+    report["rlc"] = rj;
+  }
+  if (a.ladder) {
+    const Eigen::Vector3d den = a.truth.denominator();
+    const auto [tt1, tt2] = timeConstants(den);
+    const double e1 = 100 * (fit.estimate.tau1 / tt1 - 1);
+    const double e2 = 100 * (fit.estimate.tau2 / tt2 - 1);
+    text << "RC ladder (seed 001; R1 = " << g(a.truth.r1) << ", R2 = " << g(a.truth.r2)
+         << ", C1 = " << g(a.truth.c1) << ", C2 = " << g(a.truth.c2) << "):\n"
+         << "  true        H(s) = 1 / (" << g(den(0)) << " s^2 + " << g(den(1))
+         << " s + 1);  poles " << g(-1 / tt1) << ", " << g(-1 / tt2) << " 1/s\n"
+         << "  identified  G(s) = " << g(fit.k) << " (" << g(fit.estimate.tau3) << " s + 1) / ("
+         << g(fit.estimate.tau1 * fit.estimate.tau2) << " s^2 + "
+         << g(fit.estimate.tau1 + fit.estimate.tau2) << " s + 1);  poles "
+         << g(-1 / fit.estimate.tau1) << ", " << g(-1 / fit.estimate.tau2) << " 1/s\n"
+         << "  pole errors " << g(e1, 3) << " %, " << g(e2, 3) << " %; gain error "
+         << g(100 * (fit.k - 1), 3) << " %\n";
+    report["ladder"] = {{"true", {{"denominator", {den(0), den(1), den(2)}},
+                                  {"poles", {-1 / tt1, -1 / tt2}}}},
+                        {"identified", {{"denominator", {fit.estimate.tau1 * fit.estimate.tau2,
+                                                         fit.estimate.tau1 + fit.estimate.tau2, 1}},
+                                        {"poles", {-1 / fit.estimate.tau1, -1 / fit.estimate.tau2}},
+                                        {"K", fit.k}, {"T3", fit.estimate.tau3}}},
+                        {"pole_error_percent", {e1, e2}}};
+    std::vector<double> truthStep;
+    for (double t : ts) {
+      truthStep.push_back(step.y0 + identify::chenModelStep(1, tt1, tt2, 0, step.amplitude, t - step.t0));
+    }
+    main.series.push_back({ts, truthStep, "true ladder H(s)", ":", false, "black"});
+  }
+  fig.panels.push_back(main);
+  if (second) fig.panels.push_back(*second);
+  fig.sharex = false;
+  if (!a.csv.empty()) {
+    telemetry::writeCsv(a.csv, out, 10);
+    report["csv"] = a.csv;
+  }
+  if (!a.png.empty()) {
+    plot::render(fig, a.png);
+    report["png"] = a.png;
+  }
+  if (a.json) {
+    std::cout << report.dump(2) << "\n";
+  } else {
+    std::cout << text.str();
+    if (!a.csv.empty()) std::cout << "wrote " << a.csv << "\n";
+    if (!a.png.empty()) std::cout << "wrote " << a.png << "\n";
+  }
+}
+
+}  // namespace
+
+void addIdentifyCommand(CLI::App& app) {
+  auto args = std::make_shared<IdentifyArgs>();
+  CLI::App* c = app.add_subcommand(
+      "identify",
+      "Chen's three-point identification of K (T3 s + 1)/((T1 s + 1)(T2 s + 1)) from a step log "
+      "(seed 000, items 2, 3, 5). The seed's measured data files are not included: make logs "
+      "with `lazo rlc --step-log`, `lazo motor log` or --write-ladder-log.");
+  c->add_option("--log", args->log, "CSV step log with a header row (e.g. t,u,y or lazo's t,r,y,u)");
+  c->add_option("--time-column", args->time, "time column (s)")->capture_default_str();
+  c->add_option("--input-column", args->input, "input column (the step)")->capture_default_str();
+  c->add_option("--output-column", args->output, "output column")->capture_default_str();
+  c->add_option("--step", args->step, "which input step to fit, 1 = first")->capture_default_str();
+  c->add_option("--t1", args->t1, "Chen's t1 (s after the step); default: chosen automatically "
+                                  "(smallest RMS error among valid candidates)");
+  c->add_option("--smooth", args->smoothing, "centred moving average (samples) before reading the "
+                                             "three points, for noisy logs")
+      ->capture_default_str();
+  c->add_flag("--rlc", args->rlc, "series RLC, output vC: estimate C, R, L (item 2) and check the "
+                                  "next step's current (item 3); needs --current-column");
+  c->add_option("--current-column", args->current, "current column for --rlc (A)");
+  c->add_flag("--compare-ladder", args->ladder,
+              "print the true RC-ladder H(s) (seed 001 values or --r1 ...) next to the fit");
+  c->add_option("--r1", args->truth.r1, "ladder R1 (Ohm)")->capture_default_str();
+  c->add_option("--r2", args->truth.r2, "ladder R2 (Ohm)")->capture_default_str();
+  c->add_option("--c1", args->truth.c1, "ladder C1 (F)")->capture_default_str();
+  c->add_option("--c2", args->truth.c2, "ladder C2 (F)")->capture_default_str();
+  c->add_option("--write-ladder-log", args->writeLadderLog,
+                "write an open-loop step log of the RC ladder (t,r,y,u) to this file first");
+  c->add_option("--ladder-amplitude", args->ladderAmplitude, "step of --write-ladder-log (V)")
+      ->capture_default_str();
+  c->add_option("--ladder-step-time", args->ladderStepTime, "its onset (s)")->capture_default_str();
+  c->add_option("--ladder-duration", args->ladderDuration, "its length (s)")->capture_default_str();
+  c->add_option("--ladder-dt", args->ladderDt, "its sample period (s)")->capture_default_str();
+  c->add_option("--csv", args->csv, "write t,u,y,model of the fitted step");
+  c->add_option("--png", args->png, "plot the fit (and item 3's check with --rlc)");
+  c->add_flag("--json", args->json, "print the report as JSON");
+  c->callback([args] { run(*args); });
+}
+
+}  // namespace cli
+}  // namespace lazo

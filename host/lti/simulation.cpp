@@ -1,0 +1,264 @@
+#include "host/lti/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "host/lti/conversions.hpp"
+
+namespace lazo {
+namespace lti {
+
+namespace {
+
+// First-order-hold step: with u(t) = u0 + (u1 - u0) t / h on [0, h], expm of
+// [[A, B, 0], [0, 0, I/h], [0, 0, 0]] h gives x(h) = Phi x + G0 u0 + G1 (u1 - u0).
+struct FohStep {
+  Eigen::MatrixXd phi, g0, g1;
+};
+
+FohStep fohStep(const StateSpace& sys, double h) {
+  const auto n = sys.states(), m = sys.inputs();
+  Eigen::MatrixXd big = Eigen::MatrixXd::Zero(n + 2 * m, n + 2 * m);
+  big.topLeftCorner(n, n) = sys.a * h;
+  big.block(0, n, n, m) = sys.b * h;
+  big.block(n, n + m, m, m) = Eigen::MatrixXd::Identity(m, m);
+  const Eigen::MatrixXd e = big.exp();
+  return {e.topLeftCorner(n, n), e.block(0, n, n, m), e.block(0, n + m, n, m)};
+}
+
+// Steps on a computed grid differ in the last bits; treat them as one length.
+template <class T, class Make>
+const T& cached(std::map<double, T>& cache, double h, Make make) {
+  auto it = cache.lower_bound(h * (1 - 1e-10));
+  if (it != cache.end() && it->first <= h * (1 + 1e-10)) return it->second;
+  if (cache.size() > 4096) cache.clear();
+  return cache.emplace(h, make(h)).first->second;
+}
+
+void checkTime(const std::vector<double>& t, const std::vector<double>& u) {
+  if (t.size() != u.size()) throw std::invalid_argument("simulate: t and u differ in length");
+  if (t.empty()) throw std::invalid_argument("simulate: no samples");
+  for (size_t i = 1; i < t.size(); ++i) {
+    if (!(t[i] > t[i - 1])) throw std::invalid_argument("simulate: time must increase");
+  }
+}
+
+}  // namespace
+
+std::vector<double> timeGrid(double tEnd, double dt) {
+  if (!(dt > 0) || !(tEnd >= 0) || !std::isfinite(tEnd)) {
+    throw std::invalid_argument("time grid: need dt > 0 and a finite tEnd >= 0");
+  }
+  const auto n = static_cast<size_t>(std::floor(tEnd / dt + 1e-9));
+  std::vector<double> t(n + 1);
+  for (size_t i = 0; i <= n; ++i) t[i] = static_cast<double>(i) * dt;
+  return t;
+}
+
+TimeResponse simulate(const StateSpace& sys, const std::vector<double>& t,
+                      const std::vector<double>& u, InputHold hold, const Eigen::VectorXd& x0) {
+  sys.validate();
+  if (sys.inputs() != 1) throw std::invalid_argument("simulate: the model must have one input");
+  checkTime(t, u);
+  Eigen::VectorXd x = x0.size() ? x0 : Eigen::VectorXd::Zero(sys.states());
+  if (x.size() != sys.states()) throw std::invalid_argument("simulate: x0 has the wrong size");
+  TimeResponse r;
+  r.t = t;
+  r.u = u;
+  r.y.assign(static_cast<size_t>(sys.outputs()), std::vector<double>(t.size()));
+  std::map<double, DiscreteStateSpace> zoh;
+  std::map<double, FohStep> foh;
+  Eigen::VectorXd ui(1), du(1);
+  for (size_t i = 0; i < t.size(); ++i) {
+    ui(0) = u[i];
+    const Eigen::VectorXd y = sys.c * x + sys.d * ui;
+    for (Eigen::Index j = 0; j < y.size(); ++j) r.y[static_cast<size_t>(j)][i] = y(j);
+    if (i + 1 == t.size()) break;
+    const double h = t[i + 1] - t[i];
+    if (hold == InputHold::kZero) {
+      const auto& d = cached(zoh, h, [&](double step) { return c2dZoh(sys, step); });
+      x = d.a * x + d.b * ui;
+    } else {
+      const auto& f = cached(foh, h, [&](double step) { return fohStep(sys, step); });
+      du(0) = u[i + 1] - u[i];
+      x = f.phi * x + f.g0 * ui + f.g1 * du;
+    }
+  }
+  return r;
+}
+
+TimeResponse simulate(const DiscreteStateSpace& sys, const std::vector<double>& u,
+                      const Eigen::VectorXd& x0) {
+  StateSpace{sys.a, sys.b, sys.c, sys.d}.validate();
+  if (!(sys.ts > 0)) throw std::invalid_argument("simulate: the discrete model needs ts > 0");
+  if (sys.b.cols() != 1) throw std::invalid_argument("simulate: the model must have one input");
+  Eigen::VectorXd x = x0.size() ? x0 : Eigen::VectorXd::Zero(sys.a.rows());
+  if (x.size() != sys.a.rows()) throw std::invalid_argument("simulate: x0 has the wrong size");
+  TimeResponse r;
+  r.u = u;
+  r.y.assign(static_cast<size_t>(sys.c.rows()), std::vector<double>(u.size()));
+  Eigen::VectorXd uk(1);
+  for (size_t k = 0; k < u.size(); ++k) {
+    r.t.push_back(static_cast<double>(k) * sys.ts);
+    uk(0) = u[k];
+    const Eigen::VectorXd y = sys.c * x + sys.d * uk;
+    for (Eigen::Index j = 0; j < y.size(); ++j) r.y[static_cast<size_t>(j)][k] = y(j);
+    x = sys.a * x + sys.b * uk;
+  }
+  return r;
+}
+
+TimeResponse simulate(const TransferFunction& g, const std::vector<double>& t,
+                      const std::vector<double>& u, InputHold hold) {
+  g.validate();
+  if (g.isDiscrete()) {
+    if (!t.empty() && t.size() != u.size()) {
+      throw std::invalid_argument("simulate: t and u differ in length");
+    }
+    return simulate(toDiscreteStateSpace(g), u);
+  }
+  return simulate(toStateSpace(g), t, u, hold);
+}
+
+TimeResponse stepResponse(const TransferFunction& g, double tEnd, double dt, double amplitude) {
+  g.validate();
+  if (!(tEnd > 0) || !std::isfinite(tEnd)) {
+    throw std::invalid_argument("step: the final time must be positive");
+  }
+  if (g.isDiscrete()) {
+    const auto n = static_cast<size_t>(std::floor(tEnd / g.ts + 1e-9)) + 1;
+    return simulate(toDiscreteStateSpace(g), std::vector<double>(n, amplitude));
+  }
+  if (dt == 0) dt = tEnd / 2000;
+  const std::vector<double> t = timeGrid(tEnd, dt);
+  return simulate(toStateSpace(g), t, std::vector<double>(t.size(), amplitude), InputHold::kZero);
+}
+
+DiscreteController::DiscreteController(const TransferFunction& cz, double uMin, double uMax,
+                                       Windup windup)
+    : uMin_(uMin), uMax_(uMax), windup_(windup) {
+  cz.validate();
+  if (!cz.isDiscrete()) throw std::invalid_argument("controller: C(z) must be discrete");
+  if (uMin > uMax) throw std::invalid_argument("controller: the lower limit is above the upper");
+  const int n = cz.order();
+  a_ = cz.den / cz.den(0);
+  b_ = Eigen::VectorXd::Zero(n + 1);
+  b_.tail(cz.num.size()) = cz.num / cz.den(0);
+  e_ = Eigen::VectorXd::Zero(n + 1);
+  u_ = Eigen::VectorXd::Zero(n + 1);
+}
+
+double DiscreteController::step(double e) {
+  const Eigen::Index n = a_.size() - 1;
+  // Shift the histories; slot 0 holds the current sample.
+  for (Eigen::Index i = n; i > 0; --i) {
+    e_(i) = e_(i - 1);
+    u_(i) = u_(i - 1);
+  }
+  e_(0) = e;
+  double v = b_.dot(e_);
+  for (Eigen::Index i = 1; i <= n; ++i) v -= a_(i) * u_(i);
+  requested_ = v;
+  const double applied = std::min(std::max(v, uMin_), uMax_);
+  u_(0) = windup_ == Windup::kStoreClamped ? applied : v;
+  return applied;
+}
+
+void DiscreteController::reset() {
+  e_.setZero();
+  u_.setZero();
+  requested_ = 0;
+}
+
+HybridResponse simulateHybrid(const StateSpace& plant, const TransferFunction& cz,
+                              const std::function<double(double)>& reference,
+                              const HybridOptions& options, const Eigen::VectorXd& x0) {
+  plant.validate();
+  if (plant.inputs() != 1 || plant.outputs() != 1) {
+    throw std::invalid_argument("hybrid simulation: the plant must be SISO");
+  }
+  if (options.substeps < 1) throw std::invalid_argument("hybrid simulation: substeps must be >= 1");
+  if (!(options.tEnd > 0) || !std::isfinite(options.tEnd)) {
+    throw std::invalid_argument("hybrid simulation: the final time must be positive");
+  }
+  DiscreteController controller(cz, options.uMin, options.uMax, options.windup);
+  const double ts = cz.ts;
+  const double h = ts / options.substeps;
+  const DiscreteStateSpace step = c2dZoh(plant, h);
+  Eigen::VectorXd x = x0.size() ? x0 : Eigen::VectorXd::Zero(plant.states());
+  if (x.size() != plant.states()) throw std::invalid_argument("hybrid simulation: bad x0 size");
+  const auto samples = static_cast<long>(std::ceil(options.tEnd / ts - 1e-9));
+  HybridResponse out;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(1);
+  const auto outputOf = [&](const Eigen::VectorXd& state) {
+    return (plant.c * state + plant.d * u)(0);
+  };
+  for (long k = 0; k < samples; ++k) {
+    const double tk = static_cast<double>(k) * ts;
+    const double yk = outputOf(x);  // with the input still held from the previous period
+    const double rk = reference(tk);
+    u(0) = controller.step(rk - yk);
+    out.tk.push_back(tk);
+    out.yk.push_back(yk);
+    out.rk.push_back(rk);
+    out.ek.push_back(rk - yk);
+    out.uk.push_back(u(0));
+    out.ukRequested.push_back(controller.lastRequested());
+    for (int j = 0; j < options.substeps; ++j) {
+      const double t = static_cast<double>(k * options.substeps + j) * h;
+      out.t.push_back(t);
+      out.y.push_back(outputOf(x));
+      out.r.push_back(rk);
+      out.u.push_back(u(0));
+      x = step.a * x + step.b * u;
+    }
+  }
+  const double tLast = static_cast<double>(samples) * ts;
+  out.t.push_back(tLast);
+  out.y.push_back(outputOf(x));
+  out.r.push_back(reference(tLast));
+  out.u.push_back(u(0));
+  return out;
+}
+
+StateSpace unityFeedback(const StateSpace& plant, const StateSpace& controller) {
+  plant.validate();
+  controller.validate();
+  if (plant.inputs() != 1 || plant.outputs() != 1 || controller.inputs() != 1 ||
+      controller.outputs() != 1) {
+    throw std::invalid_argument("feedback: plant and controller must be SISO");
+  }
+  const double dp = plant.d(0, 0), dc = controller.d(0, 0);
+  const double w = 1 + dc * dp;
+  if (w == 0) throw std::invalid_argument("feedback: the loop is not well posed (1 + Dc Dp = 0)");
+  // u = (Cc xc + Dc (r - Cp xp)) / (1 + Dc Dp), y = Cp xp + Dp u, e = r - y.
+  const auto np = plant.states(), nc = controller.states();
+  Eigen::MatrixXd uX(1, np + nc);
+  uX << -dc * plant.c / w, controller.c / w;
+  const double uR = dc / w;
+  Eigen::MatrixXd yX(1, np + nc);
+  yX << plant.c, Eigen::MatrixXd::Zero(1, nc);
+  yX += dp * uX;
+  const double yR = dp * uR;
+  StateSpace s;
+  s.a = Eigen::MatrixXd::Zero(np + nc, np + nc);
+  s.a.topRows(np) = plant.b * uX;
+  s.a.topLeftCorner(np, np) += plant.a;
+  s.a.bottomRows(nc) = -controller.b * yX;
+  s.a.bottomRightCorner(nc, nc) += controller.a;
+  s.b = Eigen::MatrixXd::Zero(np + nc, 1);
+  s.b.topRows(np) = plant.b * uR;
+  s.b.bottomRows(nc) = controller.b * (1 - yR);
+  s.c.resize(2, np + nc);
+  s.c << yX, uX;
+  s.d.resize(2, 1);
+  s.d << yR, uR;
+  return s;
+}
+
+}  // namespace lti
+}  // namespace lazo

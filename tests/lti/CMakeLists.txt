@@ -1,0 +1,5 @@
+# LTI library tests (issue 4): closed forms and published values.
+lazo_test(lti_test polynomial_test.cpp transfer_function_test.cpp conversions_test.cpp
+          discretize_test.cpp margins_test.cpp simulation_test.cpp root_locus_test.cpp
+          step_metrics_test.cpp
+          LIBS lazo_lti lazo_analysis lazo_plant)

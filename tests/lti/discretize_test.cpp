@@ -1,0 +1,82 @@
+// c2d against closed forms: ZOH of a first-order lag and of the seed's PI (the seed's C(z),
+// 001 eq. 6), Tustin of a lag, matched pole-zero of the PI.
+#include "host/lti/discretize.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace lazo {
+namespace lti {
+namespace {
+
+using Tf = TransferFunction;
+
+TEST(Discretize, ZohOfAFirstOrderLag) {
+  // 1/(s + a) -> (1 - e^{-aT})/a / (z - e^{-aT}).
+  const double a = 2, ts = 0.1, e = std::exp(-a * ts);
+  const Tf d = c2d(Tf::fromCoefficients({1}, {1, a}), ts).monic();
+  ASSERT_EQ(d.num.size(), 1);
+  EXPECT_NEAR(d.num(0), (1 - e) / a, 1e-14);
+  EXPECT_NEAR(d.den(1), -e, 1e-14);
+  EXPECT_EQ(d.ts, ts);
+}
+
+TEST(Discretize, ZohOfThePiGivesTheSeedsZero) {
+  // K (s + a)/s -> K (z - (1 - a T))/(z - 1): with the seed's K = 1.5996, a = 0.4060, T = 0.1 s
+  // the zero is 0.9594 (seed 001, eq. 6).
+  const double k = 1.5996, a = 0.4060, ts = 0.1;
+  const Tf d = c2d(Tf::fromCoefficients({k, k * a}, {1, 0}), ts).monic();
+  ASSERT_EQ(d.num.size(), 2);
+  EXPECT_NEAR(d.num(0), k, 1e-12);
+  EXPECT_NEAR(-d.num(1) / d.num(0), 1 - a * ts, 1e-12);
+  EXPECT_NEAR(-d.num(1) / d.num(0), 0.9594, 5e-5);
+  EXPECT_NEAR(d.den(1), -1, 1e-12);
+}
+
+TEST(Discretize, TustinOfAFirstOrderLag) {
+  // 1/(s + 1) with s = (2/T)(z - 1)/(z + 1): T (z + 1) / ((2 + T) z - (2 - T)).
+  const double ts = 0.2;
+  const Tf d = c2d(Tf::fromCoefficients({1}, {1, 1}), ts, Discretization::kTustin);
+  ASSERT_EQ(d.num.size(), 2);
+  EXPECT_NEAR(d.num(0), ts / (2 + ts), 1e-14);
+  EXPECT_NEAR(d.num(1), ts / (2 + ts), 1e-14);
+  EXPECT_NEAR(d.den(1), -(2 - ts) / (2 + ts), 1e-14);
+  EXPECT_NEAR(d.dcGain(), 1.0, 1e-14);
+}
+
+TEST(Discretize, TustinPrewarpMatchesAtTheChosenFrequency) {
+  const Tf g = Tf::fromCoefficients({1}, {1, 0.5, 4});
+  const double w = 2, ts = 0.25;
+  const Tf d = c2d(g, ts, Discretization::kTustin, w);
+  EXPECT_NEAR(std::abs(d.frequencyResponse(w) - g.frequencyResponse(w)), 0, 1e-12);
+}
+
+TEST(Discretize, MatchedPiMapsTheZeroByExp) {
+  // K (s + a)/s -> Kd (z - e^{-aT})/(z - 1), Kd (1 - e^{-aT})/T = K a (integrator gains equal).
+  const double k = 1.6, a = 0.4, ts = 0.1, e = std::exp(-a * ts);
+  const Tf d = c2d(Tf::fromCoefficients({k, k * a}, {1, 0}), ts, Discretization::kMatched).monic();
+  ASSERT_EQ(d.num.size(), 2);
+  EXPECT_NEAR(-d.num(1) / d.num(0), e, 1e-12);
+  EXPECT_NEAR(d.num(0), k * a * ts / (1 - e), 1e-12);
+}
+
+TEST(Discretize, MatchedLagKeepsDcGainAndOneDelay) {
+  // 6 / ((s + 2)(s + 3)): poles e^{-2T}, e^{-3T}, one zero at -1, DC gain 1.
+  const double ts = 0.1;
+  const Tf d = c2d(Tf::fromCoefficients({6}, {1, 5, 6}), ts, Discretization::kMatched);
+  EXPECT_EQ(d.relativeDegree(), 1);
+  EXPECT_NEAR(d.zeros()(0).real(), -1, 1e-12);
+  EXPECT_NEAR(d.dcGain(), 1, 1e-12);
+}
+
+TEST(Discretize, RejectsANonPositiveSamplePeriod) {
+  const Tf g = Tf::fromCoefficients({1}, {1, 1});
+  EXPECT_THROW(c2d(g, 0), std::invalid_argument);
+  EXPECT_THROW(c2d(g, -0.1), std::invalid_argument);
+  EXPECT_THROW(c2d(c2d(g, 0.1), 0.1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lti
+}  // namespace lazo
