@@ -1,7 +1,7 @@
 # AVR build tree: one .elf/.hex per anti-windup policy; lazo.hex is the seed's (no anti-windup).
 set(LAZO_CONTROLLER_HEADER "" CACHE FILEPATH "Header from `lazo design --emit-header` (optional)")
 
-set(avr_flags -Os -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti
+set(avr_flags -Os -mrelax -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti
     -fno-threadsafe-statics -fno-use-cxa-atexit -flto -Wall -Wextra)
 
 function(lazo_firmware name anti_windup)
@@ -13,7 +13,7 @@ function(lazo_firmware name anti_windup)
   if(LAZO_CONTROLLER_HEADER)
     target_compile_definitions(${name}.elf PRIVATE LAZO_CONTROLLER_HEADER="${LAZO_CONTROLLER_HEADER}")
   endif()
-  target_link_options(${name}.elf PRIVATE -Os -flto -Wl,--gc-sections)
+  target_link_options(${name}.elf PRIVATE -Os -flto -mrelax -Wl,--gc-sections)
   set_target_properties(${name}.elf PROPERTIES SUFFIX "")
   add_custom_command(TARGET ${name}.elf POST_BUILD
     COMMAND ${AVR_OBJCOPY} -O ihex -R .eeprom ${name}.elf ${name}.hex

@@ -16,8 +16,11 @@ extern "C" void disableWatchdogEarly() {
   wdt_disable();
 }
 
+namespace {
+lazo::core::Application<lazo::core::AntiWindup::LAZO_ANTI_WINDUP> app;
+}
+
 int main() {
-  static lazo::core::Application<lazo::core::AntiWindup::LAZO_ANTI_WINDUP> app;
   lazo::hal::init();
   for (;;) app.onSample(lazo::hal::waitForSample());
 }

@@ -6,51 +6,47 @@ namespace lazo {
 namespace core {
 
 template <AntiWindup kMode>
-const TaskSpec Application<kMode>::kTaskTable[kTaskCount] = {
-    {500 / kSamplePeriodMs, 0},                    // kPollSwitch
-    {6000 / kSamplePeriodMs, 6000 / kSamplePeriodMs},  // kToggleSquare
-    {1, 0},                                        // kControl
-    {1, 0},                                        // kTelemetry
-};
-
-template <AntiWindup kMode>
-Application<kMode>::Application(ControllerGains gains)
-    : pi_({gains.e0Q15, gains.e1Q15, 0}, 0, kPwmMaxCounts), scheduler_(kTaskTable) {}
-
-template <AntiWindup kMode>
 void Application<kMode>::onSample(const hal::Sample& sample) {
-  if (counters_.samples != 0 && sample.tick > lastTick_ + 1) {
-    counters_.missedSamples += sample.tick - lastTick_ - 1;
-  }
-  lastTick_ = sample.tick;
   const uint8_t due = scheduler_.due(sample.tick);
   if (due & (1u << kPollSwitch)) {
     mode_ = hal::readModeSwitch() ? ReferenceMode::kPotentiometer : ReferenceMode::kSquareWave;
   }
   if ((due & (1u << kToggleSquare)) && mode_ == ReferenceMode::kSquareWave) square_.toggle();
-  if (due & (1u << kControl)) control(sample);
+  if (due & (1u << kControl)) {
+    const int16_t r = reference(sample.potentiometer);
+    snapshot_.pwmCounts = control(r, sample.outputCounts);
+    prepareNextControl();
+    snapshot_.referenceQ1 = r;
+    snapshot_.outputCounts = sample.outputCounts;
+    ++counters_.samples;
+  }
   if (due & (1u << kTelemetry)) sendTelemetry();
   hal::kickWatchdog();
 }
 
 template <AntiWindup kMode>
-void Application<kMode>::control(const hal::Sample& sample) {
-  const int16_t r = mode_ == ReferenceMode::kPotentiometer
-                        ? potentiometerReferenceQ4(sample.potentiometer)
-                        : square_.value();
-  const int16_t e = static_cast<int16_t>(r - adcToSignalQ4(sample.outputCounts));
-  const uint8_t u = static_cast<uint8_t>(pi_.step(e));
+int16_t Application<kMode>::reference(uint16_t potentiometerCounts) const {
+  return mode_ == ReferenceMode::kPotentiometer ? potentiometerReferenceQ1(potentiometerCounts)
+                                                : square_.value();
+}
+
+template <AntiWindup kMode>
+uint8_t Application<kMode>::control(int16_t referenceQ1, uint16_t outputCounts) {
+  const int16_t e = static_cast<int16_t>(referenceQ1 - adcToSignalQ1(outputCounts));
+  const uint8_t u = static_cast<uint8_t>(pi_.output(e));
   hal::writePwm(u);
-  snapshot_.referenceQ4 = r;
-  snapshot_.outputCounts = sample.outputCounts;
-  snapshot_.pwmCounts = u;
-  ++counters_.samples;
+  return u;
+}
+
+template <AntiWindup kMode>
+void Application<kMode>::prepareNextControl() {
+  pi_.update();
 }
 
 template <AntiWindup kMode>
 void Application<kMode>::sendTelemetry() {
   char line[kTelemetryLineMax];
-  const uint8_t length = formatTelemetryLine(line, centivoltsFromSignalQ4(snapshot_.referenceQ4),
+  const uint8_t length = formatTelemetryLine(line, centivoltsFromSignalQ1(snapshot_.referenceQ1),
                                              centivoltsFromAdc(snapshot_.outputCounts),
                                              centivoltsFromPwm(snapshot_.pwmCounts));
   if (hal::uartTryWrite(line, length)) {

@@ -24,14 +24,13 @@ struct ControllerGains {
 
 /// What the last PI step used and produced, for telemetry and tests.
 struct LoopSnapshot {
-  int16_t referenceQ4 = 0;
+  int16_t referenceQ1 = 0;
   uint16_t outputCounts = 0;
   uint8_t pwmCounts = 0;
 };
 
 struct LoopCounters {
   uint32_t samples = 0;          ///< PI steps run
-  uint32_t missedSamples = 0;    ///< ticks that never reached the loop
   uint32_t linesQueued = 0;      ///< telemetry lines handed to the UART
   uint32_t linesDropped = 0;     ///< telemetry lines dropped whole because the UART buffer was full
 };
@@ -39,20 +38,34 @@ struct LoopCounters {
 template <AntiWindup kMode>
 class Application {
  public:
-  explicit Application(ControllerGains gains = ControllerGains());
+  /// constexpr, so that the firmware's instance is built at compile time (no start-up code).
+  constexpr explicit Application(ControllerGains gains = ControllerGains())
+      : pi_({gains.e0Q15, gains.e1Q15, 0}, 0, kPwmMaxCounts), scheduler_(kTaskTable) {}
 
   /// Runs the tasks due at this sample. Called once per sample from the main loop.
   void onSample(const hal::Sample& sample);
 
   const LoopSnapshot& snapshot() const { return snapshot_; }
   const LoopCounters& counters() const { return counters_; }
+  /// Samples that never reached the loop (it was still busy when the next one was converted).
+  uint32_t missedSamples() const { return scheduler_.missedTicks(); }
   ReferenceMode mode() const { return mode_; }
 
  private:
   enum Task : uint8_t { kPollSwitch, kToggleSquare, kControl, kTelemetry, kTaskCount };
-  static const TaskSpec kTaskTable[kTaskCount];
+  static constexpr TaskSpec kTaskTable[kTaskCount] = {
+      {500 / kSamplePeriodMs, 0},                        // kPollSwitch
+      {6000 / kSamplePeriodMs, 6000 / kSamplePeriodMs},  // kToggleSquare
+      {1, 0},                                            // kControl
+      {1, 0},                                            // kTelemetry
+  };
 
-  void control(const hal::Sample& sample);
+  // The control step, ADC result to PWM write, and the PI's preparation of the next one, which is
+  // off that path. Kept out of line so that the HIL profiler can time them by their symbols (each
+  // costs one call).
+  __attribute__((noinline)) uint8_t control(int16_t referenceQ1, uint16_t outputCounts);
+  __attribute__((noinline)) void prepareNextControl();
+  int16_t reference(uint16_t potentiometerCounts) const;
   void sendTelemetry();
 
   DifferenceEquation<CountsArithmetic, 2, kMode> pi_;
@@ -61,8 +74,10 @@ class Application {
   ReferenceMode mode_ = ReferenceMode::kSquareWave;
   LoopSnapshot snapshot_;
   LoopCounters counters_;
-  uint32_t lastTick_ = 0;
 };
+
+template <AntiWindup kMode>
+constexpr TaskSpec Application<kMode>::kTaskTable[];
 
 }  // namespace core
 }  // namespace lazo

@@ -4,9 +4,11 @@
 /// The loop runs in converter counts, so it is ratiometric: the PWM high level and the ADC
 /// reference are the same 5 V supply on the UNO.
 ///   AdcCounts   uint16_t  plant output / potentiometer, 0..1023, 1 count = 5 V / 1023 (seed's scale)
-///   SignalQ4    int16_t   reference and error in ADC counts * 16, range +-16368 (+-1023.0 counts)
+///   SignalQ1    int16_t   reference and error in half ADC counts, range +-2046 (+-1023.0 counts);
+///                         the reference's 2.4 mV step is half the ADC's
 ///   GainQ15     int16_t   PWM counts per ADC count * 32768, range [-1, 1)
-///   StateQ19    int32_t   controller state in PWM counts * 2^19
+///   StateQ16    int32_t   controller state in PWM counts * 2^16 (= GainQ15 * SignalQ1), so the
+///                         PWM count is its high word: no shift on the AVR
 ///   PwmCounts   int16_t   actuator command, 0..255, 1 count = 5 V / 255 (seed's scale)
 #include <stdint.h>
 
@@ -15,13 +17,13 @@ namespace core {
 
 constexpr uint16_t kAdcMaxCounts = 1023;
 constexpr uint8_t kPwmMaxCounts = 255;
-constexpr int kSignalFractionBits = 4;
+constexpr int kSignalFractionBits = 1;
 constexpr int kGainFractionBits = 15;
 constexpr int kStateFractionBits = kSignalFractionBits + kGainFractionBits;  // product of the two
 constexpr double kFullScaleVolts = 5.0;
 
-/// Volts to SignalQ4 (rounded), for compile-time constants only.
-constexpr int16_t voltsToSignalQ4(double volts) {
+/// Volts to SignalQ1 (rounded), for compile-time constants only.
+constexpr int16_t voltsToSignalQ1(double volts) {
   return static_cast<int16_t>(volts * kAdcMaxCounts / kFullScaleVolts * (1 << kSignalFractionBits) +
                               (volts >= 0 ? 0.5 : -0.5));
 }
@@ -38,8 +40,8 @@ constexpr bool fitsGainQ15(double gain) {
          gain * kPwmMaxCounts / kAdcMaxCounts * 32768.0 >= -32768.5;
 }
 
-/// ADC counts to SignalQ4 (exact).
-inline int16_t adcToSignalQ4(uint16_t counts) {
+/// ADC counts to SignalQ1 (exact).
+inline int16_t adcToSignalQ1(uint16_t counts) {
   return static_cast<int16_t>(counts << kSignalFractionBits);
 }
 

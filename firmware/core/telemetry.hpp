@@ -8,8 +8,8 @@ namespace core {
 
 constexpr uint8_t kTelemetryLineMax = 24;  ///< "r:5.00\ty:5.00\tu:5.00\r\n" is 22 bytes
 
-/// SignalQ4 (ADC counts * 16, 1 count = 5/1023 V) to hundredths of a volt, rounded.
-uint16_t centivoltsFromSignalQ4(int16_t q4);
+/// SignalQ1 (half ADC counts, 1 count = 5/1023 V) to hundredths of a volt, rounded.
+uint16_t centivoltsFromSignalQ1(int16_t q1);
 /// ADC counts (5/1023 V) to hundredths of a volt, rounded.
 uint16_t centivoltsFromAdc(uint16_t counts);
 /// PWM counts (5/255 V) to hundredths of a volt, rounded.

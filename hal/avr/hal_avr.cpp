@@ -24,13 +24,14 @@ constexpr uint16_t kUbrr = F_CPU / 8 / kUartBaud - 1;  // 207 with U2X0: 9615 ba
 
 core::RingBuffer<kUartQueueBytes> txQueue;
 
-volatile uint32_t tickCount = 0xffffffffu;  // the first compare, 100 ms after init, is tick 0
-volatile bool sampleReady;
-uint16_t outputCounts;
-uint32_t sampleTick;
+// The ADC interrupt counts completed samples in 16 bits (cheap in an ISR); the main loop extends
+// the count to the 32-bit tick. The first compare, 100 ms after init, is tick 0. A sample's two
+// results are rewritten 100 ms later only, long after the loop has copied them.
+volatile uint16_t samplesDone;
 volatile uint16_t readyOutput;
 volatile uint16_t readyPotentiometer;
-volatile uint32_t readyTick;
+uint16_t samplesTaken;
+uint32_t tick = 0xffffffffu;
 
 void startConversion(uint8_t channel) {
   ADMUX = _BV(REFS0) | channel;  // AVCC reference: ratiometric with the PWM high level
@@ -75,10 +76,13 @@ void init() {
 Sample waitForSample() {
   for (;;) {
     cli();
-    if (sampleReady) {
-      sampleReady = false;
-      Sample s{readyTick, readyOutput, readyPotentiometer};
+    const uint16_t done = samplesDone;
+    if (done != samplesTaken) {
+      Sample s{0, readyOutput, readyPotentiometer};
       sei();
+      tick += uint16_t(done - samplesTaken);  // > 1 when the loop missed samples
+      samplesTaken = done;
+      s.tick = tick;
       return s;
     }
     sleep_enable();
@@ -90,22 +94,19 @@ Sample waitForSample() {
 
 void writePwm(uint8_t counts) {
   // 0 and 255 as plain pin levels: fast PWM gives a 1/256 spike at 0 (and simavr 1.6 gives 0 %
-  // at 255). Only touch PORTD when the level mode changes: each write re-drives the pin.
-  const uint8_t connected = _BV(COM0A1) | _BV(WGM01) | _BV(WGM00);
-  const uint8_t disconnected = _BV(WGM01) | _BV(WGM00);
-  if (counts == 0 || counts == 255) {
-    if (TCCR0A != disconnected) TCCR0A = disconnected;
-    const bool high = counts == 255;
-    if (bool(PORTD & _BV(PORTD6)) != high) {
-      if (high) {
-        PORTD |= _BV(PORTD6);
-      } else {
-        PORTD &= uint8_t(~_BV(PORTD6));
-      }
-    }
-  } else {
+  // at 255). PORTD is written only when the pin leaves PWM or changes level: every write
+  // re-drives the pin.
+  constexpr uint8_t kConnected = _BV(COM0A1) | _BV(WGM01) | _BV(WGM00);
+  constexpr uint8_t kDisconnected = _BV(WGM01) | _BV(WGM00);
+  if (counts != 0 && counts != 255) {
     OCR0A = counts;
-    if (TCCR0A != connected) TCCR0A = connected;
+    TCCR0A = kConnected;
+    return;
+  }
+  const uint8_t level = counts ? _BV(PORTD6) : 0;
+  if (TCCR0A != kDisconnected || (PORTD & _BV(PORTD6)) != level) {
+    TCCR0A = kDisconnected;
+    PORTD = uint8_t((PORTD & ~_BV(PORTD6)) | level);
   }
 }
 
@@ -124,21 +125,15 @@ void kickWatchdog() { wdt_reset(); }
 
 using namespace lazo::hal;
 
-ISR(TIMER1_COMPA_vect) {
-  ++tickCount;
-  startConversion(kOutputChannel);
-}
+ISR(TIMER1_COMPA_vect) { startConversion(kOutputChannel); }
 
 ISR(ADC_vect) {
   if ((ADMUX & 0x0f) == kOutputChannel) {
-    outputCounts = ADC;
-    sampleTick = tickCount;
+    readyOutput = ADC;
     startConversion(kPotentiometerChannel);
   } else {
-    readyOutput = outputCounts;
     readyPotentiometer = ADC;
-    readyTick = sampleTick;
-    sampleReady = true;
+    samplesDone = uint16_t(samplesDone + 1);
   }
 }
 

@@ -54,7 +54,26 @@ StepMetrics stepMetrics(const std::vector<double>& t, const std::vector<double>&
   if (!lastOutside) {
     m.settlingTime = t[first] - tStep;
   } else if (*lastOutside + 1 < t.size()) {
-    m.settlingTime = t[*lastOutside + 1] - tStep;
+    const size_t i = *lastOutside;
+    m.settlingTime = t[i + 1] - tStep;
+    if (options.interpolate) {
+      // The edge of the band that y[i] is beyond is crossed between i and i + 1.
+      const double edge = y[i] > center ? center + halfWidth : center - halfWidth;
+      const double frac = (y[i] - edge) / (y[i] - y[i + 1]);
+      if (std::isfinite(frac)) m.settlingTime = t[i] + frac * (t[i + 1] - t[i]) - tStep;
+    }
+  }
+  if (options.interpolate && tLow && tHigh) {
+    // Back from the first sample at or beyond each level to the linear crossing.
+    const auto crossing = [&](double level, double atSample) {
+      size_t i = first;
+      while (i < t.size() && t[i] < atSample) ++i;
+      if (i == first) return atSample;
+      const double p0 = (y[i - 1] - initial) / span, p1 = (y[i] - initial) / span;
+      return p1 > p0 ? t[i - 1] + (level - p0) / (p1 - p0) * (t[i] - t[i - 1]) : atSample;
+    };
+    tLow = crossing(options.riseLow, *tLow);
+    tHigh = crossing(options.riseHigh, *tHigh);
   }
   if (tLow && tHigh) m.riseTime = *tHigh - *tLow;
   m.overshoot = std::max(0.0, direction * (m.peak - target));

@@ -1,5 +1,6 @@
 #pragma once
-/// Step-response metrics of sampled signals (seed's figures, MATLAB/Octave stepinfo, python-control).
+/// Step-response metrics of sampled signals (seed's figures, MATLAB/Octave stepinfo,
+/// python-control).
 #include <optional>
 #include <vector>
 
@@ -18,6 +19,10 @@ struct StepMetricsOptions {
   SettlingBand basis = SettlingBand::kTarget;
   double riseLow = 0.1;  ///< rise time from riseLow to riseHigh of the span
   double riseHigh = 0.9;
+  /// false: settling and rise times are sample instants (python-control, see settlingTime);
+  /// true: the band and rise-level crossings are interpolated linearly between samples (MATLAB
+  /// stepinfo), exact to O(dt^2) on smooth responses.
+  bool interpolate = false;
 };
 
 struct StepMetrics {
@@ -27,14 +32,14 @@ struct StepMetrics {
   /// Time from the step to the first sample after which every sample stays in the band (no
   /// interpolation, as python-control); empty when the last sample is outside the band.
   std::optional<double> settlingTime;
-  std::optional<double> riseTime;  ///< empty when the span is never crossed
-  double peak = 0;                 ///< extreme value in the step's direction
-  double peakTime = 0;             ///< from the step
-  double overshoot = 0;            ///< beyond the target in the step's direction, >= 0 (V)
+  std::optional<double> riseTime;       ///< empty when the span is never crossed
+  double peak = 0;                      ///< extreme value in the step's direction
+  double peakTime = 0;                  ///< from the step
+  double overshoot = 0;                 ///< beyond the target in the step's direction, >= 0 (V)
   double overshootPercentOfTarget = 0;  ///< seed's convention: 100 overshoot / |target|
   double overshootPercentOfSpan = 0;    ///< MATLAB's: 100 (peak - yf) / |yf - yi|, >= 0
-  double undershoot = 0;  ///< excursion against the step's direction below yi, >= 0
-  double steadyStateError = 0;  ///< target - yf
+  double undershoot = 0;                ///< excursion against the step's direction below yi, >= 0
+  double steadyStateError = 0;          ///< target - yf
 };
 
 /// Peak control effort of a command u(t) over the window from tStep on (seed Fig. 7, 9).

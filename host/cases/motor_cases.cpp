@@ -68,6 +68,7 @@ SpeedRampResult simulateSpeedRamp(const DcMotor& m, const SpeedRampOptions& o) {
   // Plain scalars: tens of millions of steps must stay fast.
   const double h = o.h, ra = m.ra, la = m.la, j = m.j, b = m.b, kb = m.ki, km = m.km;
   const double tol = o.band * std::abs(o.wref);
+  const double iaLimit = 1e6 * o.vmax / m.ra;
   double ia = 0, w = 0;
   double lastInTime = 0, lastInTorque = 0;
   bool inBand = false;
@@ -104,7 +105,8 @@ SpeedRampResult simulateSpeedRamp(const DcMotor& m, const SpeedRampOptions& o) {
     const double dw = (km * ia - b * w - tl) / j;
     ia += h * dia;
     w += h * dw;
-    if (!std::isfinite(w) || !std::isfinite(ia)) {
+    // A million times the stall current cannot be physics: Euler is growing without bound.
+    if (!std::isfinite(w) || !std::isfinite(ia) || std::abs(ia) > iaLimit) {
       throw std::runtime_error("speed ramp: the Euler simulation diverged at t = " + num(t) +
                                " s (step " + num(h) + " s; closed-loop bound " +
                                num(r.closedLoopEulerBound) + " s)");
@@ -122,7 +124,43 @@ SpeedRampResult simulateSpeedRamp(const DcMotor& m, const SpeedRampOptions& o) {
 
 // ---- item 6 ---------------------------------------------------------------------------------
 
+namespace {
+
+template <class Controller>
+AnglePidResult runAngle(const DcMotor& motor, const AnglePidOptions& o);
+
+}  // namespace
+
 AnglePidResult simulateAnglePid(const DcMotor& motor, const AnglePidOptions& o) {
+  AnglePidResult r = o.storeClamped ? runAngle<SeedController<3>>(motor, o)
+                                    : runAngle<core::DifferenceEquation<core::RealArithmetic, 3,
+                                                                        core::AntiWindup::kNone>>(motor, o);
+  if (o.measureLoadEffect && o.loadTorque != 0 && !r.diverged) {
+    AnglePidOptions free = o;
+    free.loadTorque = 0;
+    free.measureLoadEffect = false;
+    const AnglePidResult f = simulateAnglePid(motor, free);
+    if (!f.diverged && f.theta.size() == r.theta.size()) {
+      double worst = 0, when = 0;
+      for (std::size_t k = 0; k < r.theta.size(); ++k) {
+        const double d = r.theta[k] - f.theta[k];
+        if (std::abs(d) > std::abs(worst)) {
+          worst = d;
+          when = r.t[k];
+        }
+      }
+      r.loadEffectMax = worst;
+      r.loadEffectTime = when;
+      r.loadEffectFinal = r.theta.back() - f.theta.back();
+    }
+  }
+  return r;
+}
+
+namespace {
+
+template <class Controller>
+AnglePidResult runAngle(const DcMotor& motor, const AnglePidOptions& o) {
   requirePositive("angle PID: Ts", o.ts);
   requirePositive("angle PID: duration", o.duration);
   requirePositive("angle PID: vmax", o.vmax);
@@ -132,8 +170,7 @@ AnglePidResult simulateAnglePid(const DcMotor& motor, const AnglePidOptions& o) 
   AnglePidResult r;
   r.eulerBound = eulerStabilityBound(sys.a);
   r.coefficients = seedPidCoefficients(o.kp, o.ki, o.kd, o.ts);
-  SeedController<3> pid({r.coefficients.a1, r.coefficients.b1, r.coefficients.c1}, -o.vmax,
-                        o.vmax);
+  Controller pid({r.coefficients.a1, r.coefficients.b1, r.coefficients.c1}, -o.vmax, o.vmax);
   auto load = [&](double t) { return t >= o.loadStart && t < o.loadEnd ? o.loadTorque : 0.0; };
   lti::ZohPropagator propagator(sys);
   const Eigen::Matrix3d a = sys.a;
@@ -228,6 +265,8 @@ AnglePidResult simulateAnglePid(const DcMotor& motor, const AnglePidOptions& o) 
   r.tailPeakToPeak = hi - lo;
   return r;
 }
+
+}  // namespace
 
 // ---- item 5 ---------------------------------------------------------------------------------
 

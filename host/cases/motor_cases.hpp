@@ -76,6 +76,10 @@ struct AnglePidOptions {
   Engine engine = Engine::kExact;  ///< plant: exact ZOH (load edges honoured) or Euler
   double eulerStep = 1e-4;         ///< s, Euler sub-step inside each Ts (kEuler)
   double band = 0.02;              ///< relative to ref, for settling and recovery
+  /// u(k-1) stored after the clamp, as the seed's script does (core AntiWindup::kClampState);
+  /// false stores it before the clamp (kNone), which keeps the derivative kick symmetric.
+  bool storeClamped = true;
+  bool measureLoadEffect = true;  ///< also run without the load to isolate its effect
 };
 
 struct AnglePidResult {
@@ -87,6 +91,8 @@ struct AnglePidResult {
   double errorAtLoad = 0;        ///< rad, ref - theta just before loadStart
   double maxDeviationLoad = 0;   ///< rad, largest |theta - ref| from loadStart on
   double maxDeviationTime = 0;   ///< s
+  /// theta with the load minus theta of the same run without it (rad): the load's own effect.
+  std::optional<double> loadEffectMax, loadEffectTime, loadEffectFinal;
   std::optional<double> recoveryTime;  ///< s after loadEnd until |e| <= band ref for good
   double finalError = 0;         ///< rad, ref - theta at the end
   double tailPeakToPeak = 0;     ///< rad, theta's peak-to-peak over the last second

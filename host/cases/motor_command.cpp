@@ -21,6 +21,14 @@ namespace {
 
 using nlohmann::json;
 
+plot::Panel panel(const std::string& ylabel, const std::string& xlabel, const std::string& title) {
+  plot::Panel p;
+  p.ylabel = ylabel;
+  p.xlabel = xlabel;
+  p.title = title;
+  return p;
+}
+
 std::string g(double v, int digits = 6) {
   std::ostringstream s;
   s << std::setprecision(digits) << v;
@@ -48,8 +56,12 @@ json motorJson(const cases::DcMotor& m) {
 
 std::string polesText(const Eigen::MatrixXd& a) {
   std::string s;
-  for (const auto& p : cases::poles(a)) {
-    s += (s.empty() ? "" : ", ") + g(p.real(), 5);
+  const auto ps = cases::poles(a);
+  double scale = 0;
+  for (const auto& p : ps) scale = std::max(scale, std::abs(p));
+  for (const auto& p : ps) {
+    // An eigenvalue at the origin (the angle's integrator) comes out as ~1e-19: print it as 0.
+    s += (s.empty() ? "" : ", ") + g(std::abs(p.real()) < 1e-12 * scale ? 0.0 : p.real(), 5);
     if (p.imag() != 0) s += (p.imag() > 0 ? "+j" : "-j") + g(std::abs(p.imag()), 5);
   }
   return s;
@@ -171,22 +183,25 @@ void runSpeed(SpeedArgs a) {
     plot::Figure fig;
     fig.title = "DC motor speed PI (seed 000, item 4)";
     fig.sharex = false;
-    auto panels = [&](const cases::SpeedRampResult& r, const std::string& name) {
-      plot::Panel pw{"w (rad/s)", "", name};
+    auto panels = [&](const cases::SpeedRampResult& r, const std::string& name, bool withBound) {
+      plot::Panel pw = panel("w (rad/s)", "", name);
+      // Past the stall torque the frictionless motor runs backwards ever faster; keep the view on
+      // the reference.
+      pw.extra["ylim"] = {-0.5 * a.o.wref, 1.5 * a.o.wref};
       pw.series.push_back({r.t, r.w, "w", "-", false, "tab:blue"});
       pw.hlines.push_back({{"y", a.o.wref}, {"label", "reference"}, {"style", ":"}});
       if (r.lossTime) pw.vlines.push_back({{"x", *r.lossTime}, {"label", "reference lost"}, {"style", "--"}});
-      plot::Panel pt{"TL (N m)", "t (s)", ""};
+      plot::Panel pt = panel("TL (N m)", "t (s)", "");
       pt.series.push_back({r.t, r.tl, "TL", "-", false, "tab:purple"});
-      pt.hlines.push_back({{"y", bound}, {"label", "steady-state bound"}, {"style", "--"}});
-      plot::Panel pv{"Va (V)", "t (s)", ""};
+      if (withBound) pt.hlines.push_back({{"y", bound}, {"label", "steady-state bound"}, {"style", "--"}});
+      plot::Panel pv = panel("Va (V)", "t (s)", "");
       pv.series.push_back({r.t, r.va, "Va", "-", false, "tab:green"});
       fig.panels.push_back(pw);
       fig.panels.push_back(pt);
       fig.panels.push_back(pv);
     };
-    if (!a.noSearch) panels(search, "search ramp");
-    panels(seed, "seed's ramp (25 ms)");
+    if (!a.noSearch) panels(search, "search ramp", true);
+    panels(seed, "seed's ramp (" + g(a.o.duration * 1e3) + " ms)", false);
     fig.height = 3.0 * double(fig.panels.size());
     plot::render(fig, a.png);
     t << "wrote " << a.png << "\n";
@@ -239,7 +254,7 @@ void runIdentify(const IdentifyArgs& a) {
     return "K = " + g(f.k, 5) + ", T1 = " + g(e.tau1, 5) + " s, T2 = " + g(e.tau2, 5) +
            " s, T3 = " + g(e.tau3, 5) + " s (t1 = " + g(e.t1, 4) + " s, b = " + g(e.b, 3) +
            ", alphas " + g(e.alpha1, 4) + ", " + g(e.alpha2, 4) + "; RMS " + g(100 * f.rmsRelative, 3) +
-           " % of |K A|)";
+           " % of the response)";
   };
   std::ostringstream t;
   t << "lazo motor identify: item 5, Chen's three-point method on " << a.log << "\n"
@@ -302,10 +317,10 @@ void runIdentify(const IdentifyArgs& a) {
   if (!a.png.empty()) {
     plot::Figure fig;
     fig.title = "DC motor identification (seed 000, item 5), Chen three-point";
-    plot::Panel pw{"w (rad/s)", "", "w/Va"};
+    plot::Panel pw = panel("w (rad/s)", "", "w/Va");
     pw.series.push_back({ts, ws, "log", "-", false, "tab:blue"});
     pw.series.push_back({ts, r.speed.model, "Chen model", "--", false, "tab:red"});
-    plot::Panel pi{"ia (A)", "t (s)", "ia/Va"};
+    plot::Panel pi = panel("ia (A)", "t (s)", "ia/Va");
     pi.series.push_back({ts, is, "log", "-", false, "tab:blue"});
     pi.series.push_back({ts, r.current.model, "Chen model", "--", false, "tab:red"});
     fig.panels = {pw, pi};
@@ -324,6 +339,7 @@ struct AngleArgs {
   std::string gains = "both";
   std::optional<double> kp, ki, kd;
   std::string engine = "exact";
+  std::string store = "clamped";
   std::string csv, png;
   bool json = false;
 };
@@ -333,6 +349,7 @@ void runAngle(AngleArgs a) {
   const lti::StateSpace sys = m.model();
   const Eigen::Vector3d den = m.denominator();
   a.o.engine = a.engine == "euler" ? cases::Engine::kEuler : cases::Engine::kExact;
+  a.o.storeClamped = a.store == "clamped";
   struct Set {
     std::string name;
     double kp, ki, kd;
@@ -358,7 +375,13 @@ void runAngle(AngleArgs a) {
             ? std::string("exact ZOH over each Ts (load edges at their own instants)")
             : "Euler, step " + g(a.o.eulerStep) + " s")
     << "; controller: the core's DifferenceEquation with the seed's A1, B1, C1, u(k-1) stored "
-       "after the clamp\n";
+    << (a.o.storeClamped ? "after the clamp (as the seed's script)" : "before the clamp") << "\n";
+  if (a.o.storeClamped) {
+    t << "  note: with u(k-1) stored after the clamp, the first samples' derivative kick (+C1, then "
+         "-2 C1 on e(0) = ref) is clipped on the way up and not on the way down: u(k-1) starts near "
+         "-12 V, and weak P and I terms (the suggested gains) cannot undo that, so the angle runs "
+         "the wrong way first (compare --store unclamped)\n";
+  }
   if (a.o.engine == cases::Engine::kEuler) {
     const auto c = cases::checkEulerStep(sys.a, a.o.ts / std::ceil(a.o.ts / a.o.eulerStep - 1e-9));
     if (!c.stable) std::cerr << "lazo motor: " << c.warning << "\n";
@@ -376,7 +399,8 @@ void runAngle(AngleArgs a) {
                  {"euler_bound", euBound}, {"engine", a.engine}, {"runs", json::array()}};
   plot::Figure fig;
   fig.title = "DC motor angle PID (seed 000, item 6)";
-  plot::Panel pth{"theta (rad)", "", ""}, ptl{"TL (N m)", "", ""}, pu{"u (V)", "t (s)", ""};
+  plot::Panel pth = panel("theta (rad)", "", ""), ptl = panel("TL (N m)", "", ""),
+              pu = panel("u (V)", "t (s)", "");
   pth.hlines.push_back({{"y", a.o.ref}, {"label", "reference"}, {"style", ":"}});
   telemetry::Table tab{{"t"}, {}};
   const char* colors[] = {"tab:blue", "tab:red", "tab:green"};
@@ -409,7 +433,15 @@ void runAngle(AngleArgs a) {
         rj["settling_time"] = bm.settlingTime ? json(*bm.settlingTime) : json(nullptr);
         rj["overshoot_percent"] = bm.overshootPercentOfTarget;
       }
-      t << "  load: largest |theta - ref| " << g(r.maxDeviationLoad, 4) << " rad at t = "
+      if (r.loadEffectMax) {
+        t << "  load effect (theta minus the same run without the load): largest "
+          << g(*r.loadEffectMax, 4) << " rad at t = " << g(*r.loadEffectTime, 4) << " s, at the end "
+          << g(*r.loadEffectFinal, 3) << " rad\n";
+        rj["load_effect_max"] = *r.loadEffectMax;
+        rj["load_effect_time"] = *r.loadEffectTime;
+        rj["load_effect_final"] = *r.loadEffectFinal;
+      }
+      t << "  from the load on: largest |theta - ref| " << g(r.maxDeviationLoad, 4) << " rad at t = "
         << g(r.maxDeviationTime, 4) << " s; back within the band "
         << (r.recoveryTime ? g(*r.recoveryTime, 4) + " s after the load ends" : std::string("never"))
         << "; final error " << g(r.finalError, 4) << " rad; last second peak-to-peak "
@@ -544,6 +576,10 @@ void addMotorCommand(CLI::App& app) {
   a->add_option("--load-end", an->o.loadEnd, "load pulse end (s)")->capture_default_str();
   a->add_option("--engine", an->engine, "plant integration: exact or euler")
       ->check(CLI::IsMember({"exact", "euler"}))
+      ->capture_default_str();
+  a->add_option("--store", an->store,
+                 "u(k-1) stored 'clamped' (the seed's script) or 'unclamped' (before the clamp)")
+      ->check(CLI::IsMember({"clamped", "unclamped"}))
       ->capture_default_str();
   a->add_option("--euler-step", an->o.eulerStep, "Euler step inside each Ts (s)")->capture_default_str();
   a->add_option("--csv", an->csv, "write t, tl, theta and u of each gain set");

@@ -19,6 +19,14 @@ namespace {
 
 using nlohmann::json;
 
+plot::Panel panel(const std::string& ylabel, const std::string& xlabel, const std::string& title) {
+  plot::Panel p;
+  p.ylabel = ylabel;
+  p.xlabel = xlabel;
+  p.title = title;
+  return p;
+}
+
 std::string g(double v, int digits = 6) {
   std::ostringstream s;
   s << std::setprecision(digits) << v;
@@ -73,14 +81,20 @@ void run(const RlcArgs& a) {
   const cases::PiecewiseInput input = cases::alternatingSteps(a.amplitude, 0, a.halfPeriod, a.duration);
   const cases::Trajectory euler = cases::simulateEuler(sys, input, h, a.duration);
   const cases::Trajectory exact = cases::simulateExact(sys, input, euler.t);
+  // The same input as Euler saw (sampled on its grid and held) integrated exactly: the difference
+  // to Euler is the integration error alone.
+  cases::PiecewiseInput sampled{euler.t, euler.u};
+  const cases::Trajectory exactSampled = cases::simulateExact(sys, sampled, euler.t);
   const char* names[] = {"vR", "vC", "i"};
-  double maxErr[3] = {0, 0, 0}, peak[3] = {0, 0, 0};
+  double maxErr[3] = {0, 0, 0}, peak[3] = {0, 0, 0}, maxErrIntegration[3] = {0, 0, 0};
   bool finite = true;
   for (std::size_t k = 0; k < euler.t.size(); ++k) {
     for (int o = 0; o < 3; ++o) {
       const double e = std::abs(euler.y[k](o) - exact.y[k](o));
       if (!std::isfinite(e)) finite = false;
       maxErr[o] = std::max(maxErr[o], e);
+      maxErrIntegration[o] =
+          std::max(maxErrIntegration[o], std::abs(euler.y[k](o) - exactSampled.y[k](o)));
       peak[o] = std::max(peak[o], std::abs(exact.y[k](o)));
     }
   }
@@ -94,7 +108,10 @@ void run(const RlcArgs& a) {
     << "  Cy =\n" << matrixText(sys.c, "    ")
     << "  det(sI - A) = s^2 + " << g(a.rlc.r / a.rlc.l) << " s + " << g(1 / (a.rlc.l * a.rlc.c))
     << ";  wn = " << g(wn) << " rad/s, zeta = " << g(zeta, 4) << "\n"
-    << "  poles: " << complexText(p[0]) << ", " << complexText(p[1])
+    << "  poles: "
+    << (p[0] == std::conj(p[1]) && p[0].imag() != 0
+            ? g(p[0].real()) + " +- j" + g(std::abs(p[0].imag()))
+            : complexText(p[0]) + ", " + complexText(p[1]))
     << " 1/s   (seed: -220 +- j927,74)\n";
   t << "  step rule h = 2 pi / (100 " << (rule.complex ? "wd" : "|p|max (real poles: lazo's extension)")
     << "), " << (rule.complex ? "wd" : "|p|") << " = " << g(rule.omega) << " rad/s: h = "
@@ -111,12 +128,18 @@ void run(const RlcArgs& a) {
     t << "    " << std::left << std::setw(3) << names[o] << std::right
       << ": peak |exact| " << g(peak[o], 5) << (o == 2 ? " A" : " V") << ", max |Euler - exact| "
       << g(maxErr[o], 4) << " (" << g(peak[o] > 0 ? 100 * maxErr[o] / peak[o] : 0, 3)
-      << " % of the peak)\n";
+      << " % of the peak); integration alone " << g(maxErrIntegration[o], 4) << " ("
+      << g(peak[o] > 0 ? 100 * maxErrIntegration[o] / peak[o] : 0, 3) << " %)\n";
     outputs[names[o]] = {{"peak_exact", peak[o]}, {"max_error", maxErr[o]},
-                         {"max_error_relative", peak[o] > 0 ? maxErr[o] / peak[o] : 0}};
+                         {"max_error_relative", peak[o] > 0 ? maxErr[o] / peak[o] : 0},
+                         {"max_error_integration", maxErrIntegration[o]}};
   }
-  t << "  (part of the error is the input: Euler samples ve on its grid, so a sign change between "
-       "grid points acts up to one step late)\n";
+  t << "  'integration alone' compares with the exact response to the input Euler saw (sampled on "
+       "its grid: a sign change between grid points acts up to one step late). Per step Euler "
+       "multiplies the oscillation by |1 + h p| = "
+    << g(std::abs(1.0 + h * p[0]), 6) << " where the exact factor is |e^(h p)| = "
+    << g(std::exp(h * p[0].real()), 6)
+    << ": with h = 2 pi/(100 wd) the damping is under-estimated by that much each step.\n";
 
   json report = {
       {"R", a.rlc.r}, {"L", a.rlc.l}, {"C", a.rlc.c},
@@ -152,17 +175,17 @@ void run(const RlcArgs& a) {
       for (std::size_t k = 0; k < tr.t.size(); ++k) v.push_back(input ? tr.u[k](0) : tr.y[k](o));
       return v;
     };
-    plot::Panel pin{"ve (V)", "", "input"};
+    plot::Panel pin = panel("ve (V)", "", "");
     pin.series.push_back({tms, series(euler, 0, true), "ve", "-", true, "black"});
     fig.panels.push_back(pin);
     const char* units[] = {"vR (V)", "vC (V)", "i (A)"};
     for (int o : {2, 1, 0}) {
-      plot::Panel pp{units[o], "", ""};
+      plot::Panel pp = panel(units[o], "", "");
       pp.series.push_back({tms, series(exact, o, false), "exact", "-", false, "tab:blue"});
       pp.series.push_back({tms, series(euler, o, false), "Euler", "--", false, "tab:red"});
       fig.panels.push_back(pp);
     }
-    plot::Panel pe{"Euler - exact (rel. to peak)", "t (ms)", ""};
+    plot::Panel pe = panel("Euler - exact (rel. to peak)", "t (ms)", "");
     for (int o : {2, 1, 0}) {
       std::vector<double> e;
       for (std::size_t k = 0; k < euler.t.size(); ++k) {

@@ -12,6 +12,8 @@ void addHilCommand(CLI::App& app);  // host/hil/hil_command.cpp
 void addRlcCommand(CLI::App& app);       // host/cases/rlc_command.cpp
 void addMotorCommand(CLI::App& app);     // host/cases/motor_command.cpp
 void addIdentifyCommand(CLI::App& app);  // host/identify/identify_command.cpp
+void addModelCommand(CLI::App& app);     // host/design/model_command.cpp
+void addDesignCommand(CLI::App& app);    // host/design/design_command.cpp
 
 }  // namespace cli
 }  // namespace lazo

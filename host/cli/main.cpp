@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   lazo::cli::addRlcCommand(app);
   lazo::cli::addMotorCommand(app);
   lazo::cli::addIdentifyCommand(app);
+  lazo::cli::addModelCommand(app);
+  lazo::cli::addDesignCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -31,8 +31,8 @@ struct PiController {
 
 /// C(z) = K (z - z0)/(z - 1) read back as its difference-equation constants.
 struct DifferenceEquationConstants {
-  double g0 = 0;  ///< multiplies e(k): K
-  double g1 = 0;  ///< multiplies e(k-1): -K z0
+  double g0 = 0;    ///< multiplies e(k): K
+  double g1 = 0;    ///< multiplies e(k-1): -K z0
   double zero = 0;  ///< z0
 };
 /// Throws std::invalid_argument if cz is not of the form (g0 z + g1)/(z - 1).
@@ -51,7 +51,7 @@ struct EvaluationOptions {
   double uMax = 5;
   lti::Windup windup = lti::Windup::kStoreUnclamped;  ///< the seed firmware's behaviour
   double tEnd = 0;  ///< s; 0: max(3 Ts_spec, 10 / slowest closed-loop |Re p|), <= 20 Ts_spec
-  double dt = 0;    ///< dense output step, s; 0: Ts_spec / 5000
+  double dt = 0;    ///< dense output step, s; 0: Ts_spec / 1000 (times are interpolated)
 };
 
 /// Predicted closed-loop behaviour of one controller in one domain.
@@ -59,17 +59,17 @@ struct LoopMetrics {
   Domain domain = Domain::kContinuous;
   double gain = 0;
   bool stable = false;
-  analysis::StepMetrics step;       ///< band on specs.basis
+  analysis::StepMetrics step;                    ///< band on specs.basis
   std::optional<double> settlingFinalValueBand;  ///< band on yf (seed)
   std::optional<double> settlingSpanBand;        ///< band on |yf - yi| (MATLAB stepinfo)
-  double overshootPercent = 0;      ///< 100 (peak - yf)/|yf - yi|
-  double steadyStateError = 0;      ///< 1 - T(0) (times the step): from the DC gain, exact
-  double peakControl = 0;           ///< peak |u| the controller asks for, V
-  double peakControlTime = 0;       ///< s
-  double peakControlApplied = 0;    ///< after the actuator limits (discrete), V
+  double overshootPercent = 0;                   ///< 100 (peak - yf)/|yf - yi|
+  double steadyStateError = 0;    ///< 1 - T(0) (times the step): from the DC gain, exact
+  double peakControl = 0;         ///< peak |u| the controller asks for, V
+  double peakControlTime = 0;     ///< s
+  double peakControlApplied = 0;  ///< after the actuator limits (discrete), V
   lti::Margins margins;
   std::vector<std::complex<double>> closedLoopPoles;  ///< s or z
-  bool overdamped = false;          ///< every closed-loop pole real (continuous)
+  bool overdamped = false;                            ///< every closed-loop pole real (continuous)
   std::array<bool, kSpecCount> meets{};
   bool meetsAll() const;
   /// The metric a spec is judged on (s, %, -, deg, dB, V); +inf for an infinite GM.
@@ -78,7 +78,7 @@ struct LoopMetrics {
 
 /// Sampled responses for plots.
 struct LoopResponse {
-  std::vector<double> t, y, u;  ///< dense output, reference-step response and applied command
+  std::vector<double> t, y, u;     ///< dense output, reference-step response and applied command
   std::vector<double> tk, yk, uk;  ///< sample instants (discrete only)
 };
 
@@ -92,7 +92,7 @@ LoopMetrics evaluateDiscrete(const lti::TransferFunction& plant, const lti::Tran
                              LoopResponse* response = nullptr);
 
 struct Interval {
-  double lo = 0, hi = 0;  ///< gains, V/V
+  double lo = 0, hi = 0;                              ///< gains, V/V
   bool loAtScanLimit = false, hiAtScanLimit = false;  ///< the range may extend further
 };
 
@@ -102,8 +102,8 @@ struct GainScan {
   std::vector<double> gains;
   std::vector<LoopMetrics> metrics;  ///< one per grid gain
   std::array<std::vector<Interval>, kSpecCount> perSpec;
-  std::vector<Interval> feasible;             ///< every spec
-  std::vector<Interval> feasibleOverdamped;   ///< every spec and no oscillatory closed-loop pole
+  std::vector<Interval> feasible;            ///< every spec
+  std::vector<Interval> feasibleOverdamped;  ///< every spec and no oscillatory closed-loop pole
 };
 
 /// Scans K over [kMin, kMax] (points log-spaced) for the zero a. Boundaries to 1e-7 relative.
@@ -145,7 +145,7 @@ struct Design {
   std::vector<Interval> feasible;  ///< both domains
   std::vector<Interval> feasibleOverdamped;
   LoopMetrics continuous, discrete;
-  bool feasibleSpecs = false;        ///< some gain meets every spec in both domains
+  bool feasibleSpecs = false;          ///< some gain meets every spec in both domains
   std::vector<std::string> conflicts;  ///< when not: which specs conflict and by how much
 };
 

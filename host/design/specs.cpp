@@ -57,7 +57,8 @@ void Specs::validate() const {
   if (!(stepAmplitude != 0) || !std::isfinite(stepAmplitude)) {
     throw std::invalid_argument("specs: the step amplitude must be non-zero and finite");
   }
-  if (!(band > 0 && band < 1)) throw std::invalid_argument("specs: the settling band must be in (0, 1)");
+  if (!(band > 0 && band < 1))
+    throw std::invalid_argument("specs: the settling band must be in (0, 1)");
 }
 
 bool Specs::active(Spec s) const {
@@ -86,7 +87,9 @@ std::string Specs::describe(Spec s) const {
   return "?";
 }
 
-double sigmaForSettling(double settlingTime) { return 4.0 / settlingTime; }
+double sigmaForSettling(double settlingTime) {
+  return 4.0 / settlingTime;
+}
 
 double dampingForOvershoot(double overshoot) {
   if (overshoot <= 0) return 1.0;
@@ -94,7 +97,9 @@ double dampingForOvershoot(double overshoot) {
   return -l / std::sqrt(kPi * kPi + l * l);
 }
 
-double dampingAngleDeg(double zeta) { return std::acos(zeta) * 180.0 / kPi; }
+double dampingAngleDeg(double zeta) {
+  return std::acos(zeta) * 180.0 / kPi;
+}
 
 }  // namespace design
 }  // namespace lazo

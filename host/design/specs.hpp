@@ -20,14 +20,14 @@ constexpr std::array<Spec, kSpecCount> kAllSpecs = {Spec::kSettling,    Spec::kO
 const char* specKey(Spec s);
 
 struct Specs {
-  double settlingTime = 5;   ///< 2 % settling time must be <= this, s (seed: 5 s)
-  double overshoot = 0.05;   ///< overshoot must be < this, fraction of the final value (seed: 5 %)
-  bool zeroSteadyStateError = true;  ///< seed: zero steady-state error to a step
-  double phaseMargin = 30;   ///< must be > this, deg (seed: 30 deg)
-  double gainMarginDb = 6;   ///< must be > this, dB (seed: 6 dB)
+  double settlingTime = 5;  ///< 2 % settling time must be <= this, s (seed: 5 s)
+  double overshoot = 0.05;  ///< overshoot must be < this, fraction of the final value (seed: 5 %)
+  bool zeroSteadyStateError = true;   ///< seed: zero steady-state error to a step
+  double phaseMargin = 30;            ///< must be > this, deg (seed: 30 deg)
+  double gainMarginDb = 6;            ///< must be > this, dB (seed: 6 dB)
   std::optional<double> peakControl;  ///< peak |u| must be <= this, V (none in the seed)
-  double stepAmplitude = 1;  ///< reference step, V (seed: unit step)
-  double band = 0.02;        ///< settling band, fraction
+  double stepAmplitude = 1;           ///< reference step, V (seed: unit step)
+  double band = 0.02;                 ///< settling band, fraction
   /// Band on the final value (the seed's MATLAB listing) or on |yf - yi| (MATLAB stepinfo).
   analysis::SettlingBand basis = analysis::SettlingBand::kFinalValue;
 

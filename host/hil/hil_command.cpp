@@ -109,7 +109,7 @@ void addHilCommand(CLI::App& app) {
     other.telemetry = &host.telemetry;
     other.simulatedSeconds = host.simulatedSeconds;
     other.linesDropped = host.counters.linesDropped;
-    other.missedSamples = host.counters.missedSamples;
+    other.missedSamples = host.missedSamples;
     opts->outputs.write(run, &other);
   });
 }

@@ -52,7 +52,8 @@ bool endsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-// Address of a function in an AVR .elf (byte address in flash), via libelf.
+// Address of the first function whose name starts with `name` in an AVR .elf (byte address in
+// flash), via libelf.
 uint32_t elfSymbolAddress(const std::string& path, const std::string& name) {
   if (elf_version(EV_CURRENT) == EV_NONE) throw std::runtime_error("libelf: version mismatch");
   const int fd = ::open(path.c_str(), O_RDONLY);
@@ -70,7 +71,8 @@ uint32_t elfSymbolAddress(const std::string& path, const std::string& name) {
       GElf_Sym symbol;
       if (!gelf_getsym(data, int(i), &symbol)) continue;
       const char* symbolName = elf_strptr(elf, header.sh_link, symbol.st_name);
-      if (symbolName && name == symbolName) {
+      // A prefix names a clone too (".constprop.N" suffixes vary with the compiler's mood).
+      if (symbolName && std::strncmp(symbolName, name.c_str(), name.size()) == 0) {
         address = uint32_t(symbol.st_value);
         found = true;
       }

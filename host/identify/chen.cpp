@@ -214,6 +214,7 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y,
     return std::sqrt(sum / static_cast<double>(count));
   };
 
+  std::string failureSummary;  // of the automatic search's rejected t1, for the messages
   if (options.t1) {
     if (3 * *options.t1 > tau.back()) {
       throw std::invalid_argument("Chen: 3 t1 = " + num(3 * *options.t1) +
@@ -236,34 +237,42 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y,
     }
     const std::size_t stride = std::max<std::size_t>(1, len / 4000);
     const std::size_t count = std::max<std::size_t>(2, options.candidates);
-    double best = std::numeric_limits<double>::infinity();
+    struct Candidate {
+      ChenEstimate e;
+      double y1, y2, y3, rms;
+    };
+    std::vector<Candidate> valid;
     std::map<std::string, std::size_t> failures;
     for (std::size_t i = 0; i < count; ++i) {
       const double t1 = tMin * std::pow(tMax / tMin, double(i) / double(count - 1));
-      double y1, y2, y3;
-      const ChenEstimate e = estimateAt(t1, y1, y2, y3);
-      if (!e.valid) {
-        const std::string key = e.reason.rfind("b =", 0) == 0 ? "b <= 0 (complex or repeated poles)"
-                                : e.reason.rfind("alpha", 0) == 0 ? "an alpha outside (0, 1)"
-                                                                  : e.reason;
+      Candidate c;
+      c.e = estimateAt(t1, c.y1, c.y2, c.y3);
+      if (!c.e.valid) {
+        const std::string key = c.e.reason.rfind("b =", 0) == 0 ? "b <= 0 (complex or repeated poles)"
+                                : c.e.reason.rfind("alpha", 0) == 0 ? "an alpha outside (0, 1)"
+                                                                    : c.e.reason;
         ++failures[key];
         continue;
       }
-      ++fit.candidatesValid;
-      const double r = rmsOf(e, stride);
-      if (r < best) {
-        best = r;
-        fit.estimate = e;
-        fit.y1 = y1;
-        fit.y2 = y2;
-        fit.y3 = y3;
+      c.rms = rmsOf(c.e, stride);
+      valid.push_back(c);
+    }
+    fit.candidatesValid = valid.size();
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& c : valid) {
+      if (c.rms < best) {
+        best = c.rms;
+        fit.estimate = c.e;
+        fit.y1 = c.y1;
+        fit.y2 = c.y2;
+        fit.y3 = c.y3;
       }
     }
+    for (const auto& [reason, n] : failures) {
+      failureSummary += (failureSummary.empty() ? "" : "; ") + reason + " at " + std::to_string(n);
+    }
     if (fit.candidatesValid == 0) {
-      std::string why;
-      for (const auto& [reason, n] : failures) {
-        why += (why.empty() ? "" : "; ") + reason + " at " + std::to_string(n);
-      }
+      const std::string& why = failureSummary;
       throw std::invalid_argument(
           "Chen: no t1 among " + std::to_string(count) + " tried (" + num(tMin) + " to " +
           num(tMax) + " s) gives a valid estimate: " + why +
@@ -273,7 +282,20 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y,
     fit.automatic = true;
   }
   fit.rms = rmsOf(fit.estimate, 1);
-  fit.rmsRelative = fit.rms / std::abs(span);
+  // Relative to the largest excursion, not to |K A|: a response with a slow zero (ia/Va) peaks
+  // far above its final value, and its fit should be judged on that scale.
+  double excursion = std::abs(span);
+  for (std::size_t k = 0; k < len; ++k) excursion = std::max(excursion, std::abs(ys[k] - step.y0));
+  fit.rmsRelative = fit.rms / excursion;
+  if (fit.rmsRelative > options.maxRmsRelative) {
+    throw std::invalid_argument(
+        "Chen: the best estimate (t1 = " + num(fit.estimate.t1) + " s, " +
+        std::to_string(fit.candidatesValid) + " valid t1" +
+        (failureSummary.empty() ? "" : "; rejected: " + failureSummary) + ") leaves an RMS error of " +
+        num(100 * fit.rmsRelative) + " % of the response (limit " + num(100 * options.maxRmsRelative) +
+        " %): the step is not that of two real poles (b > 0 and the alpha checks hold only at "
+        "isolated t1, as for an oscillating, underdamped response)");
+  }
   fit.model.resize(len);
   for (std::size_t k = 0; k < len; ++k) {
     fit.model[k] = step.y0 + chenModelStep(fit.k, fit.estimate.tau1, fit.estimate.tau2,

@@ -70,6 +70,9 @@ struct ChenOptions {
   std::optional<double> t1;     ///< s from the onset; empty: chosen automatically
   std::size_t candidates = 400;  ///< t1 values tried in the automatic search (log-spaced)
   std::size_t smoothing = 1;     ///< centred moving average (samples) before reading the points
+  /// A fit whose RMS error exceeds this share of the response's largest excursion is refused: an oscillating response can
+  /// pass b > 0 and the alpha checks at isolated t1 values and still not be two real poles.
+  double maxRmsRelative = 0.05;
 };
 
 struct ChenFit {
@@ -78,7 +81,7 @@ struct ChenFit {
   ChenEstimate estimate;
   double y1 = 0, y2 = 0, y3 = 0;  ///< output at t1, 2 t1, 3 t1 (after smoothing)
   double rms = 0;                 ///< RMS error of the model against the segment's samples
-  double rmsRelative = 0;         ///< rms / |K A|
+  double rmsRelative = 0;         ///< rms / the response's largest |y - y0| (|K A| if monotonic)
   bool automatic = false;         ///< t1 chosen by the search
   std::size_t candidatesValid = 0;
   /// Model response at the segment's sample times (same indices as the log, onset..end).
@@ -88,7 +91,8 @@ struct ChenFit {
 /// Fits the segment of (t, y). With options.t1 set, uses it and throws std::invalid_argument
 /// with Chen's failed check when the estimate is invalid; otherwise tries log-spaced t1 from
 /// 2 samples to a third of the segment and keeps the valid one with the smallest RMS error,
-/// throwing std::invalid_argument (naming the checks that failed) when none is valid.
+/// throwing std::invalid_argument (naming the checks that failed) when none is valid, or when
+/// the chosen fit's RMS error exceeds options.maxRmsRelative.
 ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y,
                 const StepSegment& step, const ChenOptions& options = ChenOptions());
 

@@ -35,6 +35,7 @@ struct IdentifyArgs {
   int step = 1;
   std::optional<double> t1;
   std::size_t smoothing = 1;
+  double maxRms = 5;
   bool rlc = false;
   bool ladder = false;
   plant::RcLadder truth;
@@ -102,10 +103,11 @@ void printFit(std::ostream& out, const identify::ChenFit& f) {
   out << "         = " << g(f.k) << " (" << g(e.tau3) << " s + 1) / (" << g(e.tau1 * e.tau2)
       << " s^2 + " << g(e.tau1 + e.tau2) << " s + 1);  poles " << g(-1 / e.tau1) << ", "
       << g(-1 / e.tau2) << " 1/s";
-  if (e.tau3 != 0) out << ", zero " << g(-1 / e.tau3) << " 1/s";
+  if (std::abs(e.tau3) > 1e-6 * e.tau1) out << ", zero " << g(-1 / e.tau3) << " 1/s";
+  else out << ", no zero (T3 ~ 0)";
   out << "\n  fit: RMS error of the model against the " << f.step.end - f.step.onset
       << " samples of the step = " << g(f.rms, 4) << " (" << g(100 * f.rmsRelative, 3)
-      << " % of |K A|)\n";
+      << " % of the response's largest excursion)\n";
 }
 
 void run(const IdentifyArgs& a) {
@@ -131,6 +133,7 @@ void run(const IdentifyArgs& a) {
   identify::ChenOptions options;
   options.t1 = a.t1;
   options.smoothing = std::max<std::size_t>(1, a.smoothing);
+  options.maxRmsRelative = a.maxRms / 100;
   const identify::ChenFit fit = identify::fitChen(log.t, log.y, step, options);
 
   json report = {{"log", a.log}, {"columns", {{"time", a.time}, {"input", a.input}, {"output", a.output}}},
@@ -168,10 +171,11 @@ void run(const IdentifyArgs& a) {
   if (a.rlc) {
     if (a.current.empty()) throw std::invalid_argument("identify: --rlc needs --current-column");
     const std::vector<double>& i = table.column(a.current);
-    const auto cap = identify::capacitanceFromStep(log.t, log.y, i, step.onset, step.end);
+    const auto cap =
+        identify::capacitanceFromStep(log.t, log.y, i, step.onset, step.end, options.smoothing);
     const auto rlc = identify::rlcFromDenominator(fit.estimate.tau1, fit.estimate.tau2, cap.c);
     text << "RLC physical parameters (item 2; vC/ve = 1/(L C s^2 + R C s + 1), zero dropped):\n"
-         << "  C = median of " << cap.samples << " pointwise i/(dvC/dt) (backward differences) = "
+         << "  C = median of " << cap.samples << " pointwise i/(dvC/dt) (backward differences, |i| > 20 % of its peak) = "
          << g(cap.c * 1e6, 5) << " uF (interquartile spread " << g(100 * cap.spread, 3) << " %)\n"
          << "  R = (T1 + T2)/C = " << g(rlc.r, 5) << " Ohm,  L = T1 T2 / C = " << g(rlc.l * 1e3, 5)
          << " mH\n"
@@ -238,8 +242,15 @@ void run(const IdentifyArgs& a) {
     }
     main.series.push_back({ts, truthStep, "true ladder H(s)", ":", false, "black"});
   }
+  // Show the transient, not 50 ms of flat line: ten slow time constants (or the whole segment).
+  const double view = std::min(ts.back() - step.t0, 10 * fit.estimate.tau1);
+  main.extra["xlim"] = {step.t0, step.t0 + view};
   fig.panels.push_back(main);
-  if (second) fig.panels.push_back(*second);
+  if (second) {
+    const double t0 = second->series.front().x.front();
+    second->extra["xlim"] = {t0, std::min(second->series.front().x.back(), t0 + view)};
+    fig.panels.push_back(*second);
+  }
   fig.sharex = false;
   if (!a.csv.empty()) {
     telemetry::writeCsv(a.csv, out, 10);
@@ -276,6 +287,8 @@ void addIdentifyCommand(CLI::App& app) {
                                   "(smallest RMS error among valid candidates)");
   c->add_option("--smooth", args->smoothing, "centred moving average (samples) before reading the "
                                              "three points, for noisy logs")
+      ->capture_default_str();
+  c->add_option("--max-rms", args->maxRms, "refuse a fit whose RMS error exceeds this % of the response's largest excursion")
       ->capture_default_str();
   c->add_flag("--rlc", args->rlc, "series RLC, output vC: estimate C, R, L (item 2) and check the "
                                   "next step's current (item 3); needs --current-column");

@@ -7,27 +7,48 @@
 namespace lazo {
 namespace identify {
 
+namespace {
+
+std::vector<double> smoothed(const std::vector<double>& v, std::size_t from, std::size_t to,
+                             std::size_t width) {
+  std::vector<double> out(to - from);
+  const std::size_t half = width / 2;
+  for (std::size_t k = from; k < to; ++k) {
+    const std::size_t a = k >= from + half ? k - half : from;
+    const std::size_t b = std::min(to, k + half + 1);
+    double sum = 0;
+    for (std::size_t j = a; j < b; ++j) sum += v[j];
+    out[k - from] = sum / double(b - a);
+  }
+  return out;
+}
+
+}  // namespace
+
 CapacitanceEstimate capacitanceFromStep(const std::vector<double>& t,
-                                        const std::vector<double>& vc,
-                                        const std::vector<double>& i, std::size_t from,
-                                        std::size_t to) {
-  if (to > t.size() || to > vc.size() || to > i.size() || to < from + 3) {
+                                        const std::vector<double>& vcIn,
+                                        const std::vector<double>& iIn, std::size_t from,
+                                        std::size_t to, std::size_t smoothing) {
+  if (to > t.size() || to > vcIn.size() || to > iIn.size() || to < from + 3) {
     throw std::invalid_argument("capacitance: the window is empty or outside the log");
   }
+  const std::vector<double> vc = smoothed(vcIn, from, to, std::max<std::size_t>(1, smoothing));
+  const std::vector<double> i = smoothed(iIn, from, to, std::max<std::size_t>(1, smoothing));
   std::vector<double> dv, im;
-  double dvMax = 0;
-  for (std::size_t k = from + 1; k < to; ++k) {
-    const double d = (vc[k] - vc[k - 1]) / (t[k] - t[k - 1]);
+  double dvMax = 0, iMax = 0;
+  for (std::size_t k = 1; k < vc.size(); ++k) {
+    const double d = (vc[k] - vc[k - 1]) / (t[from + k] - t[from + k - 1]);
     dv.push_back(d);
     // The backward difference is the slope at the interval's midpoint; pairing it with the
     // current there (the mean of the two samples) removes a bias of half a sample.
     im.push_back(0.5 * (i[k] + i[k - 1]));
     dvMax = std::max(dvMax, std::abs(d));
+    iMax = std::max(iMax, std::abs(im.back()));
   }
   if (!(dvMax > 0)) throw std::invalid_argument("capacitance: vC does not change after the step");
   std::vector<double> c;
   for (std::size_t k = 0; k < dv.size(); ++k) {
-    if (std::abs(dv[k]) > 0.2 * dvMax) c.push_back(im[k] / dv[k]);
+    if (std::abs(im[k]) > 0.2 * iMax && dv[k] != 0) c.push_back(im[k] / dv[k]);
   }
   if (c.size() < 3) throw std::invalid_argument("capacitance: too few samples where vC moves");
   std::sort(c.begin(), c.end());

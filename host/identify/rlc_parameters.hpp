@@ -14,13 +14,15 @@ struct CapacitanceEstimate {
   std::size_t samples = 0;   ///< pointwise estimates used
 };
 
-/// C from samples [from, to) of a step: pointwise i / (dvC/dt) where |dvC/dt| exceeds 20 % of
-/// its largest value in the window (elsewhere the quotient is noise over almost nothing).
-/// Throws std::invalid_argument when vC does not move or fewer than 3 estimates remain.
+/// C from samples [from, to) of a step: the median of pointwise i / (dvC/dt) over the samples
+/// where |i| exceeds 20 % of its largest value in the window (elsewhere both are small and the
+/// quotient is noise over noise). smoothing > 1 applies a centred moving average of that many
+/// samples to vC and i first (for noisy logs). Throws std::invalid_argument when vC does not
+/// move or fewer than 3 estimates remain.
 CapacitanceEstimate capacitanceFromStep(const std::vector<double>& t,
                                         const std::vector<double>& vc,
                                         const std::vector<double>& i, std::size_t from,
-                                        std::size_t to);
+                                        std::size_t to, std::size_t smoothing = 1);
 
 struct RlcParameters {
   double r = 0;  ///< Ohm

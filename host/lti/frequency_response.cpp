@@ -100,7 +100,9 @@ BodeData bode(const TransferFunction& g, const std::vector<double>& w) {
   return out;
 }
 
-BodeData bode(const TransferFunction& g) { return bode(g, frequencyGrid(g)); }
+BodeData bode(const TransferFunction& g) {
+  return bode(g, frequencyGrid(g));
+}
 
 bool isStable(const TransferFunction& g) {
   const Eigen::VectorXcd p = g.poles();
@@ -120,24 +122,28 @@ Margins margins(const TransferFunction& loop) {
   loop.validate();
   Margins m;
   m.closedLoopStable = closedLoopStable(loop);
-  std::vector<double> w = frequencyGrid(loop, 20000);
+  const std::vector<double> w = frequencyGrid(loop, 5000);
   const double nyquist = loop.isDiscrete() ? kPi / loop.ts : 0;
 
   const auto logMag = [&](double x) { return std::log(std::abs(loop.frequencyResponse(x))); };
   const auto imag = [&](double x) { return loop.frequencyResponse(x).imag(); };
 
+  std::vector<std::complex<double>> v(w.size());
+  for (size_t i = 0; i < w.size(); ++i) v[i] = loop.frequencyResponse(w[i]);
   for (size_t i = 0; i + 1 < w.size(); ++i) {
-    const double a = logMag(w[i]), b = logMag(w[i + 1]);
+    const double a = std::log(std::abs(v[i])), b = std::log(std::abs(v[i + 1]));
     if (std::isfinite(a) && std::isfinite(b) && (a > 0) != (b > 0)) {
       m.gainCrossovers.push_back(bisect(logMag, w[i], w[i + 1]));
     }
-    const double ia = imag(w[i]), ib = imag(w[i + 1]);
+    const double ia = v[i].imag(), ib = v[i + 1].imag();
     if (std::isfinite(ia) && std::isfinite(ib) && ia != 0 && (ia > 0) != (ib > 0) &&
         !(loop.isDiscrete() && i + 2 == w.size())) {
       const double x = bisect(imag, w[i], w[i + 1]);
-      const std::complex<double> v = loop.frequencyResponse(x);
+      const std::complex<double> at = loop.frequencyResponse(x);
       // A sign change of Im L through a pole on the axis is no crossover: Im must really vanish.
-      if (v.real() < 0 && std::fabs(v.imag()) <= 1e-6 * std::abs(v)) m.phaseCrossovers.push_back(x);
+      if (at.real() < 0 && std::fabs(at.imag()) <= 1e-6 * std::abs(at)) {
+        m.phaseCrossovers.push_back(x);
+      }
     }
   }
   if (loop.isDiscrete()) {

@@ -39,7 +39,7 @@ struct Margins {
 };
 
 /// Margins of the open loop L under negative unity feedback (MATLAB's margin). Crossovers are
-/// bracketed on a dense grid (frequencyGrid with 20000 points) and refined by bisection to
+/// bracketed on a dense grid (frequencyGrid with 5000 points) and refined by bisection to
 /// 1e-12 relative; a discrete loop real and negative at Nyquist has a phase crossover there.
 Margins margins(const TransferFunction& loop);
 

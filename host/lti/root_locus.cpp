@@ -103,13 +103,13 @@ RootLocus rootLocus(const TransferFunction& loop, double kMin, double kMax, int 
   double scale = 1e-12;
   for (const auto& b : locus.branches) scale = std::max(scale, std::abs(b.front()));
   scale = std::max(scale, 1.0);
-  for (int pass = 0; pass < 6; ++pass) {
+  for (int pass = 0; pass < 8; ++pass) {
     std::vector<double> extra;
     for (size_t j = 0; j + 1 < locus.gains.size(); ++j) {
       for (const auto& b : locus.branches) {
         // Only inside the picture: roots on their way to infinity always move fast.
         const bool inView = std::abs(b[j]) < 5 * scale && std::abs(b[j + 1]) < 5 * scale;
-        if (inView && std::abs(b[j + 1] - b[j]) > 0.05 * scale) {
+        if (inView && std::abs(b[j + 1] - b[j]) > 0.01 * scale) {
           extra.push_back(0.5 * (locus.gains[j] + locus.gains[j + 1]));
           break;
         }

@@ -22,7 +22,7 @@ std::vector<std::complex<double>> closedLoopPoles(const TransferFunction& loop, 
 /// The locus at the given gains (sorted, 0 prepended when missing).
 RootLocus rootLocus(const TransferFunction& loop, std::vector<double> gains);
 /// Gains log-spaced over kMin..kMax (default: six decades around the gain where the roots have
-/// moved by about their own size), refined where a branch jumps by more than 5 % of the plot
+/// moved by about their own size), refined where a branch jumps by more than 1 % of the plot
 /// scale between neighbours.
 RootLocus rootLocus(const TransferFunction& loop, double kMin = 0, double kMax = 0,
                     int points = 400);

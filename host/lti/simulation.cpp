@@ -72,21 +72,32 @@ TimeResponse simulate(const StateSpace& sys, const std::vector<double>& t,
   r.y.assign(static_cast<size_t>(sys.outputs()), std::vector<double>(t.size()));
   std::map<double, DiscreteStateSpace> zoh;
   std::map<double, FohStep> foh;
-  Eigen::VectorXd ui(1), du(1);
+  // The loop runs tens of thousands of times per design evaluation: no allocation inside it,
+  // and the discretisation is looked up only when the step length changes.
+  const Eigen::VectorXd dcol = sys.d.col(0);
+  Eigen::VectorXd y(sys.outputs()), next(sys.states());
+  double lastH = -1;
+  const DiscreteStateSpace* z = nullptr;
+  const FohStep* f = nullptr;
   for (size_t i = 0; i < t.size(); ++i) {
-    ui(0) = u[i];
-    const Eigen::VectorXd y = sys.c * x + sys.d * ui;
+    y.noalias() = sys.c * x;
+    y += dcol * u[i];
     for (Eigen::Index j = 0; j < y.size(); ++j) r.y[static_cast<size_t>(j)][i] = y(j);
     if (i + 1 == t.size()) break;
     const double h = t[i + 1] - t[i];
     if (hold == InputHold::kZero) {
-      const auto& d = cached(zoh, h, [&](double step) { return c2dZoh(sys, step); });
-      x = d.a * x + d.b * ui;
+      if (std::fabs(h - lastH) > 1e-10 * h)
+        z = &cached(zoh, h, [&](double step) { return c2dZoh(sys, step); });
+      next.noalias() = z->a * x;
+      next += z->b.col(0) * u[i];
     } else {
-      const auto& f = cached(foh, h, [&](double step) { return fohStep(sys, step); });
-      du(0) = u[i + 1] - u[i];
-      x = f.phi * x + f.g0 * ui + f.g1 * du;
+      if (std::fabs(h - lastH) > 1e-10 * h)
+        f = &cached(foh, h, [&](double step) { return fohStep(sys, step); });
+      next.noalias() = f->phi * x;
+      next += f->g0.col(0) * u[i] + f->g1.col(0) * (u[i + 1] - u[i]);
     }
+    if (std::fabs(h - lastH) > 1e-10 * h) lastH = h;
+    x.swap(next);
   }
   return r;
 }
@@ -194,9 +205,14 @@ HybridResponse simulateHybrid(const StateSpace& plant, const TransferFunction& c
   const auto samples = static_cast<long>(std::ceil(options.tEnd / ts - 1e-9));
   HybridResponse out;
   Eigen::VectorXd u = Eigen::VectorXd::Zero(1);
+  const Eigen::VectorXd bcol = step.b.col(0);
+  Eigen::VectorXd next(plant.states());
+  const double d0 = plant.d(0, 0);
   const auto outputOf = [&](const Eigen::VectorXd& state) {
-    return (plant.c * state + plant.d * u)(0);
+    return plant.c.row(0).dot(state) + d0 * u(0);
   };
+  const auto expected = static_cast<size_t>(samples * options.substeps + 1);
+  for (auto* v : {&out.t, &out.y, &out.r, &out.u}) v->reserve(expected);
   for (long k = 0; k < samples; ++k) {
     const double tk = static_cast<double>(k) * ts;
     const double yk = outputOf(x);  // with the input still held from the previous period
@@ -214,7 +230,9 @@ HybridResponse simulateHybrid(const StateSpace& plant, const TransferFunction& c
       out.y.push_back(outputOf(x));
       out.r.push_back(rk);
       out.u.push_back(u(0));
-      x = step.a * x + step.b * u;
+      next.noalias() = step.a * x;
+      next += bcol * u(0);
+      x.swap(next);
     }
   }
   const double tLast = static_cast<double>(samples) * ts;

@@ -63,11 +63,11 @@ TransferFunction::TransferFunction(Eigen::VectorXd numerator, Eigen::VectorXd de
 TransferFunction TransferFunction::fromCoefficients(const std::vector<double>& numerator,
                                                     const std::vector<double>& denominator,
                                                     double samplePeriod) {
-  return TransferFunction(
-      Eigen::Map<const Eigen::VectorXd>(numerator.data(), static_cast<Eigen::Index>(numerator.size())),
-      Eigen::Map<const Eigen::VectorXd>(denominator.data(),
-                                        static_cast<Eigen::Index>(denominator.size())),
-      samplePeriod);
+  return TransferFunction(Eigen::Map<const Eigen::VectorXd>(
+                              numerator.data(), static_cast<Eigen::Index>(numerator.size())),
+                          Eigen::Map<const Eigen::VectorXd>(
+                              denominator.data(), static_cast<Eigen::Index>(denominator.size())),
+                          samplePeriod);
 }
 
 TransferFunction TransferFunction::gain(double k, double samplePeriod) {
@@ -100,7 +100,9 @@ void TransferFunction::validate() const {
   }
 }
 
-Eigen::VectorXcd TransferFunction::poles() const { return polyRoots(den); }
+Eigen::VectorXcd TransferFunction::poles() const {
+  return polyRoots(den);
+}
 
 Eigen::VectorXcd TransferFunction::zeros() const {
   if (polyDegree(num) <= 0) return Eigen::VectorXcd(0);
@@ -134,7 +136,8 @@ std::string TransferFunction::toString(int digits) const {
   const std::string d = polyToString(den, var, digits);
   if (d == "1") return n;
   const bool wrapNum = polyDegree(num) > 0 && n.find_first_of("+-", 1) != std::string::npos;
-  return (wrapNum ? "(" + n + ")" : n) + " / (" + d + ")";
+  const bool wrapDen = d.find_first_of("+-", 1) != std::string::npos;
+  return (wrapNum ? "(" + n + ")" : n) + " / " + (wrapDen ? "(" + d + ")" : d);
 }
 
 TransferFunction TransferFunction::monic() const {
@@ -147,17 +150,16 @@ std::vector<PoleInfo> damp(const TransferFunction& g) {
   for (Eigen::Index i = 0; i < p.size(); ++i) {
     std::complex<double> s = p(i);
     if (g.isDiscrete()) {
-      s = std::abs(p(i)) == 0
-              ? std::complex<double>(-std::numeric_limits<double>::infinity(), 0)
-              : std::log(p(i)) / g.ts;
+      s = std::abs(p(i)) == 0 ? std::complex<double>(-std::numeric_limits<double>::infinity(), 0)
+                              : std::log(p(i)) / g.ts;
     }
     PoleInfo info;
     info.pole = p(i);
     info.naturalFrequency = std::abs(s);
     info.damping = info.naturalFrequency > 0 ? -s.real() / info.naturalFrequency : -1.0;
     if (std::isinf(s.real())) info.damping = 1.0;
-    info.timeConstant = s.real() == 0 ? std::numeric_limits<double>::infinity()
-                                      : 1.0 / std::fabs(s.real());
+    info.timeConstant =
+        s.real() == 0 ? std::numeric_limits<double>::infinity() : 1.0 / std::fabs(s.real());
     out.push_back(info);
   }
   std::sort(out.begin(), out.end(), [](const PoleInfo& a, const PoleInfo& b) {
@@ -186,8 +188,9 @@ TransferFunction feedback(const TransferFunction& g, const TransferFunction& h, 
       polyAdd(polyMultiply(g.den, h.den), -static_cast<double>(sign) * polyMultiply(g.num, h.num));
   const Eigen::VectorXd trimmed = polyTrim(den);
   if (trimmed.size() < den.size()) {
-    throw std::invalid_argument("feedback: the loop is not well posed (1 + g h vanishes at "
-                                "infinity)");
+    throw std::invalid_argument(
+        "feedback: the loop is not well posed (1 + g h vanishes at "
+        "infinity)");
   }
   return TransferFunction(num, den, g.ts);
 }

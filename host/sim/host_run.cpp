@@ -24,6 +24,7 @@ RunResult run(const Scenario& scenario, const core::ControllerGains& gains) {
   result.simulatedSeconds = samples * hal::host::Board::kSamplePeriodUs * 1e-6;
   result.telemetry = board.finishTelemetry();
   result.counters = app.counters();
+  result.missedSamples = app.missedSamples();
   result.watchdogTimeouts = board.watchdogTimeouts();
   result.finalOutput = board.plantOutput();
   hal::host::attach(nullptr);

@@ -12,6 +12,7 @@ namespace sim {
 struct RunResult {
   telemetry::Telemetry telemetry;  ///< lines as they left the UART, stamped with simulated time
   core::LoopCounters counters;
+  uint32_t missedSamples = 0;
   uint32_t watchdogTimeouts = 0;
   double simulatedSeconds = 0;
   double finalOutput = 0;  ///< plant output (V) at the end

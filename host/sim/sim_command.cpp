@@ -33,7 +33,7 @@ void addSimCommand(CLI::App& app) {
     summary.simulatedSeconds = result.simulatedSeconds;
     summary.wallSeconds = wall;
     summary.linesDropped = result.counters.linesDropped;
-    summary.missedSamples = result.counters.missedSamples;
+    summary.missedSamples = result.missedSamples;
     opts->outputs.write(summary, nullptr);
   });
 }

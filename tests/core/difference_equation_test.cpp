@@ -53,7 +53,7 @@ DifferenceEquation<CountsArithmetic, 2, kMode> seedPi() {
           0, 255};
 }
 
-// Random errors the loop can see (reference levels minus ADC readings, in SignalQ4), in runs of one
+// Random errors the loop can see (reference levels minus ADC readings, in SignalQ1), in runs of one
 // square-wave period from rest: open loop, a rounding difference is never corrected, so longer
 // runs compare the gains' rounding, not the arithmetic. Closed-loop runs of the seed scenarios are
 // in tests/host/closed_loop_test.cpp.
@@ -62,7 +62,7 @@ void expectWithinOnePwmCount(unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> adc(0, 1023);
   std::bernoulli_distribution high(0.5);
-  int16_t r = lazo::core::kReferenceHighQ4;
+  int16_t r = lazo::core::kReferenceHighQ1;
   auto pi = seedPi<kMode>();
   FloatPi reference{kMode};
   for (int k = 0; k < 20000; ++k) {
@@ -70,12 +70,12 @@ void expectWithinOnePwmCount(unsigned seed) {
       pi = seedPi<kMode>();
       reference = FloatPi{kMode};
     }
-    if (k % 60 == 0) r = high(rng) ? lazo::core::kReferenceHighQ4 : lazo::core::kReferenceLowQ4;
+    if (k % 60 == 0) r = high(rng) ? lazo::core::kReferenceHighQ1 : lazo::core::kReferenceLowQ1;
     // A slowly moving output with occasional jumps keeps the loop in and out of saturation.
     const uint16_t y = k % 97 == 0 ? adc(rng) : uint16_t(std::clamp(512 + int((k % 400) - 200), 0, 1023));
-    const int16_t e = int16_t(r - lazo::core::adcToSignalQ4(y));
+    const int16_t e = int16_t(r - lazo::core::adcToSignalQ1(y));
     const int fixedU = pi.step(e);
-    const double floatU = reference.step(e / 16.0 * 5.0 / 1023.0);
+    const double floatU = reference.step(e / 2.0 * 5.0 / 1023.0);
     // The firmware truncates volts * 51 to a PWM count, as analogWrite(float) does.
     const int floatCounts = int(std::floor(floatU * 51.0 + 1e-9));
     ASSERT_LE(std::abs(fixedU - floatCounts), 1) << "step " << k;
@@ -100,28 +100,28 @@ TEST(DifferenceEquation, StepByStepAgainstClosedForm) {
 
 TEST(DifferenceEquation, ClampsOutputToPwmRange) {
   auto pi = seedPi<AntiWindup::kNone>();
-  EXPECT_EQ(pi.step(16368), 255);  // +1023 counts of error: saturates high
+  EXPECT_EQ(pi.step(2046), 255);  // +1023 counts of error: saturates high
   auto low = seedPi<AntiWindup::kNone>();
-  EXPECT_EQ(low.step(-16368), 0);
+  EXPECT_EQ(low.step(-2046), 0);
 }
 
 TEST(DifferenceEquation, WindupStoresUnclampedStateAndClampedDoesNot) {
   auto windup = seedPi<AntiWindup::kNone>();
   auto clamped = seedPi<AntiWindup::kClampState>();
   for (int k = 0; k < 30; ++k) {
-    windup.step(-4000);
-    clamped.step(-4000);
+    windup.step(-500);
+    clamped.step(-500);
   }
   EXPECT_LT(windup.state(), 0);     // wound below 0 V
   EXPECT_EQ(clamped.state(), 0);    // held at the clamp
   // Back to a positive error: the clamped controller leaves saturation at once, the wound one later.
-  EXPECT_GT(clamped.step(2000), 0);
-  EXPECT_EQ(windup.step(2000), 0);
+  EXPECT_GT(clamped.step(250), 0);
+  EXPECT_EQ(windup.step(250), 0);
 }
 
 TEST(DifferenceEquation, FullScaleErrorForAMillionStepsNeverOverflows) {
   // Bounds by construction: the state saturates at kStateBound and the output stays clamped.
-  for (int16_t e : {int16_t(16368), int16_t(-16368)}) {
+  for (int16_t e : {int16_t(2046), int16_t(-2046)}) {
     auto pi = seedPi<AntiWindup::kNone>();
     for (int k = 0; k < 1000000; ++k) {
       const int u = pi.step(e);
@@ -136,7 +136,7 @@ TEST(DifferenceEquation, ExtremeGainsAndErrorsStayInRange) {
   // The worst case the types allow: every gain at its extreme, errors alternating at full scale.
   Pid pid({-32768, -32768, -32768}, 0, 255);
   for (int k = 0; k < 100000; ++k) {
-    const int16_t e = k % 2 ? 16368 : -16368;
+    const int16_t e = k % 2 ? 2046 : -2046;
     const int u = pid.step(e);
     ASSERT_GE(u, 0);
     ASSERT_LE(u, 255);
@@ -144,6 +144,8 @@ TEST(DifferenceEquation, ExtremeGainsAndErrorsStayInRange) {
   }
   static_assert(Pid::kStateBound + 3 * CountsArithmetic::kProductBound <= 2147483647LL,
                 "state plus every product fits int32");
+  // Every sum the PID forms, in 64 bits, stays inside int32_t.
+  EXPECT_LE(int64_t(Pid::kStateBound) + 3 * int64_t(32768) * 2046, int64_t(INT32_MAX));
 }
 
 TEST(DifferenceEquation, SeedPidVelocityFormWithRealArithmetic) {

@@ -13,25 +13,25 @@ namespace {
 
 using namespace lazo;
 
-double q4ToVolts(int16_t q4) { return q4 / 16.0 * 5.0 / 1023.0; }
+double q1ToVolts(int16_t q1) { return q1 / 2.0 * 5.0 / 1023.0; }
 
 TEST(Reference, PotentiometerMapsZeroToOneVoltAndFullScaleToThreeAndAHalf) {
-  EXPECT_NEAR(q4ToVolts(core::potentiometerReferenceQ4(0)), 1.0, 0.5 / 16 * 5 / 1023);
-  EXPECT_NEAR(q4ToVolts(core::potentiometerReferenceQ4(1023)), 3.5, 0.5 / 16 * 5 / 1023);
-  // Linear in between, within the SignalQ4 rounding (half of 1/16 count).
+  EXPECT_NEAR(q1ToVolts(core::potentiometerReferenceQ1(0)), 1.0, 0.1001 * 5 / 1023);
+  EXPECT_NEAR(q1ToVolts(core::potentiometerReferenceQ1(1023)), 3.5, 0.1001 * 5 / 1023);
+  // Linear in between, within the SignalQ1 rounding (409.2 + n half counts stored as 409 + n: 0.1 count).
   for (uint16_t n = 0; n <= 1023; ++n) {
-    EXPECT_NEAR(q4ToVolts(core::potentiometerReferenceQ4(n)), 1.0 + 2.5 * n / 1023.0,
-                0.5 / 16 * 5 / 1023 + 1e-12);
+    EXPECT_NEAR(q1ToVolts(core::potentiometerReferenceQ1(n)), 1.0 + 2.5 * n / 1023.0,
+                0.1001 * 5 / 1023 + 1e-12);
   }
-  EXPECT_EQ(core::potentiometerReferenceQ4(5000), core::potentiometerReferenceQ4(1023));
+  EXPECT_EQ(core::potentiometerReferenceQ1(5000), core::potentiometerReferenceQ1(1023));
 }
 
 TEST(Reference, SquareWaveLevels) {
   core::SquareWave w;
   EXPECT_TRUE(w.isHigh());
-  EXPECT_NEAR(q4ToVolts(w.value()), 3.5, 0.5 / 16 * 5 / 1023);
+  EXPECT_NEAR(q1ToVolts(w.value()), 3.5, 0.1001 * 5 / 1023);
   w.toggle();
-  EXPECT_NEAR(q4ToVolts(w.value()), 1.0, 0.5 / 16 * 5 / 1023);
+  EXPECT_NEAR(q1ToVolts(w.value()), 1.0, 0.1001 * 5 / 1023);
 }
 
 // The application on the host board: which reference did each PI step use?
@@ -51,7 +51,7 @@ AppRun runApplication(uint32_t samples, std::function<bool(double)> switchHigh,
   AppRun run;
   for (uint32_t i = 0; i < samples; ++i) {
     app.onSample(hal::waitForSample());
-    run.references.push_back(app.snapshot().referenceQ4);
+    run.references.push_back(app.snapshot().referenceQ1);
     run.modes.push_back(app.mode());
   }
   hal::host::attach(nullptr);
@@ -62,7 +62,7 @@ TEST(Reference, SquareWaveHalfPeriodIsExactlySixtySamplesHighFirst) {
   const AppRun run = runApplication(1200, nullptr);
   for (uint32_t k = 0; k < 1200; ++k) {
     const bool high = (k / 60) % 2 == 0;
-    ASSERT_EQ(run.references[k], high ? core::kReferenceHighQ4 : core::kReferenceLowQ4) << k;
+    ASSERT_EQ(run.references[k], high ? core::kReferenceHighQ1 : core::kReferenceLowQ1) << k;
   }
 }
 
@@ -82,7 +82,7 @@ TEST(Reference, SwitchChangeIsPickedUpWithinHalfASecond) {
   EXPECT_EQ(firstSquareAgain, 35u);
   EXPECT_LE(firstSquareAgain * 0.1 - 3.01, 0.5);
   // 2.5 V on A1 reads 512 counts: r = 1 + 2.5 * 512 / 1023 V.
-  EXPECT_NEAR(q4ToVolts(run.references[20]), 1.0 + 2.5 * 512 / 1023.0, 0.001);
+  EXPECT_NEAR(q1ToVolts(run.references[20]), 1.0 + 2.5 * 512 / 1023.0, 0.001);
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ TEST(Scheduler, RunsEachTaskOnItsGridInTableOrder) {
   ASSERT_EQ(runs[2].size(), 1200u);
   for (size_t k = 0; k < runs[0].size(); ++k) EXPECT_EQ(runs[0][k], int(5 * k));
   for (size_t k = 0; k < runs[1].size(); ++k) EXPECT_EQ(runs[1][k], int(60 * (k + 1)));
-  EXPECT_EQ(s.missedPeriods(), 0u);
+  EXPECT_EQ(s.missedTicks(), 0u);
 }
 
 TEST(Scheduler, AMillionTicksWithoutDrift) {
@@ -39,17 +39,16 @@ TEST(Scheduler, AMillionTicksWithoutDrift) {
   }
   EXPECT_EQ(square, 1000000u / 60u);           // closed form: floor(999999 / 60)
   EXPECT_EQ(lastSquare, 60u * (1000000u / 60u)); // still on the 60-tick grid
-  EXPECT_EQ(s.missedPeriods(), 0u);
+  EXPECT_EQ(s.missedTicks(), 0u);
 }
 
 TEST(Scheduler, LateTickRunsOnceAndCountsMissedPeriods) {
   Scheduler<4> s(kTable);
   EXPECT_EQ(s.due(0), 0b1101);
-  // Ticks 1..11 never arrive: the 1-tick tasks missed 11 periods each, the 5-tick task one (tick 5)
-  // and it is due again at 12 (past 10): it runs once, not twice.
+  // Ticks 1..11 never arrive: the 5-tick task was due at 5 and 10; at 12 it runs once, not twice.
   const uint8_t due = s.due(12);
   EXPECT_EQ(due, 0b1101);
-  EXPECT_EQ(s.missedPeriods(), 11u + 11u + 1u);
+  EXPECT_EQ(s.missedTicks(), 11u);
   EXPECT_EQ(s.due(13), 0b1100);
   EXPECT_EQ(s.due(15), 0b1101);  // back on the 5-tick grid
 }

@@ -42,9 +42,9 @@ TEST(Telemetry, PwmCountsRoundLikeArduinoPrint) {
 }
 
 TEST(Telemetry, ReferenceLevelsPrintAsTheSeedDoes) {
-  EXPECT_EQ(core::centivoltsFromSignalQ4(core::kReferenceHighQ4), 350);
-  EXPECT_EQ(core::centivoltsFromSignalQ4(core::kReferenceLowQ4), 100);
-  EXPECT_EQ(core::centivoltsFromSignalQ4(-5), 0);
+  EXPECT_EQ(core::centivoltsFromSignalQ1(core::kReferenceHighQ1), 350);
+  EXPECT_EQ(core::centivoltsFromSignalQ1(core::kReferenceLowQ1), 100);
+  EXPECT_EQ(core::centivoltsFromSignalQ1(-5), 0);
 }
 
 TEST(Telemetry, FullQueueDropsWholeLinesAndCountsThem) {

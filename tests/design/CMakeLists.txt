@@ -1,1 +1,17 @@
-# Design tests (issue 4).
+# Design tests (issue 4): the seed's numbers, closed forms, the firmware header, the commands.
+lazo_test(design_test design_test.cpp header_test.cpp LIBS lazo_design lazo_core)
+
+# The commands as a user runs them (needs the lazo binary).
+lazo_test(design_command_test command_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(design_command_test PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")
+add_dependencies(design_command_test lazo)
+
+# A header written by `lazo design --emit-header` must compile in place of the firmware's default
+# constants, with the host compiler and with avr-gcc (the firmware's own flags and core).
+find_program(LAZO_AVR_GXX avr-g++)
+add_test(NAME design_emitted_header_compiles
+         COMMAND ${CMAKE_COMMAND} -DLAZO=$<TARGET_FILE:lazo> -DCXX=${CMAKE_CXX_COMPILER}
+                 -DAVR_CXX=${LAZO_AVR_GXX} -DROOT=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/emitted_header
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/emitted_header_compiles.cmake)
+set_tests_properties(design_emitted_header_compiles PROPERTIES LABELS unit)

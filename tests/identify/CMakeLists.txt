@@ -23,7 +23,7 @@ lazo_identify_bad_input(not_a_number "non_numeric.csv:4: column 'y' is not a num
                         identify --log ${D}/non_numeric.csv)
 lazo_identify_bad_input(missing_file "cannot read .*does_not_exist.csv"
                         identify --log ${D}/does_not_exist.csv)
-lazo_identify_bad_input(underdamped "no t1 among .* valid estimate: b <= 0 \\(complex or repeated poles\\)"
+lazo_identify_bad_input(underdamped "Chen: .*b <= 0 \\(complex or repeated poles\\)"
                         identify --log ${D}/underdamped.csv)
 lazo_identify_bad_input(bad_t1 "t1 = 0.05 s gives no valid estimate"
                         identify --log ${D}/underdamped.csv --t1 0.05)

@@ -108,7 +108,7 @@ TEST(ChenFit, RecoversKnownModelsWithoutNoise) {
     EXPECT_LT(rel(f.estimate.tau2, m.tau2), 5e-3) << m.tau1;
     EXPECT_NEAR(f.estimate.tau3, m.tau3, 1e-2 * std::max(m.tau3, m.tau2)) << m.tau1;
     EXPECT_LT(f.rmsRelative, 1e-3);
-    EXPECT_NEAR(f.step.t0, m.t0, 1e-9);
+    EXPECT_NEAR(f.step.t0, m.t0, m.tau2 / 100);  // the first sample at or after the step
     EXPECT_NEAR(f.step.amplitude, m.a, 1e-12);
   }
 }
@@ -157,8 +157,11 @@ TEST(ChenFit, UnderdampedStepFailsWithAClearMessage) {
     fit(log);
     FAIL() << "an underdamped step must not be fitted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("b <= 0 (complex or repeated poles)"), std::string::npos)
-        << e.what();
+    // Either no t1 passes Chen's checks, or those that pass fit badly: both are refusals.
+    const std::string m = e.what();
+    EXPECT_TRUE(m.find("b <= 0 (complex or repeated poles)") != std::string::npos ||
+                m.find("not that of two real poles") != std::string::npos)
+        << m;
   }
 }
 

@@ -9,7 +9,7 @@ namespace lazo {
 namespace lti {
 namespace {
 
-TEST(Conversions, RoundTripKeepsPolesZerosAndGain) {
+TEST(LtiConversions, RoundTripKeepsPolesZerosAndGain) {
   const auto g = TransferFunction::fromCoefficients({2, 3, 5}, {1, 4, 6, 8});
   const auto back = toTransferFunction(toStateSpace(g));
   ASSERT_EQ(back.num.size(), 3);
@@ -18,7 +18,7 @@ TEST(Conversions, RoundTripKeepsPolesZerosAndGain) {
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(back.den(i), g.den(i), 1e-12);
 }
 
-TEST(Conversions, BiproperKeepsTheDirectTerm) {
+TEST(LtiConversions, BiproperKeepsTheDirectTerm) {
   const auto g = TransferFunction::fromCoefficients({3, 1}, {1, 2});  // 3 - 5/(s + 2)
   const StateSpace s = toStateSpace(g);
   EXPECT_DOUBLE_EQ(s.d(0, 0), 3);
@@ -27,7 +27,7 @@ TEST(Conversions, BiproperKeepsTheDirectTerm) {
   EXPECT_NEAR(back.dcGain(), 0.5, 1e-14);
 }
 
-TEST(Conversions, RcLadderMatchesTheSeedsClosedForm) {
+TEST(LtiConversions, RcLadderMatchesTheSeedsClosedForm) {
   // Seed 001 eq. 2 with R1 = 9.96k, R2 = 9.86k, C1 = 94.5u, C2 = 94.7u (reference-numbers.md:
   // s^2 coefficient 0.87886, s coefficient 2.81817, checked).
   const plant::RcLadder rc;
@@ -42,7 +42,7 @@ TEST(Conversions, RcLadderMatchesTheSeedsClosedForm) {
   EXPECT_NEAR(normalised.den(1), d(1), 1e-12);
 }
 
-TEST(Conversions, DiscreteRealisationKeepsTs) {
+TEST(LtiConversions, DiscreteRealisationKeepsTs) {
   const auto g = TransferFunction::fromCoefficients({1, -0.5}, {1, -1}, 0.1);
   const auto s = toDiscreteStateSpace(g);
   EXPECT_EQ(s.ts, 0.1);

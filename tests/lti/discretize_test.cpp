@@ -12,7 +12,7 @@ namespace {
 
 using Tf = TransferFunction;
 
-TEST(Discretize, ZohOfAFirstOrderLag) {
+TEST(LtiDiscretize, ZohOfAFirstOrderLag) {
   // 1/(s + a) -> (1 - e^{-aT})/a / (z - e^{-aT}).
   const double a = 2, ts = 0.1, e = std::exp(-a * ts);
   const Tf d = c2d(Tf::fromCoefficients({1}, {1, a}), ts).monic();
@@ -22,7 +22,7 @@ TEST(Discretize, ZohOfAFirstOrderLag) {
   EXPECT_EQ(d.ts, ts);
 }
 
-TEST(Discretize, ZohOfThePiGivesTheSeedsZero) {
+TEST(LtiDiscretize, ZohOfThePiGivesTheSeedsZero) {
   // K (s + a)/s -> K (z - (1 - a T))/(z - 1): with the seed's K = 1.5996, a = 0.4060, T = 0.1 s
   // the zero is 0.9594 (seed 001, eq. 6).
   const double k = 1.5996, a = 0.4060, ts = 0.1;
@@ -34,7 +34,7 @@ TEST(Discretize, ZohOfThePiGivesTheSeedsZero) {
   EXPECT_NEAR(d.den(1), -1, 1e-12);
 }
 
-TEST(Discretize, TustinOfAFirstOrderLag) {
+TEST(LtiDiscretize, TustinOfAFirstOrderLag) {
   // 1/(s + 1) with s = (2/T)(z - 1)/(z + 1): T (z + 1) / ((2 + T) z - (2 - T)).
   const double ts = 0.2;
   const Tf d = c2d(Tf::fromCoefficients({1}, {1, 1}), ts, Discretization::kTustin);
@@ -45,14 +45,14 @@ TEST(Discretize, TustinOfAFirstOrderLag) {
   EXPECT_NEAR(d.dcGain(), 1.0, 1e-14);
 }
 
-TEST(Discretize, TustinPrewarpMatchesAtTheChosenFrequency) {
+TEST(LtiDiscretize, TustinPrewarpMatchesAtTheChosenFrequency) {
   const Tf g = Tf::fromCoefficients({1}, {1, 0.5, 4});
   const double w = 2, ts = 0.25;
   const Tf d = c2d(g, ts, Discretization::kTustin, w);
   EXPECT_NEAR(std::abs(d.frequencyResponse(w) - g.frequencyResponse(w)), 0, 1e-12);
 }
 
-TEST(Discretize, MatchedPiMapsTheZeroByExp) {
+TEST(LtiDiscretize, MatchedPiMapsTheZeroByExp) {
   // K (s + a)/s -> Kd (z - e^{-aT})/(z - 1), Kd (1 - e^{-aT})/T = K a (integrator gains equal).
   const double k = 1.6, a = 0.4, ts = 0.1, e = std::exp(-a * ts);
   const Tf d = c2d(Tf::fromCoefficients({k, k * a}, {1, 0}), ts, Discretization::kMatched).monic();
@@ -61,7 +61,7 @@ TEST(Discretize, MatchedPiMapsTheZeroByExp) {
   EXPECT_NEAR(d.num(0), k * a * ts / (1 - e), 1e-12);
 }
 
-TEST(Discretize, MatchedLagKeepsDcGainAndOneDelay) {
+TEST(LtiDiscretize, MatchedLagKeepsDcGainAndOneDelay) {
   // 6 / ((s + 2)(s + 3)): poles e^{-2T}, e^{-3T}, one zero at -1, DC gain 1.
   const double ts = 0.1;
   const Tf d = c2d(Tf::fromCoefficients({6}, {1, 5, 6}), ts, Discretization::kMatched);
@@ -70,7 +70,7 @@ TEST(Discretize, MatchedLagKeepsDcGainAndOneDelay) {
   EXPECT_NEAR(d.dcGain(), 1, 1e-12);
 }
 
-TEST(Discretize, RejectsANonPositiveSamplePeriod) {
+TEST(LtiDiscretize, RejectsANonPositiveSamplePeriod) {
   const Tf g = Tf::fromCoefficients({1}, {1, 1});
   EXPECT_THROW(c2d(g, 0), std::invalid_argument);
   EXPECT_THROW(c2d(g, -0.1), std::invalid_argument);

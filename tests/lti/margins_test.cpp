@@ -14,7 +14,7 @@ namespace {
 using Tf = TransferFunction;
 constexpr double kPi = 3.14159265358979323846;
 
-TEST(Margins, PublishedThirdOrderLoop) {
+TEST(LtiMargins, PublishedThirdOrderLoop) {
   // tf(24, [1 6 11 6]) (MATLAB/Octave margin example): GM 2.50 at 3.32 rad/s, PM 35.43 deg at
   // 2.06 rad/s. Analytically the phase crossover is sqrt(11) and GM = (6*11 - 6)/24 = 2.5.
   const Margins m = margins(Tf::fromCoefficients({24}, {1, 6, 11, 6}));
@@ -26,7 +26,7 @@ TEST(Margins, PublishedThirdOrderLoop) {
   EXPECT_TRUE(m.closedLoopStable);
 }
 
-TEST(Margins, PublishedThirdOrderLoopAfterZoh) {
+TEST(LtiMargins, PublishedThirdOrderLoopAfterZoh) {
   // The same loop discretised by ZOH at 0.3 s (MATLAB margin(c2d(G, 0.3))): GM 1.41, PM 18.60 deg.
   const Margins m = margins(c2d(Tf::fromCoefficients({24}, {1, 6, 11, 6}), 0.3));
   ASSERT_TRUE(m.gainMargin && m.phaseMargin);
@@ -35,7 +35,7 @@ TEST(Margins, PublishedThirdOrderLoopAfterZoh) {
   EXPECT_LT(*m.phaseCrossover, kPi / 0.3);
 }
 
-TEST(Margins, TypeOneSecondOrderHasInfiniteGainMargin) {
+TEST(LtiMargins, TypeOneSecondOrderHasInfiniteGainMargin) {
   // L = 1/(s (s + 1)): |L(jw)| = 1 at w^2 = (sqrt(5) - 1)/2, PM = 90 - atan(wc); the phase only
   // tends to -180 deg, so the GM is infinite (reported as empty, not a large number).
   const Margins m = margins(Tf::fromCoefficients({1}, {1, 1, 0}));
@@ -47,7 +47,7 @@ TEST(Margins, TypeOneSecondOrderHasInfiniteGainMargin) {
   EXPECT_TRUE(m.phaseCrossovers.empty());
 }
 
-TEST(Margins, DiscreteIntegratorCrossesAtNyquist) {
+TEST(LtiMargins, DiscreteIntegratorCrossesAtNyquist) {
   // L = K T/(z - 1): L(-1) = -K T/2, so GM = 2/(K T) at pi/T; the closed-loop pole 1 - K T
   // reaches -1 at that gain.
   const double k = 4, ts = 0.1;
@@ -62,7 +62,7 @@ TEST(Margins, DiscreteIntegratorCrossesAtNyquist) {
   EXPECT_NEAR(*m.phaseMargin, 90 - wc * ts / 2 * 180 / kPi, 1e-7);
 }
 
-TEST(Margins, UnstableLoopIsFlagged) {
+TEST(LtiMargins, UnstableLoopIsFlagged) {
   const Margins m = margins(Tf::fromCoefficients({100}, {1, 6, 11, 6}));
   EXPECT_FALSE(m.closedLoopStable);
   ASSERT_TRUE(m.gainMargin);
@@ -70,7 +70,7 @@ TEST(Margins, UnstableLoopIsFlagged) {
   EXPECT_LT(*m.phaseMargin, 0);
 }
 
-TEST(Bode, FirstOrderCornerIsMinusThreeDb) {
+TEST(LtiBode, FirstOrderCornerIsMinusThreeDb) {
   const auto b = bode(Tf::fromCoefficients({1}, {1, 1}), {0.001, 1.0, 1000.0});
   EXPECT_NEAR(b.magnitudeDb[1], -10 * std::log10(2.0), 1e-12);
   EXPECT_NEAR(b.phaseDeg[1], -45, 1e-12);

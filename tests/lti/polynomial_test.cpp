@@ -17,7 +17,7 @@ std::vector<double> sortedReal(const Eigen::VectorXcd& r) {
   return v;
 }
 
-TEST(Polynomial, RootsOfAProductOfLinearFactors) {
+TEST(LtiPolynomial, RootsOfAProductOfLinearFactors) {
   // (s + 1)(s + 2)(s + 3) = s^3 + 6 s^2 + 11 s + 6.
   Eigen::VectorXd p(4);
   p << 1, 6, 11, 6;
@@ -28,7 +28,7 @@ TEST(Polynomial, RootsOfAProductOfLinearFactors) {
   EXPECT_NEAR(r[2], -1, 1e-12);
 }
 
-TEST(Polynomial, RootsAtTheOriginAreExact) {
+TEST(LtiPolynomial, RootsAtTheOriginAreExact) {
   Eigen::VectorXd p(4);
   p << 2, 4, 0, 0;  // 2 s^2 (s + 2)
   const auto r = sortedReal(polyRoots(p));
@@ -38,7 +38,7 @@ TEST(Polynomial, RootsAtTheOriginAreExact) {
   EXPECT_EQ(r[2], 0.0);
 }
 
-TEST(Polynomial, FromRootsMultiplyAddEvaluate) {
+TEST(LtiPolynomial, FromRootsMultiplyAddEvaluate) {
   Eigen::VectorXcd roots(2);
   roots << std::complex<double>(-1, 2), std::complex<double>(-1, -2);  // s^2 + 2 s + 5
   const Eigen::VectorXd p = polyFromRoots(roots);

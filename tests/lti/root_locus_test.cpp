@@ -9,7 +9,7 @@ namespace lazo {
 namespace lti {
 namespace {
 
-TEST(RootLocus, SecondOrderClosedForm) {
+TEST(LtiRootLocus, SecondOrderClosedForm) {
   const auto loop = TransferFunction::fromCoefficients({1}, {1, 2, 0});
   const auto p1 = closedLoopPoles(loop, 1);  // double pole at -1
   EXPECT_NEAR(p1[0].real(), -1, 1e-7);

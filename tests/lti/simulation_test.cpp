@@ -16,7 +16,7 @@ namespace {
 using Tf = TransferFunction;
 constexpr double kPi = 3.14159265358979323846;
 
-TEST(Simulation, FirstOrderStepAndMetrics) {
+TEST(LtiSimulation, FirstOrderStepAndMetrics) {
   // y = 1 - e^{-t/tau}: rise (10-90 %) tau ln 9, 2 % settling tau ln 50.
   const double tau = 0.5, dt = 1e-4;
   const auto r = stepResponse(Tf::fromCoefficients({1}, {tau, 1}), 20 * tau, dt);
@@ -33,15 +33,15 @@ TEST(Simulation, FirstOrderStepAndMetrics) {
   EXPECT_NEAR(m.steadyStateError, 0, 1e-8);
 }
 
-TEST(Simulation, UnderdampedSecondOrderStepAndMetrics) {
+TEST(LtiSimulation, UnderdampedSecondOrderStepAndMetrics) {
   // wn^2/(s^2 + 2 zeta wn s + wn^2): y = 1 - e^{-zeta wn t} sin(wd t + acos zeta)/sqrt(1 - zeta^2),
   // peak at pi/wd, overshoot exp(-zeta pi / sqrt(1 - zeta^2)).
   const double wn = 2, zeta = 0.5, wd = wn * std::sqrt(1 - zeta * zeta), dt = 1e-4;
   const auto r = stepResponse(Tf::fromCoefficients({wn * wn}, {1, 2 * zeta * wn, wn * wn}), 20, dt);
   for (size_t i = 0; i < r.t.size(); i += 1013) {
     const double t = r.t[i];
-    const double y =
-        1 - std::exp(-zeta * wn * t) * std::sin(wd * t + std::acos(zeta)) / std::sqrt(1 - zeta * zeta);
+    const double y = 1 - std::exp(-zeta * wn * t) * std::sin(wd * t + std::acos(zeta)) /
+                             std::sqrt(1 - zeta * zeta);
     EXPECT_NEAR(r.output()[i], y, 1e-11);
   }
   const auto m = analysis::stepMetrics(r.t, r.output(), 0, 0, 1);
@@ -51,7 +51,7 @@ TEST(Simulation, UnderdampedSecondOrderStepAndMetrics) {
   EXPECT_NEAR(m.overshootPercentOfSpan, m.overshootPercentOfTarget, 1e-5);
 }
 
-TEST(Simulation, FirstOrderHoldIsExactForARamp) {
+TEST(LtiSimulation, FirstOrderHoldIsExactForARamp) {
   // 1/s driven by u = t: y = t^2/2 exactly on any grid with the linear hold; the zero-order
   // hold gives the left Riemann sum h^2 k (k - 1)/2.
   const std::vector<double> t = {0, 0.3, 1.0, 1.2, 2.0};
@@ -63,7 +63,7 @@ TEST(Simulation, FirstOrderHoldIsExactForARamp) {
   EXPECT_NEAR(zoh.output().back(), 0.25 * 0.25 * 4 * 3 / 2, 1e-14);
 }
 
-TEST(Simulation, DiscreteStepOfAnAccumulator) {
+TEST(LtiSimulation, DiscreteStepOfAnAccumulator) {
   // y[k] = sum_{i<k} u[i] for 1/(z - 1).
   const auto r = stepResponse(Tf::fromCoefficients({1}, {1, -1}, 0.5), 2.0);
   ASSERT_EQ(r.t.size(), 5u);
@@ -71,7 +71,7 @@ TEST(Simulation, DiscreteStepOfAnAccumulator) {
   EXPECT_EQ(r.t[4], 2.0);
 }
 
-TEST(Simulation, HybridLoopEqualsTheDiscreteClosedLoopAtTheSamples) {
+TEST(LtiSimulation, HybridLoopEqualsTheDiscreteClosedLoopAtTheSamples) {
   // Without limits the sampled plant is exactly its ZOH equivalent, so y(kT) must equal the step
   // response of feedback(C(z) Gzoh(z)) (independent path: polynomials instead of a time loop).
   const Tf plant = Tf::fromCoefficients({1}, {0.87886, 2.81817, 1});
@@ -81,14 +81,15 @@ TEST(Simulation, HybridLoopEqualsTheDiscreteClosedLoopAtTheSamples) {
   HybridOptions o;
   o.tEnd = 8.0;
   o.substeps = 7;
-  const auto h = simulateHybrid(toStateSpace(plant), cz, [](double) { return 1.0; }, o);
+  const auto h = simulateHybrid(
+      toStateSpace(plant), cz, [](double) { return 1.0; }, o);
   ASSERT_GE(ref.t.size(), h.tk.size());
   for (size_t k = 0; k < h.tk.size(); ++k) EXPECT_NEAR(h.yk[k], ref.output()[k], 1e-12);
   EXPECT_EQ(h.t.size(), h.tk.size() * 7 + 1);
   EXPECT_NEAR(h.t.back(), 8.0, 1e-12);
 }
 
-TEST(Simulation, WindupPolicies) {
+TEST(LtiSimulation, WindupPolicies) {
   // PI u(k) = u(k-1) + K e(k) - K z0 e(k-1), K = 1, z0 = 0.5, e = 10 constant, limits [0, 5]:
   // unclamped memory requests 10, 15, 20, ...; clamped memory requests 10, 10, 10, ...
   const Tf pi = Tf::fromCoefficients({1, -0.5}, {1, -1}, 0.1);
@@ -102,10 +103,10 @@ TEST(Simulation, WindupPolicies) {
   }
 }
 
-TEST(Simulation, UnityFeedbackStateSpaceGivesYAndU) {
+TEST(LtiSimulation, UnityFeedbackStateSpaceGivesYAndU) {
   // P = 1/(s + 1), C = 2: y/r = 2/(s + 3), u/r = 2 (s + 1)/(s + 3).
-  const auto loop = unityFeedback(toStateSpace(Tf::fromCoefficients({1}, {1, 1})),
-                                  toStateSpace(Tf::gain(2)));
+  const auto loop =
+      unityFeedback(toStateSpace(Tf::fromCoefficients({1}, {1, 1})), toStateSpace(Tf::gain(2)));
   const auto r = simulate(loop, timeGrid(5, 0.01), std::vector<double>(501, 1.0), InputHold::kZero);
   EXPECT_NEAR(r.output(0).back(), 2.0 / 3, 1e-6);
   EXPECT_NEAR(r.output(1).front(), 2.0, 1e-12);

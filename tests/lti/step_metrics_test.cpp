@@ -7,7 +7,7 @@ namespace lazo {
 namespace analysis {
 namespace {
 
-TEST(ControlEffort, PeakIsTheLargestMagnitudeAfterTheStep) {
+TEST(LtiControlEffort, PeakIsTheLargestMagnitudeAfterTheStep) {
   const std::vector<double> t = {0, 1, 2, 3, 4};
   const std::vector<double> u = {9, 1.5, -2.5, 1.2, 1.0};
   const auto c = controlEffort(t, u, 1);
@@ -19,7 +19,7 @@ TEST(ControlEffort, PeakIsTheLargestMagnitudeAfterTheStep) {
   EXPECT_THROW(controlEffort(t, {1, 2}, 0), std::invalid_argument);
 }
 
-TEST(StepMetrics, BothSettlingDefinitions) {
+TEST(LtiStepMetrics, BothSettlingDefinitions) {
   // Step from 1 to 2 with y ending at 2.03: band on the final value is 2 % of 2.03 = 0.0406;
   // band on the span |yf - yi| = 1.03 is 0.0206. A sample at 2.06 is inside the first only.
   const std::vector<double> t = {0, 1, 2, 3, 4};

@@ -11,7 +11,7 @@ namespace {
 
 using Tf = TransferFunction;
 
-TEST(TransferFunction, DampOfAnUnderdampedSecondOrder) {
+TEST(LtiTransferFunction, DampOfAnUnderdampedSecondOrder) {
   // wn^2 / (s^2 + 2 zeta wn s + wn^2) with wn = 2, zeta = 0.5: poles -1 +- j sqrt(3).
   const Tf g = Tf::fromCoefficients({4}, {1, 2, 4});
   const auto info = damp(g);
@@ -25,7 +25,7 @@ TEST(TransferFunction, DampOfAnUnderdampedSecondOrder) {
   EXPECT_DOUBLE_EQ(g.dcGain(), 1.0);
 }
 
-TEST(TransferFunction, DiscretePoleDampUsesLogMap) {
+TEST(LtiTransferFunction, DiscretePoleDampUsesLogMap) {
   // z = e^{-0.5 * 0.1}: s = -0.5 rad/s, zeta = 1.
   const Tf g = Tf::fromCoefficients({1}, {1, -std::exp(-0.05)}, 0.1);
   const auto info = damp(g);
@@ -35,7 +35,7 @@ TEST(TransferFunction, DiscretePoleDampUsesLogMap) {
   EXPECT_NEAR(g.dcGain(), 1.0 / (1 - std::exp(-0.05)), 1e-9);
 }
 
-TEST(TransferFunction, ZerosAndIntegratorDcGain) {
+TEST(LtiTransferFunction, ZerosAndIntegratorDcGain) {
   const Tf pi = Tf::fromCoefficients({2, 0.8}, {1, 0});  // 2 (s + 0.4) / s
   ASSERT_EQ(pi.zeros().size(), 1);
   EXPECT_NEAR(pi.zeros()(0).real(), -0.4, 1e-15);
@@ -43,7 +43,7 @@ TEST(TransferFunction, ZerosAndIntegratorDcGain) {
   EXPECT_EQ(pi.relativeDegree(), 0);
 }
 
-TEST(TransferFunction, FeedbackOfAnIntegratorIsAFirstOrderLag) {
+TEST(LtiTransferFunction, FeedbackOfAnIntegratorIsAFirstOrderLag) {
   // 1/s under unity feedback: 1 / (s + 1).
   const Tf t = feedback(Tf::fromCoefficients({1}, {1, 0}));
   EXPECT_NEAR(t.poles()(0).real(), -1, 1e-15);
@@ -56,7 +56,7 @@ TEST(TransferFunction, FeedbackOfAnIntegratorIsAFirstOrderLag) {
   EXPECT_NEAR(positive.dcGain(), 1, 1e-15);
 }
 
-TEST(TransferFunction, MinrealCancelsACommonFactor) {
+TEST(LtiTransferFunction, MinrealCancelsACommonFactor) {
   // (s + 1) / ((s + 1)(s + 2)) -> 1 / (s + 2).
   const Tf g = minreal(Tf::fromCoefficients({1, 1}, {1, 3, 2}));
   EXPECT_EQ(g.order(), 1);
@@ -64,7 +64,7 @@ TEST(TransferFunction, MinrealCancelsACommonFactor) {
   EXPECT_NEAR(g.dcGain(), 0.5, 1e-12);
 }
 
-TEST(TransferFunction, BadInputIsRejectedWithAReason) {
+TEST(LtiTransferFunction, BadInputIsRejectedWithAReason) {
   try {
     Tf::fromCoefficients({1, 0, 0}, {1, 1});
     FAIL() << "improper TF accepted";
@@ -82,7 +82,7 @@ TEST(TransferFunction, BadInputIsRejectedWithAReason) {
   EXPECT_THROW(series(Tf::gain(1, 0.1), Tf::gain(1)), std::invalid_argument);
 }
 
-TEST(TransferFunction, TextForm) {
+TEST(LtiTransferFunction, TextForm) {
   EXPECT_EQ(Tf::fromCoefficients({2, 1}, {1, 3, 0}).toString(), "(2 s + 1) / (s^2 + 3 s)");
   EXPECT_EQ(Tf::fromCoefficients({1}, {1, -1}, 0.1).toString(), "1 / (z - 1)");
 }

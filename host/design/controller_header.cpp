@@ -1,0 +1,134 @@
+#include "host/design/controller_header.hpp"
+
+#include <unistd.h>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "firmware/core/controller_config.hpp"
+#include "firmware/core/signal_format.hpp"
+
+namespace lazo {
+namespace design {
+
+namespace {
+
+// Written with 9 significant digits and read back, so that the integers in the header are what
+// voltsPerVoltToGainQ15 gives for the doubles in the header.
+double asWritten(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.9g", v);
+  return std::strtod(text, nullptr);
+}
+
+std::string g9(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.9g", v);
+  return text;
+}
+
+std::string g5(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.5g", v);
+  return text;
+}
+
+}  // namespace
+
+HeaderConstants headerConstants(const Design& design) {
+  const double ts = design.cz.ts;
+  const double firmwareTs = core::kSamplePeriodMs / 1000.0;
+  if (std::fabs(ts - firmwareTs) > 1e-12) {
+    throw std::invalid_argument("--emit-header: the firmware samples every " +
+                                std::to_string(core::kSamplePeriodMs) +
+                                " ms (kSamplePeriodMs), but this design is for Ts = " + g5(ts) +
+                                " s; redesign with --ts " + g5(firmwareTs));
+  }
+  HeaderConstants h;
+  h.gain = asWritten(design.constants.g0);
+  h.zero = asWritten(design.constants.zero);
+  const double e1 = -h.gain * h.zero;
+  if (!core::fitsGainQ15(h.gain) || !core::fitsGainQ15(e1)) {
+    throw std::invalid_argument(
+        "--emit-header: K = " + g5(h.gain) + " V/V (and K z0 = " + g5(-e1) +
+        ") does not fit the firmware's Q15 gain format (PWM counts per ADC count, |g| < 1: "
+        "|K| < 4.01 V/V); nothing written");
+  }
+  h.e0Q15 = core::voltsPerVoltToGainQ15(h.gain);
+  h.e1Q15 = core::voltsPerVoltToGainQ15(e1);
+  return h;
+}
+
+std::string controllerHeader(const Design& design, const std::string& provenance) {
+  const HeaderConstants h = headerConstants(design);
+  const Specs& s = design.specs;
+  std::ostringstream o;
+  o << "#pragma once\n"
+    << "// Written by `lazo design --emit-header`: controller constants for\n"
+    << "// firmware/core/controller_config.hpp, used when the firmware is built with\n"
+    << "// LAZO_CONTROLLER_HEADER naming this file. Do not edit: run lazo design again.\n"
+    << "//\n"
+    << "// Plant: " << design.plant.toString(6) << "\n";
+  if (!provenance.empty()) o << "//   " << provenance << "\n";
+  o << "// Specs: ";
+  bool first = true;
+  for (Spec spec : kAllSpecs) {
+    if (!s.active(spec)) continue;
+    o << (first ? "" : ", ") << s.describe(spec);
+    first = false;
+  }
+  o << "\n"
+    << "// C(s) = K (s + a) / s, K = " << g9(design.controller.gain)
+    << " V/V, a = " << g9(design.controller.zero) << " rad/s (cancels the plant pole "
+    << g9(design.cancelledPole) << ")\n"
+    << "//   gain: " << design.reason << "\n"
+    << "// C(z) = K (z - z0) / (z - 1), " << lti::toString(design.options.evaluation.method)
+    << ", Ts = " << g5(design.cz.ts) << " s: u(k) = u(k-1) + K e(k) - K z0 e(k-1)\n"
+    << "// Predicted: continuous 2 % settling "
+    << (design.continuous.step.settlingTime ? g5(*design.continuous.step.settlingTime) + " s"
+                                            : std::string("never"))
+    << ", discrete "
+    << (design.discrete.step.settlingTime ? g5(*design.discrete.step.settlingTime) + " s"
+                                          : std::string("never"))
+    << ", peak control " << g5(design.discrete.peakControl) << " V\n"
+    << "// Q15 gains: PWM counts per ADC count * 32768 = round(g 255/1023 32768).\n"
+    << "#include <stdint.h>\n\n"
+    << "namespace lazo {\nnamespace core {\nnamespace controller_constants {\n"
+    << "constexpr double kGain = " << g9(h.gain) << ";  ///< K, volts of u per volt of error\n"
+    << "constexpr double kZero = " << g9(h.zero) << ";  ///< z0\n"
+    << "constexpr int16_t kGainE0Q15 = " << h.e0Q15 << ";  ///< K in Q15\n"
+    << "constexpr int16_t kGainE1Q15 = " << h.e1Q15 << ";  ///< -K z0 in Q15\n"
+    << "}  // namespace controller_constants\n}  // namespace core\n}  // namespace lazo\n";
+  return o.str();
+}
+
+void writeControllerHeader(const Design& design, const std::string& provenance,
+                           const std::string& path) {
+  const std::string text = controllerHeader(design, provenance);  // validates first
+  const std::string temp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      throw std::runtime_error("--emit-header: cannot write " + temp + ": " + std::strerror(errno));
+    }
+    out << text;
+    out.flush();
+    if (!out) {
+      std::remove(temp.c_str());
+      throw std::runtime_error("--emit-header: writing " + temp + " failed");
+    }
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(temp.c_str());
+    throw std::runtime_error("--emit-header: cannot rename to " + path + ": " + why);
+  }
+}
+
+}  // namespace design
+}  // namespace lazo

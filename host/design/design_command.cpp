@@ -1,0 +1,533 @@
+// `lazo design`: the seed's PI design (cancel the slow plant pole, choose K from the specs),
+// discretised at the firmware's sampling period, with margins, predicted metrics, the seed's
+// numbers side by side, an optional firmware header and a Monte Carlo over tolerances.
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "firmware/core/signal_format.hpp"
+#include "host/cli/commands.hpp"
+#include "host/design/controller_header.hpp"
+#include "host/design/design_plots.hpp"
+#include "host/design/monte_carlo.hpp"
+#include "host/design/parallel.hpp"
+#include "host/design/plant_options.hpp"
+#include "host/design/report.hpp"
+
+namespace lazo {
+namespace cli {
+
+namespace {
+
+using design::fmt;
+using design::fmtOr;
+
+struct DesignArgs {
+  design::PlantOptions plant;
+  double settling = 5, overshootPercent = 5, phaseMargin = 30, gainMarginDb = 6;
+  double umax = 0, step = 1, bandPercent = 2;
+  std::string basis = "final";
+  bool allowError = false;
+  double ts = 0.1;
+  std::string method = "zoh", windup = "unclamped", choose = "centre-overdamped";
+  double uMin = 0, uMax = 5;
+  double gain = 0, zero = 0;
+  std::string emitHeader, plots;
+  double tolerance = 0;
+  size_t samples = 1000;
+  uint64_t seed = 1;
+  unsigned threads = 0;
+  std::string distribution = "uniform";
+  bool json = false;
+  CLI::Option *umaxOpt = nullptr, *gainOpt = nullptr, *zeroOpt = nullptr, *tolOpt = nullptr;
+};
+
+// The seed's published values (001: eq. 5-7, sections V-A, V-B, Apendice B).
+struct SeedDesign {
+  double gain = 1.5996, zero = 0.4060, zeroZ = 0.9594;
+  // As printed in the seed, for the table.
+  const char *tGain = "1.5996", *tZero = "0.4060", *tZeroZ = "0.9594", *tPm = "77.2",
+             *tSettlingC = "4.64", *tOvershootC = "0", *tPeakC = "1.6906", *tSettlingD = "4.40",
+             *tOvershootD = "0.0659", *tPeakD = "1.6936", *tSigma = "0.8",
+             *tZeta = "0.6901 / 46.36";
+  double pm = 77.2;
+  double settlingC = 4.64, overshootC = 0, peakC = 1.6906;
+  double settlingD = 4.40, overshootD = 0.0659, peakD = 1.6936;
+  double sigma = 0.8, zeta = 0.6901, angle = 46.3619;
+};
+
+template <class T>
+T parseChoice(const std::string& what, const std::string& v,
+              std::initializer_list<std::pair<const char*, T>> options) {
+  std::string names;
+  for (const auto& o : options) {
+    if (v == o.first) return o.second;
+    names += (names.empty() ? "" : ", ") + std::string(o.first);
+  }
+  throw std::invalid_argument(what + " must be one of " + names + ", got '" + v + "'");
+}
+
+std::string row(const std::string& name, const std::string& a, const std::string& b,
+                const std::string& c, const std::string& e, const std::string& note = "") {
+  std::ostringstream o;
+  o << "  " << std::left << std::setw(25) << name << std::setw(15) << a << std::setw(15) << b
+    << std::setw(15) << c << std::setw(15) << e << note << "\n";
+  return o.str();
+}
+
+std::string intervalsText(const std::vector<design::Interval>& v) {
+  if (v.empty()) return "none";
+  std::string s;
+  for (const auto& i : v) {
+    s += (s.empty() ? "" : " or ") + std::string("[") + fmt(i.lo, 5) +
+         (i.loAtScanLimit ? "*" : "") + ", " + fmt(i.hi, 5) + (i.hiAtScanLimit ? "*" : "") + "]";
+  }
+  return s;
+}
+
+void printMetrics(const design::Design& d) {
+  const auto& c = d.continuous;
+  const auto& z = d.discrete;
+  const auto tick = [&](const design::LoopMetrics& m, design::Spec s) {
+    if (!d.specs.active(s)) return std::string("");
+    return std::string(m.meets[static_cast<size_t>(s)] ? "  ok" : "  FAILS");
+  };
+  using design::Spec;
+  std::cout << "Predicted closed loop (" << fmt(d.specs.stepAmplitude) << " V step)"
+            << std::string(8, ' ') << "continuous        discrete (ZOH plant, u in ["
+            << fmt(d.options.evaluation.uMin) << ", " << fmt(d.options.evaluation.uMax) << "] V)\n";
+  const auto line = [](const std::string& n, const std::string& a, const std::string& b) {
+    std::cout << "  " << std::left << std::setw(42) << n << std::setw(18) << a << b << "\n";
+  };
+  line("2 % settling, band on yf (seed)", fmtOr(c.settlingFinalValueBand, "never", 4) + " s",
+       fmtOr(z.settlingFinalValueBand, "never", 4) + " s");
+  line("2 % settling, band on |yf - yi| (MATLAB)", fmtOr(c.settlingSpanBand, "never", 4) + " s",
+       fmtOr(z.settlingSpanBand, "never", 4) + " s");
+  line("  spec " + d.specs.describe(Spec::kSettling), tick(c, Spec::kSettling),
+       tick(z, Spec::kSettling));
+  line("overshoot", fmt(c.overshootPercent, 4) + " %" + tick(c, Spec::kOvershoot),
+       fmt(z.overshootPercent, 4) + " %" + tick(z, Spec::kOvershoot));
+  line("undershoot", fmt(c.step.undershoot, 3), fmt(z.step.undershoot, 3));
+  line("rise time 10-90 %", fmtOr(c.step.riseTime, "-", 4) + " s",
+       fmtOr(z.step.riseTime, "-", 4) + " s");
+  line("peak / peak time", fmt(c.step.peak, 5) + " / " + fmt(c.step.peakTime, 3) + " s",
+       fmt(z.step.peak, 5) + " / " + fmt(z.step.peakTime, 3) + " s");
+  line("steady-state error", fmt(c.steadyStateError, 3) + tick(c, Spec::kSteadyState),
+       fmt(z.steadyStateError, 3) + tick(z, Spec::kSteadyState));
+  line("peak control (asked)", fmt(c.peakControl, 5) + " V" + tick(c, Spec::kPeakControl),
+       fmt(z.peakControl, 5) + " V" + tick(z, Spec::kPeakControl));
+  line("peak control (applied)", fmt(c.peakControlApplied, 5) + " V",
+       fmt(z.peakControlApplied, 5) + " V");
+  line("phase margin",
+       fmtOr(c.margins.phaseMargin, "inf", 4) + " deg" + tick(c, Spec::kPhaseMargin),
+       fmtOr(z.margins.phaseMargin, "inf", 4) + " deg" + tick(z, Spec::kPhaseMargin));
+  line("  at gain crossover", fmtOr(c.margins.gainCrossover, "-", 4) + " rad/s",
+       fmtOr(z.margins.gainCrossover, "-", 4) + " rad/s");
+  line("gain margin",
+       (c.margins.gainMarginDb ? fmt(*c.margins.gainMarginDb, 4) + " dB" : std::string("inf")) +
+           tick(c, Spec::kGainMargin),
+       (z.margins.gainMarginDb ? fmt(*z.margins.gainMarginDb, 4) + " dB" : std::string("inf")) +
+           tick(z, Spec::kGainMargin));
+  line("  at phase crossover", fmtOr(c.margins.phaseCrossover, "-", 4) + " rad/s",
+       fmtOr(z.margins.phaseCrossover, "-", 4) + " rad/s");
+  line("delay margin", fmtOr(c.margins.delayMargin, "-", 4) + " s",
+       fmtOr(z.margins.delayMargin, "-", 4) + " s");
+  std::string pc, pz;
+  for (const auto& p : c.closedLoopPoles) pc += (pc.empty() ? "" : ", ") + design::fmtComplex(p, 4);
+  for (const auto& p : z.closedLoopPoles) pz += (pz.empty() ? "" : ", ") + design::fmtComplex(p, 4);
+  std::cout << "  closed-loop poles, s: " << pc << "\n  closed-loop poles, z: " << pz << "\n";
+}
+
+void printSeedComparison(const design::Design& d, const design::LoopMetrics& sc,
+                         const design::LoopMetrics& sd, double seedCzZero,
+                         const design::LoopMetrics& kc, const design::LoopMetrics& kd) {
+  const SeedDesign s;
+  const double zeta = design::dampingForOvershoot(d.specs.overshoot);
+  const auto gm = [](const design::LoopMetrics& m) {
+    return m.margins.gainMarginDb ? fmt(*m.margins.gainMarginDb, 4) + " dB" : std::string("inf");
+  };
+  const std::string zetaText = fmt(zeta, 4) + " / " + fmt(design::dampingAngleDeg(zeta), 4);
+  std::cout
+      << "\nSeed 001 side by side (seed's C: K = 1.5996, a = 0.4060, C(z) zero 0.9594, as "
+         "printed; K = 1.5996: lazo's zero)\n"
+      << row("", "seed", "lazo, seed's C", "lazo, K=1.5996", "lazo design", "note")
+      << row("sigma (Re s < -sigma)", s.tSigma, fmt(design::sigmaForSettling(d.specs.settlingTime)),
+             "", "", "4 / Ts")
+      << row("zeta / angle (deg)", s.tZeta, zetaText, "", "")
+      << row("K (V/V)", s.tGain, fmt(s.gain), fmt(s.gain), fmt(d.controller.gain))
+      << row("zero a (rad/s)", s.tZero, fmt(s.zero), fmt(d.controller.zero), fmt(d.controller.zero),
+             "lazo: the slow pole of the components")
+      << row("C(z) zero z0", s.tZeroZ, fmt(seedCzZero), fmt(d.constants.zero),
+             fmt(d.constants.zero), "ZOH: 1 - a Ts")
+      << row("phase margin (deg)", s.tPm, fmtOr(sc.margins.phaseMargin, "inf", 4),
+             fmtOr(kc.margins.phaseMargin, "inf", 4),
+             fmtOr(d.continuous.margins.phaseMargin, "inf", 4))
+      << row("gain margin", "inf", gm(sc), gm(kc), gm(d.continuous))
+      << row("cont. 2 % settling (s)", s.tSettlingC, fmtOr(sc.settlingFinalValueBand, "never", 3),
+             fmtOr(kc.settlingFinalValueBand, "never", 3),
+             fmtOr(d.continuous.settlingFinalValueBand, "never", 3))
+      << row("cont. overshoot (%)", s.tOvershootC, fmt(sc.overshootPercent, 2),
+             fmt(kc.overshootPercent, 2), fmt(d.continuous.overshootPercent, 2))
+      << row("cont. peak control (V)", s.tPeakC, fmt(sc.peakControl), fmt(kc.peakControl),
+             fmt(d.continuous.peakControl))
+      << row("disc. PM / GM", "-", fmtOr(sd.margins.phaseMargin, "inf", 4) + " / " + gm(sd),
+             fmtOr(kd.margins.phaseMargin, "inf", 4) + " / " + gm(kd),
+             fmtOr(d.discrete.margins.phaseMargin, "inf", 4) + " / " + gm(d.discrete))
+      << row("disc. 2 % settling (s)", s.tSettlingD, fmtOr(sd.settlingFinalValueBand, "never", 3),
+             fmtOr(kd.settlingFinalValueBand, "never", 3),
+             fmtOr(d.discrete.settlingFinalValueBand, "never", 3), "seed: Simulink")
+      << row("disc. overshoot (%)", s.tOvershootD, fmt(sd.overshootPercent, 2),
+             fmt(kd.overshootPercent, 2), fmt(d.discrete.overshootPercent, 2))
+      << row("disc. peak control (V)", s.tPeakD, fmt(sd.peakControl), fmt(kd.peakControl),
+             fmt(d.discrete.peakControl))
+      << "  Why they differ:\n"
+      << "  - the seed's plant coefficients (0.8789, 2.8162) are rounded, and 2.8162 does not "
+         "follow from its own\n    R, C (2.81817): its poles are -0.4067, -2.7975 against "
+         "-0.40633, -2.80031 here.\n"
+      << "  - the seed's zero 0.4060 does not exactly cancel the slow pole 0.40633 of the "
+         "component values: the\n    left-over pole-zero pair is a slow tail (4.65 s instead "
+         "of 4.64 s); with exact cancellation\n    K = 1.5996 gives the seed's 4.64 s and "
+         "1.69 V.\n"
+      << "  - discrete: lazo integrates the plant exactly between samples and applies u(k) "
+         "at kT without delay\n    (4.28 s and 0.13 % for the seed's C(z), as checked "
+         "independently in reference-numbers.md); the\n    seed's 4.40 s and 0.0659 % come "
+         "from its Simulink run.\n"
+      << "  - lazo's own K is the centre of the gain range it found (see 'Gain'), not the "
+         "seed's Sisotool pick;\n    --gain 1.5996 designs with the seed's gain.\n";
+}
+
+void runDesign(const DesignArgs& a) {
+  const design::PlantChoice plant = design::resolvePlant(a.plant);
+  design::Specs specs;
+  specs.settlingTime = a.settling;
+  specs.overshoot = a.overshootPercent / 100;
+  specs.zeroSteadyStateError = !a.allowError;
+  specs.phaseMargin = a.phaseMargin;
+  specs.gainMarginDb = a.gainMarginDb;
+  if (a.umaxOpt->count()) specs.peakControl = a.umax;
+  specs.stepAmplitude = a.step;
+  specs.band = a.bandPercent / 100;
+  specs.basis = parseChoice<analysis::SettlingBand>(
+      "--band-basis", a.basis,
+      {{"final", analysis::SettlingBand::kFinalValue}, {"span", analysis::SettlingBand::kSpan}});
+  specs.validate();
+  if (!(a.ts > 0) || !std::isfinite(a.ts)) {
+    throw std::invalid_argument("--ts: the sampling period must be positive, got " + fmt(a.ts) +
+                                " s");
+  }
+  design::DesignOptions o;
+  o.evaluation.ts = a.ts;
+  o.evaluation.method =
+      parseChoice<lti::Discretization>("--method", a.method,
+                                       {{"zoh", lti::Discretization::kZoh},
+                                        {"tustin", lti::Discretization::kTustin},
+                                        {"matched", lti::Discretization::kMatched}});
+  o.evaluation.windup = parseChoice<lti::Windup>(
+      "--windup", a.windup,
+      {{"unclamped", lti::Windup::kStoreUnclamped}, {"clamped", lti::Windup::kStoreClamped}});
+  o.evaluation.uMin = a.uMin;
+  o.evaluation.uMax = a.uMax;
+  if (!(a.uMin < a.uMax)) throw std::invalid_argument("--umin must be below --ulimit");
+  o.choice =
+      parseChoice<design::GainChoice>("--choose", a.choose,
+                                      {{"centre-overdamped", design::GainChoice::kCentreOverdamped},
+                                       {"centre", design::GainChoice::kCentre},
+                                       {"lowest", design::GainChoice::kLowest},
+                                       {"highest", design::GainChoice::kHighest}});
+  if (a.gainOpt->count()) o.gain = a.gain;
+  if (a.zeroOpt->count()) o.zero = a.zero;
+  const bool monteCarlo = a.tolOpt->count() > 0;
+  if (monteCarlo) {
+    if (!plant.ladder)
+      throw std::invalid_argument("--tolerance works on the RC ladder's components");
+    if (!(a.tolerance > 0 && a.tolerance < 100)) {
+      throw std::invalid_argument("--tolerance must be in (0, 100) %, got " + fmt(a.tolerance));
+    }
+    if (a.samples == 0) throw std::invalid_argument("--samples must be >= 1");
+  }
+
+  const design::Design d = design::designPi(plant.tf, specs, o);
+  // Refuse a header before printing or writing anything.
+  if (!a.emitHeader.empty()) {
+    if (!d.feasibleSpecs && !o.gain) {
+      throw std::runtime_error("--emit-header: no gain meets every spec, nothing written: " +
+                               (d.conflicts.empty() ? std::string() : d.conflicts.front()));
+    }
+    design::headerConstants(d);
+  }
+  const design::EvaluationOptions& ev = o.evaluation;
+  // The seed's own controller, evaluated by lazo on this plant.
+  const SeedDesign seed;
+  const design::PiController seedC{seed.gain, seed.zero};
+  const lti::TransferFunction seedCz =
+      lti::TransferFunction::fromCoefficients({seed.gain, -seed.gain * seed.zeroZ}, {1, -1}, a.ts);
+  design::LoopMetrics seedCont, seedDisc, seedKCont, seedKDisc;
+  // The side-by-side table only means something for the seed's plant, specs and sample period.
+  const design::Specs seedSpecs;
+  const bool compare =
+      plant.seedNominal && std::fabs(a.ts - 0.1) < 1e-12 &&
+      specs.settlingTime == seedSpecs.settlingTime && specs.overshoot == seedSpecs.overshoot &&
+      specs.phaseMargin == seedSpecs.phaseMargin && specs.gainMarginDb == seedSpecs.gainMarginDb &&
+      !specs.peakControl && specs.stepAmplitude == 1 && specs.band == seedSpecs.band;
+  if (compare) {
+    seedCont = design::evaluate(plant.tf, seedC, specs, design::Domain::kContinuous, ev);
+    seedDisc = design::evaluateDiscrete(plant.tf, seedCz, specs, ev);
+    const design::PiController seedK{seed.gain, d.controller.zero};
+    seedKCont = design::evaluate(plant.tf, seedK, specs, design::Domain::kContinuous, ev);
+    seedKDisc = design::evaluate(plant.tf, seedK, specs, design::Domain::kDiscrete, ev);
+  }
+  const double seedCzZero = design::differenceEquation(seedC.discrete(a.ts, ev.method)).zero;
+
+  std::optional<design::MonteCarloResult> mc;
+  if (monteCarlo) {
+    design::MonteCarloOptions mo;
+    mo.tolerance = a.tolerance / 100;
+    mo.samples = a.samples;
+    mo.seed = a.seed;
+    mo.threads = a.threads;
+    mo.distribution = parseChoice<design::ToleranceDistribution>(
+        "--distribution", a.distribution,
+        {{"uniform", design::ToleranceDistribution::kUniform},
+         {"normal", design::ToleranceDistribution::kNormal}});
+    const unsigned threads = a.threads ? a.threads : design::defaultThreads();
+    mo.progress = [threads](size_t done, size_t total) {
+      std::cerr << "\rmonte carlo: " << done << "/" << total << " plants (" << threads
+                << " threads)" << std::flush;
+      if (done == total) std::cerr << "\n";
+    };
+    mc = design::monteCarlo(*plant.ladder, d, mo);
+  }
+
+  const int16_t e0 = core::voltsPerVoltToGainQ15(d.constants.g0);
+  const int16_t e1 = core::voltsPerVoltToGainQ15(d.constants.g1);
+  const bool q15 = core::fitsGainQ15(d.constants.g0) && core::fitsGainQ15(d.constants.g1);
+
+  if (a.json) {
+    nlohmann::json j;
+    j["plant"] = {{"description", plant.description},
+                  {"tf", design::toJson(plant.tf)},
+                  {"poles", design::polesJson(plant.tf)}};
+    j["specs"] = design::toJson(specs);
+    j["cancelled_pole"] = d.cancelledPole;
+    j["feasible"] = d.feasibleSpecs;
+    j["conflicts"] = d.conflicts;
+    nlohmann::json ranges;
+    for (design::Spec s : design::kAllSpecs) {
+      if (!specs.active(s)) continue;
+      ranges["continuous"][design::specKey(s)] =
+          design::toJson(d.continuousScan.perSpec[static_cast<size_t>(s)]);
+      ranges["discrete"][design::specKey(s)] =
+          design::toJson(d.discreteScan.perSpec[static_cast<size_t>(s)]);
+    }
+    ranges["continuous"]["all"] = design::toJson(d.continuousScan.feasible);
+    ranges["discrete"]["all"] = design::toJson(d.discreteScan.feasible);
+    ranges["both"] = design::toJson(d.feasible);
+    ranges["both_overdamped"] = design::toJson(d.feasibleOverdamped);
+    j["gain_ranges"] = ranges;
+    j["controller"] = {{"gain", d.controller.gain},
+                       {"zero", d.controller.zero},
+                       {"choice", o.gain ? "given" : design::toString(o.choice)},
+                       {"reason", d.reason},
+                       {"continuous", design::toJson(d.controller.continuous())},
+                       {"discrete", design::toJson(d.cz)},
+                       {"method", lti::toString(ev.method)},
+                       {"ts", a.ts},
+                       {"difference_equation",
+                        {{"g0", d.constants.g0},
+                         {"g1", d.constants.g1},
+                         {"z0", d.constants.zero},
+                         {"g0_q15", q15 ? nlohmann::json(e0) : nlohmann::json(nullptr)},
+                         {"g1_q15", q15 ? nlohmann::json(e1) : nlohmann::json(nullptr)},
+                         {"fits_q15", q15}}}};
+    j["continuous"] = design::toJson(d.continuous, specs);
+    j["discrete"] = design::toJson(d.discrete, specs);
+    j["windup"] = a.windup;
+    if (compare) {
+      j["seed"] = {{"published",
+                    {{"gain", seed.gain},
+                     {"zero", seed.zero},
+                     {"zero_z", seed.zeroZ},
+                     {"phase_margin_deg", seed.pm},
+                     {"gain_margin_infinite", true},
+                     {"settling_continuous", seed.settlingC},
+                     {"overshoot_continuous", seed.overshootC},
+                     {"peak_control_continuous", seed.peakC},
+                     {"settling_discrete", seed.settlingD},
+                     {"overshoot_discrete", seed.overshootD},
+                     {"peak_control_discrete", seed.peakD}}},
+                   {"lazo_with_seed_controller",
+                    {{"zero_z", seedCzZero},
+                     {"continuous", design::toJson(seedCont, specs)},
+                     {"discrete", design::toJson(seedDisc, specs)}}},
+                   {"lazo_with_seed_gain",
+                    {{"gain", seed.gain},
+                     {"zero", d.controller.zero},
+                     {"continuous", design::toJson(seedKCont, specs)},
+                     {"discrete", design::toJson(seedKDisc, specs)}}}};
+    }
+    if (mc) {
+      j["monte_carlo"] = design::toJson(*mc);
+      j["monte_carlo"]["tolerance_percent"] = a.tolerance;
+      j["monte_carlo"]["distribution"] = a.distribution;
+    }
+    std::cout << j.dump(2) << "\n";
+  } else {
+    using design::Spec;
+    const double zeta = design::dampingForOvershoot(specs.overshoot);
+    std::cout << "Plant: " << plant.description << "\n  G(s) = " << plant.tf.toString(6) << "\n"
+              << "Specs: ";
+    bool first = true;
+    for (Spec s : design::kAllSpecs) {
+      if (!specs.active(s)) continue;
+      std::cout << (first ? "" : ", ") << specs.describe(s);
+      first = false;
+    }
+    std::cout << "\n  s-plane: Re s < -" << fmt(design::sigmaForSettling(specs.settlingTime))
+              << " (4/Ts), zeta > " << fmt(zeta, 4) << " (angle "
+              << fmt(design::dampingAngleDeg(zeta), 5) << " deg)\n"
+              << "Method: C(s) = K (s + a)/s, a cancels the slow plant pole "
+              << fmt(d.cancelledPole, 6) << "\nGain ranges (V/V; * = edge of the scanned range):\n";
+    for (Spec s : design::kAllSpecs) {
+      if (!specs.active(s)) continue;
+      std::cout << "  " << std::left << std::setw(44) << specs.describe(s) << "continuous "
+                << intervalsText(d.continuousScan.perSpec[static_cast<size_t>(s)]) << ", discrete "
+                << intervalsText(d.discreteScan.perSpec[static_cast<size_t>(s)]) << "\n";
+    }
+    std::cout << "  every spec: continuous " << intervalsText(d.continuousScan.feasible)
+              << ", discrete " << intervalsText(d.discreteScan.feasible) << ", both "
+              << intervalsText(d.feasible) << "\n"
+              << "  ... and no overshoot in the design model (real closed-loop poles): "
+              << intervalsText(d.feasibleOverdamped) << "\n";
+    if (!d.feasibleSpecs) {
+      std::cout << "The specs cannot all be met:\n";
+      for (const auto& c : d.conflicts) std::cout << "  - " << c << "\n";
+    }
+    std::cout << "Gain: K = " << fmt(d.controller.gain, 6) << " V/V: " << d.reason << "\n"
+              << "Controller:\n  C(s) = " << d.controller.continuous().toString(6) << "\n"
+              << "  C(z) = " << d.cz.toString(6) << "  (" << lti::toString(ev.method)
+              << ", Ts = " << fmt(a.ts) << " s) = " << fmt(d.constants.g0, 6) << " (z - "
+              << fmt(d.constants.zero, 6) << ")/(z - 1)\n"
+              << "  u(k) = u(k-1) + " << fmt(d.constants.g0, 6) << " e(k) - "
+              << fmt(-d.constants.g1, 6) << " e(k-1), u clamped to [" << fmt(ev.uMin) << ", "
+              << fmt(ev.uMax) << "] V, u(k-1) stored "
+              << (ev.windup == lti::Windup::kStoreUnclamped ? "before clamping (seed firmware)"
+                                                            : "after clamping")
+              << "\n  firmware Q15 (PWM counts per ADC count * 32768): "
+              << (q15 ? "g0 = " + std::to_string(e0) + ", g1 = " + std::to_string(e1)
+                      : std::string("does not fit (|K| must be < 4.01 V/V)"))
+              << "\n";
+    printMetrics(d);
+    if (o.gain && !(d.continuous.meetsAll() && d.discrete.meetsAll())) {
+      std::cout << "Note: the given gain does not meet every spec (see FAILS above)\n";
+    }
+    if (compare) printSeedComparison(d, seedCont, seedDisc, seedCzZero, seedKCont, seedKDisc);
+    if (mc) {
+      const double n = static_cast<double>(mc->samples);
+      std::cout << "\nMonte Carlo: " << mc->samples << " plants, components " << a.distribution
+                << " within +-" << fmt(a.tolerance) << " %, the controller above fixed\n"
+                << "  share meeting              continuous   discrete\n";
+      for (Spec s : design::kAllSpecs) {
+        if (!specs.active(s)) continue;
+        std::cout << "  " << std::left << std::setw(27) << design::specKey(s) << std::setw(13)
+                  << fmt(100 * mc->meetsContinuous[static_cast<size_t>(s)] / n, 4) + " %"
+                  << fmt(100 * mc->meetsDiscrete[static_cast<size_t>(s)] / n, 4) << " %\n";
+      }
+      std::cout << "  " << std::left << std::setw(27) << "every spec" << std::setw(13)
+                << fmt(100 * mc->allContinuous / n, 4) + " %" << fmt(100 * mc->allDiscrete / n, 4)
+                << " %   (both: " << fmt(100 * mc->allBoth / n, 4) << " %)\n"
+                << "  discrete settling: median " << fmt(mc->settlingDiscrete.median, 4)
+                << " s, 5-95 % " << fmt(mc->settlingDiscrete.p05, 4) << "-"
+                << fmt(mc->settlingDiscrete.p95, 4) << " s, worst "
+                << fmt(mc->settlingDiscrete.max, 4) << " s\n"
+                << "  discrete overshoot: median " << fmt(mc->overshootDiscrete.median, 3)
+                << " %, worst " << fmt(mc->overshootDiscrete.max, 3) << " %; peak control worst "
+                << fmt(mc->peakControlDiscrete.max, 4) << " V; PM worst "
+                << fmt(mc->phaseMarginContinuous.min, 4) << " deg\n";
+    }
+  }
+  if (!a.emitHeader.empty()) {
+    design::writeControllerHeader(d, plant.description, a.emitHeader);
+    if (!a.json) std::cout << "Firmware header: " << a.emitHeader << "\n";
+  }
+  if (!a.plots.empty()) {
+    const lti::TransferFunction loopC = lti::series(d.controller.continuous(), plant.tf);
+    const lti::TransferFunction loopZ = lti::series(d.cz, lti::c2d(plant.tf, a.ts));
+    design::plotBode(loopC, "Loop L = C P with margins (seed Fig. 8); dashed: discrete",
+                     a.plots + "/loop_bode.png", &loopZ);
+    design::plotRootLocus(d, a.plots + "/root_locus.png");
+    design::plotClosedLoopStep(d, design::Domain::kContinuous,
+                               a.plots + "/closed_loop_continuous.png");
+    design::plotClosedLoopStep(d, design::Domain::kDiscrete, a.plots + "/closed_loop_discrete.png");
+    if (!a.json) {
+      std::cout << "Plots: " << a.plots
+                << "/{loop_bode,root_locus,closed_loop_continuous,closed_loop_discrete}.png\n";
+    }
+  }
+  if (!d.feasibleSpecs && !o.gain) {
+    throw std::runtime_error("the specs cannot all be met: " + (d.conflicts.empty()
+                                                                    ? std::string("see above")
+                                                                    : d.conflicts.front()));
+  }
+}
+
+}  // namespace
+
+void addDesignCommand(CLI::App& app) {
+  auto a = std::make_shared<DesignArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "design",
+      "PI design from specs by cancelling the slow plant pole (the seed's method): gain range, "
+      "chosen gain, C(s), C(z), margins, predicted metrics");
+  design::addPlantOptions(*cmd, a->plant);
+  cmd->add_option("--settling", a->settling, "2 % settling time must be <= this, s")
+      ->capture_default_str();
+  cmd->add_option("--overshoot", a->overshootPercent, "overshoot must be < this, %")
+      ->capture_default_str();
+  cmd->add_option("--pm", a->phaseMargin, "phase margin must be > this, deg")
+      ->capture_default_str();
+  cmd->add_option("--gm", a->gainMarginDb, "gain margin must be > this, dB")->capture_default_str();
+  a->umaxOpt = cmd->add_option("--umax", a->umax, "peak control must be <= this for the step, V");
+  cmd->add_option("--step", a->step, "reference step, V")->capture_default_str();
+  cmd->add_option("--band", a->bandPercent, "settling band, %")->capture_default_str();
+  cmd->add_option("--band-basis", a->basis,
+                  "band on the final value (final, the seed) or on |yf - yi| (span, MATLAB)")
+      ->capture_default_str();
+  cmd->add_flag("--allow-error", a->allowError, "drop the zero steady-state error spec");
+  cmd->add_option("--ts", a->ts, "controller sampling period, s (firmware: 0.1)")
+      ->capture_default_str();
+  cmd->add_option("--method", a->method, "discretisation of C(s): zoh (seed), tustin, matched")
+      ->capture_default_str();
+  cmd->add_option(
+         "--windup", a->windup,
+         "discrete loop: u(k-1) stored before (unclamped, seed) or after clamping (clamped)")
+      ->capture_default_str();
+  cmd->add_option("--umin", a->uMin, "actuator lower limit, V")->capture_default_str();
+  cmd->add_option("--ulimit", a->uMax, "actuator upper limit, V")->capture_default_str();
+  cmd->add_option(
+         "--choose", a->choose,
+         "gain choice: centre-overdamped, centre, lowest (least effort), highest (fastest)")
+      ->capture_default_str();
+  a->gainOpt = cmd->add_option("--gain", a->gain, "use this K (V/V) instead of choosing one");
+  a->zeroOpt =
+      cmd->add_option("--zero", a->zero, "use this zero a (rad/s) instead of the slow pole");
+  cmd->add_option("--emit-header", a->emitHeader,
+                  "write the firmware's controller constants (controller_config.hpp format) here");
+  a->tolOpt = cmd->add_option("--tolerance", a->tolerance,
+                              "Monte Carlo over the components within +- this, %");
+  cmd->add_option("--samples", a->samples, "Monte Carlo plants")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Monte Carlo random seed")->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Monte Carlo threads (0: every core)")
+      ->capture_default_str();
+  cmd->add_option("--distribution", a->distribution, "uniform or normal (tolerance = 3 sigma)")
+      ->capture_default_str();
+  cmd->add_option("--plots", a->plots,
+                  "write loop_bode.png, root_locus.png, closed_loop_{continuous,discrete}.png here")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_flag("--json", a->json, "JSON on stdout instead of text");
+  cmd->callback([a] { runDesign(*a); });
+}
+
+}  // namespace cli
+}  // namespace lazo

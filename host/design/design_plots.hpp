@@ -1,0 +1,29 @@
+#pragma once
+/// The seed's figures, redrawn from lazo's own numbers (PNG through host/plot). Each is written
+/// atomically (a temporary PNG in the same folder, then rename) or not at all.
+#include <string>
+
+#include "host/design/pi_design.hpp"
+#include "host/plot/plot.hpp"
+
+namespace lazo {
+namespace design {
+
+/// Renders to a temporary file next to path and renames it into place.
+void renderAtomically(const plot::Figure& figure, const std::string& path);
+
+/// Open-loop step of the plant with its metrics (seed Fig. 4).
+void plotOpenLoopStep(const lti::TransferFunction& plant, double tEnd, const std::string& path);
+/// Bode of a loop with the gain and phase margins marked (seed Fig. 5 and 8); a discrete loop
+/// is drawn up to Nyquist. `second` (optional, may be empty) is overlaid, e.g. the discrete loop.
+void plotBode(const lti::TransferFunction& loop, const std::string& title, const std::string& path,
+              const lti::TransferFunction* second = nullptr);
+/// Root locus of K (s + a)/s P(s) with the spec region (Re s < -sigma, zeta boundaries) and the
+/// chosen closed-loop poles (seed Fig. 6).
+void plotRootLocus(const Design& design, const std::string& path);
+/// Closed-loop step with the 2 % band, settling and overshoot markers, and the control signal
+/// (seed Fig. 7 for the continuous loop, Fig. 9 for the discrete one over the continuous one).
+void plotClosedLoopStep(const Design& design, Domain domain, const std::string& path);
+
+}  // namespace design
+}  // namespace lazo

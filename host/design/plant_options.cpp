@@ -1,0 +1,70 @@
+#include "host/design/plant_options.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "host/design/monte_carlo.hpp"
+
+namespace lazo {
+namespace design {
+
+void addPlantOptions(CLI::App& app, PlantOptions& o) {
+  o.components[0] =
+      app.add_option("--r1", o.rc.r1, "R1 of the RC ladder, Ohm")->capture_default_str();
+  o.components[1] = app.add_option("--r2", o.rc.r2, "R2, Ohm")->capture_default_str();
+  o.components[2] = app.add_option("--c1", o.rc.c1, "C1, F")->capture_default_str();
+  o.components[3] = app.add_option("--c2", o.rc.c2, "C2, F")->capture_default_str();
+  app.add_option("--num", o.num,
+                 "plant numerator instead of the ladder: comma-separated, descending powers of s")
+      ->delimiter(',')
+      ->expected(1, 64);
+  app.add_option("--den", o.den, "plant denominator, comma-separated, descending powers of s")
+      ->delimiter(',')
+      ->expected(1, 64);
+}
+
+PlantChoice resolvePlant(const PlantOptions& o) {
+  bool anyComponent = false;
+  for (auto* c : o.components) anyComponent = anyComponent || (c && c->count() > 0);
+  PlantChoice p;
+  if (!o.num.empty() || !o.den.empty()) {
+    if (anyComponent) {
+      throw std::invalid_argument("give either the components (--r1 ...) or a TF (--num/--den)");
+    }
+    if (o.num.empty() || o.den.empty()) {
+      throw std::invalid_argument("a TF needs both --num and --den");
+    }
+    if (o.den.front() == 0) {
+      throw std::invalid_argument(
+          "--den: the leading coefficient is zero; drop it (the first coefficient multiplies the "
+          "highest power of s)");
+    }
+    if (o.num.front() == 0 && o.num.size() > 1) {
+      throw std::invalid_argument("--num: the leading coefficient is zero; drop it");
+    }
+    if (o.num.size() > o.den.size()) {
+      throw std::invalid_argument("the TF is improper (numerator degree " +
+                                  std::to_string(o.num.size() - 1) + " > denominator degree " +
+                                  std::to_string(o.den.size() - 1) +
+                                  "): a physical plant needs deg num <= deg den");
+    }
+    p.tf = lti::TransferFunction::fromCoefficients(o.num, o.den);
+    p.description = "G(s) = " + p.tf.toString(6);
+    return p;
+  }
+  o.rc.validate();
+  p.ladder = o.rc;
+  p.tf = ladderTransferFunction(o.rc);
+  std::ostringstream d;
+  d << "RC ladder R1 = " << o.rc.r1 << " Ohm, R2 = " << o.rc.r2 << " Ohm, C1 = " << o.rc.c1 * 1e6
+    << " uF, C2 = " << o.rc.c2 * 1e6 << " uF";
+  p.description = d.str();
+  const plant::RcLadder seed;
+  p.seedNominal =
+      o.rc.r1 == seed.r1 && o.rc.r2 == seed.r2 && o.rc.c1 == seed.c1 && o.rc.c2 == seed.c2;
+  return p;
+}
+
+}  // namespace design
+}  // namespace lazo

@@ -1,0 +1,36 @@
+#pragma once
+/// The plant options shared by `lazo model` and `lazo design`: the seed's RC ladder from its
+/// components (defaults: the seed's measured values) or any proper TF by its coefficients.
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "host/lti/transfer_function.hpp"
+#include "host/plant/rc_ladder.hpp"
+
+namespace lazo {
+namespace design {
+
+struct PlantOptions {
+  plant::RcLadder rc;
+  std::vector<double> num, den;
+  CLI::Option* components[4] = {nullptr, nullptr, nullptr, nullptr};
+};
+
+/// --r1 --r2 (Ohm) --c1 --c2 (F) and --num/--den (comma-separated, descending powers of s).
+void addPlantOptions(CLI::App& app, PlantOptions& options);
+
+struct PlantChoice {
+  lti::TransferFunction tf;
+  std::optional<plant::RcLadder> ladder;  ///< when the plant is the RC ladder
+  std::string description;                ///< one line, for reports and header comments
+  bool seedNominal = false;               ///< the seed's ladder with its own component values
+};
+
+/// Throws std::invalid_argument naming the problem: components and a TF both given, --num
+/// without --den, a zero leading coefficient, an improper TF, a component that is not positive.
+PlantChoice resolvePlant(const PlantOptions& options);
+
+}  // namespace design
+}  // namespace lazo

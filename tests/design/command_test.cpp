@@ -1,0 +1,166 @@
+// `lazo model` and `lazo design` as a user runs them: the seed's numbers in the JSON output, and
+// bad input giving one clear line and a non-zero exit.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#ifndef LAZO_BINARY
+#error "LAZO_BINARY names the lazo executable"
+#endif
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out;  ///< stdout and stderr together
+};
+
+Result lazo(const std::string& args, bool mergeStderr = true) {
+  const std::string cmd =
+      std::string("'") + LAZO_BINARY + "' " + args + (mergeStderr ? " 2>&1" : " 2>/dev/null");
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int s = pclose(p);
+  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return r;
+}
+
+nlohmann::json json(const std::string& args) {
+  const Result r = lazo(args + " --json", false);
+  EXPECT_EQ(r.status, 0) << r.out;
+  return nlohmann::json::parse(r.out);
+}
+
+void expectFailure(const std::string& args, const std::string& message) {
+  const Result r = lazo(args);
+  EXPECT_NE(r.status, 0) << args;
+  EXPECT_NE(r.out.find(message), std::string::npos) << args << "\n" << r.out;
+  EXPECT_EQ(r.out.find("terminate"), std::string::npos) << r.out;
+}
+
+bool isPng(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  char sig[8] = {};
+  f.read(sig, 8);
+  return f.good() && std::string(sig + 1, 3) == "PNG";
+}
+
+TEST(DesignModelCommand, HelpAndSeedPlant) {
+  const Result help = lazo("model --help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("--r1"), std::string::npos);
+  // reference-numbers.md (checked): 0.87886 s^2 + 2.81817 s + 1, poles -0.40633 and -2.80031,
+  // damping 1.5031 (seed: 0.8789, 2.8162, -0.4067, -2.7975, 1.5020).
+  const auto j = json("model");
+  EXPECT_NEAR(j["plant"]["tf"]["den"][0].get<double>(), 0.87886, 5e-6);
+  EXPECT_NEAR(j["plant"]["tf"]["den"][1].get<double>(), 2.81817, 5e-6);
+  EXPECT_NEAR(j["poles"][0]["re"].get<double>(), -0.40633, 5e-6);
+  EXPECT_NEAR(j["poles"][1]["re"].get<double>(), -2.80031, 5e-6);
+  EXPECT_NEAR(j["second_order"]["damping_ratio"].get<double>(), 1.5031, 5e-5);
+  EXPECT_NEAR(j["dc_gain"].get<double>(), 1.0, 1e-12);
+  EXPECT_EQ(j["seed"]["damping_ratio"].get<double>(), 1.5020);
+  // Any TF: 24 / (s^3 + 6 s^2 + 11 s + 6) has DC gain 4 and poles -1, -2, -3.
+  const auto t = json("model --num 24 --den 1,6,11,6");
+  EXPECT_NEAR(t["dc_gain"].get<double>(), 4.0, 1e-12);
+  EXPECT_NEAR(t["poles"][0]["re"].get<double>(), -1, 1e-9);
+}
+
+TEST(DesignModelCommand, BadInput) {
+  expectFailure("model --num 1,0,0 --den 1,1", "improper");
+  expectFailure("model --num 1 --den 0,1,1", "leading coefficient is zero");
+  expectFailure("model --r1 -5", "R1 must be positive");
+  expectFailure("model --c2 0", "C2 must be positive");
+  expectFailure("model --num 1", "both --num and --den");
+  expectFailure("model --ts 0", "sampling period must be positive");
+  expectFailure("model --ts -0.1", "sampling period must be positive");
+}
+
+TEST(DesignCommand, SeedNumbersSideBySide) {
+  const Result help = lazo("design --help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("--emit-header"), std::string::npos);
+  const auto j = json("design");
+  // Issue 4 / reference-numbers.md: K about 1.6, zero 0.406, C(z) zero 0.9594, PM 77.2 deg,
+  // continuous settling 4.64 s, peak control 1.69 V.
+  EXPECT_NEAR(j["controller"]["gain"].get<double>(), 1.6, 0.03);
+  EXPECT_NEAR(j["controller"]["zero"].get<double>(), 0.406, 5e-4);
+  EXPECT_NEAR(j["controller"]["difference_equation"]["z0"].get<double>(), 0.9594, 5e-5);
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  EXPECT_TRUE(j["continuous"]["margins"]["gain_margin_infinite"].get<bool>());
+  EXPECT_TRUE(j["continuous"]["margins"]["gain_margin_db"].is_null());
+  const auto& seedGain = j["seed"]["lazo_with_seed_gain"]["continuous"];
+  EXPECT_NEAR(seedGain["settling_time_final_value_band"].get<double>(), 4.64, 0.005);
+  EXPECT_NEAR(seedGain["peak_control"].get<double>(), 1.69, 0.005);
+  EXPECT_NEAR(seedGain["margins"]["phase_margin_deg"].get<double>(), 77.2, 0.1);
+  const auto& seedC = j["seed"]["lazo_with_seed_controller"];
+  EXPECT_NEAR(seedC["continuous"]["margins"]["phase_margin_deg"].get<double>(), 77.27, 0.005);
+  EXPECT_NEAR(seedC["discrete"]["settling_time_final_value_band"].get<double>(), 4.28, 0.005);
+  EXPECT_NEAR(seedC["discrete"]["peak_control"].get<double>(), 1.6935, 1e-4);
+  EXPECT_EQ(j["seed"]["published"]["settling_continuous"].get<double>(), 4.64);
+  // The text report shows the columns.
+  const Result text = lazo("design");
+  EXPECT_EQ(text.status, 0);
+  EXPECT_NE(text.out.find("Seed 001 side by side"), std::string::npos);
+}
+
+TEST(DesignCommand, UnmeetableAndBadInput) {
+  expectFailure("design --settling 1", "cannot all be met");
+  expectFailure("design --umax 1.2", "peak control");
+  expectFailure("design --ts 0", "sampling period must be positive");
+  expectFailure("design --ts -0.1", "sampling period must be positive");
+  expectFailure("design --num 1 --den 1,0.2,1", "complex");
+  expectFailure("design --overshoot 120", "overshoot");
+  expectFailure("design --tolerance 0", "tolerance");
+  expectFailure("design --method euler", "--method must be one of");
+}
+
+TEST(DesignCommand, EmitHeader) {
+  const std::string dir = testing::TempDir();
+  const std::string path = dir + "lazo_cmd_header.hpp";
+  std::remove(path.c_str());
+  expectFailure("design --ts 0.2 --emit-header " + path, "100 ms");
+  EXPECT_FALSE(std::ifstream(path).good());
+  expectFailure("design --gain 4.5 --emit-header " + path, "Q15");
+  EXPECT_FALSE(std::ifstream(path).good());
+  const Result ok = lazo("design --emit-header " + path);
+  ASSERT_EQ(ok.status, 0) << ok.out;
+  std::ifstream f(path);
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("constexpr int16_t kGainE0Q15"), std::string::npos);
+  EXPECT_NE(text.find("constexpr double kZero = 0.959"), std::string::npos);
+  std::remove(path.c_str());
+}
+
+TEST(DesignCommand, MonteCarloReportsShares) {
+  const Result r = lazo("design --tolerance 5 --samples 40 --json", true);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("monte carlo: 40/40"), std::string::npos);  // progress on stderr
+  const auto j = json("design --tolerance 5 --samples 40");
+  const double all = j["monte_carlo"]["share_meeting_all_both"].get<double>();
+  EXPECT_GE(all, 0.0);
+  EXPECT_LE(all, 1.0);
+  EXPECT_EQ(j["monte_carlo"]["samples"].get<int>(), 40);
+}
+
+TEST(DesignPlots, ModelAndDesignWritePngs) {
+  const std::string dir = testing::TempDir();
+  ASSERT_EQ(lazo("model --plots " + dir).status, 0);
+  EXPECT_TRUE(isPng(dir + "/open_loop_step.png"));
+  EXPECT_TRUE(isPng(dir + "/open_loop_bode.png"));
+  const Result d = lazo("design --plots " + dir);
+  ASSERT_EQ(d.status, 0) << d.out;
+  for (const char* name :
+       {"loop_bode", "root_locus", "closed_loop_continuous", "closed_loop_discrete"}) {
+    EXPECT_TRUE(isPng(dir + "/" + name + ".png")) << name;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,38 @@
+# cmake -DLAZO=... -DCXX=... -DAVR_CXX=... -DROOT=... -DWORK=... -P emitted_header_compiles.cmake
+# Writes a header with `lazo design --emit-header`, then compiles a check against it with the host
+# compiler (the constants must be the ones voltsPerVoltToGainQ15 gives) and the firmware core
+# with avr-g++. Fails on any step.
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+set(header "${WORK}/controller_constants.hpp")
+execute_process(COMMAND "${LAZO}" design --emit-header "${header}" RESULT_VARIABLE rc
+                OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS "${header}")
+  message(FATAL_ERROR "lazo design --emit-header failed (${rc}): ${err}")
+endif()
+file(WRITE "${WORK}/check.cpp" [=[
+#include "firmware/core/controller_config.hpp"
+namespace cc = lazo::core::controller_constants;
+static_assert(cc::kGain > 1.5 && cc::kGain < 1.75, "K about 1.6");
+static_assert(cc::kZero > 0.959 && cc::kZero < 0.960, "z0 = 1 - a Ts");
+static_assert(cc::kGainE0Q15 == lazo::core::voltsPerVoltToGainQ15(cc::kGain), "Q15 of K");
+static_assert(cc::kGainE1Q15 == lazo::core::voltsPerVoltToGainQ15(-cc::kGain * cc::kZero),
+              "Q15 of -K z0");
+int main() { return 0; }
+]=])
+execute_process(COMMAND "${CXX}" -std=c++14 -Wall -Werror -fsyntax-only -I "${ROOT}"
+                        "-DLAZO_CONTROLLER_HEADER=\"${header}\"" "${WORK}/check.cpp"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the emitted header does not compile on the host:\n${err}")
+endif()
+if(NOT AVR_CXX)
+  message(FATAL_ERROR "avr-g++ not found: cannot prove the firmware accepts the header")
+endif()
+execute_process(COMMAND "${AVR_CXX}" -std=c++14 -Os -mmcu=atmega328p -DF_CPU=16000000UL
+                        -fno-exceptions -fno-rtti -fsyntax-only -Wall -Werror -I "${ROOT}"
+                        "-DLAZO_CONTROLLER_HEADER=\"${header}\"" "${ROOT}/firmware/core/application.cpp"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the firmware core does not compile with the emitted header:\n${err}")
+endif()
