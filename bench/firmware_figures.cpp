@@ -28,19 +28,14 @@ std::string run(const std::string& command) {
 }
 
 lazo::hil::HilConfig seedScenario(const std::string& firmware) {
-  lazo::hil::HilConfig c;
-  c.firmware = firmware;
-  c.plant = lazo::plant::RcLadder().model();
-  c.samples = 480;
-  return c;
+  return lazo::hil::hilConfigFor(lazo::sim::Scenario(), firmware);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   int runs = 5;
-  std::string elf = lazo::hil::defaultFirmwarePath("lazo");
-  elf.replace(elf.size() - 4, 4, ".elf");
+  std::string elf = lazo::hil::defaultFirmwarePath(lazo::core::AntiWindup::kNone, ".elf");
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
       std::printf("usage: firmware_figures [--runs N] [ELF]\n"

@@ -10,6 +10,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(host)
+add_subdirectory(hil)
 add_subdirectory(lti)
 add_subdirectory(design)
 add_subdirectory(cases)

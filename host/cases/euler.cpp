@@ -49,7 +49,8 @@ EulerStepCheck checkEulerStep(const Eigen::MatrixXd& a, double h) {
     m.precision(4);
     m << "warning: Euler step h = " << h << " s exceeds the stability bound " << c.bound
       << " s set by the pole " << limiting.real();
-    if (limiting.imag() != 0) m << (limiting.imag() > 0 ? " + j" : " - j") << std::abs(limiting.imag());
+    if (limiting.imag() != 0)
+      m << (limiting.imag() > 0 ? " + j" : " - j") << std::abs(limiting.imag());
     m << " 1/s (|1 + h p| = " << std::abs(1.0 + h * limiting)
       << " >= 1): the simulation grows without bound";
     c.warning = m.str();

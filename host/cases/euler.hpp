@@ -44,8 +44,8 @@ StepRule seedStepRule(const Eigen::MatrixXd& a);
 /// A piecewise-constant input: values[i] holds on [times[i], times[i + 1]); values[0] also
 /// before times[0].
 struct PiecewiseInput {
-  std::vector<double> times;             ///< s, increasing
-  std::vector<Eigen::VectorXd> values;   ///< one per time
+  std::vector<double> times;            ///< s, increasing
+  std::vector<Eigen::VectorXd> values;  ///< one per time
   Eigen::VectorXd at(double t) const;
 };
 
@@ -54,10 +54,10 @@ struct PiecewiseInput {
 PiecewiseInput alternatingSteps(double amplitude, double tStart, double period, double duration);
 
 struct Trajectory {
-  std::vector<double> t;            ///< s
-  std::vector<Eigen::VectorXd> x;   ///< states at t
-  std::vector<Eigen::VectorXd> y;   ///< outputs C x + D u at t
-  std::vector<Eigen::VectorXd> u;   ///< input held from t
+  std::vector<double> t;           ///< s
+  std::vector<Eigen::VectorXd> x;  ///< states at t
+  std::vector<Eigen::VectorXd> y;  ///< outputs C x + D u at t
+  std::vector<Eigen::VectorXd> u;  ///< input held from t
 };
 
 /// Explicit Euler from x = 0 with step h over [0, duration]: the input is sampled at each grid

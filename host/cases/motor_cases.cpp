@@ -72,7 +72,8 @@ SpeedRampResult simulateSpeedRamp(const DcMotor& m, const SpeedRampOptions& o) {
   double ia = 0, w = 0;
   double lastInTime = 0, lastInTorque = 0;
   bool inBand = false;
-  const long stride = std::max<long>(1, steps / static_cast<long>(std::max<std::size_t>(1, o.samples)));
+  const long stride =
+      std::max<long>(1, steps / static_cast<long>(std::max<std::size_t>(1, o.samples)));
   const long progressEvery = std::max<long>(1, steps / 100);
   for (long k = 0; k <= steps; ++k) {
     const double t = k * h;
@@ -132,9 +133,11 @@ AnglePidResult runAngle(const DcMotor& motor, const AnglePidOptions& o);
 }  // namespace
 
 AnglePidResult simulateAnglePid(const DcMotor& motor, const AnglePidOptions& o) {
-  AnglePidResult r = o.storeClamped ? runAngle<SeedController<3>>(motor, o)
-                                    : runAngle<core::DifferenceEquation<core::RealArithmetic, 3,
-                                                                        core::AntiWindup::kNone>>(motor, o);
+  AnglePidResult r =
+      o.storeClamped
+          ? runAngle<SeedController<3>>(motor, o)
+          : runAngle<core::DifferenceEquation<core::RealArithmetic, 3, core::AntiWindup::kNone>>(
+                motor, o);
   if (o.measureLoadEffect && o.loadTorque != 0 && !r.diverged) {
     AnglePidOptions free = o;
     free.loadTorque = 0;
@@ -165,7 +168,8 @@ AnglePidResult runAngle(const DcMotor& motor, const AnglePidOptions& o) {
   requirePositive("angle PID: duration", o.duration);
   requirePositive("angle PID: vmax", o.vmax);
   if (o.engine == Engine::kEuler) requirePositive("angle PID: Euler step", o.eulerStep);
-  if (o.loadEnd < o.loadStart) throw std::invalid_argument("angle PID: the load ends before it starts");
+  if (o.loadEnd < o.loadStart)
+    throw std::invalid_argument("angle PID: the load ends before it starts");
   const lti::StateSpace sys = motor.model();
   AnglePidResult r;
   r.eulerBound = eulerStabilityBound(sys.a);
@@ -178,8 +182,9 @@ AnglePidResult runAngle(const DcMotor& motor, const AnglePidOptions& o) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(3);
   Eigen::VectorXd in(2);
   const auto samples = static_cast<long>(std::llround(o.duration / o.ts));
-  const long substeps =
-      o.engine == Engine::kEuler ? std::max<long>(1, std::lround(std::ceil(o.ts / o.eulerStep - 1e-9))) : 1;
+  const long substeps = o.engine == Engine::kEuler
+                            ? std::max<long>(1, std::lround(std::ceil(o.ts / o.eulerStep - 1e-9)))
+                            : 1;
   const double h = o.ts / double(substeps);
   for (long k = 0; k <= samples; ++k) {
     const double t = k * o.ts;
@@ -251,8 +256,10 @@ AnglePidResult runAngle(const DcMotor& motor, const AnglePidOptions& o) {
   }
   r.saturatedFraction /= double(n);
   if (seenAfterEnd) {
-    if (!lastOut) r.recoveryTime = 0;
-    else if (*lastOut + 1 < n) r.recoveryTime = r.t[*lastOut + 1] - o.loadEnd;
+    if (!lastOut)
+      r.recoveryTime = 0;
+    else if (*lastOut + 1 < n)
+      r.recoveryTime = r.t[*lastOut + 1] - o.loadEnd;
   }
   r.finalError = o.ref - r.theta.back();
   double lo = 1e300, hi = -1e300;
@@ -312,7 +319,8 @@ telemetry::Table motorStepLog(const DcMotor& motor, const MotorLogOptions& o) {
 
 MotorIdentification identifyMotor(const telemetry::Table& log, const MotorColumns& c,
                                   std::optional<double> km, const identify::ChenOptions& chen) {
-  const identify::StepLog speedLog = identify::stepLogFromTable(log, c.time, c.va, c.w, "motor log");
+  const identify::StepLog speedLog =
+      identify::stepLogFromTable(log, c.time, c.va, c.w, "motor log");
   const std::vector<double>& t = speedLog.t;
   const std::vector<double>& ia = log.column(c.ia);
   const std::vector<double>& w = speedLog.y;
@@ -366,12 +374,13 @@ MotorIdentification identifyMotor(const telemetry::Table& log, const MotorColumn
   const struct {
     const char* name;
     double v;
-  } checks[] = {{"La", m.la}, {"J/D0", jn}, {"B/D0", bn}, {"Ra", m.ra}, {"Km/D0", kmn}, {"Ki", m.ki}};
+  } checks[] = {{"La", m.la}, {"J/D0", jn},   {"B/D0", bn},
+                {"Ra", m.ra}, {"Km/D0", kmn}, {"Ki", m.ki}};
   for (const auto& ch : checks) {
     if (!(ch.v > 0) || !std::isfinite(ch.v)) {
-      throw std::invalid_argument(std::string("motor identification: the fits give a non-physical ") +
-                                  ch.name + " = " + num(ch.v) +
-                                  " (is ia the armature current and w the speed of a DC motor?)");
+      throw std::invalid_argument(
+          std::string("motor identification: the fits give a non-physical ") + ch.name + " = " +
+          num(ch.v) + " (is ia the armature current and w the speed of a DC motor?)");
     }
   }
   if (loadStep) {
@@ -383,11 +392,13 @@ MotorIdentification identifyMotor(const telemetry::Table& log, const MotorColumn
     r.scaleSource = "Km given (" + num(*km) + " N m/A)";
   } else if (loadStep) {
     r.d0 = -m.ra / *r.loadGain;
-    r.scaleSource = "load step of " + num(loadStep->amplitude) + " N m at t = " +
-                    num(loadStep->t0) + " s (dw/dTL = -Ra/D0)";
+    r.scaleSource = "load step of " + num(loadStep->amplitude) +
+                    " N m at t = " + num(loadStep->t0) + " s (dw/dTL = -Ra/D0)";
     if (!(r.d0 > 0)) {
-      throw std::invalid_argument("motor identification: the load step does not slow the motor "
-                                  "(dw/dTL = " + num(*r.loadGain) + ")");
+      throw std::invalid_argument(
+          "motor identification: the load step does not slow the motor "
+          "(dw/dTL = " +
+          num(*r.loadGain) + ")");
     }
   } else {
     r.d0 = m.ki / kmn;

@@ -29,31 +29,31 @@ PidCoefficients seedPidCoefficients(double kp, double ki, double kd, double ts);
 // ---- item 4 ---------------------------------------------------------------------------------
 
 struct SpeedRampOptions {
-  double kp = 6;       ///< V s/rad
-  double ki = 920;     ///< V/rad
-  double vmax = 12;    ///< V, |Va| limit
-  double wref = 20;    ///< rad/s
-  double h = 1e-7;     ///< s, Euler step (the PI runs at every step)
-  double duration = 25e-3;     ///< s
-  double rampPerStep = 1e-12;  ///< N m added to TL at every step (seed: 1e-12)
-  double band = 0.02;          ///< "holds the reference": |w - wref| <= band wref
-  std::size_t samples = 4000;  ///< points kept for plots and CSV
+  double kp = 6;                         ///< V s/rad
+  double ki = 920;                       ///< V/rad
+  double vmax = 12;                      ///< V, |Va| limit
+  double wref = 20;                      ///< rad/s
+  double h = 1e-7;                       ///< s, Euler step (the PI runs at every step)
+  double duration = 25e-3;               ///< s
+  double rampPerStep = 1e-12;            ///< N m added to TL at every step (seed: 1e-12)
+  double band = 0.02;                    ///< "holds the reference": |w - wref| <= band wref
+  std::size_t samples = 4000;            ///< points kept for plots and CSV
   std::function<void(double)> progress;  ///< called with the fraction done (0..1)
 };
 
 struct SpeedRampResult {
   std::vector<double> t, w, tl, va, ia;  ///< s, rad/s, N m, V, A (decimated)
   std::size_t steps = 0;
-  bool reachedBand = false;            ///< the speed entered the band at least once
-  std::optional<double> reachTime;     ///< s, first entry into the band
-  std::optional<double> lossTime;      ///< s, last sample in the band when the run ends outside
-  std::optional<double> lossTorque;    ///< N m, TL at lossTime: the largest load held
-  std::optional<double> zeroTime;      ///< s, first w <= 0 after reaching the band
-  std::optional<double> zeroTorque;    ///< N m, TL at zeroTime (the seed's criterion)
-  double finalTorque = 0;              ///< N m
-  double finalSpeed = 0;               ///< rad/s
-  double closedLoopEulerBound = 0;     ///< s, Euler bound of the unsaturated closed loop
-  double plantEulerBound = 0;          ///< s, Euler bound of the motor alone
+  bool reachedBand = false;          ///< the speed entered the band at least once
+  std::optional<double> reachTime;   ///< s, first entry into the band
+  std::optional<double> lossTime;    ///< s, last sample in the band when the run ends outside
+  std::optional<double> lossTorque;  ///< N m, TL at lossTime: the largest load held
+  std::optional<double> zeroTime;    ///< s, first w <= 0 after reaching the band
+  std::optional<double> zeroTorque;  ///< N m, TL at zeroTime (the seed's criterion)
+  double finalTorque = 0;            ///< N m
+  double finalSpeed = 0;             ///< rad/s
+  double closedLoopEulerBound = 0;   ///< s, Euler bound of the unsaturated closed loop
+  double plantEulerBound = 0;        ///< s, Euler bound of the motor alone
 };
 
 /// Item 4: Euler at step h from rest, PI (the seed's A1, B1 with Kd = 0 at Ts = h, u(k-1)
@@ -67,15 +67,15 @@ enum class Engine { kExact, kEuler };
 
 struct AnglePidOptions {
   double kp = 2000, ki = 5000, kd = 10;  ///< the seed's final gains (V/rad, V/(rad s), V s/rad)
-  double ts = 0.01;       ///< s, controller period
-  double duration = 10;   ///< s
-  double ref = 1;         ///< rad
-  double vmax = 12;       ///< V
+  double ts = 0.01;                      ///< s, controller period
+  double duration = 10;                  ///< s
+  double ref = 1;                        ///< rad
+  double vmax = 12;                      ///< V
   double loadStart = 0.701, loadEnd = 1.001;  ///< s
   double loadTorque = 0.12;                   ///< N m
-  Engine engine = Engine::kExact;  ///< plant: exact ZOH (load edges honoured) or Euler
-  double eulerStep = 1e-4;         ///< s, Euler sub-step inside each Ts (kEuler)
-  double band = 0.02;              ///< relative to ref, for settling and recovery
+  Engine engine = Engine::kExact;             ///< plant: exact ZOH (load edges honoured) or Euler
+  double eulerStep = 1e-4;                    ///< s, Euler sub-step inside each Ts (kEuler)
+  double band = 0.02;                         ///< relative to ref, for settling and recovery
   /// u(k-1) stored after the clamp, as the seed's script does (core AntiWindup::kClampState);
   /// false stores it before the clamp (kNone), which keeps the derivative kick symmetric.
   bool storeClamped = true;
@@ -86,18 +86,18 @@ struct AnglePidResult {
   PidCoefficients coefficients;
   std::vector<double> t, theta, w, ia, u, tl;  ///< at each Ts: s, rad, rad/s, A, V, N m
   bool diverged = false;
-  std::optional<double> divergedAt;  ///< s
+  std::optional<double> divergedAt;                 ///< s
   std::optional<analysis::StepMetrics> beforeLoad;  ///< metrics of [0, loadStart)
-  double errorAtLoad = 0;        ///< rad, ref - theta just before loadStart
-  double maxDeviationLoad = 0;   ///< rad, largest |theta - ref| from loadStart on
-  double maxDeviationTime = 0;   ///< s
+  double errorAtLoad = 0;                           ///< rad, ref - theta just before loadStart
+  double maxDeviationLoad = 0;  ///< rad, largest |theta - ref| from loadStart on
+  double maxDeviationTime = 0;  ///< s
   /// theta with the load minus theta of the same run without it (rad): the load's own effect.
   std::optional<double> loadEffectMax, loadEffectTime, loadEffectFinal;
   std::optional<double> recoveryTime;  ///< s after loadEnd until |e| <= band ref for good
-  double finalError = 0;         ///< rad, ref - theta at the end
-  double tailPeakToPeak = 0;     ///< rad, theta's peak-to-peak over the last second
-  double saturatedFraction = 0;  ///< share of samples with |u| = vmax
-  double eulerBound = 0;         ///< s, Euler bound of the motor
+  double finalError = 0;               ///< rad, ref - theta at the end
+  double tailPeakToPeak = 0;           ///< rad, theta's peak-to-peak over the last second
+  double saturatedFraction = 0;        ///< share of samples with |u| = vmax
+  double eulerBound = 0;               ///< s, Euler bound of the motor
 };
 
 /// Item 6. Throws std::invalid_argument for bad options. A diverging Euler run is reported
@@ -111,8 +111,8 @@ AnglePidResult simulateAnglePid(const DcMotor& motor, const AnglePidOptions& opt
 /// (0: none); columns t, va, tl, ia, w, theta, exact solution sampled every dt, optional
 /// Gaussian noise on ia and w (standard deviations relative to their largest values).
 struct MotorLogOptions {
-  double va = 2;          ///< V (seed: a 2 V step)
-  double vaStart = 0.05;  ///< s
+  double va = 2;             ///< V (seed: a 2 V step)
+  double vaStart = 0.05;     ///< s
   double loadTorque = 0.12;  ///< N m
   double loadStart = 1.5;    ///< s
   double duration = 3;       ///< s

@@ -46,8 +46,8 @@ void addMotorOptions(CLI::App* c, cases::DcMotor& m) {
 
 std::string motorText(const cases::DcMotor& m) {
   return "Ra = " + g(m.ra, 5) + " Ohm, La = " + g(m.la, 5) + " H, J = " + g(m.j, 5) +
-         " kg m^2, B = " + g(m.b, 5) + " N m s, Ki = " + g(m.ki, 5) + " V s/rad, Km = " +
-         g(m.km, 5) + " N m/A";
+         " kg m^2, B = " + g(m.b, 5) + " N m s, Ki = " + g(m.ki, 5) +
+         " V s/rad, Km = " + g(m.km, 5) + " N m/A";
 }
 
 json motorJson(const cases::DcMotor& m) {
@@ -68,8 +68,10 @@ std::string polesText(const Eigen::MatrixXd& a) {
 }
 
 void emit(bool asJson, const json& report, const std::string& text) {
-  if (asJson) std::cout << report.dump(2) << "\n";
-  else std::cout << text;
+  if (asJson)
+    std::cout << report.dump(2) << "\n";
+  else
+    std::cout << text;
 }
 
 // ---- speed (item 4) -------------------------------------------------------------------------
@@ -98,7 +100,8 @@ void runSpeed(SpeedArgs a) {
     << g(plantCheck.bound, 4) << " s; h = " << g(a.o.h) << " s\n"
     << "  PI: Kp = " << g(a.o.kp) << ", Ki = " << g(a.o.ki)
     << ", Kd = 0, as the seed's velocity form at Ts = h (A1 = Kp + Ki h/2, B1 = -Kp + Ki h/2), "
-       "|Va| <= " << g(a.o.vmax) << " V, reference " << g(a.o.wref) << " rad/s\n";
+       "|Va| <= "
+    << g(a.o.vmax) << " V, reference " << g(a.o.wref) << " rad/s\n";
   if (!plantCheck.stable) std::cerr << "lazo motor: " << plantCheck.warning << "\n";
 
   auto progress = [](const char* what) {
@@ -118,9 +121,10 @@ void runSpeed(SpeedArgs a) {
     << " s\n";
   t << "Seed's scenario: TL += " << g(a.o.rampPerStep) << " N m every step for "
     << g(a.o.duration * 1e3) << " ms (" << seed.steps << " steps)\n"
-    << "  TL reaches " << g(seed.finalTorque, 4) << " N m; speed at the end " << g(seed.finalSpeed, 5)
-    << " rad/s: " << (seed.reachedBand ? (seed.lossTime ? "the reference was lost" : "still holds the reference")
-                                       : "never reached the reference band")
+    << "  TL reaches " << g(seed.finalTorque, 4) << " N m; speed at the end "
+    << g(seed.finalSpeed, 5) << " rad/s: "
+    << (seed.reachedBand ? (seed.lossTime ? "the reference was lost" : "still holds the reference")
+                         : "never reached the reference band")
     << "\n";
   json report = {{"motor", motorJson(m)},
                  {"pi", {{"kp", a.o.kp}, {"ki", a.o.ki}, {"vmax", a.o.vmax}, {"wref", a.o.wref}}},
@@ -129,9 +133,12 @@ void runSpeed(SpeedArgs a) {
                  {"closed_loop_euler_bound", seed.closedLoopEulerBound},
                  {"stall_torque", stall},
                  {"steady_state_bound", bound},
-                 {"seed_run", {{"duration", a.o.duration}, {"ramp_per_step", a.o.rampPerStep},
-                               {"final_torque", seed.finalTorque}, {"final_speed", seed.finalSpeed},
-                               {"held", seed.reachedBand && !seed.lossTime}}},
+                 {"seed_run",
+                  {{"duration", a.o.duration},
+                   {"ramp_per_step", a.o.rampPerStep},
+                   {"final_torque", seed.finalTorque},
+                   {"final_speed", seed.finalSpeed},
+                   {"held", seed.reachedBand && !seed.lossTime}}},
                  {"seed", {{"max_torque", 2.2e-5}}}};
   const cases::SpeedRampResult* shown = &seed;
   cases::SpeedRampResult search;
@@ -143,10 +150,11 @@ void runSpeed(SpeedArgs a) {
     s.progress = progress("search run");
     search = cases::simulateSpeedRamp(m, s);
     shown = &search;
-    t << "Search: TL ramped by " << g(s.rampPerStep, 4) << " N m per step (" << g(s.rampPerStep / s.h, 4)
-      << " N m/s) to " << g(search.finalTorque, 4) << " N m over " << g(s.duration) << " s ("
-      << search.steps << " Euler steps)\n";
-    json sj = {{"duration", s.duration}, {"ramp_per_step", s.rampPerStep},
+    t << "Search: TL ramped by " << g(s.rampPerStep, 4) << " N m per step ("
+      << g(s.rampPerStep / s.h, 4) << " N m/s) to " << g(search.finalTorque, 4) << " N m over "
+      << g(s.duration) << " s (" << search.steps << " Euler steps)\n";
+    json sj = {{"duration", s.duration},
+               {"ramp_per_step", s.rampPerStep},
                {"final_torque", search.finalTorque}};
     if (search.lossTorque) {
       t << "  the speed leaves the " << g(100 * s.band) << " % band of " << g(a.o.wref)
@@ -155,7 +163,8 @@ void runSpeed(SpeedArgs a) {
       sj["loss_time"] = *search.lossTime;
       sj["max_torque_held"] = *search.lossTorque;
     } else {
-      t << "  the speed held the reference to the end (TL = " << g(search.finalTorque, 4) << " N m)\n";
+      t << "  the speed held the reference to the end (TL = " << g(search.finalTorque, 4)
+        << " N m)\n";
     }
     if (search.zeroTorque) {
       t << "  the speed crosses zero (the seed's criterion) at t = " << g(*search.zeroTime, 5)
@@ -168,13 +177,16 @@ void runSpeed(SpeedArgs a) {
   t << "Bounds from the model: steady state at " << g(a.o.vmax) << " V and " << g(a.o.wref)
     << " rad/s, Km (Vmax - Ki w)/Ra - B w = " << g(bound, 5)
     << " N m; stall torque Km Vmax/Ra = " << g(stall, 5) << " N m\n"
-    << "Seed: TL,max ~ 2.2e-5 N m. It does not follow from its own description: its ramp (1e-12 N m "
+    << "Seed: TL,max ~ 2.2e-5 N m. It does not follow from its own description: its ramp (1e-12 N "
+       "m "
        "per 1e-7 s step for 25 ms) reaches only "
-    << g(2.5e-7, 3) << " N m, and its motor parameters are not given. With this motor the model "
+    << g(2.5e-7, 3)
+    << " N m, and its motor parameters are not given. With this motor the model "
        "holds the speed up to about the steady-state bound above.\n";
 
   if (!a.csv.empty()) {
-    telemetry::Table tab{{"t", "w", "tl", "va", "ia"}, {shown->t, shown->w, shown->tl, shown->va, shown->ia}};
+    telemetry::Table tab{{"t", "w", "tl", "va", "ia"},
+                         {shown->t, shown->w, shown->tl, shown->va, shown->ia}};
     telemetry::writeCsv(a.csv, tab, 10);
     t << "wrote " << a.csv << "\n";
     report["csv"] = a.csv;
@@ -190,10 +202,12 @@ void runSpeed(SpeedArgs a) {
       pw.extra["ylim"] = {-0.5 * a.o.wref, 1.5 * a.o.wref};
       pw.series.push_back({r.t, r.w, "w", "-", false, "tab:blue"});
       pw.hlines.push_back({{"y", a.o.wref}, {"label", "reference"}, {"style", ":"}});
-      if (r.lossTime) pw.vlines.push_back({{"x", *r.lossTime}, {"label", "reference lost"}, {"style", "--"}});
+      if (r.lossTime)
+        pw.vlines.push_back({{"x", *r.lossTime}, {"label", "reference lost"}, {"style", "--"}});
       plot::Panel pt = panel("TL (N m)", "t (s)", "");
       pt.series.push_back({r.t, r.tl, "TL", "-", false, "tab:purple"});
-      if (withBound) pt.hlines.push_back({{"y", bound}, {"label", "steady-state bound"}, {"style", "--"}});
+      if (withBound)
+        pt.hlines.push_back({{"y", bound}, {"label", "steady-state bound"}, {"style", "--"}});
       plot::Panel pv = panel("Va (V)", "t (s)", "");
       pv.series.push_back({r.t, r.va, "Va", "-", false, "tab:green"});
       fig.panels.push_back(pw);
@@ -221,16 +235,24 @@ struct LogArgs {
 
 void runLog(const LogArgs& a) {
   telemetry::writeCsv(a.out, cases::motorStepLog(a.motor, a.o), 10);
-  json report = {{"path", a.out}, {"motor", motorJson(a.motor)}, {"va", a.o.va},
-                 {"va_start", a.o.vaStart}, {"load_torque", a.o.loadTorque},
-                 {"load_start", a.o.loadStart}, {"dt", a.o.dt}, {"noise", a.o.noise}};
+  json report = {{"path", a.out},
+                 {"motor", motorJson(a.motor)},
+                 {"va", a.o.va},
+                 {"va_start", a.o.vaStart},
+                 {"load_torque", a.o.loadTorque},
+                 {"load_start", a.o.loadStart},
+                 {"dt", a.o.dt},
+                 {"noise", a.o.noise}};
   emit(a.json, report,
        "wrote " + a.out + ": synthetic motor step log (t, va, tl, ia, w, theta), " + g(a.o.va) +
            " V step at " + g(a.o.vaStart) + " s" +
-           (a.o.loadTorque != 0 ? ", load step " + g(a.o.loadTorque) + " N m at " + g(a.o.loadStart) + " s" : "") +
+           (a.o.loadTorque != 0
+                ? ", load step " + g(a.o.loadTorque) + " N m at " + g(a.o.loadStart) + " s"
+                : "") +
            ", motor " + motorText(a.motor) +
            ".\n  The seed's Curvas_Medidas_Motor_2025.xls is not included; identify this log with: "
-           "lazo motor identify --log " + a.out + "\n");
+           "lazo motor identify --log " +
+           a.out + "\n");
 }
 
 // ---- identify (item 5) ----------------------------------------------------------------------
@@ -253,8 +275,8 @@ void runIdentify(const IdentifyArgs& a) {
     const auto& e = f.estimate;
     return "K = " + g(f.k, 5) + ", T1 = " + g(e.tau1, 5) + " s, T2 = " + g(e.tau2, 5) +
            " s, T3 = " + g(e.tau3, 5) + " s (t1 = " + g(e.t1, 4) + " s, b = " + g(e.b, 3) +
-           ", alphas " + g(e.alpha1, 4) + ", " + g(e.alpha2, 4) + "; RMS " + g(100 * f.rmsRelative, 3) +
-           " % of the response)";
+           ", alphas " + g(e.alpha1, 4) + ", " + g(e.alpha2, 4) + "; RMS " +
+           g(100 * f.rmsRelative, 3) + " % of the response)";
   };
   std::ostringstream t;
   t << "lazo motor identify: item 5, Chen's three-point method on " << a.log << "\n"
@@ -265,15 +287,15 @@ void runIdentify(const IdentifyArgs& a) {
     << " s^2 + " << g(r.speed.estimate.tau1 + r.speed.estimate.tau2, 5) << " s + 1, from ia "
     << g(r.current.estimate.tau1 * r.current.estimate.tau2, 5) << " s^2 + "
     << g(r.current.estimate.tau1 + r.current.estimate.tau2, 5) << " s + 1\n"
-    << "Physical parameters (from ia/Va's fit and w/Va's gain; scale D0 = Ra B + Km Ki = " << g(r.d0, 5)
-    << " from the " << r.scaleSource << "):\n";
+    << "Physical parameters (from ia/Va's fit and w/Va's gain; scale D0 = Ra B + Km Ki = "
+    << g(r.d0, 5) << " from the " << r.scaleSource << "):\n";
   const struct {
     const char* name;
     double lazo, seedValue;
     const char* unit;
-  } rows[] = {{"Ra", r.motor.ra, seed.ra, "Ohm"},       {"La", r.motor.la, seed.la, "H"},
-              {"J", r.motor.j, seed.j, "kg m^2"},       {"B", r.motor.b, seed.b, "N m s"},
-              {"Ki", r.motor.ki, seed.ki, "V s/rad"},   {"Km", r.motor.km, seed.km, "N m/A"}};
+  } rows[] = {{"Ra", r.motor.ra, seed.ra, "Ohm"},     {"La", r.motor.la, seed.la, "H"},
+              {"J", r.motor.j, seed.j, "kg m^2"},     {"B", r.motor.b, seed.b, "N m s"},
+              {"Ki", r.motor.ki, seed.ki, "V s/rad"}, {"Km", r.motor.km, seed.km, "N m/A"}};
   t << "  " << std::left << std::setw(4) << "" << std::setw(14) << "lazo" << std::setw(12) << "seed"
     << "unit\n";
   json params = json::object();
@@ -291,13 +313,23 @@ void runIdentify(const IdentifyArgs& a) {
        "numerator Km Ki where the model gives Km. Va alone fixes J, B and Km only up to D0; lazo "
        "takes D0 from a load step in the log, from --km, or assumes Km = Ki.\n";
   json report = {{"log", a.log},
-                 {"speed_fit", {{"K", r.speed.k}, {"T1", r.speed.estimate.tau1}, {"T2", r.speed.estimate.tau2},
-                                {"T3", r.speed.estimate.tau3}, {"t1", r.speed.estimate.t1},
-                                {"rms_relative", r.speed.rmsRelative}}},
-                 {"current_fit", {{"K", r.current.k}, {"T1", r.current.estimate.tau1},
-                                  {"T2", r.current.estimate.tau2}, {"T3", r.current.estimate.tau3},
-                                  {"t1", r.current.estimate.t1}, {"rms_relative", r.current.rmsRelative}}},
-                 {"parameters", params}, {"D0", r.d0}, {"scale_source", r.scaleSource},
+                 {"speed_fit",
+                  {{"K", r.speed.k},
+                   {"T1", r.speed.estimate.tau1},
+                   {"T2", r.speed.estimate.tau2},
+                   {"T3", r.speed.estimate.tau3},
+                   {"t1", r.speed.estimate.t1},
+                   {"rms_relative", r.speed.rmsRelative}}},
+                 {"current_fit",
+                  {{"K", r.current.k},
+                   {"T1", r.current.estimate.tau1},
+                   {"T2", r.current.estimate.tau2},
+                   {"T3", r.current.estimate.tau3},
+                   {"t1", r.current.estimate.t1},
+                   {"rms_relative", r.current.rmsRelative}}},
+                 {"parameters", params},
+                 {"D0", r.d0},
+                 {"scale_source", r.scaleSource},
                  {"ra_from_peak", r.raFromPeak}};
   const std::vector<double>& tt = table.column(a.columns.time);
   const std::vector<double>& w = table.column(a.columns.w);
@@ -309,7 +341,8 @@ void runIdentify(const IdentifyArgs& a) {
     is.push_back(ia[k]);
   }
   if (!a.csv.empty()) {
-    telemetry::Table tab{{"t", "w", "w_model", "ia", "ia_model"}, {ts, ws, r.speed.model, is, r.current.model}};
+    telemetry::Table tab{{"t", "w", "w_model", "ia", "ia_model"},
+                         {ts, ws, r.speed.model, is, r.current.model}};
     telemetry::writeCsv(a.csv, tab, 10);
     t << "wrote " << a.csv << "\n";
     report["csv"] = a.csv;
@@ -364,9 +397,9 @@ void runAngle(AngleArgs a) {
   const double euBound = cases::eulerStabilityBound(sys.a);
   std::ostringstream t;
   t << "lazo motor angle: item 6, discrete PID of the motor angle, reference " << g(a.o.ref)
-    << " rad, Ts = " << g(a.o.ts) << " s, |u| <= " << g(a.o.vmax) << " V, load " << g(a.o.loadTorque)
-    << " N m from " << g(a.o.loadStart) << " to " << g(a.o.loadEnd) << " s, " << g(a.o.duration)
-    << " s\n"
+    << " rad, Ts = " << g(a.o.ts) << " s, |u| <= " << g(a.o.vmax) << " V, load "
+    << g(a.o.loadTorque) << " N m from " << g(a.o.loadStart) << " to " << g(a.o.loadEnd) << " s, "
+    << g(a.o.duration) << " s\n"
     << "  motor: " << motorText(m) << "\n"
     << "  D(s)/D0 = " << g(den(0) / den(2), 4) << " s^2 + " << g(den(1) / den(2), 4)
     << " s + 1; poles " << polesText(sys.a) << " 1/s; Euler bound h < " << g(euBound, 4) << " s\n"
@@ -377,8 +410,10 @@ void runAngle(AngleArgs a) {
     << "; controller: the core's DifferenceEquation with the seed's A1, B1, C1, u(k-1) stored "
     << (a.o.storeClamped ? "after the clamp (as the seed's script)" : "before the clamp") << "\n";
   if (a.o.storeClamped) {
-    t << "  note: with u(k-1) stored after the clamp, the first samples' derivative kick (+C1, then "
-         "-2 C1 on e(0) = ref) is clipped on the way up and not on the way down: u(k-1) starts near "
+    t << "  note: with u(k-1) stored after the clamp, the first samples' derivative kick (+C1, "
+         "then "
+         "-2 C1 on e(0) = ref) is clipped on the way up and not on the way down: u(k-1) starts "
+         "near "
          "-12 V, and weak P and I terms (the suggested gains) cannot undo that, so the angle runs "
          "the wrong way first (compare --store unclamped)\n";
   }
@@ -388,15 +423,22 @@ void runAngle(AngleArgs a) {
   }
   t << "  where the seed differs: it quotes G(s) = K/(0.01432 s^2 + 0.346 s + 1) with poles -17.9 "
        "and -4.0 (that polynomial's roots are -3.36 and -20.8, and its parameters give the D(s) "
-       "above); its Euler bound 0.112 s follows from -17.9, but the fastest pole of its parameters is "
+       "above); its Euler bound 0.112 s follows from -17.9, but the fastest pole of its parameters "
+       "is "
     << g(cases::poles(sys.a).front().real(), 4)
     << " 1/s, so Euler at its h = 10 ms diverges (try --engine euler --euler-step 0.01). Its "
        "modmotor_ang drives the speed with Ki Va (the model: Km Va) and the load as -TL/J (the "
        "model: -(Ra TL + La dTL/dt)/(J La)), which makes the load's static effect La/Ra = 1/"
     << g(m.ra / m.la, 4) << " of the model's; lazo integrates the physical model.\n";
-  json report = {{"motor", motorJson(m)}, {"ts", a.o.ts}, {"ref", a.o.ref}, {"vmax", a.o.vmax},
-                 {"load", {{"torque", a.o.loadTorque}, {"start", a.o.loadStart}, {"end", a.o.loadEnd}}},
-                 {"euler_bound", euBound}, {"engine", a.engine}, {"runs", json::array()}};
+  json report = {
+      {"motor", motorJson(m)},
+      {"ts", a.o.ts},
+      {"ref", a.o.ref},
+      {"vmax", a.o.vmax},
+      {"load", {{"torque", a.o.loadTorque}, {"start", a.o.loadStart}, {"end", a.o.loadEnd}}},
+      {"euler_bound", euBound},
+      {"engine", a.engine},
+      {"runs", json::array()}};
   plot::Figure fig;
   fig.title = "DC motor angle PID (seed 000, item 6)";
   plot::Panel pth = panel("theta (rad)", "", ""), ptl = panel("TL (N m)", "", ""),
@@ -412,10 +454,15 @@ void runAngle(AngleArgs a) {
     o.kd = s.kd;
     const cases::AnglePidResult r = cases::simulateAnglePid(m, o);
     t << s.name << " gains Kp = " << g(s.kp) << ", Ki = " << g(s.ki) << ", Kd = " << g(s.kd)
-      << ": A1 = " << g(r.coefficients.a1) << ", B1 = " << g(r.coefficients.b1) << ", C1 = "
-      << g(r.coefficients.c1) << "\n";
-    json rj = {{"name", s.name}, {"kp", s.kp}, {"ki", s.ki}, {"kd", s.kd},
-               {"A1", r.coefficients.a1}, {"B1", r.coefficients.b1}, {"C1", r.coefficients.c1},
+      << ": A1 = " << g(r.coefficients.a1) << ", B1 = " << g(r.coefficients.b1)
+      << ", C1 = " << g(r.coefficients.c1) << "\n";
+    json rj = {{"name", s.name},
+               {"kp", s.kp},
+               {"ki", s.ki},
+               {"kd", s.kd},
+               {"A1", r.coefficients.a1},
+               {"B1", r.coefficients.b1},
+               {"C1", r.coefficients.c1},
                {"diverged", r.diverged}};
     if (r.diverged) {
       t << "  the simulation diverged at t = " << g(*r.divergedAt) << " s\n";
@@ -425,9 +472,10 @@ void runAngle(AngleArgs a) {
         const auto& bm = *r.beforeLoad;
         t << "  before the load: theta(" << g(a.o.loadStart) << " s) error " << g(r.errorAtLoad, 4)
           << " rad; rise (10-90 %) "
-          << (bm.riseTime ? g(*bm.riseTime, 4) + " s" : std::string("not reached")) << "; settling ("
-          << g(100 * a.o.band) << " % of the reference) "
-          << (bm.settlingTime ? g(*bm.settlingTime, 4) + " s" : std::string("not within the window"))
+          << (bm.riseTime ? g(*bm.riseTime, 4) + " s" : std::string("not reached"))
+          << "; settling (" << g(100 * a.o.band) << " % of the reference) "
+          << (bm.settlingTime ? g(*bm.settlingTime, 4) + " s"
+                              : std::string("not within the window"))
           << "; overshoot " << g(bm.overshootPercentOfTarget, 4) << " %\n";
         rj["rise_time"] = bm.riseTime ? json(*bm.riseTime) : json(nullptr);
         rj["settling_time"] = bm.settlingTime ? json(*bm.settlingTime) : json(nullptr);
@@ -435,15 +483,16 @@ void runAngle(AngleArgs a) {
       }
       if (r.loadEffectMax) {
         t << "  load effect (theta minus the same run without the load): largest "
-          << g(*r.loadEffectMax, 4) << " rad at t = " << g(*r.loadEffectTime, 4) << " s, at the end "
-          << g(*r.loadEffectFinal, 3) << " rad\n";
+          << g(*r.loadEffectMax, 4) << " rad at t = " << g(*r.loadEffectTime, 4)
+          << " s, at the end " << g(*r.loadEffectFinal, 3) << " rad\n";
         rj["load_effect_max"] = *r.loadEffectMax;
         rj["load_effect_time"] = *r.loadEffectTime;
         rj["load_effect_final"] = *r.loadEffectFinal;
       }
-      t << "  from the load on: largest |theta - ref| " << g(r.maxDeviationLoad, 4) << " rad at t = "
-        << g(r.maxDeviationTime, 4) << " s; back within the band "
-        << (r.recoveryTime ? g(*r.recoveryTime, 4) + " s after the load ends" : std::string("never"))
+      t << "  from the load on: largest |theta - ref| " << g(r.maxDeviationLoad, 4)
+        << " rad at t = " << g(r.maxDeviationTime, 4) << " s; back within the band "
+        << (r.recoveryTime ? g(*r.recoveryTime, 4) + " s after the load ends"
+                           : std::string("never"))
         << "; final error " << g(r.finalError, 4) << " rad; last second peak-to-peak "
         << g(r.tailPeakToPeak, 4) << " rad; u saturated " << g(100 * r.saturatedFraction, 3)
         << " % of the samples\n";
@@ -493,9 +542,10 @@ void runAngle(AngleArgs a) {
 }  // namespace
 
 void addMotorCommand(CLI::App& app) {
-  CLI::App* motor = app.add_subcommand(
-      "motor", "DC motor case study (seed 000, items 4-6): speed PI against a load ramp, "
-               "identification from step logs, discrete PID angle control");
+  CLI::App* motor =
+      app.add_subcommand("motor",
+                         "DC motor case study (seed 000, items 4-6): speed PI against a load ramp, "
+                         "identification from step logs, discrete PID angle control");
   motor->require_subcommand(1);
 
   auto sp = std::make_shared<SpeedArgs>();
@@ -512,7 +562,8 @@ void addMotorCommand(CLI::App& app) {
       ->capture_default_str();
   s->add_option("--band", sp->o.band, "'holds the reference': |w - wref| <= band wref")
       ->capture_default_str();
-  s->add_option("--search-duration", sp->searchDuration, "search run length (s)")->capture_default_str();
+  s->add_option("--search-duration", sp->searchDuration, "search run length (s)")
+      ->capture_default_str();
   s->add_option("--search-ramp-step", sp->searchRamp,
                 "search run: TL increment per step (N m); default reaches 1.25 stall torque");
   s->add_flag("--no-search", sp->noSearch, "run the seed's scenario only");
@@ -523,8 +574,9 @@ void addMotorCommand(CLI::App& app) {
 
   auto lg = std::make_shared<LogArgs>();
   CLI::App* l = motor->add_subcommand(
-      "log", "write a synthetic motor step log (item 5's spreadsheet is not included); default "
-             "motor: the seed's identified one");
+      "log",
+      "write a synthetic motor step log (item 5's spreadsheet is not included); default "
+      "motor: the seed's identified one");
   addMotorOptions(l, lg->motor);
   l->add_option("--out", lg->out, "CSV file to write")->required();
   l->add_option("--va", lg->o.va, "Va step (V)")->capture_default_str();
@@ -533,7 +585,8 @@ void addMotorCommand(CLI::App& app) {
   l->add_option("--load-start", lg->o.loadStart, "load step time (s)")->capture_default_str();
   l->add_option("--duration", lg->o.duration, "length (s)")->capture_default_str();
   l->add_option("--dt", lg->o.dt, "sample period (s)")->capture_default_str();
-  l->add_option("--noise", lg->o.noise, "noise on ia and w, relative to their peaks")->capture_default_str();
+  l->add_option("--noise", lg->o.noise, "noise on ia and w, relative to their peaks")
+      ->capture_default_str();
   l->add_option("--seed", lg->o.seed, "noise generator seed")->capture_default_str();
   l->add_flag("--json", lg->json, "print the report as JSON");
   l->callback([lg] { runLog(*lg); });
@@ -546,7 +599,8 @@ void addMotorCommand(CLI::App& app) {
   i->add_option("--va-column", id->columns.va, "armature voltage column")->capture_default_str();
   i->add_option("--ia-column", id->columns.ia, "armature current column")->capture_default_str();
   i->add_option("--w-column", id->columns.w, "speed column")->capture_default_str();
-  i->add_option("--tl-column", id->columns.tl, "load torque column ('' for none)")->capture_default_str();
+  i->add_option("--tl-column", id->columns.tl, "load torque column ('' for none)")
+      ->capture_default_str();
   i->add_option("--km", id->km, "known torque constant (N m/A), fixes the scale of J, B, Km");
   i->add_option("--t1", id->chen.t1, "Chen's t1 (s); default automatic");
   i->add_option("--smooth", id->chen.smoothing, "moving average (samples) for noisy logs")
@@ -558,8 +612,9 @@ void addMotorCommand(CLI::App& app) {
 
   auto an = std::make_shared<AngleArgs>();
   CLI::App* a = motor->add_subcommand(
-      "angle", "item 6: discrete PID (the seed's A1, B1, C1) of the angle with a load pulse; "
-               "default motor: the seed's identified one");
+      "angle",
+      "item 6: discrete PID (the seed's A1, B1, C1) of the angle with a load pulse; "
+      "default motor: the seed's identified one");
   addMotorOptions(a, an->motor);
   a->add_option("--gains", an->gains, "suggested (0.1, 0.01, 5), final (2000, 5000, 10) or both")
       ->check(CLI::IsMember({"suggested", "final", "both"}))
@@ -578,10 +633,11 @@ void addMotorCommand(CLI::App& app) {
       ->check(CLI::IsMember({"exact", "euler"}))
       ->capture_default_str();
   a->add_option("--store", an->store,
-                 "u(k-1) stored 'clamped' (the seed's script) or 'unclamped' (before the clamp)")
+                "u(k-1) stored 'clamped' (the seed's script) or 'unclamped' (before the clamp)")
       ->check(CLI::IsMember({"clamped", "unclamped"}))
       ->capture_default_str();
-  a->add_option("--euler-step", an->o.eulerStep, "Euler step inside each Ts (s)")->capture_default_str();
+  a->add_option("--euler-step", an->o.eulerStep, "Euler step inside each Ts (s)")
+      ->capture_default_str();
   a->add_option("--csv", an->csv, "write t, tl, theta and u of each gain set");
   a->add_option("--png", an->png, "plot theta, TL and u");
   a->add_flag("--json", an->json, "print the report as JSON");

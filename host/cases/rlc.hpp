@@ -36,11 +36,11 @@ struct SeriesRlc {
 /// the exact solution, with optional Gaussian noise (standard deviations in V and A) from a
 /// seeded generator.
 struct RlcStepLogOptions {
-  double amplitude = 12;   ///< V
-  double tStart = 0.01;    ///< s
-  double period = 0.05;    ///< s between sign changes
-  double duration = 0.16;  ///< s
-  double dt = 5e-6;        ///< s
+  double amplitude = 12;    ///< V
+  double tStart = 0.01;     ///< s
+  double period = 0.05;     ///< s between sign changes
+  double duration = 0.16;   ///< s
+  double dt = 5e-6;         ///< s
   double noiseVoltage = 0;  ///< V (vc, vr)
   double noiseCurrent = 0;  ///< A (i)
   std::uint32_t seed = 1;

@@ -78,7 +78,8 @@ void run(const RlcArgs& a) {
   const double wn = 1 / std::sqrt(a.rlc.l * a.rlc.c);
   const double zeta = a.rlc.r / 2 * std::sqrt(a.rlc.c / a.rlc.l);
 
-  const cases::PiecewiseInput input = cases::alternatingSteps(a.amplitude, 0, a.halfPeriod, a.duration);
+  const cases::PiecewiseInput input =
+      cases::alternatingSteps(a.amplitude, 0, a.halfPeriod, a.duration);
   const cases::Trajectory euler = cases::simulateEuler(sys, input, h, a.duration);
   const cases::Trajectory exact = cases::simulateExact(sys, input, euler.t);
   // The same input as Euler saw (sampled on its grid and held) integrated exactly: the difference
@@ -100,66 +101,79 @@ void run(const RlcArgs& a) {
   }
 
   std::ostringstream t;
-  t << "lazo rlc: series RLC (seed 000, item 1), R = " << g(a.rlc.r) << " Ohm, L = "
-    << g(a.rlc.l * 1e3) << " mH, C = " << g(a.rlc.c * 1e6) << " uF\n"
-    << "  x = [i, vC], u = ve, dx/dt = A x + B u; outputs y = [vR, vC, i] = Cy x (the seed's C = [R 0] "
+  t << "lazo rlc: series RLC (seed 000, item 1), R = " << g(a.rlc.r)
+    << " Ohm, L = " << g(a.rlc.l * 1e3) << " mH, C = " << g(a.rlc.c * 1e6) << " uF\n"
+    << "  x = [i, vC], u = ve, dx/dt = A x + B u; outputs y = [vR, vC, i] = Cy x (the seed's C = "
+       "[R 0] "
        "is the vR row)\n"
-    << "  A =\n" << matrixText(sys.a, "    ") << "  B =\n" << matrixText(sys.b, "    ")
-    << "  Cy =\n" << matrixText(sys.c, "    ")
-    << "  det(sI - A) = s^2 + " << g(a.rlc.r / a.rlc.l) << " s + " << g(1 / (a.rlc.l * a.rlc.c))
-    << ";  wn = " << g(wn) << " rad/s, zeta = " << g(zeta, 4) << "\n"
+    << "  A =\n"
+    << matrixText(sys.a, "    ") << "  B =\n"
+    << matrixText(sys.b, "    ") << "  Cy =\n"
+    << matrixText(sys.c, "    ") << "  det(sI - A) = s^2 + " << g(a.rlc.r / a.rlc.l) << " s + "
+    << g(1 / (a.rlc.l * a.rlc.c)) << ";  wn = " << g(wn) << " rad/s, zeta = " << g(zeta, 4) << "\n"
     << "  poles: "
     << (p[0] == std::conj(p[1]) && p[0].imag() != 0
             ? g(p[0].real()) + " +- j" + g(std::abs(p[0].imag()))
             : complexText(p[0]) + ", " + complexText(p[1]))
     << " 1/s   (seed: -220 +- j927,74)\n";
-  t << "  step rule h = 2 pi / (100 " << (rule.complex ? "wd" : "|p|max (real poles: lazo's extension)")
-    << "), " << (rule.complex ? "wd" : "|p|") << " = " << g(rule.omega) << " rad/s: h = "
-    << g(rule.h * 1e6, 4) << " us   (seed: 67,7 us)\n"
+  t << "  step rule h = 2 pi / (100 "
+    << (rule.complex ? "wd" : "|p|max (real poles: lazo's extension)") << "), "
+    << (rule.complex ? "wd" : "|p|") << " = " << g(rule.omega)
+    << " rad/s: h = " << g(rule.h * 1e6, 4) << " us   (seed: 67,7 us)\n"
     << "  Euler stability bound (|1 + h p| < 1): h < " << g(check.bound * 1e6, 4) << " us; "
-    << (a.h > 0 ? "given" : "using") << " h = " << g(h * 1e6, 4) << " us: "
-    << (check.stable ? "stable" : "UNSTABLE") << "\n";
+    << (a.h > 0 ? "given" : "using") << " h = " << g(h * 1e6, 4)
+    << " us: " << (check.stable ? "stable" : "UNSTABLE") << "\n";
   if (!check.stable) std::cerr << "lazo rlc: " << check.warning << "\n";
-  t << "  simulation: ve = +-" << g(a.amplitude) << " V changing sign every " << g(a.halfPeriod * 1e3)
-    << " ms, " << g(a.duration * 1e3) << " ms from rest, " << euler.t.size()
-    << " Euler steps against the exact solution at the same instants:\n";
+  t << "  simulation: ve = +-" << g(a.amplitude) << " V changing sign every "
+    << g(a.halfPeriod * 1e3) << " ms, " << g(a.duration * 1e3) << " ms from rest, "
+    << euler.t.size() << " Euler steps against the exact solution at the same instants:\n";
   json outputs = json::object();
   for (int o = 0; o < 3; ++o) {
-    t << "    " << std::left << std::setw(3) << names[o] << std::right
-      << ": peak |exact| " << g(peak[o], 5) << (o == 2 ? " A" : " V") << ", max |Euler - exact| "
-      << g(maxErr[o], 4) << " (" << g(peak[o] > 0 ? 100 * maxErr[o] / peak[o] : 0, 3)
+    t << "    " << std::left << std::setw(3) << names[o] << std::right << ": peak |exact| "
+      << g(peak[o], 5) << (o == 2 ? " A" : " V") << ", max |Euler - exact| " << g(maxErr[o], 4)
+      << " (" << g(peak[o] > 0 ? 100 * maxErr[o] / peak[o] : 0, 3)
       << " % of the peak); integration alone " << g(maxErrIntegration[o], 4) << " ("
       << g(peak[o] > 0 ? 100 * maxErrIntegration[o] / peak[o] : 0, 3) << " %)\n";
-    outputs[names[o]] = {{"peak_exact", peak[o]}, {"max_error", maxErr[o]},
+    outputs[names[o]] = {{"peak_exact", peak[o]},
+                         {"max_error", maxErr[o]},
                          {"max_error_relative", peak[o] > 0 ? maxErr[o] / peak[o] : 0},
                          {"max_error_integration", maxErrIntegration[o]}};
   }
   t << "  'integration alone' compares with the exact response to the input Euler saw (sampled on "
        "its grid: a sign change between grid points acts up to one step late). Per step Euler "
        "multiplies the oscillation by |1 + h p| = "
-    << g(std::abs(1.0 + h * p[0]), 6) << " where the exact factor is |e^(h p)| = "
-    << g(std::exp(h * p[0].real()), 6)
+    << g(std::abs(1.0 + h * p[0]), 6)
+    << " where the exact factor is |e^(h p)| = " << g(std::exp(h * p[0].real()), 6)
     << ": with h = 2 pi/(100 wd) the damping is under-estimated by that much each step.\n";
 
-  json report = {
-      {"R", a.rlc.r}, {"L", a.rlc.l}, {"C", a.rlc.c},
-      {"A", matrixJson(sys.a)}, {"B", matrixJson(sys.b)}, {"C_outputs", matrixJson(sys.c)},
-      {"output_names", {"vR", "vC", "i"}},
-      {"poles", json::array({{{"re", p[0].real()}, {"im", p[0].imag()}},
-                             {{"re", p[1].real()}, {"im", p[1].imag()}}})},
-      {"wn", wn}, {"zeta", zeta},
-      {"step_rule", {{"h", rule.h}, {"omega", rule.omega}, {"complex", rule.complex}}},
-      {"euler", {{"h", h}, {"bound", check.bound}, {"stable", check.stable}, {"warning", check.warning},
-                 {"steps", euler.t.size()}, {"finite", finite}}},
-      {"outputs", outputs},
-      {"seed", {{"poles", "-220 +- j927.74"}, {"h", 67.7e-6}}}};
+  json report = {{"R", a.rlc.r},
+                 {"L", a.rlc.l},
+                 {"C", a.rlc.c},
+                 {"A", matrixJson(sys.a)},
+                 {"B", matrixJson(sys.b)},
+                 {"C_outputs", matrixJson(sys.c)},
+                 {"output_names", {"vR", "vC", "i"}},
+                 {"poles", json::array({{{"re", p[0].real()}, {"im", p[0].imag()}},
+                                        {{"re", p[1].real()}, {"im", p[1].imag()}}})},
+                 {"wn", wn},
+                 {"zeta", zeta},
+                 {"step_rule", {{"h", rule.h}, {"omega", rule.omega}, {"complex", rule.complex}}},
+                 {"euler",
+                  {{"h", h},
+                   {"bound", check.bound},
+                   {"stable", check.stable},
+                   {"warning", check.warning},
+                   {"steps", euler.t.size()},
+                   {"finite", finite}}},
+                 {"outputs", outputs},
+                 {"seed", {{"poles", "-220 +- j927.74"}, {"h", 67.7e-6}}}};
 
   if (!a.csv.empty()) {
     telemetry::Table tab{{"t", "ve", "i", "vc", "vr", "i_exact", "vc_exact", "vr_exact"},
                          std::vector<std::vector<double>>(8)};
     for (std::size_t k = 0; k < euler.t.size(); ++k) {
-      const double row[] = {euler.t[k],     euler.u[k](0),  euler.y[k](2),  euler.y[k](1),
-                            euler.y[k](0),  exact.y[k](2),  exact.y[k](1),  exact.y[k](0)};
+      const double row[] = {euler.t[k],    euler.u[k](0), euler.y[k](2), euler.y[k](1),
+                            euler.y[k](0), exact.y[k](2), exact.y[k](1), exact.y[k](0)};
       for (int c = 0; c < 8; ++c) tab.columns[c].push_back(row[c]);
     }
     telemetry::writeCsv(a.csv, tab, 10);
@@ -201,13 +215,17 @@ void run(const RlcArgs& a) {
   if (!a.stepLog.empty()) {
     telemetry::writeCsv(a.stepLog, cases::rlcStepLog(a.logRlc, a.logOptions), 10);
     const double lzeta = a.logRlc.r / 2 * std::sqrt(a.logRlc.c / a.logRlc.l);
-    t << "wrote " << a.stepLog << ": synthetic item-2 step log (t, ve, vc, i, vr) of R = "
-      << g(a.logRlc.r) << " Ohm, L = " << g(a.logRlc.l * 1e3) << " mH, C = " << g(a.logRlc.c * 1e6)
+    t << "wrote " << a.stepLog
+      << ": synthetic item-2 step log (t, ve, vc, i, vr) of R = " << g(a.logRlc.r)
+      << " Ohm, L = " << g(a.logRlc.l * 1e3) << " mH, C = " << g(a.logRlc.c * 1e6)
       << " uF (zeta = " << g(lzeta, 4) << "); the seed's measured data are not included.\n"
       << "  identify it with: lazo identify --log " << a.stepLog
       << " --input-column ve --output-column vc --rlc --current-column i\n";
-    report["step_log"] = {{"path", a.stepLog}, {"R", a.logRlc.r}, {"L", a.logRlc.l},
-                          {"C", a.logRlc.c}, {"zeta", lzeta}};
+    report["step_log"] = {{"path", a.stepLog},
+                          {"R", a.logRlc.r},
+                          {"L", a.logRlc.l},
+                          {"C", a.logRlc.c},
+                          {"zeta", lzeta}};
   }
   if (a.json) {
     std::cout << report.dump(2) << "\n";
@@ -223,14 +241,16 @@ void run(const RlcArgs& a) {
 void addRlcCommand(CLI::App& app) {
   auto args = std::make_shared<RlcArgs>();
   CLI::App* c = app.add_subcommand(
-      "rlc", "Series RLC in state space (seed 000, item 1): A, B, C, poles, the seed's Euler step "
-             "rule, +-12 V square input, Euler against the exact solution; --step-log writes item "
-             "2's (absent) data as a synthetic log");
+      "rlc",
+      "Series RLC in state space (seed 000, item 1): A, B, C, poles, the seed's Euler step "
+      "rule, +-12 V square input, Euler against the exact solution; --step-log writes item "
+      "2's (absent) data as a synthetic log");
   c->add_option("--r", args->rlc.r, "resistance (Ohm)")->capture_default_str();
   c->add_option("--l", args->rlc.l, "inductance (H)")->capture_default_str();
   c->add_option("--c", args->rlc.c, "capacitance (F)")->capture_default_str();
   c->add_option("--amplitude", args->amplitude, "input amplitude (V)")->capture_default_str();
-  c->add_option("--half-period", args->halfPeriod, "time between sign changes (s)")->capture_default_str();
+  c->add_option("--half-period", args->halfPeriod, "time between sign changes (s)")
+      ->capture_default_str();
   c->add_option("--duration", args->duration, "simulated time (s)")->capture_default_str();
   c->add_option("--h", args->h, "Euler step (s); default: the seed's rule 2 pi/(100 wd)");
   c->add_option("--csv", args->csv, "write t, ve, Euler i, vc, vr and the exact ones");
@@ -238,13 +258,15 @@ void addRlcCommand(CLI::App& app) {
   c->add_flag("--json", args->json, "print the report as JSON");
   c->add_option("--step-log", args->stepLog,
                 "also write a synthetic item-2 step log (t, ve, vc, i, vr) to this file");
-  c->add_option("--log-r", args->logRlc.r, "R of the logged circuit (Ohm; default: the seed's "
-                                           "identified, overdamped circuit)")
+  c->add_option("--log-r", args->logRlc.r,
+                "R of the logged circuit (Ohm; default: the seed's "
+                "identified, overdamped circuit)")
       ->capture_default_str();
   c->add_option("--log-l", args->logRlc.l, "L of the logged circuit (H)")->capture_default_str();
   c->add_option("--log-c", args->logRlc.c, "C of the logged circuit (F)")->capture_default_str();
   c->add_option("--log-dt", args->logOptions.dt, "log sample period (s)")->capture_default_str();
-  c->add_option("--log-duration", args->logOptions.duration, "log length (s)")->capture_default_str();
+  c->add_option("--log-duration", args->logOptions.duration, "log length (s)")
+      ->capture_default_str();
   c->add_option("--log-start", args->logOptions.tStart, "first step (s)")->capture_default_str();
   c->add_option("--log-period", args->logOptions.period, "time between sign changes (s)")
       ->capture_default_str();

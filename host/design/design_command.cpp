@@ -443,7 +443,7 @@ void runDesign(const DesignArgs& a) {
                 << fmt(mc->settlingDiscrete.max, 4) << " s\n"
                 << "  discrete overshoot: median " << fmt(mc->overshootDiscrete.median, 3)
                 << " %, worst " << fmt(mc->overshootDiscrete.max, 3) << " %; peak control worst "
-                << fmt(mc->peakControlDiscrete.max, 4) << " V; PM worst "
+                << fmt(mc->peakControlDiscrete.max, 4) << " V; continuous PM worst "
                 << fmt(mc->phaseMarginContinuous.min, 4) << " deg\n";
     }
   }

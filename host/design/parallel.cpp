@@ -34,14 +34,14 @@ void parallelFor(size_t n, unsigned threads, const std::function<void(size_t)>& 
   };
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  size_t reported = static_cast<size_t>(-1);
   if (progress) {
-    // The caller's thread reports progress and lets the pool do the work; with one worker the
-    // caller works itself and reports between items would need a callback per item, so a
-    // dedicated reporting loop keeps both cases simple.
+    // The calling thread reports and the pool (plus one more worker) does the work.
     std::thread last(worker);
     while (done.load() < n && !failed) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      progress(done.load());
+      reported = done.load();
+      progress(reported);
     }
     last.join();
   } else {
@@ -49,7 +49,7 @@ void parallelFor(size_t n, unsigned threads, const std::function<void(size_t)>& 
   }
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
-  if (progress) progress(done.load());
+  if (progress && reported != done.load()) progress(done.load());
 }
 
 }  // namespace design

@@ -50,7 +50,7 @@ PlantChoice resolvePlant(const PlantOptions& o) {
                                   "): a physical plant needs deg num <= deg den");
     }
     p.tf = lti::TransferFunction::fromCoefficients(o.num, o.den);
-    p.description = "G(s) = " + p.tf.toString(6);
+    p.description = "TF by coefficients (--num/--den)";
     return p;
   }
   o.rc.validate();

@@ -1,6 +1,9 @@
 // `lazo hil`: the real firmware image in simavr against the simulated RC plant (the main job).
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <iostream>
+#include <stdexcept>
 
 #include "host/cli/commands.hpp"
 #include "host/hil/hil_timing.hpp"
@@ -14,13 +17,45 @@ namespace cli {
 
 namespace {
 
-std::string variantFor(core::AntiWindup mode) {
-  switch (mode) {
-    case core::AntiWindup::kClampState: return "lazo-clamp-state";
-    case core::AntiWindup::kConditional: return "lazo-conditional";
-    case core::AntiWindup::kNone: break;
+// "T:TEXT" of --inject-garbage, TEXT with C escapes (\n \r \t \\ \xNN) so a test can inject
+// binary noise and line ends.
+hil::Event garbageEvent(const std::string& spec) {
+  const auto colon = spec.find(':');
+  size_t used = 0;
+  double t = -1;
+  try {
+    t = std::stod(spec.substr(0, colon), &used);
+  } catch (const std::exception&) {
+    used = 0;
   }
-  return "lazo";
+  if (colon == std::string::npos || used != colon || !(t >= 0) || colon + 1 >= spec.size()) {
+    throw std::invalid_argument("--inject-garbage: '" + spec + "' is not T:TEXT (T in s, >= 0)");
+  }
+  std::string bytes;
+  for (size_t i = colon + 1; i < spec.size(); ++i) {
+    if (spec[i] != '\\' || i + 1 >= spec.size()) {
+      bytes += spec[i];
+      continue;
+    }
+    const char e = spec[++i];
+    if (e == 'n') {
+      bytes += '\n';
+    } else if (e == 'r') {
+      bytes += '\r';
+    } else if (e == 't') {
+      bytes += '\t';
+    } else if (e == '\\') {
+      bytes += '\\';
+    } else if (e == 'x' && i + 2 < spec.size() && std::isxdigit((unsigned char)spec[i + 1]) &&
+               std::isxdigit((unsigned char)spec[i + 2])) {
+      bytes += char(std::stoi(spec.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      throw std::invalid_argument("--inject-garbage: unknown escape '\\" + std::string(1, e) +
+                                  "' in '" + spec + "' (use \\n \\r \\t \\\\ \\xNN)");
+    }
+  }
+  return {hil::Event::Kind::kInjectBytes, t, bytes};
 }
 
 }  // namespace
@@ -33,6 +68,8 @@ void addHilCommand(CLI::App& app) {
     bool noCompare = false, pty = false;
     double pace = 1.0, silence = 1.0;
     std::string ptyLink;
+    std::vector<std::string> garbage;
+    std::vector<double> resets;
   };
   auto opts = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand(
@@ -54,19 +91,21 @@ void addHilCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   c->add_option("--pty-link", opts->ptyLink, "With --pty: also make this symlink to the pty");
+  c->add_option("--inject-garbage", opts->garbage,
+                "T:TEXT: mix TEXT (escapes \\n \\r \\t \\xNN) into the UART stream at T s, as "
+                "line noise would (repeatable)");
+  c->add_option("--reset-at", opts->resets, "Reset the simulated UNO at T s (repeatable)")
+      ->check(CLI::NonNegativeNumber);
   c->callback([opts] {
     const sim::Scenario scenario = opts->scenario.resolve();
-    hil::HilConfig config;
-    config.firmware = opts->firmware.empty()
-                          ? hil::defaultFirmwarePath(variantFor(scenario.antiWindup))
-                          : opts->firmware;
-    config.plant = scenario.plant.model();
-    config.initialState = Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial);
-    config.potentiometer = [p = scenario.potentiometer](double t) { return p.at(t); };
-    config.switchHigh = [p = scenario.switchHigh](double t) { return p.at(t) > 0.5; };
-    config.samples = scenario.samples();
+    hil::HilConfig config = hil::hilConfigFor(scenario, opts->firmware);
     config.vcdPath = opts->vcd;
     config.silenceLimit = opts->silence;
+    for (const auto& spec : opts->garbage) config.events.push_back(garbageEvent(spec));
+    for (double t : opts->resets) config.events.push_back({hil::Event::Kind::kReset, t, ""});
+    // The harness takes events in time order.
+    std::stable_sort(config.events.begin(), config.events.end(),
+                     [](const hil::Event& a, const hil::Event& b) { return a.t < b.t; });
     std::unique_ptr<hil::PtyBridge> bridge;
     if (opts->pty) {
       bridge = std::make_unique<hil::PtyBridge>(opts->ptyLink);

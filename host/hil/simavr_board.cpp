@@ -380,8 +380,23 @@ HilResult runHil(const HilConfig& config) {
   return harness.run();
 }
 
-std::string defaultFirmwarePath(const std::string& variant) {
-  return std::string(LAZO_FIRMWARE_DIR) + "/" + variant + ".hex";
+std::string defaultFirmwarePath(core::AntiWindup mode, const std::string& extension) {
+  const char* variant = mode == core::AntiWindup::kClampState    ? "lazo-clamp-state"
+                        : mode == core::AntiWindup::kConditional ? "lazo-conditional"
+                                                                 : "lazo";
+  return std::string(LAZO_FIRMWARE_DIR) + "/" + variant + extension;
+}
+
+HilConfig hilConfigFor(const sim::Scenario& scenario, const std::string& firmware) {
+  scenario.validate();
+  HilConfig config;
+  config.firmware = firmware.empty() ? defaultFirmwarePath(scenario.antiWindup) : firmware;
+  config.plant = scenario.plant.model();
+  config.initialState = Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial);
+  config.potentiometer = [p = scenario.potentiometer](double t) { return p.at(t); };
+  config.switchHigh = [p = scenario.switchHigh](double t) { return p.at(t) > 0.5; };
+  config.samples = scenario.samples();
+  return config;
 }
 
 }  // namespace hil

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "host/lti/state_space.hpp"
+#include "host/sim/scenario.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
 
 namespace lazo {
@@ -67,8 +68,14 @@ struct HilResult {
 /// firmware, a crash, an unknown opcode, or a firmware that stops printing.
 HilResult runHil(const HilConfig& config);
 
-/// The firmware images built with this tree (lazo.hex, lazo-clamp-state.hex, ...).
-std::string defaultFirmwarePath(const std::string& variant = "lazo");
+/// The firmware image built with this tree for an anti-windup policy (lazo.hex,
+/// lazo-clamp-state.hex, lazo-conditional.hex); extension ".elf" for the one with symbols.
+std::string defaultFirmwarePath(core::AntiWindup mode = core::AntiWindup::kNone,
+                                const std::string& extension = ".hex");
+
+/// The HIL run of a scenario (plant, initial state, profiles, samples); firmware empty: this
+/// build's image for the scenario's anti-windup policy.
+HilConfig hilConfigFor(const sim::Scenario& scenario, const std::string& firmware = "");
 
 }  // namespace hil
 }  // namespace lazo

@@ -33,8 +33,8 @@ ChenEstimate chenFromPoints(double t1, double k1, double k2, double k3) {
   e.k1 = k1;
   e.k2 = k2;
   e.k3 = k3;
-  e.b = 4 * k1 * k1 * k1 * k3 - 3 * k1 * k1 * k2 * k2 - 4 * k2 * k2 * k2 + k3 * k3 +
-        6 * k1 * k2 * k3;
+  e.b =
+      4 * k1 * k1 * k1 * k3 - 3 * k1 * k1 * k2 * k2 - 4 * k2 * k2 * k2 + k3 * k3 + 6 * k1 * k2 * k3;
   const double den = k1 * k1 + k2;
   if (!(t1 > 0) || !std::isfinite(t1)) {
     e.reason = "t1 must be positive, got " + num(t1);
@@ -84,8 +84,8 @@ double chenModelStep(double k, double tau1, double tau2, double tau3, double a, 
 
 namespace detail {
 double copiedWrongBeta(double k1, double k2, double k3) {
-  const double b = 4 * k1 * k1 * k1 * k3 - 3 * k1 * k1 * k2 * k2 - 4 * k2 * k2 * k2 + k3 * k3 +
-                   6 * k1 * k2 * k3;
+  const double b =
+      4 * k1 * k1 * k1 * k3 - 3 * k1 * k1 * k2 * k2 - 4 * k2 * k2 * k2 + k3 * k3 + 6 * k1 * k2 * k3;
   const double sb = std::sqrt(b);
   return (2 * k1 * k1 * k1 + 3 * k1 * k2 + k3 - sb) / sb;
 }
@@ -98,8 +98,8 @@ std::vector<StepSegment> findSteps(const std::vector<double>& t, const std::vect
     throw std::invalid_argument("step log: time, input and output have different lengths");
   }
   if (n < kMinSamples) {
-    throw std::invalid_argument("step log: too few samples (" + std::to_string(n) +
-                                "; at least " + std::to_string(kMinSamples) + " are needed)");
+    throw std::invalid_argument("step log: too few samples (" + std::to_string(n) + "; at least " +
+                                std::to_string(kMinSamples) + " are needed)");
   }
   for (std::size_t k = 1; k < n; ++k) {
     if (!(t[k] > t[k - 1])) {
@@ -120,8 +120,10 @@ std::vector<StepSegment> findSteps(const std::vector<double>& t, const std::vect
   std::vector<std::size_t> onsets;
   for (std::size_t k = 1; k < n; ++k) {
     if (std::abs(u[k] - u[k - 1]) > threshold) {
-      if (!onsets.empty() && onsets.back() == k - 1) onsets.back() = k;
-      else onsets.push_back(k);
+      if (!onsets.empty() && onsets.back() == k - 1)
+        onsets.back() = k;
+      else
+        onsets.push_back(k);
     }
   }
   if (onsets.empty()) {
@@ -146,7 +148,8 @@ std::vector<StepSegment> findSteps(const std::vector<double>& t, const std::vect
   return steps;
 }
 
-StepSegment truncateSegment(const StepSegment& step, std::size_t end, const std::vector<double>& y) {
+StepSegment truncateSegment(const StepSegment& step, std::size_t end,
+                            const std::vector<double>& y) {
   if (end <= step.onset || end > y.size()) {
     throw std::invalid_argument("step segment: the cut lies outside the segment");
   }
@@ -157,8 +160,8 @@ StepSegment truncateSegment(const StepSegment& step, std::size_t end, const std:
   return s;
 }
 
-ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y,
-                const StepSegment& step, const ChenOptions& options) {
+ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y, const StepSegment& step,
+                const ChenOptions& options) {
   if (step.end > t.size() || step.end > y.size() || step.onset >= step.end) {
     throw std::invalid_argument("Chen: the step segment lies outside the log");
   }
@@ -248,7 +251,8 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y,
       Candidate c;
       c.e = estimateAt(t1, c.y1, c.y2, c.y3);
       if (!c.e.valid) {
-        const std::string key = c.e.reason.rfind("b =", 0) == 0 ? "b <= 0 (complex or repeated poles)"
+        const std::string key = c.e.reason.rfind("b =", 0) == 0
+                                    ? "b <= 0 (complex or repeated poles)"
                                 : c.e.reason.rfind("alpha", 0) == 0 ? "an alpha outside (0, 1)"
                                                                     : c.e.reason;
         ++failures[key];
@@ -291,8 +295,9 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y,
     throw std::invalid_argument(
         "Chen: the best estimate (t1 = " + num(fit.estimate.t1) + " s, " +
         std::to_string(fit.candidatesValid) + " valid t1" +
-        (failureSummary.empty() ? "" : "; rejected: " + failureSummary) + ") leaves an RMS error of " +
-        num(100 * fit.rmsRelative) + " % of the response (limit " + num(100 * options.maxRmsRelative) +
+        (failureSummary.empty() ? "" : "; rejected: " + failureSummary) +
+        ") leaves an RMS error of " + num(100 * fit.rmsRelative) + " % of the response (limit " +
+        num(100 * options.maxRmsRelative) +
         " %): the step is not that of two real poles (b > 0 and the alpha checks hold only at "
         "isolated t1, as for an oscillating, underdamped response)");
   }

@@ -67,11 +67,12 @@ StepSegment truncateSegment(const StepSegment& step, std::size_t end, const std:
 constexpr std::size_t kMinSamples = 20;  ///< fewer samples cannot carry a second-order step
 
 struct ChenOptions {
-  std::optional<double> t1;     ///< s from the onset; empty: chosen automatically
+  std::optional<double> t1;      ///< s from the onset; empty: chosen automatically
   std::size_t candidates = 400;  ///< t1 values tried in the automatic search (log-spaced)
   std::size_t smoothing = 1;     ///< centred moving average (samples) before reading the points
-  /// A fit whose RMS error exceeds this share of the response's largest excursion is refused: an oscillating response can
-  /// pass b > 0 and the alpha checks at isolated t1 values and still not be two real poles.
+  /// A fit whose RMS error exceeds this share of the response's largest excursion is refused: an
+  /// oscillating response can pass b > 0 and the alpha checks at isolated t1 values and still not
+  /// be two real poles.
   double maxRmsRelative = 0.05;
 };
 
@@ -93,8 +94,8 @@ struct ChenFit {
 /// 2 samples to a third of the segment and keeps the valid one with the smallest RMS error,
 /// throwing std::invalid_argument (naming the checks that failed) when none is valid, or when
 /// the chosen fit's RMS error exceeds options.maxRmsRelative.
-ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y,
-                const StepSegment& step, const ChenOptions& options = ChenOptions());
+ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y, const StepSegment& step,
+                const ChenOptions& options = ChenOptions());
 
 }  // namespace identify
 }  // namespace lazo

@@ -74,15 +74,34 @@ void writeLadderLog(const IdentifyArgs& a) {
 
 json fitJson(const identify::ChenFit& f) {
   const auto& e = f.estimate;
-  return {{"step", {{"t0", f.step.t0}, {"u0", f.step.u0}, {"amplitude", f.step.amplitude},
-                    {"y0", f.step.y0}, {"y_final", f.step.yFinal}, {"samples", f.step.end - f.step.onset}}},
-          {"K", f.k}, {"t1", e.t1}, {"t1_automatic", f.automatic},
+  return {{"step",
+           {{"t0", f.step.t0},
+            {"u0", f.step.u0},
+            {"amplitude", f.step.amplitude},
+            {"y0", f.step.y0},
+            {"y_final", f.step.yFinal},
+            {"samples", f.step.end - f.step.onset}}},
+          {"K", f.k},
+          {"t1", e.t1},
+          {"t1_automatic", f.automatic},
           {"t1_candidates_valid", f.candidatesValid},
-          {"y1", f.y1}, {"y2", f.y2}, {"y3", f.y3}, {"k1", e.k1}, {"k2", e.k2}, {"k3", e.k3},
-          {"b", e.b}, {"alpha1", e.alpha1}, {"alpha2", e.alpha2}, {"beta", e.beta},
-          {"T1", e.tau1}, {"T2", e.tau2}, {"T3", e.tau3},
-          {"poles", {-1 / e.tau1, -1 / e.tau2}}, {"zero", e.tau3 != 0 ? -1 / e.tau3 : 0.0},
-          {"rms", f.rms}, {"rms_relative", f.rmsRelative}};
+          {"y1", f.y1},
+          {"y2", f.y2},
+          {"y3", f.y3},
+          {"k1", e.k1},
+          {"k2", e.k2},
+          {"k3", e.k3},
+          {"b", e.b},
+          {"alpha1", e.alpha1},
+          {"alpha2", e.alpha2},
+          {"beta", e.beta},
+          {"T1", e.tau1},
+          {"T2", e.tau2},
+          {"T3", e.tau3},
+          {"poles", {-1 / e.tau1, -1 / e.tau2}},
+          {"zero", e.tau3 != 0 ? -1 / e.tau3 : 0.0},
+          {"rms", f.rms},
+          {"rms_relative", f.rmsRelative}};
 }
 
 void printFit(std::ostream& out, const identify::ChenFit& f) {
@@ -96,15 +115,17 @@ void printFit(std::ostream& out, const identify::ChenFit& f) {
                       : std::string("given"))
       << "); y(t1), y(2t1), y(3t1) = " << g(f.y1) << ", " << g(f.y2) << ", " << g(f.y3) << "\n";
   out << "  k1, k2, k3 = " << g(e.k1) << ", " << g(e.k2) << ", " << g(e.k3) << "; b = " << g(e.b)
-      << " > 0; alpha1 = " << g(e.alpha1) << ", alpha2 = " << g(e.alpha2) << " in (0, 1); beta = "
-      << g(e.beta) << "\n";
+      << " > 0; alpha1 = " << g(e.alpha1) << ", alpha2 = " << g(e.alpha2)
+      << " in (0, 1); beta = " << g(e.beta) << "\n";
   out << "  G(s) = K (T3 s + 1) / ((T1 s + 1)(T2 s + 1)):  K = " << g(f.k) << ", T1 = " << g(e.tau1)
       << " s, T2 = " << g(e.tau2) << " s, T3 = " << g(e.tau3) << " s\n";
   out << "         = " << g(f.k) << " (" << g(e.tau3) << " s + 1) / (" << g(e.tau1 * e.tau2)
       << " s^2 + " << g(e.tau1 + e.tau2) << " s + 1);  poles " << g(-1 / e.tau1) << ", "
       << g(-1 / e.tau2) << " 1/s";
-  if (std::abs(e.tau3) > 1e-6 * e.tau1) out << ", zero " << g(-1 / e.tau3) << " 1/s";
-  else out << ", no zero (T3 ~ 0)";
+  if (std::abs(e.tau3) > 1e-6 * e.tau1)
+    out << ", zero " << g(-1 / e.tau3) << " 1/s";
+  else
+    out << ", no zero (T3 ~ 0)";
   out << "\n  fit: RMS error of the model against the " << f.step.end - f.step.onset
       << " samples of the step = " << g(f.rms, 4) << " (" << g(100 * f.rmsRelative, 3)
       << " % of the response's largest excursion)\n";
@@ -114,10 +135,11 @@ void run(const IdentifyArgs& a) {
   if (!a.writeLadderLog.empty()) {
     writeLadderLog(a);
     if (!a.json) {
-      std::cout << "wrote " << a.writeLadderLog << ": open-loop step of the RC ladder (R1 = "
-                << g(a.truth.r1) << ", R2 = " << g(a.truth.r2) << ", C1 = " << g(a.truth.c1)
-                << ", C2 = " << g(a.truth.c2) << "), " << g(a.ladderAmplitude) << " V at t = "
-                << g(a.ladderStepTime) << " s, dt = " << g(a.ladderDt) << " s\n";
+      std::cout << "wrote " << a.writeLadderLog
+                << ": open-loop step of the RC ladder (R1 = " << g(a.truth.r1)
+                << ", R2 = " << g(a.truth.r2) << ", C1 = " << g(a.truth.c1)
+                << ", C2 = " << g(a.truth.c2) << "), " << g(a.ladderAmplitude)
+                << " V at t = " << g(a.ladderStepTime) << " s, dt = " << g(a.ladderDt) << " s\n";
     }
     if (a.log.empty()) return;
   }
@@ -136,8 +158,11 @@ void run(const IdentifyArgs& a) {
   options.maxRmsRelative = a.maxRms / 100;
   const identify::ChenFit fit = identify::fitChen(log.t, log.y, step, options);
 
-  json report = {{"log", a.log}, {"columns", {{"time", a.time}, {"input", a.input}, {"output", a.output}}},
-                 {"samples", log.t.size()}, {"steps_found", steps.size()}, {"step_used", a.step},
+  json report = {{"log", a.log},
+                 {"columns", {{"time", a.time}, {"input", a.input}, {"output", a.output}}},
+                 {"samples", log.t.size()},
+                 {"steps_found", steps.size()},
+                 {"step_used", a.step},
                  {"chen", fitJson(fit)}};
   std::ostringstream text;
   text << "lazo identify: " << a.log << ", input '" << a.input << "', output '" << a.output << "' ("
@@ -155,7 +180,8 @@ void run(const IdentifyArgs& a) {
   std::vector<double> ys(log.y.begin() + long(step.onset), log.y.begin() + long(step.end));
   main.series.push_back({ts, ys, "measured " + a.output, "-", false, "tab:blue"});
   main.series.push_back({ts, fit.model, "Chen model (with zero)", "--", false, "tab:red"});
-  main.vlines.push_back({{"x", step.t0 + fit.estimate.t1}, {"label", "t1, 2t1, 3t1"}, {"style", ":"}});
+  main.vlines.push_back(
+      {{"x", step.t0 + fit.estimate.t1}, {"label", "t1, 2t1, 3t1"}, {"style", ":"}});
   main.vlines.push_back({{"x", step.t0 + 2 * fit.estimate.t1}, {"label", ""}, {"style", ":"}});
   main.vlines.push_back({{"x", step.t0 + 3 * fit.estimate.t1}, {"label", ""}, {"style", ":"}});
 
@@ -174,32 +200,43 @@ void run(const IdentifyArgs& a) {
     const auto cap =
         identify::capacitanceFromStep(log.t, log.y, i, step.onset, step.end, options.smoothing);
     const auto rlc = identify::rlcFromDenominator(fit.estimate.tau1, fit.estimate.tau2, cap.c);
-    text << "RLC physical parameters (item 2; vC/ve = 1/(L C s^2 + R C s + 1), zero dropped):\n"
-         << "  C = median of " << cap.samples << " pointwise i/(dvC/dt) (backward differences, |i| > 20 % of its peak) = "
-         << g(cap.c * 1e6, 5) << " uF (interquartile spread " << g(100 * cap.spread, 3) << " %)\n"
-         << "  R = (T1 + T2)/C = " << g(rlc.r, 5) << " Ohm,  L = T1 T2 / C = " << g(rlc.l * 1e3, 5)
-         << " mH\n"
-         << "  seed (from its own measurements, which are not included): R = 282.3 Ohm, L = 29.4 mH,"
-            " C = 2.177 uF\n";
-    json rj = {{"C", cap.c}, {"C_samples", cap.samples}, {"C_spread", cap.spread}, {"R", rlc.r},
-               {"L", rlc.l}, {"seed", {{"R", 282.3}, {"L", 29.4e-3}, {"C", 2.177e-6}}}};
+    text
+        << "RLC physical parameters (item 2; vC/ve = 1/(L C s^2 + R C s + 1), zero dropped):\n"
+        << "  C = median of " << cap.samples
+        << " pointwise i/(dvC/dt) (backward differences, |i| > 20 % of its peak) = "
+        << g(cap.c * 1e6, 5) << " uF (interquartile spread " << g(100 * cap.spread, 3) << " %)\n"
+        << "  R = (T1 + T2)/C = " << g(rlc.r, 5) << " Ohm,  L = T1 T2 / C = " << g(rlc.l * 1e3, 5)
+        << " mH\n"
+        << "  seed (from its own measurements, which are not included): R = 282.3 Ohm, L = 29.4 mH,"
+           " C = 2.177 uF\n";
+    json rj = {{"C", cap.c},
+               {"C_samples", cap.samples},
+               {"C_spread", cap.spread},
+               {"R", rlc.r},
+               {"L", rlc.l},
+               {"seed", {{"R", 282.3}, {"L", 29.4e-3}, {"C", 2.177e-6}}}};
     std::vector<double> theory;
     for (double t : ts) {
-      theory.push_back(step.y0 + identify::chenModelStep(fit.k, fit.estimate.tau1, fit.estimate.tau2,
-                                                         0, step.amplitude, t - step.t0));
+      theory.push_back(step.y0 + identify::chenModelStep(fit.k, fit.estimate.tau1,
+                                                         fit.estimate.tau2, 0, step.amplitude,
+                                                         t - step.t0));
     }
-    main.series.push_back({ts, theory, "1/(LC s^2 + RC s + 1), identified R, L, C", "-.", false,
-                           "tab:green"});
+    main.series.push_back(
+        {ts, theory, "1/(LC s^2 + RC s + 1), identified R, L, C", "-.", false, "tab:green"});
     if (static_cast<std::size_t>(a.step) < steps.size()) {
       const auto& next = steps[static_cast<std::size_t>(a.step)];
       const auto check = identify::checkCurrent(log.t, log.y, i, cap.c, next.onset, next.end);
-      text << "Check on the next step (item 3) at t = " << g(next.t0) << " s (A = "
-           << g(next.amplitude) << "): i_est = C dvC/dt against the measured current\n"
+      text << "Check on the next step (item 3) at t = " << g(next.t0)
+           << " s (A = " << g(next.amplitude)
+           << "): i_est = C dvC/dt against the measured current\n"
            << "  RMS error " << g(check.rms, 4) << " A (" << g(100 * check.rmsRelative, 3)
            << " % of the peak), peak |i| measured " << g(check.peakMeasured, 5) << " A, estimated "
            << g(check.peakEstimated, 5) << " A\n";
-      rj["check"] = {{"t0", next.t0}, {"amplitude", next.amplitude}, {"rms", check.rms},
-                     {"rms_relative", check.rmsRelative}, {"peak_measured", check.peakMeasured},
+      rj["check"] = {{"t0", next.t0},
+                     {"amplitude", next.amplitude},
+                     {"rms", check.rms},
+                     {"rms_relative", check.rmsRelative},
+                     {"peak_measured", check.peakMeasured},
                      {"peak_estimated", check.peakEstimated}};
       plot::Panel p;
       p.ylabel = "i (A)";
@@ -229,16 +266,19 @@ void run(const IdentifyArgs& a) {
          << g(-1 / fit.estimate.tau1) << ", " << g(-1 / fit.estimate.tau2) << " 1/s\n"
          << "  pole errors " << g(e1, 3) << " %, " << g(e2, 3) << " %; gain error "
          << g(100 * (fit.k - 1), 3) << " %\n";
-    report["ladder"] = {{"true", {{"denominator", {den(0), den(1), den(2)}},
-                                  {"poles", {-1 / tt1, -1 / tt2}}}},
-                        {"identified", {{"denominator", {fit.estimate.tau1 * fit.estimate.tau2,
-                                                         fit.estimate.tau1 + fit.estimate.tau2, 1}},
-                                        {"poles", {-1 / fit.estimate.tau1, -1 / fit.estimate.tau2}},
-                                        {"K", fit.k}, {"T3", fit.estimate.tau3}}},
-                        {"pole_error_percent", {e1, e2}}};
+    report["ladder"] = {
+        {"true", {{"denominator", {den(0), den(1), den(2)}}, {"poles", {-1 / tt1, -1 / tt2}}}},
+        {"identified",
+         {{"denominator",
+           {fit.estimate.tau1 * fit.estimate.tau2, fit.estimate.tau1 + fit.estimate.tau2, 1}},
+          {"poles", {-1 / fit.estimate.tau1, -1 / fit.estimate.tau2}},
+          {"K", fit.k},
+          {"T3", fit.estimate.tau3}}},
+        {"pole_error_percent", {e1, e2}}};
     std::vector<double> truthStep;
     for (double t : ts) {
-      truthStep.push_back(step.y0 + identify::chenModelStep(1, tt1, tt2, 0, step.amplitude, t - step.t0));
+      truthStep.push_back(step.y0 +
+                          identify::chenModelStep(1, tt1, tt2, 0, step.amplitude, t - step.t0));
     }
     main.series.push_back({ts, truthStep, "true ladder H(s)", ":", false, "black"});
   }
@@ -278,20 +318,25 @@ void addIdentifyCommand(CLI::App& app) {
       "Chen's three-point identification of K (T3 s + 1)/((T1 s + 1)(T2 s + 1)) from a step log "
       "(seed 000, items 2, 3, 5). The seed's measured data files are not included: make logs "
       "with `lazo rlc --step-log`, `lazo motor log` or --write-ladder-log.");
-  c->add_option("--log", args->log, "CSV step log with a header row (e.g. t,u,y or lazo's t,r,y,u)");
+  c->add_option("--log", args->log,
+                "CSV step log with a header row (e.g. t,u,y or lazo's t,r,y,u)");
   c->add_option("--time-column", args->time, "time column (s)")->capture_default_str();
   c->add_option("--input-column", args->input, "input column (the step)")->capture_default_str();
   c->add_option("--output-column", args->output, "output column")->capture_default_str();
   c->add_option("--step", args->step, "which input step to fit, 1 = first")->capture_default_str();
-  c->add_option("--t1", args->t1, "Chen's t1 (s after the step); default: chosen automatically "
-                                  "(smallest RMS error among valid candidates)");
-  c->add_option("--smooth", args->smoothing, "centred moving average (samples) before reading the "
-                                             "three points, for noisy logs")
+  c->add_option("--t1", args->t1,
+                "Chen's t1 (s after the step); default: chosen automatically "
+                "(smallest RMS error among valid candidates)");
+  c->add_option("--smooth", args->smoothing,
+                "centred moving average (samples) before reading the "
+                "three points, for noisy logs")
       ->capture_default_str();
-  c->add_option("--max-rms", args->maxRms, "refuse a fit whose RMS error exceeds this % of the response's largest excursion")
+  c->add_option("--max-rms", args->maxRms,
+                "refuse a fit whose RMS error exceeds this % of the response's largest excursion")
       ->capture_default_str();
-  c->add_flag("--rlc", args->rlc, "series RLC, output vC: estimate C, R, L (item 2) and check the "
-                                  "next step's current (item 3); needs --current-column");
+  c->add_flag("--rlc", args->rlc,
+              "series RLC, output vC: estimate C, R, L (item 2) and check the "
+              "next step's current (item 3); needs --current-column");
   c->add_option("--current-column", args->current, "current column for --rlc (A)");
   c->add_flag("--compare-ladder", args->ladder,
               "print the true RC-ladder H(s) (seed 001 values or --r1 ...) next to the fit");

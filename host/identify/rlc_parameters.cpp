@@ -57,8 +57,9 @@ CapacitanceEstimate capacitanceFromStep(const std::vector<double>& t,
   e.c = c[c.size() / 2];
   e.spread = (c[3 * c.size() / 4] - c[c.size() / 4]) / std::abs(e.c);
   if (!(e.c > 0)) {
-    throw std::invalid_argument("capacitance: i / (dvC/dt) is not positive (are the current's "
-                                "sign and column right?)");
+    throw std::invalid_argument(
+        "capacitance: i / (dvC/dt) is not positive (are the current's "
+        "sign and column right?)");
   }
   return e;
 }

@@ -9,9 +9,9 @@ namespace lazo {
 namespace identify {
 
 struct CapacitanceEstimate {
-  double c = 0;              ///< F, median of the pointwise estimates
-  double spread = 0;         ///< interquartile range / median of the pointwise estimates
-  std::size_t samples = 0;   ///< pointwise estimates used
+  double c = 0;             ///< F, median of the pointwise estimates
+  double spread = 0;        ///< interquartile range / median of the pointwise estimates
+  std::size_t samples = 0;  ///< pointwise estimates used
 };
 
 /// C from samples [from, to) of a step: the median of pointwise i / (dvC/dt) over the samples
@@ -19,8 +19,7 @@ struct CapacitanceEstimate {
 /// quotient is noise over noise). smoothing > 1 applies a centred moving average of that many
 /// samples to vC and i first (for noisy logs). Throws std::invalid_argument when vC does not
 /// move or fewer than 3 estimates remain.
-CapacitanceEstimate capacitanceFromStep(const std::vector<double>& t,
-                                        const std::vector<double>& vc,
+CapacitanceEstimate capacitanceFromStep(const std::vector<double>& t, const std::vector<double>& vc,
                                         const std::vector<double>& i, std::size_t from,
                                         std::size_t to, std::size_t smoothing = 1);
 
@@ -36,16 +35,15 @@ RlcParameters rlcFromDenominator(double tau1, double tau2, double c);
 /// Item 3: i_est = C dvC/dt by backward differences over [from, to), one value per sample
 /// from + 1 .. to - 1, stamped at the midpoint of each difference interval (tMid).
 struct CurrentCheck {
-  std::vector<double> tMid;      ///< s
-  std::vector<double> estimated; ///< A, C (vC[k] - vC[k-1]) / (t[k] - t[k-1])
-  std::vector<double> measured;  ///< A, (i[k] + i[k-1]) / 2: the measured current at tMid
-  double rms = 0;                ///< A
+  std::vector<double> tMid;       ///< s
+  std::vector<double> estimated;  ///< A, C (vC[k] - vC[k-1]) / (t[k] - t[k-1])
+  std::vector<double> measured;   ///< A, (i[k] + i[k-1]) / 2: the measured current at tMid
+  double rms = 0;                 ///< A
   double peakMeasured = 0, peakEstimated = 0;  ///< A, largest |i|
-  double rmsRelative = 0;        ///< rms / peakMeasured
+  double rmsRelative = 0;                      ///< rms / peakMeasured
 };
 CurrentCheck checkCurrent(const std::vector<double>& t, const std::vector<double>& vc,
-                          const std::vector<double>& i, double c, std::size_t from,
-                          std::size_t to);
+                          const std::vector<double>& i, double c, std::size_t from, std::size_t to);
 
 }  // namespace identify
 }  // namespace lazo

@@ -60,8 +60,10 @@ TEST(SeedPid, Coefficients) {
 // core class gives the same output on any error sequence.
 TEST(SeedPid, FirmwarePiIsTheKdZeroCase) {
   const PidCoefficients c = seedPidCoefficients(1.5996, 0.65, 0, 0.1);
-  core::DifferenceEquation<core::RealArithmetic, 2, core::AntiWindup::kClampState> pi({c.a1, c.b1, 0}, 0, 5);
-  core::DifferenceEquation<core::RealArithmetic, 3, core::AntiWindup::kClampState> pid({c.a1, c.b1, c.c1}, 0, 5);
+  core::DifferenceEquation<core::RealArithmetic, 2, core::AntiWindup::kClampState> pi(
+      {c.a1, c.b1, 0}, 0, 5);
+  core::DifferenceEquation<core::RealArithmetic, 3, core::AntiWindup::kClampState> pid(
+      {c.a1, c.b1, c.c1}, 0, 5);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> e(-3, 3);
   for (int k = 0; k < 500; ++k) {
@@ -162,7 +164,8 @@ TEST(AnglePid, EulerEngineAgainstExact) {
 // seed's spreadsheet is absent): every parameter within 0.5 % without noise.
 TEST(MotorIdentification, RecoversTheMotorFromItsLog) {
   const DcMotor truth = DcMotor::seedIdentified();
-  const MotorIdentification r = identifyMotor(motorStepLog(truth, MotorLogOptions()), MotorColumns());
+  const MotorIdentification r =
+      identifyMotor(motorStepLog(truth, MotorLogOptions()), MotorColumns());
   EXPECT_NE(r.scaleSource.find("load step"), std::string::npos);
   EXPECT_NEAR(r.motor.ra, truth.ra, 0.005 * truth.ra);
   EXPECT_NEAR(r.motor.la, truth.la, 0.005 * truth.la);
@@ -182,7 +185,8 @@ TEST(MotorIdentification, RecoversTheMotorWithNoise) {
     lo.seed = seed;
     identify::ChenOptions co;
     co.smoothing = 5;
-    const MotorIdentification r = identifyMotor(motorStepLog(truth, lo), MotorColumns(), std::nullopt, co);
+    const MotorIdentification r =
+        identifyMotor(motorStepLog(truth, lo), MotorColumns(), std::nullopt, co);
     EXPECT_NEAR(r.motor.ra, truth.ra, 0.05 * truth.ra) << seed;
     EXPECT_NEAR(r.motor.la, truth.la, 0.05 * truth.la) << seed;
     EXPECT_NEAR(r.motor.j, truth.j, 0.05 * truth.j) << seed;

@@ -40,7 +40,8 @@ TEST(Rlc, StateSpaceMatchesTheSeed) {
 }
 
 // Euler's bound for p = -220 +- j927.74: h < 2 * 220 / |p|^2 = R C (closed formula: |p|^2 =
-// 1/(LC), Re p = -R/(2L)); above it the simulation grows, below it decays, and checkEulerStep says which.
+// 1/(LC), Re p = -R/(2L)); above it the simulation grows, below it decays, and checkEulerStep says
+// which.
 TEST(Rlc, EulerInstabilityAboveTheBoundIsDetected) {
   const lti::StateSpace s = SeriesRlc().model();
   const double bound = eulerStabilityBound(s.a);
@@ -76,7 +77,8 @@ TEST(Rlc, ExactEngineMatchesClosedForm) {
   const double sigma = 220, wd = std::sqrt(1 / (rlc.l * rlc.c) - sigma * sigma);
   for (std::size_t k = 0; k < times.size(); ++k) {
     const double t = times[k];
-    const double vc = 12 * (1 - std::exp(-sigma * t) * (std::cos(wd * t) + sigma / wd * std::sin(wd * t)));
+    const double vc =
+        12 * (1 - std::exp(-sigma * t) * (std::cos(wd * t) + sigma / wd * std::sin(wd * t)));
     EXPECT_NEAR(tr.y[k](1), vc, 1e-9 * 12) << t;
     EXPECT_NEAR(tr.y[k](0), rlc.r * tr.y[k](2), 1e-9);  // vR = R i
   }

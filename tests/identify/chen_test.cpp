@@ -43,7 +43,9 @@ ChenFit fit(const Log& log, const ChenOptions& o = ChenOptions()) {
   return fitChen(log.t, log.y, steps.front(), o);
 }
 
-double rel(double x, double truth) { return std::abs(x / truth - 1); }
+double rel(double x, double truth) {
+  return std::abs(x / truth - 1);
+}
 
 // toolchain.md's example: (T1, T2, T3) = (0.5, 0.1, 0.2) at t1 = 0.2 s, exact points.
 TEST(ChenFormulas, ExactPointsGiveTheTruth) {
@@ -95,9 +97,9 @@ TEST(ChenFormulas, ComplexPolesAreRejected) {
 // (what is left is linear interpolation between samples).
 TEST(ChenFit, RecoversKnownModelsWithoutNoise) {
   const Truth cases[] = {
-      {2.0, 0.5, 0.1, 0.2, 1.5, 1.0},   // toolchain.md's example, with gain and delay
-      {0.8, 2.0, 0.3, 0.0, -3.0, 0.5},  // no zero, negative step
-      {1.0, 0.05, 0.01, 0.5, 1.0, 0.1}, // zero slower than the poles (overshoot, as ia/Va)
+      {2.0, 0.5, 0.1, 0.2, 1.5, 1.0},    // toolchain.md's example, with gain and delay
+      {0.8, 2.0, 0.3, 0.0, -3.0, 0.5},   // no zero, negative step
+      {1.0, 0.05, 0.01, 0.5, 1.0, 0.1},  // zero slower than the poles (overshoot, as ia/Va)
   };
   for (const auto& m : cases) {
     const Log log = synthetic(m, m.tau2 / 100, m.t0 + 15 * m.tau1);
@@ -151,7 +153,8 @@ TEST(ChenFit, UnderdampedStepFailsWithAClearMessage) {
     const double t = k * 0.005, tau = t - 0.5;
     log.t.push_back(t);
     log.u.push_back(tau >= 0 ? 1 : 0);
-    log.y.push_back(tau < 0 ? 0 : 1 - std::exp(-2 * tau) * (std::cos(9.8 * tau) + 0.2 * std::sin(9.8 * tau)));
+    log.y.push_back(
+        tau < 0 ? 0 : 1 - std::exp(-2 * tau) * (std::cos(9.8 * tau) + 0.2 * std::sin(9.8 * tau)));
   }
   try {
     fit(log);

@@ -1,0 +1,169 @@
+// The host-native closed loop (control core + hal/host + exact RC plant) against the seed's
+// numbers (reference-numbers.md, 001 Fig. 11) and against an independent float model of the
+// difference equation driving the same simulated board.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hal/host/host_board.hpp"
+#include "hal/host/uno_converters.hpp"
+#include "host/sim/edge_report.hpp"
+#include "host/sim/host_run.hpp"
+
+namespace {
+
+using namespace lazo;
+
+struct EdgeSummary {
+  std::vector<sim::Edge> rising, falling;  // 1 -> 3.5 V and 3.5 -> 1 V, without the start
+};
+
+EdgeSummary edgesOf(const sim::RunResult& run) {
+  EdgeSummary s;
+  for (const auto& e : sim::findEdges(run.telemetry.records)) {
+    if (e.isStart) continue;
+    (e.to > e.from ? s.rising : s.falling).push_back(e);
+  }
+  return s;
+}
+
+sim::RunResult seedRun(core::AntiWindup mode) {
+  sim::Scenario s;  // 48 s, switch LOW, the seed's components
+  s.antiWindup = mode;
+  return sim::runHostNative(s);
+}
+
+TEST(ClosedLoop, SeedScenarioReproducesFig11) {
+  const auto run = seedRun(core::AntiWindup::kNone);
+  ASSERT_EQ(run.telemetry.records.size(), 480u);
+  EXPECT_EQ(run.telemetry.rejected.size(), 0u);
+  EXPECT_EQ(run.counters.linesDropped, 0u);
+  EXPECT_EQ(run.missedSamples, 0u);
+  EXPECT_EQ(run.watchdogTimeouts, 0u);
+  const auto edges = edgesOf(run);
+  ASSERT_EQ(edges.rising.size(), 3u);
+  ASSERT_EQ(edges.falling.size(), 4u);
+  for (const auto& e : edges.rising) {
+    // Seed: final 3.4992 V (checked 3.4987), 2 % settling ~4.1 s (checked 4.09 s). Tolerances:
+    // two ADC counts plus the telemetry's 10 mV print step; two samples of settling.
+    EXPECT_NEAR(e.metrics.finalValue, 3.4992, 0.02) << e.t;
+    ASSERT_TRUE(e.metrics.settlingTime) << e.t;
+    EXPECT_NEAR(*e.metrics.settlingTime, 4.1, 0.2) << e.t;
+  }
+  for (const auto& e : edges.falling) {
+    // Seed: dips 6.18 % below 1 V (checked 6.13 %), final 0.9619 V (checked 0.9405 V), never
+    // within 2 % in 6 s. Tolerance: one percentage point (the 10 mV print step is 1 % of 1 V).
+    // The first low edge follows the rise from 0 V, whose integrator history differs: it dips
+    // less (5 %); the periodic ones are the seed's.
+    const double dip = e.t < 12 ? 5.0 : 6.13;
+    EXPECT_NEAR(e.metrics.overshootPercentOfTarget, dip, 1.0) << e.t;
+    EXPECT_NEAR(e.metrics.finalValue, 0.9405, 0.015) << e.t;
+    EXPECT_FALSE(e.metrics.settlingTime) << e.t;
+  }
+}
+
+TEST(ClosedLoop, AntiWindupRemovesTheDipButSettlesNoLowEdgeWithinSixSeconds) {
+  const auto windup = edgesOf(seedRun(core::AntiWindup::kNone));
+  for (auto mode : {core::AntiWindup::kClampState, core::AntiWindup::kConditional}) {
+    const auto edges = edgesOf(seedRun(mode));
+    ASSERT_EQ(edges.falling.size(), 4u);
+    for (size_t k = 0; k < edges.falling.size(); ++k) {
+      const auto& m = edges.falling[k].metrics;
+      // Measured (README): no overshoot below 1 V; still above the band after 6 s.
+      EXPECT_LT(m.overshootPercentOfTarget, windup.falling[k].metrics.overshootPercentOfTarget);
+      EXPECT_LE(m.overshootPercentOfTarget, 0.5);
+      EXPECT_GT(m.finalValue, 1.02);
+      EXPECT_FALSE(m.settlingTime);
+    }
+    for (const auto& e : edges.rising) {
+      ASSERT_TRUE(e.metrics.settlingTime);
+      // Slower than with windup (no wound-up integrator to help the rise), within 6 s.
+      EXPECT_GT(*e.metrics.settlingTime, 4.1);
+      EXPECT_LT(*e.metrics.settlingTime, 6.0);
+    }
+  }
+}
+
+// The seed's Listing 1 in float: e in volts from the ADC reading (y = n 5 / 1023), the exact
+// reference levels, u = u_prev + K e - K z e_prev, clamped, PWM = (int)(u 255 / 5).
+class FloatController {
+ public:
+  explicit FloatController(core::AntiWindup mode) : mode_(mode) {}
+  uint8_t step(double r, uint16_t adc) {
+    const double e = r - adc * 5.0 / 1023.0;
+    double u;
+    if (mode_ == core::AntiWindup::kConditional) {
+      double next = integral_ + kK * (1 - kZ) * e;
+      u = kK * kZ * e + next;
+      if ((u > 5 && e > 0) || (u < 0 && e < 0)) next = integral_;
+      integral_ = next;
+      u = std::clamp(u, 0.0, 5.0);
+    } else {
+      u = uPrev_ + kK * e - kK * kZ * ePrev_;
+      ePrev_ = e;
+      const double clamped = std::clamp(u, 0.0, 5.0);
+      uPrev_ = mode_ == core::AntiWindup::kNone ? u : clamped;
+      u = clamped;
+    }
+    return uint8_t(u * 255.0 / 5.0);
+  }
+
+ private:
+  static constexpr double kK = 1.5996, kZ = 0.9594;
+  core::AntiWindup mode_;
+  double uPrev_ = 0, ePrev_ = 0, integral_ = 0;
+};
+
+template <core::AntiWindup kMode>
+void expectCoreWithinOnePwmCountOfFloat() {
+  // Both controllers close the loop on their own identical simulated board: the seed's square
+  // wave, 48 s. The fixed-point core must stay within one PWM count of the float model.
+  hal::host::Board coreBoard({}), floatBoard({});
+  core::Application<kMode> app;
+  FloatController reference(kMode);
+  int worst = 0;
+  for (uint32_t k = 0; k < 480; ++k) {
+    hal::host::attach(&coreBoard);
+    app.onSample(hal::waitForSample());
+    const int coreCounts = app.snapshot().pwmCounts;
+    hal::host::attach(nullptr);
+    const hal::Sample s = floatBoard.waitForSample();
+    const double r = (k / 60) % 2 == 0 ? 3.5 : 1.0;
+    const int floatCounts = reference.step(r, s.outputCounts);
+    floatBoard.writePwm(uint8_t(floatCounts));
+    worst = std::max(worst, std::abs(coreCounts - floatCounts));
+    ASSERT_LE(std::abs(coreCounts - floatCounts), 1) << "sample " << k;
+  }
+  ::testing::Test::RecordProperty("worst_pwm_count_difference", worst);
+}
+
+TEST(ClosedLoop, CoreWithinOnePwmCountOfFloatModelWindup) {
+  expectCoreWithinOnePwmCountOfFloat<core::AntiWindup::kNone>();
+}
+TEST(ClosedLoop, CoreWithinOnePwmCountOfFloatModelClampState) {
+  expectCoreWithinOnePwmCountOfFloat<core::AntiWindup::kClampState>();
+}
+TEST(ClosedLoop, CoreWithinOnePwmCountOfFloatModelConditional) {
+  expectCoreWithinOnePwmCountOfFloat<core::AntiWindup::kConditional>();
+}
+
+TEST(ClosedLoop, PlantMatchesItsClosedFormStepResponse) {
+  // PWM held at 255 (5 V): y(t) = 5 (1 + (p2 e^{p1 t} - p1 e^{p2 t}) / (p1 - p2)), the poles of
+  // 1 / (a s^2 + b s + 1) from the component values.
+  hal::host::Board board({});
+  const plant::RcLadder rc;
+  const auto den = rc.denominator();
+  const double disc = std::sqrt(den[1] * den[1] - 4 * den[0]);
+  const double p1 = (-den[1] + disc) / (2 * den[0]), p2 = (-den[1] - disc) / (2 * den[0]);
+  board.waitForSample();
+  board.writePwm(255);
+  for (int k = 1; k <= 100; ++k) {
+    board.waitForSample();
+    const double t = k * 0.1 - 720e-6;  // the board applies the PWM 720 us after the sample
+    const double y = 5 * (1 + (p2 * std::exp(p1 * t) - p1 * std::exp(p2 * t)) / (p1 - p2));
+    EXPECT_NEAR(board.plantOutput(), y, 1e-9) << t;
+  }
+}
+
+}  // namespace
