@@ -21,15 +21,25 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
+set(LAZO_CONTROLLER_HEADER "" CACHE FILEPATH
+    "Header from `lazo design --emit-header`, passed on to the firmware build (optional)")
+set(AVRDUDE_PORT /dev/ttyACM0 CACHE STRING "Serial port of the UNO for the `flash` target")
 include(ExternalProject)
 ExternalProject_Add(firmware_avr
   SOURCE_DIR ${PROJECT_SOURCE_DIR}
   BINARY_DIR ${PROJECT_BINARY_DIR}/avr
   CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/avr-gcc.cmake
              -DCMAKE_BUILD_TYPE=MinSizeRel
+             -DLAZO_CONTROLLER_HEADER=${LAZO_CONTROLLER_HEADER}
+             -DAVRDUDE_PORT=${AVRDUDE_PORT}
   BUILD_ALWAYS ON
   INSTALL_COMMAND ""
   USES_TERMINAL_BUILD ON)
+# `cmake --build build --target flash`: upload lazo.hex with avrdude (the AVR tree's target).
+add_custom_target(flash
+  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR}/avr --target flash
+  DEPENDS firmware_avr
+  USES_TERMINAL)
 set(LAZO_FIRMWARE_DIR ${PROJECT_BINARY_DIR}/avr/firmware)
 set(LAZO_FIRMWARE_HEX ${LAZO_FIRMWARE_DIR}/lazo.hex)
 

@@ -7,15 +7,15 @@
 namespace lazo {
 namespace hal {
 
-constexpr uint8_t kUartQueueBytes = 32;   ///< transmit queue: one telemetry line and then some
+constexpr uint8_t kUartQueueBytes = 32;  ///< transmit queue: one telemetry line and then some
 constexpr uint32_t kUartBaud = 9600;
 constexpr uint16_t kWatchdogTimeoutMs = 500;
 
 /// One sampling instant: the plant output (A2) converted at the tick, then the potentiometer (A1).
 struct Sample {
-  uint32_t tick;            ///< sample number since start, 100 ms apart; gaps mean missed samples
-  uint16_t outputCounts;    ///< A2, 0..1023
-  uint16_t potentiometer;   ///< A1, 0..1023
+  uint32_t tick;           ///< sample number since start, 100 ms apart; gaps mean missed samples
+  uint16_t outputCounts;   ///< A2, 0..1023
+  uint16_t potentiometer;  ///< A1, 0..1023
 };
 
 /// Sets up the clocks, ADC, PWM, UART, the switch input and the sample timer; PWM starts at 0.

@@ -34,3 +34,4 @@ target_compile_definitions(lazo_hil PRIVATE LAZO_FIRMWARE_DIR="${LAZO_FIRMWARE_D
 add_dependencies(lazo_hil firmware_avr)
 add_subdirectory(cases)
 add_subdirectory(identify)
+add_subdirectory(board)

@@ -15,3 +15,9 @@ add_subdirectory(lti)
 add_subdirectory(design)
 add_subdirectory(cases)
 add_subdirectory(identify)
+add_subdirectory(board)
+
+find_program(CLANG_FORMAT clang-format REQUIRED)
+add_test(NAME clang_format
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${CLANG_FORMAT}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_format.cmake)

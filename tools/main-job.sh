@@ -4,4 +4,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup.sh
-build/host/cli/lazo sim "$@"
+build/host/cli/lazo hil "$@"

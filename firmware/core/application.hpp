@@ -8,9 +8,9 @@
 /// the square wave is exactly 60 samples.
 #include <stdint.h>
 
-#include "hal/hal.hpp"
 #include "controller_config.hpp"
 #include "difference_equation.hpp"
+#include "hal/hal.hpp"
 #include "reference.hpp"
 #include "scheduler.hpp"
 
@@ -30,9 +30,9 @@ struct LoopSnapshot {
 };
 
 struct LoopCounters {
-  uint32_t samples = 0;          ///< PI steps run
-  uint32_t linesQueued = 0;      ///< telemetry lines handed to the UART
-  uint32_t linesDropped = 0;     ///< telemetry lines dropped whole because the UART buffer was full
+  uint32_t samples = 0;       ///< PI steps run
+  uint32_t linesQueued = 0;   ///< telemetry lines handed to the UART
+  uint32_t linesDropped = 0;  ///< telemetry lines dropped whole because the UART buffer was full
 };
 
 template <AntiWindup kMode>

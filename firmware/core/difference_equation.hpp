@@ -63,7 +63,9 @@ struct RealArithmetic {
   static Accum mul(Gain g, Sample e) { return g * e; }
   static Output toOutput(Accum a) { return a; }
   static Accum fromOutput(Output o) { return o; }
-  static Accum saturate(Accum a, Accum bound) { return a > bound ? bound : (a < -bound ? -bound : a); }
+  static Accum saturate(Accum a, Accum bound) {
+    return a > bound ? bound : (a < -bound ? -bound : a);
+  }
   template <int kTaps>
   static constexpr Accum stateBound() {
     return __DBL_MAX__;
@@ -115,7 +117,8 @@ class DifferenceEquation {
     if (kMode == AntiWindup::kConditional) {
       // Integrate only while the output is not saturated, or when the error drives it back.
       const Gain ki = static_cast<Gain>(gains_.g0 + gains_.g1);
-      const bool deepens = (saturation_ > 0 && e1_ > Sample()) || (saturation_ < 0 && e1_ < Sample());
+      const bool deepens =
+          (saturation_ > 0 && e1_ > Sample()) || (saturation_ < 0 && e1_ < Sample());
       if (!deepens) state_ = Arith::saturate(state_ + Arith::mul(ki, e1_), kStateBound);
       prepared_ = state_;
       return;

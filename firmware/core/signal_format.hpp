@@ -3,8 +3,9 @@
 ///
 /// The loop runs in converter counts, so it is ratiometric: the PWM high level and the ADC
 /// reference are the same 5 V supply on the UNO.
-///   AdcCounts   uint16_t  plant output / potentiometer, 0..1023, 1 count = 5 V / 1023 (seed's scale)
-///   SignalQ1    int16_t   reference and error in half ADC counts, range +-2046 (+-1023.0 counts);
+///   AdcCounts   uint16_t  plant output / potentiometer, 0..1023, 1 count = 5 V / 1023 (seed's
+///   scale) SignalQ1    int16_t   reference and error in half ADC counts, range +-2046 (+-1023.0
+///   counts);
 ///                         the reference's 2.4 mV step is half the ADC's
 ///   GainQ15     int16_t   PWM counts per ADC count * 32768, range [-1, 1)
 ///   StateQ16    int32_t   controller state in PWM counts * 2^16 (= GainQ15 * SignalQ1), so the

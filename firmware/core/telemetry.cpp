@@ -7,7 +7,9 @@ namespace {
 
 // round(x * p / q) as (x * m + 2^19) >> 20 with m = round(2^20 p / q): no 32-bit division on the
 // AVR. Exact for the ranges used (exhaustive tests in tests/core/telemetry_test.cpp).
-constexpr uint32_t scaleQ20(uint32_t p, uint32_t q) { return uint32_t((p * (1ull << 20) + q / 2) / q); }
+constexpr uint32_t scaleQ20(uint32_t p, uint32_t q) {
+  return uint32_t((p * (1ull << 20) + q / 2) / q);
+}
 uint16_t scaleRounded(uint16_t x, uint32_t multiplierQ20) {
   return static_cast<uint16_t>((x * multiplierQ20 + (1ul << 19)) >> 20);
 }
@@ -30,9 +32,13 @@ uint16_t centivoltsFromSignalQ1(int16_t q1) {
   return scaleRounded(uint16_t(q1), scaleQ20(250, 1023));
 }
 
-uint16_t centivoltsFromAdc(uint16_t counts) { return scaleRounded(counts, scaleQ20(500, 1023)); }
+uint16_t centivoltsFromAdc(uint16_t counts) {
+  return scaleRounded(counts, scaleQ20(500, 1023));
+}
 
-uint16_t centivoltsFromPwm(uint8_t counts) { return scaleRounded(counts, scaleQ20(100, 51)); }
+uint16_t centivoltsFromPwm(uint8_t counts) {
+  return scaleRounded(counts, scaleQ20(100, 51));
+}
 
 uint8_t formatTelemetryLine(char* out, uint16_t rCentivolts, uint16_t yCentivolts,
                             uint16_t uCentivolts) {

@@ -16,8 +16,8 @@ namespace hal {
 
 namespace {
 
-constexpr uint8_t kOutputChannel = 2;         // A2
-constexpr uint8_t kPotentiometerChannel = 1;  // A1
+constexpr uint8_t kOutputChannel = 2;                 // A2
+constexpr uint8_t kPotentiometerChannel = 1;          // A1
 constexpr uint16_t kTimer1Top = F_CPU / 64 / 10 - 1;  // 24999: 100 ms at 250 kHz
 static_assert(F_CPU / 64 % 10 == 0, "the sample period is a whole number of timer ticks");
 constexpr uint16_t kUbrr = F_CPU / 8 / kUartBaud - 1;  // 207 with U2X0: 9615 baud, +0.16 %
@@ -110,7 +110,9 @@ void writePwm(uint8_t counts) {
   }
 }
 
-bool readModeSwitch() { return PIND & _BV(PIND7); }
+bool readModeSwitch() {
+  return PIND & _BV(PIND7);
+}
 
 bool uartTryWrite(const char* data, uint8_t length) {
   if (!txQueue.tryPush(data, length)) return false;
@@ -118,14 +120,18 @@ bool uartTryWrite(const char* data, uint8_t length) {
   return true;
 }
 
-void kickWatchdog() { wdt_reset(); }
+void kickWatchdog() {
+  wdt_reset();
+}
 
 }  // namespace hal
 }  // namespace lazo
 
 using namespace lazo::hal;
 
-ISR(TIMER1_COMPA_vect) { startConversion(kOutputChannel); }
+ISR(TIMER1_COMPA_vect) {
+  startConversion(kOutputChannel);
+}
 
 ISR(ADC_vect) {
   if ((ADMUX & 0x0f) == kOutputChannel) {

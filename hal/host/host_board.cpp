@@ -48,14 +48,18 @@ void Board::writePwm(uint8_t counts) {
   pwmPendingAtUs_ = nowUs_ + config_.actuationDelayUs;
 }
 
-bool Board::readModeSwitch() const { return config_.switchHigh && config_.switchHigh(now()); }
+bool Board::readModeSwitch() const {
+  return config_.switchHigh && config_.switchHigh(now());
+}
 
 bool Board::uartTryWrite(const char* data, uint8_t length) {
   drainUartUntil(nowUs_);
   return uartQueue_.tryPush(data, length);
 }
 
-void Board::kickWatchdog() { lastKickUs_ = nowUs_; }
+void Board::kickWatchdog() {
+  lastKickUs_ = nowUs_;
+}
 
 void Board::drainUartUntil(int64_t us) {
   // The transmitter sends one byte every 10 bit times while the queue has bytes; idle time does not
@@ -73,7 +77,7 @@ void Board::drainUartUntil(int64_t us) {
 
 const telemetry::Telemetry& Board::finishTelemetry() {
   drainUartUntil(INT64_MAX / 2);
-  if (auto line = assembler_.flush()) telemetry_.add(*line);
+  if (auto line = assembler_.flush()) telemetry_.addUnterminated(*line);
   return telemetry_;
 }
 
@@ -86,18 +90,28 @@ Board& board() {
 }
 }  // namespace
 
-void attach(Board* b) { attached = b; }
+void attach(Board* b) {
+  attached = b;
+}
 
 }  // namespace host
 
 void init() {}
-Sample waitForSample() { return host::board().waitForSample(); }
-void writePwm(uint8_t counts) { host::board().writePwm(counts); }
-bool readModeSwitch() { return host::board().readModeSwitch(); }
+Sample waitForSample() {
+  return host::board().waitForSample();
+}
+void writePwm(uint8_t counts) {
+  host::board().writePwm(counts);
+}
+bool readModeSwitch() {
+  return host::board().readModeSwitch();
+}
 bool uartTryWrite(const char* data, uint8_t length) {
   return host::board().uartTryWrite(data, length);
 }
-void kickWatchdog() { host::board().kickWatchdog(); }
+void kickWatchdog() {
+  host::board().kickWatchdog();
+}
 
 }  // namespace hal
 }  // namespace lazo

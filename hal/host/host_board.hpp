@@ -17,9 +17,9 @@ namespace host {
 
 struct BoardConfig {
   lti::StateSpace plant = plant::RcLadder().model();
-  Eigen::VectorXd initialState;                  ///< empty: at rest
-  std::function<double(double)> potentiometer;   ///< volts on A1 at time t (s); empty: 0 V
-  std::function<bool(double)> switchHigh;        ///< pin 7 at time t (s); empty: LOW
+  Eigen::VectorXd initialState;                 ///< empty: at rest
+  std::function<double(double)> potentiometer;  ///< volts on A1 at time t (s); empty: 0 V
+  std::function<bool(double)> switchHigh;       ///< pin 7 at time t (s); empty: LOW
   /// From the sampling instant to the new PWM duty on the pin: two conversions (2 x 104 us) and
   /// on average half a PWM period until Timer0 loads OCR0A (512 us).
   int64_t actuationDelayUs = 720;
@@ -64,7 +64,7 @@ class Board {
   int64_t pwmPendingAtUs_ = -1;  // < 0: nothing pending
   core::RingBuffer<kUartQueueBytes> uartQueue_;
   double uartByteUs_ = 1e6 * 10 / kUartBaud;  // 8N1: ten bit times a byte
-  double uartFreeUs_ = 0;                      // when the transmitter has sent all it was given
+  double uartFreeUs_ = 0;                     // when the transmitter has sent all it was given
   telemetry::LineAssembler assembler_;
   telemetry::Telemetry telemetry_;
   int64_t lastKickUs_ = 0;

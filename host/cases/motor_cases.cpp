@@ -3,28 +3,24 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 
 #include "firmware/core/difference_equation.hpp"
 #include "host/cases/euler.hpp"
 #include "host/identify/step_log.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace cases {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+using text::formatNumber;
 
 void requirePositive(const char* what, double v) {
   if (!(v > 0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(what) + " must be positive and finite, got " + num(v));
+    throw std::invalid_argument(std::string(what) + " must be positive and finite, got " +
+                                formatNumber(v));
   }
 }
 
@@ -108,9 +104,10 @@ SpeedRampResult simulateSpeedRamp(const DcMotor& m, const SpeedRampOptions& o) {
     w += h * dw;
     // A million times the stall current cannot be physics: Euler is growing without bound.
     if (!std::isfinite(w) || !std::isfinite(ia) || std::abs(ia) > iaLimit) {
-      throw std::runtime_error("speed ramp: the Euler simulation diverged at t = " + num(t) +
-                               " s (step " + num(h) + " s; closed-loop bound " +
-                               num(r.closedLoopEulerBound) + " s)");
+      throw std::runtime_error(
+          "speed ramp: the Euler simulation diverged at t = " + formatNumber(t) + " s (step " +
+          formatNumber(h) + " s; closed-loop bound " + formatNumber(r.closedLoopEulerBound) +
+          " s)");
     }
     if (o.progress && k % progressEvery == 0) o.progress(double(k) / double(steps));
   }
@@ -380,7 +377,7 @@ MotorIdentification identifyMotor(const telemetry::Table& log, const MotorColumn
     if (!(ch.v > 0) || !std::isfinite(ch.v)) {
       throw std::invalid_argument(
           std::string("motor identification: the fits give a non-physical ") + ch.name + " = " +
-          num(ch.v) + " (is ia the armature current and w the speed of a DC motor?)");
+          formatNumber(ch.v) + " (is ia the armature current and w the speed of a DC motor?)");
     }
   }
   if (loadStep) {
@@ -389,16 +386,16 @@ MotorIdentification identifyMotor(const telemetry::Table& log, const MotorColumn
   if (km) {
     requirePositive("motor identification: Km", *km);
     r.d0 = *km / kmn;
-    r.scaleSource = "Km given (" + num(*km) + " N m/A)";
+    r.scaleSource = "Km given (" + formatNumber(*km) + " N m/A)";
   } else if (loadStep) {
     r.d0 = -m.ra / *r.loadGain;
-    r.scaleSource = "load step of " + num(loadStep->amplitude) +
-                    " N m at t = " + num(loadStep->t0) + " s (dw/dTL = -Ra/D0)";
+    r.scaleSource = "load step of " + formatNumber(loadStep->amplitude) +
+                    " N m at t = " + formatNumber(loadStep->t0) + " s (dw/dTL = -Ra/D0)";
     if (!(r.d0 > 0)) {
       throw std::invalid_argument(
           "motor identification: the load step does not slow the motor "
           "(dw/dTL = " +
-          num(*r.loadGain) + ")");
+          formatNumber(*r.loadGain) + ")");
     }
   } else {
     r.d0 = m.ki / kmn;

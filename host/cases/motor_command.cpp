@@ -11,8 +11,10 @@
 #include "host/cases/dc_motor.hpp"
 #include "host/cases/euler.hpp"
 #include "host/cases/motor_cases.hpp"
+#include "host/cli/report_output.hpp"
 #include "host/plot/plot.hpp"
 #include "host/telemetry/csv.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace cli {
@@ -21,19 +23,7 @@ namespace {
 
 using nlohmann::json;
 
-plot::Panel panel(const std::string& ylabel, const std::string& xlabel, const std::string& title) {
-  plot::Panel p;
-  p.ylabel = ylabel;
-  p.xlabel = xlabel;
-  p.title = title;
-  return p;
-}
-
-std::string g(double v, int digits = 6) {
-  std::ostringstream s;
-  s << std::setprecision(digits) << v;
-  return s.str();
-}
+using text::formatNumber;
 
 void addMotorOptions(CLI::App* c, cases::DcMotor& m) {
   c->add_option("--ra", m.ra, "armature resistance Ra (Ohm)")->capture_default_str();
@@ -45,9 +35,10 @@ void addMotorOptions(CLI::App* c, cases::DcMotor& m) {
 }
 
 std::string motorText(const cases::DcMotor& m) {
-  return "Ra = " + g(m.ra, 5) + " Ohm, La = " + g(m.la, 5) + " H, J = " + g(m.j, 5) +
-         " kg m^2, B = " + g(m.b, 5) + " N m s, Ki = " + g(m.ki, 5) +
-         " V s/rad, Km = " + g(m.km, 5) + " N m/A";
+  return "Ra = " + formatNumber(m.ra, 5) + " Ohm, La = " + formatNumber(m.la, 5) +
+         " H, J = " + formatNumber(m.j, 5) + " kg m^2, B = " + formatNumber(m.b, 5) +
+         " N m s, Ki = " + formatNumber(m.ki, 5) + " V s/rad, Km = " + formatNumber(m.km, 5) +
+         " N m/A";
 }
 
 json motorJson(const cases::DcMotor& m) {
@@ -61,17 +52,11 @@ std::string polesText(const Eigen::MatrixXd& a) {
   for (const auto& p : ps) scale = std::max(scale, std::abs(p));
   for (const auto& p : ps) {
     // An eigenvalue at the origin (the angle's integrator) comes out as ~1e-19: print it as 0.
-    s += (s.empty() ? "" : ", ") + g(std::abs(p.real()) < 1e-12 * scale ? 0.0 : p.real(), 5);
-    if (p.imag() != 0) s += (p.imag() > 0 ? "+j" : "-j") + g(std::abs(p.imag()), 5);
+    s += (s.empty() ? "" : ", ") +
+         formatNumber(std::abs(p.real()) < 1e-12 * scale ? 0.0 : p.real(), 5);
+    if (p.imag() != 0) s += (p.imag() > 0 ? "+j" : "-j") + formatNumber(std::abs(p.imag()), 5);
   }
   return s;
-}
-
-void emit(bool asJson, const json& report, const std::string& text) {
-  if (asJson)
-    std::cout << report.dump(2) << "\n";
-  else
-    std::cout << text;
 }
 
 // ---- speed (item 4) -------------------------------------------------------------------------
@@ -97,11 +82,11 @@ void runSpeed(SpeedArgs a) {
     << "  motor: " << motorText(m) << "\n"
     << "  (the seed does not list the motor it used; the default is the classic course motor)\n"
     << "  plant poles: " << polesText(m.model().a) << " 1/s; Euler bound h < "
-    << g(plantCheck.bound, 4) << " s; h = " << g(a.o.h) << " s\n"
-    << "  PI: Kp = " << g(a.o.kp) << ", Ki = " << g(a.o.ki)
+    << formatNumber(plantCheck.bound, 4) << " s; h = " << formatNumber(a.o.h) << " s\n"
+    << "  PI: Kp = " << formatNumber(a.o.kp) << ", Ki = " << formatNumber(a.o.ki)
     << ", Kd = 0, as the seed's velocity form at Ts = h (A1 = Kp + Ki h/2, B1 = -Kp + Ki h/2), "
        "|Va| <= "
-    << g(a.o.vmax) << " V, reference " << g(a.o.wref) << " rad/s\n";
+    << formatNumber(a.o.vmax) << " V, reference " << formatNumber(a.o.wref) << " rad/s\n";
   if (!plantCheck.stable) std::cerr << "lazo motor: " << plantCheck.warning << "\n";
 
   auto progress = [](const char* what) {
@@ -117,12 +102,12 @@ void runSpeed(SpeedArgs a) {
   cases::SpeedRampOptions seedRun = a.o;
   seedRun.progress = progress("seed's run");
   const cases::SpeedRampResult seed = cases::simulateSpeedRamp(m, seedRun);
-  t << "  closed-loop Euler bound (unsaturated PI loop) h < " << g(seed.closedLoopEulerBound, 4)
-    << " s\n";
-  t << "Seed's scenario: TL += " << g(a.o.rampPerStep) << " N m every step for "
-    << g(a.o.duration * 1e3) << " ms (" << seed.steps << " steps)\n"
-    << "  TL reaches " << g(seed.finalTorque, 4) << " N m; speed at the end "
-    << g(seed.finalSpeed, 5) << " rad/s: "
+  t << "  closed-loop Euler bound (unsaturated PI loop) h < "
+    << formatNumber(seed.closedLoopEulerBound, 4) << " s\n";
+  t << "Seed's scenario: TL += " << formatNumber(a.o.rampPerStep) << " N m every step for "
+    << formatNumber(a.o.duration * 1e3) << " ms (" << seed.steps << " steps)\n"
+    << "  TL reaches " << formatNumber(seed.finalTorque, 4) << " N m; speed at the end "
+    << formatNumber(seed.finalSpeed, 5) << " rad/s: "
     << (seed.reachedBand ? (seed.lossTime ? "the reference was lost" : "still holds the reference")
                          : "never reached the reference band")
     << "\n";
@@ -150,37 +135,40 @@ void runSpeed(SpeedArgs a) {
     s.progress = progress("search run");
     search = cases::simulateSpeedRamp(m, s);
     shown = &search;
-    t << "Search: TL ramped by " << g(s.rampPerStep, 4) << " N m per step ("
-      << g(s.rampPerStep / s.h, 4) << " N m/s) to " << g(search.finalTorque, 4) << " N m over "
-      << g(s.duration) << " s (" << search.steps << " Euler steps)\n";
+    t << "Search: TL ramped by " << formatNumber(s.rampPerStep, 4) << " N m per step ("
+      << formatNumber(s.rampPerStep / s.h, 4) << " N m/s) to "
+      << formatNumber(search.finalTorque, 4) << " N m over " << formatNumber(s.duration) << " s ("
+      << search.steps << " Euler steps)\n";
     json sj = {{"duration", s.duration},
                {"ramp_per_step", s.rampPerStep},
                {"final_torque", search.finalTorque}};
     if (search.lossTorque) {
-      t << "  the speed leaves the " << g(100 * s.band) << " % band of " << g(a.o.wref)
-        << " rad/s at t = " << g(*search.lossTime, 5) << " s, TL = " << g(*search.lossTorque, 5)
+      t << "  the speed leaves the " << formatNumber(100 * s.band) << " % band of "
+        << formatNumber(a.o.wref) << " rad/s at t = " << formatNumber(*search.lossTime, 5)
+        << " s, TL = " << formatNumber(*search.lossTorque, 5)
         << " N m: the largest load torque held\n";
       sj["loss_time"] = *search.lossTime;
       sj["max_torque_held"] = *search.lossTorque;
     } else {
-      t << "  the speed held the reference to the end (TL = " << g(search.finalTorque, 4)
+      t << "  the speed held the reference to the end (TL = " << formatNumber(search.finalTorque, 4)
         << " N m)\n";
     }
     if (search.zeroTorque) {
-      t << "  the speed crosses zero (the seed's criterion) at t = " << g(*search.zeroTime, 5)
-        << " s, TL = " << g(*search.zeroTorque, 5) << " N m\n";
+      t << "  the speed crosses zero (the seed's criterion) at t = "
+        << formatNumber(*search.zeroTime, 5) << " s, TL = " << formatNumber(*search.zeroTorque, 5)
+        << " N m\n";
       sj["zero_time"] = *search.zeroTime;
       sj["zero_torque"] = *search.zeroTorque;
     }
     report["search"] = sj;
   }
-  t << "Bounds from the model: steady state at " << g(a.o.vmax) << " V and " << g(a.o.wref)
-    << " rad/s, Km (Vmax - Ki w)/Ra - B w = " << g(bound, 5)
-    << " N m; stall torque Km Vmax/Ra = " << g(stall, 5) << " N m\n"
+  t << "Bounds from the model: steady state at " << formatNumber(a.o.vmax) << " V and "
+    << formatNumber(a.o.wref) << " rad/s, Km (Vmax - Ki w)/Ra - B w = " << formatNumber(bound, 5)
+    << " N m; stall torque Km Vmax/Ra = " << formatNumber(stall, 5) << " N m\n"
     << "Seed: TL,max ~ 2.2e-5 N m. It does not follow from its own description: its ramp (1e-12 N "
        "m "
        "per 1e-7 s step for 25 ms) reaches only "
-    << g(2.5e-7, 3)
+    << formatNumber(2.5e-7, 3)
     << " N m, and its motor parameters are not given. With this motor the model "
        "holds the speed up to about the steady-state bound above.\n";
 
@@ -196,7 +184,7 @@ void runSpeed(SpeedArgs a) {
     fig.title = "DC motor speed PI (seed 000, item 4)";
     fig.sharex = false;
     auto panels = [&](const cases::SpeedRampResult& r, const std::string& name, bool withBound) {
-      plot::Panel pw = panel("w (rad/s)", "", name);
+      plot::Panel pw = plot::makePanel("w (rad/s)", "", name);
       // Past the stall torque the frictionless motor runs backwards ever faster; keep the view on
       // the reference.
       pw.extra["ylim"] = {-0.5 * a.o.wref, 1.5 * a.o.wref};
@@ -204,24 +192,24 @@ void runSpeed(SpeedArgs a) {
       pw.hlines.push_back({{"y", a.o.wref}, {"label", "reference"}, {"style", ":"}});
       if (r.lossTime)
         pw.vlines.push_back({{"x", *r.lossTime}, {"label", "reference lost"}, {"style", "--"}});
-      plot::Panel pt = panel("TL (N m)", "t (s)", "");
+      plot::Panel pt = plot::makePanel("TL (N m)", "t (s)", "");
       pt.series.push_back({r.t, r.tl, "TL", "-", false, "tab:purple"});
       if (withBound)
         pt.hlines.push_back({{"y", bound}, {"label", "steady-state bound"}, {"style", "--"}});
-      plot::Panel pv = panel("Va (V)", "t (s)", "");
+      plot::Panel pv = plot::makePanel("Va (V)", "t (s)", "");
       pv.series.push_back({r.t, r.va, "Va", "-", false, "tab:green"});
       fig.panels.push_back(pw);
       fig.panels.push_back(pt);
       fig.panels.push_back(pv);
     };
     if (!a.noSearch) panels(search, "search ramp", true);
-    panels(seed, "seed's ramp (" + g(a.o.duration * 1e3) + " ms)", false);
+    panels(seed, "seed's ramp (" + formatNumber(a.o.duration * 1e3) + " ms)", false);
     fig.height = 3.0 * double(fig.panels.size());
     plot::render(fig, a.png);
     t << "wrote " << a.png << "\n";
     report["png"] = a.png;
   }
-  emit(a.json, report, t.str());
+  printReport(a.json, report, t.str());
 }
 
 // ---- log (item 5's missing data) ------------------------------------------------------------
@@ -243,16 +231,17 @@ void runLog(const LogArgs& a) {
                  {"load_start", a.o.loadStart},
                  {"dt", a.o.dt},
                  {"noise", a.o.noise}};
-  emit(a.json, report,
-       "wrote " + a.out + ": synthetic motor step log (t, va, tl, ia, w, theta), " + g(a.o.va) +
-           " V step at " + g(a.o.vaStart) + " s" +
-           (a.o.loadTorque != 0
-                ? ", load step " + g(a.o.loadTorque) + " N m at " + g(a.o.loadStart) + " s"
-                : "") +
-           ", motor " + motorText(a.motor) +
-           ".\n  The seed's Curvas_Medidas_Motor_2025.xls is not included; identify this log with: "
-           "lazo motor identify --log " +
-           a.out + "\n");
+  printReport(
+      a.json, report,
+      "wrote " + a.out + ": synthetic motor step log (t, va, tl, ia, w, theta), " +
+          formatNumber(a.o.va) + " V step at " + formatNumber(a.o.vaStart) + " s" +
+          (a.o.loadTorque != 0 ? ", load step " + formatNumber(a.o.loadTorque) + " N m at " +
+                                     formatNumber(a.o.loadStart) + " s"
+                               : "") +
+          ", motor " + motorText(a.motor) +
+          ".\n  The seed's Curvas_Medidas_Motor_2025.xls is not included; identify this log with: "
+          "lazo motor identify --log " +
+          a.out + "\n");
 }
 
 // ---- identify (item 5) ----------------------------------------------------------------------
@@ -273,22 +262,24 @@ void runIdentify(const IdentifyArgs& a) {
   const cases::DcMotor seed = cases::DcMotor::seedIdentified();
   auto fitLine = [](const identify::ChenFit& f) {
     const auto& e = f.estimate;
-    return "K = " + g(f.k, 5) + ", T1 = " + g(e.tau1, 5) + " s, T2 = " + g(e.tau2, 5) +
-           " s, T3 = " + g(e.tau3, 5) + " s (t1 = " + g(e.t1, 4) + " s, b = " + g(e.b, 3) +
-           ", alphas " + g(e.alpha1, 4) + ", " + g(e.alpha2, 4) + "; RMS " +
-           g(100 * f.rmsRelative, 3) + " % of the response)";
+    return "K = " + formatNumber(f.k, 5) + ", T1 = " + formatNumber(e.tau1, 5) +
+           " s, T2 = " + formatNumber(e.tau2, 5) + " s, T3 = " + formatNumber(e.tau3, 5) +
+           " s (t1 = " + formatNumber(e.t1, 4) + " s, b = " + formatNumber(e.b, 3) + ", alphas " +
+           formatNumber(e.alpha1, 4) + ", " + formatNumber(e.alpha2, 4) + "; RMS " +
+           formatNumber(100 * f.rmsRelative, 3) + " % of the response)";
   };
   std::ostringstream t;
   t << "lazo motor identify: item 5, Chen's three-point method on " << a.log << "\n"
     << "  w/Va:  " << fitLine(r.speed) << "\n"
     << "         the model's w/Va = Km/D(s) has no zero: its T3 is dropped, as the seed does\n"
     << "  ia/Va: " << fitLine(r.current) << "\n"
-    << "  common denominator: from w " << g(r.speed.estimate.tau1 * r.speed.estimate.tau2, 5)
-    << " s^2 + " << g(r.speed.estimate.tau1 + r.speed.estimate.tau2, 5) << " s + 1, from ia "
-    << g(r.current.estimate.tau1 * r.current.estimate.tau2, 5) << " s^2 + "
-    << g(r.current.estimate.tau1 + r.current.estimate.tau2, 5) << " s + 1\n"
+    << "  common denominator: from w "
+    << formatNumber(r.speed.estimate.tau1 * r.speed.estimate.tau2, 5) << " s^2 + "
+    << formatNumber(r.speed.estimate.tau1 + r.speed.estimate.tau2, 5) << " s + 1, from ia "
+    << formatNumber(r.current.estimate.tau1 * r.current.estimate.tau2, 5) << " s^2 + "
+    << formatNumber(r.current.estimate.tau1 + r.current.estimate.tau2, 5) << " s + 1\n"
     << "Physical parameters (from ia/Va's fit and w/Va's gain; scale D0 = Ra B + Km Ki = "
-    << g(r.d0, 5) << " from the " << r.scaleSource << "):\n";
+    << formatNumber(r.d0, 5) << " from the " << r.scaleSource << "):\n";
   const struct {
     const char* name;
     double lazo, seedValue;
@@ -300,11 +291,12 @@ void runIdentify(const IdentifyArgs& a) {
     << "unit\n";
   json params = json::object();
   for (const auto& row : rows) {
-    t << "  " << std::setw(4) << row.name << std::setw(14) << g(row.lazo, 5) << std::setw(12)
-      << g(row.seedValue, 5) << row.unit << "\n";
+    t << "  " << std::setw(4) << row.name << std::setw(14) << formatNumber(row.lazo, 5)
+      << std::setw(12) << formatNumber(row.seedValue, 5) << row.unit << "\n";
     params[row.name] = {{"lazo", row.lazo}, {"seed", row.seedValue}};
   }
-  t << std::right << "  the seed's own Ra = Va / ia(peak) on this log: " << g(r.raFromPeak, 5)
+  t << std::right
+    << "  the seed's own Ra = Va / ia(peak) on this log: " << formatNumber(r.raFromPeak, 5)
     << " Ohm (exact only if the current peaked before the back-EMF built up)\n"
     << "Notes: the seed's spreadsheet is not included, so 'seed' is the seed's result on its data "
        "and 'lazo' is on this log (`lazo motor log` makes one from the seed's parameters by "
@@ -350,10 +342,10 @@ void runIdentify(const IdentifyArgs& a) {
   if (!a.png.empty()) {
     plot::Figure fig;
     fig.title = "DC motor identification (seed 000, item 5), Chen three-point";
-    plot::Panel pw = panel("w (rad/s)", "", "w/Va");
+    plot::Panel pw = plot::makePanel("w (rad/s)", "", "w/Va");
     pw.series.push_back({ts, ws, "log", "-", false, "tab:blue"});
     pw.series.push_back({ts, r.speed.model, "Chen model", "--", false, "tab:red"});
-    plot::Panel pi = panel("ia (A)", "t (s)", "ia/Va");
+    plot::Panel pi = plot::makePanel("ia (A)", "t (s)", "ia/Va");
     pi.series.push_back({ts, is, "log", "-", false, "tab:blue"});
     pi.series.push_back({ts, r.current.model, "Chen model", "--", false, "tab:red"});
     fig.panels = {pw, pi};
@@ -361,7 +353,7 @@ void runIdentify(const IdentifyArgs& a) {
     t << "wrote " << a.png << "\n";
     report["png"] = a.png;
   }
-  emit(a.json, report, t.str());
+  printReport(a.json, report, t.str());
 }
 
 // ---- angle (item 6) -------------------------------------------------------------------------
@@ -396,17 +388,19 @@ void runAngle(AngleArgs a) {
   }
   const double euBound = cases::eulerStabilityBound(sys.a);
   std::ostringstream t;
-  t << "lazo motor angle: item 6, discrete PID of the motor angle, reference " << g(a.o.ref)
-    << " rad, Ts = " << g(a.o.ts) << " s, |u| <= " << g(a.o.vmax) << " V, load "
-    << g(a.o.loadTorque) << " N m from " << g(a.o.loadStart) << " to " << g(a.o.loadEnd) << " s, "
-    << g(a.o.duration) << " s\n"
+  t << "lazo motor angle: item 6, discrete PID of the motor angle, reference "
+    << formatNumber(a.o.ref) << " rad, Ts = " << formatNumber(a.o.ts)
+    << " s, |u| <= " << formatNumber(a.o.vmax) << " V, load " << formatNumber(a.o.loadTorque)
+    << " N m from " << formatNumber(a.o.loadStart) << " to " << formatNumber(a.o.loadEnd) << " s, "
+    << formatNumber(a.o.duration) << " s\n"
     << "  motor: " << motorText(m) << "\n"
-    << "  D(s)/D0 = " << g(den(0) / den(2), 4) << " s^2 + " << g(den(1) / den(2), 4)
-    << " s + 1; poles " << polesText(sys.a) << " 1/s; Euler bound h < " << g(euBound, 4) << " s\n"
+    << "  D(s)/D0 = " << formatNumber(den(0) / den(2), 4) << " s^2 + "
+    << formatNumber(den(1) / den(2), 4) << " s + 1; poles " << polesText(sys.a)
+    << " 1/s; Euler bound h < " << formatNumber(euBound, 4) << " s\n"
     << "  plant engine: "
     << (a.o.engine == cases::Engine::kExact
             ? std::string("exact ZOH over each Ts (load edges at their own instants)")
-            : "Euler, step " + g(a.o.eulerStep) + " s")
+            : "Euler, step " + formatNumber(a.o.eulerStep) + " s")
     << "; controller: the core's DifferenceEquation with the seed's A1, B1, C1, u(k-1) stored "
     << (a.o.storeClamped ? "after the clamp (as the seed's script)" : "before the clamp") << "\n";
   if (a.o.storeClamped) {
@@ -425,11 +419,11 @@ void runAngle(AngleArgs a) {
        "and -4.0 (that polynomial's roots are -3.36 and -20.8, and its parameters give the D(s) "
        "above); its Euler bound 0.112 s follows from -17.9, but the fastest pole of its parameters "
        "is "
-    << g(cases::poles(sys.a).front().real(), 4)
+    << formatNumber(cases::poles(sys.a).front().real(), 4)
     << " 1/s, so Euler at its h = 10 ms diverges (try --engine euler --euler-step 0.01). Its "
        "modmotor_ang drives the speed with Ki Va (the model: Km Va) and the load as -TL/J (the "
        "model: -(Ra TL + La dTL/dt)/(J La)), which makes the load's static effect La/Ra = 1/"
-    << g(m.ra / m.la, 4) << " of the model's; lazo integrates the physical model.\n";
+    << formatNumber(m.ra / m.la, 4) << " of the model's; lazo integrates the physical model.\n";
   json report = {
       {"motor", motorJson(m)},
       {"ts", a.o.ts},
@@ -441,8 +435,8 @@ void runAngle(AngleArgs a) {
       {"runs", json::array()}};
   plot::Figure fig;
   fig.title = "DC motor angle PID (seed 000, item 6)";
-  plot::Panel pth = panel("theta (rad)", "", ""), ptl = panel("TL (N m)", "", ""),
-              pu = panel("u (V)", "t (s)", "");
+  plot::Panel pth = plot::makePanel("theta (rad)", "", ""),
+              ptl = plot::makePanel("TL (N m)", "", ""), pu = plot::makePanel("u (V)", "t (s)", "");
   pth.hlines.push_back({{"y", a.o.ref}, {"label", "reference"}, {"style", ":"}});
   telemetry::Table tab{{"t"}, {}};
   const char* colors[] = {"tab:blue", "tab:red", "tab:green"};
@@ -453,9 +447,10 @@ void runAngle(AngleArgs a) {
     o.ki = s.ki;
     o.kd = s.kd;
     const cases::AnglePidResult r = cases::simulateAnglePid(m, o);
-    t << s.name << " gains Kp = " << g(s.kp) << ", Ki = " << g(s.ki) << ", Kd = " << g(s.kd)
-      << ": A1 = " << g(r.coefficients.a1) << ", B1 = " << g(r.coefficients.b1)
-      << ", C1 = " << g(r.coefficients.c1) << "\n";
+    t << s.name << " gains Kp = " << formatNumber(s.kp) << ", Ki = " << formatNumber(s.ki)
+      << ", Kd = " << formatNumber(s.kd) << ": A1 = " << formatNumber(r.coefficients.a1)
+      << ", B1 = " << formatNumber(r.coefficients.b1)
+      << ", C1 = " << formatNumber(r.coefficients.c1) << "\n";
     json rj = {{"name", s.name},
                {"kp", s.kp},
                {"ki", s.ki},
@@ -465,37 +460,38 @@ void runAngle(AngleArgs a) {
                {"C1", r.coefficients.c1},
                {"diverged", r.diverged}};
     if (r.diverged) {
-      t << "  the simulation diverged at t = " << g(*r.divergedAt) << " s\n";
+      t << "  the simulation diverged at t = " << formatNumber(*r.divergedAt) << " s\n";
       rj["diverged_at"] = *r.divergedAt;
     } else {
       if (r.beforeLoad) {
         const auto& bm = *r.beforeLoad;
-        t << "  before the load: theta(" << g(a.o.loadStart) << " s) error " << g(r.errorAtLoad, 4)
-          << " rad; rise (10-90 %) "
-          << (bm.riseTime ? g(*bm.riseTime, 4) + " s" : std::string("not reached"))
-          << "; settling (" << g(100 * a.o.band) << " % of the reference) "
-          << (bm.settlingTime ? g(*bm.settlingTime, 4) + " s"
+        t << "  before the load: theta(" << formatNumber(a.o.loadStart) << " s) error "
+          << formatNumber(r.errorAtLoad, 4) << " rad; rise (10-90 %) "
+          << (bm.riseTime ? formatNumber(*bm.riseTime, 4) + " s" : std::string("not reached"))
+          << "; settling (" << formatNumber(100 * a.o.band) << " % of the reference) "
+          << (bm.settlingTime ? formatNumber(*bm.settlingTime, 4) + " s"
                               : std::string("not within the window"))
-          << "; overshoot " << g(bm.overshootPercentOfTarget, 4) << " %\n";
+          << "; overshoot " << formatNumber(bm.overshootPercentOfTarget, 4) << " %\n";
         rj["rise_time"] = bm.riseTime ? json(*bm.riseTime) : json(nullptr);
         rj["settling_time"] = bm.settlingTime ? json(*bm.settlingTime) : json(nullptr);
         rj["overshoot_percent"] = bm.overshootPercentOfTarget;
       }
       if (r.loadEffectMax) {
         t << "  load effect (theta minus the same run without the load): largest "
-          << g(*r.loadEffectMax, 4) << " rad at t = " << g(*r.loadEffectTime, 4)
-          << " s, at the end " << g(*r.loadEffectFinal, 3) << " rad\n";
+          << formatNumber(*r.loadEffectMax, 4)
+          << " rad at t = " << formatNumber(*r.loadEffectTime, 4) << " s, at the end "
+          << formatNumber(*r.loadEffectFinal, 3) << " rad\n";
         rj["load_effect_max"] = *r.loadEffectMax;
         rj["load_effect_time"] = *r.loadEffectTime;
         rj["load_effect_final"] = *r.loadEffectFinal;
       }
-      t << "  from the load on: largest |theta - ref| " << g(r.maxDeviationLoad, 4)
-        << " rad at t = " << g(r.maxDeviationTime, 4) << " s; back within the band "
-        << (r.recoveryTime ? g(*r.recoveryTime, 4) + " s after the load ends"
+      t << "  from the load on: largest |theta - ref| " << formatNumber(r.maxDeviationLoad, 4)
+        << " rad at t = " << formatNumber(r.maxDeviationTime, 4) << " s; back within the band "
+        << (r.recoveryTime ? formatNumber(*r.recoveryTime, 4) + " s after the load ends"
                            : std::string("never"))
-        << "; final error " << g(r.finalError, 4) << " rad; last second peak-to-peak "
-        << g(r.tailPeakToPeak, 4) << " rad; u saturated " << g(100 * r.saturatedFraction, 3)
-        << " % of the samples\n";
+        << "; final error " << formatNumber(r.finalError, 4) << " rad; last second peak-to-peak "
+        << formatNumber(r.tailPeakToPeak, 4) << " rad; u saturated "
+        << formatNumber(100 * r.saturatedFraction, 3) << " % of the samples\n";
       rj["error_at_load"] = r.errorAtLoad;
       rj["max_deviation_load"] = r.maxDeviationLoad;
       rj["recovery_time"] = r.recoveryTime ? json(*r.recoveryTime) : json(nullptr);
@@ -536,7 +532,7 @@ void runAngle(AngleArgs a) {
     t << "wrote " << a.png << "\n";
     report["png"] = a.png;
   }
-  emit(a.json, report, t.str());
+  printReport(a.json, report, t.str());
 }
 
 }  // namespace

@@ -9,8 +9,10 @@
 
 #include "host/cases/euler.hpp"
 #include "host/cases/rlc.hpp"
+#include "host/cli/report_output.hpp"
 #include "host/plot/plot.hpp"
 #include "host/telemetry/csv.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace cli {
@@ -19,23 +21,12 @@ namespace {
 
 using nlohmann::json;
 
-plot::Panel panel(const std::string& ylabel, const std::string& xlabel, const std::string& title) {
-  plot::Panel p;
-  p.ylabel = ylabel;
-  p.xlabel = xlabel;
-  p.title = title;
-  return p;
-}
-
-std::string g(double v, int digits = 6) {
-  std::ostringstream s;
-  s << std::setprecision(digits) << v;
-  return s.str();
-}
+using text::formatNumber;
 
 std::string complexText(std::complex<double> p, int digits = 6) {
-  std::string s = g(p.real(), digits);
-  if (p.imag() != 0) s += (p.imag() > 0 ? " + j" : " - j") + g(std::abs(p.imag()), digits);
+  std::string s = formatNumber(p.real(), digits);
+  if (p.imag() != 0)
+    s += (p.imag() > 0 ? " + j" : " - j") + formatNumber(std::abs(p.imag()), digits);
   return s;
 }
 
@@ -43,7 +34,8 @@ std::string matrixText(const Eigen::MatrixXd& m, const std::string& indent) {
   std::ostringstream s;
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
     s << indent << "[";
-    for (Eigen::Index c = 0; c < m.cols(); ++c) s << (c ? ", " : "") << std::setw(12) << g(m(r, c));
+    for (Eigen::Index c = 0; c < m.cols(); ++c)
+      s << (c ? ", " : "") << std::setw(12) << formatNumber(m(r, c));
     s << " ]\n";
   }
   return s.str();
@@ -101,39 +93,43 @@ void run(const RlcArgs& a) {
   }
 
   std::ostringstream t;
-  t << "lazo rlc: series RLC (seed 000, item 1), R = " << g(a.rlc.r)
-    << " Ohm, L = " << g(a.rlc.l * 1e3) << " mH, C = " << g(a.rlc.c * 1e6) << " uF\n"
+  t << "lazo rlc: series RLC (seed 000, item 1), R = " << formatNumber(a.rlc.r)
+    << " Ohm, L = " << formatNumber(a.rlc.l * 1e3) << " mH, C = " << formatNumber(a.rlc.c * 1e6)
+    << " uF\n"
     << "  x = [i, vC], u = ve, dx/dt = A x + B u; outputs y = [vR, vC, i] = Cy x (the seed's C = "
        "[R 0] "
        "is the vR row)\n"
     << "  A =\n"
     << matrixText(sys.a, "    ") << "  B =\n"
     << matrixText(sys.b, "    ") << "  Cy =\n"
-    << matrixText(sys.c, "    ") << "  det(sI - A) = s^2 + " << g(a.rlc.r / a.rlc.l) << " s + "
-    << g(1 / (a.rlc.l * a.rlc.c)) << ";  wn = " << g(wn) << " rad/s, zeta = " << g(zeta, 4) << "\n"
+    << matrixText(sys.c, "    ") << "  det(sI - A) = s^2 + " << formatNumber(a.rlc.r / a.rlc.l)
+    << " s + " << formatNumber(1 / (a.rlc.l * a.rlc.c)) << ";  wn = " << formatNumber(wn)
+    << " rad/s, zeta = " << formatNumber(zeta, 4) << "\n"
     << "  poles: "
     << (p[0] == std::conj(p[1]) && p[0].imag() != 0
-            ? g(p[0].real()) + " +- j" + g(std::abs(p[0].imag()))
+            ? formatNumber(p[0].real()) + " +- j" + formatNumber(std::abs(p[0].imag()))
             : complexText(p[0]) + ", " + complexText(p[1]))
     << " 1/s   (seed: -220 +- j927,74)\n";
   t << "  step rule h = 2 pi / (100 "
     << (rule.complex ? "wd" : "|p|max (real poles: lazo's extension)") << "), "
-    << (rule.complex ? "wd" : "|p|") << " = " << g(rule.omega)
-    << " rad/s: h = " << g(rule.h * 1e6, 4) << " us   (seed: 67,7 us)\n"
-    << "  Euler stability bound (|1 + h p| < 1): h < " << g(check.bound * 1e6, 4) << " us; "
-    << (a.h > 0 ? "given" : "using") << " h = " << g(h * 1e6, 4)
+    << (rule.complex ? "wd" : "|p|") << " = " << formatNumber(rule.omega)
+    << " rad/s: h = " << formatNumber(rule.h * 1e6, 4) << " us   (seed: 67,7 us)\n"
+    << "  Euler stability bound (|1 + h p| < 1): h < " << formatNumber(check.bound * 1e6, 4)
+    << " us; " << (a.h > 0 ? "given" : "using") << " h = " << formatNumber(h * 1e6, 4)
     << " us: " << (check.stable ? "stable" : "UNSTABLE") << "\n";
   if (!check.stable) std::cerr << "lazo rlc: " << check.warning << "\n";
-  t << "  simulation: ve = +-" << g(a.amplitude) << " V changing sign every "
-    << g(a.halfPeriod * 1e3) << " ms, " << g(a.duration * 1e3) << " ms from rest, "
-    << euler.t.size() << " Euler steps against the exact solution at the same instants:\n";
+  t << "  simulation: ve = +-" << formatNumber(a.amplitude) << " V changing sign every "
+    << formatNumber(a.halfPeriod * 1e3) << " ms, " << formatNumber(a.duration * 1e3)
+    << " ms from rest, " << euler.t.size()
+    << " Euler steps against the exact solution at the same instants:\n";
   json outputs = json::object();
   for (int o = 0; o < 3; ++o) {
     t << "    " << std::left << std::setw(3) << names[o] << std::right << ": peak |exact| "
-      << g(peak[o], 5) << (o == 2 ? " A" : " V") << ", max |Euler - exact| " << g(maxErr[o], 4)
-      << " (" << g(peak[o] > 0 ? 100 * maxErr[o] / peak[o] : 0, 3)
-      << " % of the peak); integration alone " << g(maxErrIntegration[o], 4) << " ("
-      << g(peak[o] > 0 ? 100 * maxErrIntegration[o] / peak[o] : 0, 3) << " %)\n";
+      << formatNumber(peak[o], 5) << (o == 2 ? " A" : " V") << ", max |Euler - exact| "
+      << formatNumber(maxErr[o], 4) << " ("
+      << formatNumber(peak[o] > 0 ? 100 * maxErr[o] / peak[o] : 0, 3)
+      << " % of the peak); integration alone " << formatNumber(maxErrIntegration[o], 4) << " ("
+      << formatNumber(peak[o] > 0 ? 100 * maxErrIntegration[o] / peak[o] : 0, 3) << " %)\n";
     outputs[names[o]] = {{"peak_exact", peak[o]},
                          {"max_error", maxErr[o]},
                          {"max_error_relative", peak[o] > 0 ? maxErr[o] / peak[o] : 0},
@@ -142,8 +138,8 @@ void run(const RlcArgs& a) {
   t << "  'integration alone' compares with the exact response to the input Euler saw (sampled on "
        "its grid: a sign change between grid points acts up to one step late). Per step Euler "
        "multiplies the oscillation by |1 + h p| = "
-    << g(std::abs(1.0 + h * p[0]), 6)
-    << " where the exact factor is |e^(h p)| = " << g(std::exp(h * p[0].real()), 6)
+    << formatNumber(std::abs(1.0 + h * p[0]), 6)
+    << " where the exact factor is |e^(h p)| = " << formatNumber(std::exp(h * p[0].real()), 6)
     << ": with h = 2 pi/(100 wd) the damping is under-estimated by that much each step.\n";
 
   json report = {{"R", a.rlc.r},
@@ -181,7 +177,8 @@ void run(const RlcArgs& a) {
   }
   if (!a.png.empty()) {
     plot::Figure fig;
-    fig.title = "Series RLC (seed 000, item 1): Euler h = " + g(h * 1e6, 4) + " us vs exact";
+    fig.title =
+        "Series RLC (seed 000, item 1): Euler h = " + formatNumber(h * 1e6, 4) + " us vs exact";
     std::vector<double> tms;
     for (double x : euler.t) tms.push_back(1e3 * x);
     auto series = [&](const cases::Trajectory& tr, int o, bool input) {
@@ -189,17 +186,17 @@ void run(const RlcArgs& a) {
       for (std::size_t k = 0; k < tr.t.size(); ++k) v.push_back(input ? tr.u[k](0) : tr.y[k](o));
       return v;
     };
-    plot::Panel pin = panel("ve (V)", "", "");
+    plot::Panel pin = plot::makePanel("ve (V)", "", "");
     pin.series.push_back({tms, series(euler, 0, true), "ve", "-", true, "black"});
     fig.panels.push_back(pin);
     const char* units[] = {"vR (V)", "vC (V)", "i (A)"};
     for (int o : {2, 1, 0}) {
-      plot::Panel pp = panel(units[o], "", "");
+      plot::Panel pp = plot::makePanel(units[o], "", "");
       pp.series.push_back({tms, series(exact, o, false), "exact", "-", false, "tab:blue"});
       pp.series.push_back({tms, series(euler, o, false), "Euler", "--", false, "tab:red"});
       fig.panels.push_back(pp);
     }
-    plot::Panel pe = panel("Euler - exact (rel. to peak)", "t (ms)", "");
+    plot::Panel pe = plot::makePanel("Euler - exact (rel. to peak)", "t (ms)", "");
     for (int o : {2, 1, 0}) {
       std::vector<double> e;
       for (std::size_t k = 0; k < euler.t.size(); ++k) {
@@ -216,9 +213,10 @@ void run(const RlcArgs& a) {
     telemetry::writeCsv(a.stepLog, cases::rlcStepLog(a.logRlc, a.logOptions), 10);
     const double lzeta = a.logRlc.r / 2 * std::sqrt(a.logRlc.c / a.logRlc.l);
     t << "wrote " << a.stepLog
-      << ": synthetic item-2 step log (t, ve, vc, i, vr) of R = " << g(a.logRlc.r)
-      << " Ohm, L = " << g(a.logRlc.l * 1e3) << " mH, C = " << g(a.logRlc.c * 1e6)
-      << " uF (zeta = " << g(lzeta, 4) << "); the seed's measured data are not included.\n"
+      << ": synthetic item-2 step log (t, ve, vc, i, vr) of R = " << formatNumber(a.logRlc.r)
+      << " Ohm, L = " << formatNumber(a.logRlc.l * 1e3)
+      << " mH, C = " << formatNumber(a.logRlc.c * 1e6) << " uF (zeta = " << formatNumber(lzeta, 4)
+      << "); the seed's measured data are not included.\n"
       << "  identify it with: lazo identify --log " << a.stepLog
       << " --input-column ve --output-column vc --rlc --current-column i\n";
     report["step_log"] = {{"path", a.stepLog},
@@ -227,13 +225,7 @@ void run(const RlcArgs& a) {
                           {"C", a.logRlc.c},
                           {"zeta", lzeta}};
   }
-  if (a.json) {
-    std::cout << report.dump(2) << "\n";
-  } else {
-    std::cout << t.str();
-    if (!a.csv.empty()) std::cout << "wrote " << a.csv << "\n";
-    if (!a.png.empty()) std::cout << "wrote " << a.png << "\n";
-  }
+  printReport(a.json, report, t.str(), {a.csv, a.png});
 }
 
 }  // namespace

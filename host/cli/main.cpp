@@ -6,8 +6,9 @@
 #include "host/cli/commands.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"lazo: PI control of the seed's RC plant on an Arduino UNO, in simulation and on "
-               "the bench"};
+  CLI::App app{
+      "lazo: PI control of the seed's RC plant on an Arduino UNO, in simulation and on "
+      "the bench"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "lazo 0.1");
   lazo::cli::addSimCommand(app);
@@ -17,6 +18,9 @@ int main(int argc, char** argv) {
   lazo::cli::addIdentifyCommand(app);
   lazo::cli::addModelCommand(app);
   lazo::cli::addDesignCommand(app);
+  lazo::cli::addFlashCommand(app);
+  lazo::cli::addMonitorCommand(app);
+  lazo::cli::addCompareCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

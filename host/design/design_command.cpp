@@ -72,8 +72,8 @@ T parseChoice(const std::string& what, const std::string& v,
 std::string row(const std::string& name, const std::string& a, const std::string& b,
                 const std::string& c, const std::string& e, const std::string& note = "") {
   std::ostringstream o;
-  o << "  " << std::left << std::setw(25) << name << std::setw(15) << a << std::setw(15) << b
-    << std::setw(15) << c << std::setw(15) << e << note << "\n";
+  o << "  " << std::left << std::setw(25) << name << std::setw(17) << a << std::setw(17) << b
+    << std::setw(17) << c << std::setw(17) << e << note << "\n";
   return o.str();
 }
 

@@ -3,12 +3,12 @@
 #include <unistd.h>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <stdexcept>
 
 #include "host/lti/frequency_response.hpp"
 #include "host/lti/root_locus.hpp"
 #include "host/lti/simulation.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace design {
@@ -18,10 +18,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 std::string fmt(double v, int digits = 4) {
-  std::ostringstream o;
-  o.precision(digits);
-  o << v;
-  return o.str();
+  return text::formatNumber(v, digits);
 }
 
 plot::Series line(std::vector<double> x, std::vector<double> y, const std::string& label,
@@ -73,9 +70,7 @@ void plotOpenLoopStep(const lti::TransferFunction& plant, double tEnd, const std
   const auto m = analysis::stepMetrics(r.t, r.output(), 0, 0, std::isfinite(dc) ? dc : 1, o);
   plot::Figure f;
   f.title = "Open-loop step response (seed Fig. 4)";
-  plot::Panel p;
-  p.xlabel = "t (s)";
-  p.ylabel = "amplitude";
+  plot::Panel p = plot::makePanel("amplitude", "t (s)", "");
   p.series.push_back(line(r.t, std::vector<double>(r.t.size(), 1.0), "reference r(t)", "r--"));
   p.series.push_back(line(r.t, r.output(), "output y(t)", "b-"));
   if (m.settlingTime) {
@@ -94,11 +89,9 @@ void plotBode(const lti::TransferFunction& loop, const std::string& title, const
   plot::Figure f;
   f.title = title;
   f.height = 6.4;
-  plot::Panel mag, ph;
-  mag.ylabel = "magnitude (dB)";
+  plot::Panel mag = plot::makePanel("magnitude (dB)", "", ""),
+              ph = plot::makePanel("phase (deg)", "w (rad/s)", "");
   mag.xscale = ph.xscale = "log";
-  ph.ylabel = "phase (deg)";
-  ph.xlabel = "w (rad/s)";
   const std::string name = loop.isDiscrete() ? "L(e^jwT)" : "L(jw)";
   mag.series.push_back(line(b.w, b.magnitudeDb, name, "b-"));
   ph.series.push_back(line(b.w, b.phaseDeg, name, "b-"));
@@ -175,9 +168,7 @@ void plotRootLocus(const Design& design, const std::string& path) {
   f.title = "Root locus of K (s + " + fmt(design.controller.zero) + ")/s P(s) (seed Fig. 6)";
   f.height = 6;
   f.width = 8;
-  plot::Panel p;
-  p.xlabel = "Re s (1/s)";
-  p.ylabel = "Im s (rad/s)";
+  plot::Panel p = plot::makePanel("Im s (rad/s)", "Re s (1/s)", "");
   bool labelled = false;
   for (const auto& branch : locus.branches) {
     plot::Series s;
@@ -237,10 +228,7 @@ void plotClosedLoopStep(const Design& design, Domain domain, const std::string& 
                       "(seed Fig. 9)"
                 : "Closed loop, continuous controller and plant (seed Fig. 7)";
   f.height = 6.4;
-  plot::Panel py, pu;
-  py.ylabel = "y (V)";
-  pu.ylabel = "u (V)";
-  pu.xlabel = "t (s)";
+  plot::Panel py = plot::makePanel("y (V)", "", ""), pu = plot::makePanel("u (V)", "t (s)", "");
   py.series.push_back(line(r.t, std::vector<double>(r.t.size(), a), "reference r(t)", "r--"));
   if (domain == Domain::kDiscrete) {
     py.series.push_back(line(cont.t, cont.y, "y(t), continuous controller", "--", false, "gray"));

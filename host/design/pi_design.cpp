@@ -4,12 +4,12 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 #include "host/design/parallel.hpp"
 #include "host/lti/conversions.hpp"
 #include "host/lti/root_locus.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace design {
@@ -19,12 +19,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kBisections = 20;  // a 6 % grid step shrinks to 6e-8 relative
 
+// An infinite value prints as "inf" or "-inf".
 std::string fmt(double v, int digits = 4) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream o;
-  o.precision(digits);
-  o << v;
-  return o.str();
+  return text::formatNumber(v, digits);
 }
 
 double horizon(const std::vector<std::complex<double>>& poles, double ts, const Specs& specs,

@@ -1,18 +1,15 @@
 #include "host/design/report.hpp"
 
 #include <cmath>
-#include <sstream>
+
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace design {
 
 std::string fmt(double v, int digits) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream o;
-  o.precision(digits);
-  o << v;
-  return o.str();
+  if (std::isnan(v)) return "nan";  // not "-nan"
+  return text::formatNumber(v, digits);
 }
 
 std::string fmtComplex(std::complex<double> z, int digits) {

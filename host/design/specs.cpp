@@ -1,8 +1,9 @@
 #include "host/design/specs.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace design {
@@ -10,11 +11,7 @@ namespace design {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-std::string num(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
+using text::formatNumber;
 }  // namespace
 
 const char* specKey(Spec s) {
@@ -38,11 +35,11 @@ const char* specKey(Spec s) {
 void Specs::validate() const {
   if (!(settlingTime > 0) || !std::isfinite(settlingTime)) {
     throw std::invalid_argument("specs: the settling time must be positive, got " +
-                                num(settlingTime) + " s");
+                                formatNumber(settlingTime) + " s");
   }
   if (!(overshoot >= 0 && overshoot < 1)) {
     throw std::invalid_argument("specs: the overshoot must be in [0, 100) %, got " +
-                                num(100 * overshoot) + " %");
+                                formatNumber(100 * overshoot) + " %");
   }
   if (!(phaseMargin >= -180 && phaseMargin < 180)) {
     throw std::invalid_argument("specs: the phase margin must be in [-180, 180) deg");
@@ -52,7 +49,7 @@ void Specs::validate() const {
   }
   if (peakControl && !(*peakControl > 0)) {
     throw std::invalid_argument("specs: the peak control must be positive, got " +
-                                num(*peakControl) + " V");
+                                formatNumber(*peakControl) + " V");
   }
   if (!(stepAmplitude != 0) || !std::isfinite(stepAmplitude)) {
     throw std::invalid_argument("specs: the step amplitude must be non-zero and finite");
@@ -70,18 +67,18 @@ bool Specs::active(Spec s) const {
 std::string Specs::describe(Spec s) const {
   switch (s) {
     case Spec::kSettling:
-      return num(100 * band) + " % settling <= " + num(settlingTime) + " s";
+      return formatNumber(100 * band) + " % settling <= " + formatNumber(settlingTime) + " s";
     case Spec::kOvershoot:
-      return "overshoot < " + num(100 * overshoot) + " %";
+      return "overshoot < " + formatNumber(100 * overshoot) + " %";
     case Spec::kSteadyState:
       return zeroSteadyStateError ? "zero steady-state error" : "steady-state error: any";
     case Spec::kPhaseMargin:
-      return "phase margin > " + num(phaseMargin) + " deg";
+      return "phase margin > " + formatNumber(phaseMargin) + " deg";
     case Spec::kGainMargin:
-      return "gain margin > " + num(gainMarginDb) + " dB";
+      return "gain margin > " + formatNumber(gainMarginDb) + " dB";
     case Spec::kPeakControl:
-      return peakControl ? "peak control <= " + num(*peakControl) + " V for a " +
-                               num(stepAmplitude) + " V step"
+      return peakControl ? "peak control <= " + formatNumber(*peakControl) + " V for a " +
+                               formatNumber(stepAmplitude) + " V step"
                          : "peak control: any";
   }
   return "?";

@@ -7,8 +7,8 @@
 
 #include "host/cli/commands.hpp"
 #include "host/hil/hil_timing.hpp"
-#include "host/hil/simavr_board.hpp"
 #include "host/hil/pty_bridge.hpp"
+#include "host/hil/simavr_board.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/sim/run_outputs.hpp"
 
@@ -73,8 +73,9 @@ void addHilCommand(CLI::App& app) {
   };
   auto opts = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand(
-      "hil", "Run the real firmware (.hex) in simavr against the simulated RC plant: the seed's "
-             "square-wave experiment by default, compared with the host-native run and the seed");
+      "hil",
+      "Run the real firmware (.hex) in simavr against the simulated RC plant: the seed's "
+      "square-wave experiment by default, compared with the host-native run and the seed");
   opts->scenario.add(*c);
   opts->outputs.add(*c);
   c->add_option("--firmware", opts->firmware,

@@ -1,13 +1,16 @@
 #include "host/hil/pty_bridge.hpp"
 
 #include <fcntl.h>
+#include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <thread>
 
 namespace lazo {
 namespace hil {
@@ -36,18 +39,34 @@ PtyBridge::PtyBridge(const std::string& link) : link_(link) {
 }
 
 PtyBridge::~PtyBridge() {
+  // Closing the master hangs the slave up and discards what its reader has not read yet (the last
+  // line of a run): wait while a reader is still taking bytes, give up once it stops. While no
+  // reader has taken anything yet (a client still opening the port), wait up to 3 s.
+  if (keepOpen_ >= 0) {
+    int pending = -1, unchanged = 0;
+    for (int i = 0; i < 300 && unchanged < 5; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      int now = 0;
+      if (::ioctl(keepOpen_, FIONREAD, &now) != 0 || now == 0) break;
+      const bool readerSeen = uint64_t(now) < written_;
+      unchanged = readerSeen && now == pending ? unchanged + 1 : 0;
+      pending = now;
+    }
+  }
   if (!link_.empty()) ::unlink(link_.c_str());
   if (keepOpen_ >= 0) ::close(keepOpen_);
   if (master_ >= 0) ::close(master_);
 }
 
 void PtyBridge::write(char c) {
-  if (::write(master_, &c, 1) != 1 && keepOpen_ >= 0) {
+  if (::write(master_, &c, 1) == 1) {
+    ++written_;
+  } else if (keepOpen_ >= 0) {
     // Buffer full and nobody reading: drop the oldest bytes from our own end, as a UART would.
     char sink[256];
     while (::read(keepOpen_, sink, sizeof sink) > 0) {
     }
-    (void)::write(master_, &c, 1);
+    written_ = ::write(master_, &c, 1) == 1 ? 1 : 0;  // what is queued now
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 /// A pseudo-terminal that carries the simulated UNO's UART, so a serial monitor can open it like
 /// a board's /dev/ttyACM0.
+#include <cstdint>
 #include <string>
 
 namespace lazo {
@@ -24,6 +25,7 @@ class PtyBridge {
   int master_ = -1;
   int keepOpen_ = -1;  // our own slave descriptor: the pty stays usable between clients
   std::string name_, link_;
+  uint64_t written_ = 0;  // bytes queued since the queue was last emptied by us
 };
 
 }  // namespace hil

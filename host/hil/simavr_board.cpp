@@ -5,6 +5,7 @@
 #include <libelf.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -86,8 +87,7 @@ uint32_t elfSymbolAddress(const std::string& path, const std::string& name) {
 
 class Harness {
  public:
-  explicit Harness(const HilConfig& config)
-      : config_(config), plant_(config.plant) {
+  explicit Harness(const HilConfig& config) : config_(config), plant_(config.plant) {
     if (config_.initialState.size() != 0) plant_.setState(config_.initialState);
     load();
     wire();
@@ -108,7 +108,9 @@ class Harness {
  private:
   void load();
   void wire();
-  double secondsAt(uint64_t cycle) const { return double(int64_t(cycle - result_.tick0Cycle)) / kCpuHz; }
+  double secondsAt(uint64_t cycle) const {
+    return double(int64_t(cycle - result_.tick0Cycle)) / kCpuHz;
+  }
   void advancePlant() {
     const uint64_t now = avr_->cycle;
     if (started_ && now > plantCycle_) {
@@ -193,7 +195,8 @@ void Harness::wire() {
   avr_irq_register_notify(pd6, onPin, this);
   avr_irq_t* trigger = avr_io_getirq(avr_, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_OUT_TRIGGER);
   avr_irq_register_notify(trigger, onAdcTrigger, this);
-  for (int ch = 0; ch < 8; ++ch) adcIrq_[ch] = avr_io_getirq(avr_, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + ch);
+  for (int ch = 0; ch < 8; ++ch)
+    adcIrq_[ch] = avr_io_getirq(avr_, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + ch);
   avr_irq_t* uart = avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT);
   avr_irq_register_notify(uart, onUart, this);
   switchIrq_ = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_PIN7);
@@ -305,6 +308,8 @@ HilResult Harness::run() {
   uint64_t profileStart = 0;
   uint32_t profileReturn = UINT32_MAX;
   std::vector<Event> events = config_.events;
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.t < b.t; });
   size_t nextEvent = 0;
   uint64_t paceCheck = 0;
 
@@ -342,18 +347,18 @@ HilResult Harness::run() {
       lastActivityCycle_ = now;
     }
     if (now - lastActivityCycle_ > silence) {
-      throw std::runtime_error("firmware printed nothing for " +
-                               std::to_string(config_.silenceLimit) + " s (simulated) at t = " +
-                               std::to_string(started_ ? secondsAt(now) : 0.0) + " s");
+      throw std::runtime_error(
+          "firmware printed nothing for " + std::to_string(config_.silenceLimit) +
+          " s (simulated) at t = " + std::to_string(started_ ? secondsAt(now) : 0.0) + " s");
     }
     if (result_.outputSampleCycles.size() >= config_.samples &&
         now > result_.outputSampleCycles[config_.samples - 1] + tailCycles) {
       break;
     }
     if (now > cap) {
-      throw std::runtime_error("firmware took " + std::to_string(result_.outputSampleCycles.size()) +
-                               " samples of " + std::to_string(config_.samples) +
-                               " in the time allowed");
+      throw std::runtime_error("firmware took " +
+                               std::to_string(result_.outputSampleCycles.size()) + " samples of " +
+                               std::to_string(config_.samples) + " in the time allowed");
     }
     if (config_.pace > 0 && now > paceCheck) {
       paceCheck = now + uint64_t(kCpuHz / 1000);  // keep pace at 1-ms resolution
@@ -364,7 +369,7 @@ HilResult Harness::run() {
     }
   }
   advancePlant();
-  if (auto line = assembler_.flush()) result_.telemetry.add(*line);
+  if (auto line = assembler_.flush()) result_.telemetry.addUnterminated(*line);
   result_.telemetry.bytes = result_.uartBytes;
   result_.cycles = avr_->cycle;
   result_.wallSeconds =

@@ -58,7 +58,7 @@ struct HilResult {
   std::vector<PinPeriod> pinPeriods;         ///< PD6 per sample period (from each A2 sample)
   std::vector<uint64_t> profileCycles;       ///< one per call of profileSymbol
   uint64_t tick0Cycle = 0;
-  uint64_t cycles = 0;       ///< simulated cycles run
+  uint64_t cycles = 0;  ///< simulated cycles run
   uint64_t uartBytes = 0;
   double wallSeconds = 0;
   double simulatedSeconds() const { return double(cycles - tick0Cycle) / kCpuHz; }

@@ -4,20 +4,16 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <stdexcept>
+
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace identify {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+using text::formatNumber;
 
 double mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
   double sum = 0;
@@ -37,7 +33,7 @@ ChenEstimate chenFromPoints(double t1, double k1, double k2, double k3) {
       4 * k1 * k1 * k1 * k3 - 3 * k1 * k1 * k2 * k2 - 4 * k2 * k2 * k2 + k3 * k3 + 6 * k1 * k2 * k3;
   const double den = k1 * k1 + k2;
   if (!(t1 > 0) || !std::isfinite(t1)) {
-    e.reason = "t1 must be positive, got " + num(t1);
+    e.reason = "t1 must be positive, got " + formatNumber(t1);
     return e;
   }
   if (!std::isfinite(e.b) || std::abs(den) < 1e-300) {
@@ -45,7 +41,7 @@ ChenEstimate chenFromPoints(double t1, double k1, double k2, double k3) {
     return e;
   }
   if (!(e.b > 0)) {
-    e.reason = "b = " + num(e.b) + " <= 0 (complex or repeated poles)";
+    e.reason = "b = " + formatNumber(e.b) + " <= 0 (complex or repeated poles)";
     return e;
   }
   const double sb = std::sqrt(e.b);
@@ -54,7 +50,8 @@ ChenEstimate chenFromPoints(double t1, double k1, double k2, double k3) {
   if (!(a1 > 0 && a1 < 1) || !(a2 > 0 && a2 < 1)) {
     e.alpha1 = a1;
     e.alpha2 = a2;
-    e.reason = "alpha1 = " + num(a1) + ", alpha2 = " + num(a2) + " not both in (0, 1)";
+    e.reason =
+        "alpha1 = " + formatNumber(a1) + ", alpha2 = " + formatNumber(a2) + " not both in (0, 1)";
     return e;
   }
   // Which alpha is which is only a naming question (den may be negative): present T1 >= T2 and
@@ -104,15 +101,15 @@ std::vector<StepSegment> findSteps(const std::vector<double>& t, const std::vect
   for (std::size_t k = 1; k < n; ++k) {
     if (!(t[k] > t[k - 1])) {
       throw std::invalid_argument("step log: time does not increase at data row " +
-                                  std::to_string(k + 1) + " (t = " + num(t[k]) +
-                                  " after t = " + num(t[k - 1]) + ")");
+                                  std::to_string(k + 1) + " (t = " + formatNumber(t[k]) +
+                                  " after t = " + formatNumber(t[k - 1]) + ")");
     }
   }
   const auto [lo, hi] = std::minmax_element(u.begin(), u.end());
   const double range = *hi - *lo;
   if (!(range > 1e-9 * std::max(1.0, std::max(std::abs(*lo), std::abs(*hi))))) {
     throw std::invalid_argument("step log: no step in the input (it is constant at " +
-                                num(u.front()) + ")");
+                                formatNumber(u.front()) + ")");
   }
   // A step is a jump between consecutive samples; of a run of jumps (an input that needs two
   // samples to change) the last one starts the segment, when the input has fully changed.
@@ -167,9 +164,9 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y, cons
   }
   const std::size_t len = step.end - step.onset;
   if (len < kMinSamples) {
-    throw std::invalid_argument("Chen: too few samples after the step at t = " + num(step.t0) +
-                                " (" + std::to_string(len) + "; at least " +
-                                std::to_string(kMinSamples) + " are needed)");
+    throw std::invalid_argument(
+        "Chen: too few samples after the step at t = " + formatNumber(step.t0) + " (" +
+        std::to_string(len) + "; at least " + std::to_string(kMinSamples) + " are needed)");
   }
   ChenFit fit;
   fit.step = step;
@@ -177,7 +174,7 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y, cons
   const double span = fit.k * step.amplitude;
   if (!(std::abs(span) > 0) || !std::isfinite(span)) {
     throw std::invalid_argument("Chen: the output does not respond to the step at t = " +
-                                num(step.t0) + " (final value equals the initial one)");
+                                formatNumber(step.t0) + " (final value equals the initial one)");
   }
   std::vector<double> tau(len), ys(len);
   const std::size_t half = options.smoothing / 2;
@@ -220,12 +217,13 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y, cons
   std::string failureSummary;  // of the automatic search's rejected t1, for the messages
   if (options.t1) {
     if (3 * *options.t1 > tau.back()) {
-      throw std::invalid_argument("Chen: 3 t1 = " + num(3 * *options.t1) +
-                                  " s lies beyond the step's segment (" + num(tau.back()) + " s)");
+      throw std::invalid_argument("Chen: 3 t1 = " + formatNumber(3 * *options.t1) +
+                                  " s lies beyond the step's segment (" + formatNumber(tau.back()) +
+                                  " s)");
     }
     fit.estimate = estimateAt(*options.t1, fit.y1, fit.y2, fit.y3);
     if (!fit.estimate.valid) {
-      throw std::invalid_argument("Chen: t1 = " + num(*options.t1) +
+      throw std::invalid_argument("Chen: t1 = " + formatNumber(*options.t1) +
                                   " s gives no valid estimate: " + fit.estimate.reason);
     }
     fit.candidatesValid = 1;
@@ -278,8 +276,8 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y, cons
     if (fit.candidatesValid == 0) {
       const std::string& why = failureSummary;
       throw std::invalid_argument(
-          "Chen: no t1 among " + std::to_string(count) + " tried (" + num(tMin) + " to " +
-          num(tMax) + " s) gives a valid estimate: " + why +
+          "Chen: no t1 among " + std::to_string(count) + " tried (" + formatNumber(tMin) + " to " +
+          formatNumber(tMax) + " s) gives a valid estimate: " + why +
           ". Chen's method needs an overdamped response (two real distinct poles); an "
           "oscillating step response has complex poles");
     }
@@ -293,11 +291,11 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y, cons
   fit.rmsRelative = fit.rms / excursion;
   if (fit.rmsRelative > options.maxRmsRelative) {
     throw std::invalid_argument(
-        "Chen: the best estimate (t1 = " + num(fit.estimate.t1) + " s, " +
+        "Chen: the best estimate (t1 = " + formatNumber(fit.estimate.t1) + " s, " +
         std::to_string(fit.candidatesValid) + " valid t1" +
         (failureSummary.empty() ? "" : "; rejected: " + failureSummary) +
-        ") leaves an RMS error of " + num(100 * fit.rmsRelative) + " % of the response (limit " +
-        num(100 * options.maxRmsRelative) +
+        ") leaves an RMS error of " + formatNumber(100 * fit.rmsRelative) +
+        " % of the response (limit " + formatNumber(100 * options.maxRmsRelative) +
         " %): the step is not that of two real poles (b > 0 and the alpha checks hold only at "
         "isolated t1, as for an oscillating, underdamped response)");
   }

@@ -2,19 +2,20 @@
 // RLC's physical parameters, and the RC ladder (seed 001) recovered from its own open-loop step.
 #include <CLI/CLI.hpp>
 #include <cmath>
-#include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 
+#include "host/cli/report_output.hpp"
 #include "host/identify/chen.hpp"
 #include "host/identify/rlc_parameters.hpp"
 #include "host/identify/step_log.hpp"
 #include "host/plant/rc_ladder.hpp"
 #include "host/plot/plot.hpp"
 #include "host/telemetry/csv.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace cli {
@@ -23,11 +24,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string g(double v, int digits = 6) {
-  std::ostringstream s;
-  s << std::setprecision(digits) << v;
-  return s.str();
-}
+using text::formatNumber;
 
 struct IdentifyArgs {
   std::string log;
@@ -106,29 +103,34 @@ json fitJson(const identify::ChenFit& f) {
 
 void printFit(std::ostream& out, const identify::ChenFit& f) {
   const auto& e = f.estimate;
-  out << "  step at t0 = " << g(f.step.t0) << " s: u " << g(f.step.u0) << " -> "
-      << g(f.step.u0 + f.step.amplitude) << " (A = " << g(f.step.amplitude) << "), y "
-      << g(f.step.y0) << " -> " << g(f.step.yFinal) << ", K = (yf - y0)/A = " << g(f.k) << "\n";
-  out << "  t1 = " << g(e.t1) << " s ("
+  out << "  step at t0 = " << formatNumber(f.step.t0) << " s: u " << formatNumber(f.step.u0)
+      << " -> " << formatNumber(f.step.u0 + f.step.amplitude)
+      << " (A = " << formatNumber(f.step.amplitude) << "), y " << formatNumber(f.step.y0) << " -> "
+      << formatNumber(f.step.yFinal) << ", K = (yf - y0)/A = " << formatNumber(f.k) << "\n";
+  out << "  t1 = " << formatNumber(e.t1) << " s ("
       << (f.automatic ? "chosen automatically: smallest RMS error among " +
                             std::to_string(f.candidatesValid) + " valid candidates"
                       : std::string("given"))
-      << "); y(t1), y(2t1), y(3t1) = " << g(f.y1) << ", " << g(f.y2) << ", " << g(f.y3) << "\n";
-  out << "  k1, k2, k3 = " << g(e.k1) << ", " << g(e.k2) << ", " << g(e.k3) << "; b = " << g(e.b)
-      << " > 0; alpha1 = " << g(e.alpha1) << ", alpha2 = " << g(e.alpha2)
-      << " in (0, 1); beta = " << g(e.beta) << "\n";
-  out << "  G(s) = K (T3 s + 1) / ((T1 s + 1)(T2 s + 1)):  K = " << g(f.k) << ", T1 = " << g(e.tau1)
-      << " s, T2 = " << g(e.tau2) << " s, T3 = " << g(e.tau3) << " s\n";
-  out << "         = " << g(f.k) << " (" << g(e.tau3) << " s + 1) / (" << g(e.tau1 * e.tau2)
-      << " s^2 + " << g(e.tau1 + e.tau2) << " s + 1);  poles " << g(-1 / e.tau1) << ", "
-      << g(-1 / e.tau2) << " 1/s";
+      << "); y(t1), y(2t1), y(3t1) = " << formatNumber(f.y1) << ", " << formatNumber(f.y2) << ", "
+      << formatNumber(f.y3) << "\n";
+  out << "  k1, k2, k3 = " << formatNumber(e.k1) << ", " << formatNumber(e.k2) << ", "
+      << formatNumber(e.k3) << "; b = " << formatNumber(e.b)
+      << " > 0; alpha1 = " << formatNumber(e.alpha1) << ", alpha2 = " << formatNumber(e.alpha2)
+      << " in (0, 1); beta = " << formatNumber(e.beta) << "\n";
+  out << "  G(s) = K (T3 s + 1) / ((T1 s + 1)(T2 s + 1)):  K = " << formatNumber(f.k)
+      << ", T1 = " << formatNumber(e.tau1) << " s, T2 = " << formatNumber(e.tau2)
+      << " s, T3 = " << formatNumber(e.tau3) << " s\n";
+  out << "         = " << formatNumber(f.k) << " (" << formatNumber(e.tau3) << " s + 1) / ("
+      << formatNumber(e.tau1 * e.tau2) << " s^2 + " << formatNumber(e.tau1 + e.tau2)
+      << " s + 1);  poles " << formatNumber(-1 / e.tau1) << ", " << formatNumber(-1 / e.tau2)
+      << " 1/s";
   if (std::abs(e.tau3) > 1e-6 * e.tau1)
-    out << ", zero " << g(-1 / e.tau3) << " 1/s";
+    out << ", zero " << formatNumber(-1 / e.tau3) << " 1/s";
   else
     out << ", no zero (T3 ~ 0)";
   out << "\n  fit: RMS error of the model against the " << f.step.end - f.step.onset
-      << " samples of the step = " << g(f.rms, 4) << " (" << g(100 * f.rmsRelative, 3)
-      << " % of the response's largest excursion)\n";
+      << " samples of the step = " << formatNumber(f.rms, 4) << " ("
+      << formatNumber(100 * f.rmsRelative, 3) << " % of the response's largest excursion)\n";
 }
 
 void run(const IdentifyArgs& a) {
@@ -136,10 +138,11 @@ void run(const IdentifyArgs& a) {
     writeLadderLog(a);
     if (!a.json) {
       std::cout << "wrote " << a.writeLadderLog
-                << ": open-loop step of the RC ladder (R1 = " << g(a.truth.r1)
-                << ", R2 = " << g(a.truth.r2) << ", C1 = " << g(a.truth.c1)
-                << ", C2 = " << g(a.truth.c2) << "), " << g(a.ladderAmplitude)
-                << " V at t = " << g(a.ladderStepTime) << " s, dt = " << g(a.ladderDt) << " s\n";
+                << ": open-loop step of the RC ladder (R1 = " << formatNumber(a.truth.r1)
+                << ", R2 = " << formatNumber(a.truth.r2) << ", C1 = " << formatNumber(a.truth.c1)
+                << ", C2 = " << formatNumber(a.truth.c2) << "), " << formatNumber(a.ladderAmplitude)
+                << " V at t = " << formatNumber(a.ladderStepTime)
+                << " s, dt = " << formatNumber(a.ladderDt) << " s\n";
     }
     if (a.log.empty()) return;
   }
@@ -173,9 +176,7 @@ void run(const IdentifyArgs& a) {
 
   plot::Figure fig;
   fig.title = "lazo identify: Chen three-point fit of " + a.log;
-  plot::Panel main;
-  main.ylabel = a.output;
-  main.xlabel = "t (s)";
+  plot::Panel main = plot::makePanel(a.output, "t (s)", "");
   std::vector<double> ts(log.t.begin() + long(step.onset), log.t.begin() + long(step.end));
   std::vector<double> ys(log.y.begin() + long(step.onset), log.y.begin() + long(step.end));
   main.series.push_back({ts, ys, "measured " + a.output, "-", false, "tab:blue"});
@@ -204,9 +205,10 @@ void run(const IdentifyArgs& a) {
         << "RLC physical parameters (item 2; vC/ve = 1/(L C s^2 + R C s + 1), zero dropped):\n"
         << "  C = median of " << cap.samples
         << " pointwise i/(dvC/dt) (backward differences, |i| > 20 % of its peak) = "
-        << g(cap.c * 1e6, 5) << " uF (interquartile spread " << g(100 * cap.spread, 3) << " %)\n"
-        << "  R = (T1 + T2)/C = " << g(rlc.r, 5) << " Ohm,  L = T1 T2 / C = " << g(rlc.l * 1e3, 5)
-        << " mH\n"
+        << formatNumber(cap.c * 1e6, 5) << " uF (interquartile spread "
+        << formatNumber(100 * cap.spread, 3) << " %)\n"
+        << "  R = (T1 + T2)/C = " << formatNumber(rlc.r, 5)
+        << " Ohm,  L = T1 T2 / C = " << formatNumber(rlc.l * 1e3, 5) << " mH\n"
         << "  seed (from its own measurements, which are not included): R = 282.3 Ohm, L = 29.4 mH,"
            " C = 2.177 uF\n";
     json rj = {{"C", cap.c},
@@ -226,22 +228,21 @@ void run(const IdentifyArgs& a) {
     if (static_cast<std::size_t>(a.step) < steps.size()) {
       const auto& next = steps[static_cast<std::size_t>(a.step)];
       const auto check = identify::checkCurrent(log.t, log.y, i, cap.c, next.onset, next.end);
-      text << "Check on the next step (item 3) at t = " << g(next.t0)
-           << " s (A = " << g(next.amplitude)
+      text << "Check on the next step (item 3) at t = " << formatNumber(next.t0)
+           << " s (A = " << formatNumber(next.amplitude)
            << "): i_est = C dvC/dt against the measured current\n"
-           << "  RMS error " << g(check.rms, 4) << " A (" << g(100 * check.rmsRelative, 3)
-           << " % of the peak), peak |i| measured " << g(check.peakMeasured, 5) << " A, estimated "
-           << g(check.peakEstimated, 5) << " A\n";
+           << "  RMS error " << formatNumber(check.rms, 4) << " A ("
+           << formatNumber(100 * check.rmsRelative, 3) << " % of the peak), peak |i| measured "
+           << formatNumber(check.peakMeasured, 5) << " A, estimated "
+           << formatNumber(check.peakEstimated, 5) << " A\n";
       rj["check"] = {{"t0", next.t0},
                      {"amplitude", next.amplitude},
                      {"rms", check.rms},
                      {"rms_relative", check.rmsRelative},
                      {"peak_measured", check.peakMeasured},
                      {"peak_estimated", check.peakEstimated}};
-      plot::Panel p;
-      p.ylabel = "i (A)";
-      p.xlabel = "t (s)";
-      p.title = "item 3: current on the next step, measured vs C dvC/dt";
+      plot::Panel p = plot::makePanel("i (A)", "t (s)",
+                                      "item 3: current on the next step, measured vs C dvC/dt");
       p.series.push_back({check.tMid, check.measured, "measured i", "-", false, "tab:blue"});
       p.series.push_back({check.tMid, check.estimated, "C dvC/dt (backward differences)", "--",
                           false, "tab:orange"});
@@ -256,16 +257,20 @@ void run(const IdentifyArgs& a) {
     const auto [tt1, tt2] = timeConstants(den);
     const double e1 = 100 * (fit.estimate.tau1 / tt1 - 1);
     const double e2 = 100 * (fit.estimate.tau2 / tt2 - 1);
-    text << "RC ladder (seed 001; R1 = " << g(a.truth.r1) << ", R2 = " << g(a.truth.r2)
-         << ", C1 = " << g(a.truth.c1) << ", C2 = " << g(a.truth.c2) << "):\n"
-         << "  true        H(s) = 1 / (" << g(den(0)) << " s^2 + " << g(den(1))
-         << " s + 1);  poles " << g(-1 / tt1) << ", " << g(-1 / tt2) << " 1/s\n"
-         << "  identified  G(s) = " << g(fit.k) << " (" << g(fit.estimate.tau3) << " s + 1) / ("
-         << g(fit.estimate.tau1 * fit.estimate.tau2) << " s^2 + "
-         << g(fit.estimate.tau1 + fit.estimate.tau2) << " s + 1);  poles "
-         << g(-1 / fit.estimate.tau1) << ", " << g(-1 / fit.estimate.tau2) << " 1/s\n"
-         << "  pole errors " << g(e1, 3) << " %, " << g(e2, 3) << " %; gain error "
-         << g(100 * (fit.k - 1), 3) << " %\n";
+    text << "RC ladder (seed 001; R1 = " << formatNumber(a.truth.r1)
+         << ", R2 = " << formatNumber(a.truth.r2) << ", C1 = " << formatNumber(a.truth.c1)
+         << ", C2 = " << formatNumber(a.truth.c2) << "):\n"
+         << "  true        H(s) = 1 / (" << formatNumber(den(0)) << " s^2 + "
+         << formatNumber(den(1)) << " s + 1);  poles " << formatNumber(-1 / tt1) << ", "
+         << formatNumber(-1 / tt2) << " 1/s\n"
+         << "  identified  G(s) = " << formatNumber(fit.k) << " ("
+         << formatNumber(fit.estimate.tau3) << " s + 1) / ("
+         << formatNumber(fit.estimate.tau1 * fit.estimate.tau2) << " s^2 + "
+         << formatNumber(fit.estimate.tau1 + fit.estimate.tau2) << " s + 1);  poles "
+         << formatNumber(-1 / fit.estimate.tau1) << ", " << formatNumber(-1 / fit.estimate.tau2)
+         << " 1/s\n"
+         << "  pole errors " << formatNumber(e1, 3) << " %, " << formatNumber(e2, 3)
+         << " %; gain error " << formatNumber(100 * (fit.k - 1), 3) << " %\n";
     report["ladder"] = {
         {"true", {{"denominator", {den(0), den(1), den(2)}}, {"poles", {-1 / tt1, -1 / tt2}}}},
         {"identified",
@@ -300,13 +305,7 @@ void run(const IdentifyArgs& a) {
     plot::render(fig, a.png);
     report["png"] = a.png;
   }
-  if (a.json) {
-    std::cout << report.dump(2) << "\n";
-  } else {
-    std::cout << text.str();
-    if (!a.csv.empty()) std::cout << "wrote " << a.csv << "\n";
-    if (!a.png.empty()) std::cout << "wrote " << a.png << "\n";
-  }
+  printReport(a.json, report, text.str(), {a.csv, a.png});
 }
 
 }  // namespace

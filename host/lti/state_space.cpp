@@ -36,15 +36,23 @@ DiscreteStateSpace c2dZoh(const StateSpace& sys, double ts) {
   return {phi.topLeftCorner(n, n), phi.topRightCorner(n, m), sys.c, sys.d, ts};
 }
 
-ZohPropagator::ZohPropagator(StateSpace sys) : sys_(std::move(sys)) { sys_.validate(); }
+ZohPropagator::ZohPropagator(StateSpace sys) : sys_(std::move(sys)) {
+  sys_.validate();
+}
 
 void ZohPropagator::advance(Eigen::VectorXd& x, const Eigen::VectorXd& u, double dt) {
   if (dt == 0) return;
   if (dt < 0) throw std::invalid_argument("propagator: negative step");
-  auto it = cache_.find(dt);
+  const long long key = std::llround(dt * 1e12);
+  if (key == 0) {  // below the cache's resolution: exact, not cached
+    const DiscreteStateSpace d = c2dZoh(sys_, dt);
+    x = d.a * x + d.b * u;
+    return;
+  }
+  auto it = cache_.find(key);
   if (it == cache_.end()) {
     if (cache_.size() > 4096) cache_.clear();  // an unbounded variety of steps: start over
-    it = cache_.emplace(dt, c2dZoh(sys_, dt)).first;
+    it = cache_.emplace(key, c2dZoh(sys_, double(key) * 1e-12)).first;
   }
   x = it->second.a * x + it->second.b * u;
 }

@@ -28,7 +28,8 @@ struct DiscreteStateSpace {
 DiscreteStateSpace c2dZoh(const StateSpace& sys, double ts);
 
 /// Exact response to piecewise-constant inputs over steps of arbitrary length. Keeps the
-/// discretisation of each step length it has seen, since a PWM waveform repeats a few lengths.
+/// discretisation of each step length it has seen (to the picosecond, so that lengths computed
+/// as differences of grid times share one entry), since a PWM waveform repeats a few lengths.
 class ZohPropagator {
  public:
   explicit ZohPropagator(StateSpace sys);
@@ -38,7 +39,7 @@ class ZohPropagator {
 
  private:
   StateSpace sys_;
-  std::map<double, DiscreteStateSpace> cache_;
+  std::map<long long, DiscreteStateSpace> cache_;  // by step length in picoseconds
 };
 
 }  // namespace lti

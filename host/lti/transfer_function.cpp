@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 #include "host/lti/polynomial.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace lti {
@@ -21,11 +20,7 @@ void requireSameTs(const TransferFunction& a, const TransferFunction& b, const c
   }
 }
 
-std::string formatNumber(double v, int digits) {
-  std::ostringstream out;
-  out << std::setprecision(digits) << v;
-  return out.str();
-}
+using text::formatNumber;
 
 std::string polyToString(const Eigen::VectorXd& p, char var, int digits) {
   std::string text;

@@ -15,8 +15,8 @@ namespace plot {
 namespace {
 
 nlohmann::json toJson(const Series& s) {
-  nlohmann::json j = {{"x", s.x}, {"y", s.y},         {"label", s.label},
-                      {"style", s.style}, {"step", s.step}};
+  nlohmann::json j = {
+      {"x", s.x}, {"y", s.y}, {"label", s.label}, {"style", s.style}, {"step", s.step}};
   if (!s.color.empty()) j["color"] = s.color;
   return j;
 }
@@ -30,14 +30,21 @@ std::string shellQuote(const std::string& s) {
 }  // namespace
 
 void render(const Figure& figure, const std::string& path) {
-  nlohmann::json spec = {{"output", path}, {"title", figure.title}, {"sharex", figure.sharex},
-                         {"width", figure.width}, {"panels", nlohmann::json::array()}};
+  // Drawn under a temporary name (ending in .png: matplotlib picks the format from it), then
+  // renamed: a failed plot leaves no half-written PNG.
+  const std::string temporary = path + ".tmp.png";
+  nlohmann::json spec = {{"output", temporary},
+                         {"title", figure.title},
+                         {"sharex", figure.sharex},
+                         {"width", figure.width},
+                         {"panels", nlohmann::json::array()}};
   if (figure.height > 0) spec["height"] = figure.height;
   for (const auto& p : figure.panels) {
-    nlohmann::json jp = {{"ylabel", p.ylabel}, {"xlabel", p.xlabel}, {"title", p.title},
-                         {"xscale", p.xscale}, {"yscale", p.yscale}, {"hlines", p.hlines},
-                         {"vlines", p.vlines}, {"points", p.points}, {"bands", p.bands},
-                         {"series", nlohmann::json::array()}};
+    nlohmann::json jp = {{"ylabel", p.ylabel}, {"xlabel", p.xlabel},
+                         {"title", p.title},   {"xscale", p.xscale},
+                         {"yscale", p.yscale}, {"hlines", p.hlines},
+                         {"vlines", p.vlines}, {"points", p.points},
+                         {"bands", p.bands},   {"series", nlohmann::json::array()}};
     for (const auto& s : p.series) jp["series"].push_back(toJson(s));
     jp.update(p.extra);
     spec["panels"].push_back(jp);
@@ -48,11 +55,16 @@ void render(const Figure& figure, const std::string& path) {
     if (!out) throw std::runtime_error("plot: cannot write " + specPath);
     out << spec.dump();
   }
-  const std::string command = "/usr/bin/python3 " + shellQuote(LAZO_TOOLS_DIR "/lazo_plot.py") +
-                              " " + shellQuote(specPath);
+  const std::string command =
+      "/usr/bin/python3 " + shellQuote(LAZO_TOOLS_DIR "/lazo_plot.py") + " " + shellQuote(specPath);
   const int rc = std::system(command.c_str());
   std::remove(specPath.c_str());
+  if (rc == 0 && std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error("plot: cannot write " + path);
+  }
   if (rc != 0) {
+    std::remove(temporary.c_str());
     throw std::runtime_error("plot: " + path + " was not written (lazo_plot.py exit " +
                              std::to_string(rc) + "; is python3-matplotlib installed?)");
   }

@@ -26,6 +26,16 @@ struct Panel {
   nlohmann::json extra = nlohmann::json::object();  ///< merged in: xlim, ylim, aspect_equal...
 };
 
+/// A panel with the given labels and title, everything else at its default.
+inline Panel makePanel(const std::string& ylabel, const std::string& xlabel,
+                       const std::string& title) {
+  Panel p;
+  p.ylabel = ylabel;
+  p.xlabel = xlabel;
+  p.title = title;
+  return p;
+}
+
 struct Figure {
   std::string title;
   std::vector<Panel> panels;

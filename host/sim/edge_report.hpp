@@ -37,7 +37,8 @@ std::vector<SeedEdgeFigures> seedFiguresFor(const Edge& edge);
 nlohmann::json edgeToJson(const Edge& edge);
 /// A table of edges, each next to the seed's figures and, when given, a second run's edge
 /// (`otherName`, e.g. "host-native"), matched by order.
-std::string formatEdgeTable(const std::vector<Edge>& edges, const std::vector<Edge>* other = nullptr,
+std::string formatEdgeTable(const std::vector<Edge>& edges,
+                            const std::vector<Edge>* other = nullptr,
                             const std::string& name = "lazo", const std::string& otherName = "");
 
 }  // namespace sim

@@ -36,9 +36,12 @@ RunResult run(const Scenario& scenario, const core::ControllerGains& gains) {
 RunResult runHostNative(const Scenario& scenario, const core::ControllerGains& gains) {
   scenario.validate();
   switch (scenario.antiWindup) {
-    case core::AntiWindup::kClampState: return run<core::AntiWindup::kClampState>(scenario, gains);
-    case core::AntiWindup::kConditional: return run<core::AntiWindup::kConditional>(scenario, gains);
-    case core::AntiWindup::kNone: break;
+    case core::AntiWindup::kClampState:
+      return run<core::AntiWindup::kClampState>(scenario, gains);
+    case core::AntiWindup::kConditional:
+      return run<core::AntiWindup::kConditional>(scenario, gains);
+    case core::AntiWindup::kNone:
+      break;
   }
   return run<core::AntiWindup::kNone>(scenario, gains);
 }

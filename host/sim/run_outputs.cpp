@@ -79,7 +79,7 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
   if (json) {
     nlohmann::json j = summaryJson(run, edges);
     if (other) j["compared_with"] = summaryJson(*other, otherEdges);
-    j["files"] = {{"csv", csv}, {"lines", lines}, {"plot", noPlot ? "" : plot}};
+    j["files"] = {{"csv", csv}, {"telemetry_text", lines}, {"plot", noPlot ? "" : plot}};
     std::cout << j.dump(2) << "\n";
     return;
   }

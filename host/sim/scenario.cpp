@@ -69,7 +69,9 @@ Profile Profile::parse(const std::string& text, const std::string& option, doubl
   return profile;
 }
 
-uint32_t Scenario::samples() const { return static_cast<uint32_t>(std::floor(duration * 10 + 1e-9)); }
+uint32_t Scenario::samples() const {
+  return static_cast<uint32_t>(std::floor(duration * 10 + 1e-9));
+}
 
 void Scenario::validate() const {
   if (!(duration > 0) || !std::isfinite(duration) || duration > 1e6) {
@@ -86,9 +88,12 @@ void Scenario::validate() const {
 
 const char* antiWindupName(core::AntiWindup mode) {
   switch (mode) {
-    case core::AntiWindup::kNone: return "none";
-    case core::AntiWindup::kClampState: return "clamp-state";
-    case core::AntiWindup::kConditional: return "conditional";
+    case core::AntiWindup::kNone:
+      return "none";
+    case core::AntiWindup::kClampState:
+      return "clamp-state";
+    case core::AntiWindup::kConditional:
+      return "conditional";
   }
   return "?";
 }
@@ -115,7 +120,8 @@ void ScenarioOptions::add(CLI::App& c) {
 
 Scenario ScenarioOptions::resolve() const {
   Scenario s = scenario;
-  if (!potentiometerText.empty()) s.potentiometer = Profile::parse(potentiometerText, "--pot", 0, 5);
+  if (!potentiometerText.empty())
+    s.potentiometer = Profile::parse(potentiometerText, "--pot", 0, 5);
   if (switchText == "low" || switchText == "LOW") {
     s.switchHigh = Profile{{{0.0, 0.0}}};
   } else if (switchText == "high" || switchText == "HIGH") {

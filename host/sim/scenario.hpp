@@ -24,9 +24,9 @@ struct Profile {
 struct Scenario {
   double duration = 48;  ///< s: four periods of the 12-s square wave (seed Fig. 11)
   plant::RcLadder plant;
-  double v1Initial = 0, v2Initial = 0;             ///< V on C1 and C2 at t = 0
-  Profile potentiometer{{{0.0, 0.0}}};             ///< V on A1
-  Profile switchHigh{{{0.0, 0.0}}};                ///< 1: HIGH (potentiometer), 0: LOW
+  double v1Initial = 0, v2Initial = 0;  ///< V on C1 and C2 at t = 0
+  Profile potentiometer{{{0.0, 0.0}}};  ///< V on A1
+  Profile switchHigh{{{0.0, 0.0}}};     ///< 1: HIGH (potentiometer), 0: LOW
   core::AntiWindup antiWindup = core::AntiWindup::kNone;
 
   uint32_t samples() const;  ///< 100-ms samples in the run

@@ -36,6 +36,7 @@ void plotTelemetry(const std::vector<TelemetryTrace>& traces, const std::string&
     y.label = prefix + "y (output)";
     c.label = prefix + "u (control)";
     c.step = true;
+    if (k > 0) y.style = c.style = "--";  // later traces dashed, so that overlaps stay visible
     ry.series.push_back(y);
     u.series.push_back(c);
   }

@@ -106,7 +106,8 @@ void writeCsv(const std::string& path, const Table& table, int digits) {
   for (size_t i = 0; i < table.names.size(); ++i) out << (i ? "," : "") << table.names[i];
   out << "\n";
   for (size_t row = 0; row < table.rows(); ++row) {
-    for (size_t i = 0; i < table.columns.size(); ++i) out << (i ? "," : "") << table.columns[i][row];
+    for (size_t i = 0; i < table.columns.size(); ++i)
+      out << (i ? "," : "") << table.columns[i][row];
     out << "\n";
   }
   writeFileAtomically(path, out.str());

@@ -25,8 +25,9 @@ struct Table {
 /// is not a number (naming file, line and column).
 Table readCsv(const std::string& path);
 
-/// Writes columns as CSV with the given header and precision; atomic.
-void writeCsv(const std::string& path, const Table& table, int digits = 6);
+/// Writes columns as CSV with the given header and significant digits (10: microseconds past
+/// 1000 s); atomic.
+void writeCsv(const std::string& path, const Table& table, int digits = 10);
 
 /// t,r,y,u (seconds and volts), the format of `lazo sim`, `lazo hil` and `lazo monitor`.
 Table recordsToTable(const std::vector<Record>& records);

@@ -16,8 +16,8 @@ bool fail(std::string* why, const std::string& message) {
 // Reads "<name>:<number>" at pos, leaving pos after the number.
 bool readField(const std::string& line, size_t& pos, char name, double& value, std::string* why) {
   if (pos + 2 > line.size() || line[pos] != name || line[pos + 1] != ':') {
-    return fail(why, std::string("expected field '") + name + ":' at column " +
-                         std::to_string(pos + 1));
+    return fail(why,
+                std::string("expected field '") + name + ":' at column " + std::to_string(pos + 1));
   }
   pos += 2;
   const char* start = line.c_str() + pos;
@@ -36,7 +36,8 @@ std::optional<Record> parseLine(const std::string& raw, std::string* why) {
   std::string line = raw;
   if (!line.empty() && line.back() == '\r') line.pop_back();
   for (char c : line) {
-    if (c != '\t' && (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e)) {
+    if (c != '\t' &&
+        (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e)) {
       fail(why, "non-printable byte in line");
       return std::nullopt;
     }

@@ -45,7 +45,11 @@ struct Telemetry {
   std::vector<Record> records;
   std::vector<LineAssembler::Line> rejected;
   uint64_t bytes = 0;
+  /// A terminated line: parsed into records, or kept in rejected.
   void add(const LineAssembler::Line& line);
+  /// What was left unterminated when the stream ended: rejected without parsing, since a line
+  /// cut inside its last number ("u:1.3" of "u:1.37") would parse.
+  void addUnterminated(const LineAssembler::Line& line) { rejected.push_back(line); }
 };
 
 }  // namespace telemetry

@@ -50,7 +50,8 @@ struct FloatPi {
 template <AntiWindup kMode>
 DifferenceEquation<CountsArithmetic, 2, kMode> seedPi() {
   return {{lazo::core::voltsPerVoltToGainQ15(kK), lazo::core::voltsPerVoltToGainQ15(-kK * kZ), 0},
-          0, 255};
+          0,
+          255};
 }
 
 // Random errors the loop can see (reference levels minus ADC readings, in SignalQ1), in runs of one
@@ -72,7 +73,8 @@ void expectWithinOnePwmCount(unsigned seed) {
     }
     if (k % 60 == 0) r = high(rng) ? lazo::core::kReferenceHighQ1 : lazo::core::kReferenceLowQ1;
     // A slowly moving output with occasional jumps keeps the loop in and out of saturation.
-    const uint16_t y = k % 97 == 0 ? adc(rng) : uint16_t(std::clamp(512 + int((k % 400) - 200), 0, 1023));
+    const uint16_t y =
+        k % 97 == 0 ? adc(rng) : uint16_t(std::clamp(512 + int((k % 400) - 200), 0, 1023));
     const int16_t e = int16_t(r - lazo::core::adcToSignalQ1(y));
     const int fixedU = pi.step(e);
     const double floatU = reference.step(e / 2.0 * 5.0 / 1023.0);
@@ -112,9 +114,10 @@ TEST(DifferenceEquation, WindupStoresUnclampedStateAndClampedDoesNot) {
     windup.step(-500);
     clamped.step(-500);
   }
-  EXPECT_LT(windup.state(), 0);     // wound below 0 V
-  EXPECT_EQ(clamped.state(), 0);    // held at the clamp
-  // Back to a positive error: the clamped controller leaves saturation at once, the wound one later.
+  EXPECT_LT(windup.state(), 0);   // wound below 0 V
+  EXPECT_EQ(clamped.state(), 0);  // held at the clamp
+  // Back to a positive error: the clamped controller leaves saturation at once, the wound one
+  // later.
   EXPECT_GT(clamped.step(250), 0);
   EXPECT_EQ(windup.step(250), 0);
 }

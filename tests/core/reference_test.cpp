@@ -13,12 +13,15 @@ namespace {
 
 using namespace lazo;
 
-double q1ToVolts(int16_t q1) { return q1 / 2.0 * 5.0 / 1023.0; }
+double q1ToVolts(int16_t q1) {
+  return q1 / 2.0 * 5.0 / 1023.0;
+}
 
 TEST(Reference, PotentiometerMapsZeroToOneVoltAndFullScaleToThreeAndAHalf) {
   EXPECT_NEAR(q1ToVolts(core::potentiometerReferenceQ1(0)), 1.0, 0.1001 * 5 / 1023);
   EXPECT_NEAR(q1ToVolts(core::potentiometerReferenceQ1(1023)), 3.5, 0.1001 * 5 / 1023);
-  // Linear in between, within the SignalQ1 rounding (409.2 + n half counts stored as 409 + n: 0.1 count).
+  // Linear in between, within the SignalQ1 rounding (409.2 + n half counts stored as 409 + n: 0.1
+  // count).
   for (uint16_t n = 0; n <= 1023; ++n) {
     EXPECT_NEAR(q1ToVolts(core::potentiometerReferenceQ1(n)), 1.0 + 2.5 * n / 1023.0,
                 0.1001 * 5 / 1023 + 1e-12);
@@ -41,7 +44,7 @@ struct AppRun {
 };
 
 AppRun runApplication(uint32_t samples, std::function<bool(double)> switchHigh,
-                   std::function<double(double)> pot = nullptr) {
+                      std::function<double(double)> pot = nullptr) {
   hal::host::BoardConfig config;
   config.switchHigh = std::move(switchHigh);
   config.potentiometer = std::move(pot);
@@ -68,8 +71,8 @@ TEST(Reference, SquareWaveHalfPeriodIsExactlySixtySamplesHighFirst) {
 
 TEST(Reference, SwitchChangeIsPickedUpWithinHalfASecond) {
   // Switch goes HIGH at 1.23 s and back LOW at 3.01 s; the poll runs every 5 samples.
-  const AppRun run = runApplication(50, [](double t) { return t >= 1.23 && t < 3.01; },
-                                 [](double) { return 2.5; });
+  const AppRun run = runApplication(
+      50, [](double t) { return t >= 1.23 && t < 3.01; }, [](double) { return 2.5; });
   size_t firstPot = 0, firstSquareAgain = 0;
   for (size_t k = 0; k < run.modes.size(); ++k) {
     if (!firstPot && run.modes[k] == core::ReferenceMode::kPotentiometer) firstPot = k;

@@ -37,8 +37,8 @@ TEST(Scheduler, AMillionTicksWithoutDrift) {
       lastSquare = tick;
     }
   }
-  EXPECT_EQ(square, 1000000u / 60u);           // closed form: floor(999999 / 60)
-  EXPECT_EQ(lastSquare, 60u * (1000000u / 60u)); // still on the 60-tick grid
+  EXPECT_EQ(square, 1000000u / 60u);              // closed form: floor(999999 / 60)
+  EXPECT_EQ(lastSquare, 60u * (1000000u / 60u));  // still on the 60-tick grid
   EXPECT_EQ(s.missedTicks(), 0u);
 }
 

@@ -36,7 +36,8 @@ TEST(Telemetry, AdcCountsRoundLikeArduinoPrint) {
 
 TEST(Telemetry, PwmCountsRoundLikeArduinoPrint) {
   for (int c = 0; c <= 255; ++c) {
-    EXPECT_EQ(core::centivoltsFromPwm(uint8_t(c)), uint16_t(std::floor(c / 51.0 * 100 + 0.5 + 1e-9)));
+    EXPECT_EQ(core::centivoltsFromPwm(uint8_t(c)),
+              uint16_t(std::floor(c / 51.0 * 100 + 0.5 + 1e-9)));
   }
   EXPECT_EQ(core::centivoltsFromPwm(255), 500);
 }

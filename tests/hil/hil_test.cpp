@@ -20,8 +20,8 @@ using namespace lazo;
 class Hil : public ::testing::Test {
  protected:
   void SetUp() override {
-    for (auto mode : {core::AntiWindup::kNone, core::AntiWindup::kClampState,
-                      core::AntiWindup::kConditional}) {
+    for (auto mode :
+         {core::AntiWindup::kNone, core::AntiWindup::kClampState, core::AntiWindup::kConditional}) {
       const std::string hex = hil::defaultFirmwarePath(mode);
       ASSERT_TRUE(std::ifstream(hex).good())
           << "the firmware " << hex << " is missing: the HIL tests need the AVR build "

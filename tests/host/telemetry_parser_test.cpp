@@ -49,3 +49,19 @@ TEST(LineAssembler, SplitsStreamsAndSurvivesGarbageAndPartialLines) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(LineAssembler, ALineCutAtTheEndOfTheStreamIsRejectedNotParsed) {
+  // "u:1.3" of "u:1.37" would parse; a line without its terminator is never trusted.
+  lazo::telemetry::LineAssembler a;
+  lazo::telemetry::Telemetry t;
+  for (char c : std::string("r:1.00\ty:0.98\tu:1.3")) EXPECT_FALSE(a.feed(c, 0));
+  auto line = a.flush();
+  ASSERT_TRUE(line);
+  t.addUnterminated(*line);
+  EXPECT_TRUE(t.records.empty());
+  ASSERT_EQ(t.rejected.size(), 1u);
+}
+
+}  // namespace

@@ -1,0 +1,211 @@
+#include "host/board/compare.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "firmware/core/reference.hpp"
+#include "firmware/core/telemetry.hpp"
+#include "host/hil/simavr_board.hpp"
+#include "host/sim/host_run.hpp"
+
+namespace lazo {
+namespace board {
+
+namespace {
+
+constexpr double kSamplePeriod = 0.1;  // s, the firmware's control and print period
+
+// The firmware's own arithmetic (core) decides what each count prints as, so the replay cannot
+// drift from it.
+const std::array<uint16_t, 1024>& printedCentivolts() {
+  static const std::array<uint16_t, 1024> table = [] {
+    std::array<uint16_t, 1024> t{};
+    for (uint16_t n = 0; n < 1024; ++n) {
+      t[n] = core::centivoltsFromSignalQ1(core::potentiometerReferenceQ1(n));
+    }
+    return t;
+  }();
+  return table;
+}
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+}  // namespace
+
+uint16_t potentiometerCountsFor(double r) {
+  // The count whose exact reference is nearest to r: it prints as r whenever some count does,
+  // and it is the square wave's own level at 1 V (0) and 3.5 V (1023), where the middle of the
+  // counts printing as 3.50 would be half an ADC count low.
+  int best = 0;
+  double bestError = 1e9;
+  for (int n = 0; n < 1024; ++n) {
+    const double volts = core::potentiometerReferenceQ1(uint16_t(n)) /
+                         double(1 << core::kSignalFractionBits) * core::kFullScaleVolts /
+                         core::kAdcMaxCounts;
+    if (std::fabs(volts - r) < bestError) {
+      bestError = std::fabs(volts - r);
+      best = n;
+    }
+  }
+  return uint16_t(best);
+}
+
+double printedReferenceFor(uint16_t counts) {
+  return printedCentivolts()[std::min<uint16_t>(counts, 1023)] / 100.0;
+}
+
+double potentiometerVoltsFor(uint16_t counts) {
+  return (std::min<uint16_t>(counts, 1023) + 0.5) * 5.0 / 1024.0;
+}
+
+sim::Scenario replayScenario(const std::vector<telemetry::Record>& log, const sim::Scenario& base,
+                             std::vector<std::string>* notes) {
+  if (log.empty()) throw std::invalid_argument("the log holds no telemetry line");
+  sim::Scenario s = base;
+  s.switchHigh = sim::Profile{{{0.0, 1.0}}};
+  s.potentiometer.points.clear();
+  size_t clamped = 0;
+  int previous = -1;
+  for (const auto& rec : log) {
+    const uint16_t counts = potentiometerCountsFor(rec.r);
+    if (std::fabs(printedReferenceFor(counts) - rec.r) > 0.005) ++clamped;
+    if (int(counts) == previous) continue;
+    previous = counts;
+    // Half a period early: the sample nearest the logged line reads the new value.
+    double t = std::max(0.0, rec.t - kSamplePeriod / 2);
+    if (!s.potentiometer.points.empty()) {
+      t = std::max(t, s.potentiometer.points.back().first + 1e-6);
+    }
+    s.potentiometer.points.emplace_back(t, potentiometerVoltsFor(counts));
+  }
+  if (clamped > 0 && notes) {
+    notes->push_back(std::to_string(clamped) +
+                     " logged references lie outside the firmware's 1..3.5 V range: replayed as "
+                     "the nearest it can make");
+  }
+  const double samples = std::floor(log.back().t / kSamplePeriod + 0.5) + 1;
+  s.duration = samples * kSamplePeriod;
+  s.validate();
+  return s;
+}
+
+Comparison compareRecords(const std::vector<telemetry::Record>& log, const CompareConfig& config) {
+  if (log.size() < 2) {
+    throw std::invalid_argument("the log holds " + std::to_string(log.size()) +
+                                " telemetry line(s); a comparison needs at least two");
+  }
+  Comparison c;
+  Timebase timebase = config.timebase;
+  if (timebase == Timebase::kAuto) {
+    std::vector<double> steps;
+    for (size_t i = 1; i < log.size(); ++i) steps.push_back(log[i].t - log[i - 1].t);
+    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+    const double median = steps[steps.size() / 2];
+    if (std::fabs(median - kSamplePeriod) <= 0.01) {
+      timebase = Timebase::kHost;
+    } else {
+      timebase = Timebase::kSamples;
+      c.notes.push_back("the log's median line spacing is " + fmt("%.4g", median) +
+                        " s, not the firmware's 0.1 s (a paced `lazo hil --pty`?): timed at 0.1 s "
+                        "per line (--timebase samples)");
+    }
+  }
+  c.timebase = timebase == Timebase::kHost ? "host" : "samples";
+  c.measured = log;
+  for (size_t i = 0; i < c.measured.size(); ++i) {
+    c.measured[i].t = timebase == Timebase::kHost ? log[i].t - log[0].t : double(i) * kSamplePeriod;
+  }
+
+  sim::Scenario base = config.base;
+  if (!config.initialGiven) base.v1Initial = base.v2Initial = log.front().y;
+  c.scenario = replayScenario(c.measured, base, &c.notes);
+  if (config.hil) {
+    c.simulation = "simavr";
+    c.simulated = hil::runHil(hil::hilConfigFor(c.scenario, config.firmware)).telemetry.records;
+  } else {
+    c.simulation = "host-native";
+    c.simulated = sim::runHostNative(c.scenario).telemetry.records;
+  }
+  if (!c.simulated.empty()) {
+    const double shift = c.measured.front().t - c.simulated.front().t;
+    for (auto& rec : c.simulated) rec.t += shift;
+  }
+  c.measuredEdges = sim::findEdges(c.measured, config.edgeThreshold);
+  c.simulatedEdges = sim::findEdges(c.simulated, config.edgeThreshold);
+  c.matchedLines = std::min(c.measured.size(), c.simulated.size());
+  double sum = 0;
+  for (size_t i = 0; i < c.matchedLines; ++i) {
+    const double d = c.measured[i].y - c.simulated[i].y;
+    sum += d * d;
+    c.maxOutputDifference = std::max(c.maxOutputDifference, std::fabs(d));
+  }
+  if (c.matchedLines > 0) c.rmsOutputDifference = std::sqrt(sum / double(c.matchedLines));
+  return c;
+}
+
+nlohmann::json comparisonToJson(const Comparison& c) {
+  nlohmann::json j = {{"simulation", c.simulation},
+                      {"timebase", c.timebase},
+                      {"lines_measured", c.measured.size()},
+                      {"lines_simulated", c.simulated.size()},
+                      {"lines_matched", c.matchedLines},
+                      {"rms_output_difference", c.rmsOutputDifference},
+                      {"max_output_difference", c.maxOutputDifference},
+                      {"anti_windup", sim::antiWindupName(c.scenario.antiWindup)},
+                      {"initial", {{"v1", c.scenario.v1Initial}, {"v2", c.scenario.v2Initial}}},
+                      {"plant",
+                       {{"r1", c.scenario.plant.r1},
+                        {"r2", c.scenario.plant.r2},
+                        {"c1", c.scenario.plant.c1},
+                        {"c2", c.scenario.plant.c2}}},
+                      {"notes", c.notes}};
+  j["edges"] = nlohmann::json::array();
+  for (size_t k = 0; k < c.measuredEdges.size(); ++k) {
+    const sim::Edge& m = c.measuredEdges[k];
+    nlohmann::json e = {{"measured", sim::edgeToJson(m)}};
+    if (k < c.simulatedEdges.size()) {
+      const sim::Edge& s = c.simulatedEdges[k];
+      e["simulated"] = sim::edgeToJson(s);
+      nlohmann::json d = {{"final_value", m.metrics.finalValue - s.metrics.finalValue},
+                          {"overshoot_percent", m.metrics.overshootPercentOfTarget -
+                                                    s.metrics.overshootPercentOfTarget}};
+      d["settling_time"] = m.metrics.settlingTime && s.metrics.settlingTime
+                               ? nlohmann::json(*m.metrics.settlingTime - *s.metrics.settlingTime)
+                               : nullptr;
+      e["difference"] = d;
+    } else {
+      e["simulated"] = nullptr;
+    }
+    j["edges"].push_back(e);
+  }
+  return j;
+}
+
+std::string formatComparison(const Comparison& c, const std::string& logName) {
+  std::ostringstream out;
+  out << "compare: " << logName << " (" << c.measured.size() << " lines, " << c.timebase
+      << " timebase) against the " << c.simulation << " run of the same reference ("
+      << c.simulated.size() << " lines; plant R1 " << fmt("%.0f", c.scenario.plant.r1) << " R2 "
+      << fmt("%.0f", c.scenario.plant.r2) << " Ohm, C1 " << fmt("%.4g", c.scenario.plant.c1 * 1e6)
+      << " C2 " << fmt("%.4g", c.scenario.plant.c2 * 1e6) << " uF; start at "
+      << fmt("%.2f", c.scenario.v2Initial) << " V; anti-windup "
+      << sim::antiWindupName(c.scenario.antiWindup) << ")\n";
+  for (const auto& note : c.notes) out << "note: " << note << "\n";
+  out << sim::formatEdgeTable(c.measuredEdges, &c.simulatedEdges, "measured",
+                              "simulated (" + c.simulation + ")");
+  out << "output y, measured - simulated, line by line: rms " << fmt("%.4f", c.rmsOutputDifference)
+      << " V, largest " << fmt("%.4f", c.maxOutputDifference) << " V over " << c.matchedLines
+      << " lines\n";
+  return out.str();
+}
+
+}  // namespace board
+}  // namespace lazo

@@ -1,0 +1,105 @@
+// `lazo compare`: a logged bench run against the simulation of its reference, as the seed set
+// Fig. 12 (bench) beside Fig. 11 (Simulink).
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "host/board/command_options.hpp"
+#include "host/board/compare.hpp"
+#include "host/cli/commands.hpp"
+#include "host/sim/telemetry_plot.hpp"
+#include "host/telemetry/csv.hpp"
+
+namespace {
+
+std::string defaultPlotFor(const std::string& log) {
+  std::filesystem::path p(log);
+  if (p.extension() == ".csv") p.replace_extension("");
+  return p.string() + ".compare.png";
+}
+
+}  // namespace
+
+namespace lazo {
+namespace cli {
+
+void addCompareCommand(CLI::App& app) {
+  struct Options {
+    std::string log, plot, title, firmware, timebase = "auto", antiWindup = "none";
+    board::CompareConfig config;
+    bool noPlot = false, json = false;
+  };
+  auto opts = std::make_shared<Options>();
+  CLI::App* c = app.add_subcommand(
+      "compare",
+      "Replay a logged run's reference (CSV t,r,y,u from `lazo monitor`) through the "
+      "simulation and compare per edge: final value, settling time, overshoot");
+  c->add_option("log", opts->log, "The logged run, CSV t,r,y,u")->required();
+  auto& plant = opts->config.base.plant;
+  c->add_option("--r1", plant.r1, "R1, Ohm")->capture_default_str();
+  c->add_option("--r2", plant.r2, "R2, Ohm")->capture_default_str();
+  c->add_option("--c1", plant.c1, "C1, F")->capture_default_str();
+  c->add_option("--c2", plant.c2, "C2, F")->capture_default_str();
+  CLI::Option* v1 = c->add_option("--v1", opts->config.base.v1Initial,
+                                  "Initial voltage on C1, V (default: the first logged y)");
+  CLI::Option* v2 = c->add_option("--v2", opts->config.base.v2Initial,
+                                  "Initial voltage on C2, V (default: the first logged y)");
+  board::addAntiWindupOption(*c, opts->antiWindup);
+  c->add_option("--timebase", opts->timebase,
+                "Time of each logged line: host (its t), samples (0.1 s per line), auto (host "
+                "unless the lines are not 0.1 s apart)")
+      ->check(CLI::IsMember({"auto", "host", "samples"}))
+      ->capture_default_str();
+  c->add_flag("--hil", opts->config.hil, "Simulate with the real .hex in simavr, not host-native");
+  c->add_option("--firmware", opts->firmware, "With --hil: the image (default: this build's)");
+  c->add_option("--plot", opts->plot, "Overlay PNG (default: LOG's name with .compare.png)");
+  c->add_flag("--no-plot", opts->noPlot, "Do not write the PNG");
+  c->add_option("--title", opts->title, "Plot title");
+  c->add_flag("--json", opts->json, "Print the comparison as JSON");
+  c->add_option("--edge-threshold", opts->config.edgeThreshold,
+                "Reference change that starts an edge, V")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c->callback([opts, v1, v2] {
+    board::CompareConfig config = opts->config;
+    config.base.antiWindup = board::antiWindupFrom(opts->antiWindup);
+    config.firmware = opts->firmware;
+    config.timebase = opts->timebase == "host"      ? board::Timebase::kHost
+                      : opts->timebase == "samples" ? board::Timebase::kSamples
+                                                    : board::Timebase::kAuto;
+    config.initialGiven = v1->count() > 0 || v2->count() > 0;
+    if (config.initialGiven && v1->count() == 0) config.base.v1Initial = config.base.v2Initial;
+    if (config.initialGiven && v2->count() == 0) config.base.v2Initial = config.base.v1Initial;
+    config.base.plant.validate();
+    const auto log = telemetry::readRecords(opts->log);
+    const board::Comparison result = board::compareRecords(log, config);
+    const std::string plot = opts->noPlot         ? ""
+                             : opts->plot.empty() ? defaultPlotFor(opts->log)
+                                                  : opts->plot;
+    if (!plot.empty()) {
+      const auto parent = std::filesystem::path(plot).parent_path();
+      if (!parent.empty()) std::filesystem::create_directories(parent);
+      sim::plotTelemetry(
+          {{result.measured, "measured"},
+           {result.simulated, "simulated (" + result.simulation + ")"}},
+          plot,
+          opts->title.empty()
+              ? "lazo compare: " + std::filesystem::path(opts->log).filename().string() +
+                    " against the " + result.simulation + " run"
+              : opts->title);
+    }
+    if (opts->json) {
+      nlohmann::json j = board::comparisonToJson(result);
+      j["log"] = opts->log;
+      j["plot"] = plot;
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::printf("%s", board::formatComparison(result, opts->log).c_str());
+    if (!plot.empty()) std::printf("wrote %s\n", plot.c_str());
+  });
+}
+
+}  // namespace cli
+}  // namespace lazo

@@ -1,0 +1,317 @@
+#include "host/board/monitor.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+#include "host/board/serial_port.hpp"
+#include "host/telemetry/csv.hpp"
+
+namespace lazo {
+namespace board {
+
+namespace {
+
+bool endsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+std::FILE* openForWriting(const std::string& path) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  std::error_code ignored;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ignored);
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  return f;
+}
+
+// C-style escapes, so the reject file is readable text and still holds every byte received.
+std::string escaped(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c == '\\') {
+      out += "\\\\";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c < 0x20 || c > 0x7e) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += char(c);
+    }
+  }
+  return out;
+}
+
+volatile std::sig_atomic_t gStopSignal = 0;
+extern "C" void onStopSignal(int signal) {
+  gStopSignal = signal;
+}
+
+// Installs the Ctrl-C handler for the run and puts the previous ones back, also on a throw.
+class StopSignals {
+ public:
+  StopSignals() {
+    gStopSignal = 0;
+    struct sigaction action {};
+    action.sa_handler = onStopSignal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR at once
+    sigaction(SIGINT, &action, &oldInt_);
+    sigaction(SIGTERM, &action, &oldTerm_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &oldInt_, nullptr);
+    sigaction(SIGTERM, &oldTerm_, nullptr);
+  }
+  bool raised() const { return gStopSignal != 0; }
+
+ private:
+  struct sigaction oldInt_ {
+  }, oldTerm_{};
+};
+
+class StatusLine {
+ public:
+  explicit StatusLine(MonitorConfig::Status mode) {
+    const bool tty = ::isatty(STDERR_FILENO);
+    on_ = mode == MonitorConfig::Status::kOn || (mode == MonitorConfig::Status::kAuto && tty);
+    inPlace_ = tty;
+  }
+  void show(double t, const Recorder& recorder, bool force = false) {
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const auto every = inPlace_ ? std::chrono::milliseconds(200) : std::chrono::milliseconds(1000);
+    if (!force && now - last_ < every) return;
+    last_ = now;
+    const auto& records = recorder.telemetry().records;
+    char buf[160];
+    if (records.empty()) {
+      std::snprintf(buf, sizeof buf, "t %8.1f s  waiting for telemetry  lines %llu  malformed %zu",
+                    t, static_cast<unsigned long long>(recorder.linesReceived()),
+                    recorder.telemetry().rejected.size());
+    } else {
+      const auto& r = records.back();
+      std::snprintf(buf, sizeof buf,
+                    "t %8.1f s  r %5.2f V  y %5.2f V  u %5.2f V  lines %llu  malformed %zu", t, r.r,
+                    r.y, r.u, static_cast<unsigned long long>(recorder.linesReceived()),
+                    recorder.telemetry().rejected.size());
+    }
+    std::fprintf(stderr, inPlace_ ? "\r%s\033[K" : "%s\n", buf);
+    shown_ = true;
+  }
+  void note(const std::string& text) {
+    endLine();
+    std::fprintf(stderr, "lazo monitor: %s\n", text.c_str());
+  }
+  void endLine() {
+    if (on_ && inPlace_ && shown_) std::fprintf(stderr, "\n");
+    shown_ = false;
+  }
+
+ private:
+  bool on_ = false, inPlace_ = false, shown_ = false;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace
+
+std::string rejectedPathFor(const std::string& csvPath) {
+  if (endsWith(csvPath, ".csv")) return csvPath.substr(0, csvPath.size() - 4) + ".rejected.txt";
+  return csvPath + ".rejected.txt";
+}
+
+Recorder::Recorder(std::string csvPath, std::string rejectedPath)
+    : csvPath_(std::move(csvPath)),
+      rejectedPath_(rejectedPath.empty() ? rejectedPathFor(csvPath_) : std::move(rejectedPath)),
+      journalPath_(csvPath_ + ".part") {
+  if (csvPath_.empty()) throw std::invalid_argument("the CSV path is empty");
+  journal_ = openForWriting(journalPath_);
+  try {
+    rejected_ = openForWriting(rejectedPath_);
+  } catch (...) {
+    std::fclose(journal_);
+    std::remove(journalPath_.c_str());
+    throw;
+  }
+  std::fprintf(journal_, "t,r,y,u\n");
+  std::fflush(journal_);
+  std::fprintf(rejected_,
+               "# lines that did not parse: host time (s), reason, the line with C escapes\n");
+  std::fflush(rejected_);
+}
+
+Recorder::~Recorder() {
+  try {
+    finish();
+  } catch (...) {
+    // A destructor must not throw; the journal stays behind with every line received.
+  }
+}
+
+void Recorder::add(telemetry::LineAssembler::Line line, bool complete) {
+  line.t = std::max(line.t, lastT_ + kTimeStep);
+  lastT_ = line.t;
+  const size_t before = telemetry_.records.size();
+  std::string why = "partial line: no line end before the port closed";
+  if (complete) {
+    telemetry_.add(line);
+    if (telemetry_.records.size() > before) {
+      const auto& r = telemetry_.records.back();
+      std::fprintf(journal_, "%.6f,%.2f,%.2f,%.2f\n", r.t, r.r, r.y, r.u);
+      std::fflush(journal_);
+      return;
+    }
+    telemetry::parseLine(line.text, &why);
+  } else {
+    // Never parsed: "u:1.3" cut from "u:1.37" would pass for a number.
+    telemetry_.rejected.push_back(line);
+  }
+  std::fprintf(rejected_, "%.6f\t%s\t%s\n", line.t, why.c_str(), escaped(line.text).c_str());
+  std::fflush(rejected_);
+}
+
+void Recorder::feed(const std::string& bytes, double t) {
+  if (finished_) throw std::logic_error("Recorder::feed after finish");
+  telemetry_.bytes += bytes.size();
+  for (char c : bytes) {
+    if (auto line = assembler_.feed(c, t)) add(*line, true);
+  }
+}
+
+void Recorder::endPartialLine() {
+  if (finished_) return;
+  if (auto line = assembler_.flush()) add(*line, false);
+}
+
+void Recorder::discard() {
+  if (finished_) return;
+  finished_ = true;
+  std::fclose(rejected_);
+  rejected_ = nullptr;
+  std::fclose(journal_);
+  journal_ = nullptr;
+  std::remove(journalPath_.c_str());
+  std::remove(rejectedPath_.c_str());
+}
+
+void Recorder::finish() {
+  if (finished_) return;
+  endPartialLine();
+  finished_ = true;
+  std::fclose(rejected_);
+  rejected_ = nullptr;
+  std::fclose(journal_);
+  journal_ = nullptr;
+  telemetry::writeCsv(csvPath_, telemetry::recordsToTable(telemetry_.records), kCsvDigits);
+  std::remove(journalPath_.c_str());
+  if (telemetry_.rejected.empty()) std::remove(rejectedPath_.c_str());
+}
+
+MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
+  using Clock = std::chrono::steady_clock;
+  MonitorResult result;
+  std::string note;
+  StatusLine status(config.status);
+  std::unique_ptr<SerialPort> port;
+  try {
+    result.port = config.port.empty() ? choosePort(config.portGlobs, &note) : config.port;
+    if (!note.empty()) status.note(note);
+    try {
+      port = std::make_unique<SerialPort>(result.port, config.baud);
+    } catch (const std::runtime_error& e) {
+      // Only a port that is not there yet is worth waiting for; a file that is no tty is not.
+      if (!config.reconnect || ::access(result.port.c_str(), F_OK) == 0) throw;
+      status.note(std::string(e.what()) + "; waiting for it (--reconnect)");
+    }
+  } catch (...) {
+    // Nothing was received: leave an earlier CSV of the same name alone.
+    recorder.discard();
+    throw;
+  }
+  StopSignals signals;
+  bool everOpened = port != nullptr;
+  const auto start = Clock::now();
+  bool haveFirstByte = false;
+  Clock::time_point firstByte;
+  auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
+  auto durationOver = [&] {
+    return config.duration > 0 && seconds(Clock::now() - start) >= config.duration;
+  };
+  std::string chunk;
+  try {
+    for (;;) {
+      if (signals.raised()) {
+        result.ended = "interrupted";
+        break;
+      }
+      if (durationOver()) {
+        result.ended = "duration";
+        break;
+      }
+      // Also after a vanished port: its partial last line may have been the one that counts.
+      if (config.maxLines > 0 && recorder.linesReceived() >= config.maxLines) {
+        result.ended = "lines";
+        break;
+      }
+      if (!port) {
+        // Reconnecting: a UNO unplugged and plugged in comes back under the same name (usually).
+        try {
+          port = std::make_unique<SerialPort>(result.port, config.baud);
+          if (everOpened) ++result.reconnects;
+          status.note((everOpened ? "reopened " : "opened ") + result.port);
+          everOpened = true;
+        } catch (const std::exception&) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+          continue;
+        }
+      }
+      std::string why;
+      const auto state = port->read(chunk, 100, &why);
+      if (state == SerialPort::Status::kData) {
+        const auto now = Clock::now();
+        if (!haveFirstByte) {
+          haveFirstByte = true;
+          firstByte = now;
+        }
+        result.bytes += chunk.size();
+        recorder.feed(chunk, seconds(now - firstByte));
+        chunk.clear();
+        status.show(seconds(now - firstByte), recorder);
+      } else if (state == SerialPort::Status::kVanished) {
+        recorder.endPartialLine();
+        port.reset();
+        if (!config.reconnect) {
+          result.ended = "port closed (" + why + ")";
+          break;
+        }
+        status.note(result.port + " vanished (" + why + "); waiting for it to come back");
+      } else {
+        status.show(haveFirstByte ? seconds(Clock::now() - firstByte) : 0.0, recorder);
+      }
+    }
+  } catch (...) {
+    status.endLine();
+    recorder.finish();
+    throw;
+  }
+  status.show(haveFirstByte ? seconds(Clock::now() - firstByte) : 0.0, recorder, true);
+  status.endLine();
+  result.seconds = seconds(Clock::now() - start);
+  recorder.finish();
+  return result;
+}
+
+}  // namespace board
+}  // namespace lazo

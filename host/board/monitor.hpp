@@ -1,0 +1,93 @@
+#pragma once
+/// `lazo monitor`: the board's telemetry from a serial port into a CSV, with the project's one
+/// parser (host/telemetry), a live status line, a side file of malformed lines and per-edge
+/// metrics at the end.
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "host/telemetry/telemetry_parser.hpp"
+
+namespace lazo {
+namespace board {
+
+/// The reject file next to a CSV: "run.csv" -> "run.rejected.txt" (other names get the suffix).
+std::string rejectedPathFor(const std::string& csvPath);
+
+/// Bytes in, files out. Parsed lines go to a journal (csvPath + ".part", appended and flushed per
+/// line, so a crash leaves every line received there and no half-written CSV); malformed lines go
+/// to the reject file as they arrive. finish() writes the final CSV atomically and removes the
+/// journal.
+class Recorder {
+ public:
+  /// Opens (truncates) the journal and the reject file; throws std::runtime_error naming the file.
+  Recorder(std::string csvPath, std::string rejectedPath);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  /// Feeds bytes that arrived at host time t (s since the first byte). Lines get strictly
+  /// increasing times: lines read in one chunk are spaced by kTimeStep, as a CSV of t,r,y,u must
+  /// increase in t.
+  void feed(const std::string& bytes, double t);
+  /// Ends the line in progress, if any, as malformed without parsing it (a partial line: the port
+  /// went away or the run ended mid-line).
+  void endPartialLine();
+  /// Ends the partial line, writes the CSV (t,r,y,u), removes the journal, and removes the reject
+  /// file when nothing was rejected. Idempotent.
+  void finish();
+
+  /// Closes and removes the journal and the reject file, writes no CSV (the run never started).
+  void discard();
+
+  const telemetry::Telemetry& telemetry() const { return telemetry_; }
+  uint64_t linesReceived() const { return telemetry_.records.size() + telemetry_.rejected.size(); }
+  const std::string& csvPath() const { return csvPath_; }
+  const std::string& rejectedPath() const { return rejectedPath_; }
+  bool wroteRejected() const { return finished_ && !telemetry_.rejected.empty(); }
+
+  static constexpr double kTimeStep = 1e-6;  ///< s
+  static constexpr int kCsvDigits = 10;      ///< significant digits: microseconds over hours
+
+ private:
+  void add(telemetry::LineAssembler::Line line, bool complete);
+
+  std::string csvPath_, rejectedPath_, journalPath_;
+  std::FILE* journal_ = nullptr;
+  std::FILE* rejected_ = nullptr;
+  telemetry::LineAssembler assembler_;
+  telemetry::Telemetry telemetry_;
+  double lastT_ = -1;
+  bool finished_ = false;
+};
+
+struct MonitorConfig {
+  std::string port;                    ///< empty: the first of portGlobs
+  std::vector<std::string> portGlobs;  ///< where to look when port is empty
+  int baud = 9600;
+  std::string csv = "out/monitor.csv";
+  std::string rejected;    ///< empty: rejectedPathFor(csv)
+  double duration = 0;     ///< s of host time from opening the port; 0: until Ctrl-C
+  uint64_t maxLines = 0;   ///< stop once this many lines arrived (parsed + malformed); 0: no limit
+  bool reconnect = false;  ///< reopen a vanished port instead of ending (and wait for it at first)
+  enum class Status { kAuto, kOn, kOff } status = Status::kAuto;  ///< live line on stderr
+};
+
+struct MonitorResult {
+  std::string port;
+  std::string ended;  ///< "interrupted", "duration", "lines", "port closed (...)"
+  uint64_t bytes = 0;
+  uint64_t reconnects = 0;
+  double seconds = 0;  ///< host s from opening the port to the end
+};
+
+/// Runs until Ctrl-C (SIGINT or SIGTERM), the duration, the line count, or a vanished port
+/// (without reconnect); the recorder's files are complete when it returns, also when it throws.
+/// Throws std::runtime_error when the port cannot be opened at the start (without reconnect; a
+/// bad baud rate is std::invalid_argument), having discarded the recorder: no CSV is written.
+MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder);
+
+}  // namespace board
+}  // namespace lazo

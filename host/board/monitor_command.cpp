@@ -1,0 +1,97 @@
+// `lazo monitor`: the board's telemetry into a CSV, the seed's bench run (001, Figs. 10 and 12).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "host/board/command_options.hpp"
+#include "host/board/monitor.hpp"
+#include "host/cli/commands.hpp"
+#include "host/sim/edge_report.hpp"
+#include "host/sim/telemetry_plot.hpp"
+
+namespace lazo {
+namespace cli {
+
+void addMonitorCommand(CLI::App& app) {
+  struct Options {
+    board::MonitorConfig config;
+    std::string plot, title;
+    bool json = false, status = false, noStatus = false;
+    double edgeThreshold = 0.2;
+  };
+  auto opts = std::make_shared<Options>();
+  CLI::App* c =
+      app.add_subcommand("monitor",
+                         "Record the board's telemetry (9600 baud) to a CSV t,r,y,u with a host "
+                         "timestamp; Ctrl-C ends it and prints per-edge metrics");
+  board::addPortOptions(*c, opts->config.port, opts->config.portGlobs);
+  c->add_option("--baud", opts->config.baud, "Telemetry baud rate")->capture_default_str();
+  c->add_option("--csv", opts->config.csv,
+                "CSV output t,r,y,u (t: host s since the first byte); FILE.part while running")
+      ->capture_default_str();
+  c->add_option("--rejected", opts->config.rejected,
+                "Where lines that do not parse are kept (default: the CSV's name with "
+                ".rejected.txt)");
+  c->add_option("--duration", opts->config.duration, "Stop after this many seconds (host clock)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--lines", opts->config.maxLines,
+                "Stop once this many lines (parsed or not) have arrived")
+      ->check(CLI::PositiveNumber);
+  c->add_flag("--reconnect", opts->config.reconnect,
+              "When the port vanishes (unplugged), wait for it and go on instead of stopping");
+  c->add_option("--plot", opts->plot, "Also write a PNG in the seed's layout (Fig. 12)");
+  c->add_option("--title", opts->title, "Plot title");
+  c->add_flag("--status", opts->status, "Show the live status line even when stderr is no tty");
+  c->add_flag("--no-status", opts->noStatus, "No live status line");
+  c->add_flag("--json", opts->json, "Print the summary and metrics as JSON");
+  c->add_option("--edge-threshold", opts->edgeThreshold, "Reference change that starts an edge, V")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c->callback([opts] {
+    board::MonitorConfig config = opts->config;
+    if (opts->noStatus) config.status = board::MonitorConfig::Status::kOff;
+    if (opts->status) config.status = board::MonitorConfig::Status::kOn;
+    board::Recorder recorder(config.csv, config.rejected);
+    const board::MonitorResult result = board::runMonitor(config, recorder);
+    const auto& telemetry = recorder.telemetry();
+    const auto edges = sim::findEdges(telemetry.records, opts->edgeThreshold);
+    const bool plotted = !opts->plot.empty() && !telemetry.records.empty();
+    if (plotted) {
+      sim::plotTelemetry({{telemetry.records, "board"}}, opts->plot,
+                         opts->title.empty() ? "lazo monitor: " + result.port : opts->title);
+    }
+    const std::string rejected = recorder.wroteRejected() ? recorder.rejectedPath() : "";
+    if (opts->json) {
+      nlohmann::json j = {{"port", result.port},
+                          {"ended", result.ended},
+                          {"seconds", result.seconds},
+                          {"bytes", result.bytes},
+                          {"reconnects", result.reconnects},
+                          {"lines", telemetry.records.size()},
+                          {"lines_malformed", telemetry.rejected.size()},
+                          {"files",
+                           {{"csv", recorder.csvPath()},
+                            {"rejected", rejected},
+                            {"plot", plotted ? opts->plot : ""}}}};
+      j["edges"] = nlohmann::json::array();
+      for (const auto& e : edges) j["edges"].push_back(sim::edgeToJson(e));
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::printf("monitor: %s, %zu lines (%zu malformed), %llu bytes in %.1f s; ended: %s\n",
+                result.port.c_str(), telemetry.records.size(), telemetry.rejected.size(),
+                static_cast<unsigned long long>(result.bytes), result.seconds,
+                result.ended.c_str());
+    if (telemetry.records.empty()) {
+      std::printf("nothing parsed: is the board running the lazo firmware, at %d baud?\n",
+                  config.baud);
+    } else {
+      std::printf("%s", sim::formatEdgeTable(edges, nullptr, "board").c_str());
+    }
+    std::printf("wrote %s%s%s%s%s\n", recorder.csvPath().c_str(), rejected.empty() ? "" : ", ",
+                rejected.c_str(), plotted ? ", " : "", plotted ? opts->plot.c_str() : "");
+  });
+}
+
+}  // namespace cli
+}  // namespace lazo

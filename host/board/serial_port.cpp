@@ -1,0 +1,191 @@
+#include "host/board/serial_port.hpp"
+
+#include <fcntl.h>
+#include <glob.h>
+#include <poll.h>
+#include <sys/file.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace lazo {
+namespace board {
+
+namespace {
+
+speed_t speedFor(int baud) {
+  switch (baud) {
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    default:
+      break;
+  }
+  throw std::invalid_argument("baud rate " + std::to_string(baud) +
+                              " is not one of 9600, 19200, 38400, 57600, 115200");
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& item : items) s += (s.empty() ? "" : " ") + item;
+  return s;
+}
+
+[[noreturn]] void throwOpenError(const std::string& path, int error) {
+  switch (error) {
+    case ENOENT:
+      throw std::runtime_error("no port " + path +
+                               ": is the board plugged in? (look with `ls /dev/ttyACM* "
+                               "/dev/ttyUSB*`, then give --port)");
+    case EACCES:
+    case EPERM:
+      throw std::runtime_error("permission denied on " + path +
+                               ": add yourself to the dialout group (`sudo usermod -aG dialout "
+                               "$USER`, then log in again)");
+    case EBUSY:
+    case EWOULDBLOCK:
+      throw std::runtime_error(path +
+                               " is busy: another program holds it (a serial monitor, the Arduino "
+                               "IDE, `lazo monitor`, avrdude); close it and retry");
+    case ENXIO:
+    case ENODEV:
+    case EIO:
+      throw std::runtime_error("port " + path + " does not answer (" + std::strerror(error) +
+                               "): unplug the board, plug it in again and retry");
+    default:
+      break;
+  }
+  throw std::runtime_error("cannot open " + path + ": " + std::strerror(error));
+}
+
+// Opens without waiting for carrier (O_NONBLOCK) and takes the advisory lock that serial tools
+// share; returns the descriptor or throws.
+int openLocked(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throwOpenError(path, errno);
+  if (!::isatty(fd)) {
+    ::close(fd);
+    throw std::runtime_error(path +
+                             " is not a serial port (not a tty): give the board's port, e.g. "
+                             "--port /dev/ttyACM0");
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    ::close(fd);
+    throwOpenError(path, error);
+  }
+  return fd;
+}
+
+}  // namespace
+
+std::vector<std::string> findPorts(const std::vector<std::string>& globs) {
+  std::vector<std::string> ports;
+  for (const auto& pattern : globs) {
+    glob_t g{};
+    if (::glob(pattern.c_str(), 0, nullptr, &g) == 0) {
+      std::vector<std::string> found(g.gl_pathv, g.gl_pathv + g.gl_pathc);
+      std::sort(found.begin(), found.end());
+      ports.insert(ports.end(), found.begin(), found.end());
+    }
+    ::globfree(&g);
+  }
+  return ports;
+}
+
+std::string choosePort(const std::vector<std::string>& globs, std::string* note) {
+  const auto ports = findPorts(globs);
+  if (ports.empty()) {
+    throw std::runtime_error("no board found (nothing matches " + joined(globs) +
+                             "): plug the UNO in with a data USB cable, or give --port");
+  }
+  if (ports.size() > 1 && note) {
+    *note = "several ports (" + joined(ports) + "): using " + ports.front() +
+            "; give --port to choose another";
+  }
+  return ports.front();
+}
+
+void checkPortUsable(const std::string& path) {
+  ::close(openLocked(path));
+}
+
+SerialPort::SerialPort(const std::string& path, int baud) : path_(path) {
+  const speed_t speed = speedFor(baud);
+  fd_ = openLocked(path);
+  // TIOCEXCL makes later open()s fail with EBUSY even for programs that do not flock (root
+  // bypasses it; the flock above still holds for cooperating tools).
+  (void)::ioctl(fd_, TIOCEXCL);
+  termios tio{};
+  if (::tcgetattr(fd_, &tio) != 0) {
+    const int error = errno;
+    ::close(fd_);
+    throw std::runtime_error("cannot configure " + path + ": " + std::strerror(error));
+  }
+  ::cfmakeraw(&tio);
+  tio.c_cflag |= CLOCAL | CREAD;
+  tio.c_cflag &= ~(CSTOPB | CRTSCTS);
+  tio.c_cc[VMIN] = 0;
+  tio.c_cc[VTIME] = 0;
+  ::cfsetispeed(&tio, speed);
+  ::cfsetospeed(&tio, speed);
+  if (::tcsetattr(fd_, TCSANOW, &tio) != 0) {
+    const int error = errno;
+    ::close(fd_);
+    throw std::runtime_error("cannot set " + path + " to " + std::to_string(baud) +
+                             " baud raw: " + std::strerror(error));
+  }
+  // No tcflush(TCIFLUSH): bytes the board sent before we got here are telemetry too.
+}
+
+SerialPort::~SerialPort() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+SerialPort::Status SerialPort::read(std::string& out, int timeoutMs, std::string* why) {
+  pollfd p{fd_, POLLIN, 0};
+  const int ready = ::poll(&p, 1, timeoutMs);
+  if (ready < 0) {
+    if (errno == EINTR) return Status::kInterrupted;
+    if (why) *why = std::strerror(errno);
+    return Status::kVanished;
+  }
+  if (ready == 0) return Status::kTimeout;
+  // Drain what is there before looking at a hang-up: the last line may sit in the buffer.
+  bool got = false;
+  char buf[512];
+  for (;;) {
+    const ssize_t n = ::read(fd_, buf, sizeof buf);
+    if (n > 0) {
+      out.append(buf, size_t(n));
+      got = true;
+      continue;
+    }
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
+    if (n < 0 && errno == EINTR) return got ? Status::kData : Status::kInterrupted;
+    if (got) return Status::kData;  // report the end on the next call
+    if (why) *why = n == 0 ? "end of file" : std::strerror(errno);
+    return Status::kVanished;
+  }
+  if (got) return Status::kData;
+  if (p.revents & (POLLHUP | POLLERR | POLLNVAL)) {
+    if (why) *why = "hang-up";
+    return Status::kVanished;
+  }
+  return Status::kTimeout;
+}
+
+}  // namespace board
+}  // namespace lazo

@@ -1,0 +1,9 @@
+# Board workflow tests (issue 6): the serial port, the recorder, the replay and the commands, all
+# without hardware (a pty from the test or `lazo hil --pty` is the board, a script is avrdude).
+lazo_test(board_test board_test.cpp LIBS lazo_board)
+
+# The commands as a bench user runs them (needs the lazo binary and the firmware .hex).
+lazo_test(board_command_test command_test.cpp LIBS nlohmann_json::nlohmann_json lazo_telemetry)
+target_compile_definitions(board_command_test PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>"
+                                                      LAZO_FIRMWARE_HEX="${LAZO_FIRMWARE_HEX}")
+add_dependencies(board_command_test lazo firmware_avr)

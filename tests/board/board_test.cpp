@@ -1,0 +1,274 @@
+// The board workflow's parts without hardware: a pty opened here is the serial port, a host-native
+// run is the logged bench run.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <stdlib.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+
+#include "hal/host/uno_converters.hpp"
+#include "host/board/compare.hpp"
+#include "host/board/flash.hpp"
+#include "host/board/monitor.hpp"
+#include "host/board/serial_port.hpp"
+#include "host/sim/host_run.hpp"
+#include "host/telemetry/csv.hpp"
+
+namespace fs = std::filesystem;
+using lazo::board::Recorder;
+using lazo::board::SerialPort;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / ("lazo_board_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+// A pseudo-terminal pair; the slave's name stands for /dev/ttyACM0.
+struct Pty {
+  int master = -1;
+  std::string slave;
+  Pty() {
+    master = posix_openpt(O_RDWR | O_NOCTTY);
+    EXPECT_GE(master, 0);
+    EXPECT_EQ(grantpt(master), 0);
+    EXPECT_EQ(unlockpt(master), 0);
+    slave = ptsname(master);
+  }
+  ~Pty() {
+    if (master >= 0) ::close(master);
+  }
+  void send(const std::string& bytes) {
+    ASSERT_EQ(::write(master, bytes.data(), bytes.size()), ssize_t(bytes.size()));
+  }
+  void hangUp() {
+    ::close(master);
+    master = -1;
+  }
+};
+
+std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no exception)";
+}
+
+}  // namespace
+
+TEST(BoardReplay, EveryPotentiometerCountRoundTrips) {
+  for (uint16_t n = 0; n < 1024; ++n) {
+    const double r = lazo::board::printedReferenceFor(n);
+    const uint16_t back = lazo::board::potentiometerCountsFor(r);
+    EXPECT_DOUBLE_EQ(lazo::board::printedReferenceFor(back), r) << n;
+    // The replayed voltage is read back as exactly that count by the UNO's ADC.
+    EXPECT_EQ(lazo::hal::host::adcCode(lazo::board::potentiometerVoltsFor(n)), n);
+  }
+  EXPECT_DOUBLE_EQ(lazo::board::printedReferenceFor(0), 1.0);
+  EXPECT_DOUBLE_EQ(lazo::board::printedReferenceFor(1023), 3.5);
+  // Outside the firmware's range: the nearest it can make.
+  EXPECT_DOUBLE_EQ(lazo::board::printedReferenceFor(lazo::board::potentiometerCountsFor(4.2)), 3.5);
+  EXPECT_DOUBLE_EQ(lazo::board::printedReferenceFor(lazo::board::potentiometerCountsFor(0.0)), 1.0);
+}
+
+TEST(BoardReplay, SquareWaveRunReplaysLineForLine) {
+  // The seed's square wave, host-native, 13 s: start, 3.5 -> 1 V at 6 s, 1 -> 3.5 V at 12 s.
+  lazo::sim::Scenario bench;
+  bench.duration = 13;
+  const auto log = lazo::sim::runHostNative(bench).telemetry.records;
+  ASSERT_EQ(log.size(), 130u);
+  lazo::board::CompareConfig config;
+  config.timebase = lazo::board::Timebase::kSamples;
+  const auto c = lazo::board::compareRecords(log, config);
+  EXPECT_EQ(c.simulation, "host-native");
+  EXPECT_EQ(c.timebase, "samples");
+  ASSERT_EQ(c.simulated.size(), log.size());
+  // Switch HIGH with the potentiometer profile makes the same reference as the square wave, so
+  // the replay is the same run: every line equal.
+  for (size_t i = 0; i < log.size(); ++i) {
+    EXPECT_DOUBLE_EQ(c.simulated[i].r, log[i].r) << i;
+    EXPECT_DOUBLE_EQ(c.simulated[i].y, log[i].y) << i;
+    EXPECT_DOUBLE_EQ(c.simulated[i].u, log[i].u) << i;
+  }
+  EXPECT_EQ(c.maxOutputDifference, 0.0);
+  ASSERT_EQ(c.measuredEdges.size(), 3u);
+  ASSERT_EQ(c.simulatedEdges.size(), 3u);
+  EXPECT_NEAR(c.measuredEdges[1].t, 6.0, 1e-9);
+  EXPECT_NEAR(c.measuredEdges[2].t, 12.0, 1e-9);
+  const auto j = lazo::board::comparisonToJson(c);
+  EXPECT_EQ(j["edges"].size(), 3u);
+  EXPECT_EQ(j["edges"][1]["difference"]["final_value"].get<double>(), 0.0);
+  EXPECT_NE(lazo::board::formatComparison(c, "bench.csv").find("simulated (host-native)"),
+            std::string::npos);
+}
+
+TEST(BoardReplay, AutoTimebaseSeesAPacedLog) {
+  lazo::sim::Scenario bench;
+  bench.duration = 2;
+  auto log = lazo::sim::runHostNative(bench).telemetry.records;
+  lazo::board::CompareConfig config;
+  EXPECT_EQ(lazo::board::compareRecords(log, config).timebase, "host");
+  for (auto& rec : log) rec.t /= 20;  // `lazo hil --pty --pace 20` seen on the host clock
+  const auto c = lazo::board::compareRecords(log, config);
+  EXPECT_EQ(c.timebase, "samples");
+  ASSERT_FALSE(c.notes.empty());
+  EXPECT_EQ(c.maxOutputDifference, 0.0);
+  EXPECT_NE(messageOf([&] { lazo::board::compareRecords({log[0]}, config); }).find("at least two"),
+            std::string::npos);
+}
+
+TEST(BoardRecorder, KeepsEveryLineAndRejectsGarbage) {
+  const fs::path dir = scratch("recorder");
+  const std::string csv = (dir / "run.csv").string();
+  {
+    Recorder rec(csv, "");
+    EXPECT_EQ(rec.rejectedPath(), (dir / "run.rejected.txt").string());
+    // Two lines in one chunk (same host time), garbage, a line split over two reads.
+    rec.feed("r:3.50\ty:0.00\tu:5.00\r\nr:3.50\ty:0.01\tu:5.00\r\n", 0.25);
+    rec.feed(std::string("\x01\xffnoise\r\n", 9), 0.30);
+    rec.feed("r:3.50\ty:0.0", 0.35);
+    // Before the end: the journal holds the parsed lines, no final CSV exists yet.
+    EXPECT_TRUE(fs::exists(csv + ".part"));
+    EXPECT_FALSE(fs::exists(csv));
+    const std::string journal = slurp(csv + ".part");
+    EXPECT_EQ(std::count(journal.begin(), journal.end(), '\n'), 3);  // header + 2 lines
+    // Ends with a partial line that would parse: malformed all the same (its number is cut).
+    rec.feed("3\tu:5.00\r\nr:3.50\ty:0.04\tu:4.9", 0.45);
+    rec.finish();
+    EXPECT_EQ(rec.linesReceived(), 5u);
+  }
+  EXPECT_FALSE(fs::exists(csv + ".part"));
+  const auto records = lazo::telemetry::readRecords(csv);
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_DOUBLE_EQ(records[0].t, 0.25);
+  EXPECT_DOUBLE_EQ(records[1].t, 0.25 + Recorder::kTimeStep);  // strictly increasing
+  EXPECT_DOUBLE_EQ(records[2].t, 0.45);
+  EXPECT_DOUBLE_EQ(records[2].y, 0.03);
+  const std::string rejected = slurp(dir / "run.rejected.txt");
+  EXPECT_NE(rejected.find("\\x01\\xffnoise"), std::string::npos) << rejected;
+  EXPECT_NE(rejected.find("partial line"), std::string::npos) << rejected;
+  EXPECT_NE(rejected.find("r:3.50\\ty:0.04\\tu:4.9"), std::string::npos) << rejected;
+  EXPECT_EQ(std::count(rejected.begin(), rejected.end(), '\n'), 3);  // header + 2
+}
+
+TEST(BoardRecorder, NoRejectFileWhenAllParse) {
+  const fs::path dir = scratch("clean");
+  const std::string csv = (dir / "sub" / "log").string();  // parent made, no .csv suffix
+  {
+    Recorder rec(csv, "");
+    rec.feed("r:1.00\ty:0.98\tu:1.23\n", 1.0);
+  }  // the destructor finishes
+  EXPECT_EQ(lazo::telemetry::readRecords(csv).size(), 1u);
+  EXPECT_FALSE(fs::exists(csv + ".rejected.txt"));
+  EXPECT_NE(messageOf([&] { Recorder r("/proc/no/such/dir/x.csv", ""); }).find("cannot write"),
+            std::string::npos);
+}
+
+TEST(BoardSerialPort, ReadsAPtyAndSeesItVanish) {
+  Pty pty;
+  SerialPort port(pty.slave, 9600);
+  const std::string line = "r:1.00\ty:0.98\tu:1.23\r\n";
+  pty.send(line);
+  std::string got, why;
+  for (int i = 0; i < 50 && got.size() < line.size(); ++i) port.read(got, 100, &why);
+  EXPECT_EQ(got, line);
+  std::string none;
+  EXPECT_EQ(port.read(none, 10), SerialPort::Status::kTimeout);
+  // A second user of the port is told it is busy.
+  EXPECT_NE(messageOf([&] { lazo::board::checkPortUsable(pty.slave); }).find("is busy"),
+            std::string::npos);
+  pty.hangUp();
+  EXPECT_EQ(port.read(none, 1000, &why), SerialPort::Status::kVanished);
+  EXPECT_FALSE(why.empty());
+}
+
+TEST(BoardSerialPort, ClearMessagesForWrongPorts) {
+  const fs::path dir = scratch("ports");
+  std::ofstream(dir / "ttyACM0") << "not a tty";
+  EXPECT_NE(messageOf([&] {
+              SerialPort p((dir / "ttyACM0").string(), 9600);
+            }).find("is not a serial port (not a tty)"),
+            std::string::npos);
+  EXPECT_NE(messageOf([&] { SerialPort p((dir / "ttyACM7").string(), 9600); }).find("no port"),
+            std::string::npos);
+  Pty pty;
+  EXPECT_NE(messageOf([&] { SerialPort p(pty.slave, 1234); }).find("baud rate 1234"),
+            std::string::npos);
+  // Another program's lock (flock, as serial tools take it) makes the port busy.
+  const int fd = ::open(pty.slave.c_str(), O_RDWR | O_NOCTTY);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  EXPECT_NE(messageOf([&] { SerialPort p(pty.slave, 9600); }).find("is busy"), std::string::npos);
+  ::close(fd);
+  EXPECT_NO_THROW(lazo::board::checkPortUsable(pty.slave));
+}
+
+TEST(BoardSerialPort, FindsLikelyPorts) {
+  const fs::path dir = scratch("find");
+  for (const char* name : {"ttyUSB0", "ttyACM1", "ttyACM0", "other"}) std::ofstream(dir / name);
+  const std::vector<std::string> globs{(dir / "ttyACM*").string(), (dir / "ttyUSB*").string()};
+  const auto ports = lazo::board::findPorts(globs);
+  ASSERT_EQ(ports.size(), 3u);
+  EXPECT_EQ(ports[0], (dir / "ttyACM0").string());
+  EXPECT_EQ(ports[2], (dir / "ttyUSB0").string());
+  std::string note;
+  EXPECT_EQ(lazo::board::choosePort(globs, &note), ports[0]);
+  EXPECT_NE(note.find("several ports"), std::string::npos);
+  EXPECT_NE(messageOf([&] {
+              lazo::board::choosePort({(dir / "nothing*").string()});
+            }).find("no board found"),
+            std::string::npos);
+}
+
+TEST(BoardFlash, AvrdudeCommandAndDiagnoses) {
+  lazo::board::FlashConfig config;
+  config.hex = "/tmp/x y/lazo.hex";
+  const auto argv = lazo::board::avrdudeCommand(config, "/dev/ttyACM0");
+  EXPECT_EQ(lazo::board::shellLine(argv),
+            "avrdude -p m328p -c arduino -P /dev/ttyACM0 -b 115200 -D -U "
+            "'flash:w:/tmp/x y/lazo.hex:i'");
+  auto diagnose = [](const std::string& out) {
+    return lazo::board::diagnoseAvrdude(out, 1, "/dev/ttyACM0");
+  };
+  EXPECT_NE(diagnose("avrdude: stk500_recv(): programmer is not responding\n"
+                     "avrdude: stk500_getsync() attempt 10 of 10: not in sync: resp=0x00\n")
+                .find("no answer from a bootloader"),
+            std::string::npos);
+  EXPECT_NE(diagnose("avrdude: ser_open(): can't open device \"/dev/ttyACM0\": Device or "
+                     "resource busy\n")
+                .find("busy"),
+            std::string::npos);
+  EXPECT_NE(diagnose("avrdude: ser_open(): can't open device \"/dev/ttyACM0\": Permission "
+                     "denied\n")
+                .find("dialout"),
+            std::string::npos);
+  EXPECT_NE(diagnose("avrdude: Expected signature for ATmega328P is 1E 95 0F\n")
+                .find("not an ATmega328P"),
+            std::string::npos);
+  EXPECT_NE(diagnose("something odd\nthe last words\n\n").find("exit 1): the last words"),
+            std::string::npos);
+  for (const auto& out : {std::string("x"), std::string("not in sync")}) {
+    EXPECT_EQ(diagnose(out).find('\n'), std::string::npos);  // one line
+  }
+}

@@ -1,0 +1,408 @@
+// `lazo flash`, `lazo monitor` and `lazo compare` as a bench user runs them, without hardware:
+// `lazo hil --pty` is the board (paced, a few simulated seconds), a shell script is avrdude.
+// Counts of lines are compared with what the harness printed; wall times are never asserted.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "host/telemetry/csv.hpp"
+
+#ifndef LAZO_BINARY
+#error "LAZO_BINARY names the lazo executable"
+#endif
+#ifndef LAZO_FIRMWARE_HEX
+#error "LAZO_FIRMWARE_HEX names the firmware image"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) /
+                       ("lazo_board_cmd_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+std::string quote(const std::string& s) {
+  return "'" + s + "'";
+}
+
+// Fails (not skips) when the build did not make what these tests run.
+void requireBuild() {
+  ASSERT_TRUE(fs::exists(LAZO_BINARY))
+      << "the lazo binary " << LAZO_BINARY << " is missing: build the target lazo";
+  ASSERT_TRUE(fs::exists(LAZO_FIRMWARE_HEX))
+      << "the firmware " << LAZO_FIRMWARE_HEX << " is missing: build the target firmware_avr";
+}
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+int exitStatus(int s) {
+  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+}
+
+// A lazo command running in the background, stdout read through a pipe, stderr to a file.
+class Background {
+ public:
+  /// withPid: the first line of stdout is the command's process id (to signal it).
+  explicit Background(const std::string& args, bool withPid = false) {
+    static int serial = 0;
+    err_ = fs::path(::testing::TempDir()) /
+           ("lazo_board_cmd_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(serial++));
+    const std::string cmd = std::string(withPid ? "echo $$; exec " : "") + quote(LAZO_BINARY) +
+                            " " + args + " 2>" + quote(err_.string());
+    pipe_ = popen(cmd.c_str(), "r");
+  }
+  ~Background() {
+    if (pipe_) finish();
+  }
+  std::string readLine() {
+    char buf[512];
+    if (!pipe_ || !std::fgets(buf, sizeof buf, pipe_)) return "";
+    return buf;
+  }
+  Result finish() {
+    Result r;
+    char buf[4096];
+    size_t n;
+    while (pipe_ && (n = std::fread(buf, 1, sizeof buf, pipe_)) > 0) r.out.append(buf, n);
+    r.status = pipe_ ? exitStatus(pclose(pipe_)) : -1;
+    pipe_ = nullptr;
+    r.err = slurp(err_);
+    fs::remove(err_);
+    return r;
+  }
+
+ private:
+  FILE* pipe_ = nullptr;
+  fs::path err_;
+};
+
+Result runLazo(const std::string& args) {
+  return Background(args).finish();
+}
+
+void expectFailure(const std::string& args, const std::string& message) {
+  const Result r = runLazo(args);
+  EXPECT_NE(r.status, 0) << args;
+  EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line:\n" << r.err;
+  EXPECT_EQ(r.err.find("terminate"), std::string::npos) << r.err;
+}
+
+// A pty opened here: a tty that nothing answers on, for avrdude scripts.
+struct Pty {
+  int master = -1;
+  std::string slave;
+  Pty() {
+    master = posix_openpt(O_RDWR | O_NOCTTY);
+    grantpt(master);
+    unlockpt(master);
+    slave = ptsname(master);
+  }
+  ~Pty() { ::close(master); }
+};
+
+fs::path fakeAvrdude(const fs::path& dir, const std::string& output, int status) {
+  const fs::path script = dir / "avrdude";
+  std::ofstream(script) << "#!/bin/sh\nprintf '%s\\n' \"$@\" > '" << (dir / "args").string()
+                        << "'\nprintf '" << output << "' >&2\nexit " << status << "\n";
+  fs::permissions(script, fs::perms::owner_all);
+  return script;
+}
+
+size_t nonCommentLines(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  size_t n = 0;
+  while (std::getline(in, line)) n += !line.empty() && line[0] != '#';
+  return n;
+}
+
+// `lazo hil --pty` and `lazo monitor` on it; returns both JSON reports.
+struct PtyRun {
+  nlohmann::json hil, monitor;
+  Result hilResult, monitorResult;
+};
+
+PtyRun runOnPty(const fs::path& dir, const std::string& hilArgs, const std::string& monitorArgs) {
+  PtyRun run;
+  const std::string link = (dir / "uno").string();
+  Background hil("hil --pty --pty-link " + quote(link) + " --no-compare --no-plot --json --csv " +
+                 quote((dir / "hil.csv").string()) + " --lines " +
+                 quote((dir / "hil.txt").string()) + " " + hilArgs);
+  const std::string first = hil.readLine();
+  EXPECT_EQ(first.rfind("pty: /dev/", 0), 0u) << first;
+  // The harness already runs; what it sends before the monitor opens waits in the pty.
+  Background monitor("monitor --port " + quote(link) + " --csv " +
+                     quote((dir / "monitor.csv").string()) + " --json --no-status --duration 60 " +
+                     monitorArgs);
+  run.hilResult = hil.finish();
+  run.monitorResult = monitor.finish();
+  EXPECT_EQ(run.hilResult.status, 0) << run.hilResult.err;
+  EXPECT_EQ(run.monitorResult.status, 0) << run.monitorResult.err;
+  run.hil = nlohmann::json::parse(run.hilResult.out, nullptr, false);
+  run.monitor = nlohmann::json::parse(run.monitorResult.out, nullptr, false);
+  EXPECT_FALSE(run.hil.is_discarded()) << run.hilResult.out;
+  EXPECT_FALSE(run.monitor.is_discarded()) << run.monitorResult.out;
+  return run;
+}
+
+}  // namespace
+
+TEST(BoardCommands, Help) {
+  requireBuild();
+  for (const char* command : {"flash", "monitor", "compare"}) {
+    const Result r = runLazo(std::string(command) + " --help");
+    EXPECT_EQ(r.status, 0) << command;
+    EXPECT_NE(r.out.find("--"), std::string::npos) << command;
+  }
+  EXPECT_NE(runLazo("hil --help").out.find("--inject-garbage"), std::string::npos);
+}
+
+TEST(BoardCommands, FlashDryRunPrintsTheAvrdudeCommand) {
+  requireBuild();
+  const Result r = runLazo("flash --dry-run --port /dev/ttyACM9 --hex " + quote(LAZO_FIRMWARE_HEX));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, std::string("avrdude -p m328p -c arduino -P /dev/ttyACM9 -b 115200 -D -U "
+                               "flash:w:") +
+                       LAZO_FIRMWARE_HEX + ":i\n");
+}
+
+TEST(BoardCommands, FlashWithAFakeAvrdude) {
+  requireBuild();
+  const fs::path dir = scratch("flash");
+  Pty pty;
+  const std::string common = " --port " + pty.slave + " --hex " + quote(LAZO_FIRMWARE_HEX);
+  const fs::path ok = fakeAvrdude(dir, "avrdude: 2030 bytes of flash verified\\n", 0);
+  const Result r = runLazo("flash --avrdude " + quote(ok.string()) + common);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("flashed"), std::string::npos) << r.out;
+  EXPECT_EQ(slurp(dir / "args"), "-p\nm328p\n-c\narduino\n-P\n" + pty.slave +
+                                     "\n-b\n115200\n-D\n-U\nflash:w:" + LAZO_FIRMWARE_HEX + ":i\n");
+
+  const fs::path sync = fakeAvrdude(
+      dir,
+      "avrdude: stk500_recv(): programmer is not responding\\navrdude: stk500_getsync() "
+      "attempt 10 of 10: not in sync: resp=0x00\\n",
+      1);
+  expectFailure("flash --avrdude " + quote(sync.string()) + common, "no answer from a bootloader");
+
+  const fs::path odd = fakeAvrdude(dir, "avrdude: something unheard of\\n", 2);
+  expectFailure("flash --avrdude " + quote(odd.string()) + common,
+                "avrdude failed (exit 2): avrdude: something unheard of");
+
+  // The port is held by another program (its flock): busy, and avrdude is not started.
+  fs::remove(dir / "args");
+  const int fd = ::open(pty.slave.c_str(), O_RDWR | O_NOCTTY);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  expectFailure("flash --avrdude " + quote(ok.string()) + common, "is busy");
+  ::close(fd);
+  EXPECT_FALSE(fs::exists(dir / "args"));
+}
+
+TEST(BoardCommands, FlashFailuresAreOneLine) {
+  requireBuild();
+  const fs::path dir = scratch("flash_bad");
+  Pty pty;
+  const std::string hex = " --hex " + quote(LAZO_FIRMWARE_HEX);
+  expectFailure("flash --avrdude lazo-no-such-avrdude --port " + pty.slave + hex,
+                "avrdude not found on PATH");
+  expectFailure("flash --avrdude /no/such/avrdude --port " + pty.slave + hex,
+                "is not an executable program");
+  expectFailure("flash --port /dev/lazo-no-such-port" + hex, "no port /dev/lazo-no-such-port");
+  std::ofstream(dir / "ttyACM0") << "a file";
+  expectFailure("flash --port " + quote((dir / "ttyACM0").string()) + hex,
+                "is not a serial port (not a tty)");
+  expectFailure("flash --port-glob " + quote((dir / "ttyUSB*").string()) + hex, "no board found");
+  expectFailure("flash --port " + pty.slave + " --hex " + quote((dir / "none.hex").string()),
+                "no firmware image");
+  const Result unknown = runLazo("flash --bogus");
+  EXPECT_NE(unknown.status, 0);
+}
+
+TEST(BoardCommands, MonitorAndCompareBadInput) {
+  requireBuild();
+  const fs::path dir = scratch("bad");
+  std::ofstream(dir / "file") << "x";
+  expectFailure("monitor --port " + quote((dir / "file").string()) + " --csv " +
+                    quote((dir / "m.csv").string()),
+                "is not a serial port");
+  EXPECT_FALSE(fs::exists(dir / "m.csv.part"));
+  // A failed start leaves an earlier log of the same name alone.
+  std::ofstream(dir / "m.csv") << "t,r,y,u\n0,1,1,1\n";
+  expectFailure("monitor --port " + quote((dir / "file").string()) + " --csv " +
+                    quote((dir / "m.csv").string()),
+                "is not a serial port");
+  EXPECT_EQ(slurp(dir / "m.csv"), "t,r,y,u\n0,1,1,1\n");
+  EXPECT_FALSE(fs::exists(dir / "m.rejected.txt"));
+  Pty pty;
+  expectFailure(
+      "monitor --baud 1234 --port " + pty.slave + " --csv " + quote((dir / "m.csv").string()),
+      "baud rate 1234");
+  expectFailure("monitor --reconnect --port " + quote((dir / "file").string()) + " --csv " +
+                    quote((dir / "m.csv").string()),
+                "is not a serial port");
+  expectFailure("monitor --port-glob " + quote((dir / "tty*").string()) + " --csv " +
+                    quote((dir / "m.csv").string()),
+                "no board found");
+  expectFailure("compare " + quote((dir / "none.csv").string()), "cannot read");
+  std::ofstream(dir / "bad.csv") << "t,r,y,u\n0,1,2,3\n0.1,1,oops,3\n";
+  expectFailure("compare " + quote((dir / "bad.csv").string()), "bad.csv:3: column 'y'");
+  std::ofstream(dir / "one.csv") << "t,r,y,u\n0,1,2,3\n";
+  expectFailure("compare " + quote((dir / "one.csv").string()), "at least two");
+  expectFailure("compare --r1 -5 " + quote((dir / "one.csv").string()), "R1");
+  EXPECT_NE(runLazo("compare --timebase sometimes x.csv").status, 0);
+  EXPECT_NE(runLazo("hil --pty --inject-garbage nonsense --duration 1").status, 0);
+}
+
+// Garbage and a reset injected through the pty side: the monitor's CSV holds exactly the lines
+// the harness parsed, value for value, and its reject file exactly the malformed ones.
+TEST(BoardCommands, MonitorKeepsEveryLineThroughGarbageAndReset) {
+  requireBuild();
+  const fs::path dir = scratch("monitor");
+  const PtyRun run = runOnPty(dir,
+                              "--duration 4 --pace 10 --inject-garbage '1.05:\\x01gar\\xffbage\\n' "
+                              "--inject-garbage '2.55:#noise' --reset-at 3.03",
+                              "");
+  const size_t lines = run.hil["lines"], malformed = run.hil["lines_malformed"];
+  EXPECT_GE(lines, 36u);
+  EXPECT_GE(malformed, 3u);  // the garbage split line 10, the noise glued to a line, the reset
+  EXPECT_EQ(run.monitor["lines"], lines);
+  EXPECT_EQ(run.monitor["lines_malformed"], malformed);
+  EXPECT_NE(run.monitor["ended"].get<std::string>().find("port closed"), std::string::npos);
+  const auto harness = lazo::telemetry::readRecords((dir / "hil.csv").string());
+  const auto logged = lazo::telemetry::readRecords((dir / "monitor.csv").string());
+  ASSERT_EQ(logged.size(), lines);
+  ASSERT_EQ(harness.size(), lines);
+  for (size_t i = 0; i < lines; ++i) {
+    EXPECT_EQ(logged[i].r, harness[i].r) << i;
+    EXPECT_EQ(logged[i].y, harness[i].y) << i;
+    EXPECT_EQ(logged[i].u, harness[i].u) << i;
+  }
+  EXPECT_FALSE(fs::exists(dir / "monitor.csv.part"));
+  const std::string rejected = slurp(dir / "monitor.rejected.txt");
+  EXPECT_EQ(nonCommentLines(rejected), malformed) << rejected;
+  EXPECT_NE(rejected.find("\\x01gar\\xffbage"), std::string::npos) << rejected;
+  EXPECT_EQ(run.monitor["files"]["rejected"], (dir / "monitor.rejected.txt").string());
+
+  // compare on the result: a paced log, so timed per line; runs and writes the overlay.
+  const Result c = runLazo("compare " + quote((dir / "monitor.csv").string()) + " --json");
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto j = nlohmann::json::parse(c.out);
+  EXPECT_EQ(j["timebase"], "samples");
+  EXPECT_EQ(j["lines_measured"], lines);
+  EXPECT_FALSE(j["edges"].empty());
+  EXPECT_TRUE(fs::exists(dir / "monitor.compare.png"));
+}
+
+// A clean square-wave run through the pty against its replay: the same telemetry within one
+// printed step (0.01 V) per line and per edge, host-native and simavr.
+TEST(BoardCommands, CompareAPtyRunWithItsReplay) {
+  requireBuild();
+  const fs::path dir = scratch("compare");
+  const PtyRun run =
+      runOnPty(dir, "--duration 13 --pace 25", "--plot " + quote((dir / "m.png").string()));
+  const size_t lines = run.hil["lines"];
+  EXPECT_EQ(lines, 130u);
+  EXPECT_EQ(run.monitor["lines"], lines);
+  EXPECT_EQ(run.monitor["lines_malformed"], 0);
+  EXPECT_TRUE(fs::exists(dir / "m.png"));
+  for (const char* how : {"", " --hil"}) {
+    // (The overlay plot is made in the test above: matplotlib is the slow part.)
+    const Result c = runLazo("compare " + quote((dir / "monitor.csv").string()) +
+                             " --timebase samples --json --no-plot" + how);
+    ASSERT_EQ(c.status, 0) << how << c.err;
+    const auto j = nlohmann::json::parse(c.out);
+    EXPECT_EQ(j["simulation"], *how ? "simavr" : "host-native");
+    EXPECT_EQ(j["lines_matched"], lines);
+    EXPECT_LE(j["max_output_difference"].get<double>(), 0.0101) << how;
+    ASSERT_EQ(j["edges"].size(), 3u) << how;  // start, 3.5 -> 1 V at 6 s, 1 -> 3.5 V at 12 s
+    for (const auto& e : j["edges"]) {
+      EXPECT_LE(std::fabs(e["difference"]["final_value"].get<double>()), 0.0101) << e.dump();
+    }
+    EXPECT_NEAR(j["edges"][1]["measured"]["t"].get<double>(), 6.0, 1e-9);
+    EXPECT_EQ(j["plot"], "");
+  }
+}
+
+// Unplugged and plugged in again (two harness runs on the same link): with --reconnect the
+// monitor waits for the port, also before the first run, and loses no line.
+TEST(BoardCommands, MonitorReconnects) {
+  requireBuild();
+  const fs::path dir = scratch("reconnect");
+  const std::string link = (dir / "uno").string();
+  Background monitor("monitor --reconnect --port " + quote(link) + " --csv " +
+                     quote((dir / "monitor.csv").string()) +
+                     " --json --no-status --duration 60 --lines 40");
+  size_t total = 0;
+  for (int k = 0; k < 2; ++k) {
+    const Result hil = runLazo("hil --pty --pty-link " + quote(link) +
+                               " --duration 2 --pace 5 --no-compare --no-plot --json --csv " +
+                               quote((dir / "hil.csv").string()) + " --lines " +
+                               quote((dir / "hil.txt").string()));
+    ASSERT_EQ(hil.status, 0) << hil.err;
+    total += nlohmann::json::parse(hil.out.substr(hil.out.find('{')))["lines"].get<size_t>();
+  }
+  const Result m = monitor.finish();
+  ASSERT_EQ(m.status, 0) << m.err;
+  const auto j = nlohmann::json::parse(m.out);
+  EXPECT_EQ(total, 40u);
+  EXPECT_EQ(j["lines"], total);
+  EXPECT_EQ(j["lines_malformed"], 0);
+  EXPECT_EQ(j["ended"], "lines");
+  EXPECT_EQ(j["reconnects"], 1);
+  EXPECT_NE(m.err.find("vanished"), std::string::npos) << m.err;
+}
+
+// Ctrl-C: the CSV is complete (every line the harness sent), the journal gone, metrics printed.
+TEST(BoardCommands, MonitorStopsCleanlyOnCtrlC) {
+  requireBuild();
+  const fs::path dir = scratch("sigint");
+  const std::string link = (dir / "uno").string();
+  // --reconnect keeps the monitor waiting after the run, until the signal.
+  Background monitor("monitor --reconnect --port " + quote(link) + " --csv " +
+                         quote((dir / "monitor.csv").string()) + " --no-status --duration 60",
+                     true);
+  const int pid = std::stoi(monitor.readLine());
+  const Result hil =
+      runLazo("hil --pty --pty-link " + quote(link) +
+              " --duration 2 --pace 5 --no-compare --no-plot --json --csv " +
+              quote((dir / "hil.csv").string()) + " --lines " + quote((dir / "hil.txt").string()));
+  ASSERT_EQ(hil.status, 0) << hil.err;
+  const size_t lines =
+      nlohmann::json::parse(hil.out.substr(hil.out.find('{')))["lines"].get<size_t>();
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  const Result m = monitor.finish();
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_NE(m.out.find("ended: interrupted"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("Edges"), std::string::npos) << m.out;
+  EXPECT_EQ(lazo::telemetry::readRecords((dir / "monitor.csv").string()).size(), lines);
+  EXPECT_FALSE(fs::exists(dir / "monitor.csv.part"));
+}
