@@ -2,9 +2,11 @@
 // run is the logged bench run.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
 #include <stdlib.h>
 #include <sys/file.h>
 #include <unistd.h>
+#include "tests/board/board_test_support.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -23,48 +25,16 @@
 #include "host/telemetry/csv.hpp"
 
 namespace fs = std::filesystem;
+using lazo::board_test::Pty;
+using lazo::board_test::slurp;
+
+fs::path scratch(const std::string& name) {
+  return lazo::board_test::scratch("lazo_board_", name);
+}
 using lazo::board::Recorder;
 using lazo::board::SerialPort;
 
 namespace {
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("lazo_board_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-// A pseudo-terminal pair; the slave's name stands for /dev/ttyACM0.
-struct Pty {
-  int master = -1;
-  std::string slave;
-  Pty() {
-    master = posix_openpt(O_RDWR | O_NOCTTY);
-    EXPECT_GE(master, 0);
-    EXPECT_EQ(grantpt(master), 0);
-    EXPECT_EQ(unlockpt(master), 0);
-    slave = ptsname(master);
-  }
-  ~Pty() {
-    if (master >= 0) ::close(master);
-  }
-  void send(const std::string& bytes) {
-    ASSERT_EQ(::write(master, bytes.data(), bytes.size()), ssize_t(bytes.size()));
-  }
-  void hangUp() {
-    ::close(master);
-    master = -1;
-  }
-};
 
 std::string messageOf(const std::function<void()>& f) {
   try {

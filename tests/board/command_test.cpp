@@ -3,12 +3,14 @@
 // Counts of lines are compared with what the harness printed; wall times are never asserted.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "tests/board/board_test_support.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -28,23 +30,14 @@
 #endif
 
 namespace fs = std::filesystem;
-
-namespace {
+using lazo::board_test::Pty;
+using lazo::board_test::slurp;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) /
-                       ("lazo_board_cmd_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return lazo::board_test::scratch("lazo_board_cmd_", name);
 }
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
+namespace {
 
 std::string quote(const std::string& s) {
   return "'" + s + "'";
@@ -115,19 +108,6 @@ void expectFailure(const std::string& args, const std::string& message) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line:\n" << r.err;
   EXPECT_EQ(r.err.find("terminate"), std::string::npos) << r.err;
 }
-
-// A pty opened here: a tty that nothing answers on, for avrdude scripts.
-struct Pty {
-  int master = -1;
-  std::string slave;
-  Pty() {
-    master = posix_openpt(O_RDWR | O_NOCTTY);
-    grantpt(master);
-    unlockpt(master);
-    slave = ptsname(master);
-  }
-  ~Pty() { ::close(master); }
-};
 
 fs::path fakeAvrdude(const fs::path& dir, const std::string& output, int status) {
   const fs::path script = dir / "avrdude";

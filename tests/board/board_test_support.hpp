@@ -1,0 +1,58 @@
+#pragma once
+// Helpers shared by the board tests: scratch folders, whole-file reads, a pseudo-terminal pair.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace lazo {
+namespace board_test {
+
+/// An empty folder of its own for one test (prefix keeps the test files apart).
+inline std::filesystem::path scratch(const std::string& prefix, const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
+                                    (prefix + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+/// A pseudo-terminal pair; the slave's name stands for /dev/ttyACM0.
+struct Pty {
+  int master = -1;
+  std::string slave;
+  Pty() {
+    master = posix_openpt(O_RDWR | O_NOCTTY);
+    EXPECT_GE(master, 0);
+    EXPECT_EQ(grantpt(master), 0);
+    EXPECT_EQ(unlockpt(master), 0);
+    slave = ptsname(master);
+  }
+  ~Pty() {
+    if (master >= 0) ::close(master);
+  }
+  Pty(const Pty&) = delete;
+  Pty& operator=(const Pty&) = delete;
+  void send(const std::string& bytes) {
+    ASSERT_EQ(::write(master, bytes.data(), bytes.size()), ssize_t(bytes.size()));
+  }
+  void hangUp() {
+    ::close(master);
+    master = -1;
+  }
+};
+
+}  // namespace board_test
+}  // namespace lazo
