@@ -7,7 +7,7 @@ lazo_test(identify_test chen_test.cpp step_log_test.cpp ladder_test.cpp LIBS laz
 function(lazo_identify_bad_input name regex)
   add_test(NAME identify_cli_${name}
            COMMAND ${CMAKE_COMMAND} -DLAZO=$<TARGET_FILE:lazo> "-DREGEX=${regex}"
-                   "-DARGS=${ARGN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+                   "-DARGS=${ARGN}" -P ${PROJECT_SOURCE_DIR}/cmake/expect_failure.cmake)
   set_tests_properties(identify_cli_${name} PROPERTIES LABELS cli)
 endfunction()
 set(D ${CMAKE_CURRENT_SOURCE_DIR}/data)
