@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include "hal/host/uno_converters.hpp"
@@ -290,6 +292,29 @@ TEST(HilErrors, FirmwareThatHaltsIsReported) {
   EXPECT_FALSE(why.empty());
   EXPECT_TRUE(why.find("stopped") != std::string::npos || why.find("crashed") != std::string::npos)
       << why;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(HilTrace, VcdHoldsThePinTheAdcAndTheUart) {
+  lazo::sim::Scenario s;
+  s.duration = 3;  // PWM leaves saturation after about 2 s
+  auto config = lazo::hil::hilConfigFor(s);
+  config.vcdPath = ::testing::TempDir() + "lazo_trace.vcd";
+  std::remove(config.vcdPath.c_str());
+  lazo::hil::runHil(config);
+  std::ifstream in(config.vcdPath);
+  ASSERT_TRUE(in.good()) << "no VCD written at " << config.vcdPath;
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* name : {"PD6_pwm", "ADC_trigger_mux", "UART0_tx", "PD7_switch"}) {
+    EXPECT_NE(text.find(name), std::string::npos) << name;
+  }
+  // Value changes of the 1-bit PD6 signal (id '!'): "0!" and "1!" lines, many PWM periods.
+  size_t edges = 0;
+  for (size_t p = text.find("\n1!"); p != std::string::npos; p = text.find("\n1!", p + 1)) ++edges;
+  EXPECT_GT(edges, 100u);
 }
 
 }  // namespace
