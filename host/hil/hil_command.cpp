@@ -143,13 +143,7 @@ void addHilCommand(CLI::App& app) {
       return;
     }
     const sim::RunResult host = sim::runHostNative(scenario);
-    sim::RunSummary other;
-    other.kind = "host-native";
-    other.scenario = scenario;
-    other.telemetry = &host.telemetry;
-    other.simulatedSeconds = host.simulatedSeconds;
-    other.linesDropped = host.counters.linesDropped;
-    other.missedSamples = host.missedSamples;
+    const sim::RunSummary other = sim::hostNativeSummary(scenario, host);
     opts->outputs.write(run, &other);
   });
 }

@@ -5,11 +5,25 @@
 #include <iostream>
 #include <sstream>
 
+#include "host/sim/host_run.hpp"
 #include "host/sim/telemetry_plot.hpp"
 #include "host/telemetry/csv.hpp"
 
 namespace lazo {
 namespace sim {
+
+RunSummary hostNativeSummary(const Scenario& scenario, const RunResult& result,
+                             double wallSeconds) {
+  RunSummary summary;
+  summary.kind = "host-native";
+  summary.scenario = scenario;
+  summary.telemetry = &result.telemetry;
+  summary.simulatedSeconds = result.simulatedSeconds;
+  summary.wallSeconds = wallSeconds;
+  summary.linesDropped = result.counters.linesDropped;
+  summary.missedSamples = result.missedSamples;
+  return summary;
+}
 
 void RunOutputs::add(CLI::App& c) {
   c.add_option("--csv", csv, "CSV output t,r,y,u (s, V)")->capture_default_str();

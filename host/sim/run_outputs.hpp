@@ -23,6 +23,12 @@ struct RunSummary {
   std::string extraText;                            ///< and for the text report
 };
 
+struct RunResult;
+
+/// The summary of a host-native run (it points into result, which must outlive it).
+RunSummary hostNativeSummary(const Scenario& scenario, const RunResult& result,
+                             double wallSeconds = 0);
+
 struct RunOutputs {
   explicit RunOutputs(std::string stem)
       : csv(stem + ".csv"), lines(stem + ".txt"), plot(stem + ".png") {}

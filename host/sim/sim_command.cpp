@@ -27,15 +27,7 @@ void addSimCommand(CLI::App& app) {
     const sim::RunResult result = sim::runHostNative(scenario);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    sim::RunSummary summary;
-    summary.kind = "host-native";
-    summary.scenario = scenario;
-    summary.telemetry = &result.telemetry;
-    summary.simulatedSeconds = result.simulatedSeconds;
-    summary.wallSeconds = wall;
-    summary.linesDropped = result.counters.linesDropped;
-    summary.missedSamples = result.missedSamples;
-    opts->outputs.write(summary, nullptr);
+    opts->outputs.write(sim::hostNativeSummary(scenario, result, wall), nullptr);
   });
 }
 
