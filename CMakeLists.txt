@@ -61,7 +61,8 @@ if(LAZO_CONTROLLER_HEADER)
   # The same default record as the image built beside it.
   target_compile_definitions(lazo_core PUBLIC LAZO_CONTROLLER_HEADER="${LAZO_CONTROLLER_HEADER}")
 endif()
-target_compile_options(lazo_core PRIVATE -std=c++14)
+# C++14 like the firmware (avr-gcc 5.4), so that the host catches what the AVR build would refuse.
+set_target_properties(lazo_core PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
 
 # The core must stay portable: no AVR header, no HAL implementation.
 add_custom_target(core_portability ALL
@@ -71,6 +72,12 @@ add_custom_target(core_portability ALL
 
 add_subdirectory(host)
 add_subdirectory(hal/host)
+
+# `cmake --install build [--prefix DIR]`: bin/lazo, with its plot script and firmware images in
+# share/lazo (found from the program's own path, see host/paths).
+install(FILES tools/lazo_plot.py DESTINATION share/lazo/tools)
+install(DIRECTORY ${LAZO_FIRMWARE_DIR}/ DESTINATION share/lazo/firmware
+        FILES_MATCHING PATTERN "*.hex" PATTERN "*.elf" PATTERN "CMakeFiles" EXCLUDE)
 # The core as an Arduino library (build/arduino/lazo.zip), with the Arduino HAL (hal/arduino).
 add_subdirectory(arduino)
 

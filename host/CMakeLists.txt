@@ -26,17 +26,16 @@ target_link_libraries(lazo_sim PUBLIC lazo_hal_host lazo_analysis lazo_telemetry
 
 add_subdirectory(cli)
 
+add_subdirectory(paths)
 add_library(lazo_plot STATIC plot/plot.cpp)
 target_include_directories(lazo_plot PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lazo_plot PUBLIC nlohmann_json::nlohmann_json)
-target_compile_definitions(lazo_plot PRIVATE LAZO_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
+target_link_libraries(lazo_plot PUBLIC nlohmann_json::nlohmann_json PRIVATE lazo_paths)
 add_subdirectory(control)
 add_subdirectory(design)
 
 add_library(lazo_hil STATIC hil/simavr_board.cpp hil/hil_timing.cpp hil/pty_bridge.cpp)
-target_link_libraries(lazo_hil PUBLIC lazo_sim lazo_plant lazo_hal_host lazo_telemetry PRIVATE PkgConfig::SIMAVR
-                      ${LIBELF})
-target_compile_definitions(lazo_hil PRIVATE LAZO_FIRMWARE_DIR="${LAZO_FIRMWARE_DIR}")
+target_link_libraries(lazo_hil PUBLIC lazo_sim lazo_plant lazo_hal_host lazo_telemetry
+                      PRIVATE lazo_paths PkgConfig::SIMAVR ${LIBELF})
 add_dependencies(lazo_hil firmware_avr)
 add_subdirectory(cases)
 add_subdirectory(identify)

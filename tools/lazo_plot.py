@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Render a PNG from a JSON plot description written by lazo (host/plot/plot.hpp).
 
 {"output": "x.png", "title": "...", "width": 10, "height": 6, "sharex": true,

@@ -1,5 +1,5 @@
 #pragma once
-/// Observer-based state feedback on the RC ladder, in fixed point (issue 11): a current Kalman
+/// Observer-based state feedback on the RC ladder, in fixed point: a current Kalman
 /// estimator of z = [v1, v2, d] (d: a disturbance at the plant's input, which gives the integral
 /// action) and an LQR with reference feed-forward, split like the PI so that the ADC-to-PWM path
 /// is two multiplies:

@@ -1,4 +1,4 @@
-# Issue 6: the board workflow, `lazo flash`, `lazo monitor` and `lazo compare` (serial port,
+# The board workflow, `lazo flash`, `lazo monitor` and `lazo compare` (serial port,
 # recorder, replay of a logged reference through the simulation).
 add_library(lazo_board STATIC serial_port.cpp monitor.cpp flash.cpp compare.cpp
                               command_options.cpp flash_command.cpp monitor_command.cpp

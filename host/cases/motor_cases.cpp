@@ -167,8 +167,7 @@ AnglePidResult runAngle(const DcMotor& motor, const AnglePidOptions& o) {
   r.eulerBound = eulerStabilityBound(sys.a);
   r.coefficients = seedPidCoefficients(o.kp, o.ki, o.kd, o.ts);
   SeedController<3> pid({r.coefficients.a1, r.coefficients.b1, r.coefficients.c1}, -o.vmax, o.vmax,
-                        o.storeClamped ? core::AntiWindup::kClampState : core::AntiWindup::kNone,
-                        kUnboundedWindup);
+                        o.antiWindup, kUnboundedWindup);
   auto load = [&](double t) { return t >= o.loadStart && t < o.loadEnd ? o.loadTorque : 0.0; };
   lti::ZohPropagator propagator(sys);
   const Eigen::Matrix3d a = sys.a;

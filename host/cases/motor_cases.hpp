@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/controller_kinds.hpp"
 #include "host/analysis/step_metrics.hpp"
 #include "host/cases/dc_motor.hpp"
 #include "host/identify/chen.hpp"
@@ -76,9 +77,9 @@ struct AnglePidOptions {
   Engine engine = Engine::kExact;             ///< plant: exact ZOH (load edges honoured) or Euler
   double eulerStep = 1e-4;                    ///< s, Euler sub-step inside each Ts (kEuler)
   double band = 0.02;                         ///< relative to ref, for settling and recovery
-  /// u(k-1) stored after the clamp, as the seed's script does (core AntiWindup::kClampState);
-  /// false stores it before the clamp (kNone), which keeps the derivative kick symmetric.
-  bool storeClamped = true;
+  /// kClampState: u(k-1) stored after the clamp, as the seed's script does; kNone stores it
+  /// before the clamp, which keeps the derivative kick symmetric.
+  core::AntiWindup antiWindup = core::AntiWindup::kClampState;
   bool measureLoadEffect = true;  ///< also run without the load to isolate its effect
 };
 

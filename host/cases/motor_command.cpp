@@ -15,6 +15,7 @@
 #include "host/cases/motor_cases.hpp"
 #include "host/cli/report_output.hpp"
 #include "host/plot/plot.hpp"
+#include "host/record/record_json.hpp"
 #include "host/telemetry/csv.hpp"
 #include "host/text/number_format.hpp"
 
@@ -417,7 +418,7 @@ struct AngleArgs {
   std::string gains = "both";
   std::optional<double> kp, ki, kd;
   std::string engine = "exact";
-  std::string store = "clamped";
+  std::string antiWindup = "clamp-state";
   std::string csv, png;
   bool json = false;
 };
@@ -427,7 +428,7 @@ void runAngle(AngleArgs a) {
   const lti::StateSpace sys = m.model();
   const Eigen::Vector3d den = m.denominator();
   a.o.engine = a.engine == "euler" ? cases::Engine::kEuler : cases::Engine::kExact;
-  a.o.storeClamped = a.store == "clamped";
+  a.o.antiWindup = record::antiWindupFromName(a.antiWindup);
   struct Set {
     std::string name;
     double kp, ki, kd;
@@ -455,14 +456,16 @@ void runAngle(AngleArgs a) {
             ? std::string("exact ZOH over each Ts (load edges at their own instants)")
             : "Euler, step " + formatNumber(a.o.eulerStep) + " s")
     << "; controller: the core's DifferenceEquation with the seed's A1, B1, C1, u(k-1) stored "
-    << (a.o.storeClamped ? "after the clamp (as the seed's script)" : "before the clamp") << "\n";
-  if (a.o.storeClamped) {
+    << (a.o.antiWindup == core::AntiWindup::kNone ? "before the clamp"
+                                                  : "after the clamp (as the seed's script)")
+    << "\n";
+  if (a.o.antiWindup != core::AntiWindup::kNone) {
     t << "  note: with u(k-1) stored after the clamp, the first samples' derivative kick (+C1, "
          "then "
          "-2 C1 on e(0) = ref) is clipped on the way up and not on the way down: u(k-1) starts "
          "near "
          "-12 V, and weak P and I terms (the suggested gains) cannot undo that, so the angle runs "
-         "the wrong way first (compare --store unclamped)\n";
+         "the wrong way first (compare --anti-windup none)\n";
   }
   if (a.o.engine == cases::Engine::kEuler) {
     const auto c = cases::checkEulerStep(sys.a, a.o.ts / std::ceil(a.o.ts / a.o.eulerStep - 1e-9));
@@ -684,9 +687,9 @@ void addMotorCommand(CLI::App& app) {
   a->add_option("--engine", an->engine, "plant integration: exact or euler")
       ->check(CLI::IsMember({"exact", "euler"}))
       ->capture_default_str();
-  a->add_option("--store", an->store,
-                "u(k-1) stored 'clamped' (the seed's script) or 'unclamped' (before the clamp)")
-      ->check(CLI::IsMember({"clamped", "unclamped"}))
+  a->add_option("--anti-windup", an->antiWindup,
+                "clamp-state: u(k-1) stored after the clamp (the seed's script); none: before it")
+      ->check(CLI::IsMember({"clamp-state", "none"}))
       ->capture_default_str();
   a->add_option("--euler-step", an->o.eulerStep, "Euler step inside each Ts (s)")
       ->capture_default_str();

@@ -1,4 +1,4 @@
-# State feedback at the physical limit (issue 11): time-optimal bound (GLPK), Riccati solvers,
+# State feedback at the physical limit: time-optimal bound (GLPK), Riccati solvers,
 # the observer-based state-feedback law in the firmware's split form, its closed-loop evaluation
 # on the lab's experiment and its (robust) design.
 find_library(GLPK_LIBRARY glpk REQUIRED)

@@ -300,23 +300,19 @@ DisturbanceResponse disturbanceStep(const StateFeedbackDesign& design, const lti
   return d;
 }
 
-PiLaw::PiLaw(double gain, double zero, double uMin, double uMax, bool storeClamped)
-    : gain_(gain), zero_(zero), uMin_(uMin), uMax_(uMax), storeClamped_(storeClamped) {}
+PiLaw::PiLaw(double gain, double zero, double uMin, double uMax, core::AntiWindup policy)
+    : pi_({gain, -gain * zero, 0}, uMin, uMax, policy) {}
 
 void PiLaw::initialise(double, double u) {
-  uPrev_ = u;
-  ePrev_ = 0;
+  pi_.restart(u, 0);
 }
 
 double PiLaw::output(double r, double y) {
-  e_ = r - y;
-  uReq_ = uPrev_ + gain_ * e_ - gain_ * zero_ * ePrev_;
-  return uReq_;
+  return pi_.output(r - y);
 }
 
 void PiLaw::update(double) {
-  uPrev_ = storeClamped_ ? std::min(uMax_, std::max(uMin_, uReq_)) : uReq_;
-  ePrev_ = e_;
+  pi_.update();
 }
 
 }  // namespace control

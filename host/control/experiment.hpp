@@ -1,5 +1,5 @@
 #pragma once
-/// The lab's experiment in closed loop (issue 11): a sampled controller against the exact plant
+/// The lab's experiment in closed loop: a sampled controller against the exact plant
 /// (plant::PlantSimulator) on the firmware's square wave, with the UNO's converters, its
 /// actuation delay and ADC noise as options, and per-edge metrics next to the time-optimal bound.
 #include <cstdint>
@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "firmware/core/difference_equation.hpp"
 #include "host/control/state_feedback.hpp"
 #include "host/control/time_optimal.hpp"
 #include "host/lti/state_space.hpp"
@@ -135,19 +136,20 @@ struct DisturbanceResponse {
 DisturbanceResponse disturbanceStep(const StateFeedbackDesign& design, const lti::StateSpace& plant,
                                     double reference, double step, double horizon = 120);
 
-/// The seed's PI as its firmware runs it: u(k) = u(k-1) + K e(k) - K z e(k-1), with u(k-1)
-/// stored before clamping (windup) unless storeClamped.
+/// The PI as the firmware runs it, u(k) = u(k-1) + K e(k) - K z e(k-1): the core's own
+/// difference equation in double arithmetic, with its anti-windup policy (kNone: u(k-1) stored
+/// before clamping, as the seed's firmware; the stored state bounded one output span beyond the
+/// limits, as in the firmware).
 class PiLaw : public SampledController {
  public:
-  PiLaw(double gain, double zero, double uMin, double uMax, bool storeClamped = false);
+  PiLaw(double gain, double zero, double uMin, double uMax,
+        core::AntiWindup policy = core::AntiWindup::kNone);
   void initialise(double y, double u) override;
   double output(double r, double y) override;
   void update(double uApplied) override;
 
  private:
-  double gain_, zero_, uMin_, uMax_;
-  bool storeClamped_;
-  double uPrev_ = 0, ePrev_ = 0, uReq_ = 0, e_ = 0;
+  core::DifferenceEquation<core::RealArithmetic, 2> pi_;
 };
 
 }  // namespace control

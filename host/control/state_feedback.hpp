@@ -1,6 +1,6 @@
 #pragma once
 /// Observer-based state feedback with integral action through an input-disturbance estimate, in
-/// the split form the firmware runs (issue 11). Volts throughout: the plant's input u and output
+/// the split form the firmware runs. Volts throughout: the plant's input u and output
 /// y, the states, the reference and the disturbance d are in V; the firmware scales to converter
 /// counts itself. Sample period ts (the firmware's 0.1 s).
 ///

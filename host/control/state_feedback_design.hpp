@@ -1,5 +1,5 @@
 #pragma once
-/// Designs of the state-feedback law for the RC ladder (issue 11): from explicit weights, or a
+/// Designs of the state-feedback law for the RC ladder: from explicit weights, or a
 /// robust tuning that searches the weights to bring every corner of the parts' tolerance box as
 /// close as it can to that corner's own time-optimal bound, with the NOMINAL design applied to
 /// each corner's plant, under ADC noise, with overshoot and steady error as constraints.

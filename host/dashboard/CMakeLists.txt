@@ -1,4 +1,4 @@
-# Issue 13: `lazo dashboard`, a local web page (cpp-httplib, Chart.js from Debian) on the board or
+# `lazo dashboard`, a local web page (cpp-httplib, Chart.js from Debian) on the board or
 # the simulated UNO.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 set(page_cpp ${CMAKE_CURRENT_BINARY_DIR}/page_html.cpp)

@@ -1,5 +1,5 @@
 # PI design from specs, Monte Carlo, firmware header, and the `lazo model` / `lazo design`
-# commands (issue 4). The command sources are part of the library; host/cli links it.
+# commands. The command sources are part of the library; host/cli links it.
 find_package(Threads REQUIRED)
 add_library(lazo_design STATIC specs.cpp pi_design.cpp parallel.cpp monte_carlo.cpp
             controller_header.cpp design_plots.cpp plant_options.cpp report.cpp model_command.cpp

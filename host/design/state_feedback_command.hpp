@@ -1,5 +1,5 @@
 #pragma once
-/// `lazo design --controller state-feedback` (issue 11): the observer-based state feedback of
+/// `lazo design --controller state-feedback`: the observer-based state feedback of
 /// host/control for the RC ladder, from explicit weights or a robust tuning, with its predicted
 /// square-wave response next to the time-optimal bound, and everything the firmware's constants
 /// need in --json. Kept apart from the PI's design_command.cpp.

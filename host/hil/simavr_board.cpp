@@ -18,6 +18,7 @@
 
 #include "firmware/core/board.hpp"
 #include "hal/host/uno_converters.hpp"
+#include "host/paths/install_paths.hpp"
 #include "host/plant/rc_ladder.hpp"
 #include "host/record/firmware_image.hpp"
 #include "host/record/record_json.hpp"
@@ -33,10 +34,6 @@ extern "C" {
 #include <sim_irq.h>
 #include <sim_vcd_file.h>
 }
-
-#ifndef LAZO_FIRMWARE_DIR
-#error "LAZO_FIRMWARE_DIR names the folder of the built .hex files"
-#endif
 
 namespace lazo {
 namespace hil {
@@ -406,7 +403,7 @@ HilResult runHil(const HilConfig& config) {
 }
 
 std::string defaultFirmwarePath(const std::string& extension) {
-  return std::string(LAZO_FIRMWARE_DIR) + "/lazo" + extension;
+  return paths::firmwareDir() + "/lazo" + extension;
 }
 
 HilConfig hilConfigFor(const sim::Scenario& scenario, const std::string& firmware) {

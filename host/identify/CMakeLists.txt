@@ -1,4 +1,4 @@
-# Issue 5: Chen's three-point identification, step logs, the RLC's physical parameters and the
+# Chen's three-point identification, step logs, the RLC's physical parameters and the
 # `lazo identify` command.
 add_library(lazo_identify STATIC chen.cpp step_log.cpp rlc_parameters.cpp open_loop.cpp
             identify_command.cpp)

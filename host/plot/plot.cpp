@@ -5,9 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#ifndef LAZO_TOOLS_DIR
-#error "LAZO_TOOLS_DIR names the folder of lazo_plot.py"
-#endif
+#include "host/paths/install_paths.hpp"
 
 namespace lazo {
 namespace plot {
@@ -61,8 +59,9 @@ void render(const Figure& figure, const std::string& path) {
     if (!out) throw std::runtime_error("plot: cannot write " + specPath);
     out << spec.dump();
   }
-  const std::string command =
-      "/usr/bin/python3 " + shellQuote(LAZO_TOOLS_DIR "/lazo_plot.py") + " " + shellQuote(specPath);
+  const std::string command = shellQuote(paths::pythonInterpreter()) + " " +
+                              shellQuote(paths::toolsDir() + "/lazo_plot.py") + " " +
+                              shellQuote(specPath);
   const int rc = std::system(command.c_str());
   std::remove(specPath.c_str());
   if (rc == 0 && std::rename(temporary.c_str(), path.c_str()) != 0) {
@@ -72,7 +71,9 @@ void render(const Figure& figure, const std::string& path) {
   if (rc != 0) {
     std::remove(temporary.c_str());
     throw std::runtime_error("plot: " + path + " was not written (lazo_plot.py exit " +
-                             std::to_string(rc) + "; is python3-matplotlib installed?)");
+                             std::to_string(rc) + "; is python3-matplotlib installed for " +
+                             paths::pythonInterpreter() +
+                             "? LAZO_PYTHON names another interpreter)");
   }
 }
 

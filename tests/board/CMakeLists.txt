@@ -1,4 +1,4 @@
-# Board workflow tests (issue 6): the serial port, the recorder, the replay and the commands, all
+# Board workflow tests: the serial port, the recorder, the replay and the commands, all
 # without hardware (a pty from the test or `lazo hil --pty` is the board, a script is avrdude).
 lazo_test(board_test board_test.cpp LIBS lazo_board)
 

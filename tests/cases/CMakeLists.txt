@@ -1,4 +1,4 @@
-# Issue 5: the seed-000 case studies (RLC, DC motor) and their commands.
+# The seed-000 case studies (RLC, DC motor) and their commands.
 lazo_test(cases_test rlc_test.cpp rlc_identify_test.cpp motor_test.cpp LIBS lazo_cases)
 
 # The commands end to end on their own synthetic logs (the seed's data files are absent).

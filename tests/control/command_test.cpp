@@ -1,5 +1,5 @@
-// `lazo model --time-optimal` and `lazo design --controller state-feedback` as a user runs them
-// (issue 11): the reference numbers in the JSON, the record's fields and their identities, bad
+// `lazo model --time-optimal` and `lazo design --controller state-feedback` as a user runs them:
+// the reference numbers in the JSON, the record's fields and their identities, bad
 // input giving one clear line and a non-zero exit.
 #include <gtest/gtest.h>
 #include <sys/wait.h>

@@ -1,4 +1,4 @@
-// The closed-loop experiment (issue 11): the harness against the seed's PI numbers of
+// The closed-loop experiment: the harness against the seed's PI numbers of
 // reference-numbers.md, the UNO's converters, determinism, and the 720-us actuation delay.
 #include "host/control/experiment.hpp"
 

@@ -1,4 +1,4 @@
-// DARE, dlqr and the steady-state Kalman filter (issue 11) against closed forms, a published
+// DARE, dlqr and the steady-state Kalman filter against closed forms, a published
 // example, and independent recursions (the finite-horizon Riccati recursion run to convergence).
 #include "host/control/riccati.hpp"
 

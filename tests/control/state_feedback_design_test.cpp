@@ -1,4 +1,4 @@
-// The state-feedback designs against the targets the firmware's tests will assert (issue 11),
+// The state-feedback designs against the targets the firmware's tests will assert,
 // each settling time measured against its own time-optimal bound (host/control/time_optimal),
 // on the UNO's converters and 720-us actuation delay.
 #include "host/control/state_feedback_design.hpp"

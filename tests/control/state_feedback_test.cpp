@@ -1,4 +1,4 @@
-// The state-feedback law in the firmware's split form (issue 11): the split equals the textbook
+// The state-feedback law in the firmware's split form: the split equals the textbook
 // form, the gains satisfy their defining equations, the start is bumpless, the loop has the
 // separation principle's poles and integral action, and the observer does not wind up.
 #include "host/control/state_feedback.hpp"

@@ -1,4 +1,4 @@
-// The time-optimal bound (issue 11) against the numbers of shared/notes/reference-numbers.md,
+// The time-optimal bound against the numbers of shared/notes/reference-numbers.md,
 // section "Control under the 0..5 V limit", and against an independent computation: the
 // continuous one-switch bang-bang law, integrated here with Eigen's matrix exponential.
 #include "host/control/time_optimal.hpp"

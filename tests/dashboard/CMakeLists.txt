@@ -1,4 +1,4 @@
-# Issue 13: the dashboard's hub (edges, commands, CSV) without a browser, and `lazo dashboard` on
+# The dashboard's hub (edges, commands, CSV) without a browser, and `lazo dashboard` on
 # bad options. The page itself is tested in a real browser: tests/browser.
 lazo_test(dashboard_tests session_test.cpp LIBS lazo_dashboard)
 add_dependencies(dashboard_tests firmware_avr)  # the sim link runs the .hex

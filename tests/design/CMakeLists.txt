@@ -1,4 +1,4 @@
-# Design tests (issue 4): the seed's numbers, closed forms, the firmware header, the commands.
+# Design tests: the seed's numbers, closed forms, the firmware header, the commands.
 lazo_test(design_test design_test.cpp header_test.cpp LIBS lazo_design lazo_core)
 
 # The commands as a user runs them (needs the lazo binary).

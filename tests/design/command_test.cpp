@@ -88,7 +88,7 @@ TEST(DesignCommand, SeedNumbersSideBySide) {
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("--emit-header"), std::string::npos);
   const auto j = json("design");
-  // Issue 4 / reference-numbers.md: K about 1.6, zero 0.406, C(z) zero 0.9594, PM 77.2 deg,
+  // reference-numbers.md: K about 1.6, zero 0.406, C(z) zero 0.9594, PM 77.2 deg,
   // continuous settling 4.64 s, peak control 1.69 V.
   EXPECT_NEAR(j["controller"]["gain"].get<double>(), 1.6, 0.03);
   EXPECT_NEAR(j["controller"]["zero"].get<double>(), 0.406, 5e-4);

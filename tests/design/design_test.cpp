@@ -46,7 +46,7 @@ TEST(DesignPi, CancelsTheSlowPoleOfTheComponents) {
 }
 
 TEST(DesignPi, ChoosesAGainOfAboutOnePointSix) {
-  // Issue 4: "K about 1.6" (the seed chose 1.5996 in Sisotool).
+  // The seed chose K = 1.5996 in Sisotool; lazo's own pick in the gain range may differ a little.
   const Design& d = seedDesign();
   ASSERT_TRUE(d.feasibleSpecs);
   EXPECT_NEAR(d.controller.gain, 1.6, 0.03);

@@ -1,4 +1,4 @@
-# Issue 5: Chen identification, step logs, RLC parameters, RC ladder, and `lazo identify` on bad
+# Chen identification, step logs, RLC parameters, RC ladder, and `lazo identify` on bad
 # input.
 lazo_test(identify_test chen_test.cpp step_log_test.cpp ladder_test.cpp open_loop_test.cpp LIBS
           lazo_identify lazo_plant lazo_sim)

@@ -1,4 +1,4 @@
-# LTI library tests (issue 4): closed forms and published values.
+# LTI library tests: closed forms and published values.
 lazo_test(lti_test polynomial_test.cpp transfer_function_test.cpp conversions_test.cpp
           discretize_test.cpp margins_test.cpp simulation_test.cpp root_locus_test.cpp
           step_metrics_test.cpp
