@@ -33,8 +33,9 @@ target_compile_definitions(lazo_plot PRIVATE LAZO_TOOLS_DIR="${PROJECT_SOURCE_DI
 add_subdirectory(control)
 add_subdirectory(design)
 
-add_library(lazo_hil STATIC hil/simavr_board.cpp hil/hil_timing.cpp hil/pty_bridge.cpp)
-target_link_libraries(lazo_hil PUBLIC lazo_sim lazo_plant lazo_hal_host lazo_telemetry PRIVATE PkgConfig::SIMAVR
+add_library(lazo_hil STATIC hil/simavr_board.cpp hil/hil_timing.cpp hil/pty_bridge.cpp
+            hil/bounded_edges.cpp hil/controller_table.cpp)
+target_link_libraries(lazo_hil PUBLIC lazo_sim lazo_plant lazo_hal_host lazo_telemetry lazo_control PRIVATE PkgConfig::SIMAVR
                       ${LIBELF})
 target_compile_definitions(lazo_hil PRIVATE LAZO_FIRMWARE_DIR="${LAZO_FIRMWARE_DIR}")
 add_dependencies(lazo_hil firmware_avr)

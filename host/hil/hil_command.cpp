@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "host/cli/commands.hpp"
+#include "host/hil/controller_table.hpp"
 #include "host/hil/hil_timing.hpp"
 #include "host/hil/pty_bridge.hpp"
 #include "host/hil/simavr_board.hpp"
@@ -25,6 +26,9 @@ void addHilCommand(CLI::App& app) {
     double pace = 1.0, silence = 1.0;
     std::string ptyLink;
     std::vector<std::string> garbage;
+    std::string versus;
+    bool table = false;
+    double tolerancePercent = 20;
   };
   auto opts = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand(
@@ -42,8 +46,28 @@ void addHilCommand(CLI::App& app) {
                 "Simulated seconds without a UART byte that count as a hung firmware")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  std::string contenders;
+  for (const auto& n : hil::contenderNames()) contenders += (contenders.empty() ? "" : ", ") + n;
+  CLI::Option* versusOption =
+      c->add_option("--versus", opts->versus,
+                    "Also run this controller of the image (" + contenders +
+                        ") on the same scenario: both edge by edge against the time-optimal bound "
+                        "(x the limit), both in the plot")
+          ->check(CLI::IsMember(hil::contenderNames()));
+  CLI::Option* tableOption = c->add_flag(
+      "--table", opts->table,
+      "Print the table of controllers (" + contenders +
+          ") against the time-optimal bound per edge, nominal plant and worst corner of "
+          "--tolerance, each run in simavr (24 s per plant); writes no files");
+  c->add_option("--tolerance", opts->tolerancePercent,
+                "With --table: +- percent of every part, 16 corners")
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
   c->add_flag("--pty", opts->pty,
-              "Expose the simulated UNO's UART as a pseudo-terminal, paced to wall time");
+              "Expose the simulated UNO's UART as a pseudo-terminal, paced to wall time")
+      ->excludes(versusOption)
+      ->excludes(tableOption);
+  tableOption->excludes(versusOption);
   c->add_option("--pace", opts->pace, "With --pty: simulated seconds per wall second")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -58,6 +82,22 @@ void addHilCommand(CLI::App& app) {
     const core::ImageDescriptor descriptor =
         record::requireDescriptor(record::readFirmwareImage(firmware));
     const sim::Scenario scenario = opts->scenario.resolve(descriptor.defaults);
+    if (opts->table) {
+      std::vector<hil::Contender> rows;
+      for (const auto& n : hil::contenderNames()) {
+        rows.push_back(hil::contenderNamed(n, scenario.settings()));
+      }
+      hil::TableOptions o;
+      o.tolerance = opts->tolerancePercent / 100;
+      o.adcNoiseLsb = scenario.adcNoiseLsb;
+      const auto table = hil::controllerTable(rows, scenario, firmware, o);
+      if (opts->outputs.json) {
+        std::cout << hil::tableJson(table, scenario, o).dump(2) << "\n";
+      } else {
+        std::cout << hil::formatTable(table, scenario, o);
+      }
+      return;
+    }
     hil::HilConfig config = hil::hilConfigFor(scenario, firmware);
     config.vcdPath = opts->vcd;
     config.silenceLimit = opts->silence;
@@ -99,6 +139,30 @@ void addHilCommand(CLI::App& app) {
                  {"sampling_period_min_us", sampling.minUs},
                  {"sampling_period_max_us", sampling.maxUs},
                  {"sampling_max_deviation_us", sampling.maxDeviationUs}};
+    if (!opts->versus.empty()) {
+      // The second controller on the same scenario, saved in the EEPROM as the bench link would.
+      const hil::Contender versus = hil::contenderNamed(opts->versus, scenario.settings());
+      control::BoundTable bounds(scenario.plant.model());
+      const hil::Contender first{hil::contenderName(scenario.settings()), scenario.settings()};
+      std::vector<hil::ContenderRun> runs;
+      runs.push_back({first, hil, hil::boundedEdges(hil::samplesOf(hil), bounds)});
+      runs.push_back(hil::runContender(versus, scenario, firmware, bounds));
+      run.extraText += hil::formatVersus(runs);
+      run.extra["versus"] = hil::versusJson(runs);
+      sim::RunSummary other = run;
+      other.kind = "simavr " + versus.name;
+      other.scenario.saved = versus.settings;
+      other.telemetry = &runs[1].run.telemetry;
+      other.simulatedSeconds = runs[1].run.simulatedSeconds();
+      other.wallSeconds = runs[1].run.wallSeconds;
+      other.extra = nlohmann::json::object();
+      other.extraText.clear();
+      sim::RunOutputs outputs = opts->outputs;
+      if (outputs.title.empty())
+        outputs.title = "lazo simavr: " + first.name + " vs " + versus.name;
+      outputs.write(run, &other);
+      return;
+    }
     if (opts->noCompare) {
       opts->outputs.write(run, nullptr);
       return;

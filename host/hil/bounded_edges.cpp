@@ -1,0 +1,52 @@
+#include "host/hil/bounded_edges.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "firmware/core/board.hpp"
+
+namespace lazo {
+namespace hil {
+
+std::vector<telemetry::Record> samplesOf(const HilResult& run) {
+  const auto& lines = run.telemetry.records;
+  if (run.outputVolts.size() < lines.size()) {
+    throw std::runtime_error("the run has fewer sampling instants than telemetry lines");
+  }
+  std::vector<telemetry::Record> samples;
+  for (size_t k = 0; k < lines.size(); ++k) {
+    samples.push_back({k * board::kSamplePeriodS, lines[k].r, run.outputVolts[k], lines[k].u, -1});
+  }
+  return samples;
+}
+
+std::vector<BoundedEdge> boundedEdges(const std::vector<telemetry::Record>& samples,
+                                      control::BoundTable& bounds) {
+  std::vector<BoundedEdge> result;
+  const size_t lastSecond = size_t(std::lround(1.0 / board::kSamplePeriodS));
+  for (const auto& e : sim::findEdges(samples)) {
+    BoundedEdge b;
+    b.edge = e;
+    b.bound = bounds.bound(e.from, e.to);
+    if (e.metrics.settlingTime) b.ratio = *e.metrics.settlingTime / b.bound;
+    const size_t begin = e.last + 1 >= e.first + lastSecond ? e.last + 1 - lastSecond : e.first;
+    double sum = 0;
+    for (size_t i = begin; i <= e.last; ++i) sum += samples[i].y;
+    const double mean = sum / double(e.last + 1 - begin);
+    b.steadyErrorCounts = (e.to - mean) * 1024 / board::kSupplyVolts;
+    result.push_back(b);
+  }
+  return result;
+}
+
+SteadyEdges steadyEdges(const std::vector<BoundedEdge>& edges) {
+  SteadyEdges s;
+  for (const auto& e : edges) {
+    if (e.edge.isStart) continue;
+    (e.edge.to > e.edge.from ? s.high : s.low) = e;
+  }
+  return s;
+}
+
+}  // namespace hil
+}  // namespace lazo

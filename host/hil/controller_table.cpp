@@ -1,0 +1,275 @@
+#include "host/hil/controller_table.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "host/control/state_feedback_design.hpp"
+#include "host/record/record_json.hpp"
+
+namespace lazo {
+namespace hil {
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string settlingText(const BoundedEdge& e) {
+  return e.edge.metrics.settlingTime ? fmt("%.1f s", *e.edge.metrics.settlingTime) : "never";
+}
+
+std::string ratioText(const BoundedEdge& e) {
+  return e.ratio ? fmt("%.2fx", *e.ratio) : "-";
+}
+
+nlohmann::json optional(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json edgeJson(const BoundedEdge& e) {
+  return {{"t", e.edge.t},
+          {"from", e.edge.from},
+          {"to", e.edge.to},
+          {"start", e.edge.isStart},
+          {"settling_time", optional(e.edge.metrics.settlingTime)},
+          {"overshoot_percent", e.edge.metrics.overshootPercent},
+          {"final_value", e.edge.metrics.finalValue},
+          {"steady_error_counts", e.steadyErrorCounts},
+          {"bound", e.bound},
+          {"ratio", optional(e.ratio)}};
+}
+
+const char* const kBasis =
+    "settling: 2 % band of the new reference, at the 0.1-s samples of the plant output; "
+    "overshoot: beyond the reference in the step's direction, % of the step; bound: the "
+    "time-optimal 2 % settling of the edge from rest under 0..5 V (lazo model --time-optimal); "
+    "x the limit: settling / bound";
+
+}  // namespace
+
+std::vector<std::string> contenderNames() {
+  return {"pi", "pi-clamp-state", "pi-conditional", "state-feedback"};
+}
+
+std::string contenderName(const core::Settings& s) {
+  if (s.controller.kind == core::ControllerKind::kStateFeedback) return "state-feedback";
+  if (s.controller.antiWindup == core::AntiWindup::kNone) return "pi";
+  return "pi-" + record::antiWindupName(s.controller.antiWindup);
+}
+
+Contender contenderNamed(const std::string& name, const core::Settings& image) {
+  Contender c{name, image};
+  if (name == "state-feedback") {
+    c.settings.controller.kind = core::ControllerKind::kStateFeedback;
+    return c;
+  }
+  c.settings.controller.kind = core::ControllerKind::kPi;
+  if (name == "pi") {
+    c.settings.controller.antiWindup = core::AntiWindup::kNone;
+  } else if (name == "pi-clamp-state") {
+    c.settings.controller.antiWindup = core::AntiWindup::kClampState;
+  } else if (name == "pi-conditional") {
+    c.settings.controller.antiWindup = core::AntiWindup::kConditional;
+  } else {
+    std::string names;
+    for (const auto& n : contenderNames()) names += (names.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown controller '" + name + "' (one of " + names + ")");
+  }
+  return c;
+}
+
+ContenderRun runContender(const Contender& c, sim::Scenario scenario, const std::string& firmware,
+                          control::BoundTable& bounds) {
+  scenario.saved = c.settings;
+  ContenderRun r{c, runHil(hilConfigFor(scenario, firmware)), {}};
+  r.edges = boundedEdges(samplesOf(r.run), bounds);
+  return r;
+}
+
+std::string formatVersus(const std::vector<ContenderRun>& runs) {
+  std::ostringstream out;
+  for (const auto& r : runs) {
+    out << r.contender.name << ": " << record::describe(r.contender.settings.controller) << "\n";
+  }
+  out << "Edges in simavr, side by side (" << kBasis << "):\n";
+  if (runs.empty()) return out.str();
+  for (size_t k = 0; k < runs[0].edges.size(); ++k) {
+    const BoundedEdge& e = runs[0].edges[k];
+    out << fmt("  t = %6.2f s  ", e.edge.t) << (e.edge.isStart ? "start " : "")
+        << fmt("r %.2f", e.edge.from) << fmt(" -> %.2f V", e.edge.to)
+        << fmt("  bound %.2f s\n", e.bound);
+    for (const auto& r : runs) {
+      if (k >= r.edges.size()) continue;
+      const BoundedEdge& o = r.edges[k];
+      char line[160];
+      std::snprintf(line, sizeof line, "    %-16s settling %-8s %6s the limit   %s %.2f %%\n",
+                    r.contender.name.c_str(), settlingText(o).c_str(), ratioText(o).c_str(),
+                    sim::overshootWord(o.edge), o.edge.metrics.overshootPercent);
+      out << line;
+    }
+  }
+  return out.str();
+}
+
+nlohmann::json versusJson(const std::vector<ContenderRun>& runs) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& r : runs) {
+    nlohmann::json edges = nlohmann::json::array();
+    for (const auto& e : r.edges) edges.push_back(edgeJson(e));
+    j.push_back({{"name", r.contender.name},
+                 {"controller", record::describe(r.contender.settings.controller)},
+                 {"settings", record::toJson(r.contender.settings)},
+                 {"edges", edges}});
+  }
+  return {{"basis", kBasis}, {"runs", j}};
+}
+
+namespace {
+
+void worse(TableEdge& t, const std::optional<BoundedEdge>& e, int corner) {
+  if (!e) return;
+  if (!e->ratio) ++t.cornersNeverSettling;
+  const bool first = !t.worst;
+  const bool never = !e->ratio, worstNever = t.worst && !t.worst->ratio;
+  if (first || (never && !worstNever) || (!never && !worstNever && *e->ratio > *t.worst->ratio)) {
+    t.worst = e;
+    t.worstCorner = corner;
+  }
+}
+
+double maxOvershoot(const SteadyEdges& s) {
+  double m = 0;
+  for (const auto* e : {&s.high, &s.low}) {
+    if (*e) m = std::max(m, (*e)->edge.metrics.overshootPercent);
+  }
+  return m;
+}
+
+}  // namespace
+
+std::vector<TableRow> controllerTable(const std::vector<Contender>& contenders,
+                                      const sim::Scenario& base, const std::string& firmware,
+                                      const TableOptions& options) {
+  sim::Scenario scenario = base;
+  scenario.duration = options.duration;
+  scenario.adcNoiseLsb = options.adcNoiseLsb;
+  const auto corners = control::toleranceCorners(base.plant, options.tolerance);
+  control::BoundTable nominalBounds(base.plant.model());
+  std::vector<control::BoundTable> cornerBounds;
+  for (const auto& c : corners) cornerBounds.emplace_back(c.model());
+  std::vector<TableRow> rows;
+  for (const auto& contender : contenders) {
+    TableRow row;
+    row.contender = contender;
+    const SteadyEdges nominal =
+        steadyEdges(runContender(contender, scenario, firmware, nominalBounds).edges);
+    row.high.nominal = nominal.high;
+    row.low.nominal = nominal.low;
+    row.maxOvershootPercent = maxOvershoot(nominal);
+    for (size_t i = 0; i < corners.size(); ++i) {
+      sim::Scenario s = scenario;
+      s.plant = corners[i];
+      const SteadyEdges e =
+          steadyEdges(runContender(contender, s, firmware, cornerBounds[i]).edges);
+      worse(row.high, e.high, int(i));
+      worse(row.low, e.low, int(i));
+      row.maxOvershootPercent = std::max(row.maxOvershootPercent, maxOvershoot(e));
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+namespace {
+
+std::string cell(const std::optional<BoundedEdge>& e) {
+  if (!e) return "-";
+  return settlingText(*e) + (e->ratio ? " (" + ratioText(*e) + ")" : "");
+}
+
+std::string worstCell(const TableEdge& t) {
+  if (!t.worst) return "-";
+  std::string s = cell(t.worst);
+  if (t.cornersNeverSettling > 0) {
+    s = "never (" + std::to_string(t.cornersNeverSettling) + " corners)";
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string formatTable(const std::vector<TableRow>& rows, const sim::Scenario& base,
+                        const TableOptions& options) {
+  std::ostringstream out;
+  out << "Controllers on the real .hex in simavr, steady square wave 1 V <-> 3.5 V (" << kBasis
+      << ";\n  nominal: R1 " << base.plant.r1 << " Ohm, R2 " << base.plant.r2 << " Ohm, C1 "
+      << base.plant.c1 << " F, C2 " << base.plant.c2 << " F; worst corner: the largest ratio over "
+      << "the 16 corners of +-" << options.tolerance * 100 << " % parts"
+      << (options.adcNoiseLsb > 0 ? fmt("; ADC noise %.3g LSB rms", options.adcNoiseLsb) : "")
+      << "):\n";
+  if (!rows.empty()) {
+    const auto& n = rows[0];
+    if (n.high.nominal && n.low.nominal) {
+      out << fmt("  bounds, nominal: high %.2f s,", n.high.nominal->bound)
+          << fmt(" low %.2f s\n", n.low.nominal->bound);
+    }
+  }
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-16s %-18s %-18s %-22s %-22s %s\n", "controller",
+                "high, nominal", "low, nominal", "high, worst corner", "low, worst corner",
+                "max overshoot");
+  out << line;
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, "  %-16s %-18s %-18s %-22s %-22s %.2f %%\n",
+                  r.contender.name.c_str(), cell(r.high.nominal).c_str(),
+                  cell(r.low.nominal).c_str(), worstCell(r.high).c_str(), worstCell(r.low).c_str(),
+                  r.maxOvershootPercent);
+    out << line;
+  }
+  for (const auto& r : rows) {
+    out << "  " << r.contender.name << ": " << record::describe(r.contender.settings.controller)
+        << "\n";
+  }
+  return out.str();
+}
+
+nlohmann::json tableJson(const std::vector<TableRow>& rows, const sim::Scenario& base,
+                         const TableOptions& options) {
+  const auto corners = control::toleranceCorners(base.plant, options.tolerance);
+  const auto edge = [&](const TableEdge& t) {
+    nlohmann::json j = {{"nominal", t.nominal ? edgeJson(*t.nominal) : nlohmann::json(nullptr)},
+                        {"worst_corner", t.worst ? edgeJson(*t.worst) : nlohmann::json(nullptr)},
+                        {"corners_never_settling", t.cornersNeverSettling}};
+    if (t.worstCorner >= 0) {
+      const auto& c = corners[size_t(t.worstCorner)];
+      j["worst_corner_plant"] = {{"r1", c.r1}, {"r2", c.r2}, {"c1", c.c1}, {"c2", c.c2}};
+    }
+    return j;
+  };
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& r : rows) {
+    j.push_back({{"name", r.contender.name},
+                 {"controller", record::describe(r.contender.settings.controller)},
+                 {"high", edge(r.high)},
+                 {"low", edge(r.low)},
+                 {"max_overshoot_percent", r.maxOvershootPercent}});
+  }
+  return {{"basis", kBasis},
+          {"tolerance_relative", options.tolerance},
+          {"duration", options.duration},
+          {"adc_noise_lsb", options.adcNoiseLsb},
+          {"plant",
+           {{"r1", base.plant.r1},
+            {"r2", base.plant.r2},
+            {"c1", base.plant.c1},
+            {"c2", base.plant.c2}}},
+          {"controllers", j}};
+}
+
+}  // namespace hil
+}  // namespace lazo

@@ -1,0 +1,73 @@
+#pragma once
+/// Controllers side by side on the real .hex in simavr, each edge against the time-optimal bound
+/// (`lazo model --time-optimal`): `lazo hil --versus` (two controllers, one scenario, edge by
+/// edge) and `lazo hil --table` (the seed PI, its anti-windup variants and the state feedback,
+/// nominal plant and worst corner of the component tolerance). Every controller but the image's
+/// default runs as the bench link leaves it: saved in the EEPROM at start.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "host/hil/bounded_edges.hpp"
+
+namespace lazo {
+namespace hil {
+
+/// A controller to compare: a name for the reports and the settings the board starts with.
+struct Contender {
+  std::string name;  ///< "pi", "pi-clamp-state", "pi-conditional", "state-feedback"
+  core::Settings settings;
+};
+
+/// The names contenderNamed() takes.
+std::vector<std::string> contenderNames();
+/// The name of the law the settings run ("pi", "pi-clamp-state", ...).
+std::string contenderName(const core::Settings& settings);
+/// The image's record with that law (the PI with that anti-windup policy, or the state
+/// feedback's constants). Throws std::invalid_argument naming the allowed names.
+Contender contenderNamed(const std::string& name, const core::Settings& image);
+
+/// One controller's run of one scenario, measured against the bounds.
+struct ContenderRun {
+  Contender contender;
+  HilResult run;
+  std::vector<BoundedEdge> edges;
+};
+/// Runs the contender on the scenario (its settings saved in the EEPROM) with `firmware`.
+ContenderRun runContender(const Contender& c, sim::Scenario scenario, const std::string& firmware,
+                          control::BoundTable& bounds);
+
+/// `lazo hil --versus`: the runs edge by edge, as text and JSON.
+std::string formatVersus(const std::vector<ContenderRun>& runs);
+nlohmann::json versusJson(const std::vector<ContenderRun>& runs);
+
+/// One row of the table: a controller's steady edges on the nominal plant and the worst corner.
+struct TableEdge {
+  std::optional<BoundedEdge> nominal;
+  std::optional<BoundedEdge> worst;  ///< the largest ratio (a corner that never settles first)
+  int worstCorner = -1;              ///< index in toleranceCorners
+  int cornersNeverSettling = 0;
+};
+struct TableRow {
+  Contender contender;
+  TableEdge high, low;
+  double maxOvershootPercent = 0;  ///< every steady edge, nominal and corners
+};
+struct TableOptions {
+  double tolerance = 0.2;  ///< +-, of every part: 16 corners
+  double duration = 24;    ///< s: edges at 6, 12, 18 s; the steady ones at 12 s (high), 18 s (low)
+  double adcNoiseLsb = 0;
+};
+/// Runs every contender on the scenario's plant and its corners (the scenario's other settings
+/// kept; duration from options).
+std::vector<TableRow> controllerTable(const std::vector<Contender>& contenders,
+                                      const sim::Scenario& base, const std::string& firmware,
+                                      const TableOptions& options = {});
+std::string formatTable(const std::vector<TableRow>& rows, const sim::Scenario& base,
+                        const TableOptions& options);
+nlohmann::json tableJson(const std::vector<TableRow>& rows, const sim::Scenario& base,
+                         const TableOptions& options);
+
+}  // namespace hil
+}  // namespace lazo

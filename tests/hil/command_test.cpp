@@ -1,0 +1,227 @@
+// `lazo hil` and `lazo sim` as a user runs them with a designed controller: a design's --settings
+// JSON runs the same in simavr and host-native (line by line, one ADC count) and every report
+// names it; `lazo design`'s square-wave prediction of a 3 s / 5 % design against the HIL run.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "host/telemetry/telemetry_parser.hpp"
+
+#ifndef LAZO_BINARY
+#error "LAZO_BINARY names the lazo executable"
+#endif
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out;
+};
+
+Result lazo(const std::string& args, bool mergeStderr = true) {
+  const std::string cmd =
+      std::string("'") + LAZO_BINARY + "' " + args + (mergeStderr ? " 2>&1" : " 2>/dev/null");
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int s = pclose(p);
+  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return r;
+}
+
+nlohmann::json json(const std::string& args) {
+  const Result r = lazo(args + " --json", false);
+  EXPECT_EQ(r.status, 0) << args << "\n" << r.out;
+  return nlohmann::json::parse(r.out);
+}
+
+std::string dir() {
+  return ::testing::TempDir() + "lazo_hil_command/";
+}
+
+std::string outputs(const std::string& stem) {
+  const std::string s = dir() + stem;
+  return " --csv " + s + ".csv --lines " + s + ".txt --plot " + s + ".png";
+}
+
+std::vector<lazo::telemetry::Record> lines(const std::string& stem) {
+  std::ifstream in(dir() + stem + ".txt");
+  EXPECT_TRUE(in.good()) << stem;
+  std::vector<lazo::telemetry::Record> records;
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto r = lazo::telemetry::parseLine(line);
+    EXPECT_TRUE(r) << stem << ": " << line;
+    if (r) records.push_back(*r);
+  }
+  return records;
+}
+
+std::string designJson(const std::string& options, const std::string& name) {
+  const Result r = lazo("design " + options + " --json", false);
+  EXPECT_EQ(r.status, 0) << r.out;
+  const std::string path = dir() + name;
+  std::ofstream(path) << r.out;
+  return path;
+}
+
+class HilCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::system(("mkdir -p '" + dir() + "'").c_str());  // NOLINT: test setup only
+  }
+};
+
+TEST_F(HilCommand, DesignSettingsRunTheSameInSimavrAndHostNativeAndAreNamed) {
+  const std::string settings = designJson("--gain 2.4", "k24.json");
+  const auto hil =
+      json("hil --settings " + settings + " --duration 24 --no-compare" + outputs("k24_hil"));
+  const auto sim = json("sim --settings " + settings + " --duration 24" + outputs("k24_sim"));
+  for (const auto* j : {&hil, &sim}) {
+    const std::string controller = (*j)["controller"];
+    EXPECT_NE(controller.find("PI K = 2.4000"), std::string::npos) << controller;
+    EXPECT_NEAR(double((*j)["settings"]["pi"]["gain"]), 2.4, 1e-4);
+  }
+  EXPECT_EQ(hil["kind"], "simavr");
+  EXPECT_EQ(sim["kind"], "host-native");
+  // The text reports name it too.
+  for (const std::string command : {"hil", "sim"}) {
+    const Result text = lazo(command + " --settings " + settings + " --duration 2 --no-plot" +
+                             outputs("k24_text_" + command));
+    EXPECT_EQ(text.status, 0) << text.out;
+    EXPECT_NE(text.out.find("controller: PI K = 2.4000"), std::string::npos) << text.out;
+  }
+  // Line by line: one ADC count (4.9 mV) is at most one 10-mV step of the print, one PWM count
+  // (19.6 mV) at most two.
+  const auto a = lines("k24_hil"), b = lines("k24_sim");
+  ASSERT_EQ(a.size(), 240u);
+  ASSERT_EQ(a.size(), b.size());
+  double worstU = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].r, b[k].r) << k;
+    EXPECT_LE(std::fabs(a[k].y - b[k].y), 0.0101) << "line " << k;
+    EXPECT_LE(std::fabs(a[k].u - b[k].u), 0.0201) << "line " << k;
+    worstU = std::max(worstU, std::fabs(a[k].u - b[k].u));
+  }
+  // K = 2.4 is not the seed's 1.5996: the run must differ from the image's own.
+  const auto seed = json("sim --duration 24" + outputs("seed_sim"));
+  const auto c = lines("seed_sim");
+  ASSERT_EQ(c.size(), a.size());
+  double differs = 0;
+  for (size_t k = 0; k < a.size(); ++k) differs = std::max(differs, std::fabs(a[k].u - c[k].u));
+  EXPECT_GT(differs, 0.1);
+}
+
+TEST_F(HilCommand, DesignPredictionOfThreeSecondsFivePercentMatchesTheHilRun) {
+  // `lazo design --settling 3 --overshoot 5` predicts the lab's experiment (its "experiment"
+  // edges); the same record in simavr (`lazo hil --settings`) must show the same edges: settling
+  // within 0.1 s (or both never), overshoot within 0.5 % of the step.
+  const std::string settings = designJson("--settling 3 --overshoot 5", "d3s5.json");
+  std::ifstream in(settings);
+  const auto design = nlohmann::json::parse(in);
+  const auto& predicted = design["experiment"]["edges"];
+  const auto hil = json("hil --settings " + settings + " --no-compare" + outputs("d3s5_hil"));
+  std::vector<nlohmann::json> measured;
+  for (const auto& e : hil["edges"]) {
+    if (!e["start"].get<bool>()) measured.push_back(e);
+  }
+  ASSERT_EQ(predicted.size(), 7u) << design["experiment"].dump();
+  ASSERT_EQ(measured.size(), predicted.size()) << hil["edges"].dump();
+  for (size_t k = 0; k < measured.size(); ++k) {
+    const auto& p = predicted[k];
+    const auto& m = measured[k];
+    SCOPED_TRACE("edge at " + std::to_string(double(p["t"])) + " s");
+    // The prediction's edge is at its sampling instant, the report's at its telemetry line.
+    EXPECT_NEAR(double(p["t"]), double(m["t"]), 0.1);
+    ASSERT_EQ(p["settling_time"].is_null(), m["settling_time"].is_null()) << m.dump();
+    if (!p["settling_time"].is_null()) {
+      EXPECT_NEAR(double(p["settling_time"]), double(m["settling_time"]), 0.1001);
+    }
+    EXPECT_NEAR(double(p["overshoot_percent"]), double(m["overshoot_percent"]), 0.5);
+  }
+}
+
+bool isPng(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  char sig[8] = {};
+  f.read(sig, 8);
+  return f.good() && std::string(sig + 1, 3) == "PNG";
+}
+
+TEST_F(HilCommand, VersusShowsBothControllersAgainstTheLimit) {
+  // The main job with the state feedback beside the seed's PI: both in simavr, every edge with
+  // its time-optimal bound (reference-numbers.md: 3.43 s falling, 2.69 s rising) and the ratio.
+  std::remove((dir() + "versus.png").c_str());
+  const auto j = json("hil --versus state-feedback --duration 24" + outputs("versus"));
+  EXPECT_TRUE(isPng(dir() + "versus.png"));
+  EXPECT_EQ(j["compared_with"]["kind"], "simavr state-feedback");
+  const auto& runs = j["versus"]["runs"];
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0]["name"], "pi");
+  EXPECT_EQ(runs[1]["name"], "state-feedback");
+  EXPECT_NE(std::string(runs[0]["controller"]).find("PI K = 1.599"), std::string::npos);
+  EXPECT_NE(std::string(runs[1]["controller"]).find("state feedback"), std::string::npos);
+  ASSERT_EQ(runs[0]["edges"].size(), 4u);
+  ASSERT_EQ(runs[1]["edges"].size(), 4u);
+  for (size_t k = 1; k < 4; ++k) {
+    const auto& pi = runs[0]["edges"][k];
+    const auto& sf = runs[1]["edges"][k];
+    const bool rising = double(pi["to"]) > double(pi["from"]);
+    EXPECT_NEAR(double(pi["bound"]), rising ? 2.69 : 3.43, 0.0051);
+    EXPECT_EQ(double(pi["bound"]), double(sf["bound"]));
+    ASSERT_FALSE(sf["ratio"].is_null()) << sf.dump();
+    EXPECT_LE(double(sf["ratio"]), 1.10) << sf.dump();
+    if (rising) {
+      // The seed's PI: 4.1 s (Fig. 11), 1.52x the limit; its low edges never settle.
+      ASSERT_FALSE(pi["settling_time"].is_null());
+      EXPECT_NEAR(double(pi["settling_time"]), 4.1, 0.1001);
+      EXPECT_NEAR(double(pi["ratio"]), double(pi["settling_time"]) / double(pi["bound"]), 1e-9);
+    } else {
+      EXPECT_TRUE(pi["settling_time"].is_null()) << pi.dump();
+      EXPECT_TRUE(pi["ratio"].is_null());
+    }
+  }
+  const Result text =
+      lazo("hil --versus state-feedback --duration 24 --no-plot" + outputs("versus_text"));
+  EXPECT_EQ(text.status, 0) << text.out;
+  EXPECT_NE(text.out.find("the limit"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("state-feedback"), std::string::npos) << text.out;
+}
+
+TEST_F(HilCommand, TableOfControllersAgainstTheBound) {
+  // Every controller in simavr on the nominal plant and the 16 corners of +-20 % parts: the seed's
+  // PI and its anti-windup variants never settle the low edge within its 6 s (README, issue 11),
+  // the state feedback is within 1.10x of every bound.
+  const auto j = json("hil --table");
+  const auto& rows = j["controllers"];
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0]["name"], "pi");
+  EXPECT_EQ(rows[3]["name"], "state-feedback");
+  EXPECT_NEAR(double(rows[0]["high"]["nominal"]["bound"]), 2.69, 0.0051);
+  EXPECT_NEAR(double(rows[0]["low"]["nominal"]["bound"]), 3.43, 0.0051);
+  EXPECT_NEAR(double(rows[0]["high"]["nominal"]["settling_time"]), 4.1, 0.1001);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(rows[i]["low"]["nominal"]["settling_time"].is_null()) << rows[i].dump();
+    EXPECT_EQ(int(rows[i]["low"]["corners_never_settling"]) > 0, true) << rows[i]["name"];
+  }
+  const auto& sf = rows[3];
+  for (const char* edge : {"high", "low"}) {
+    EXPECT_EQ(int(sf[edge]["corners_never_settling"]), 0);
+    EXPECT_LE(double(sf[edge]["nominal"]["ratio"]), 1.10) << edge;
+    EXPECT_LE(double(sf[edge]["worst_corner"]["ratio"]), 1.10) << edge;
+    EXPECT_GE(double(sf[edge]["worst_corner"]["ratio"]), double(sf[edge]["nominal"]["ratio"]));
+  }
+  EXPECT_LT(double(sf["max_overshoot_percent"]), 2.0);
+}
+
+}  // namespace

@@ -1,0 +1,98 @@
+// An image built with a non-default controller header (header_image.cmake builds it with K = 2.4
+// from `lazo design --gain 2.4 --emit-header`): simavr and the host-native run of the record the
+// image carries agree line by line, and the reports name K = 2.4. Run by that script only, with
+// LAZO_TEST_FIRMWARE naming the image; without it every test fails.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "host/hil/simavr_board.hpp"
+#include "host/record/firmware_image.hpp"
+#include "host/record/record_json.hpp"
+#include "host/sim/host_run.hpp"
+
+#ifndef LAZO_BINARY
+#error "LAZO_BINARY names the lazo executable"
+#endif
+
+namespace {
+
+using namespace lazo;
+
+std::string firmware() {
+  const char* path = std::getenv("LAZO_TEST_FIRMWARE");
+  return path ? path : "";
+}
+
+class HeaderImage : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_FALSE(firmware().empty()) << "LAZO_TEST_FIRMWARE is not set: run header_image.cmake";
+  }
+};
+
+std::string run(const std::string& args) {
+  const std::string cmd = std::string("'") + LAZO_BINARY + "' " + args + " 2>/dev/null";
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int s = pclose(p);
+  EXPECT_TRUE(WIFEXITED(s) && WEXITSTATUS(s) == 0) << args << "\n" << out;
+  return out;
+}
+
+TEST_F(HeaderImage, CarriesTheHeadersGain) {
+  const core::ImageDescriptor d = record::requireDescriptor(record::readFirmwareImage(firmware()));
+  EXPECT_NEAR(record::gainOf(d.defaults.controller), 2.4, 1e-4);
+  EXPECT_EQ(d.defaults.controller.kind, core::ControllerKind::kPi);
+}
+
+TEST_F(HeaderImage, SimavrAndHostNativeAgreeLineByLine) {
+  const core::ImageDescriptor d = record::requireDescriptor(record::readFirmwareImage(firmware()));
+  sim::Scenario s;
+  s.image = d.defaults;  // what `lazo hil --firmware` hands the host-native run
+  const auto hil = hil::runHil(hil::hilConfigFor(s, firmware()));
+  const auto host = sim::runHostNative(s);
+  const auto& a = hil.telemetry.records;
+  const auto& b = host.telemetry.records;
+  ASSERT_EQ(a.size(), 480u);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].r, b[k].r) << k;
+    // One ADC count (4.9 mV): one 10-mV step of the print; one PWM count (19.6 mV): two.
+    EXPECT_LE(std::fabs(a[k].y - b[k].y), 0.0101) << "line " << k;
+    EXPECT_LE(std::fabs(a[k].u - b[k].u), 0.0201) << "line " << k;
+  }
+  // Not the seed's run: K = 2.4 overshoots where the seed's K = 1.5996 does not.
+  sim::Scenario seed;
+  const auto seedRun = sim::runHostNative(seed);
+  double differs = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    differs = std::max(differs, std::fabs(a[k].u - seedRun.telemetry.records[k].u));
+  }
+  EXPECT_GT(differs, 0.1);
+}
+
+TEST_F(HeaderImage, ReportsNameTheGain) {
+  const std::string files = " --csv /dev/null --lines /dev/null --no-plot";
+  const std::string text = run("hil --firmware '" + firmware() + "' --duration 12" + files);
+  EXPECT_NE(text.find("controller: PI K = 2.4000"), std::string::npos) << text;
+  EXPECT_EQ(text.find("seed Fig. 11"), std::string::npos) << "not the seed's controller";
+  const auto j = nlohmann::json::parse(
+      run("hil --firmware '" + firmware() + "' --duration 12 --json" + files));
+  for (const auto* r : {&j, &j["compared_with"]}) {
+    EXPECT_NE(std::string((*r)["controller"]).find("PI K = 2.4000"), std::string::npos)
+        << (*r)["kind"];
+    EXPECT_NEAR(double((*r)["settings"]["pi"]["gain"]), 2.4, 1e-4);
+  }
+}
+
+}  // namespace

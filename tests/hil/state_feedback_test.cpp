@@ -1,0 +1,212 @@
+// The state feedback on the real .hex in simavr (`ctl state-feedback`, here as `--controller
+// state-feedback` saves it in the EEPROM): the targets of the design, each settling time against
+// the edge's own time-optimal bound (host/control/time_optimal, an LP independent of the law), and
+// the firmware's fixed point against a double model of the same law (host/control). Settling and
+// steady error are measured on the plant's true output at the sampling instants.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "firmware/core/reference.hpp"
+#include "host/control/state_feedback.hpp"
+#include "host/control/state_feedback_design.hpp"
+#include "host/hil/bounded_edges.hpp"
+#include "host/record/record_json.hpp"
+
+namespace {
+
+using namespace lazo;
+
+// 24 s: the first edge from rest, then low, high, low; the high edge at 12 s and the low edge at
+// 18 s follow a whole half period of the other level (the steady square wave).
+constexpr double kDuration = 24;
+
+sim::Scenario stateFeedbackOn(const plant::RcLadder& ladder, double noiseLsb = 0,
+                              uint64_t noiseSeed = 1) {
+  sim::Scenario s;
+  s.duration = kDuration;
+  s.plant = ladder;
+  s.adcNoiseLsb = noiseLsb;
+  s.noiseSeed = noiseSeed;
+  // What `lazo hil --controller state-feedback` does: the image's record with the other law
+  // selected, saved in the EEPROM at start.
+  sim::ControllerOptions options;
+  options.controllerText = "state-feedback";
+  s.saved = options.resolve(s.image);
+  return s;
+}
+
+struct Checked {
+  hil::HilResult run;
+  std::vector<telemetry::Record> samples;
+  std::vector<hil::BoundedEdge> edges;
+};
+
+class HilStateFeedback : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(std::ifstream(hil::defaultFirmwarePath()).good())
+        << "the firmware " << hil::defaultFirmwarePath() << " is missing (the AVR build)";
+  }
+  static Checked run(const sim::Scenario& s) {
+    Checked c;
+    c.run = hil::runHil(hil::hilConfigFor(s));
+    c.samples = hil::samplesOf(c.run);
+    control::BoundTable bounds(s.plant.model());
+    c.edges = hil::boundedEdges(c.samples, bounds);
+    return c;
+  }
+};
+
+TEST_F(HilStateFeedback, RunsTheStateFeedbackTheBoardReports) {
+  const Checked c = run(stateFeedbackOn(plant::RcLadder()));
+  ASSERT_EQ(c.run.telemetry.records.size(), 240u);
+  EXPECT_EQ(c.run.telemetry.rejected.size(), 0u);
+  // The telemetry's y is the ADC code of the same sampling instant, printed with two decimals.
+  for (size_t k = 0; k < c.samples.size(); ++k) {
+    ASSERT_NEAR(c.run.telemetry.records[k].y, c.samples[k].y, 0.0101) << k;
+  }
+  ASSERT_EQ(c.edges.size(), 4u);
+}
+
+TEST_F(HilStateFeedback, NominalPlantMeetsItsTargets) {
+  // Targets (issue 11): steady high edge <= 2.95 s, low <= 3.75 s (1.10x the bounds 2.69 s and
+  // 3.43 s of reference-numbers.md), overshoot < 1 % of the step, steady error <= 2 ADC counts.
+  const Checked c = run(stateFeedbackOn(plant::RcLadder()));
+  const hil::SteadyEdges steady = hil::steadyEdges(c.edges);
+  ASSERT_TRUE(steady.high && steady.low);
+  ASSERT_TRUE(steady.high->edge.metrics.settlingTime && steady.low->edge.metrics.settlingTime);
+  EXPECT_LE(*steady.high->edge.metrics.settlingTime, 2.95);
+  EXPECT_LE(*steady.low->edge.metrics.settlingTime, 3.75);
+  EXPECT_NEAR(steady.high->bound, 2.69, 0.0051);
+  EXPECT_NEAR(steady.low->bound, 3.43, 0.0051);
+  for (const auto& e : c.edges) {
+    EXPECT_LT(e.edge.metrics.overshootPercent, 1.0) << e.edge.t;
+    EXPECT_LE(std::fabs(e.steadyErrorCounts), 2.0) << e.edge.t;
+    ASSERT_TRUE(e.ratio) << e.edge.t;
+    // No law settles faster than the bound, rounded up to the next 0.1-s sample.
+    EXPECT_GE(*e.edge.metrics.settlingTime, e.bound - 1e-9) << e.edge.t;
+  }
+  RecordProperty("high_settling_ms",
+                 int(std::lround(*steady.high->edge.metrics.settlingTime * 1e3)));
+  RecordProperty("low_settling_ms", int(std::lround(*steady.low->edge.metrics.settlingTime * 1e3)));
+}
+
+TEST_F(HilStateFeedback, EveryCornerWithinTenPercentOfItsOwnBound) {
+  // The 16 corners of +-20 % parts with the nominal design (the image's constants): every edge
+  // within 1.10x of that corner's bound, overshoot < 2 % of the step.
+  double worst = 0;
+  for (const auto& corner : control::toleranceCorners(plant::RcLadder(), 0.2)) {
+    const Checked c = run(stateFeedbackOn(corner));
+    ASSERT_EQ(c.edges.size(), 4u);
+    for (const auto& e : c.edges) {
+      const std::string where = "R1 " + std::to_string(corner.r1) + " R2 " +
+                                std::to_string(corner.r2) + " C1 " + std::to_string(corner.c1) +
+                                " C2 " + std::to_string(corner.c2) + " edge at " +
+                                std::to_string(e.edge.t) + " s";
+      ASSERT_TRUE(e.ratio) << where << ": never settles";
+      EXPECT_LE(*e.ratio, 1.10) << where;
+      EXPECT_LT(e.edge.metrics.overshootPercent, 2.0) << where;
+      worst = std::max(worst, *e.ratio);
+    }
+  }
+  RecordProperty("worst_ratio_permille", int(std::lround(worst * 1000)));
+}
+
+TEST_F(HilStateFeedback, TwoLsbOfAdcNoiseStillWithinTenPercent) {
+  // 2 LSB rms Gaussian noise on A2 (`--adc-noise 2`), three noise sequences, the nominal plant;
+  // the firmware converts once per sample (it has no oversampling).
+  for (uint64_t seed : {1, 2, 3}) {
+    const Checked c = run(stateFeedbackOn(plant::RcLadder(), 2.0, seed));
+    ASSERT_EQ(c.edges.size(), 4u);
+    for (const auto& e : c.edges) {
+      ASSERT_TRUE(e.ratio) << "seed " << seed << " edge at " << e.edge.t;
+      EXPECT_LE(*e.ratio, 1.10) << "seed " << seed << " edge at " << e.edge.t;
+    }
+  }
+}
+
+// The double model of the law (host/control) with the constants the image holds, as the firmware
+// reads them after quantisation, so that only the arithmetic differs.
+control::StateFeedbackDesign modelOf(const core::StateFeedbackConstants& constants) {
+  control::StateFeedbackDesign d =
+      control::designStateFeedback(plant::RcLadder().model(), control::defaultLadderWeights());
+  const record::StateFeedbackValues v = record::fromFixedPoint(constants);
+  d.a = Eigen::Matrix2d::Identity();
+  for (int i = 0; i < 4; ++i) d.a(i / 2, i % 2) += v.aMinusI[i];
+  for (int i = 0; i < 2; ++i) d.b(i) = v.b[i];
+  d.aa.topLeftCorner(2, 2) = d.a;
+  d.aa.topRightCorner(2, 1) = d.b;
+  d.ba.head(2) = d.b;
+  for (int i = 0; i < 3; ++i) d.m(i) = v.m[i];
+  for (int i = 0; i < 3; ++i) d.pRow(i) = v.p[i];
+  d.kr = v.kr;
+  d.gy = v.gy;
+  return d;
+}
+
+TEST_F(HilStateFeedback, FixedPointWithinOnePwmCountOfTheDoubleModel) {
+  // The whole 48-s experiment: at every sample the count the .hex wrote (telemetry u = 5 c / 255,
+  // two decimals, one value per count) against the model's nearest PWM level for the ADC code the
+  // firmware read (floor(1024 V / 5) of the plant output at the sampling instant, its mid-point),
+  // the model then taking the count applied, so both follow one trajectory.
+  sim::Scenario s = stateFeedbackOn(plant::RcLadder());
+  s.duration = 48;
+  const Checked c = run(s);
+  ASSERT_EQ(c.samples.size(), 480u);
+  control::StateFeedbackLaw law(modelOf(s.saved->controller.stateFeedback));
+  const double lsb = 5.0 / 1024;
+  const auto counts = [](double volts) {  // PWM count c of a level 4 (c + 1) LSB, nearest
+    const long n = std::lround(volts / (5.0 / 1024) / 4);
+    return n <= 1 ? 0 : (n >= 256 ? 255 : int(n - 1));
+  };
+  int worst = 0, differing = 0;
+  for (size_t k = 0; k < c.samples.size(); ++k) {
+    const int code = std::clamp(int(std::floor(c.samples[k].y * 1024 / 5)), 0, 1023);
+    const double y = (code + 0.5) * lsb;
+    if (k == 0) law.initialise(y, 0);  // the board starts with the output at 0
+    const double r = core::squareWaveQ1(uint32_t(k)) * 5.0 / 2046;
+    ASSERT_NEAR(r, c.samples[k].r, 0.005) << k;
+    const int firmware = int(std::lround(c.samples[k].u * 255 / 5));
+    ASSERT_NEAR(firmware * 5.0 / 255, c.samples[k].u, 0.0051) << k;
+    const int model = counts(law.output(r, y));
+    law.update(core::pwmToLsbQ16(uint8_t(firmware)) / 65536.0 * lsb);
+    worst = std::max(worst, std::abs(model - firmware));
+    differing += model != firmware;
+    EXPECT_LE(std::abs(model - firmware), 1) << "sample " << k;
+  }
+  RecordProperty("worst_pwm_count_difference", worst);
+  RecordProperty("samples_differing", differing);
+}
+
+TEST_F(HilStateFeedback, DesignForAnotherLadderWithinFifteenPercent) {
+  // R1 4.7 k, C1 220 uF, R2 10 k, C2 100 uF: its own design (the default weights), converted to
+  // the firmware's formats as `lazo design --controller state-feedback` does, saved in the
+  // EEPROM; every edge within 1.15x of that ladder's bound.
+  const plant::RcLadder other{4700, 10000, 220e-6, 100e-6};
+  const control::StateFeedbackDesign d =
+      control::designStateFeedback(other.model(), control::defaultLadderWeights());
+  record::StateFeedbackValues v;
+  const Eigen::MatrixXd aMinusI = d.a - Eigen::MatrixXd::Identity(2, 2);
+  for (int i = 0; i < 4; ++i) v.aMinusI[i] = aMinusI(i / 2, i % 2);
+  for (int i = 0; i < 2; ++i) v.b[i] = d.b(i);
+  for (int i = 0; i < 3; ++i) v.m[i] = d.m(i);
+  for (int i = 0; i < 3; ++i) v.p[i] = d.pRow(i);
+  v.kr = d.kr;
+  v.gy = d.gy;
+  sim::Scenario s = stateFeedbackOn(other);
+  s.saved->controller.stateFeedback = record::toFixedPoint(v);
+  // Not the seed plant's constants: the test would prove nothing if they were.
+  ASSERT_NE(s.saved->controller.stateFeedback.kr, s.image.controller.stateFeedback.kr);
+  const Checked c = run(s);
+  ASSERT_EQ(c.edges.size(), 4u);
+  for (const auto& e : c.edges) {
+    ASSERT_TRUE(e.ratio) << e.edge.t;
+    EXPECT_LE(*e.ratio, 1.15) << e.edge.t;
+    EXPECT_LT(e.edge.metrics.overshootPercent, 1.0) << e.edge.t;
+  }
+}
+
+}  // namespace
