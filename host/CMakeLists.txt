@@ -33,8 +33,9 @@ target_link_libraries(lazo_plot PUBLIC nlohmann_json::nlohmann_json PRIVATE lazo
 add_subdirectory(control)
 add_subdirectory(design)
 
-add_library(lazo_hil STATIC hil/simavr_board.cpp hil/hil_timing.cpp hil/pty_bridge.cpp)
-target_link_libraries(lazo_hil PUBLIC lazo_sim lazo_plant lazo_hal_host lazo_telemetry
+add_library(lazo_hil STATIC hil/simavr_board.cpp hil/hil_timing.cpp hil/pty_bridge.cpp
+            hil/bounded_edges.cpp hil/controller_table.cpp)
+target_link_libraries(lazo_hil PUBLIC lazo_sim lazo_plant lazo_hal_host lazo_telemetry lazo_control
                       PRIVATE lazo_paths PkgConfig::SIMAVR ${LIBELF})
 add_dependencies(lazo_hil firmware_avr)
 add_subdirectory(cases)
