@@ -2,8 +2,10 @@
 # recorder, replay of a logged reference through the simulation).
 add_library(lazo_board STATIC serial_port.cpp monitor.cpp flash.cpp compare.cpp
                               command_options.cpp flash_command.cpp monitor_command.cpp
-                              compare_command.cpp)
+                              compare_command.cpp bench_link.cpp tune.cpp tune_command.cpp
+                              step_test.cpp step_test_command.cpp)
 target_include_directories(lazo_board PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lazo_board PUBLIC lazo_sim lazo_hil lazo_telemetry lazo_core CLI11::CLI11
+target_link_libraries(lazo_board PUBLIC lazo_sim lazo_hil lazo_telemetry lazo_identify lazo_plot lazo_core
+                      CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(lazo_board PRIVATE LAZO_BUILD_DIR="${PROJECT_BINARY_DIR}")

@@ -1,5 +1,6 @@
 #include "host/board/monitor.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -198,6 +199,13 @@ void Recorder::feed(const std::string& bytes, double t) {
   }
 }
 
+void Recorder::noteSent(const std::string& line, double t) {
+  if (finished_) return;
+  ++commandsSent_;
+  std::fprintf(rejected_, "# sent %.6f\t%s\n", std::max(t, 0.0), escaped(line).c_str());
+  std::fflush(rejected_);
+}
+
 void Recorder::endPartialLine() {
   if (finished_) return;
   if (auto line = assembler_.flush()) add(*line, false);
@@ -224,7 +232,7 @@ void Recorder::finish() {
   journal_ = nullptr;
   telemetry::writeCsv(csvPath_, telemetry::recordsToTable(telemetry_.records), kCsvDigits);
   std::remove(journalPath_.c_str());
-  if (telemetry_.rejected.empty() && telemetry_.replies.empty()) {
+  if (telemetry_.rejected.empty() && telemetry_.replies.empty() && commandsSent_ == 0) {
     std::remove(rejectedPath_.c_str());
   }
 }
@@ -259,9 +267,31 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
   auto durationOver = [&] {
     return config.duration > 0 && seconds(Clock::now() - start) >= config.duration;
   };
-  std::string chunk;
+  std::string chunk, typed;
+  int commandFd = config.commandFd;
+  if (commandFd >= 0) ::fcntl(commandFd, F_SETFL, ::fcntl(commandFd, F_GETFL) | O_NONBLOCK);
   try {
     for (;;) {
+      // Commands typed (or piped) while recording: whole lines to the board, each logged.
+      // Sent once the board has talked: a UNO resets when its port opens, and the simulated
+      // one starts with its first client, so earlier bytes would meet a UART not yet enabled.
+      if (commandFd >= 0 && port && haveFirstByte) {
+        char buf[256];
+        const ssize_t n = ::read(commandFd, buf, sizeof buf);
+        if (n == 0) commandFd = -1;  // end of input: go on recording
+        if (n > 0) typed.append(buf, size_t(n));
+        for (size_t end; (end = typed.find('\n')) != std::string::npos;) {
+          std::string line = typed.substr(0, end);
+          typed.erase(0, end + 1);
+          if (!line.empty() && line.back() == '\r') line.pop_back();
+          std::string why;
+          if (!port->write(line + "\n", 500, &why)) {
+            status.note("cannot send '" + line + "': " + why);
+            continue;
+          }
+          recorder.noteSent(line, haveFirstByte ? seconds(Clock::now() - firstByte) : 0.0);
+        }
+      }
       if (signals.raised()) {
         result.ended = "interrupted";
         break;

@@ -35,6 +35,9 @@ class Recorder {
   /// Ends the line in progress, if any, as malformed without parsing it (a partial line: the port
   /// went away or the run ended mid-line).
   void endPartialLine();
+  /// Logs a command line sent to the board at host time t (next to the replies).
+  void noteSent(const std::string& line, double t);
+  uint64_t commandsSent() const { return commandsSent_; }
   /// Ends the partial line, writes the CSV (t,r,y,u), removes the journal, and removes the reject
   /// file when nothing was rejected. Idempotent.
   void finish();
@@ -61,6 +64,7 @@ class Recorder {
   telemetry::Telemetry telemetry_;
   double lastT_ = -1;
   bool finished_ = false;
+  uint64_t commandsSent_ = 0;
 };
 
 struct MonitorConfig {
@@ -72,6 +76,9 @@ struct MonitorConfig {
   double duration = 0;     ///< s of host time from opening the port; 0: until Ctrl-C
   uint64_t maxLines = 0;   ///< stop once this many lines arrived (parsed + malformed); 0: no limit
   bool reconnect = false;  ///< reopen a vanished port instead of ending (and wait for it at first)
+  /// >= 0: lines read from this descriptor (stdin) are sent to the board as they come, while
+  /// the recording goes on; end of file stops only the sending.
+  int commandFd = -1;
   enum class Status { kAuto, kOn, kOff } status = Status::kAuto;  ///< live line on stderr
 };
 

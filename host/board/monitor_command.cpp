@@ -16,7 +16,7 @@ void addMonitorCommand(CLI::App& app) {
   struct Options {
     board::MonitorConfig config;
     std::string plot, title;
-    bool json = false, status = false, noStatus = false;
+    bool json = false, status = false, noStatus = false, commands = false;
     double edgeThreshold = 0.2;
   };
   auto opts = std::make_shared<Options>();
@@ -44,6 +44,9 @@ void addMonitorCommand(CLI::App& app) {
   c->add_flag("--status", opts->status, "Show the live status line even when stderr is no tty");
   c->add_flag("--no-status", opts->noStatus, "No live status line");
   c->add_flag("--json", opts->json, "Print the summary and metrics as JSON");
+  c->add_flag("--commands", opts->commands,
+              "Send the lines read from stdin to the board (bench-link commands, typed or piped) "
+              "while recording; replies and sent lines are logged beside the rejected lines");
   c->add_option("--edge-threshold", opts->edgeThreshold, "Reference change that starts an edge, V")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -51,6 +54,7 @@ void addMonitorCommand(CLI::App& app) {
     board::MonitorConfig config = opts->config;
     if (opts->noStatus) config.status = board::MonitorConfig::Status::kOff;
     if (opts->status) config.status = board::MonitorConfig::Status::kOn;
+    if (opts->commands) config.commandFd = 0;
     board::Recorder recorder(config.csv, config.rejected);
     const board::MonitorResult result = board::runMonitor(config, recorder);
     const auto& telemetry = recorder.telemetry();
@@ -69,6 +73,8 @@ void addMonitorCommand(CLI::App& app) {
                           {"reconnects", result.reconnects},
                           {"lines", telemetry.records.size()},
                           {"lines_malformed", telemetry.rejected.size()},
+                          {"replies", telemetry.replies.size()},
+                          {"commands_sent", recorder.commandsSent()},
                           {"files",
                            {{"csv", recorder.csvPath()},
                             {"rejected", rejected},

@@ -18,6 +18,8 @@ void addFlashCommand(CLI::App& app);      // host/board/flash_command.cpp
 void addMonitorCommand(CLI::App& app);    // host/board/monitor_command.cpp
 void addCompareCommand(CLI::App& app);    // host/board/compare_command.cpp
 void addDashboardCommand(CLI::App& app);  // host/dashboard/dashboard_command.cpp
+void addTuneCommand(CLI::App& app);       // host/board/tune_command.cpp
+void addStepTestCommand(CLI::App& app);   // host/board/step_test_command.cpp
 
 }  // namespace cli
 }  // namespace lazo

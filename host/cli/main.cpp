@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   lazo::cli::addMonitorCommand(app);
   lazo::cli::addCompareCommand(app);
   lazo::cli::addDashboardCommand(app);
+  lazo::cli::addTuneCommand(app);
+  lazo::cli::addStepTestCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

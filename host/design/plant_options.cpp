@@ -1,6 +1,8 @@
 #include "host/design/plant_options.hpp"
 
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,12 +24,63 @@ void addPlantOptions(CLI::App& app, PlantOptions& o) {
   app.add_option("--den", o.den, "plant denominator, comma-separated, descending powers of s")
       ->delimiter(',')
       ->expected(1, 64);
+  app.add_option("--plant", o.file,
+                 "plant model JSON instead of the ladder: the output of `lazo step-test` (its "
+                 "model's num/den) or of `lazo identify --json` (its chen K, T1, T2, T3)");
 }
+
+namespace {
+
+// The num/den of a model file; throws std::invalid_argument naming the file and what is missing.
+void readPlantFile(const std::string& path, std::vector<double>& num, std::vector<double>& den) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("--plant: cannot read " + path);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    throw std::invalid_argument("--plant: " + path + " is not a JSON object");
+  }
+  try {
+    if (j.contains("model")) {
+      num = j.at("model").at("num").get<std::vector<double>>();
+      den = j.at("model").at("den").get<std::vector<double>>();
+    } else if (j.contains("chen")) {
+      const auto& c = j.at("chen");
+      const double k = c.at("K"), t1 = c.at("T1"), t2 = c.at("T2"), t3 = c.at("T3");
+      num = {k * t3, k};
+      den = {t1 * t2, t1 + t2, 1.0};
+    } else {
+      num = j.at("num").get<std::vector<double>>();
+      den = j.at("den").get<std::vector<double>>();
+    }
+  } catch (const nlohmann::json::exception&) {
+    throw std::invalid_argument("--plant: " + path +
+                                " holds no model (model.num/den, chen K T1 T2 T3, or num/den)");
+  }
+  for (double v : num) {
+    if (!std::isfinite(v)) throw std::invalid_argument("--plant: " + path + ": a non-finite num");
+  }
+  for (double v : den) {
+    if (!std::isfinite(v)) throw std::invalid_argument("--plant: " + path + ": a non-finite den");
+  }
+}
+
+}  // namespace
 
 PlantChoice resolvePlant(const PlantOptions& o) {
   bool anyComponent = false;
   for (auto* c : o.components) anyComponent = anyComponent || (c && c->count() > 0);
   PlantChoice p;
+  if (!o.file.empty()) {
+    if (anyComponent || !o.num.empty() || !o.den.empty()) {
+      throw std::invalid_argument(
+          "give one plant: --plant, the components (--r1 ...) or --num/--den");
+    }
+    PlantOptions fromFile;
+    readPlantFile(o.file, fromFile.num, fromFile.den);
+    p = resolvePlant(fromFile);
+    p.description = "model from " + o.file;
+    return p;
+  }
   if (!o.num.empty() || !o.den.empty()) {
     if (anyComponent) {
       throw std::invalid_argument("give either the components (--r1 ...) or a TF (--num/--den)");

@@ -15,10 +15,12 @@ namespace design {
 struct PlantOptions {
   plant::RcLadder rc;
   std::vector<double> num, den;
+  std::string file;  ///< --plant: a model JSON (lazo step-test, lazo identify --json)
   CLI::Option* components[4] = {nullptr, nullptr, nullptr, nullptr};
 };
 
-/// --r1 --r2 (Ohm) --c1 --c2 (F) and --num/--den (comma-separated, descending powers of s).
+/// --r1 --r2 (Ohm) --c1 --c2 (F), --num/--den (comma-separated, descending powers of s) and
+/// --plant FILE (the model JSON of `lazo step-test`, or of `lazo identify --json`).
 void addPlantOptions(CLI::App& app, PlantOptions& options);
 
 struct PlantChoice {

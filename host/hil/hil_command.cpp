@@ -21,7 +21,8 @@ void addHilCommand(CLI::App& app) {
     sim::ScenarioOptions scenario;
     sim::RunOutputs outputs{"out/hil"};
     std::string firmware, vcd;
-    bool noCompare = false, pty = false;
+    bool noCompare = false, pty = false, noWait = false;
+    double waitClient = 0;
     double pace = 1.0, silence = 1.0;
     std::string ptyLink;
     std::vector<std::string> garbage;
@@ -43,11 +44,22 @@ void addHilCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   c->add_flag("--pty", opts->pty,
-              "Expose the simulated UNO's UART as a pseudo-terminal, paced to wall time");
+              "Expose the simulated UNO's UART as a pseudo-terminal, both ways (telemetry out, "
+              "commands in), paced to wall time; the run starts when the first client opens the "
+              "pty (see --no-wait), so `lazo monitor|tune|step-test --port` may start before or "
+              "after it");
   c->add_option("--pace", opts->pace, "With --pty: simulated seconds per wall second")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  c->add_option("--pty-link", opts->ptyLink, "With --pty: also make this symlink to the pty");
+  c->add_option("--pty-link", opts->ptyLink,
+                "With --pty: also make this symlink to the pty (a stale symlink is replaced, "
+                "anything else there is refused)");
+  c->add_flag("--no-wait", opts->noWait,
+              "With --pty: start at once instead of waiting for the first client");
+  c->add_option("--wait-client", opts->waitClient,
+                "With --pty: give up (exit 1) when no client opened the pty within this many "
+                "wall seconds (default: wait for ever)")
+      ->check(CLI::PositiveNumber);
   c->add_option("--inject-garbage", opts->garbage,
                 "T:TEXT: mix TEXT (escapes \\n \\r \\t \\xNN) into the UART stream at T s, as "
                 "line noise would (repeatable)");
@@ -68,14 +80,28 @@ void addHilCommand(CLI::App& app) {
     // The harness takes events in time order.
     std::stable_sort(config.events.begin(), config.events.end(),
                      [](const hil::Event& a, const hil::Event& b) { return a.t < b.t; });
+    if (!opts->pty && (opts->noWait || opts->waitClient > 0 || !opts->ptyLink.empty())) {
+      throw std::invalid_argument("hil: --pty-link, --no-wait and --wait-client need --pty");
+    }
+    if (opts->noWait && opts->waitClient > 0) {
+      throw std::invalid_argument("hil: --no-wait and --wait-client exclude each other");
+    }
     std::unique_ptr<hil::PtyBridge> bridge;
     if (opts->pty) {
       bridge = std::make_unique<hil::PtyBridge>(opts->ptyLink);
-      std::printf("pty: %s (9600 baud telemetry, %.3gx real time)\n", bridge->name().c_str(),
-                  opts->pace);
+      std::printf("pty: %s (9600 baud telemetry and commands, %.3gx real time)%s\n",
+                  bridge->name().c_str(), opts->pace,
+                  opts->noWait ? "" : "; waiting for a client to open it");
       std::fflush(stdout);
+      if (opts->noWait) {
+        bridge->keepOpen();
+      } else if (!bridge->waitForClient(opts->waitClient)) {
+        throw std::runtime_error("hil: no client opened the pty " + bridge->name() + " within " +
+                                 std::to_string(opts->waitClient) + " s (--wait-client)");
+      }
       config.pace = opts->pace;
       config.onUartByte = [b = bridge.get()](char c, double) { b->write(c); };
+      config.pollInput = [b = bridge.get()](char& c) { return b->read(c); };
     }
     const hil::HilResult hil = hil::runHil(config);
 

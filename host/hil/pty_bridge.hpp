@@ -1,6 +1,6 @@
 #pragma once
-/// A pseudo-terminal that carries the simulated UNO's UART, so a serial monitor can open it like
-/// a board's /dev/ttyACM0.
+/// A pseudo-terminal that carries the simulated UNO's UART both ways, so a serial monitor (or
+/// `lazo tune`, `lazo step-test`) can open it like a board's /dev/ttyACM0.
 #include <cstdint>
 #include <string>
 
@@ -9,17 +9,26 @@ namespace hil {
 
 class PtyBridge {
  public:
-  /// Opens a pty in raw mode; `link` (optional) becomes a symlink to its slave. Throws
-  /// std::runtime_error when no pty can be had.
+  /// Opens a pty in raw mode; `link` (optional) becomes a symlink to its slave. A link that
+  /// exists is replaced only when it is a symlink (a stale one from an earlier run); a regular
+  /// file, a directory or a device there is refused. Throws std::runtime_error naming the
+  /// problem.
   explicit PtyBridge(const std::string& link = "");
   ~PtyBridge();
   PtyBridge(const PtyBridge&) = delete;
   PtyBridge& operator=(const PtyBridge&) = delete;
 
   const std::string& name() const { return name_; }
+  /// Blocks until a client has opened the slave (true), or `seconds` of wall time passed (false;
+  /// seconds <= 0: no limit). Afterwards the pty stays usable between clients.
+  bool waitForClient(double seconds = 0);
+  /// Keeps the pty usable between clients from now on, without waiting for one.
+  void keepOpen();
   /// Sends one byte to whoever has the slave open; bytes nobody reads are discarded when the
   /// pty's buffer is full (as a UART with nobody listening).
   void write(char c);
+  /// The next byte a client wrote into the pty, if any (never blocks).
+  bool read(char& c);
 
  private:
   int master_ = -1;

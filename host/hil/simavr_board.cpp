@@ -358,7 +358,9 @@ HilResult Harness::run() {
         input_.pop_front();
         nextInputCycle_ = now + kInputByteCycles;
       } else {
-        nextInputCycle_ = now + kInputByteCycles / 16;  // poll the pty often, cheaply
+        // Nothing to send: look again one byte time later (a read() of the pty per poll; polling
+        // 16 times a byte slowed a paced run down on a busy host).
+        nextInputCycle_ = now + kInputByteCycles;
       }
     }
     if (now - lastActivityCycle_ > silence) {

@@ -1,0 +1,153 @@
+#include "host/board/bench_link.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+#include "firmware/core/board.hpp"
+
+namespace lazo {
+namespace board {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g s", s);
+  return buf;
+}
+
+// The seven lines of the state, in the order the board sends them; the last one ends it.
+const char* const kStateTags[] = {"boot", "pi", "loop", "ref", "cnt", "ee", "sf"};
+
+}  // namespace
+
+const std::string& BoardState::at(const std::string& tag, const std::string& key) const {
+  const auto line = lines.find(tag);
+  if (line != lines.end()) {
+    const auto field = line->second.find(key);
+    if (field != line->second.end()) return field->second;
+  }
+  throw std::runtime_error("the board's state has no " + key + "= in its #" + tag +
+                           " line: is it running the lazo firmware?");
+}
+
+BenchLink::BenchLink(SerialPort& port, double timeout) : port_(port), timeout_(timeout) {
+  if (!(timeout > 0)) throw std::invalid_argument("the answer timeout must be > 0 s");
+}
+
+std::vector<std::string> BenchLink::pump(int timeoutMs) {
+  std::string bytes, why;
+  std::vector<std::string> replies;
+  const auto status = port_.read(bytes, timeoutMs, &why);
+  if (status == SerialPort::Status::kVanished) {
+    throw std::runtime_error("the port " + port_.path() + " went away (" + why + ")");
+  }
+  if (status == SerialPort::Status::kInterrupted) throw std::runtime_error("interrupted");
+  for (char c : bytes) {
+    const auto line = assembler_.feed(c, 0);
+    if (!line) continue;
+    std::string text = line->text;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    log_.push_back(std::to_string(samples_.size()) + "\t" + text);
+    if (!text.empty() && text[0] == '#') {
+      replies.push_back(text);
+    } else if (auto record = telemetry::parseLine(text)) {
+      record->t = double(samples_.size()) * kSamplePeriodS;
+      samples_.push_back(*record);
+      if (onSample) onSample(samples_.back());
+    }
+  }
+  return replies;
+}
+
+void BenchLink::send(const std::string& line) {
+  std::string why;
+  if (!port_.write(line + "\n", 1000, &why)) {
+    throw std::runtime_error("cannot send '" + line + "' to " + port_.path() + ": " + why);
+  }
+  log_.push_back(std::to_string(samples_.size()) + "\t> " + line);
+}
+
+void BenchLink::waitForBoard() {
+  const auto start = Clock::now();
+  const size_t lines = log_.size();
+  while (log_.size() == lines) {
+    if (since(start) > std::max(timeout_, 2.5)) {
+      throw std::runtime_error("the board on " + port_.path() + " sent nothing within " +
+                               seconds(std::max(timeout_, 2.5)) +
+                               " (is it running the lazo firmware, at this baud rate?)");
+    }
+    pump(20);
+  }
+  drain();
+}
+
+void BenchLink::drain(double s) {
+  const auto start = Clock::now();
+  while (since(start) < s) pump(20);
+}
+
+std::string BenchLink::command(const std::string& line) {
+  send(line);
+  const auto start = Clock::now();
+  while (since(start) < timeout_) {
+    for (const auto& reply : pump(20)) {
+      if (reply.rfind("#ok", 0) == 0) return reply;
+      if (reply.rfind("#err", 0) == 0) {
+        throw std::runtime_error("the board refused '" + line + "': " + reply);
+      }
+    }
+  }
+  throw std::runtime_error("no answer to '" + line + "' from " + port_.path() + " within " +
+                           seconds(timeout_) + " (is the board running the lazo firmware?)");
+}
+
+BoardState BenchLink::state() {
+  send("?");
+  BoardState state;
+  const auto start = Clock::now();
+  while (since(start) < timeout_) {
+    for (const auto& reply : pump(20)) {
+      if (reply.rfind("#err", 0) == 0) {
+        throw std::runtime_error("the board refused '?': " + reply);
+      }
+      auto fields = telemetry::replyFields(reply);
+      if (fields.count("ok")) continue;  // a late acknowledgement
+      const std::string tag = fields["tag"];
+      for (const char* known : kStateTags) {
+        if (tag == known) state.lines[tag] = fields;
+      }
+      if (tag == "sf" && state.lines.size() == sizeof kStateTags / sizeof *kStateTags) {
+        return state;
+      }
+    }
+  }
+  throw std::runtime_error("no complete state (answer to '?') from " + port_.path() + " within " +
+                           seconds(timeout_) + " (is the board running the lazo firmware?)");
+}
+
+void BenchLink::collect(size_t samples) {
+  const size_t target = samples_.size() + samples;
+  auto start = Clock::now();
+  size_t seen = samples_.size();
+  while (samples_.size() < target) {
+    pump(20);
+    if (samples_.size() != seen) {
+      seen = samples_.size();
+      start = Clock::now();
+    } else if (since(start) > timeout_) {
+      throw std::runtime_error("no telemetry from " + port_.path() + " for " + seconds(timeout_));
+    }
+  }
+}
+
+}  // namespace board
+}  // namespace lazo

@@ -1,0 +1,68 @@
+#pragma once
+/// The host's end of the bench link: one command line at a time to a running board (a UNO, or the
+/// simulated one behind `lazo hil --pty`), its `#ok` / `#err` reply awaited, the state read with
+/// `?`, and the telemetry that arrives meanwhile kept, sample by sample.
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "host/board/serial_port.hpp"
+#include "host/telemetry/telemetry_parser.hpp"
+
+namespace lazo {
+namespace board {
+
+/// A reply's key=value words (telemetry::replyFields).
+using ReplyFields = std::map<std::string, std::string>;
+
+/// The board's state as `?` reports it: each state line's fields by its tag ("pi", "loop", ...).
+struct BoardState {
+  std::map<std::string, ReplyFields> lines;
+  /// The field of a line; throws std::runtime_error naming both when the board did not report it.
+  const std::string& at(const std::string& tag, const std::string& key) const;
+};
+
+class BenchLink {
+ public:
+  /// timeout: wall seconds to wait for each answer.
+  BenchLink(SerialPort& port, double timeout);
+
+  /// Sends line (without its end) and waits for its "#ok ..." reply, which it returns. Throws
+  /// std::runtime_error with one line: "the board refused 'k 9 1': #err range k", or "no answer
+  /// to 'k 9 1' from P within S s".
+  std::string command(const std::string& line);
+  /// Sends "?" and collects the state lines (#boot .. #sf).
+  BoardState state();
+  /// Waits until `samples` telemetry lines more have arrived (throws after the timeout per line).
+  void collect(size_t samples);
+  /// Waits until the board has sent a whole line (a UNO resets when its port opens and talks
+  /// again after its bootloader; the simulated one starts with its first client), then drains.
+  /// Throws std::runtime_error when nothing comes within the timeout.
+  void waitForBoard();
+  /// Drops what has arrived so far and what the port still holds (a stale reply of a command
+  /// sent before this link existed would otherwise pass for the answer to ours).
+  void drain(double seconds = 0.2);
+
+  /// Every telemetry line since the link opened; t = sample index x 100 ms (the board's clock:
+  /// the host's would stretch with a paced simulator).
+  const std::vector<telemetry::Record>& samples() const { return samples_; }
+  /// Every line received, replies included, as "<sample index>\t<text>".
+  const std::vector<std::string>& log() const { return log_; }
+  /// Called with each telemetry sample as it arrives.
+  std::function<void(const telemetry::Record&)> onSample;
+
+ private:
+  // Reads for up to timeoutMs; returns the reply lines ('#') completed meanwhile.
+  std::vector<std::string> pump(int timeoutMs);
+  void send(const std::string& line);
+
+  SerialPort& port_;
+  double timeout_;
+  telemetry::LineAssembler assembler_;
+  std::vector<telemetry::Record> samples_;
+  std::vector<std::string> log_;
+};
+
+}  // namespace board
+}  // namespace lazo

@@ -1,0 +1,138 @@
+#include "host/board/step_test.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "firmware/core/board.hpp"
+
+namespace lazo {
+namespace board {
+
+namespace {
+
+std::string volts(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
+
+void checkVolts(double v, const char* what) {
+  if (!std::isfinite(v) || v < 0 || v > 5) {
+    throw std::invalid_argument(std::string("step-test: ") + what + " " + std::to_string(v) +
+                                " V is outside 0..5 V");
+  }
+}
+
+}  // namespace
+
+StepTestResult runStepTest(BenchLink& link, const StepTestRequest& q) {
+  checkVolts(q.from, "--from");
+  checkVolts(q.to, "--to");
+  if (std::fabs(std::round(q.from * 100) - std::round(q.to * 100)) < 10) {
+    throw std::invalid_argument("step-test: --from and --to must differ by at least 0.1 V");
+  }
+  if (!(q.settle > 0) || !(q.record >= 2) || !(q.maxHold >= q.settle)) {
+    throw std::invalid_argument("step-test: --settle > 0, --record >= 2 s, --max-hold >= --settle");
+  }
+  StepTestResult r;
+  link.waitForBoard();
+  const BoardState before = link.state();
+  r.previousMode = before.at("loop", "mode");
+  r.previousOutput = before.at("loop", "u");
+  r.restoreCommand = r.previousMode == "manual" ? "u " + r.previousOutput : "auto";
+  const auto& s = link.samples();
+  size_t stepAt = 0, end = 0;
+  try {
+    link.command("u " + volts(q.from));
+    const size_t holdStart = s.size() + 1;  // the sample after the acknowledgement's
+    const size_t window = size_t(std::lround(q.settle / kSamplePeriodS));
+    for (;;) {
+      link.collect(1);
+      const size_t held = s.size() > holdStart ? s.size() - holdStart : 0;
+      if (held >= window) {
+        double lo = 1e9, hi = -1e9;
+        for (size_t i = s.size() - window; i < s.size(); ++i) {
+          lo = std::min(lo, s[i].y);
+          hi = std::max(hi, s[i].y);
+        }
+        if (hi - lo <= kSettledBand) break;
+      }
+      if (double(held) * kSamplePeriodS > q.maxHold) {
+        throw std::runtime_error("step-test: the output did not settle at u = " + volts(q.from) +
+                                 " V within " + std::to_string(q.maxHold) +
+                                 " s (--max-hold); is the plant connected?");
+      }
+    }
+    r.holdSeconds = double(s.size() - holdStart) * kSamplePeriodS;
+    stepAt = s.size();
+    link.command("u " + volts(q.to));
+    link.collect(size_t(std::lround(q.record / kSamplePeriodS)) + 1);
+    end = s.size();
+  } catch (...) {
+    try {
+      link.command(r.restoreCommand);
+    } catch (...) {
+      // The first failure is the one to report.
+    }
+    throw;
+  }
+  r.restoreReply = link.command(r.restoreCommand);
+  // The log: the settled stretch at U0 (up to the settling window), then the response.
+  const size_t window = size_t(std::lround(q.settle / kSamplePeriodS));
+  const size_t begin = stepAt > window ? stepAt - window : 0;
+  for (size_t i = begin; i < end; ++i) {
+    r.t.push_back(s[i].t);
+    r.u.push_back(s[i].u);
+    r.y.push_back(s[i].y);
+  }
+  const auto steps = identify::findSteps(r.t, r.u, r.y);
+  identify::OpenLoopOptions open;
+  r.openLoop = identify::checkOpenLoopStep(r.t, r.u, r.y, steps, 0, open);
+  if (!r.openLoop.openLoop) throw std::runtime_error("step-test: " + r.openLoop.reason);
+  r.fit = identify::fitChen(r.t, r.y, steps.front());
+  return r;
+}
+
+nlohmann::json modelJson(const StepTestResult& r) {
+  const auto& f = r.fit;
+  const auto& e = f.estimate;
+  return {{"format", "lazo-plant"},
+          {"model",
+           {{"num", {f.k * e.tau3, f.k}},
+            {"den", {e.tau1 * e.tau2, e.tau1 + e.tau2, 1.0}},
+            {"K", f.k},
+            {"T1", e.tau1},
+            {"T2", e.tau2},
+            {"T3", e.tau3},
+            {"poles", {-1 / e.tau1, -1 / e.tau2}},
+            {"zero", e.tau3 != 0 ? -1 / e.tau3 : 0.0}}},
+          {"chen",
+           {{"t1", e.t1},
+            {"y1", f.y1},
+            {"y2", f.y2},
+            {"y3", f.y3},
+            {"k1", e.k1},
+            {"k2", e.k2},
+            {"k3", e.k3},
+            {"b", e.b},
+            {"alpha1", e.alpha1},
+            {"alpha2", e.alpha2},
+            {"beta", e.beta},
+            {"rms", f.rms},
+            {"rms_relative", f.rmsRelative}}},
+          {"step",
+           {{"t0", f.step.t0},
+            {"u0", f.step.u0},
+            {"amplitude", f.step.amplitude},
+            {"y0", f.step.y0},
+            {"final_value", f.step.yFinal},
+            {"samples", f.step.end - f.step.onset},
+            {"hold", r.holdSeconds}}},
+          {"previous_mode", r.previousMode},
+          {"restored", {{"sent", r.restoreCommand}, {"reply", r.restoreReply}}}};
+}
+
+}  // namespace board
+}  // namespace lazo

@@ -1,0 +1,46 @@
+#pragma once
+/// `lazo step-test`: an open-loop step on a running board over the bench link. Manual mode at
+/// U0 until the output settles, a step to U1, the response recorded, the previous mode restored,
+/// and Chen's three-point fit (host/identify, as `lazo identify`) of the step. The model's JSON
+/// is what `lazo design --plant FILE` takes.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "host/board/bench_link.hpp"
+#include "host/identify/chen.hpp"
+#include "host/identify/open_loop.hpp"
+
+namespace lazo {
+namespace board {
+
+struct StepTestRequest {
+  double from = 1, to = 4;  ///< V, the manual output before and after the step
+  double settle = 3;        ///< s: settled when y moved at most kSettledBand over this long
+  double maxHold = 120;     ///< s at U0 before giving up on settling
+  double record = 20;       ///< s recorded after the step
+};
+
+/// The output counts as settled within the telemetry's resolution (10 mV, one printed digit).
+constexpr double kSettledBand = 0.0101;
+
+struct StepTestResult {
+  std::string previousMode, previousOutput;  ///< "auto"/"manual", V
+  std::string restoreCommand, restoreReply;
+  double holdSeconds = 0;       ///< at U0 before the step
+  std::vector<double> t, u, y;  ///< the log fitted (t: the board's samples)
+  identify::OpenLoopCheck openLoop;
+  identify::ChenFit fit;
+};
+
+/// Throws std::invalid_argument for voltages outside 0..5 V or equal ones, std::runtime_error
+/// with one line when the board does not answer, refuses, or the output does not settle (the
+/// previous mode is restored first whenever the board still answers).
+StepTestResult runStepTest(BenchLink& link, const StepTestRequest& request);
+
+/// The model as `lazo design --plant` reads it: {"format": "lazo-plant", "model": {"num",
+/// "den", "K", "T1", "T2", "T3", "poles", "zero"}, "chen": {...}, "step": {...}}.
+nlohmann::json modelJson(const StepTestResult& r);
+
+}  // namespace board
+}  // namespace lazo

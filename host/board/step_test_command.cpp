@@ -1,0 +1,134 @@
+// `lazo step-test`: an open-loop step test on a running board and Chen's fit of its response.
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "host/board/bench_link.hpp"
+#include "host/board/command_options.hpp"
+#include "host/board/serial_port.hpp"
+#include "host/board/step_test.hpp"
+#include "host/cli/commands.hpp"
+#include "host/cli/report_output.hpp"
+#include "host/plot/plot.hpp"
+#include "host/telemetry/csv.hpp"
+#include "host/text/number_format.hpp"
+
+namespace lazo {
+namespace cli {
+
+namespace {
+
+void writeAtomically(const std::string& path, const std::string& text) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  const std::string part = path + ".part";
+  {
+    std::ofstream out(part);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + path);
+  }
+  std::filesystem::rename(part, path);
+}
+
+void plotFit(const board::StepTestResult& r, const std::string& path, const std::string& port) {
+  const auto& f = r.fit;
+  std::vector<double> ts(r.t.begin() + long(f.step.onset), r.t.begin() + long(f.step.end));
+  plot::Figure fig;
+  fig.title = "lazo step-test on " + port + ": Chen three-point fit";
+  plot::Panel y = plot::makePanel("output y (V)", "t (s)", "");
+  y.series.push_back({r.t, r.y, "measured y", "-", false, "tab:blue"});
+  y.series.push_back({ts, f.model, "Chen model", "--", false, "tab:red"});
+  for (int i = 1; i <= 3; ++i) {
+    y.vlines.push_back({{"x", f.step.t0 + i * f.estimate.t1},
+                        {"label", i == 1 ? "t1, 2t1, 3t1" : ""},
+                        {"style", ":"}});
+  }
+  plot::Panel u = plot::makePanel("input u (V)", "t (s)", "");
+  u.series.push_back({r.t, r.u, "manual u", "-", true, "tab:green"});
+  fig.panels = {y, u};
+  plot::render(fig, path);
+}
+
+}  // namespace
+
+void addStepTestCommand(CLI::App& app) {
+  struct Options {
+    std::string port, output = "out/step-test.json", csv, plot;
+    std::vector<std::string> globs;
+    board::StepTestRequest request;
+    double timeout = 3;
+    int baud = 9600;
+    bool json = false;
+  };
+  auto opts = std::make_shared<Options>();
+  CLI::App* c = app.add_subcommand(
+      "step-test",
+      "Open-loop step test on a running board: manual u = --from until the output settles, a "
+      "step to --to, the response recorded, the previous mode restored; Chen's fit of the step "
+      "saved as the plant model that `lazo design --plant FILE` takes");
+  board::addPortOptions(*c, opts->port, opts->globs);
+  c->add_option("--baud", opts->baud, "Baud rate")->capture_default_str();
+  c->add_option("--from", opts->request.from, "Manual output before the step, V (0..5)")
+      ->required();
+  c->add_option("--to", opts->request.to, "Manual output after the step, V (0..5)")->required();
+  c->add_option("--settle", opts->request.settle,
+                "Settled at --from: y within 10 mV over this many seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c->add_option("--max-hold", opts->request.maxHold, "Give up when not settled after this, s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c->add_option("--record", opts->request.record,
+                "Seconds recorded after the step (about 8 slow time constants)")
+      ->check(CLI::Range(2.0, 3600.0))
+      ->capture_default_str();
+  c->add_option("--timeout", opts->timeout, "Wall seconds to wait for each answer or sample")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c->add_option("--output,-o", opts->output, "The model JSON")->capture_default_str();
+  c->add_option("--csv", opts->csv, "CSV of the step: t,u,y,model (t: the board's samples)");
+  c->add_option("--plot", opts->plot, "PNG of the data against the fit");
+  c->add_flag("--json", opts->json, "Print the model JSON");
+  c->callback([opts] {
+    const std::string path = opts->port.empty() ? board::choosePort(opts->globs) : opts->port;
+    board::SerialPort port(path, opts->baud);
+    board::BenchLink link(port, opts->timeout);
+    const board::StepTestResult r = board::runStepTest(link, opts->request);
+    nlohmann::json j = board::modelJson(r);
+    j["port"] = path;
+    if (!opts->csv.empty()) {
+      telemetry::Table table{{"t", "u", "y", "model"}, std::vector<std::vector<double>>(4)};
+      for (size_t i = 0; i < r.t.size(); ++i) {
+        const bool fitted = i >= r.fit.step.onset && i < r.fit.step.end;
+        table.columns[0].push_back(r.t[i]);
+        table.columns[1].push_back(r.u[i]);
+        table.columns[2].push_back(r.y[i]);
+        table.columns[3].push_back(fitted ? r.fit.model[i - r.fit.step.onset] : r.fit.step.y0);
+      }
+      telemetry::writeCsv(opts->csv, table, 10);
+      j["csv"] = opts->csv;
+    }
+    if (!opts->plot.empty()) {
+      plotFit(r, opts->plot, path);
+      j["plot"] = opts->plot;
+    }
+    writeAtomically(opts->output, j.dump(2) + "\n");
+    const auto& e = r.fit.estimate;
+    using text::formatNumber;
+    std::ostringstream text;
+    text << "step-test: " << path << ": u " << formatNumber(r.fit.step.u0) << " -> "
+         << formatNumber(r.fit.step.u0 + r.fit.step.amplitude) << " V (held "
+         << formatNumber(r.holdSeconds, 3) << " s to settle), y " << formatNumber(r.fit.step.y0)
+         << " -> " << formatNumber(r.fit.step.yFinal) << " V; restored: " << r.restoreCommand
+         << "\n  G(s) = " << formatNumber(r.fit.k) << " (" << formatNumber(e.tau3) << " s + 1) / (("
+         << formatNumber(e.tau1) << " s + 1)(" << formatNumber(e.tau2) << " s + 1));  poles "
+         << formatNumber(-1 / e.tau1) << ", " << formatNumber(-1 / e.tau2)
+         << " 1/s; t1 = " << formatNumber(e.t1) << " s; fit RMS "
+         << formatNumber(100 * r.fit.rmsRelative, 3) << " % of the response\n";
+    printReport(opts->json, j, text.str(), {opts->output, opts->csv, opts->plot});
+  });
+}
+
+}  // namespace cli
+}  // namespace lazo

@@ -1,0 +1,149 @@
+#include "host/board/tune.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "firmware/core/crc16.hpp"
+#include "host/record/record_json.hpp"
+
+namespace lazo {
+namespace board {
+
+namespace {
+
+std::string decimals(uint32_t value, int places) {
+  uint32_t scale = 1;
+  for (int i = 0; i < places; ++i) scale *= 10;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%u.%0*u", value / scale, places, value % scale);
+  return buf;
+}
+
+constexpr int32_t kMaxGainTimes1e4 = 40117;  // the firmware's K < 1023/255 V/V
+
+int32_t scaled(double v, double scale, int32_t lo, int32_t hi, const std::string& what) {
+  const double s = std::round(v * scale);
+  if (!std::isfinite(v) || s < lo || s > hi) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s %g is outside %g..%g (what the board's fixed point holds)",
+                  what.c_str(), v, lo / scale, hi / scale);
+    throw std::invalid_argument(buf);
+  }
+  return int32_t(s);
+}
+
+}  // namespace
+
+void reportedPi(int32_t gainTimes1e4, int32_t zeroTimes1e5, std::string& gain, std::string& zero) {
+  int16_t g0 = 0, g1 = 0;
+  core::piFromCommand(gainTimes1e4, zeroTimes1e5, g0, g1);
+  gain = decimals(core::gainTimes1e4(g0), 4);
+  zero = decimals((uint32_t(-g1) * 100000u + uint16_t(g0) / 2) / uint16_t(g0), 5);
+}
+
+std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardState& before,
+                                      TuneResult& expected) {
+  std::optional<core::Settings> file;
+  if (!request.settingsFile.empty()) {
+    file = record::readSettingsFile(request.settingsFile, core::defaultSettings());
+  }
+  const bool boardSf = before.at("loop", "ctl") == "state-feedback";
+  // What to set: the file's record, the flags over it.
+  std::optional<double> gain = request.gain, zero = request.zero;
+  std::optional<core::AntiWindup> policy = request.antiWindup;
+  std::optional<core::ControllerKind> kind = request.controller;
+  if (file) {
+    if (!gain) gain = record::gainOf(file->controller);
+    if (!zero) zero = record::zeroOf(file->controller);
+    if (!policy) policy = file->controller.antiWindup;
+    if (!kind) kind = file->controller.kind;
+  }
+  if (!gain && !zero && !policy && !kind) {
+    throw std::invalid_argument(
+        "tune: nothing to send: give --gain, --zero, --anti-windup, "
+        "--controller or --settings");
+  }
+  std::vector<std::string> out;
+  // The PI: K and z0 go together; one given alone keeps the board's other.
+  expected.gain = before.at("pi", "k");
+  expected.zero = before.at("pi", "z");
+  if (gain || zero) {
+    const double k = gain ? *gain : std::stod(before.at("pi", "k"));
+    const double z = zero ? *zero : std::stod(before.at("pi", "z"));
+    const int32_t k4 = scaled(k, 1e4, 1, kMaxGainTimes1e4, "tune: the gain K");
+    const int32_t z5 = scaled(z, 1e5, 0, 100000, "tune: the zero z0");
+    if (k4 * int64_t(z5) / 100000 > kMaxGainTimes1e4) {
+      throw std::invalid_argument(
+          "tune: K z0 is above 4.01 V/V (what the board's fixed point "
+          "holds)");
+    }
+    out.push_back("k " + decimals(uint32_t(k4), 4) + " " + decimals(uint32_t(z5), 5));
+    reportedPi(k4, z5, expected.gain, expected.zero);
+    if (file) {
+      int16_t g0 = 0, g1 = 0;
+      core::piFromCommand(k4, z5, g0, g1);
+      if (g0 != file->controller.piG0Q15 || g1 != file->controller.piG1Q15) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      "the board holds the PI as Q15 %d, %d (the k command's 4 + 5 decimals); "
+                      "the file has %d, %d",
+                      g0, g1, file->controller.piG0Q15, file->controller.piG1Q15);
+        expected.note = buf;
+      }
+    }
+  }
+  expected.antiWindup = policy ? record::antiWindupName(*policy) : before.at("pi", "aw");
+  if (policy) out.push_back("aw " + expected.antiWindup);
+  // The state feedback's constants change only while the PI runs.
+  const bool wantSf = kind ? *kind == core::ControllerKind::kStateFeedback : boardSf;
+  expected.controller = wantSf ? "state-feedback" : "pi";
+  expected.stateFeedbackCrc = before.at("sf", "crc");
+  if (file && wantSf) {
+    if (boardSf) out.push_back("ctl pi");
+    const auto* q = reinterpret_cast<const int16_t*>(&file->controller.stateFeedback);
+    const size_t n = sizeof file->controller.stateFeedback / sizeof(int16_t);
+    for (size_t i = 0; i < n; ++i)
+      out.push_back("sf " + std::to_string(i) + " " + std::to_string(q[i]));
+    expected.stateFeedbackCrc = std::to_string(
+        core::crc16(&file->controller.stateFeedback, sizeof file->controller.stateFeedback));
+    out.push_back("ctl state-feedback");
+  } else if (kind && wantSf != boardSf) {
+    out.push_back("ctl " + expected.controller);
+  }
+  return out;
+}
+
+TuneResult runTune(BenchLink& link, const TuneRequest& request) {
+  TuneResult result;
+  link.waitForBoard();
+  result.before = link.state();
+  for (const auto& line : tuneCommands(request, result.before, result)) {
+    result.steps.push_back({line, link.command(line)});
+  }
+  result.after = link.state();
+  const auto check = [&](const std::string& tag, const std::string& key, const std::string& want) {
+    const std::string& got = result.after.at(tag, key);
+    if (got != want) {
+      throw std::runtime_error("the board reports " + key + "=" + got + " in its #" + tag +
+                               " line after tuning, not the " + want + " sent");
+    }
+  };
+  check("pi", "k", result.gain);
+  check("pi", "z", result.zero);
+  check("pi", "aw", result.antiWindup);
+  check("loop", "ctl", result.controller);
+  check("sf", "crc", result.stateFeedbackCrc);
+  if (request.save) {
+    const std::string reply = link.command("save");
+    if (reply.rfind("#ok save", 0) != 0) {
+      throw std::runtime_error("'save' was answered with '" + reply + "', not '#ok save ...'");
+    }
+    result.saveReply = reply;
+    result.steps.push_back({"save", reply});
+  }
+  return result;
+}
+
+}  // namespace board
+}  // namespace lazo

@@ -1,0 +1,94 @@
+// `lazo tune`: settings onto a running board (or the simulated UNO behind `lazo hil --pty`).
+#include <memory>
+#include <sstream>
+
+#include "host/board/bench_link.hpp"
+#include "host/board/command_options.hpp"
+#include "host/board/serial_port.hpp"
+#include "host/board/tune.hpp"
+#include "host/cli/commands.hpp"
+#include "host/cli/report_output.hpp"
+#include "host/record/record_json.hpp"
+
+namespace lazo {
+namespace cli {
+
+void addTuneCommand(CLI::App& app) {
+  struct Options {
+    std::string port, controller, antiWindup;
+    std::vector<std::string> globs;
+    board::TuneRequest request;
+    double gain = 0, zero = 0, timeout = 3;
+    int baud = 9600;
+    bool json = false;
+    CLI::Option* gainOption = nullptr;
+    CLI::Option* zeroOption = nullptr;
+  };
+  auto opts = std::make_shared<Options>();
+  CLI::App* c = app.add_subcommand(
+      "tune",
+      "Send controller settings to a running board over the bench link (no rebuild): from flags "
+      "or from `lazo design --json`, each command acknowledged, the state read back and checked; "
+      "--save keeps them in EEPROM");
+  board::addPortOptions(*c, opts->port, opts->globs);
+  c->add_option("--baud", opts->baud, "Baud rate")->capture_default_str();
+  opts->gainOption = c->add_option("--gain", opts->gain,
+                                   "The PI's K, V/V (4 decimals; the board keeps its zero unless "
+                                   "--zero)");
+  opts->zeroOption =
+      c->add_option("--zero", opts->zero, "The PI's zero z0 of C(z) = K (z - z0)/(z - 1), 0..1");
+  c->add_option("--anti-windup", opts->antiWindup, "none, clamp-state or conditional")
+      ->check(CLI::IsMember(record::antiWindupNames()));
+  c->add_option("--controller", opts->controller, "The law that runs: pi or state-feedback")
+      ->check(CLI::IsMember({"pi", "state-feedback"}));
+  c->add_option("--settings", opts->request.settingsFile,
+                "Settings JSON: the output of `lazo design --json` (its record) or a record; "
+                "flags given beside it override it");
+  c->add_flag("--save", opts->request.save, "Save the settings to EEPROM once checked");
+  c->add_option("--timeout", opts->timeout, "Wall seconds to wait for each answer")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c->add_flag("--json", opts->json, "Print the exchange and the result as JSON");
+  c->callback([opts] {
+    board::TuneRequest request = opts->request;
+    if (opts->gainOption->count()) request.gain = opts->gain;
+    if (opts->zeroOption->count()) request.zero = opts->zero;
+    if (!opts->antiWindup.empty())
+      request.antiWindup = record::antiWindupFromName(opts->antiWindup);
+    if (!opts->controller.empty()) {
+      request.controller = opts->controller == "pi" ? core::ControllerKind::kPi
+                                                    : core::ControllerKind::kStateFeedback;
+    }
+    const std::string path = opts->port.empty() ? board::choosePort(opts->globs) : opts->port;
+    board::SerialPort port(path, opts->baud);
+    board::BenchLink link(port, opts->timeout);
+    const board::TuneResult r = board::runTune(link, request);
+    std::ostringstream text;
+    text << "tune: " << path << "\n";
+    nlohmann::json steps = nlohmann::json::array();
+    for (const auto& s : r.steps) {
+      text << "  > " << s.sent << "\n    " << s.reply << "\n";
+      steps.push_back({{"sent", s.sent}, {"reply", s.reply}});
+    }
+    text << "board reports: ctl=" << r.controller << ", PI K = " << r.gain << ", z0 = " << r.zero
+         << ", anti-windup " << r.antiWindup << ", state-feedback constants CRC "
+         << r.stateFeedbackCrc << ": as sent\n";
+    if (!r.note.empty()) text << "note: " << r.note << "\n";
+    if (request.save) text << "saved: " << r.saveReply << "\n";
+    const nlohmann::json report = {{"port", path},
+                                   {"steps", steps},
+                                   {"controller", r.controller},
+                                   {"gain", std::stod(r.gain)},
+                                   {"zero", std::stod(r.zero)},
+                                   {"anti_windup", r.antiWindup},
+                                   {"state_feedback_crc", std::stoi(r.stateFeedbackCrc)},
+                                   {"checked", true},
+                                   {"saved", request.save},
+                                   {"save_reply", r.saveReply},
+                                   {"note", r.note}};
+    printReport(opts->json, report, text.str());
+  });
+}
+
+}  // namespace cli
+}  // namespace lazo

@@ -1,0 +1,687 @@
+// The bench link against the production .hex in simavr: commands sent on the board's receive line
+// at simulated times through the harness (scripted sends, resets, EEPROM images), and the host
+// commands (`lazo hil --pty`, `lazo step-test`, `lazo design --plant`, `lazo tune`) through the
+// pty. Every figure asserted comes from simulated time; the pty tests pace the simulator but
+// compare only what the board sent, sample by sample.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+
+#include "firmware/core/settings_store.hpp"
+#include "host/board/bench_link.hpp"
+#include "host/board/serial_port.hpp"
+#include "host/hil/hil_timing.hpp"
+#include "host/hil/simavr_board.hpp"
+#include "host/lti/transfer_function.hpp"
+#include "host/plant/rc_ladder.hpp"
+#include "host/record/firmware_image.hpp"
+#include "host/record/record_json.hpp"
+#include "host/sim/edge_report.hpp"
+#include "host/sim/host_run.hpp"
+#include "host/telemetry/telemetry_parser.hpp"
+
+#ifndef LAZO_BINARY
+#error "LAZO_BINARY names the lazo executable"
+#endif
+
+namespace {
+
+using namespace lazo;
+namespace fs = std::filesystem;
+using Fields = std::map<std::string, std::string>;
+
+class BenchLink : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string hex = hil::defaultFirmwarePath();
+    ASSERT_TRUE(std::ifstream(hex).good())
+        << "the firmware " << hex << " is missing: the HIL tests need the AVR build";
+  }
+  static hil::HilResult run(const sim::Scenario& s) { return hil::runHil(hil::hilConfigFor(s)); }
+};
+
+sim::Scenario scenario(double duration, std::vector<sim::TimedBytes> sends = {}) {
+  sim::Scenario s;
+  s.duration = duration;
+  s.sends = std::move(sends);
+  return s;
+}
+
+// The replies (lines starting '#') at or after t, as fields.
+std::vector<Fields> repliesAfter(const telemetry::Telemetry& tm, double t) {
+  std::vector<Fields> out;
+  for (const auto& line : tm.replies) {
+    if (line.t >= t) out.push_back(telemetry::replyFields(line.text));
+  }
+  return out;
+}
+
+// The first reply line after t with this tag (and "#ok " when ok); fails the test when none.
+Fields firstReply(const telemetry::Telemetry& tm, double t, const std::string& tag, bool ok,
+                  double* at = nullptr) {
+  for (const auto& line : tm.replies) {
+    if (line.t < t) continue;
+    auto f = telemetry::replyFields(line.text);
+    if (f["tag"] == tag && (f.count("ok") > 0) == ok) {
+      if (at) *at = line.t;
+      return f;
+    }
+  }
+  ADD_FAILURE() << "no " << (ok ? "#ok " : "#") << tag << " reply after t = " << t;
+  return {};
+}
+
+// What the board reports for `k K z0`, computed in double from the record's definition
+// (controller_record.hpp): g0 = round(K 255 32768 / 1023) (GainQ15), g1 = -round(g0 z0), and
+// back: K = g0 1023 / (255 32768) to 4 decimals, z0 = -g1 / g0 to 5.
+std::string reportedGain(double k) {
+  const double g0 = std::round(k * 255 * 32768 / 1023);
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.4f", g0 * 1023 / (255.0 * 32768));
+  return buf;
+}
+std::string reportedZero(double k, double z) {
+  const double g0 = std::round(k * 255 * 32768 / 1023);
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.5f", std::round(g0 * z) / g0);
+  return buf;
+}
+// The manual output as reported: the PWM count round(U 255 / 5), back in volts to 2 decimals.
+std::string reportedManual(double u) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.2f", std::round(u * 255 / 5) * 5 / 255);
+  return buf;
+}
+// The image's own PI (its descriptor), as the board reports it.
+std::pair<std::string, std::string> imagePi() {
+  const auto d = record::requireDescriptor(record::readFirmwareImage(hil::defaultFirmwarePath()));
+  const double g0 = d.defaults.controller.piG0Q15, g1 = d.defaults.controller.piG1Q15;
+  char k[16], z[16];
+  std::snprintf(k, sizeof k, "%.4f", g0 * 1023 / (255.0 * 32768));
+  std::snprintf(z, sizeof z, "%.5f", -g1 / g0);
+  return {k, z};
+}
+
+core::Settings settingsWithGain(double k, double z) {
+  core::Settings s = core::defaultSettings();
+  const auto pi = record::piRecord(k, z);
+  s.controller.piG0Q15 = pi.piG0Q15;
+  s.controller.piG1Q15 = pi.piG1Q15;
+  return s;
+}
+
+TEST_F(BenchLink, EveryCommandIsAnsweredWithWhatItChanged) {
+  // One command a second; each answered within the sample period after it arrived (the reply
+  // follows that sample's telemetry line).
+  struct Case {
+    std::string line, tag;
+    Fields expect;
+  };
+  const std::vector<Case> cases = {
+      {"k 2.4000 0.95940",
+       "pi",
+       {{"k", reportedGain(2.4)}, {"z", reportedZero(2.4, 0.9594)}, {"aw", "none"}}},
+      {"aw clamp-state", "pi", {{"k", reportedGain(2.4)}, {"aw", "clamp-state"}}},
+      {"ref 2.50", "ref", {{"src", "fixed"}, {"now", "fixed"}, {"r", "2.50"}}},
+      {"ref square", "ref", {{"src", "square"}, {"now", "square"}}},
+      {"u 1.50", "loop", {{"mode", "manual"}, {"u", reportedManual(1.5)}, {"ctl", "pi"}}},
+      {"auto", "loop", {{"mode", "auto"}}},
+      {"tm checked", "ref", {{"tm", "checked"}}},
+      {"tm plain", "ref", {{"tm", "plain"}}},
+      {"ctl pi", "loop", {{"ctl", "pi"}}},
+      {"sf 13 9000", "sf", {}},
+      {"clear", "loop", {{"mode", "auto"}}},
+      {"save", "save", {{"slot", "0"}, {"seq", "1"}}},
+      {"defaults", "defaults", {}},
+      {"load", "load", {{"slot", "0"}, {"seq", "1"}}},
+      {"ref switch", "ref", {{"src", "switch"}, {"now", "square"}}},
+  };
+  std::vector<sim::TimedBytes> sends;
+  for (size_t i = 0; i < cases.size(); ++i) sends.push_back({1.0 + i, cases[i].line + "\n"});
+  // Refusals: unknown word, bad syntax, out of range, too long; then the state.
+  const std::vector<std::pair<std::string, std::string>> refusals = {{"bogus", "unknown"},
+                                                                     {"k 2.4", "syntax"},
+                                                                     {"k 9.0 0.5", "range"},
+                                                                     {std::string(40, 'x'), "long"},
+                                                                     {"u 5.01", "range"}};
+  const double refuseAt = 1.0 + cases.size();
+  for (size_t i = 0; i < refusals.size(); ++i) {
+    sends.push_back({refuseAt + i, refusals[i].first + "\n"});
+  }
+  const double stateAt = refuseAt + refusals.size();
+  sends.push_back({stateAt, "?\n"});
+  const auto r = run(scenario(stateAt + 2, sends));
+  for (size_t i = 0; i < cases.size(); ++i) {
+    double at = 0;
+    Fields f = firstReply(r.telemetry, 1.0 + i, cases[i].tag, true, &at);
+    EXPECT_LT(at - (1.0 + i), cases[i].line == "save" ? 0.5 : 0.2) << cases[i].line;
+    for (const auto& [key, value] : cases[i].expect) {
+      EXPECT_EQ(f[key], value) << cases[i].line << ": " << key;
+    }
+  }
+  for (size_t i = 0; i < refusals.size(); ++i) {
+    double at = 0;
+    Fields f = firstReply(r.telemetry, refuseAt + i, "err", false, &at);
+    EXPECT_LT(at - (refuseAt + i), 0.2) << refusals[i].first;
+    EXPECT_TRUE(f.count(refusals[i].second)) << refusals[i].first;
+  }
+  // The state: seven lines; the settings as `load` brought them back (saved after "aw").
+  const auto state = repliesAfter(r.telemetry, stateAt);
+  std::map<std::string, Fields> lines;
+  for (const auto& f : state) lines[f.at("tag")] = f;
+  for (const char* tag : {"boot", "pi", "loop", "ref", "cnt", "ee", "sf"}) {
+    EXPECT_TRUE(lines.count(tag)) << tag;
+  }
+  EXPECT_EQ(lines["pi"]["k"], reportedGain(2.4));
+  EXPECT_EQ(lines["pi"]["aw"], "clamp-state");
+  EXPECT_EQ(lines["ee"]["status"], "loaded");
+  EXPECT_EQ(lines["cnt"]["drop"], "0");
+  EXPECT_EQ(lines["cnt"]["bad"], std::to_string(refusals.size()));
+  EXPECT_EQ(r.telemetry.rejected.size(), 0u);
+  EXPECT_EQ(r.telemetry.records.size(), size_t(std::lround((stateAt + 2) * 10)));
+}
+
+TEST_F(BenchLink, GainChangeMidRunAsTheHostNativeRunPredicts) {
+  // K 1.5996 -> 2.4 at 15.05 s (between the 12-s and 18-s edges): the host-native run with the
+  // same send is the reference, line by line within one ADC count (one PWM count for u).
+  const auto s = scenario(36, {{15.05, "k 2.4000 0.95940\n"}});
+  const auto hil = run(s);
+  const auto host = sim::runHostNative(s);
+  const auto plain = run(scenario(36));
+  const auto& a = hil.telemetry.records;
+  const auto& b = host.telemetry.records;
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_DOUBLE_EQ(a[k].r, b[k].r) << k;
+    EXPECT_LE(std::fabs(a[k].y - b[k].y), 0.0101) << "line " << k;
+    EXPECT_LE(std::fabs(a[k].u - b[k].u), 0.0201) << "line " << k;
+  }
+  // The change shows: identical before the command, a different response after the next edge.
+  double differs = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    if (k < 150) EXPECT_EQ(a[k].u, plain.telemetry.records[k].u) << k;
+    if (k > 181) differs = std::max(differs, std::fabs(a[k].u - plain.telemetry.records[k].u));
+  }
+  EXPECT_GT(differs, 0.2) << "a 50 % higher gain moves u after the edge";
+  std::printf(
+      "[ bench-link ] gain change at 15.05 s: largest u difference from the unchanged run "
+      "%.2f V; simavr and host-native agree line by line\n",
+      differs);
+  double at = 0;
+  EXPECT_EQ(firstReply(hil.telemetry, 15.0, "pi", true, &at)["k"], reportedGain(2.4));
+  EXPECT_LT(at, 15.2);
+}
+
+TEST_F(BenchLink, ManualModeHoldsTheOutputAndReturnsWithoutABump) {
+  const double manualAt = 14.05, autoAt = 20.05;
+  const auto s = scenario(30, {{manualAt, "u 2.00\n"}, {autoAt, "auto\n"}});
+  const auto hil = run(s);
+  const auto host = sim::runHostNative(s);
+  const auto& a = hil.telemetry.records;
+  const auto& b = host.telemetry.records;
+  ASSERT_EQ(a.size(), b.size());
+  size_t first = 0, back = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_LE(std::fabs(a[k].y - b[k].y), 0.0101) << "line " << k;
+    EXPECT_LE(std::fabs(a[k].u - b[k].u), 0.0201) << "line " << k;
+    if (a[k].t > manualAt + 0.1 && a[k].t < autoAt) {
+      EXPECT_DOUBLE_EQ(a[k].u, 2.00) << "held at t = " << a[k].t;  // 2.00 V is PWM 102 exactly
+      if (!first) first = k;
+    }
+    if (!back && a[k].t > autoAt) back = k;
+  }
+  ASSERT_GT(first, 0u);
+  ASSERT_GT(back, 0u);
+  // Bumpless: at the first sample after `auto` the PI goes on from the held output,
+  // u = u_held + K (e(k) - z0 e(k-1)) with e(k-1) taken as this sample's error, so u moves by
+  // K (1 - z0) |e| (plus a PWM count and the print's rounding), not by K |e| as a restart from
+  // u = 0 or a stale state would.
+  EXPECT_DOUBLE_EQ(a[back - 1].u, 2.00);
+  const double e = a[back].r - a[back].y;
+  const double bound = 1.5996 * (1 - 0.9594) * std::fabs(e) + 0.03;
+  EXPECT_LE(std::fabs(a[back].u - 2.00), bound) << "e = " << e;
+  EXPECT_GT(std::fabs(e), 0.5) << "the return must be tested with a real error";
+}
+
+TEST_F(BenchLink, SavedSettingsSurviveAReset) {
+  const auto s =
+      scenario(8, {{1.05, "k 2.2000 0.95000\n"}, {2.05, "aw conditional\n"}, {3.05, "save\n"}});
+  sim::Scenario withReset = s;
+  withReset.resets = {5.0};
+  const auto r = run(withReset);
+  EXPECT_EQ(r.resets, 1u);
+  const Fields ack = firstReply(r.telemetry, 3.0, "save", true);
+  EXPECT_EQ(ack.at("slot"), "0");
+  // After the reset the board prints its state by itself: the saved settings.
+  const Fields boot = firstReply(r.telemetry, 5.0, "boot", false);
+  EXPECT_EQ(boot.at("reset"), "external");
+  EXPECT_EQ(firstReply(r.telemetry, 5.0, "pi", false).at("k"), reportedGain(2.2));
+  EXPECT_EQ(firstReply(r.telemetry, 5.0, "pi", false).at("z"), reportedZero(2.2, 0.95));
+  EXPECT_EQ(firstReply(r.telemetry, 5.0, "pi", false).at("aw"), "conditional");
+  const Fields ee = firstReply(r.telemetry, 5.0, "ee", false);
+  EXPECT_EQ(ee.at("status"), "loaded");
+  EXPECT_EQ(ee.at("seq"), "1");
+}
+
+TEST_F(BenchLink, AResetInTheMiddleOfASaveKeepsTheLastGoodSettings) {
+  // The board has K 2.0 saved (slot 0, sequence 1); it is told K 2.6 and to save, and reset at
+  // instants before, during and after the EEPROM write. It must come back with one of the two
+  // records, never the defaults nor a corrupt status.
+  sim::Scenario base = scenario(6, {{1.05, "k 2.6000 0.95940\n"}, {2.0, "save\n"}});
+  base.saved = settingsWithGain(2.0, 0.9594);
+  double ackAt = 0;
+  {
+    const auto r = run(base);
+    firstReply(r.telemetry, 2.0, "save", true, &ackAt);
+    ASSERT_GT(ackAt, 2.0);
+  }
+  int old = 0, fresh = 0;
+  std::vector<double> instants;
+  for (double t = 2.0; t < ackAt + 0.15; t += 0.004) instants.push_back(t);
+  for (double t : instants) {
+    sim::Scenario s = base;
+    s.resets = {t};
+    const auto r = run(s);
+    const Fields pi = firstReply(r.telemetry, t, "pi", false);
+    const Fields ee = firstReply(r.telemetry, t, "ee", false);
+    EXPECT_EQ(ee.at("status"), "loaded") << "reset at " << t;
+    const std::string k = pi.at("k");
+    const std::string oldK = reportedGain(2.0), newK = reportedGain(2.6);
+    EXPECT_TRUE(k == oldK || k == newK) << "reset at " << t << ": K " << k;
+    if (k == oldK) {
+      ++old;
+      EXPECT_EQ(ee.at("seq"), "1") << t;
+    } else {
+      ++fresh;
+      EXPECT_EQ(ee.at("seq"), "2") << t;
+      EXPECT_EQ(ee.at("slot"), "1") << t;
+    }
+    // Once acknowledged, the new record is what the board keeps.
+    if (t > ackAt) EXPECT_EQ(k, newK) << "reset at " << t << " after the ack at " << ackAt;
+  }
+  EXPECT_GT(old, 1) << "some resets must land before the write completed";
+  EXPECT_GT(fresh, 1);
+  std::printf(
+      "[ bench-link ] reset during save: %zu instants every 4 ms from 2.000 s (save sent) "
+      "to %.3f s (ack %.3f s): %d kept the old record, %d the new\n",
+      instants.size(), instants.back(), ackAt, old, fresh);
+}
+
+TEST_F(BenchLink, ACorruptOrBlankEepromStartsTheDefaultsAndSaysSo) {
+  const auto state = [](const hil::HilResult& r) {
+    std::map<std::string, Fields> lines;
+    for (const auto& f : repliesAfter(r.telemetry, -1)) lines[f.at("tag")] = f;
+    return lines;
+  };
+  {
+    hil::HilConfig c = hil::hilConfigFor(scenario(1.5));
+    const auto saved = record::eepromWith(settingsWithGain(2.0, 0.9594));
+    c.eeprom.assign(saved.begin(), saved.end());
+    c.eeprom[offsetof(core::EepromSlot, settings) + 6] ^= 0x40;  // inside slot 0's record
+    auto lines = state(hil::runHil(c));
+    EXPECT_EQ(lines["ee"]["status"], "corrupt");
+    EXPECT_EQ(lines["ee"]["slot"], "-1");
+    EXPECT_EQ(lines["pi"]["k"], imagePi().first);  // the image's defaults
+    EXPECT_EQ(lines["pi"]["z"], imagePi().second);
+  }
+  {
+    auto lines = state(run(scenario(1.5)));
+    EXPECT_EQ(lines["ee"]["status"], "blank");
+    EXPECT_EQ(lines["pi"]["k"], imagePi().first);
+  }
+  {
+    sim::Scenario s = scenario(1.5);
+    s.saved = settingsWithGain(2.0, 0.9594);
+    auto lines = state(run(s));
+    EXPECT_EQ(lines["ee"]["status"], "loaded");
+    EXPECT_EQ(lines["pi"]["k"], reportedGain(2.0));
+  }
+}
+
+TEST_F(BenchLink, AMinuteOfGarbageAtFullRateChangesNothing) {
+  // 60 s of bytes at simavr's 9600 baud (one byte every 18,311 cycles), no letter and no '?' so
+  // that no line can be a command: digits, blanks, punctuation, control and 8-bit bytes, lines of
+  // every length (some beyond the 32-byte limit).
+  std::mt19937 rng(7);
+  std::string flood;
+  const size_t bytes = size_t(60.0 * 16e6 / 18311);
+  while (flood.size() < bytes) {
+    if (rng() % 24 == 0) {
+      flood += rng() % 2 ? "\n" : "\r\n";
+      continue;
+    }
+    char c;
+    do {
+      c = char(rng() % 256);
+    } while ((c >= 'a' && c <= 'z') || c == '?' || c == '\n');
+    flood += c;
+  }
+  flood += '\n';  // the last line of garbage ends before the state is asked for
+  const double duration = 64;
+  const auto quiet = run(scenario(duration, {{62.5, "?\n"}}));
+  const auto noisy = run(scenario(duration, {{1.0, flood}, {62.5, "?\n"}}));
+  const auto& a = noisy.telemetry.records;
+  const auto& b = quiet.telemetry.records;
+  ASSERT_EQ(a.size(), size_t(duration * 10));
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    ASSERT_TRUE(a[k].r == b[k].r && a[k].y == b[k].y && a[k].u == b[k].u) << "line " << k;
+  }
+  EXPECT_EQ(noisy.telemetry.rejected.size(), 0u);
+  // On the grid to the cycle: every sampling period exactly 1,600,000 cycles.
+  const auto& c = noisy.outputSampleCycles;
+  for (size_t k = 1; k < c.size(); ++k) ASSERT_EQ(c[k] - c[k - 1], 1600000u) << "period " << k;
+  const auto stats = hil::periodStats(c, 100000.0);
+  std::map<std::string, Fields> lines;
+  size_t errors = 0;
+  for (const auto& line : noisy.telemetry.replies) {
+    auto f = telemetry::replyFields(line.text);
+    if (line.t >= 62.5) lines[f["tag"]] = f;
+    errors += f["tag"] == "err";
+  }
+  EXPECT_EQ(lines["cnt"]["drop"], "0");
+  EXPECT_EQ(lines["cnt"]["miss"], "0");
+  EXPECT_EQ(lines["pi"]["k"], imagePi().first);
+  EXPECT_EQ(lines["loop"]["mode"], "auto");
+  EXPECT_EQ(lines["ref"]["src"], "switch");
+  EXPECT_GT(errors, 0u);
+  const size_t lineEnds = size_t(std::count(flood.begin(), flood.end(), '\n'));
+  std::printf(
+      "[ bench-link ] garbage flood: %zu bytes (%zu lines) in %.1f s simulated at 9600 "
+      "baud; %zu telemetry lines, all parsed, equal to the quiet run's; %zu #err replies "
+      "(counter bad=%s); sampling %zu periods, largest deviation from the 100 ms grid "
+      "%.3f us\n",
+      flood.size(), lineEnds, double(flood.size()) * 18311 / 16e6, a.size(), errors,
+      lines["cnt"]["bad"].c_str(), stats.periods, stats.maxDeviationUs);
+}
+
+// ---- through the pty: `lazo hil --pty` and the host commands --------------------------------
+
+std::string quote(const std::string& s) {
+  return "'" + s + "'";
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::path(::testing::TempDir()) /
+                     ("lazo_bench_link_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+// A lazo command in the background: stdout through a pipe, stderr to a file; the first line of
+// stdout is its process id.
+class Background {
+ public:
+  Background(const std::string& args, const fs::path& err) : err_(err) {
+    const std::string cmd =
+        "echo $$; exec " + quote(LAZO_BINARY) + " " + args + " 2>" + quote(err_.string());
+    pipe_ = popen(cmd.c_str(), "r");
+    pid_ = std::atoi(readLine().c_str());
+  }
+  ~Background() {
+    if (pipe_) finish();
+  }
+  std::string readLine() {
+    char buf[512];
+    if (!pipe_ || !std::fgets(buf, sizeof buf, pipe_)) return "";
+    return buf;
+  }
+  void stop() {
+    if (pid_ > 0) ::kill(pid_, SIGTERM);
+  }
+  Result finish() {
+    Result r;
+    char buf[4096];
+    size_t n;
+    while (pipe_ && (n = std::fread(buf, 1, sizeof buf, pipe_)) > 0) r.out.append(buf, n);
+    const int s = pipe_ ? pclose(pipe_) : -1;
+    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+    pipe_ = nullptr;
+    std::ifstream in(err_);
+    r.err.assign(std::istreambuf_iterator<char>(in), {});
+    return r;
+  }
+
+ private:
+  FILE* pipe_ = nullptr;
+  fs::path err_;
+  int pid_ = -1;
+};
+
+Result runLazo(const std::string& args, const fs::path& dir) {
+  return Background(args, dir / "stderr.txt").finish();
+}
+
+nlohmann::json parseJson(const std::string& text) {
+  return nlohmann::json::parse(text, nullptr, false);
+}
+
+TEST_F(BenchLink, PtyCarriesCommandsBothWaysAndWaitsForItsClient) {
+  const fs::path dir = scratch("pty");
+  const std::string link = (dir / "uno").string();
+  Background hil("hil --pty --pty-link " + quote(link) + " --duration 12 --pace 10 --no-compare " +
+                     "--no-plot --json --csv " + quote((dir / "hil.csv").string()) + " --lines " +
+                     quote((dir / "hil.txt").string()),
+                 dir / "hil.err");
+  const std::string first = hil.readLine();
+  EXPECT_NE(first.find("waiting for a client"), std::string::npos) << first;
+  ::usleep(300000);  // the simulator must not start before the client
+  std::vector<telemetry::Record> got;
+  std::string ack, state;
+  {
+    board::SerialPort port(link, 9600);
+    board::BenchLink bench(port, 5);
+    bench.collect(10);
+    ack = bench.command("k 2.4000 0.95940");
+    state = bench.state().at("pi", "k");
+    try {
+      bench.collect(1000);  // to the end of the run: the pty goes away
+    } catch (const std::runtime_error&) {
+    }
+    got = bench.samples();
+  }
+  const Result r = hil.finish();
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = parseJson(r.out);
+  ASSERT_FALSE(j.is_discarded()) << r.out;
+  const std::string expected = "#ok pi k=" + reportedGain(2.4) + " z=" + reportedZero(2.4, 0.9594);
+  EXPECT_EQ(ack.rfind(expected, 0), 0u) << ack;
+  EXPECT_EQ(state, reportedGain(2.4));
+  // Every line the simulator sent, from its first sample on, reached the client in order.
+  std::ifstream csv(dir / "hil.csv");
+  std::string line;
+  std::getline(csv, line);
+  size_t k = 0;
+  while (std::getline(csv, line)) {
+    double t, rr, y, u;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &rr, &y, &u), 4) << line;
+    ASSERT_LT(k, got.size()) << "line " << k << " of the run never reached the client";
+    EXPECT_DOUBLE_EQ(got[k].r, rr) << k;
+    EXPECT_DOUBLE_EQ(got[k].y, y) << k;
+    EXPECT_DOUBLE_EQ(got[k].u, u) << k;
+    ++k;
+  }
+  EXPECT_EQ(k, 120u);
+  EXPECT_EQ(got.size(), k);
+  // The simulator's own account: the acknowledgement left the simulated UART.
+  bool acknowledged = false;
+  for (const auto& line : j["board_lines"]) {
+    acknowledged = acknowledged || line.get<std::string>().rfind(expected, 0) == 0;
+  }
+  EXPECT_TRUE(acknowledged) << j["board_lines"].dump();
+  EXPECT_FALSE(fs::exists(link)) << "the link goes with the run";
+}
+
+TEST_F(BenchLink, PtyLinkNeverReplacesAFileAndAClientMayNeverCome) {
+  const fs::path dir = scratch("link");
+  const fs::path file = dir / "notes.txt";
+  std::ofstream(file) << "keep me\n";
+  Result r = runLazo("hil --pty --pty-link " + quote(file.string()) + " --duration 1", dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("is not a symlink"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  std::ifstream in(file);
+  std::string kept;
+  std::getline(in, kept);
+  EXPECT_EQ(kept, "keep me");
+  r = runLazo("hil --pty --wait-client 0.3 --duration 1", dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("no client opened the pty"), std::string::npos) << r.err;
+  r = runLazo("hil --pty-link " + quote((dir / "x").string()) + " --duration 1", dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("need --pty"), std::string::npos) << r.err;
+}
+
+TEST_F(BenchLink, StepTestDesignTuneOnTheSimulatedUno) {
+  // A ladder other than the seed's: 4.7 k / 220 uF / 10 k / 100 uF.
+  plant::RcLadder ladder;
+  ladder.r1 = 4700;
+  ladder.c1 = 220e-6;
+  ladder.r2 = 10000;
+  ladder.c2 = 100e-6;
+  const Eigen::Vector3d den = ladder.denominator();
+  const double disc = std::sqrt(den(1) * den(1) - 4 * den(0) * den(2));
+  const double truth[2] = {(-den(1) + disc) / (2 * den(0)), (-den(1) - disc) / (2 * den(0))};
+  const fs::path dir = scratch("loop");
+  const std::string link = (dir / "uno").string();
+  Background hil("hil --pty --pty-link " + quote(link) + " --duration 900 --pace 20 " +
+                     "--no-compare --no-plot --r1 4700 --c1 220e-6 --r2 10000 --c2 100e-6 " +
+                     "--csv " + quote((dir / "hil.csv").string()),
+                 dir / "hil.err");
+  hil.readLine();
+  const fs::path model = dir / "step.json";
+  Result r = runLazo("step-test --port " + quote(link) +
+                         " --from 1 --to 4 --settle 3 --record 40 " + "--output " +
+                         quote(model.string()) + " --csv " + quote((dir / "step.csv").string()) +
+                         " --plot " + quote((dir / "step.png").string()) + " --json",
+                     dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto st = parseJson(r.out);
+  ASSERT_FALSE(st.is_discarded()) << r.out;
+  EXPECT_EQ(st["restored"]["sent"], "auto");
+  const auto poles = st["model"]["poles"];
+  const double slow = poles[0], fast = poles[1];
+  EXPECT_NEAR(slow / truth[0], 1.0, 0.05) << "slow pole " << slow << " vs " << truth[0];
+  EXPECT_NEAR(fast / truth[1], 1.0, 0.05) << "fast pole " << fast << " vs " << truth[1];
+  EXPECT_TRUE(fs::exists(dir / "step.csv"));
+  EXPECT_TRUE(fs::exists(dir / "step.png"));
+  std::printf(
+      "[ bench-link ] step-test: poles %.4f, %.4f 1/s (ladder %.4f, %.4f: %+.2f %%, "
+      "%+.2f %%), K %.4f\n",
+      slow, fast, truth[0], truth[1], 100 * (slow / truth[0] - 1), 100 * (fast / truth[1] - 1),
+      double(st["model"]["K"]));
+
+  const fs::path design = dir / "design.json";
+  r = runLazo("design --plant " + quote(model.string()) + " --json", dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ofstream(design) << r.out;
+  const auto d = parseJson(r.out);
+  ASSERT_TRUE(d.contains("record")) << r.out.substr(0, 2000);
+  // The design's prediction of the square wave's rising edge (1 -> 3.5 V).
+  double predicted = -1;
+  for (const auto& e : d["experiment"]["edges"]) {
+    if (!e.value("start", false) && e.value("from", 0.0) < e.value("to", 0.0) &&
+        e["settling_time"].is_number()) {
+      predicted = e["settling_time"];
+      break;
+    }
+  }
+  ASSERT_GT(predicted, 0) << d["experiment"].dump();
+
+  r = runLazo("tune --port " + quote(link) + " --settings " + quote(design.string()) + " --json",
+              dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto tuned = parseJson(r.out);
+  EXPECT_TRUE(tuned["checked"].get<bool>());
+
+  // The tuned board over two square-wave periods, sample by sample.
+  std::vector<telemetry::Record> samples;
+  {
+    board::SerialPort port(link, 9600);
+    board::BenchLink bench(port, 5);
+    bench.collect(300);
+    samples = bench.samples();
+  }
+  hil.stop();
+  hil.finish();
+  double measured = -1;
+  for (const auto& e : sim::findEdges(samples)) {
+    if (!e.isStart && e.to > e.from && e.metrics.settlingTime && samples.front().t + 1 < e.t) {
+      measured = *e.metrics.settlingTime;
+      break;
+    }
+  }
+  ASSERT_GT(measured, 0) << "no settled rising edge in the 30 s after tuning";
+  EXPECT_NEAR(measured, predicted, 0.3);
+  std::printf(
+      "[ bench-link ] tuned from the step test's design: rising edge settles in %.2f s on "
+      "the simulated UNO, the design predicts %.2f s\n",
+      measured, predicted);
+}
+
+TEST_F(BenchLink, MonitorRecordsEverythingWhileCommandsAreSent) {
+  const fs::path dir = scratch("monitor");
+  const std::string link = (dir / "uno").string();
+  std::ofstream(dir / "commands.txt") << "k 2.4000 0.95940\nbogus\n?\n";
+  Background hil("hil --pty --pty-link " + quote(link) + " --duration 10 --pace 10 --no-compare " +
+                     "--no-plot --json --csv " + quote((dir / "hil.csv").string()) + " --lines " +
+                     quote((dir / "hil.txt").string()),
+                 dir / "hil.err");
+  hil.readLine();
+  const Result m = runLazo("monitor --port " + quote(link) + " --commands --json --no-status " +
+                               "--duration 60 --csv " + quote((dir / "monitor.csv").string()) +
+                               " < " + quote((dir / "commands.txt").string()),
+                           dir);
+  const Result h = hil.finish();
+  ASSERT_EQ(h.status, 0) << h.err;
+  ASSERT_EQ(m.status, 0) << m.err;
+  const auto j = parseJson(m.out);
+  ASSERT_FALSE(j.is_discarded()) << m.out;
+  EXPECT_EQ(j["lines"], 100) << "every telemetry line of the 10-s run";
+  EXPECT_EQ(j["lines_malformed"], 0);
+  EXPECT_EQ(j["commands_sent"], 3);
+  EXPECT_GE(j["replies"].get<int>(), 2 + 7);  // boot state, #ok, #err, the state asked for
+  std::ifstream in(dir / "monitor.rejected.txt");
+  const std::string log((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(log.find("# sent "), std::string::npos) << log;
+  EXPECT_NE(log.find("#ok pi k=" + reportedGain(2.4) + " z=" + reportedZero(2.4, 0.9594)),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("#err unknown"), std::string::npos) << log;
+  // The CSV holds the telemetry only, the same values as the simulator's own record.
+  std::ifstream a(dir / "monitor.csv"), b(dir / "hil.csv");
+  std::string la, lb;
+  std::getline(a, la);
+  std::getline(b, lb);
+  size_t n = 0;
+  while (std::getline(b, lb)) {
+    ASSERT_TRUE(std::getline(a, la)) << "monitor lost line " << n;
+    double ta, ra, ya, ua, tb, rb, yb, ub;
+    ASSERT_EQ(std::sscanf(la.c_str(), "%lf,%lf,%lf,%lf", &ta, &ra, &ya, &ua), 4) << la;
+    ASSERT_EQ(std::sscanf(lb.c_str(), "%lf,%lf,%lf,%lf", &tb, &rb, &yb, &ub), 4) << lb;
+    EXPECT_TRUE(ra == rb && ya == yb && ua == ub) << n << ": " << la << " vs " << lb;
+    ++n;
+  }
+  EXPECT_EQ(n, 100u);
+}
+
+}  // namespace
