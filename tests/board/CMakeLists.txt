@@ -7,3 +7,6 @@ lazo_test(board_command_test command_test.cpp LIBS nlohmann_json::nlohmann_json 
 target_compile_definitions(board_command_test PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>"
                                                       LAZO_FIRMWARE_HEX="${LAZO_FIRMWARE_HEX}")
 add_dependencies(board_command_test lazo firmware_avr)
+
+# `lazo tune`'s commands and checks for a request, without a board.
+lazo_test(board_tune_test tune_test.cpp LIBS lazo_board)

@@ -11,3 +11,22 @@ target_link_libraries(bench_link_tests PRIVATE lazo_board lazo_hil lazo_sim lazo
 target_compile_definitions(bench_link_tests PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")
 add_dependencies(bench_link_tests firmware_avr lazo)
 gtest_discover_tests(bench_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil)
+
+# Bad input to the bench link's commands: one line on stderr, exit 1 (usage errors 2).
+function(lazo_bench_link_refuses name regex)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DLAZO=$<TARGET_FILE:lazo> "-DREGEX=${regex}"
+                   "-DARGS=${ARGN}" -P ${PROJECT_SOURCE_DIR}/cmake/expect_failure.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS cli)
+endfunction()
+lazo_bench_link_refuses(tune_cli_missing_port "no port /nonexistent/uno" tune --port
+                        /nonexistent/uno --gain 2)
+lazo_bench_link_refuses(tune_cli_not_a_tty "is not a serial port|not a tty" tune --port
+                        /etc/hostname --gain 2)
+lazo_bench_link_refuses(step_test_cli_needs_from_and_to "--from is required" step-test --port
+                        /nonexistent/uno --to 3)
+lazo_bench_link_refuses(design_cli_plant_file_missing "--plant: cannot read" design --plant
+                        /nonexistent/model.json)
+lazo_bench_link_refuses(design_cli_plant_and_components "give one plant" design --plant
+                        /nonexistent/model.json --r1 4700)
+lazo_bench_link_refuses(hil_cli_pty_link_needs_pty "need --pty" hil --pty-link /tmp/x --duration 1)
