@@ -68,11 +68,12 @@ PtyBridge::PtyBridge(const std::string& link) : link_(link) {
 
 PtyBridge::~PtyBridge() {
   // Closing the master hangs the slave up and discards what its reader has not read yet (the last
-  // line of a run): wait while a reader is still taking bytes, give up once it stops. While no
-  // reader has taken anything yet (a client still opening the port), wait up to 3 s.
+  // line of a run): wait while a reader is still taking bytes, give up once it has taken nothing
+  // for 1 s (a reader on a loaded machine may sleep for a while). While no reader has taken
+  // anything yet (a client still opening the port), wait up to 3 s.
   if (keepOpen_ >= 0) {
     int pending = -1, unchanged = 0;
-    for (int i = 0; i < 300 && unchanged < 5; ++i) {
+    for (int i = 0; i < 300 && unchanged < 100; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
       int now = 0;
       if (::ioctl(keepOpen_, FIONREAD, &now) != 0 || now == 0) break;

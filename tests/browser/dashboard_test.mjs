@@ -394,10 +394,14 @@ async function portTest() {
   }
   const exit = await stop(dash);
   check(exit.code === 0, "Ctrl-C ends the dashboard cleanly", `exit ${exit.code}`);
-  // Both runs in the recording: the dashboard's rows split where host time jumps (the gap while
-  // the port was away), each the tail of what that run of the board sent.
+  // Both runs in the recording: the dashboard's rows split where host time jumps most (the gap
+  // while the port was away; a loaded machine may pause a run for a moment too), each the tail of
+  // what that run of the board sent.
   const rows = readCsv(csv).rows;
-  const split = rows.findIndex((r, i) => i > 0 && r[0] - rows[i - 1][0] > 0.3);
+  let split = -1;
+  for (let i = 1, gap = 0.3; i < rows.length; ++i) {
+    if (rows[i][0] - rows[i - 1][0] > gap) [split, gap] = [i, rows[i][0] - rows[i - 1][0]];
+  }
   const parts = [rows.slice(0, split), rows.slice(split)];
   let ok = split > 0;
   for (const [k, part] of parts.entries()) {
