@@ -224,4 +224,16 @@ TEST_F(HilCommand, TableOfControllersAgainstTheBound) {
   EXPECT_LT(double(sf["max_overshoot_percent"]), 2.0);
 }
 
+TEST_F(HilCommand, VersusAndTableRefuseWhatTheyCannotRun) {
+  for (const std::string args : {"hil --versus lqr", "hil --table --versus pi",
+                                 "hil --pty --versus pi", "hil --table --tolerance 95"}) {
+    const Result r = lazo(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_NE(r.out.find(args.find("tolerance") != std::string::npos ? "--tolerance" : "--versus"),
+              std::string::npos)
+        << args << "\n"
+        << r.out;
+  }
+}
+
 }  // namespace
