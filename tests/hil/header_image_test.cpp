@@ -82,7 +82,9 @@ TEST_F(HeaderImage, SimavrAndHostNativeAgreeLineByLine) {
 }
 
 TEST_F(HeaderImage, ReportsNameTheGain) {
-  const std::string files = " --csv /dev/null --lines /dev/null --no-plot";
+  // Real files: lazo writes its outputs atomically (a rename), which would replace a device.
+  const std::string stem = ::testing::TempDir() + "lazo_header_image";
+  const std::string files = " --csv " + stem + ".csv --lines " + stem + ".txt --no-plot";
   const std::string text = run("hil --firmware '" + firmware() + "' --duration 12" + files);
   EXPECT_NE(text.find("controller: PI K = 2.4000"), std::string::npos) << text;
   EXPECT_EQ(text.find("seed Fig. 11"), std::string::npos) << "not the seed's controller";
