@@ -1,5 +1,6 @@
 #include "host/telemetry/csv.hpp"
 
+#include <sys/stat.h>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -83,6 +84,15 @@ Table readCsv(const std::string& path) {
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
+  struct stat existing;
+  if (::stat(path.c_str(), &existing) == 0 && !S_ISREG(existing.st_mode)) {
+    // A device or a pipe (--csv /dev/null, /dev/stdout): write into it; a rename would replace it.
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + path);
+    return;
+  }
   const std::string temporary = path + ".tmp";
   {
     std::ofstream out(temporary, std::ios::binary);

@@ -1,7 +1,12 @@
 #include "host/telemetry/telemetry_parser.hpp"
+#include "host/telemetry/csv.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <string>
 
 namespace {
@@ -62,6 +67,29 @@ TEST(LineAssembler, ALineCutAtTheEndOfTheStreamIsRejectedNotParsed) {
   t.addUnterminated(*line);
   EXPECT_TRUE(t.records.empty());
   ASSERT_EQ(t.rejected.size(), 1u);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(AtomicWrite, WritesIntoAPipeInsteadOfReplacingIt) {
+  // `--csv /dev/null` must leave the device in place: the same with a FIFO in the temp folder,
+  // read by a non-blocking reader opened first.
+  const std::string fifo = ::testing::TempDir() + "lazo_atomic_fifo";
+  std::remove(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const int reader = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(reader, 0);
+  lazo::telemetry::writeFileAtomically(fifo, "t,r,y,u\n");
+  char buf[64] = {};
+  const ssize_t n = ::read(reader, buf, sizeof buf - 1);
+  ::close(reader);
+  struct stat st;
+  ASSERT_EQ(::stat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode)) << "the pipe was replaced by a file";
+  EXPECT_EQ(std::string(buf, n > 0 ? size_t(n) : 0), "t,r,y,u\n");
+  std::remove(fifo.c_str());
 }
 
 }  // namespace
