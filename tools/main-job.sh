@@ -4,4 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup.sh
+# Without arguments: the seed's PI and the image's state feedback side by side, each edge against
+# the time-optimal bound.
+if [ $# -eq 0 ]; then set -- --versus state-feedback; fi
 build/host/cli/lazo hil "$@"

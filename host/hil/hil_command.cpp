@@ -1,6 +1,7 @@
 // `lazo hil`: the real firmware image in simavr against the simulated RC plant (the main job).
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -149,6 +150,25 @@ void addHilCommand(CLI::App& app) {
       runs.push_back(hil::runContender(versus, scenario, firmware, bounds));
       run.extraText += hil::formatVersus(runs);
       run.extra["versus"] = hil::versusJson(runs);
+      if (!opts->noCompare) {
+        // The host-native run of the first controller, which the report no longer shows beside.
+        const sim::RunResult host = sim::runHostNative(scenario);
+        const auto& a = hil.telemetry.records;
+        const auto& b = host.telemetry.records;
+        double worstY = 0, worstU = 0;
+        for (size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+          worstY = std::max(worstY, std::fabs(a[k].y - b[k].y));
+          worstU = std::max(worstU, std::fabs(a[k].u - b[k].u));
+        }
+        std::snprintf(buf, sizeof buf,
+                      "host-native run of %s: %zu lines (simavr %zu), largest difference y %.3f V, "
+                      "u %.3f V\n",
+                      first.name.c_str(), b.size(), a.size(), worstY, worstU);
+        run.extraText += buf;
+        run.extra["host_native"] = {{"lines", b.size()},
+                                    {"largest_y_difference", worstY},
+                                    {"largest_u_difference", worstU}};
+      }
       sim::RunSummary other = run;
       other.kind = "simavr " + versus.name;
       other.scenario.saved = versus.settings;

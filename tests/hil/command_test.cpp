@@ -165,6 +165,10 @@ TEST_F(HilCommand, VersusShowsBothControllersAgainstTheLimit) {
   const auto j = json("hil --versus state-feedback --duration 24" + outputs("versus"));
   EXPECT_TRUE(isPng(dir() + "versus.png"));
   EXPECT_EQ(j["compared_with"]["kind"], "simavr state-feedback");
+  // The host-native run of the first controller, line by line: one ADC count, one PWM count.
+  EXPECT_EQ(j["host_native"]["lines"], 240);
+  EXPECT_LE(double(j["host_native"]["largest_y_difference"]), 0.0101);
+  EXPECT_LE(double(j["host_native"]["largest_u_difference"]), 0.0201);
   const auto& runs = j["versus"]["runs"];
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[0]["name"], "pi");
