@@ -165,6 +165,10 @@ TEST_F(HilCommand, VersusShowsBothControllersAgainstTheLimit) {
   const auto j = json("hil --versus state-feedback --duration 24" + outputs("versus"));
   EXPECT_TRUE(isPng(dir() + "versus.png"));
   EXPECT_EQ(j["compared_with"]["kind"], "simavr state-feedback");
+  // The host-native run of the first controller, line by line: one ADC count, one PWM count.
+  EXPECT_EQ(j["host_native"]["lines"], 240);
+  EXPECT_LE(double(j["host_native"]["largest_y_difference"]), 0.0101);
+  EXPECT_LE(double(j["host_native"]["largest_u_difference"]), 0.0201);
   const auto& runs = j["versus"]["runs"];
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[0]["name"], "pi");
@@ -222,6 +226,18 @@ TEST_F(HilCommand, TableOfControllersAgainstTheBound) {
     EXPECT_GE(double(sf[edge]["worst_corner"]["ratio"]), double(sf[edge]["nominal"]["ratio"]));
   }
   EXPECT_LT(double(sf["max_overshoot_percent"]), 2.0);
+}
+
+TEST_F(HilCommand, VersusAndTableRefuseWhatTheyCannotRun) {
+  for (const std::string args : {"hil --versus lqr", "hil --table --versus pi",
+                                 "hil --pty --versus pi", "hil --table --tolerance 95"}) {
+    const Result r = lazo(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_NE(r.out.find(args.find("tolerance") != std::string::npos ? "--tolerance" : "--versus"),
+              std::string::npos)
+        << args << "\n"
+        << r.out;
+  }
 }
 
 }  // namespace
