@@ -351,7 +351,7 @@ struct Status {
 enum Format : uint8_t { k1 = 0x10, k2 = 0x20, kSigned = 0x30, k4 = 0x40, kName = 0x80 };
 const NameTable kTables[] LAZO_FLASH = {
     {kResetCauseWords, 5},      {kStartWords, 2},
-    {kAntiWindupWords, 3},      {kControllerKindWords, 1},
+    {kAntiWindupWords, 3},      {kControllerKindWords, 2},
     {kLoopModeWords, 2},        {kReferenceSourceWords, 4},
     {kTelemetryFormatWords, 2}, {kEepromWords, 4},
     {kErrorWords, 6},           {kCommandWords, uint8_t(CommandId::kCount)}};

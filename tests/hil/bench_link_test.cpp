@@ -141,6 +141,7 @@ TEST_F(BenchLink, EveryCommandIsAnsweredWithWhatItChanged) {
       {"auto", "loop", {{"mode", "auto"}}},
       {"tm checked", "ref", {{"tm", "checked"}}},
       {"tm plain", "ref", {{"tm", "plain"}}},
+      {"ctl state-feedback", "loop", {{"ctl", "state-feedback"}, {"mode", "auto"}}},
       {"ctl pi", "loop", {{"ctl", "pi"}}},
       {"sf 13 9000", "sf", {}},
       {"clear", "loop", {{"mode", "auto"}}},
