@@ -269,7 +269,14 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
   };
   std::string chunk, typed;
   int commandFd = config.commandFd;
-  if (commandFd >= 0) ::fcntl(commandFd, F_SETFL, ::fcntl(commandFd, F_GETFL) | O_NONBLOCK);
+  // Non-blocking for the run only: a terminal's stdin stays shared with the shell.
+  struct Flags {
+    int fd, saved;
+    ~Flags() {
+      if (fd >= 0) ::fcntl(fd, F_SETFL, saved);
+    }
+  } restore{commandFd, commandFd >= 0 ? ::fcntl(commandFd, F_GETFL) : 0};
+  if (commandFd >= 0) ::fcntl(commandFd, F_SETFL, restore.saved | O_NONBLOCK);
   try {
     for (;;) {
       // Commands typed (or piped) while recording: whole lines to the board, each logged.

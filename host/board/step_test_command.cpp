@@ -1,4 +1,6 @@
 // `lazo step-test`: an open-loop step test on a running board and Chen's fit of its response.
+#include <signal.h>
+
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -18,6 +20,30 @@ namespace lazo {
 namespace cli {
 
 namespace {
+
+extern "C" void onStepTestSignal(int) {}
+
+// Ctrl-C interrupts the port's wait instead of ending the process, so the board is put back in
+// its previous mode before the command ends (runStepTest restores it on any failure).
+class InterruptibleWaits {
+ public:
+  InterruptibleWaits() {
+    struct sigaction action {};
+    action.sa_handler = onStepTestSignal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR
+    sigaction(SIGINT, &action, &oldInt_);
+    sigaction(SIGTERM, &action, &oldTerm_);
+  }
+  ~InterruptibleWaits() {
+    sigaction(SIGINT, &oldInt_, nullptr);
+    sigaction(SIGTERM, &oldTerm_, nullptr);
+  }
+
+ private:
+  struct sigaction oldInt_ {
+  }, oldTerm_{};
+};
 
 void writeAtomically(const std::string& path, const std::string& text) {
   const auto parent = std::filesystem::path(path).parent_path();
@@ -94,7 +120,10 @@ void addStepTestCommand(CLI::App& app) {
     const std::string path = opts->port.empty() ? board::choosePort(opts->globs) : opts->port;
     board::SerialPort port(path, opts->baud);
     board::BenchLink link(port, opts->timeout);
-    const board::StepTestResult r = board::runStepTest(link, opts->request);
+    const board::StepTestResult r = [&] {
+      InterruptibleWaits waits;
+      return board::runStepTest(link, opts->request);
+    }();
     nlohmann::json j = board::modelJson(r);
     j["port"] = path;
     if (!opts->csv.empty()) {
