@@ -99,32 +99,61 @@ sim::Scenario replayScenario(const std::vector<telemetry::Record>& log, const si
   return s;
 }
 
+Retimed retime(const std::vector<telemetry::Record>& log, Timebase timebase) {
+  Retimed out;
+  out.records = log;
+  if (log.empty()) return out;
+  if (timebase == Timebase::kAuto) {
+    timebase = Timebase::kHost;
+    if (log.size() >= 2) {
+      std::vector<double> steps;
+      for (size_t i = 1; i < log.size(); ++i) steps.push_back(log[i].t - log[i - 1].t);
+      std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+      const double median = steps[steps.size() / 2];
+      if (std::fabs(median - kSamplePeriod) > 0.01) {
+        timebase = Timebase::kSamples;
+        out.note = "the log's median line spacing is " + fmt("%.4g", median) +
+                   " s, not the firmware's 0.1 s (a paced `lazo hil --pty`, or lines that "
+                   "arrived in a burst?): timed at 0.1 s per line (--timebase samples)";
+      }
+    }
+  }
+  out.timebase = timebase;
+  for (size_t i = 0; i < log.size(); ++i) {
+    out.records[i].t =
+        timebase == Timebase::kHost ? log[i].t - log[0].t : double(i) * kSamplePeriod;
+  }
+  return out;
+}
+
+const char* timebaseName(Timebase timebase) {
+  switch (timebase) {
+    case Timebase::kHost:
+      return "host";
+    case Timebase::kSamples:
+      return "samples";
+    default:
+      return "auto";
+  }
+}
+
+Timebase timebaseFromName(const std::string& name) {
+  if (name == "host") return Timebase::kHost;
+  if (name == "samples") return Timebase::kSamples;
+  if (name == "auto") return Timebase::kAuto;
+  throw std::invalid_argument("timebase: '" + name + "' is not one of auto, host, samples");
+}
+
 Comparison compareRecords(const std::vector<telemetry::Record>& log, const CompareConfig& config) {
   if (log.size() < 2) {
     throw std::invalid_argument("the log holds " + std::to_string(log.size()) +
                                 " telemetry line(s); a comparison needs at least two");
   }
   Comparison c;
-  Timebase timebase = config.timebase;
-  if (timebase == Timebase::kAuto) {
-    std::vector<double> steps;
-    for (size_t i = 1; i < log.size(); ++i) steps.push_back(log[i].t - log[i - 1].t);
-    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
-    const double median = steps[steps.size() / 2];
-    if (std::fabs(median - kSamplePeriod) <= 0.01) {
-      timebase = Timebase::kHost;
-    } else {
-      timebase = Timebase::kSamples;
-      c.notes.push_back("the log's median line spacing is " + fmt("%.4g", median) +
-                        " s, not the firmware's 0.1 s (a paced `lazo hil --pty`?): timed at 0.1 s "
-                        "per line (--timebase samples)");
-    }
-  }
-  c.timebase = timebase == Timebase::kHost ? "host" : "samples";
-  c.measured = log;
-  for (size_t i = 0; i < c.measured.size(); ++i) {
-    c.measured[i].t = timebase == Timebase::kHost ? log[i].t - log[0].t : double(i) * kSamplePeriod;
-  }
+  const Retimed retimed = retime(log, config.timebase);
+  c.timebase = timebaseName(retimed.timebase);
+  c.measured = retimed.records;
+  if (!retimed.note.empty()) c.notes.push_back(retimed.note);
 
   sim::Scenario base = config.base;
   if (!config.initialGiven) base.v1Initial = base.v2Initial = log.front().y;

@@ -29,6 +29,19 @@ enum class Timebase {
   kSamples,  ///< 0.1 s per line (the firmware's sample period)
 };
 
+/// A log on the chosen timebase, t from 0: kHost keeps the logged times, kSamples puts the lines
+/// 0.1 s apart, kAuto picks kSamples when the median spacing is not 0.1 s (+-10 ms: a paced
+/// simulator, or lines that arrived in a burst). note: why kAuto chose samples, else empty.
+struct Retimed {
+  std::vector<telemetry::Record> records;
+  Timebase timebase = Timebase::kHost;  ///< the one used: kHost or kSamples
+  std::string note;
+};
+Retimed retime(const std::vector<telemetry::Record>& log, Timebase timebase);
+/// "host" or "samples"; and back, for the --timebase option (throws std::invalid_argument).
+const char* timebaseName(Timebase timebase);
+Timebase timebaseFromName(const std::string& name);
+
 struct CompareConfig {
   sim::Scenario base;         ///< plant, anti-windup; initial state when initialGiven
   bool initialGiven = false;  ///< false: v1 = v2 = the first logged y (the board at rest there)

@@ -72,9 +72,7 @@ void addCompareCommand(CLI::App& app) {
     config.base.image =
         record::requireDescriptor(record::readFirmwareImage(config.firmware)).defaults;
     config.base.saved = opts->controller.resolve(config.base.image);
-    config.timebase = opts->timebase == "host"      ? board::Timebase::kHost
-                      : opts->timebase == "samples" ? board::Timebase::kSamples
-                                                    : board::Timebase::kAuto;
+    config.timebase = board::timebaseFromName(opts->timebase);
     config.initialGiven = v1->count() > 0 || v2->count() > 0;
     if (config.initialGiven && v1->count() == 0) config.base.v1Initial = config.base.v2Initial;
     if (config.initialGiven && v2->count() == 0) config.base.v2Initial = config.base.v1Initial;

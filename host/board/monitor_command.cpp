@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "host/board/command_options.hpp"
+#include "host/board/compare.hpp"
 #include "host/board/monitor.hpp"
 #include "host/cli/commands.hpp"
 #include "host/sim/edge_report.hpp"
@@ -15,7 +16,7 @@ namespace cli {
 void addMonitorCommand(CLI::App& app) {
   struct Options {
     board::MonitorConfig config;
-    std::string plot, title;
+    std::string plot, title, timebase = "auto";
     bool json = false, status = false, noStatus = false, commands = false;
     double edgeThreshold = 0.2;
   };
@@ -47,6 +48,13 @@ void addMonitorCommand(CLI::App& app) {
   c->add_flag("--commands", opts->commands,
               "Send the lines read from stdin to the board (bench-link commands, typed or piped) "
               "while recording; replies and sent lines are logged beside the rejected lines");
+  c->add_option("--timebase", opts->timebase,
+                "Time of each line for the metrics and the plot: host (when it arrived), samples "
+                "(0.1 s per line, the board's sample period), auto (host unless the lines are not "
+                "0.1 s apart: a paced simulator, or lines that came in a burst). The CSV keeps "
+                "host time")
+      ->check(CLI::IsMember({"auto", "host", "samples"}))
+      ->capture_default_str();
   c->add_option("--edge-threshold", opts->edgeThreshold, "Reference change that starts an edge, V")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -58,10 +66,13 @@ void addMonitorCommand(CLI::App& app) {
     board::Recorder recorder(config.csv, config.rejected);
     const board::MonitorResult result = board::runMonitor(config, recorder);
     const auto& telemetry = recorder.telemetry();
-    const auto edges = sim::findEdges(telemetry.records, opts->edgeThreshold);
+    const board::Retimed timed =
+        board::retime(telemetry.records, board::timebaseFromName(opts->timebase));
+    if (!timed.note.empty()) std::fprintf(stderr, "monitor: %s\n", timed.note.c_str());
+    const auto edges = sim::findEdges(timed.records, opts->edgeThreshold);
     const bool plotted = !opts->plot.empty() && !telemetry.records.empty();
     if (plotted) {
-      sim::plotTelemetry({{telemetry.records, "board"}}, opts->plot,
+      sim::plotTelemetry({{timed.records, "board"}}, opts->plot,
                          opts->title.empty() ? "lazo monitor: " + result.port : opts->title);
     }
     const std::string rejected = recorder.wroteRejected() ? recorder.rejectedPath() : "";
@@ -75,6 +86,7 @@ void addMonitorCommand(CLI::App& app) {
                           {"lines_malformed", telemetry.rejected.size()},
                           {"replies", telemetry.replies.size()},
                           {"commands_sent", recorder.commandsSent()},
+                          {"timebase", board::timebaseName(timed.timebase)},
                           {"files",
                            {{"csv", recorder.csvPath()},
                             {"rejected", rejected},

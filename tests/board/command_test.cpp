@@ -317,6 +317,23 @@ TEST(BoardCommands, CompareAPtyRunWithItsReplay) {
   EXPECT_EQ(run.monitor["lines"], lines);
   EXPECT_EQ(run.monitor["lines_malformed"], 0);
   EXPECT_TRUE(fs::exists(dir / "m.png"));
+  // Paced 25x, the lines arrive 4 ms apart: the monitor's metrics go on the board's sample time
+  // (auto timebase), so its edges are the harness's own, to the sample (1 ms: the harness stamps
+  // a line when its last byte leaves the UART, a few hundred microseconds after the sample).
+  EXPECT_EQ(run.monitor["timebase"], "samples");
+  ASSERT_EQ(run.monitor["edges"].size(), run.hil["edges"].size());
+  for (size_t i = 0; i < run.hil["edges"].size(); ++i) {
+    const auto& m = run.monitor["edges"][i];
+    const auto& h = run.hil["edges"][i];
+    EXPECT_NEAR(m["t"].get<double>() - run.monitor["edges"][0]["t"].get<double>(),
+                h["t"].get<double>() - run.hil["edges"][0]["t"].get<double>(), 1e-3)
+        << i;
+    ASSERT_EQ(m["settling_time"].is_null(), h["settling_time"].is_null()) << i;
+    if (!h["settling_time"].is_null()) {
+      EXPECT_NEAR(m["settling_time"].get<double>(), h["settling_time"].get<double>(), 1e-3) << i;
+    }
+    EXPECT_EQ(m["final_value"], h["final_value"]) << i;
+  }
   for (const char* how : {"", " --hil"}) {
     // (The overlay plot is made in the test above: matplotlib is the slow part.)
     const Result c = runLazo("compare " + quote((dir / "monitor.csv").string()) +
