@@ -11,9 +11,17 @@ target_link_libraries(lazo_plant PUBLIC lazo_lti)
 add_library(lazo_analysis STATIC analysis/step_metrics.cpp)
 target_include_directories(lazo_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 
+# Every output file is written through lazo_io (a secure temporary renamed into place).
+add_library(lazo_io STATIC io/atomic_file.cpp io/stop_signal.cpp)
+target_include_directories(lazo_io PUBLIC ${PROJECT_SOURCE_DIR})
+
+# The option checks every command uses (host/cli/options.hpp).
+add_library(lazo_options STATIC cli/options.cpp)
+target_link_libraries(lazo_options PUBLIC lazo_io CLI11::CLI11)
+
 add_library(lazo_telemetry STATIC telemetry/telemetry_parser.cpp telemetry/csv.cpp)
 target_include_directories(lazo_telemetry PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lazo_telemetry PUBLIC lazo_core)
+target_link_libraries(lazo_telemetry PUBLIC lazo_core lazo_io)
 
 # The controller record on the host: firmware images and their descriptors, JSON, EEPROM bytes.
 add_library(lazo_record STATIC record/firmware_image.cpp record/record_json.cpp)
@@ -22,19 +30,19 @@ target_link_libraries(lazo_record PUBLIC lazo_core nlohmann_json::nlohmann_json 
 add_library(lazo_sim STATIC sim/scenario.cpp sim/host_run.cpp sim/edge_report.cpp
             sim/telemetry_plot.cpp sim/run_outputs.cpp sim/core_law.cpp sim/prediction.cpp)
 target_link_libraries(lazo_sim PUBLIC lazo_hal_host lazo_analysis lazo_telemetry lazo_plot
-                      lazo_record lazo_lti CLI11::CLI11 nlohmann_json::nlohmann_json)
+                      lazo_record lazo_lti lazo_options CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)
 
 add_library(lazo_plot STATIC plot/plot.cpp)
 target_include_directories(lazo_plot PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lazo_plot PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(lazo_plot PUBLIC nlohmann_json::nlohmann_json lazo_io)
 target_compile_definitions(lazo_plot PRIVATE LAZO_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 add_subdirectory(control)
 add_subdirectory(design)
 
 add_library(lazo_hil STATIC hil/simavr_board.cpp hil/hil_timing.cpp hil/pty_bridge.cpp)
-target_link_libraries(lazo_hil PUBLIC lazo_sim lazo_plant lazo_hal_host lazo_telemetry PRIVATE PkgConfig::SIMAVR
+target_link_libraries(lazo_hil PUBLIC lazo_sim lazo_plant lazo_hal_host lazo_telemetry lazo_io PRIVATE PkgConfig::SIMAVR
                       ${LIBELF})
 target_compile_definitions(lazo_hil PRIVATE LAZO_FIRMWARE_DIR="${LAZO_FIRMWARE_DIR}")
 add_dependencies(lazo_hil firmware_avr)

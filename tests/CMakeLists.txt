@@ -20,6 +20,7 @@ add_subdirectory(board)
 add_subdirectory(arduino)
 add_subdirectory(browser)
 add_subdirectory(dashboard)
+add_subdirectory(cli)
 
 find_program(CLANG_FORMAT clang-format REQUIRED)
 add_test(NAME clang_format

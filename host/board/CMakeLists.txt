@@ -4,6 +4,6 @@ add_library(lazo_board STATIC serial_port.cpp monitor.cpp flash.cpp compare.cpp
                               command_options.cpp flash_command.cpp monitor_command.cpp
                               compare_command.cpp)
 target_include_directories(lazo_board PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lazo_board PUBLIC lazo_sim lazo_hil lazo_telemetry lazo_core CLI11::CLI11
+target_link_libraries(lazo_board PUBLIC lazo_sim lazo_hil lazo_telemetry lazo_core lazo_options CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(lazo_board PRIVATE LAZO_BUILD_DIR="${PROJECT_BINARY_DIR}")

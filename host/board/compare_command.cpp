@@ -8,6 +8,7 @@
 #include "host/board/command_options.hpp"
 #include "host/board/compare.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/options.hpp"
 #include "host/hil/simavr_board.hpp"
 #include "host/record/firmware_image.hpp"
 #include "host/sim/telemetry_plot.hpp"
@@ -38,16 +39,28 @@ void addCompareCommand(CLI::App& app) {
       "compare",
       "Replay a logged run's reference (CSV t,r,y,u from `lazo monitor`) through the "
       "simulation and compare per edge: final value, settling time, overshoot");
-  c->add_option("log", opts->log, "The logged run, CSV t,r,y,u")->required();
+  c->add_option("log", opts->log, "The logged run, CSV t,r,y,u")
+      ->required()
+      ->check(cli::inputFile());
   auto& plant = opts->config.base.plant;
-  c->add_option("--r1", plant.r1, "R1, Ohm")->capture_default_str();
-  c->add_option("--r2", plant.r2, "R2, Ohm")->capture_default_str();
-  c->add_option("--c1", plant.c1, "C1, F")->capture_default_str();
-  c->add_option("--c2", plant.c2, "C2, F")->capture_default_str();
+  c->add_option("--r1", plant.r1, "R1, Ohm")
+      ->transform(cli::number(sim::kMinOhm, sim::kMaxOhm, "Ohm"))
+      ->capture_default_str();
+  c->add_option("--r2", plant.r2, "R2, Ohm")
+      ->transform(cli::number(sim::kMinOhm, sim::kMaxOhm, "Ohm"))
+      ->capture_default_str();
+  c->add_option("--c1", plant.c1, "C1, F")
+      ->transform(cli::number(sim::kMinFarad, sim::kMaxFarad, "F"))
+      ->capture_default_str();
+  c->add_option("--c2", plant.c2, "C2, F")
+      ->transform(cli::number(sim::kMinFarad, sim::kMaxFarad, "F"))
+      ->capture_default_str();
   CLI::Option* v1 = c->add_option("--v1", opts->config.base.v1Initial,
-                                  "Initial voltage on C1, V (default: the first logged y)");
+                                  "Initial voltage on C1, V (default: the first logged y)")
+                        ->transform(cli::number(-10, 10, "V"));
   CLI::Option* v2 = c->add_option("--v2", opts->config.base.v2Initial,
-                                  "Initial voltage on C2, V (default: the first logged y)");
+                                  "Initial voltage on C2, V (default: the first logged y)")
+                        ->transform(cli::number(-10, 10, "V"));
   opts->controller.add(*c);
   c->add_option("--timebase", opts->timebase,
                 "Time of each logged line: host (its t), samples (0.1 s per line), auto (host "
@@ -57,17 +70,23 @@ void addCompareCommand(CLI::App& app) {
   c->add_flag("--hil", opts->config.hil, "Simulate with the real .hex in simavr, not host-native");
   c->add_option("--firmware", opts->firmware,
                 "The image whose controller record is compared (default: this build's lazo.hex); "
-                "with --hil, the image run in simavr");
-  c->add_option("--plot", opts->plot, "Overlay PNG (default: LOG's name with .compare.png)");
+                "with --hil, the image run in simavr")
+      ->check(cli::inputFile(1 << 20));
+  c->add_option("--plot", opts->plot, "Overlay PNG (default: LOG's name with .compare.png)")
+      ->check(cli::outputFile());
   c->add_flag("--no-plot", opts->noPlot, "Do not write the PNG");
   c->add_option("--title", opts->title, "Plot title");
   c->add_flag("--json", opts->json, "Print the comparison as JSON");
   c->add_option("--edge-threshold", opts->config.edgeThreshold,
                 "Reference change that starts an edge, V")
-      ->check(CLI::PositiveNumber)
+      ->transform(cli::number(0.01, 5, "V"))
       ->capture_default_str();
   c->callback([opts, v1, v2] {
     board::CompareConfig config = opts->config;
+    const std::string plot = opts->noPlot         ? ""
+                             : opts->plot.empty() ? defaultPlotFor(opts->log)
+                                                  : opts->plot;
+    if (!plot.empty()) cli::requireOutputFile("--plot", plot);
     config.firmware = opts->firmware.empty() ? hil::defaultFirmwarePath() : opts->firmware;
     config.base.image =
         record::requireDescriptor(record::readFirmwareImage(config.firmware)).defaults;
@@ -80,13 +99,13 @@ void addCompareCommand(CLI::App& app) {
     if (config.initialGiven && v2->count() == 0) config.base.v2Initial = config.base.v1Initial;
     config.base.plant.validate();
     const auto log = telemetry::readRecords(opts->log);
+    if (!log.empty()) {
+      // The simulation replays the whole log: at most a day of it.
+      cli::requireWork((log.back().t - log.front().t) / 0.1, sim::kMaxDurationS / 0.1,
+                       opts->log + ": its time span in 0.1-s samples", "at most 86400 s");
+    }
     const board::Comparison result = board::compareRecords(log, config);
-    const std::string plot = opts->noPlot         ? ""
-                             : opts->plot.empty() ? defaultPlotFor(opts->log)
-                                                  : opts->plot;
     if (!plot.empty()) {
-      const auto parent = std::filesystem::path(plot).parent_path();
-      if (!parent.empty()) std::filesystem::create_directories(parent);
       sim::plotTelemetry(
           {{result.measured, "measured"},
            {result.simulated, "simulated (" + result.simulation + ")"}},

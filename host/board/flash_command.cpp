@@ -6,7 +6,9 @@
 #include "host/board/command_options.hpp"
 #include "host/board/flash.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/options.hpp"
 #include "host/hil/simavr_board.hpp"
+#include "host/record/firmware_image.hpp"
 
 #ifndef LAZO_BUILD_DIR
 #error "LAZO_BUILD_DIR names the host build tree (it builds the firmware as firmware_avr)"
@@ -36,12 +38,14 @@ void addFlashCommand(CLI::App& app) {
       "baud); builds the firmware first when this build's image is missing");
   board::addPortOptions(*c, opts->config.port, opts->config.portGlobs);
   c->add_option("--hex", opts->config.hex,
-                "Firmware image to upload (default: this build's lazo.hex)");
+                "Firmware image to upload (default: this build's lazo.hex)")
+      ->check(cli::inputFile(1 << 20));
   c->add_flag("--build", opts->build,
               "Run `cmake --build " LAZO_BUILD_DIR " --target firmware_avr` first");
   c->add_option("--avrdude", opts->config.avrdude, "avrdude program (name on PATH, or a path)")
       ->capture_default_str();
   c->add_option("--baud", opts->config.baud, "Bootloader baud rate (UNO optiboot: 115200)")
+      ->check(cli::integer(300, 4000000))
       ->capture_default_str();
   c->add_flag("--dry-run", opts->config.dryRun, "Print the commands instead of running them");
   c->add_flag("--verbose,-v", opts->config.verbose, "Show avrdude's own output");
@@ -53,6 +57,9 @@ void addFlashCommand(CLI::App& app) {
     if (opts->build || (defaultImage && !fileExists(config.hex))) {
       config.buildCommand = {"cmake", "--build", LAZO_BUILD_DIR, "--target", "firmware_avr"};
     }
+    // Records, checksums and addresses checked before avrdude sees the image (a built one is
+    // checked by flash() after the build).
+    if (config.buildCommand.empty()) record::readFirmwareImage(config.hex);
     board::flash(config);
   });
 }

@@ -1,5 +1,6 @@
 #include "host/board/monitor.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +14,8 @@
 #include <thread>
 
 #include "host/board/serial_port.hpp"
+#include "host/cli/options.hpp"
+#include "host/io/atomic_file.hpp"
 #include "host/telemetry/csv.hpp"
 
 namespace lazo {
@@ -24,12 +27,23 @@ bool endsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-std::FILE* openForWriting(const std::string& path) {
-  const auto parent = std::filesystem::path(path).parent_path();
-  std::error_code ignored;
-  if (!parent.empty()) std::filesystem::create_directories(parent, ignored);
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+// The journal is created, never truncated or followed: one left by a crashed run holds the only
+// copy of its lines, so it is refused rather than overwritten.
+std::FILE* createJournal(const std::string& path) {
+  io::createFolders(std::filesystem::path(path).parent_path().string());
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0 && errno == EEXIST) {
+    throw std::runtime_error(path +
+                             " exists: a previous run's journal (the lines it recorded); move it "
+                             "away or delete it first");
+  }
+  if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  std::FILE* f = ::fdopen(fd, "w");
+  if (!f) {
+    ::close(fd);
+    ::unlink(path.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  }
   return f;
 }
 
@@ -52,6 +66,12 @@ std::string escaped(const std::string& text) {
     }
   }
   return out;
+}
+
+std::string seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", t);
+  return buf;
 }
 
 volatile std::sig_atomic_t gStopSignal = 0;
@@ -137,20 +157,15 @@ Recorder::Recorder(std::string csvPath, std::string rejectedPath)
       rejectedPath_(rejectedPath.empty() ? rejectedPathFor(csvPath_) : std::move(rejectedPath)),
       journalPath_(csvPath_ + ".part") {
   if (csvPath_.empty()) throw std::invalid_argument("the CSV path is empty");
-  journal_ = openForWriting(journalPath_);
-  try {
-    rejected_ = openForWriting(rejectedPath_);
-  } catch (...) {
-    std::fclose(journal_);
-    std::remove(journalPath_.c_str());
-    throw;
-  }
+  cli::requireDistinctOutputs(
+      {{"--csv", csvPath_}, {"--rejected", rejectedPath_}, {"the journal", journalPath_}});
+  rejected_ = std::make_unique<io::AtomicFile>(rejectedPath_);
+  journal_ = createJournal(journalPath_);
   std::fprintf(journal_, "t,r,y,u\n");
   std::fflush(journal_);
-  std::fprintf(rejected_,
-               "# lines that did not parse: host time (s), reason, the line with C escapes;\n"
-               "# the board's replies (lines that start with '#') as '# reply TIME TEXT'\n");
-  std::fflush(rejected_);
+  rejected_->write(
+      "# lines that did not parse: host time (s), reason, the line with C escapes;\n"
+      "# the board's replies (lines that start with '#') as '# reply TIME TEXT'\n");
 }
 
 Recorder::~Recorder() {
@@ -171,8 +186,7 @@ void Recorder::add(telemetry::LineAssembler::Line line, bool complete) {
     telemetry_.add(line);
     if (telemetry_.replies.size() > replies) {
       // The board's replies (boot line, acknowledgements, state): kept, beside the telemetry.
-      std::fprintf(rejected_, "# reply %.6f\t%s\n", line.t, escaped(line.text).c_str());
-      std::fflush(rejected_);
+      rejectLine("# reply " + seconds(line.t) + "\t" + escaped(line.text));
       return;
     }
     if (telemetry_.records.size() > before) {
@@ -186,8 +200,11 @@ void Recorder::add(telemetry::LineAssembler::Line line, bool complete) {
     // Never parsed: "u:1.3" cut from "u:1.37" would pass for a number.
     telemetry_.rejected.push_back(line);
   }
-  std::fprintf(rejected_, "%.6f\t%s\t%s\n", line.t, why.c_str(), escaped(line.text).c_str());
-  std::fflush(rejected_);
+  rejectLine(seconds(line.t) + "\t" + why + "\t" + escaped(line.text));
+}
+
+void Recorder::rejectLine(const std::string& text) {
+  rejected_->write(text + "\n");
 }
 
 void Recorder::feed(const std::string& bytes, double t) {
@@ -206,27 +223,22 @@ void Recorder::endPartialLine() {
 void Recorder::discard() {
   if (finished_) return;
   finished_ = true;
-  std::fclose(rejected_);
-  rejected_ = nullptr;
+  rejected_.reset();  // its temporary goes; a previous run's reject file stays
   std::fclose(journal_);
   journal_ = nullptr;
-  std::remove(journalPath_.c_str());
-  std::remove(rejectedPath_.c_str());
+  ::unlink(journalPath_.c_str());  // created by this run (O_EXCL)
 }
 
 void Recorder::finish() {
   if (finished_) return;
   endPartialLine();
   finished_ = true;
-  std::fclose(rejected_);
-  rejected_ = nullptr;
   std::fclose(journal_);
   journal_ = nullptr;
   telemetry::writeCsv(csvPath_, telemetry::recordsToTable(telemetry_.records), kCsvDigits);
-  std::remove(journalPath_.c_str());
-  if (telemetry_.rejected.empty() && telemetry_.replies.empty()) {
-    std::remove(rejectedPath_.c_str());
-  }
+  ::unlink(journalPath_.c_str());
+  if (!telemetry_.rejected.empty() || !telemetry_.replies.empty()) rejected_->commit();
+  rejected_.reset();
 }
 
 MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {

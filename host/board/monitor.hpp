@@ -5,9 +5,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "host/io/atomic_file.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
 
 namespace lazo {
@@ -56,7 +58,8 @@ class Recorder {
 
   std::string csvPath_, rejectedPath_, journalPath_;
   std::FILE* journal_ = nullptr;
-  std::FILE* rejected_ = nullptr;
+  void rejectLine(const std::string& text);
+  std::unique_ptr<io::AtomicFile> rejected_;  // renamed into place at finish, if anything
   telemetry::LineAssembler assembler_;
   telemetry::Telemetry telemetry_;
   double lastT_ = -1;

@@ -6,6 +6,7 @@
 #include "host/board/command_options.hpp"
 #include "host/board/monitor.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/options.hpp"
 #include "host/sim/edge_report.hpp"
 #include "host/sim/telemetry_plot.hpp"
 
@@ -25,30 +26,43 @@ void addMonitorCommand(CLI::App& app) {
                          "Record the board's telemetry (9600 baud) to a CSV t,r,y,u with a host "
                          "timestamp; Ctrl-C ends it and prints per-edge metrics");
   board::addPortOptions(*c, opts->config.port, opts->config.portGlobs);
-  c->add_option("--baud", opts->config.baud, "Telemetry baud rate")->capture_default_str();
+  c->add_option("--baud", opts->config.baud, "Telemetry baud rate")
+      ->check(cli::integer(300, 4000000))
+      ->capture_default_str();
   c->add_option("--csv", opts->config.csv,
                 "CSV output t,r,y,u (t: host s since the first byte); FILE.part while running")
+      ->check(cli::outputFile())
       ->capture_default_str();
   c->add_option("--rejected", opts->config.rejected,
                 "Where lines that do not parse are kept (default: the CSV's name with "
-                ".rejected.txt)");
+                ".rejected.txt)")
+      ->check(cli::outputFile());
   c->add_option("--duration", opts->config.duration, "Stop after this many seconds (host clock)")
-      ->check(CLI::PositiveNumber);
+      ->transform(cli::number(0.1, 1e7, "s"));
   c->add_option("--lines", opts->config.maxLines,
                 "Stop once this many lines (parsed or not) have arrived")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::integer(1, 1000000000));
   c->add_flag("--reconnect", opts->config.reconnect,
               "When the port vanishes (unplugged), wait for it and go on instead of stopping");
-  c->add_option("--plot", opts->plot, "Also write a PNG in the seed's layout (Fig. 12)");
+  c->add_option("--plot", opts->plot, "Also write a PNG in the seed's layout (Fig. 12)")
+      ->check(cli::outputFile());
   c->add_option("--title", opts->title, "Plot title");
   c->add_flag("--status", opts->status, "Show the live status line even when stderr is no tty");
   c->add_flag("--no-status", opts->noStatus, "No live status line");
   c->add_flag("--json", opts->json, "Print the summary and metrics as JSON");
   c->add_option("--edge-threshold", opts->edgeThreshold, "Reference change that starts an edge, V")
-      ->check(CLI::PositiveNumber)
+      ->transform(cli::number(0.01, 5, "V"))
       ->capture_default_str();
   c->callback([opts] {
     board::MonitorConfig config = opts->config;
+    const std::string rejected =
+        config.rejected.empty() ? board::rejectedPathFor(config.csv) : config.rejected;
+    cli::requireOutputFile("--csv", config.csv);
+    cli::requireOutputFile("--rejected", rejected);
+    cli::requireDistinctOutputs({{"--csv", config.csv},
+                                 {"--rejected", rejected},
+                                 {"--plot", opts->plot},
+                                 {"the journal (--csv + .part)", config.csv + ".part"}});
     if (opts->noStatus) config.status = board::MonitorConfig::Status::kOff;
     if (opts->status) config.status = board::MonitorConfig::Status::kOn;
     board::Recorder recorder(config.csv, config.rejected);
@@ -60,7 +74,7 @@ void addMonitorCommand(CLI::App& app) {
       sim::plotTelemetry({{telemetry.records, "board"}}, opts->plot,
                          opts->title.empty() ? "lazo monitor: " + result.port : opts->title);
     }
-    const std::string rejected = recorder.wroteRejected() ? recorder.rejectedPath() : "";
+    const std::string rejectedWritten = recorder.wroteRejected() ? recorder.rejectedPath() : "";
     if (opts->json) {
       nlohmann::json j = {{"port", result.port},
                           {"ended", result.ended},
@@ -71,7 +85,7 @@ void addMonitorCommand(CLI::App& app) {
                           {"lines_malformed", telemetry.rejected.size()},
                           {"files",
                            {{"csv", recorder.csvPath()},
-                            {"rejected", rejected},
+                            {"rejected", rejectedWritten},
                             {"plot", plotted ? opts->plot : ""}}}};
       j["edges"] = nlohmann::json::array();
       for (const auto& e : edges) j["edges"].push_back(sim::edgeToJson(e));
@@ -88,8 +102,9 @@ void addMonitorCommand(CLI::App& app) {
     } else {
       std::printf("%s", sim::formatEdgeTable(edges, nullptr, "board").c_str());
     }
-    std::printf("wrote %s%s%s%s%s\n", recorder.csvPath().c_str(), rejected.empty() ? "" : ", ",
-                rejected.c_str(), plotted ? ", " : "", plotted ? opts->plot.c_str() : "");
+    std::printf("wrote %s%s%s%s%s\n", recorder.csvPath().c_str(),
+                rejectedWritten.empty() ? "" : ", ", rejectedWritten.c_str(), plotted ? ", " : "",
+                plotted ? opts->plot.c_str() : "");
   });
 }
 

@@ -13,6 +13,7 @@
 #include "host/cases/dc_motor.hpp"
 #include "host/cases/euler.hpp"
 #include "host/cases/motor_cases.hpp"
+#include "host/cli/options.hpp"
 #include "host/cli/report_output.hpp"
 #include "host/plot/plot.hpp"
 #include "host/telemetry/csv.hpp"
@@ -28,12 +29,24 @@ using nlohmann::json;
 using text::formatNumber;
 
 void addMotorOptions(CLI::App* c, cases::DcMotor& m) {
-  c->add_option("--ra", m.ra, "armature resistance Ra (Ohm)")->capture_default_str();
-  c->add_option("--la", m.la, "armature inductance La (H)")->capture_default_str();
-  c->add_option("--j", m.j, "inertia J (kg m^2)")->capture_default_str();
-  c->add_option("--b", m.b, "viscous friction B (N m s)")->capture_default_str();
-  c->add_option("--ki", m.ki, "back-EMF constant Ki (V s/rad)")->capture_default_str();
-  c->add_option("--km", m.km, "torque constant Km (N m/A)")->capture_default_str();
+  c->add_option("--ra", m.ra, "armature resistance Ra (Ohm)")
+      ->transform(cli::number(1e-6, 1e6, "Ohm"))
+      ->capture_default_str();
+  c->add_option("--la", m.la, "armature inductance La (H)")
+      ->transform(cli::number(1e-9, 1e3, "H"))
+      ->capture_default_str();
+  c->add_option("--j", m.j, "inertia J (kg m^2)")
+      ->transform(cli::number(1e-12, 1e6, "kg m^2"))
+      ->capture_default_str();
+  c->add_option("--b", m.b, "viscous friction B (N m s)")
+      ->transform(cli::number(0, 1e6, "N m s"))
+      ->capture_default_str();
+  c->add_option("--ki", m.ki, "back-EMF constant Ki (V s/rad)")
+      ->transform(cli::number(1e-9, 1e6, "V s/rad"))
+      ->capture_default_str();
+  c->add_option("--km", m.km, "torque constant Km (N m/A)")
+      ->transform(cli::number(1e-9, 1e6, "N m/A"))
+      ->capture_default_str();
 }
 
 std::string motorText(const cases::DcMotor& m) {
@@ -113,6 +126,10 @@ std::string polesText(const Eigen::MatrixXd& a) {
 
 // ---- speed (item 4) -------------------------------------------------------------------------
 
+// Bounds on the work an option set implies: a few seconds of Euler steps, a log of ~100 MB.
+constexpr double kMaxEulerSteps = 5e7;
+constexpr double kMaxLogRows = 2e6;
+
 struct SpeedArgs {
   cases::DcMotor motor = cases::DcMotor::classicCourse();
   cases::SpeedRampOptions o;
@@ -124,6 +141,10 @@ struct SpeedArgs {
 };
 
 void runSpeed(SpeedArgs a) {
+  cli::requireWork(a.o.duration / a.o.h, kMaxEulerSteps, "--duration / --h");
+  if (!a.noSearch)
+    cli::requireWork(a.searchDuration / a.o.h, kMaxEulerSteps, "--search-duration / --h");
+  cli::requireDistinctOutputs({{"--csv", a.csv}, {"--png", a.png}});
   const cases::DcMotor& m = a.motor;
   m.validate();
   const double stall = m.stallTorque(a.o.vmax);
@@ -275,6 +296,7 @@ struct LogArgs {
 };
 
 void runLog(const LogArgs& a) {
+  cli::requireWork(a.o.duration / a.o.dt, kMaxLogRows, "--duration / --dt", "rows of the log");
   telemetry::writeCsv(a.out, cases::motorStepLog(a.motor, a.o), 10);
   json report = {{"path", a.out},
                  {"motor", motorJson(a.motor)},
@@ -423,6 +445,11 @@ struct AngleArgs {
 };
 
 void runAngle(AngleArgs a) {
+  cli::requireWork(a.o.duration / a.o.ts, kMaxEulerSteps, "--duration / --ts");
+  if (a.engine == "euler") {
+    cli::requireWork(a.o.duration / a.o.eulerStep, kMaxEulerSteps, "--duration / --euler-step");
+  }
+  cli::requireDistinctOutputs({{"--csv", a.csv}, {"--png", a.png}});
   const cases::DcMotor& m = a.motor;
   const lti::StateSpace sys = m.model();
   const Eigen::Vector3d den = m.denominator();
@@ -604,23 +631,40 @@ void addMotorCommand(CLI::App& app) {
   CLI::App* s = motor->add_subcommand(
       "speed", "item 4: largest load torque at which the PI holds the speed reference (Euler)");
   addMotorOptions(s, sp->motor);
-  s->add_option("--kp", sp->o.kp, "PI proportional gain (V s/rad)")->capture_default_str();
-  s->add_option("--ki-pi", sp->o.ki, "PI integral gain (V/rad)")->capture_default_str();
-  s->add_option("--vmax", sp->o.vmax, "|Va| limit (V)")->capture_default_str();
-  s->add_option("--wref", sp->o.wref, "speed reference (rad/s)")->capture_default_str();
-  s->add_option("--h", sp->o.h, "Euler step (s)")->capture_default_str();
-  s->add_option("--duration", sp->o.duration, "seed's run length (s)")->capture_default_str();
+  s->add_option("--kp", sp->o.kp, "PI proportional gain (V s/rad)")
+      ->transform(cli::number(0, 1e6, "V s/rad"))
+      ->capture_default_str();
+  s->add_option("--ki-pi", sp->o.ki, "PI integral gain (V/rad)")
+      ->transform(cli::number(0, 1e9, "V/rad"))
+      ->capture_default_str();
+  s->add_option("--vmax", sp->o.vmax, "|Va| limit (V)")
+      ->transform(cli::number(1e-3, 1e4, "V"))
+      ->capture_default_str();
+  s->add_option("--wref", sp->o.wref, "speed reference (rad/s)")
+      ->transform(cli::number(-1e5, 1e5, "rad/s"))
+      ->capture_default_str();
+  s->add_option("--h", sp->o.h, "Euler step (s)")
+      ->transform(cli::number(1e-12, 1, "s"))
+      ->capture_default_str();
+  s->add_option("--duration", sp->o.duration, "seed's run length (s)")
+      ->transform(cli::number(1e-9, 1e4, "s"))
+      ->capture_default_str();
   s->add_option("--ramp-step", sp->o.rampPerStep, "seed's run: TL increment per step (N m)")
+      ->transform(cli::number(0, 1e3, "N m"))
       ->capture_default_str();
   s->add_option("--band", sp->o.band, "'holds the reference': |w - wref| <= band wref")
+      ->transform(cli::number(1e-6, 1))
       ->capture_default_str();
   s->add_option("--search-duration", sp->searchDuration, "search run length (s)")
+      ->transform(cli::number(1e-9, 1e4, "s"))
       ->capture_default_str();
   s->add_option("--search-ramp-step", sp->searchRamp,
-                "search run: TL increment per step (N m); default reaches 1.25 stall torque");
+                "search run: TL increment per step (N m); default reaches 1.25 stall torque")
+      ->transform(cli::number(0, 1e3, "N m"));
   s->add_flag("--no-search", sp->noSearch, "run the seed's scenario only");
-  s->add_option("--csv", sp->csv, "write t, w, tl, va, ia (decimated) of the search run");
-  s->add_option("--png", sp->png, "plot speed, load and Va");
+  s->add_option("--csv", sp->csv, "write t, w, tl, va, ia (decimated) of the search run")
+      ->check(cli::outputFile());
+  s->add_option("--png", sp->png, "plot speed, load and Va")->check(cli::outputFile());
   s->add_flag("--json", sp->json, "print the report as JSON");
   s->callback([sp] { runSpeed(*sp); });
 
@@ -630,35 +674,55 @@ void addMotorCommand(CLI::App& app) {
       "write a synthetic motor step log (item 5's spreadsheet is not included); default "
       "motor: the seed's identified one");
   addMotorOptions(l, lg->motor);
-  l->add_option("--out", lg->out, "CSV file to write")->required();
-  l->add_option("--va", lg->o.va, "Va step (V)")->capture_default_str();
-  l->add_option("--va-start", lg->o.vaStart, "Va step time (s)")->capture_default_str();
-  l->add_option("--load", lg->o.loadTorque, "load step (N m), 0: none")->capture_default_str();
-  l->add_option("--load-start", lg->o.loadStart, "load step time (s)")->capture_default_str();
-  l->add_option("--duration", lg->o.duration, "length (s)")->capture_default_str();
-  l->add_option("--dt", lg->o.dt, "sample period (s)")->capture_default_str();
-  l->add_option("--noise", lg->o.noise, "noise on ia and w, relative to their peaks")
+  l->add_option("--out", lg->out, "CSV file to write")->check(cli::outputFile())->required();
+  l->add_option("--va", lg->o.va, "Va step (V)")
+      ->transform(cli::number(-1e4, 1e4, "V"))
       ->capture_default_str();
-  l->add_option("--seed", lg->o.seed, "noise generator seed")->capture_default_str();
+  l->add_option("--va-start", lg->o.vaStart, "Va step time (s)")
+      ->transform(cli::number(0, 1e4, "s"))
+      ->capture_default_str();
+  l->add_option("--load", lg->o.loadTorque, "load step (N m), 0: none")
+      ->transform(cli::number(-1e6, 1e6, "N m"))
+      ->capture_default_str();
+  l->add_option("--load-start", lg->o.loadStart, "load step time (s)")
+      ->transform(cli::number(0, 1e4, "s"))
+      ->capture_default_str();
+  l->add_option("--duration", lg->o.duration, "length (s)")
+      ->transform(cli::number(1e-9, 1e4, "s"))
+      ->capture_default_str();
+  l->add_option("--dt", lg->o.dt, "sample period (s)")
+      ->transform(cli::number(1e-12, 1e3, "s"))
+      ->capture_default_str();
+  l->add_option("--noise", lg->o.noise, "noise on ia and w, relative to their peaks")
+      ->transform(cli::number(0, 10))
+      ->capture_default_str();
+  l->add_option("--seed", lg->o.seed, "noise generator seed")
+      ->check(cli::integer(0, 4294967295))
+      ->capture_default_str();
   l->add_flag("--json", lg->json, "print the report as JSON");
   l->callback([lg] { runLog(*lg); });
 
   auto id = std::make_shared<IdentifyArgs>();
   CLI::App* i = motor->add_subcommand(
       "identify", "item 5: Chen on w/Va and ia/Va of a step log, then Ra, La, J, B, Ki, Km");
-  i->add_option("--log", id->log, "CSV log (as `lazo motor log` writes)")->required();
+  i->add_option("--log", id->log, "CSV log (as `lazo motor log` writes)")
+      ->check(cli::inputFile())
+      ->required();
   i->add_option("--time-column", id->columns.time, "time column")->capture_default_str();
   i->add_option("--va-column", id->columns.va, "armature voltage column")->capture_default_str();
   i->add_option("--ia-column", id->columns.ia, "armature current column")->capture_default_str();
   i->add_option("--w-column", id->columns.w, "speed column")->capture_default_str();
   i->add_option("--tl-column", id->columns.tl, "load torque column ('' for none)")
       ->capture_default_str();
-  i->add_option("--km", id->km, "known torque constant (N m/A), fixes the scale of J, B, Km");
-  i->add_option("--t1", id->chen.t1, "Chen's t1 (s); default automatic");
+  i->add_option("--km", id->km, "known torque constant (N m/A), fixes the scale of J, B, Km")
+      ->transform(cli::number(1e-9, 1e6, "N m/A"));
+  i->add_option("--t1", id->chen.t1, "Chen's t1 (s); default automatic")
+      ->transform(cli::number(1e-9, 1e6, "s"));
   i->add_option("--smooth", id->chen.smoothing, "moving average (samples) for noisy logs")
+      ->check(cli::integer(1, 100000))
       ->capture_default_str();
-  i->add_option("--csv", id->csv, "write t, w, w_model, ia, ia_model");
-  i->add_option("--png", id->png, "plot the fits");
+  i->add_option("--csv", id->csv, "write t, w, w_model, ia, ia_model")->check(cli::outputFile());
+  i->add_option("--png", id->png, "plot the fits")->check(cli::outputFile());
   i->add_flag("--json", id->json, "print the report as JSON");
   i->callback([id] { runIdentify(*id); });
 
@@ -671,16 +735,30 @@ void addMotorCommand(CLI::App& app) {
   a->add_option("--gains", an->gains, "suggested (0.1, 0.01, 5), final (2000, 5000, 10) or both")
       ->check(CLI::IsMember({"suggested", "final", "both"}))
       ->capture_default_str();
-  a->add_option("--kp", an->kp, "custom Kp (replaces --gains)");
-  a->add_option("--ki-pid", an->ki, "custom Ki");
-  a->add_option("--kd", an->kd, "custom Kd");
-  a->add_option("--ts", an->o.ts, "controller period (s)")->capture_default_str();
-  a->add_option("--duration", an->o.duration, "simulated time (s)")->capture_default_str();
-  a->add_option("--ref", an->o.ref, "angle reference (rad)")->capture_default_str();
-  a->add_option("--vmax", an->o.vmax, "|u| limit (V)")->capture_default_str();
-  a->add_option("--load", an->o.loadTorque, "load pulse (N m)")->capture_default_str();
-  a->add_option("--load-start", an->o.loadStart, "load pulse start (s)")->capture_default_str();
-  a->add_option("--load-end", an->o.loadEnd, "load pulse end (s)")->capture_default_str();
+  a->add_option("--kp", an->kp, "custom Kp (replaces --gains)")->transform(cli::number(0, 1e9));
+  a->add_option("--ki-pid", an->ki, "custom Ki")->transform(cli::number(0, 1e9));
+  a->add_option("--kd", an->kd, "custom Kd")->transform(cli::number(0, 1e9));
+  a->add_option("--ts", an->o.ts, "controller period (s)")
+      ->transform(cli::number(1e-6, 10, "s"))
+      ->capture_default_str();
+  a->add_option("--duration", an->o.duration, "simulated time (s)")
+      ->transform(cli::number(1e-6, 1e4, "s"))
+      ->capture_default_str();
+  a->add_option("--ref", an->o.ref, "angle reference (rad)")
+      ->transform(cli::number(-1e4, 1e4, "rad"))
+      ->capture_default_str();
+  a->add_option("--vmax", an->o.vmax, "|u| limit (V)")
+      ->transform(cli::number(1e-3, 1e4, "V"))
+      ->capture_default_str();
+  a->add_option("--load", an->o.loadTorque, "load pulse (N m)")
+      ->transform(cli::number(-1e6, 1e6, "N m"))
+      ->capture_default_str();
+  a->add_option("--load-start", an->o.loadStart, "load pulse start (s)")
+      ->transform(cli::number(0, 1e4, "s"))
+      ->capture_default_str();
+  a->add_option("--load-end", an->o.loadEnd, "load pulse end (s)")
+      ->transform(cli::number(0, 1e4, "s"))
+      ->capture_default_str();
   a->add_option("--engine", an->engine, "plant integration: exact or euler")
       ->check(CLI::IsMember({"exact", "euler"}))
       ->capture_default_str();
@@ -689,9 +767,11 @@ void addMotorCommand(CLI::App& app) {
       ->check(CLI::IsMember({"clamped", "unclamped"}))
       ->capture_default_str();
   a->add_option("--euler-step", an->o.eulerStep, "Euler step inside each Ts (s)")
+      ->transform(cli::number(1e-12, 10, "s"))
       ->capture_default_str();
-  a->add_option("--csv", an->csv, "write t, tl, theta and u of each gain set");
-  a->add_option("--png", an->png, "plot theta, TL and u");
+  a->add_option("--csv", an->csv, "write t, tl, theta and u of each gain set")
+      ->check(cli::outputFile());
+  a->add_option("--png", an->png, "plot theta, TL and u")->check(cli::outputFile());
   a->add_flag("--json", an->json, "print the report as JSON");
   a->callback([an] { runAngle(*an); });
 }

@@ -9,6 +9,7 @@
 
 #include "host/cases/euler.hpp"
 #include "host/cases/rlc.hpp"
+#include "host/cli/options.hpp"
 #include "host/cli/report_output.hpp"
 #include "host/plot/plot.hpp"
 #include "host/telemetry/csv.hpp"
@@ -61,11 +62,27 @@ struct RlcArgs {
   cases::RlcStepLogOptions logOptions;
 };
 
+constexpr double kMaxSteps = 2e6;
+
 void run(const RlcArgs& a) {
   const lti::StateSpace sys = a.rlc.model();
   const auto p = cases::poles(sys.a);
   const cases::StepRule rule = cases::seedStepRule(sys.a);
   const double h = a.h > 0 ? a.h : rule.h;
+  // Every Euler step and its exact counterpart are kept: bounded memory and time.
+  cli::requireWork(a.duration / h, kMaxSteps, "--duration / --h",
+                   "a larger --h or a shorter --duration");
+  cli::requireWork(a.duration / a.halfPeriod, kMaxSteps, "--duration / --half-period");
+  cli::requireDistinctOutputs({{"--csv", a.csv}, {"--png", a.png}, {"--step-log", a.stepLog}});
+  if (!a.stepLog.empty()) {
+    cli::requireWork(a.logOptions.duration / a.logOptions.dt, kMaxSteps,
+                     "--log-duration / --log-dt");
+    cli::requireWork(a.logOptions.duration / a.logOptions.period, kMaxSteps,
+                     "--log-duration / --log-period");
+    if (!(a.logOptions.duration > a.logOptions.dt)) {
+      throw std::invalid_argument("--log-dt must be below --log-duration");
+    }
+  }
   const cases::EulerStepCheck check = cases::checkEulerStep(sys.a, h);
   const double wn = 1 / std::sqrt(a.rlc.l * a.rlc.c);
   const double zeta = a.rlc.r / 2 * std::sqrt(a.rlc.c / a.rlc.l);
@@ -237,36 +254,64 @@ void addRlcCommand(CLI::App& app) {
       "Series RLC in state space (seed 000, item 1): A, B, C, poles, the seed's Euler step "
       "rule, +-12 V square input, Euler against the exact solution; --step-log writes item "
       "2's (absent) data as a synthetic log");
-  c->add_option("--r", args->rlc.r, "resistance (Ohm)")->capture_default_str();
-  c->add_option("--l", args->rlc.l, "inductance (H)")->capture_default_str();
-  c->add_option("--c", args->rlc.c, "capacitance (F)")->capture_default_str();
-  c->add_option("--amplitude", args->amplitude, "input amplitude (V)")->capture_default_str();
-  c->add_option("--half-period", args->halfPeriod, "time between sign changes (s)")
+  const auto ohm = cli::number(1e-3, 1e9, "Ohm");
+  const auto henry = cli::number(1e-9, 1e3, "H");
+  const auto farad = cli::number(1e-12, 10, "F");
+  const auto seconds = cli::number(1e-9, 1e6, "s");
+  c->add_option("--r", args->rlc.r, "resistance (Ohm)")->transform(ohm)->capture_default_str();
+  c->add_option("--l", args->rlc.l, "inductance (H)")->transform(henry)->capture_default_str();
+  c->add_option("--c", args->rlc.c, "capacitance (F)")->transform(farad)->capture_default_str();
+  c->add_option("--amplitude", args->amplitude, "input amplitude (V)")
+      ->transform(cli::number(-1e4, 1e4, "V"))
       ->capture_default_str();
-  c->add_option("--duration", args->duration, "simulated time (s)")->capture_default_str();
-  c->add_option("--h", args->h, "Euler step (s); default: the seed's rule 2 pi/(100 wd)");
-  c->add_option("--csv", args->csv, "write t, ve, Euler i, vc, vr and the exact ones");
-  c->add_option("--png", args->png, "plot ve, i, vC, vR and the Euler error");
+  c->add_option("--half-period", args->halfPeriod, "time between sign changes (s)")
+      ->transform(seconds)
+      ->capture_default_str();
+  c->add_option("--duration", args->duration, "simulated time (s)")
+      ->transform(seconds)
+      ->capture_default_str();
+  c->add_option("--h", args->h, "Euler step (s); default: the seed's rule 2 pi/(100 wd)")
+      ->transform(cli::number(1e-12, 1, "s"));
+  c->add_option("--csv", args->csv, "write t, ve, Euler i, vc, vr and the exact ones")
+      ->check(cli::outputFile());
+  c->add_option("--png", args->png, "plot ve, i, vC, vR and the Euler error")
+      ->check(cli::outputFile());
   c->add_flag("--json", args->json, "print the report as JSON");
   c->add_option("--step-log", args->stepLog,
-                "also write a synthetic item-2 step log (t, ve, vc, i, vr) to this file");
+                "also write a synthetic item-2 step log (t, ve, vc, i, vr) to this file")
+      ->check(cli::outputFile());
   c->add_option("--log-r", args->logRlc.r,
                 "R of the logged circuit (Ohm; default: the seed's "
                 "identified, overdamped circuit)")
+      ->transform(ohm)
       ->capture_default_str();
-  c->add_option("--log-l", args->logRlc.l, "L of the logged circuit (H)")->capture_default_str();
-  c->add_option("--log-c", args->logRlc.c, "C of the logged circuit (F)")->capture_default_str();
-  c->add_option("--log-dt", args->logOptions.dt, "log sample period (s)")->capture_default_str();
+  c->add_option("--log-l", args->logRlc.l, "L of the logged circuit (H)")
+      ->transform(henry)
+      ->capture_default_str();
+  c->add_option("--log-c", args->logRlc.c, "C of the logged circuit (F)")
+      ->transform(farad)
+      ->capture_default_str();
+  c->add_option("--log-dt", args->logOptions.dt, "log sample period (s)")
+      ->transform(seconds)
+      ->capture_default_str();
   c->add_option("--log-duration", args->logOptions.duration, "log length (s)")
+      ->transform(seconds)
       ->capture_default_str();
-  c->add_option("--log-start", args->logOptions.tStart, "first step (s)")->capture_default_str();
+  c->add_option("--log-start", args->logOptions.tStart, "first step (s)")
+      ->transform(cli::number(0, 1e6, "s"))
+      ->capture_default_str();
   c->add_option("--log-period", args->logOptions.period, "time between sign changes (s)")
+      ->transform(seconds)
       ->capture_default_str();
   c->add_option("--noise-v", args->logOptions.noiseVoltage, "voltage noise, standard deviation (V)")
+      ->transform(cli::number(0, 1e3, "V"))
       ->capture_default_str();
   c->add_option("--noise-i", args->logOptions.noiseCurrent, "current noise, standard deviation (A)")
+      ->transform(cli::number(0, 1e3, "A"))
       ->capture_default_str();
-  c->add_option("--seed", args->logOptions.seed, "noise generator seed")->capture_default_str();
+  c->add_option("--seed", args->logOptions.seed, "noise generator seed")
+      ->check(cli::integer(0, 4294967295))
+      ->capture_default_str();
   c->callback([args] { run(*args); });
 }
 

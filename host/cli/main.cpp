@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "host/cli/commands.hpp"
+#include "host/cli/options.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -22,12 +23,18 @@ int main(int argc, char** argv) {
   lazo::cli::addMonitorCommand(app);
   lazo::cli::addCompareCommand(app);
   lazo::cli::addDashboardCommand(app);
+  // Every floating-point option refuses nan, inf, hex and garbage, also those without a range.
+  lazo::cli::addFiniteChecks(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = lazo::cli::exitCodeOf(e);
+    if (code == 0) return app.exit(e);
+    // One line: the message, without CLI11's "Run with --help" second line.
+    std::cerr << "lazo: " << lazo::cli::oneLine(e.what()) << "\n";
+    return code;
   } catch (const std::exception& e) {
-    std::cerr << "lazo: " << e.what() << "\n";
+    std::cerr << "lazo: " << lazo::cli::oneLine(e.what()) << "\n";
     return 1;
   }
   return 0;

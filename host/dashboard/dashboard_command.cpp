@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "host/cli/commands.hpp"
+#include "host/cli/options.hpp"
 #include "host/dashboard/links.hpp"
 #include "host/dashboard/server.hpp"
 #include "host/dashboard/session.hpp"
@@ -81,22 +82,26 @@ void addDashboardCommand(CLI::App& app) {
                     "The board's serial port (/dev/ttyACM0, a USB adapter, the pty of `lazo hil "
                     "--pty`); reopened when it goes away");
   simFlag->excludes(portOption);
-  c->add_option("--baud", opts->baud, "With --port: baud rate")->capture_default_str();
+  c->add_option("--baud", opts->baud, "With --port: baud rate")
+      ->check(cli::integer(300, 4000000))
+      ->capture_default_str();
   c->add_option("--listen", opts->listen,
                 "Where the page is served: 127.0.0.1:PORT (loopback only; port 0: any free one)")
       ->capture_default_str();
   c->add_option("--csv", opts->csv,
                 "The session's record, t,r,y,u (s, V), rewritten atomically every 2 s and at the "
                 "end")
+      ->check(cli::outputFile())
       ->capture_default_str();
   c->add_option("--window", opts->window, "The plot's rolling window, s")
-      ->check(CLI::Range(5.0, 3600.0))
+      ->transform(cli::number(5, 3600, "s"))
       ->capture_default_str();
   c->add_option("--pace", opts->pace, "With --sim: simulated seconds per wall second")
-      ->check(CLI::PositiveNumber)
+      ->transform(cli::number(0.01, 1e4))
       ->capture_default_str();
   c->add_option("--firmware", opts->firmware,
-                "With --sim: firmware image (.hex or .elf); default: this build's lazo.hex");
+                "With --sim: firmware image (.hex or .elf); default: this build's lazo.hex")
+      ->check(cli::inputFile(1 << 20));
   opts->scenario.add(*c);
   c->footer(
       "With --sim the scenario options are those of `lazo hil` (--duration is one run of the "

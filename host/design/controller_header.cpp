@@ -12,6 +12,7 @@
 
 #include "firmware/core/board.hpp"
 #include "firmware/core/controller_record.hpp"
+#include "host/io/atomic_file.hpp"
 #include "host/record/record_json.hpp"
 
 namespace lazo {
@@ -39,25 +40,11 @@ std::string g5(double v) {
   return text;
 }
 
-// Atomic: a temporary file in the same folder, then rename.
 void writeText(const std::string& text, const std::string& path) {
-  const std::string temp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw std::runtime_error("--emit-header: cannot write " + temp + ": " + std::strerror(errno));
-    }
-    out << text;
-    out.flush();
-    if (!out) {
-      std::remove(temp.c_str());
-      throw std::runtime_error("--emit-header: writing " + temp + " failed");
-    }
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(temp.c_str());
-    throw std::runtime_error("--emit-header: cannot rename to " + path + ": " + why);
+  try {
+    io::writeFileAtomically(path, text);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("--emit-header: ") + e.what());
   }
 }
 

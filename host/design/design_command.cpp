@@ -9,6 +9,7 @@
 
 #include "firmware/core/signal_format.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/options.hpp"
 #include "host/design/controller_header.hpp"
 #include "host/design/design_plots.hpp"
 #include "host/design/monte_carlo.hpp"
@@ -416,9 +417,9 @@ void runDesign(const DesignArgs& a) {
     }
   }
 
-  const int16_t e0 = core::voltsPerVoltToGainQ15(d.constants.g0);
-  const int16_t e1 = core::voltsPerVoltToGainQ15(d.constants.g1);
   const bool q15 = core::fitsGainQ15(d.constants.g0) && core::fitsGainQ15(d.constants.g1);
+  const int16_t e0 = q15 ? core::voltsPerVoltToGainQ15(d.constants.g0) : 0;
+  const int16_t e1 = q15 ? core::voltsPerVoltToGainQ15(d.constants.g1) : 0;
 
   if (a.json) {
     nlohmann::json j;
@@ -599,58 +600,87 @@ void addDesignCommand(CLI::App& app) {
       "chosen gain, C(s), C(z), margins, predicted metrics");
   design::addPlantOptions(*cmd, a->plant);
   cmd->add_option("--settling", a->settling, "2 % settling time must be <= this, s")
+      ->transform(cli::number(0.01, 3600, "s"))
       ->capture_default_str();
   cmd->add_option("--overshoot", a->overshootPercent, "overshoot must be < this, %")
+      ->transform(cli::number(0, 100, "%"))
       ->capture_default_str();
   cmd->add_option("--pm", a->phaseMargin, "phase margin must be > this, deg")
+      ->transform(cli::number(0, 180, "deg"))
       ->capture_default_str();
-  cmd->add_option("--gm", a->gainMarginDb, "gain margin must be > this, dB")->capture_default_str();
-  a->umaxOpt = cmd->add_option("--umax", a->umax, "peak control must be <= this for the step, V");
-  cmd->add_option("--step", a->step, "reference step, V")->capture_default_str();
-  cmd->add_option("--band", a->bandPercent, "settling band, %")->capture_default_str();
+  cmd->add_option("--gm", a->gainMarginDb, "gain margin must be > this, dB")
+      ->transform(cli::number(0, 200, "dB"))
+      ->capture_default_str();
+  a->umaxOpt = cmd->add_option("--umax", a->umax, "peak control must be <= this for the step, V")
+                   ->transform(cli::number(0.001, 1000, "V"));
+  cmd->add_option("--step", a->step, "reference step, V")
+      ->transform(cli::number(0.001, 1000, "V"))
+      ->capture_default_str();
+  cmd->add_option("--band", a->bandPercent, "settling band, %")
+      ->transform(cli::number(0.01, 50, "%"))
+      ->capture_default_str();
   cmd->add_option("--band-basis", a->basis,
                   "band on the final value (final, the seed) or on |yf - yi| (span, MATLAB)")
+      ->check(CLI::IsMember({"final", "span"}))
       ->capture_default_str();
   cmd->add_flag("--allow-error", a->allowError, "drop the zero steady-state error spec");
   cmd->add_option("--ts", a->ts, "controller sampling period, s (firmware: 0.1)")
+      ->transform(cli::number(1e-4, 10, "s"))
       ->capture_default_str();
   cmd->add_option("--method", a->method, "discretisation of C(s): zoh (seed), tustin, matched")
+      ->check(CLI::IsMember({"zoh", "tustin", "matched"}))
       ->capture_default_str();
   cmd->add_option("--anti-windup", a->antiWindup,
                   "the PI's anti-windup policy: none (the seed's firmware: u(k-1) stored before "
                   "clamping), clamp-state, conditional")
       ->check(CLI::IsMember(record::antiWindupNames()))
       ->capture_default_str();
-  cmd->add_option("--umin", a->uMin, "actuator lower limit, V")->capture_default_str();
-  cmd->add_option("--ulimit", a->uMax, "actuator upper limit, V")->capture_default_str();
+  cmd->add_option("--umin", a->uMin, "actuator lower limit, V")
+      ->transform(cli::number(-1000, 1000, "V"))
+      ->capture_default_str();
+  cmd->add_option("--ulimit", a->uMax, "actuator upper limit, V")
+      ->transform(cli::number(-1000, 1000, "V"))
+      ->capture_default_str();
   cmd->add_option(
          "--choose", a->choose,
          "gain choice: centre-overdamped, centre, lowest (least effort), highest (fastest)")
+      ->check(CLI::IsMember({"centre-overdamped", "centre", "lowest", "highest"}))
       ->capture_default_str();
-  a->gainOpt = cmd->add_option("--gain", a->gain, "use this K (V/V) instead of choosing one");
+  a->gainOpt = cmd->add_option("--gain", a->gain, "use this K (V/V) instead of choosing one")
+                   ->transform(cli::number(1e-6, 1e4, "V/V"));
   a->zeroOpt =
-      cmd->add_option("--zero", a->zero, "use this zero a (rad/s) instead of the slow pole");
+      cmd->add_option("--zero", a->zero, "use this zero a (rad/s) instead of the slow pole")
+          ->transform(cli::number(1e-6, 1e6, "rad/s"));
   cmd->add_option("--experiment-duration", a->experimentDuration,
                   "length of the predicted square-wave experiment, s")
-      ->check(CLI::Range(12.0, 600.0))
+      ->transform(cli::number(12, 600, "s"))
       ->capture_default_str();
   cmd->add_option("--emit-header", a->emitHeader,
-                  "write the firmware's controller constants (controller_config.hpp format) here");
+                  "write the firmware's controller constants (controller_config.hpp format) here")
+      ->check(cli::outputFile());
   a->tolOpt = cmd->add_option("--tolerance", a->tolerance,
-                              "Monte Carlo over the components within +- this, %");
-  cmd->add_option("--samples", a->samples, "Monte Carlo plants")->capture_default_str();
-  cmd->add_option("--seed", a->seed, "Monte Carlo random seed")->capture_default_str();
+                              "Monte Carlo over the components within +- this, %")
+                  ->transform(cli::number(0.01, 99, "%"));
+  cmd->add_option("--samples", a->samples, "Monte Carlo plants")
+      ->check(cli::integer(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Monte Carlo random seed")
+      ->check(cli::integer(0, int64_t(1) << 53))
+      ->capture_default_str();
   cmd->add_option("--threads", a->threads, "Monte Carlo threads (0: every core)")
+      ->check(cli::integer(0, 256))
       ->capture_default_str();
   cmd->add_option("--distribution", a->distribution, "uniform or normal (tolerance = 3 sigma)")
+      ->check(CLI::IsMember({"uniform", "normal"}))
       ->capture_default_str();
   cmd->add_option("--plots", a->plots,
                   "write loop_bode.png, root_locus.png, closed_loop_{continuous,discrete}.png here")
-      ->check(CLI::ExistingDirectory);
+      ->check(cli::outputFolder());
   cmd->add_flag("--json", a->json, "JSON on stdout instead of text");
   cmd->add_option("--controller", a->controller,
                   "pi (the seed's design, default) or state-feedback (Kalman filter + LQR at the "
                   "input limit; --tolerance then gives the corners of the parts' box)")
+      ->check(CLI::IsMember({"pi", "state-feedback"}))
       ->capture_default_str();
   design::addStateFeedbackOptions(*cmd, a->stateFeedback);
   cmd->callback([a] {

@@ -44,21 +44,7 @@ nlohmann::json point(double x, double y, const std::string& label, const std::st
 }  // namespace
 
 void renderAtomically(const plot::Figure& figure, const std::string& path) {
-  // matplotlib picks the format from the extension, so the temporary keeps ".png".
-  const auto slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-  const std::string temp = dir + ".tmp-" + std::to_string(::getpid()) + "-" + base;
-  try {
-    plot::render(figure, temp);
-  } catch (...) {
-    std::remove(temp.c_str());
-    throw;
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    throw std::runtime_error("plot: cannot move the plot to " + path);
-  }
+  plot::render(figure, path);  // atomic itself
 }
 
 void plotOpenLoopStep(const lti::TransferFunction& plant, double tEnd, const std::string& path) {

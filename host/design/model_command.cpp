@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "host/cli/commands.hpp"
+#include "host/cli/options.hpp"
 #include "host/control/time_optimal.hpp"
 #include "host/design/design_plots.hpp"
 #include "host/design/plant_options.hpp"
@@ -52,26 +53,16 @@ struct SeedModel {
 // "FROM:TO" in volts.
 std::pair<double, double> parseEdge(const std::string& text) {
   const auto colon = text.find(':');
-  double from = 0, to = 0;
-  size_t used = 0;
-  bool ok = colon != std::string::npos;
-  try {
-    if (ok) {
-      from = std::stod(text.substr(0, colon), &used);
-      ok = used == colon;
-    }
-    if (ok) {
-      to = std::stod(text.substr(colon + 1), &used);
-      ok = used == text.size() - colon - 1;
-    }
-  } catch (const std::exception&) {
-    ok = false;
+  const auto from =
+      colon == std::string::npos ? std::nullopt : cli::parseNumber(text.substr(0, colon));
+  const auto to =
+      colon == std::string::npos ? std::nullopt : cli::parseNumber(text.substr(colon + 1));
+  if (!from || !to || std::fabs(*from) > 100 || std::fabs(*to) > 100) {
+    throw std::invalid_argument(
+        "--edge must be FROM:TO in volts within -100..100 (e.g. 1:3.5), got '" + text + "'");
   }
-  if (!ok || !std::isfinite(from) || !std::isfinite(to)) {
-    throw std::invalid_argument("--edge must be FROM:TO in volts (e.g. 1:3.5), got '" + text + "'");
-  }
-  if (from == to) throw std::invalid_argument("--edge " + text + ": the edge has no height");
-  return {from, to};
+  if (*from == *to) throw std::invalid_argument("--edge " + text + ": the edge has no height");
+  return {*from, *to};
 }
 
 // reference-numbers.md, "Control under the 0..5 V limit", for the seed's nominal plant.
@@ -290,13 +281,16 @@ void addModelCommand(CLI::App& app) {
       "model", "The plant: TF, poles, damping, natural frequency, DC gain, open-loop step metrics");
   design::addPlantOptions(*cmd, args->plant);
   cmd->add_option("--tend", args->tEnd,
-                  "step-response window, s (default 10 slowest time constants)");
+                  "step-response window, s (default 10 slowest time constants)")
+      ->transform(cli::number(1e-6, 1e6, "s"));
   args->tsOption = cmd->add_option("--ts", args->ts,
-                                   "also show the model discretised at this sampling period, s");
+                                   "also show the model discretised at this sampling period, s")
+                       ->transform(cli::number(1e-4, 10, "s"));
   cmd->add_option("--method", args->method, "discretisation: zoh, tustin or matched")
+      ->check(CLI::IsMember({"zoh", "tustin", "matched"}))
       ->capture_default_str();
   cmd->add_option("--plots", args->plots, "write open_loop_step.png and open_loop_bode.png here")
-      ->check(CLI::ExistingDirectory);
+      ->check(cli::outputFolder());
   cmd->add_flag("--json", args->json, "JSON on stdout instead of text");
   cmd->add_flag("--time-optimal", args->timeOptimal,
                 "instead: the time-optimal 2 % settling bound of the seed's edges (or --edge) "
@@ -305,8 +299,10 @@ void addModelCommand(CLI::App& app) {
                   "with --time-optimal: an edge FROM:TO in volts (repeatable; default 1:3.5, "
                   "3.5:1, 0:3.5, 0:1)");
   cmd->add_option("--umin", args->uMin, "with --time-optimal: lower input limit, V")
+      ->transform(cli::number(-100, 100, "V"))
       ->capture_default_str();
   cmd->add_option("--umax", args->uMax, "with --time-optimal: upper input limit, V")
+      ->transform(cli::number(-100, 100, "V"))
       ->capture_default_str();
   cmd->callback([args] {
     if (!args->timeOptimal && (!args->edges.empty())) {

@@ -4,24 +4,33 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "host/cli/options.hpp"
 #include "host/design/monte_carlo.hpp"
 
 namespace lazo {
 namespace design {
 
 void addPlantOptions(CLI::App& app, PlantOptions& o) {
-  o.components[0] =
-      app.add_option("--r1", o.rc.r1, "R1 of the RC ladder, Ohm")->capture_default_str();
-  o.components[1] = app.add_option("--r2", o.rc.r2, "R2, Ohm")->capture_default_str();
-  o.components[2] = app.add_option("--c1", o.rc.c1, "C1, F")->capture_default_str();
-  o.components[3] = app.add_option("--c2", o.rc.c2, "C2, F")->capture_default_str();
+  const auto ohm = cli::number(cli::kMinOhm, cli::kMaxOhm, "Ohm");
+  const auto farad = cli::number(cli::kMinFarad, cli::kMaxFarad, "F");
+  o.components[0] = app.add_option("--r1", o.rc.r1, "R1 of the RC ladder, Ohm")
+                        ->transform(ohm)
+                        ->capture_default_str();
+  o.components[1] =
+      app.add_option("--r2", o.rc.r2, "R2, Ohm")->transform(ohm)->capture_default_str();
+  o.components[2] =
+      app.add_option("--c1", o.rc.c1, "C1, F")->transform(farad)->capture_default_str();
+  o.components[3] =
+      app.add_option("--c2", o.rc.c2, "C2, F")->transform(farad)->capture_default_str();
   app.add_option("--num", o.num,
                  "plant numerator instead of the ladder: comma-separated, descending powers of s")
       ->delimiter(',')
-      ->expected(1, 64);
+      ->expected(1, 16)
+      ->transform(cli::number(-1e12, 1e12));
   app.add_option("--den", o.den, "plant denominator, comma-separated, descending powers of s")
       ->delimiter(',')
-      ->expected(1, 64);
+      ->expected(1, 16)
+      ->transform(cli::number(-1e12, 1e12));
 }
 
 PlantChoice resolvePlant(const PlantOptions& o) {

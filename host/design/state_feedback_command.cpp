@@ -1,4 +1,5 @@
 #include "host/design/state_feedback_command.hpp"
+#include "host/cli/options.hpp"
 
 #include "firmware/core/controller_record.hpp"
 #include "host/design/controller_header.hpp"
@@ -247,34 +248,49 @@ void addStateFeedbackOptions(CLI::App& cmd, StateFeedbackArgs& a) {
   a.w1 = d.w(0);
   a.w2 = d.w(1);
   a.wd = d.w(2);
+  // Weights and covariances: positive, within twelve decades of each other and of 1.
+  const auto weight = cli::number(1e-12, 1e12);
   a.q1Opt = cmd.add_option("--q1", a.q1, "state feedback: Q on v1, 1/V^2 (R = --r)")
+                ->transform(cli::number(0, 1e12))
                 ->capture_default_str();
-  a.q2Opt = cmd.add_option("--q2", a.q2, "state feedback: Q on v2, 1/V^2")->capture_default_str();
-  a.rOpt = cmd.add_option("--r", a.r, "state feedback: R on u, 1/V^2")->capture_default_str();
+  a.q2Opt = cmd.add_option("--q2", a.q2, "state feedback: Q on v2, 1/V^2")
+                ->transform(weight)
+                ->capture_default_str();
+  a.rOpt = cmd.add_option("--r", a.r, "state feedback: R on u, 1/V^2")
+               ->transform(weight)
+               ->capture_default_str();
   a.w1Opt = cmd.add_option("--w1", a.w1, "state feedback: process noise on v1, V^2 per sample")
+                ->transform(cli::number(0, 1e12))
                 ->capture_default_str();
   a.w2Opt = cmd.add_option("--w2", a.w2, "state feedback: process noise on v2, V^2")
+                ->transform(cli::number(0, 1e12))
                 ->capture_default_str();
   a.wdOpt = cmd.add_option("--wd", a.wd, "state feedback: process noise on the disturbance, V^2")
+                ->transform(weight)
                 ->capture_default_str();
   a.vOpt = cmd.add_option("--v", a.v,
                           "state feedback: measurement noise, V^2 (default: from --noise-lsb and "
-                          "the ADC's quantisation)");
+                          "the ADC's quantisation)")
+               ->transform(weight);
   cmd.add_flag("--robust", a.robust,
                "state feedback: tune the weights for the corners of +-(--tolerance, default 20) % "
                "parts (about 30 s)");
   cmd.add_option("--noise-lsb", a.noiseLsb,
                  "state feedback: rms ADC noise, LSB (the design's v, the noisy prediction, the "
                  "tuning)")
+      ->transform(cli::number(0, 100, "LSB"))
       ->capture_default_str();
   cmd.add_option("--evaluations", a.evaluations, "state feedback: budget of the robust tuning")
+      ->check(cli::integer(1, 10000))
       ->capture_default_str();
   cmd.add_option("--max-observer-tau", a.maxObserverTau,
                  "state feedback, --robust: penalise a disturbance estimate slower than this, s "
                  "(0: no limit)")
+      ->transform(cli::number(0, 1e6, "s"))
       ->capture_default_str();
   cmd.add_option("--adc-average", a.adcAverage,
                  "state feedback: ADC conversions averaged per sample (a burst)")
+      ->check(cli::integer(1, 64))
       ->capture_default_str();
 }
 

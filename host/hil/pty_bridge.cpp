@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/ioctl.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -31,9 +32,21 @@ PtyBridge::PtyBridge(const std::string& link) : link_(link) {
     tcsetattr(keepOpen_, TCSANOW, &tio);
   }
   if (!link_.empty()) {
-    ::unlink(link_.c_str());
+    // Only a link (a previous run's, left by a crash) is replaced, never a file or a device.
+    struct stat st;
+    if (::lstat(link_.c_str(), &st) == 0) {
+      if (!S_ISLNK(st.st_mode)) {
+        const std::string link = link_;
+        link_.clear();
+        throw std::runtime_error("--pty-link: " + link +
+                                 " exists and is not a symlink: lazo replaces only its links");
+      }
+      ::unlink(link_.c_str());
+    }
     if (::symlink(name_.c_str(), link_.c_str()) != 0) {
-      throw std::runtime_error("pty: cannot make the link " + link_ + ": " + std::strerror(errno));
+      const std::string link = link_;
+      link_.clear();
+      throw std::runtime_error("pty: cannot make the link " + link + ": " + std::strerror(errno));
     }
   }
 }
@@ -53,9 +66,18 @@ PtyBridge::~PtyBridge() {
       pending = now;
     }
   }
-  if (!link_.empty()) ::unlink(link_.c_str());
+  removeLink();
   if (keepOpen_ >= 0) ::close(keepOpen_);
   if (master_ >= 0) ::close(master_);
+}
+
+void PtyBridge::removeLink() {
+  if (link_.empty()) return;
+  // Removed only while it still points at this pty: the name may have been reused meanwhile.
+  char target[256];
+  const ssize_t n = ::readlink(link_.c_str(), target, sizeof target - 1);
+  if (n > 0 && std::string(target, size_t(n)) == name_) ::unlink(link_.c_str());
+  link_.clear();
 }
 
 void PtyBridge::write(char c) {

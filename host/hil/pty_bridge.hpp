@@ -13,6 +13,8 @@ class PtyBridge {
   /// std::runtime_error when no pty can be had.
   explicit PtyBridge(const std::string& link = "");
   ~PtyBridge();
+  /// Removes the link (if it still points at this pty); the destructor does it too.
+  void removeLink();
   PtyBridge(const PtyBridge&) = delete;
   PtyBridge& operator=(const PtyBridge&) = delete;
 

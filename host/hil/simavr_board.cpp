@@ -94,6 +94,14 @@ uint32_t elfSymbolAddress(const std::string& path, const std::string& name) {
   return address;
 }
 
+// Simulated seconds accepted anywhere (silence limit, event times): 1e6 s is 1.6e13 cycles.
+constexpr double kMaxSeconds = 1e6;
+
+// Cycles in a duration already checked to lie in 0..kMaxSeconds.
+uint64_t cyclesIn(double seconds) {
+  return seconds <= 0 ? 0 : uint64_t(std::min(seconds, kMaxSeconds) * kCpuHz);
+}
+
 class Harness {
  public:
   explicit Harness(const HilConfig& config) : config_(config), plant_(config.plant) {
@@ -293,7 +301,7 @@ void Harness::receiveByte(char c, double t) {
 
 HilResult Harness::run() {
   const auto wallStart = std::chrono::steady_clock::now();
-  const uint64_t silence = uint64_t(config_.silenceLimit * kCpuHz);
+  const uint64_t silence = cyclesIn(config_.silenceLimit);
   const uint64_t tailCycles = uint64_t(0.06 * kCpuHz);  // the last line takes ~26 ms to send
   const uint64_t cap = uint64_t((config_.samples * 0.1 + 5.0) * kCpuHz);
   uint32_t profileEntry = 0;
@@ -312,6 +320,10 @@ HilResult Harness::run() {
   uint64_t paceCheck = 0;
 
   for (;;) {
+    if (config_.stop && *config_.stop) {
+      result_.interrupted = true;
+      break;
+    }
     const int state = avr_run(avr_);
     const uint64_t now = avr_->cycle;
     if (state == cpu_Crashed) {
@@ -335,7 +347,7 @@ HilResult Harness::run() {
       }
     }
     if (started_ && nextEvent < events.size() &&
-        now >= result_.tick0Cycle + uint64_t(events[nextEvent].t * kCpuHz)) {
+        now >= result_.tick0Cycle + cyclesIn(events[nextEvent].t)) {
       const Event& ev = events[nextEvent++];
       if (ev.kind == Event::Kind::kReset) {
         avr_reset(avr_);
@@ -401,6 +413,18 @@ HilResult Harness::run() {
 
 HilResult runHil(const HilConfig& config) {
   if (config.samples == 0) throw std::invalid_argument("HIL: at least one sample");
+  // Bounded, so that every conversion to cycles (and the pacing's wall time) fits its type.
+  if (!(config.silenceLimit > 0 && config.silenceLimit <= kMaxSeconds)) {
+    throw std::invalid_argument("HIL: the silence limit must lie in (0, 1e6] s");
+  }
+  if (!(config.pace == 0 || (config.pace >= 1e-3 && config.pace <= 1e6))) {
+    throw std::invalid_argument("HIL: the pace must be 0 or lie in 0.001..1e6");
+  }
+  for (const Event& e : config.events) {
+    if (!(e.t >= 0 && e.t <= kMaxSeconds)) {
+      throw std::invalid_argument("HIL: event times must lie in 0..1e6 s");
+    }
+  }
   Harness harness(config);
   return harness.run();
 }

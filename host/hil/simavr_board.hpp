@@ -7,6 +7,7 @@
 ///   UART0       -> telemetry lines stamped with simulated time
 /// Time 0 is the first A2 sampling instant (tick 0): the plant is held at its initial state until
 /// then, as in the host-native run.
+#include <csignal>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -55,6 +56,9 @@ struct HilConfig {
   std::vector<Event> events;
   /// The EEPROM at start (1 KB); empty: erased (0xFF).
   std::vector<uint8_t> eeprom;
+  /// Non-zero (set by a SIGINT/SIGTERM handler) ends the run early: the result is what was
+  /// recorded so far, marked interrupted.
+  const volatile std::sig_atomic_t* stop = nullptr;
 };
 
 struct PinPeriod {
@@ -76,6 +80,7 @@ struct HilResult {
   uint64_t resets = 0;          ///< resets injected
   std::vector<uint8_t> eeprom;  ///< at the end
   double wallSeconds = 0;
+  bool interrupted = false;  ///< ended by HilConfig::stop before its samples
   double simulatedSeconds() const { return double(cycles - tick0Cycle) / kCpuHz; }
 };
 

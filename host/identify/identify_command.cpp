@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "host/cli/options.hpp"
 #include "host/cli/report_output.hpp"
 #include "host/identify/chen.hpp"
 #include "host/identify/open_loop.hpp"
@@ -138,7 +139,20 @@ void printFit(std::ostream& out, const identify::ChenFit& f) {
 }
 
 void run(const IdentifyArgs& a) {
+  cli::requireDistinctOutputs(
+      {{"--write-ladder-log", a.writeLadderLog}, {"--csv", a.csv}, {"--png", a.png}});
+  // A log read after --write-ladder-log writes it is checked then; any other before any work.
+  if (!a.log.empty() && a.log != a.writeLadderLog) cli::requireInputFile("--log", a.log);
   if (!a.writeLadderLog.empty()) {
+    cli::requireWork(a.ladderDuration / a.ladderDt, 2e6, "--ladder-duration / --ladder-dt",
+                     "rows of the log");
+    if (!(a.ladderDuration > a.ladderDt)) {
+      throw std::invalid_argument("--ladder-dt must be below --ladder-duration");
+    }
+    if (!(a.ladderStepTime < a.ladderDuration)) {
+      throw std::invalid_argument("--ladder-step-time must lie before the end (--ladder-duration)");
+    }
+    a.truth.validate();
     writeLadderLog(a);
     if (!a.json) {
       std::cout << "wrote " << a.writeLadderLog
@@ -377,25 +391,30 @@ void addIdentifyCommand(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--output-unit", args->outputUnit, "unit of the output column, for the plot")
       ->capture_default_str();
-  c->add_option("--step", args->step, "which input step to fit, 1 = first")->capture_default_str();
+  c->add_option("--step", args->step, "which input step to fit, 1 = first")
+      ->check(cli::integer(1, 1000000))
+      ->capture_default_str();
   c->add_option("--t1", args->t1,
                 "Chen's t1 (s after the step); default: chosen automatically "
-                "(smallest RMS error among valid candidates)");
+                "(smallest RMS error among valid candidates)")
+      ->transform(cli::number(1e-9, 1e6, "s"));
   c->add_option("--smooth", args->smoothing,
                 "centred moving average (samples) before reading the "
                 "three points, for noisy logs")
+      ->check(cli::integer(1, 100000))
       ->capture_default_str();
   c->add_option("--input-tolerance", args->inputTolerance,
                 "the log must be an open-loop step: the input may stray this far from its level "
                 "before and after the step (input units; default one UNO PWM count, 5/255 V), and "
                 "the output must be at rest (drift <= 2 % of the response) before it")
-      ->check(CLI::NonNegativeNumber)
+      ->transform(cli::number(0, 1e6))
       ->capture_default_str();
   c->add_flag("--force", args->force,
               "fit even when the log is not an open-loop step (closed-loop data); prints a "
               "warning");
   c->add_option("--max-rms", args->maxRms,
                 "refuse a fit whose RMS error exceeds this % of the response's largest excursion")
+      ->transform(cli::number(0, 1000, "%"))
       ->capture_default_str();
   c->add_flag("--rlc", args->rlc,
               "series RLC, output vC: estimate C, R, L (item 2) and check the "
@@ -403,19 +422,37 @@ void addIdentifyCommand(CLI::App& app) {
   c->add_option("--current-column", args->current, "current column for --rlc (A)");
   c->add_flag("--compare-ladder", args->ladder,
               "print the true RC-ladder H(s) (seed 001 values or --r1 ...) next to the fit");
-  c->add_option("--r1", args->truth.r1, "ladder R1 (Ohm)")->capture_default_str();
-  c->add_option("--r2", args->truth.r2, "ladder R2 (Ohm)")->capture_default_str();
-  c->add_option("--c1", args->truth.c1, "ladder C1 (F)")->capture_default_str();
-  c->add_option("--c2", args->truth.c2, "ladder C2 (F)")->capture_default_str();
-  c->add_option("--write-ladder-log", args->writeLadderLog,
-                "write an open-loop step log of the RC ladder (t,r,y,u) to this file first");
-  c->add_option("--ladder-amplitude", args->ladderAmplitude, "step of --write-ladder-log (V)")
+  c->add_option("--r1", args->truth.r1, "ladder R1 (Ohm)")
+      ->transform(cli::number(cli::kMinOhm, cli::kMaxOhm, "Ohm"))
       ->capture_default_str();
-  c->add_option("--ladder-step-time", args->ladderStepTime, "its onset (s)")->capture_default_str();
-  c->add_option("--ladder-duration", args->ladderDuration, "its length (s)")->capture_default_str();
-  c->add_option("--ladder-dt", args->ladderDt, "its sample period (s)")->capture_default_str();
-  c->add_option("--csv", args->csv, "write t,u,y,model of the fitted step");
-  c->add_option("--png", args->png, "plot the fit (and item 3's check with --rlc)");
+  c->add_option("--r2", args->truth.r2, "ladder R2 (Ohm)")
+      ->transform(cli::number(cli::kMinOhm, cli::kMaxOhm, "Ohm"))
+      ->capture_default_str();
+  c->add_option("--c1", args->truth.c1, "ladder C1 (F)")
+      ->transform(cli::number(cli::kMinFarad, cli::kMaxFarad, "F"))
+      ->capture_default_str();
+  c->add_option("--c2", args->truth.c2, "ladder C2 (F)")
+      ->transform(cli::number(cli::kMinFarad, cli::kMaxFarad, "F"))
+      ->capture_default_str();
+  c->add_option("--write-ladder-log", args->writeLadderLog,
+                "write an open-loop step log of the RC ladder (t,r,y,u) to this file first")
+      ->check(cli::outputFile());
+  c->add_option("--ladder-amplitude", args->ladderAmplitude, "step of --write-ladder-log (V)")
+      ->transform(cli::number(-100, 100, "V"))
+      ->capture_default_str();
+  c->add_option("--ladder-step-time", args->ladderStepTime, "its onset (s)")
+      ->transform(cli::number(0, 1e6, "s"))
+      ->capture_default_str();
+  c->add_option("--ladder-duration", args->ladderDuration, "its length (s)")
+      ->transform(cli::number(1e-6, 1e6, "s"))
+      ->capture_default_str();
+  c->add_option("--ladder-dt", args->ladderDt, "its sample period (s)")
+      ->transform(cli::number(1e-9, 1e3, "s"))
+      ->capture_default_str();
+  c->add_option("--csv", args->csv, "write t,u,y,model of the fitted step")
+      ->check(cli::outputFile());
+  c->add_option("--png", args->png, "plot the fit (and item 3's check with --rlc)")
+      ->check(cli::outputFile());
   c->add_flag("--json", args->json, "print the report as JSON");
   c->callback([args] { run(*args); });
 }

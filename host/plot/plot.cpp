@@ -5,6 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "host/io/atomic_file.hpp"
+
 #ifndef LAZO_TOOLS_DIR
 #error "LAZO_TOOLS_DIR names the folder of lazo_plot.py"
 #endif
@@ -30,10 +32,10 @@ std::string shellQuote(const std::string& s) {
 }  // namespace
 
 void render(const Figure& figure, const std::string& path) {
-  // Drawn under a temporary name (ending in .png: matplotlib picks the format from it), then
-  // renamed: a failed plot leaves no half-written PNG.
-  const std::string temporary = path + ".tmp.png";
-  nlohmann::json spec = {{"output", temporary},
+  // Drawn into a secure temporary (its name ends in .png: matplotlib picks the format from it),
+  // then renamed: a failed plot leaves no half-written PNG.
+  io::AtomicFile png(path);
+  nlohmann::json spec = {{"output", png.temporaryPath()},
                          {"title", figure.title},
                          {"sharex", figure.sharex},
                          {"width", figure.width},
@@ -55,25 +57,18 @@ void render(const Figure& figure, const std::string& path) {
     jp.update(p.extra);
     spec["panels"].push_back(jp);
   }
-  const std::string specPath = path + ".plot.json";
-  {
-    std::ofstream out(specPath);
-    if (!out) throw std::runtime_error("plot: cannot write " + specPath);
-    out << spec.dump();
-  }
-  const std::string command =
-      "/usr/bin/python3 " + shellQuote(LAZO_TOOLS_DIR "/lazo_plot.py") + " " + shellQuote(specPath);
+  // The spec is a temporary of its own, never committed: removed when render returns.
+  io::AtomicFile specFile(path + ".plot.json");
+  specFile.write(spec.dump());
+  specFile.close();
+  const std::string command = "/usr/bin/python3 " + shellQuote(LAZO_TOOLS_DIR "/lazo_plot.py") +
+                              " " + shellQuote(specFile.temporaryPath());
   const int rc = std::system(command.c_str());
-  std::remove(specPath.c_str());
-  if (rc == 0 && std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error("plot: cannot write " + path);
-  }
   if (rc != 0) {
-    std::remove(temporary.c_str());
     throw std::runtime_error("plot: " + path + " was not written (lazo_plot.py exit " +
                              std::to_string(rc) + "; is python3-matplotlib installed?)");
   }
+  png.commit();
 }
 
 }  // namespace plot

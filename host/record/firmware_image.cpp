@@ -56,9 +56,10 @@ void write(FirmwareImage& image, uint32_t address, const std::vector<uint8_t>& d
   image.used = std::max<uint32_t>(image.used, uint32_t(address + data.size()));
 }
 
-FirmwareImage readHex(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read firmware " + path + ": " + std::strerror(errno));
+}  // namespace
+
+FirmwareImage parseHex(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   FirmwareImage image{path, std::vector<uint8_t>(kFlashBytes, 0xFF), 0};
   std::string line;
   size_t number = 0;
@@ -115,6 +116,16 @@ FirmwareImage readHex(const std::string& path) {
   return image;
 }
 
+namespace {
+
+FirmwareImage readHex(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read firmware " + path + ": " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseHex(text.str(), path);
+}
+
 FirmwareImage readElf(const std::string& path) {
   if (elf_version(EV_CURRENT) == EV_NONE) throw std::runtime_error("libelf: version mismatch");
   const int fd = ::open(path.c_str(), O_RDONLY);
@@ -136,6 +147,13 @@ FirmwareImage readElf(const std::string& path) {
       if (!gelf_getphdr(elf, int(i), &ph) || ph.p_type != PT_LOAD || ph.p_filesz == 0) continue;
       // Program memory is loaded at its physical address below 0x800000 (data space above).
       if (ph.p_paddr >= 0x800000) continue;
+      // Checked before the allocation and the cast: the header's numbers are the file's word.
+      if (ph.p_filesz > kFlashBytes || ph.p_paddr + ph.p_filesz > kFlashBytes) {
+        std::ostringstream m;
+        m << path << ": a segment at 0x" << std::hex << ph.p_paddr << " of 0x" << ph.p_filesz
+          << " bytes lies outside the ATmega328P's 32 KB of flash";
+        throw std::runtime_error(m.str());
+      }
       std::vector<uint8_t> bytes(ph.p_filesz);
       if (::pread(fd, bytes.data(), bytes.size(), off_t(ph.p_offset)) != ssize_t(bytes.size())) {
         throw std::runtime_error(path + ": truncated segment");

@@ -25,6 +25,8 @@ struct FirmwareImage {
 /// what is wrong: missing, not a regular file, larger than 1 MB, a malformed or truncated record,
 /// a bad checksum (with the line), data outside the flash, no data, no end record.
 FirmwareImage readFirmwareImage(const std::string& path);
+/// An Intel .hex already read (path names it in messages), with the same checks.
+FirmwareImage parseHex(const std::string& text, const std::string& path);
 
 /// The descriptor in an image, if it carries one (an image built before lazo 0.2 does not).
 /// Throws std::runtime_error when a marker is found but what follows it is not a descriptor this

@@ -1,10 +1,10 @@
 #include "host/sim/run_outputs.hpp"
 
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <sstream>
 
+#include "host/cli/options.hpp"
 #include "host/record/record_json.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/sim/telemetry_plot.hpp"
@@ -27,24 +27,31 @@ RunSummary hostNativeSummary(const Scenario& scenario, const RunResult& result,
 }
 
 void RunOutputs::add(CLI::App& c) {
-  c.add_option("--csv", csv, "CSV output t,r,y,u (s, V)")->capture_default_str();
+  c.add_option("--csv", csv, "CSV output t,r,y,u (s, V)")
+      ->check(cli::outputFile())
+      ->capture_default_str();
   c.add_option("--lines", lines,
                "Telemetry lines, rewritten from the parsed records (malformed ones marked)")
+      ->check(cli::outputFile())
       ->capture_default_str();
-  c.add_option("--plot", plot, "PNG plot (reference, output, control)")->capture_default_str();
+  c.add_option("--plot", plot, "PNG plot (reference, output, control)")
+      ->check(cli::outputFile())
+      ->capture_default_str();
   c.add_flag("--no-plot", noPlot, "Do not write the PNG");
   c.add_flag("--json", json, "Print the metrics as JSON instead of text");
   c.add_option("--edge-threshold", edgeThreshold, "Reference change that starts an edge, V")
-      ->check(CLI::PositiveNumber)
+      ->transform(cli::number(0.01, 5, "V"))
       ->capture_default_str();
 }
 
-namespace {
-
-void makeParent(const std::string& path) {
-  const auto parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent);
+void RunOutputs::validate() const {
+  cli::requireOutputFile("--csv", csv);
+  cli::requireOutputFile("--lines", lines);
+  if (!noPlot) cli::requireOutputFile("--plot", plot);
+  cli::requireDistinctOutputs({{"--csv", csv}, {"--lines", lines}, {"--plot", noPlot ? "" : plot}});
 }
+
+namespace {
 
 // The board's own account of what it runs: its boot and state lines.
 nlohmann::json boardLines(const telemetry::Telemetry& t) {
@@ -93,12 +100,10 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
     text << buf;
   }
   for (const auto& bad : run.telemetry->rejected) text << "# malformed: " << bad.text << "\n";
-  makeParent(lines);
+  if (!run.partial.empty()) text << "# partial: " << run.partial << "\n";
   telemetry::writeFileAtomically(lines, text.str());
-  makeParent(csv);
   telemetry::writeCsv(csv, telemetry::recordsToTable(records));
   if (!noPlot) {
-    makeParent(plot);
     std::vector<TelemetryTrace> traces{{records, run.kind}};
     if (other) traces.push_back({other->telemetry->records, other->kind});
     TelemetryPlotOptions options;
@@ -116,6 +121,7 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
   if (json) {
     nlohmann::json j = summaryJson(run, edges);
     if (other) j["compared_with"] = summaryJson(*other, otherEdges);
+    if (!run.partial.empty()) j["partial"] = run.partial;
     j["files"] = {{"csv", csv}, {"telemetry_text", lines}, {"plot", noPlot ? "" : plot}};
     std::cout << j.dump(2) << "\n";
     return;
@@ -130,6 +136,7 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
               static_cast<unsigned long long>(run.linesDropped),
               static_cast<unsigned long long>(run.missedSamples));
   if (!run.extraText.empty()) std::printf("%s", run.extraText.c_str());
+  if (!run.partial.empty()) std::printf("partial: %s\n", run.partial.c_str());
   std::printf("%s", formatEdgeTable(edges, other ? &otherEdges : nullptr, "lazo " + run.kind,
                                     other ? "lazo " + other->kind : "", isSeedRun(run.scenario))
                         .c_str());

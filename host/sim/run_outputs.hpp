@@ -21,6 +21,7 @@ struct RunSummary {
   uint64_t linesDropped = 0, missedSamples = 0;
   nlohmann::json extra = nlohmann::json::object();  ///< kind-specific figures for --json
   std::string extraText;                            ///< and for the text report
+  std::string partial;  ///< why the run ended early (a signal); empty: it ran to its end
 };
 
 struct RunResult;
@@ -40,6 +41,8 @@ struct RunOutputs {
   bool noPlot = false;
   double edgeThreshold = 0.2;
   void add(CLI::App& command);
+  /// Refuses outputs that cannot be written (before the run); throws std::invalid_argument.
+  void validate() const;
   /// Writes the files and prints the report; `other` (may be null) is printed beside.
   void write(const RunSummary& run, const RunSummary* other) const;
 };

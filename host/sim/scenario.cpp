@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "host/cli/options.hpp"
 #include "host/record/record_json.hpp"
 
 namespace lazo {
@@ -26,17 +27,9 @@ double Profile::at(double t) const {
 namespace {
 
 double parseNumber(const std::string& cell, const std::string& option, const std::string& entry) {
-  size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != cell.size() || !std::isfinite(v)) {
-    throw std::invalid_argument(option + ": '" + entry + "' is not t:value with numbers");
-  }
-  return v;
+  const auto v = cli::parseNumber(cell);
+  if (!v) throw std::invalid_argument(option + ": '" + entry + "' is not t:value with numbers");
+  return *v;
 }
 
 }  // namespace
@@ -69,6 +62,9 @@ Profile Profile::parse(const std::string& text, const std::string& option, doubl
       m << option << ": value in '" << entry << "' is outside " << lo << ".." << hi;
       throw std::invalid_argument(m.str());
     }
+    if (t > kMaxDurationS) {
+      throw std::invalid_argument(option + ": time in '" + entry + "' is beyond 86400 s");
+    }
     profile.points.emplace_back(t, v);
   }
   if (profile.points.empty()) throw std::invalid_argument(option + ": empty profile");
@@ -80,8 +76,8 @@ uint32_t Scenario::samples() const {
 }
 
 void Scenario::validate() const {
-  if (!(duration > 0) || !std::isfinite(duration) || duration > 1e6) {
-    throw std::invalid_argument("duration must be in (0, 1e6] s");
+  if (!(duration > 0) || !std::isfinite(duration) || duration > kMaxDurationS) {
+    throw std::invalid_argument("duration must be in (0, 86400] s");
   }
   if (samples() < 1) throw std::invalid_argument("duration must cover at least one 100-ms sample");
   plant.validate();
@@ -104,15 +100,10 @@ std::function<double(double, double)> sensorModel(const Scenario& s) {
 
 TimedBytes parseTimedBytes(const std::string& spec, const std::string& option) {
   const auto colon = spec.find(':');
-  size_t used = 0;
-  double t = -1;
-  try {
-    t = std::stod(spec.substr(0, colon), &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (colon == std::string::npos || used != colon || !(t >= 0) || !std::isfinite(t) ||
-      colon + 1 >= spec.size()) {
+  const auto parsed =
+      colon == std::string::npos ? std::nullopt : cli::parseNumber(spec.substr(0, colon));
+  const double t = parsed ? *parsed : -1;
+  if (colon == std::string::npos || !(t >= 0) || t > kMaxDurationS || colon + 1 >= spec.size()) {
     throw std::invalid_argument(option + ": '" + spec + "' is not T:TEXT (T in s, >= 0)");
   }
   std::string bytes;
@@ -145,7 +136,8 @@ TimedBytes parseTimedBytes(const std::string& spec, const std::string& option) {
 void ControllerOptions::add(CLI::App& c) {
   c.add_option("--settings", settingsFile,
                "Controller settings JSON (the output of `lazo design --json`, or a record), as if "
-               "tuned and saved on the board");
+               "tuned and saved on the board")
+      ->check(cli::inputFile(cli::kMaxSettingsBytes));
   c.add_option("--controller", controllerText,
                "The law that runs: pi (the seed's) or state-feedback (the image's constants, or "
                "those of --settings)")
@@ -154,8 +146,10 @@ void ControllerOptions::add(CLI::App& c) {
   for (const auto& n : record::antiWindupNames()) policies += (policies.empty() ? "" : ", ") + n;
   c.add_option("--anti-windup", antiWindupText, "The PI's anti-windup policy: " + policies)
       ->check(CLI::IsMember(record::antiWindupNames()));
-  gainOption = c.add_option("--gain", gain, "The PI's gain K, V/V (keeps the zero unless --zero)");
-  zeroOption = c.add_option("--zero", zero, "The PI's zero z0 of C(z) = K (z - z0)/(z - 1)");
+  gainOption = c.add_option("--gain", gain, "The PI's gain K, V/V (keeps the zero unless --zero)")
+                   ->transform(cli::number(1e-4, 4, "V/V"));
+  zeroOption = c.add_option("--zero", zero, "The PI's zero z0 of C(z) = K (z - z0)/(z - 1)")
+                   ->transform(cli::number(0, 1));
 }
 
 std::optional<core::Settings> ControllerOptions::resolve(const core::Settings& image) const {
@@ -190,13 +184,26 @@ std::optional<core::Settings> ControllerOptions::resolve(const core::Settings& i
 }
 
 void ScenarioOptions::add(CLI::App& c) {
-  c.add_option("--duration", scenario.duration, "Simulated time, s")->capture_default_str();
-  c.add_option("--r1", scenario.plant.r1, "R1, Ohm")->capture_default_str();
-  c.add_option("--r2", scenario.plant.r2, "R2, Ohm")->capture_default_str();
-  c.add_option("--c1", scenario.plant.c1, "C1, F")->capture_default_str();
-  c.add_option("--c2", scenario.plant.c2, "C2, F")->capture_default_str();
-  c.add_option("--v1", scenario.v1Initial, "Initial voltage on C1, V")->capture_default_str();
+  c.add_option("--duration", scenario.duration, "Simulated time, s")
+      ->transform(cli::number(0.1, kMaxDurationS, "s"))
+      ->capture_default_str();
+  c.add_option("--r1", scenario.plant.r1, "R1, Ohm")
+      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
+      ->capture_default_str();
+  c.add_option("--r2", scenario.plant.r2, "R2, Ohm")
+      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
+      ->capture_default_str();
+  c.add_option("--c1", scenario.plant.c1, "C1, F")
+      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
+      ->capture_default_str();
+  c.add_option("--c2", scenario.plant.c2, "C2, F")
+      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
+      ->capture_default_str();
+  c.add_option("--v1", scenario.v1Initial, "Initial voltage on C1, V")
+      ->transform(cli::number(-10, 10, "V"))
+      ->capture_default_str();
   c.add_option("--v2", scenario.v2Initial, "Initial voltage on C2 (the output), V")
+      ->transform(cli::number(-10, 10, "V"))
       ->capture_default_str();
   c.add_option("--pot", potentiometerText,
                "Potentiometer voltage on A1, V: constant 'v' or profile 't:v,t:v,...' (default 0)");
@@ -206,13 +213,15 @@ void ScenarioOptions::add(CLI::App& c) {
   controller.add(c);
   c.add_option("--adc-noise", scenario.adcNoiseLsb,
                "Gaussian noise on A2, rms in ADC steps (5 V / 1024), the same in both boards")
-      ->check(CLI::Range(0.0, 100.0));
-  c.add_option("--noise-seed", scenario.noiseSeed, "Seed of that noise")->capture_default_str();
+      ->transform(cli::number(0, 100, "LSB"));
+  c.add_option("--noise-seed", scenario.noiseSeed, "Seed of that noise")
+      ->check(cli::integer(0, int64_t(1) << 53))
+      ->capture_default_str();
   c.add_option("--send", sendTexts,
                "T:TEXT: send TEXT to the board's UART at T s (escapes \\n \\r \\t \\xNN), "
                "e.g. '20:k 2.4 0.9594\\n' (repeatable)");
   c.add_option("--reset-at", scenario.resets, "Reset the board (reset pin) at T s (repeatable)")
-      ->check(CLI::NonNegativeNumber);
+      ->transform(cli::number(0, kMaxDurationS, "s"));
 }
 
 Scenario ScenarioOptions::resolve(const core::Settings& image) const {
@@ -234,6 +243,18 @@ Scenario ScenarioOptions::resolve(const core::Settings& image) const {
   }
   s.saved = controller.resolve(image);
   for (const auto& text : sendTexts) s.sends.push_back(parseTimedBytes(text, "--send"));
+  for (const auto& send : s.sends) {
+    if (send.t > s.duration) {
+      throw std::invalid_argument("--send: time " + std::to_string(send.t) +
+                                  " s lies after the run's end (--duration)");
+    }
+  }
+  for (double t : s.resets) {
+    if (t > s.duration) {
+      throw std::invalid_argument("--reset-at: " + std::to_string(t) +
+                                  " s lies after the run's end (--duration)");
+    }
+  }
   std::stable_sort(s.sends.begin(), s.sends.end(),
                    [](const TimedBytes& a, const TimedBytes& b) { return a.t < b.t; });
   std::sort(s.resets.begin(), s.resets.end());

@@ -11,10 +11,17 @@
 #include <vector>
 
 #include "firmware/core/controller_record.hpp"
+#include "host/cli/options.hpp"
 #include "host/plant/rc_ladder.hpp"
 
 namespace lazo {
 namespace sim {
+
+using cli::kMaxDurationS;
+using cli::kMaxFarad;
+using cli::kMaxOhm;
+using cli::kMinFarad;
+using cli::kMinOhm;
 
 /// Piecewise-constant signal: the value of the last point at or before t (the first before it).
 struct Profile {

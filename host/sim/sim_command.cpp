@@ -22,6 +22,7 @@ void addSimCommand(CLI::App& app) {
   opts->scenario.add(*c);
   opts->outputs.add(*c);
   c->callback([opts] {
+    opts->outputs.validate();
     const sim::Scenario scenario = opts->scenario.resolve();
     const auto start = std::chrono::steady_clock::now();
     const sim::RunResult result = sim::runHostNative(scenario);

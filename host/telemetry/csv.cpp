@@ -10,6 +10,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "host/io/atomic_file.hpp"
+#include "host/text/decimal.hpp"
+
 namespace lazo {
 namespace telemetry {
 
@@ -48,8 +51,16 @@ bool Table::has(const std::string& name) const {
 }
 
 Table readCsv(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+  return parseCsv(text.str(), path);
+}
+
+Table parseCsv(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   Table table;
   std::string line;
   size_t lineNumber = 0;
@@ -58,6 +69,18 @@ Table readCsv(const std::string& path) {
     if (line.empty() || line == "\r" || line[0] == '#') continue;
     const auto cells = splitCells(line);
     if (table.names.empty()) {
+      for (size_t i = 0; i < cells.size(); ++i) {
+        if (cells[i].empty()) {
+          throw std::invalid_argument(path + ":" + std::to_string(lineNumber) +
+                                      ": an empty column name in the header");
+        }
+        for (size_t k = 0; k < i; ++k) {
+          if (cells[k] == cells[i]) {
+            throw std::invalid_argument(path + ":" + std::to_string(lineNumber) + ": column '" +
+                                        cells[i] + "' twice in the header");
+          }
+        }
+      }
       table.names = cells;
       table.columns.assign(cells.size(), {});
       continue;
@@ -68,14 +91,12 @@ Table readCsv(const std::string& path) {
                                   std::to_string(table.names.size()));
     }
     for (size_t i = 0; i < cells.size(); ++i) {
-      const char* start = cells[i].c_str();
-      char* end = nullptr;
-      const double v = std::strtod(start, &end);
-      if (cells[i].empty() || *end != '\0' || !std::isfinite(v)) {
+      const auto v = text::parseDecimal(cells[i], false);
+      if (!v) {
         throw std::invalid_argument(path + ":" + std::to_string(lineNumber) + ": column '" +
                                     table.names[i] + "' is not a number: '" + cells[i] + "'");
       }
-      table.columns[i].push_back(v);
+      table.columns[i].push_back(*v);
     }
   }
   if (table.names.empty()) throw std::invalid_argument(path + ": empty file, no header");
@@ -83,24 +104,31 @@ Table readCsv(const std::string& path) {
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary);
-    if (!out) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-    out << text;
-    out.flush();
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw std::runtime_error("cannot write " + path);
-    }
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-  }
+  io::writeFileAtomically(path, text);
 }
 
 void writeCsv(const std::string& path, const Table& table, int digits) {
+  // Only a header the reader takes back as it was written.
+  for (size_t i = 0; i < table.names.size(); ++i) {
+    const std::string& n = table.names[i];
+    if (n.empty() || n[0] == '#' || n.front() == ' ' || n.back() == ' ' ||
+        n.find_first_of(",\r\n") != std::string::npos) {
+      throw std::invalid_argument("CSV " + path + ": column name '" + n + "' cannot be written");
+    }
+    for (size_t k = 0; k < i; ++k) {
+      if (table.names[k] == n) {
+        throw std::invalid_argument("CSV " + path + ": column '" + n + "' twice");
+      }
+    }
+  }
+  for (const auto& column : table.columns) {
+    if (column.size() != table.rows()) {
+      throw std::invalid_argument("CSV " + path + ": columns of different lengths");
+    }
+  }
+  if (table.columns.size() != table.names.size()) {
+    throw std::invalid_argument("CSV " + path + ": names and columns do not match");
+  }
   std::ostringstream out;
   out << std::setprecision(digits);
   for (size_t i = 0; i < table.names.size(); ++i) out << (i ? "," : "") << table.names[i];

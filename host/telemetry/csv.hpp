@@ -24,6 +24,8 @@ struct Table {
 /// std::invalid_argument for an empty file, a row with the wrong number of cells or a cell that
 /// is not a number (naming file, line and column).
 Table readCsv(const std::string& path);
+/// The same for text already read; path names it in messages.
+Table parseCsv(const std::string& text, const std::string& path);
 
 /// Writes columns as CSV with the given header and significant digits (10: microseconds past
 /// 1000 s); atomic.

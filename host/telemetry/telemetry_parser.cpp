@@ -44,7 +44,7 @@ bool readVolts(const std::string& line, size_t& pos, char name, double& value, s
 
 }  // namespace
 
-std::optional<Record> parseLine(const std::string& raw, std::string* why) {
+std::optional<Record> parseLine(const std::string& raw, std::string* why, bool requireChecked) {
   std::string line = raw;
   if (!line.empty() && line.back() == '\r') line.pop_back();
   for (char c : line) {
@@ -68,7 +68,11 @@ std::optional<Record> parseLine(const std::string& raw, std::string* why) {
     }
     if (!readVolts(line, pos, names[i], *values[i], why)) return std::nullopt;
   }
-  if (pos == line.size()) return rec;
+  if (pos == line.size()) {
+    if (!requireChecked) return rec;
+    fail(why, "a plain line in checked mode (no 'n' and 'c' fields)");
+    return std::nullopt;
+  }
   // Checked format: "\tn:<0..65535>\tc:<4 hex digits>" with the CRC of everything before "\tc:".
   if (line.compare(pos, 3, "\tn:") != 0) {
     fail(why, "trailing characters at column " + std::to_string(pos + 1));
@@ -161,7 +165,7 @@ void Telemetry::add(const LineAssembler::Line& line) {
     replies.push_back(line);
     return;
   }
-  if (auto rec = parseLine(line.text)) {
+  if (auto rec = parseLine(line.text, nullptr, checkedOnly)) {
     rec->t = line.t;
     if (rec->sequence >= 0) {
       ++checkedLines;

@@ -27,7 +27,10 @@ struct Record {
 
 /// Parses one telemetry line without its terminator (a trailing '\r' is accepted). On failure
 /// returns nothing and, if why is given, says what was wrong.
-std::optional<Record> parseLine(const std::string& line, std::string* why = nullptr);
+/// requireChecked: a plain line is refused too (in checked mode a plain line is a checked one
+/// cut short, e.g. by a newline of line noise).
+std::optional<Record> parseLine(const std::string& line, std::string* why = nullptr,
+                                bool requireChecked = false);
 
 /// A reply line's "key=value" words, e.g. "#pi k=1.5996 z=0.95940 aw=none" -> {k: 1.5996, ...};
 /// "tag" holds the first word without '#' ("pi"), "ok" is "1" after "#ok ".
@@ -58,6 +61,9 @@ struct Telemetry {
   std::vector<Record> records;
   std::vector<LineAssembler::Line> replies;   ///< lines that start with '#'
   std::vector<LineAssembler::Line> rejected;  ///< malformed telemetry lines
+  /// The board sends checked lines ("tm checked"): every line without a valid sequence number
+  /// and CRC is rejected, so no corrupted line is taken.
+  bool checkedOnly = false;
   uint64_t bytes = 0;
   uint64_t checkedLines = 0;  ///< records that carried a sequence number and a valid CRC
   uint64_t sequenceGaps = 0;  ///< samples missing between consecutive checked records

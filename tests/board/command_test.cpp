@@ -252,12 +252,12 @@ TEST(BoardCommands, MonitorAndCompareBadInput) {
   expectFailure("monitor --port-glob " + quote((dir / "tty*").string()) + " --csv " +
                     quote((dir / "m.csv").string()),
                 "no board found");
-  expectFailure("compare " + quote((dir / "none.csv").string()), "cannot read");
+  expectFailure("compare " + quote((dir / "none.csv").string()), "none.csv: No such file");
   std::ofstream(dir / "bad.csv") << "t,r,y,u\n0,1,2,3\n0.1,1,oops,3\n";
   expectFailure("compare " + quote((dir / "bad.csv").string()), "bad.csv:3: column 'y'");
   std::ofstream(dir / "one.csv") << "t,r,y,u\n0,1,2,3\n";
   expectFailure("compare " + quote((dir / "one.csv").string()), "at least two");
-  expectFailure("compare --r1 -5 " + quote((dir / "one.csv").string()), "R1");
+  expectFailure("compare --r1 -5 " + quote((dir / "one.csv").string()), "--r1: '-5' is outside");
   EXPECT_NE(runLazo("compare --timebase sometimes x.csv").status, 0);
   EXPECT_NE(runLazo("hil --pty --inject-garbage nonsense --duration 1").status, 0);
 }

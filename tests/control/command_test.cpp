@@ -119,12 +119,12 @@ TEST(ControlCommand, StateFeedbackTextCornersAndPlot) {
 }
 
 TEST(ControlCommand, BadInput) {
-  expectFailure("design --controller lqg", "--controller must be pi or state-feedback");
+  expectFailure("design --controller lqg", "--controller: lqg not in {pi,state-feedback}");
   expectFailure("design --controller state-feedback --gain 2", "--gain applies to --controller pi");
   expectFailure("design --controller state-feedback --robust --q1 3",
                 "--robust chooses the weights");
   expectFailure("design --controller state-feedback --num 1 --den 1,1", "RC ladder");
-  expectFailure("design --controller state-feedback --r 0", "R must be positive");
+  expectFailure("design --controller state-feedback --r 0", "--r: '0' is outside 1e-12..1e+12");
   expectFailure("model --time-optimal --edge 2", "--edge must be FROM:TO");
   expectFailure("model --time-optimal --edge 1:0", "non-zero");
   expectFailure("model --edge 1:2", "--edge needs --time-optimal");

@@ -15,7 +15,7 @@ lazo_dashboard_refuses(dashboard_cli_loopback_only "loopback address 127.0.0.1 o
                        dashboard --sim --listen 0.0.0.0:8080)
 lazo_dashboard_refuses(dashboard_cli_sim_option_on_port "--pot is for --sim"
                        dashboard --port /dev/ttyACM0 --pot 2.0)
-lazo_dashboard_refuses(dashboard_cli_bad_plant "R1 must be positive and finite"
+lazo_dashboard_refuses(dashboard_cli_bad_plant "--r1: '-5' is outside 1..1e\\+08 Ohm"
                        dashboard --port /dev/ttyACM0 --r1 -5)
-lazo_dashboard_refuses(dashboard_cli_missing_firmware "missing or unreadable"
+lazo_dashboard_refuses(dashboard_cli_missing_firmware "--firmware: /nonexistent/lazo.hex: No such"
                        dashboard --sim --firmware /nonexistent/lazo.hex)

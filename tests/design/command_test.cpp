@@ -76,11 +76,11 @@ TEST(DesignModelCommand, HelpAndSeedPlant) {
 TEST(DesignModelCommand, BadInput) {
   expectFailure("model --num 1,0,0 --den 1,1", "improper");
   expectFailure("model --num 1 --den 0,1,1", "leading coefficient is zero");
-  expectFailure("model --r1 -5", "R1 must be positive");
-  expectFailure("model --c2 0", "C2 must be positive");
+  expectFailure("model --r1 -5", "--r1: '-5' is outside 1..1e+08 Ohm");
+  expectFailure("model --c2 0", "--c2: '0' is outside 1e-12..10 F");
   expectFailure("model --num 1", "both --num and --den");
-  expectFailure("model --ts 0", "sampling period must be positive");
-  expectFailure("model --ts -0.1", "sampling period must be positive");
+  expectFailure("model --ts 0", "--ts: '0' is outside 0.0001..10 s");
+  expectFailure("model --ts -0.1", "--ts: '-0.1' is outside");
 }
 
 TEST(DesignCommand, SeedNumbersSideBySide) {
@@ -114,12 +114,12 @@ TEST(DesignCommand, SeedNumbersSideBySide) {
 TEST(DesignCommand, UnmeetableAndBadInput) {
   expectFailure("design --settling 1", "cannot all be met");
   expectFailure("design --umax 1.2", "peak control");
-  expectFailure("design --ts 0", "sampling period must be positive");
-  expectFailure("design --ts -0.1", "sampling period must be positive");
+  expectFailure("design --ts 0", "--ts: '0' is outside 0.0001..10 s");
+  expectFailure("design --ts -0.1", "--ts: '-0.1' is outside");
   expectFailure("design --num 1 --den 1,0.2,1", "complex");
-  expectFailure("design --overshoot 120", "overshoot");
+  expectFailure("design --overshoot 120", "--overshoot: '120' is outside 0..100 %");
   expectFailure("design --tolerance 0", "tolerance");
-  expectFailure("design --method euler", "--method must be one of");
+  expectFailure("design --method euler", "--method: euler not in {zoh,tustin,matched}");
 }
 
 TEST(DesignCommand, EmitHeader) {

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <string>
+#include <vector>
+
+#include "firmware/core/telemetry.hpp"
 
 namespace {
 
@@ -33,8 +37,10 @@ TEST(TelemetryParser, RejectsMalformedLinesWithAReason) {
 TEST(LineAssembler, SplitsStreamsAndSurvivesGarbageAndPartialLines) {
   LineAssembler a;
   Telemetry t;
-  const std::string stream = std::string("\x00\x13garbage\r\nr:1.00\ty:0.98\tu:1.23\r\nr:1.0", 40) +
-                             std::string(200, 'x') + "\nr:3.50\ty:3.49\tu:1.00\n";
+  // sizeof - 1: the literal's bytes with its NUL inside, without the terminating one.
+  static const char kHead[] = "\x00\x13garbage\r\nr:1.00\ty:0.98\tu:1.23\r\nr:1.0";
+  const std::string stream =
+      std::string(kHead, sizeof kHead - 1) + std::string(200, 'x') + "\nr:3.50\ty:3.49\tu:1.00\n";
   double time = 0;
   for (char c : stream) {
     if (auto line = a.feed(c, time)) t.add(*line);
@@ -65,3 +71,113 @@ TEST(LineAssembler, ALineCutAtTheEndOfTheStreamIsRejectedNotParsed) {
 }
 
 }  // namespace
+
+TEST(TelemetryParser, RefusesBlanksSignsHexExponentsAndOutOfRangeValues) {
+  // The firmware prints exactly "d.dd" per field; anything else is line noise or another program.
+  for (const char* bad : {" r:1.00\ty:0.98\tu:1.23",
+                          "r: 1.00\ty:0.98\tu:1.23",
+                          "r:1.00 \ty:0.98\tu:1.23",
+                          "r:+1.00\ty:0.98\tu:1.23",
+                          "r:-1.00\ty:0.98\tu:1.23",
+                          "r:0x1.00\ty:0.98\tu:1.23",
+                          "r:1e0\ty:0.98\tu:1.23",
+                          "r:1.00e0\ty:0.98\tu:1.23",
+                          "r:1.0\ty:0.98\tu:1.23",
+                          "r:1.000\ty:0.98\tu:1.23",
+                          "r:5.01\ty:0.98\tu:1.23",
+                          "r:1.00\ty:0.98\tu:74.16",
+                          "r:1.00\ty:0.98\tu:1.23\t",
+                          "r:1.00\t\ty:0.98\tu:1.23",
+                          "r:inf\ty:0.98\tu:1.23",
+                          "r:nan\ty:0.98\tu:1.23",
+                          "r:.50\ty:0.98\tu:1.23",
+                          "r:1.00\ty:0.98\tu:1.23\tn:01\tc:0000",
+                          "r:1.00\ty:0.98\tu:1.23\tn:65536\tc:0000",
+                          "r:1.00\ty:0.98\tu:1.23\tn:1\tc:abcd"}) {
+    std::string why;
+    EXPECT_FALSE(parseLine(bad, &why)) << bad;
+    EXPECT_FALSE(why.empty()) << bad;
+  }
+}
+
+namespace {
+
+std::string checkedLine(uint16_t r, uint16_t y, uint16_t u, uint16_t n) {
+  char buf[lazo::core::kTelemetryLineMax + 1] = {};
+  const uint8_t length = lazo::core::formatCheckedTelemetryLine(buf, r, y, u, n);
+  return std::string(buf, length);
+}
+
+// What a checked-mode reader takes from the bytes: every record, through the one decoder.
+std::vector<Record> acceptedInCheckedMode(const std::string& bytes) {
+  LineAssembler assembler;
+  Telemetry telemetry;
+  telemetry.checkedOnly = true;
+  for (char c : bytes) {
+    if (auto line = assembler.feed(c, 0)) telemetry.add(*line);
+  }
+  return telemetry.records;
+}
+
+}  // namespace
+
+TEST(TelemetryParser, CheckedModeRejectsEverySingleByteCorruption) {
+  // Exhaustive over the lines below: every byte replaced by each of the 255 others, every byte
+  // deleted, each of the 97 printable bytes, tab, CR and LF inserted at every position. Reference:
+  // the uncorrupted line's values; a corruption may only lose the line, never change a value.
+  // (CRC-16/CCITT detects every error burst up to 16 bits, so substitutions cannot pass; a plain
+  // prefix cut off by an inserted newline is refused because checked mode needs the CRC.)
+  size_t cases = 0, accepted = 0;
+  for (const auto& values :
+       {std::array<uint16_t, 4>{100, 98, 123, 0}, std::array<uint16_t, 4>{350, 349, 100, 65535},
+        std::array<uint16_t, 4>{500, 0, 500, 12345}}) {
+    const std::string line = checkedLine(values[0], values[1], values[2], values[3]);
+    const std::string plain = line.substr(0, line.size() - 2);  // without "\r\n"
+    const Record truth = *parseLine(plain);
+    ASSERT_EQ(truth.sequence, int(values[3]));
+    const auto check = [&](const std::string& corrupted) {
+      ++cases;
+      for (const Record& rec : acceptedInCheckedMode("\n" + corrupted + "\r\n")) {
+        ++accepted;
+        EXPECT_EQ(rec.r, truth.r);
+        EXPECT_EQ(rec.y, truth.y);
+        EXPECT_EQ(rec.u, truth.u);
+        EXPECT_EQ(rec.sequence, truth.sequence);
+        EXPECT_EQ(corrupted + "\r", plain + "\r") << "a corrupted line was taken";
+      }
+    };
+    for (size_t i = 0; i < plain.size(); ++i) {
+      for (int b = 0; b < 256; ++b) {
+        if (char(b) == plain[i]) continue;
+        std::string s = plain;
+        s[i] = char(b);
+        check(s);
+      }
+      std::string deleted = plain;
+      deleted.erase(i, 1);
+      check(deleted);
+    }
+    for (size_t i = 0; i <= plain.size(); ++i) {
+      for (int b = 0; b < 128; ++b) {
+        if (!(b >= 0x20 && b < 0x7f) && b != '\t' && b != '\r' && b != '\n') continue;
+        std::string s = plain;
+        s.insert(s.begin() + long(i), char(b));
+        // A CR at the very end is the line end's own, and a newline before or after the line
+        // only adds an empty line: the line itself is intact, and it must be taken.
+        if (b == '\r' && i == plain.size()) continue;
+        if (b == '\n' && (i == 0 || i == plain.size())) continue;
+        check(s);
+      }
+    }
+  }
+  EXPECT_GT(cases, 30000u);
+  EXPECT_EQ(accepted, 0u);
+}
+
+TEST(TelemetryParser, CheckedModeRefusesPlainLinesAndTakesCheckedOnes) {
+  const std::string line = checkedLine(100, 98, 123, 7);
+  auto records = acceptedInCheckedMode("r:1.00\ty:0.98\tu:1.23\r\n" + line);
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records[0].sequence, 7);
+  EXPECT_DOUBLE_EQ(records[0].u, 1.23);
+}

@@ -22,7 +22,7 @@ lazo_identify_bad_input(too_few "too few samples \\(5; at least 20"
                         identify --log ${D}/too_few.csv)
 lazo_identify_bad_input(not_a_number "non_numeric.csv:4: column 'y' is not a number: 'abc'"
                         identify --log ${D}/non_numeric.csv)
-lazo_identify_bad_input(missing_file "cannot read .*does_not_exist.csv"
+lazo_identify_bad_input(missing_file "--log: .*does_not_exist.csv: No such file"
                         identify --log ${D}/does_not_exist.csv)
 lazo_identify_bad_input(underdamped "Chen: .*b <= 0 \\(complex or repeated poles\\)"
                         identify --log ${D}/underdamped.csv)

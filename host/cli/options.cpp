@@ -1,0 +1,196 @@
+#include "host/cli/options.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+
+#include "host/io/atomic_file.hpp"
+#include "host/text/decimal.hpp"
+
+namespace lazo {
+namespace cli {
+
+namespace {
+
+bool isDigit(char c) {
+  return c >= '0' && c <= '9';
+}
+
+// Shortest round-trip text of a bound: 1e+08 reads worse than 100000000 and 1e8 alike.
+std::string show(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string canonical(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string rangeText(double lo, double hi, const std::string& unit) {
+  return show(lo) + ".." + show(hi) + (unit.empty() ? "" : " " + unit);
+}
+
+std::string kindOf(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  if (S_ISFIFO(mode)) return "a pipe";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// Why path is not a readable regular file of at most maxBytes, or "".
+std::string inputProblem(const std::string& path, uint64_t maxBytes) {
+  if (path.empty()) return "an empty file name";
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) return path + ": " + std::strerror(errno);
+  if (!S_ISREG(st.st_mode)) return path + " is " + kindOf(st.st_mode) + ", not a regular file";
+  if (uint64_t(st.st_size) > maxBytes) {
+    return path + " is larger than " + std::to_string(maxBytes >> 20) + " MB (" +
+           std::to_string(uint64_t(st.st_size) >> 20) + " MB)";
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK);
+  if (fd < 0) return path + ": " + std::strerror(errno);
+  ::close(fd);
+  return "";
+}
+
+std::string normalised(const std::string& path) {
+  std::string p = path;
+  while (p.size() > 2 && p.compare(0, 2, "./") == 0) p = p.substr(2);
+  return p;
+}
+
+}  // namespace
+
+std::optional<double> parseNumber(const std::string& text) {
+  return text::parseDecimal(text, true);
+}
+
+CLI::Validator number(double lo, double hi, const std::string& unit) {
+  return CLI::Validator(
+      [lo, hi, unit](std::string& text) -> std::string {
+        const auto v = parseNumber(text);
+        if (!v) return "'" + text + "' is not a number (decimal, SI suffix allowed: 100u, 9.96k)";
+        if (!(*v >= lo && *v <= hi)) {
+          return "'" + text + "' is outside " + rangeText(lo, hi, unit);
+        }
+        text = canonical(*v);
+        return "";
+      },
+      "in " + rangeText(lo, hi, unit));
+}
+
+CLI::Validator integer(int64_t lo, int64_t hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        size_t i = (!text.empty() && (text[0] == '-' || text[0] == '+')) ? 1 : 0;
+        bool ok = i < text.size() && text.size() - i <= 18;
+        for (size_t k = i; ok && k < text.size(); ++k) ok = isDigit(text[k]);
+        if (!ok) return "'" + text + "' is not an integer";
+        const long long v = std::strtoll(text.c_str(), nullptr, 10);
+        if (v < lo || v > hi) {
+          return "'" + text + "' is outside " + std::to_string(lo) + ".." + std::to_string(hi);
+        }
+        return "";
+      },
+      "in " + std::to_string(lo) + ".." + std::to_string(hi));
+}
+
+CLI::Validator finiteNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto v = parseNumber(text);
+        if (!v) {
+          return "'" + text + "' is not a finite number (decimal, SI suffix allowed: 100u, 9.96k)";
+        }
+        // Rewritten only when it carries an SI suffix, which CLI11's own conversion would refuse;
+        // otherwise left as given, so a range check after this one quotes it as typed.
+        if (!text::parseDecimal(text, false)) text = canonical(*v);
+        return "";
+      },
+      "");
+}
+
+CLI::Validator inputFile(uint64_t maxBytes) {
+  return CLI::Validator([maxBytes](std::string& path) { return inputProblem(path, maxBytes); },
+                        "FILE");
+}
+
+CLI::Validator outputFile() {
+  return CLI::Validator([](std::string& path) { return io::outputProblem(path); }, "");
+}
+
+CLI::Validator outputFolder() {
+  return CLI::Validator([](std::string& path) { return io::outputFolderProblem(path); }, "DIR");
+}
+
+void requireInputFile(const std::string& what, const std::string& path, uint64_t maxBytes) {
+  const std::string problem = inputProblem(path, maxBytes);
+  if (!problem.empty()) throw std::invalid_argument(what + ": " + problem);
+}
+
+void requireOutputFile(const std::string& what, const std::string& path) {
+  const std::string problem = io::outputProblem(path);
+  if (!problem.empty()) throw std::invalid_argument(what + ": " + problem);
+}
+
+void requireWork(double steps, double limit, const std::string& what, const std::string& hint) {
+  if (std::isfinite(steps) && steps <= limit) return;
+  throw std::invalid_argument(what + ": " + (std::isfinite(steps) ? show(steps) : "unbounded") +
+                              " steps, more than the " + show(limit) + " allowed" +
+                              (hint.empty() ? "" : " (" + hint + ")"));
+}
+
+void requireDistinctOutputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    if (outputs[i].second.empty()) continue;
+    for (size_t k = i + 1; k < outputs.size(); ++k) {
+      if (normalised(outputs[i].second) != normalised(outputs[k].second)) continue;
+      throw std::invalid_argument(outputs[i].first + " and " + outputs[k].first +
+                                  " name the same file " + outputs[i].second);
+    }
+  }
+}
+
+void addFiniteChecks(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    if (option->get_type_name().rfind("FLOAT", 0) == 0) option->transform(finiteNumber());
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) addFiniteChecks(*sub);
+}
+
+int exitCodeOf(const CLI::ParseError& error) {
+  if (error.get_exit_code() == 0) return 0;
+  if (dynamic_cast<const CLI::ValidationError*>(&error) ||
+      dynamic_cast<const CLI::ConversionError*>(&error) ||
+      dynamic_cast<const CLI::FileError*>(&error)) {
+    return 1;
+  }
+  return 2;
+}
+
+std::string oneLine(const std::string& message) {
+  std::string out;
+  for (char c : message) {
+    if (c == '\n') {
+      if (!out.empty() && out.back() != ' ') out += "; ";
+    } else if (c != '\r') {
+      out += c;
+    }
+  }
+  while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
+  return out;
+}
+
+}  // namespace cli
+}  // namespace lazo

@@ -1,0 +1,183 @@
+#include "host/io/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+namespace lazo {
+namespace io {
+
+namespace {
+
+std::string folderOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+std::string baseOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// ".png" of "out/hil.png"; "" when the name has no extension (or is hidden, ".x").
+std::string extensionOf(const std::string& base) {
+  const auto dot = base.find_last_of('.');
+  if (dot == std::string::npos || dot == 0 || base.size() - dot > 8) return "";
+  return base.substr(dot);
+}
+
+std::string kindOf(mode_t mode) {
+  if (S_ISLNK(mode)) return "a symlink";
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  if (S_ISFIFO(mode)) return "a pipe";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// The target, if present, must be a regular file (a link is looked at, not followed).
+std::string targetProblem(const std::string& path) {
+  struct stat st;
+  if (::lstat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return "";
+    return path + ": " + std::strerror(errno);
+  }
+  if (S_ISREG(st.st_mode)) return "";
+  return path + " is " + kindOf(st.st_mode) + ": lazo replaces only regular files";
+}
+
+// Can a file be created in folder (or, when it is missing, in the nearest folder above it)?
+std::string folderProblem(std::string folder) {
+  struct stat st;
+  while (::stat(folder.c_str(), &st) != 0) {
+    if (errno != ENOENT && errno != ENOTDIR) return folder + ": " + std::strerror(errno);
+    if (errno == ENOTDIR) return folder + ": a part of it is not a folder";
+    const std::string up = folderOf(folder);
+    if (up == folder) return folder + ": " + std::strerror(ENOENT);
+    folder = up;
+  }
+  if (!S_ISDIR(st.st_mode)) return folder + " is not a folder";
+  std::string probe = folder + "/.lazo-probe-XXXXXX";
+  std::vector<char> name(probe.begin(), probe.end());
+  name.push_back('\0');
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) return "cannot create files in " + folder + ": " + std::strerror(errno);
+  ::close(fd);
+  ::unlink(name.data());
+  return "";
+}
+
+mode_t fileMode() {
+  static const mode_t mode = [] {
+    const mode_t mask = ::umask(022);
+    ::umask(mask);
+    return mode_t(0666 & ~mask);
+  }();
+  return mode;
+}
+
+}  // namespace
+
+std::string outputProblem(const std::string& path) {
+  if (path.empty()) return "an empty file name";
+  if (path.back() == '/') return path + " names a folder, not a file";
+  const std::string target = targetProblem(path);
+  if (!target.empty()) return target;
+  return folderProblem(folderOf(path));
+}
+
+std::string outputFolderProblem(const std::string& folder) {
+  if (folder.empty()) return "an empty folder name";
+  struct stat st;
+  if (::lstat(folder.c_str(), &st) == 0 && !S_ISDIR(st.st_mode)) {
+    if (S_ISLNK(st.st_mode) && ::stat(folder.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+      return folderProblem(folder);
+    }
+    return folder + " is " + kindOf(st.st_mode) + ", not a folder";
+  }
+  return folderProblem(folder);
+}
+
+void createFolders(const std::string& folder) {
+  struct stat st;
+  if (folder.empty() || ::stat(folder.c_str(), &st) == 0) {
+    if (!folder.empty() && !S_ISDIR(st.st_mode))
+      throw std::runtime_error(folder + " is not a folder");
+    return;
+  }
+  const std::string up = folderOf(folder);
+  if (up != folder) createFolders(up);
+  if (::mkdir(folder.c_str(), 0777) != 0 && errno != EEXIST) {
+    throw std::runtime_error("cannot create folder " + folder + ": " + std::strerror(errno));
+  }
+}
+
+AtomicFile::AtomicFile(const std::string& path) : path_(path) {
+  const std::string problem = outputProblem(path);
+  if (!problem.empty()) throw std::runtime_error("cannot write " + path + ": " + problem);
+  const std::string folder = folderOf(path);
+  createFolders(folder);
+  const std::string base = baseOf(path);
+  const std::string extension = extensionOf(base);
+  std::string pattern = folder + "/." + base + ".XXXXXX" + extension;
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  fd_ = ::mkstemps(name.data(), int(extension.size()));
+  if (fd_ < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  temporary_ = name.data();
+  ::fchmod(fd_, fileMode());
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!committed_ && !temporary_.empty()) ::unlink(temporary_.c_str());
+}
+
+void AtomicFile::write(const std::string& bytes) {
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+    done += size_t(n);
+  }
+}
+
+void AtomicFile::close() {
+  if (fd_ < 0) return;
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
+    throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+  }
+}
+
+void AtomicFile::commit() {
+  if (committed_) return;
+  close();
+  // Checked again: a link or device may have been planted while the run went on.
+  const std::string problem = targetProblem(path_);
+  if (!problem.empty()) throw std::runtime_error("cannot write " + path_ + ": " + problem);
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+  }
+  committed_ = true;
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  AtomicFile file(path);
+  file.write(text);
+  file.commit();
+}
+
+}  // namespace io
+}  // namespace lazo

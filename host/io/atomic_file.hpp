@@ -1,0 +1,52 @@
+#pragma once
+/// Every file lazo writes goes through here: a temporary created with mkstemp in the target's own
+/// folder (O_EXCL: a link planted under any name is never followed), written, then renamed over
+/// the target. The target is never a device, a directory or a symlink: those are refused, so a
+/// `--csv /dev/sda` or a link planted at `out.csv` is left alone. Missing folders are created.
+#include <string>
+
+namespace lazo {
+namespace io {
+
+/// Why `path` cannot be written, or "" when it can: the target, if it exists, is a regular file
+/// (not followed if a link), and the nearest existing folder above it is a folder where a
+/// temporary can be created (probed with mkstemp, removed at once: nothing is left behind).
+std::string outputProblem(const std::string& path);
+/// The same for a folder that outputs go into (--plots DIR): missing, or a folder.
+std::string outputFolderProblem(const std::string& folder);
+
+/// A temporary next to the target; commit() renames it into place, the destructor removes it if
+/// not committed (an error, or an exception on the way).
+class AtomicFile {
+ public:
+  /// Creates the folders and the temporary (its name ends in the target's extension, so tools
+  /// that pick a format by the name, e.g. matplotlib, see it). Throws std::runtime_error.
+  explicit AtomicFile(const std::string& path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::string& path() const { return path_; }
+  /// The temporary: hand it to a tool that writes the file itself (simavr's VCD, the plotter).
+  const std::string& temporaryPath() const { return temporary_; }
+  /// Appends bytes; throws std::runtime_error on a write error.
+  void write(const std::string& bytes);
+  /// Closes the temporary (so another program can read it) without renaming it.
+  void close();
+  /// Closes, checks the target is still not a device or link, renames. Throws std::runtime_error.
+  void commit();
+
+ private:
+  std::string path_, temporary_;
+  int fd_ = -1;
+  bool committed_ = false;
+};
+
+/// Writes text to path through an AtomicFile; throws std::runtime_error.
+void writeFileAtomically(const std::string& path, const std::string& text);
+
+/// Creates folder and its parents (mkdir -p); throws std::runtime_error.
+void createFolders(const std::string& folder);
+
+}  // namespace io
+}  // namespace lazo

@@ -1,0 +1,506 @@
+// Every command on bad input, table-driven: nan, inf, negative, zero, tiny, huge and garbage
+// numbers, special files (devices, folders, links, oversize), damaged firmware images, outputs
+// that must not be written, and usage errors. Each case runs `lazo` in a fresh folder with a few
+// fixtures and asserts: exit 1 (2 for a usage error), exactly one line on stderr, no file created
+// or changed. The checks run before any simulation, so every case ends after parsing; a 60-s
+// alarm only guards against a hang.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef LAZO_EXE
+#error "LAZO_EXE names the lazo executable"
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Case {
+  std::vector<std::string> args;
+  int exitCode = 1;
+};
+
+std::ostream& operator<<(std::ostream& out, const Case& c) {
+  out << "lazo";
+  for (const auto& a : c.args) out << " '" << a << "'";
+  return out;
+}
+
+// What a number option may not take. Kinds name which of the signed/zero/extreme values are out.
+enum Kind {
+  kPositive,     // a component, a step, a duration: -1, 0, 1e-300 and 1e300 are all bad
+  kNonNegative,  // a time or a noise level: -1 and 1e300 are bad, 0 is fine
+  kSigned,       // a voltage, a level: only the extremes are bad
+  kCount,        // an integer count: -1, 0 (where 0 means nothing), 1.5, 1e300
+  kAnyInteger,   // a seed: only garbage
+};
+
+struct NumberOption {
+  std::vector<std::string> command;  // e.g. {"motor", "speed"}
+  std::string option;
+  Kind kind;
+  std::vector<std::string> extra = {};  // to reach the option's check (e.g. --tolerance)
+};
+
+const std::vector<std::string> kGarbage = {"nan", "inf", "-inf", "abc", "0x1p3", "1e999", " 5"};
+
+std::vector<std::string> badValues(Kind kind) {
+  std::vector<std::string> v;
+  switch (kind) {
+    case kPositive:
+      v = {"-1", "0", "1e-300", "1e300"};
+      break;
+    case kNonNegative:
+      v = {"-1", "1e300"};
+      break;
+    case kSigned:
+      v = {"1e300", "-1e300"};
+      break;
+    case kCount:
+      v = {"-1", "1.5", "1e300", "99999999999999999999"};
+      break;
+    case kAnyInteger:
+      v = {"1.5", "-1"};
+      break;
+  }
+  for (const auto& g : kGarbage) {
+    if (kind == kCount || kind == kAnyInteger) {
+      if (g == "0x1p3" || g == "1e999" || g == " 5") continue;  // covered by the number cases
+    }
+    v.push_back(g);
+  }
+  return v;
+}
+
+std::vector<NumberOption> numberOptions() {
+  const std::vector<std::string> sim = {"sim", "--no-plot"};
+  std::vector<NumberOption> o;
+  // sim and hil share the scenario options; hil is checked on a subset (same code).
+  for (const char* opt : {"--duration", "--r1", "--r2", "--c1", "--c2"}) {
+    o.push_back({sim, opt, kPositive});
+  }
+  for (const char* opt : {"--v1", "--v2"}) o.push_back({sim, opt, kSigned});
+  o.push_back({sim, "--adc-noise", kNonNegative});
+  o.push_back({sim, "--reset-at", kNonNegative});
+  o.push_back({sim, "--gain", kPositive});
+  o.push_back({sim, "--zero", kNonNegative});
+  o.push_back({sim, "--edge-threshold", kPositive});
+  o.push_back({sim, "--noise-seed", kAnyInteger});
+  const std::vector<std::string> hil = {"hil", "--no-plot"};
+  for (const char* opt : {"--duration", "--r1", "--c2", "--silence-limit", "--pace"}) {
+    o.push_back({hil, opt, kPositive});
+  }
+  o.push_back({hil, "--v2", kSigned});
+  // model and design
+  for (const char* opt : {"--r1", "--c1", "--tend", "--ts"})
+    o.push_back({{"model"}, opt, kPositive});
+  for (const char* opt : {"--umin", "--umax"}) o.push_back({{"model"}, opt, kSigned});
+  for (const char* opt : {"--r2", "--c2", "--settling", "--umax", "--step", "--band", "--ts",
+                          "--gain", "--zero", "--experiment-duration"}) {
+    o.push_back({{"design"}, opt, kPositive});
+  }
+  for (const char* opt : {"--overshoot", "--pm", "--gm"}) {
+    o.push_back({{"design"}, opt, kNonNegative});
+  }
+  o.push_back({{"design"}, "--tolerance", kPositive});
+  o.push_back({{"design"}, "--samples", kCount, {"--tolerance", "5"}});
+  o.push_back({{"design"}, "--threads", kCount, {"--tolerance", "5"}});
+  for (const char* opt : {"--q2", "--r", "--wd", "--v"}) {
+    o.push_back({{"design", "--controller", "state-feedback"}, opt, kPositive});
+  }
+  o.push_back({{"design", "--controller", "state-feedback"}, "--noise-lsb", kNonNegative});
+  o.push_back({{"design", "--controller", "state-feedback"}, "--adc-average", kCount});
+  o.push_back({{"design", "--controller", "state-feedback"}, "--evaluations", kCount});
+  // seed 000
+  for (const char* opt : {"--r", "--l", "--c", "--half-period", "--duration", "--h", "--log-dt",
+                          "--log-duration", "--log-period"}) {
+    o.push_back({{"rlc"}, opt, kPositive});
+  }
+  o.push_back({{"rlc"}, "--amplitude", kSigned});
+  o.push_back({{"rlc"}, "--noise-v", kNonNegative});
+  o.push_back({{"rlc"}, "--seed", kAnyInteger});
+  for (const char* opt : {"--ra", "--la", "--j", "--h", "--duration", "--vmax", "--band"}) {
+    o.push_back({{"motor", "speed"}, opt, kPositive});
+  }
+  o.push_back({{"motor", "speed"}, "--kp", kNonNegative});
+  o.push_back({{"motor", "speed"}, "--wref", kSigned});
+  for (const char* opt : {"--duration", "--dt"}) {
+    o.push_back({{"motor", "log", "--out", "m.csv"}, opt, kPositive});
+  }
+  o.push_back({{"motor", "log", "--out", "m.csv"}, "--noise", kNonNegative});
+  o.push_back({{"motor", "log", "--out", "m.csv"}, "--va", kSigned});
+  for (const char* opt : {"--ts", "--duration", "--vmax", "--euler-step"}) {
+    o.push_back({{"motor", "angle"}, opt, kPositive});
+  }
+  o.push_back({{"motor", "angle"}, "--kp", kNonNegative});
+  o.push_back({{"motor", "identify", "--log", "log.csv"}, "--km", kPositive});
+  o.push_back({{"motor", "identify", "--log", "log.csv"}, "--smooth", kCount});
+  for (const char* opt : {"--t1", "--r1", "--ladder-dt", "--ladder-duration"}) {
+    o.push_back({{"identify", "--log", "log.csv"}, opt, kPositive});
+  }
+  o.push_back({{"identify", "--log", "log.csv"}, "--max-rms", kNonNegative});
+  o.push_back({{"identify", "--log", "log.csv"}, "--input-tolerance", kNonNegative});
+  o.push_back({{"identify", "--log", "log.csv"}, "--step", kCount});
+  // board workflow
+  o.push_back({{"compare", "log.csv", "--no-plot"}, "--r1", kPositive});
+  o.push_back({{"compare", "log.csv", "--no-plot"}, "--edge-threshold", kPositive});
+  o.push_back({{"compare", "log.csv", "--no-plot"}, "--v1", kSigned});
+  o.push_back({{"monitor", "--port", "/nonexistent/tty"}, "--duration", kPositive});
+  o.push_back({{"monitor", "--port", "/nonexistent/tty"}, "--baud", kCount});
+  o.push_back({{"monitor", "--port", "/nonexistent/tty"}, "--lines", kCount});
+  o.push_back({{"monitor", "--port", "/nonexistent/tty"}, "--edge-threshold", kPositive});
+  o.push_back({{"flash", "--dry-run", "--port", "/dev/null"}, "--baud", kCount});
+  o.push_back({{"dashboard", "--sim"}, "--pace", kPositive});
+  o.push_back({{"dashboard", "--sim"}, "--window", kPositive});
+  o.push_back({{"dashboard", "--port", "/nonexistent/tty"}, "--baud", kCount});
+  return o;
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> all;
+  for (const NumberOption& n : numberOptions()) {
+    for (const std::string& value : badValues(n.kind)) {
+      Case c;
+      c.args = n.command;
+      c.args.insert(c.args.end(), n.extra.begin(), n.extra.end());
+      c.args.push_back(n.option);
+      c.args.push_back(value);
+      all.push_back(c);
+    }
+  }
+  const auto add = [&all](std::vector<std::string> args, int code = 1) {
+    all.push_back({std::move(args), code});
+  };
+  // Input files: devices, folders, missing, oversize, damaged images.
+  for (const char* file : {"/dev/zero", "/dev/null", "dir", "missing.csv", "../big.csv"}) {
+    add({"compare", file, "--no-plot"});
+    add({"identify", "--log", file});
+    add({"motor", "identify", "--log", file});
+    add({"sim", "--no-plot", "--settings", file});
+  }
+  for (const char* image : {"/dev/zero", "dir", "missing.hex", "bad_checksum.hex", "truncated.hex",
+                            "no_eof.hex", "past_flash.hex", "not_hex.hex", "no_data.hex",
+                            "after_eof.hex", "../big.hex", "no_descriptor.hex", "bad.elf"}) {
+    add({"hil", "--no-plot", "--firmware", image});
+    add({"compare", "log.csv", "--no-plot", "--firmware", image});
+  }
+  for (const char* image : {"/dev/zero", "dir", "bad_checksum.hex", "past_flash.hex"}) {
+    add({"flash", "--dry-run", "--port", "/dev/null", "--hex", image});
+    add({"dashboard", "--sim", "--firmware", image});
+  }
+  // Outputs that must not be written or replaced: a folder, a device, a planted link, a place
+  // where nothing can be created, the same file twice.
+  for (const char* out :
+       {"dir", "/dev/null", "link.csv", "/proc/lazo/x.csv", "dir/", "keep.txt/x"}) {
+    add({"sim", "--no-plot", "--csv", out});
+    add({"sim", "--plot", out});
+    add({"hil", "--no-plot", "--vcd", out});
+    add({"rlc", "--csv", out});
+    add({"motor", "log", "--out", out});
+    add({"identify", "--write-ladder-log", out});
+    add({"design", "--emit-header", out});
+    add({"monitor", "--port", "/nonexistent/tty", "--csv", out});
+  }
+  add({"hil", "--no-plot", "--vcd", "/proc/x.vcd"});
+  add({"model", "--plots", "keep.txt"});
+  add({"design", "--plots", "/dev/null"});
+  add({"sim", "--no-plot", "--csv", "same.csv", "--lines", "same.csv"});
+  add({"monitor", "--port", "/nonexistent/tty", "--csv", "X.csv", "--rejected", "X.csv"});
+  add({"monitor", "--port", "/nonexistent/tty", "--csv", "run.csv"});  // a port that is not there
+  add({"monitor", "--port", "/nonexistent/tty", "--csv", "journal.csv"});  // journal.csv.part left
+  add({"rlc", "--csv", "a.csv", "--png", "a.csv"});
+  add({"hil", "--no-plot", "--pty", "--pty-link", "keep.txt"});
+  add({"hil", "--no-plot", "--pty-link", "tty.link"});  // needs --pty
+  // Work that would be unbounded or an option that would be ignored.
+  add({"rlc", "--h", "1e-11", "--duration", "1e5"});
+  add({"rlc", "--h", "1e-15"});
+  add({"rlc", "--step-log", "s.csv", "--log-dt", "1e-9", "--log-duration", "1e3"});
+  add({"motor", "speed", "--h", "1e-12"});
+  add({"motor", "speed", "--duration", "1e4"});
+  add({"motor", "log", "--out", "m.csv", "--dt", "1e-12"});
+  add({"motor", "angle", "--duration", "1e4", "--ts", "1e-6"});
+  add({"sim", "--no-plot", "--duration", "1e9"});
+  add({"sim", "--no-plot", "--r1", "1e-300"});
+  add({"sim", "--no-plot", "--send", "100:x", "--duration", "10"});
+  add({"sim", "--no-plot", "--send", "0x10:x"});
+  add({"sim", "--no-plot", "--send", "nan:x"});
+  add({"sim", "--no-plot", "--send", "1:\\q"});
+  add({"sim", "--no-plot", "--reset-at", "100", "--duration", "10"});
+  add({"sim", "--no-plot", "--pot", "0:1,0:2"});
+  add({"sim", "--no-plot", "--pot", "0:9"});
+  add({"sim", "--no-plot", "--pot", "0x1:1"});
+  add({"sim", "--no-plot", "--pot", "1e9:1"});
+  add({"sim", "--no-plot", "--switch", "0:2"});
+  add({"sim", "--no-plot", "--switch", "middle"});
+  add({"sim", "--no-plot", "--anti-windup", "sometimes"});
+  add({"sim", "--no-plot", "--controller", "fuzzy"});
+  add({"hil", "--no-plot", "--inject-garbage", "100:x", "--duration", "10"});
+  add({"hil", "--no-plot", "--inject-garbage", "x"});
+  add({"model", "--tend", "0"});
+  add({"model", "--method", "euler"});
+  add({"model", "--edge", "1:1", "--time-optimal"});
+  add({"model", "--edge", "1:1e300", "--time-optimal"});
+  add({"model", "--edge", "1:3.5"});  // needs --time-optimal
+  add({"model", "--num", "1", "--den", "0,1"});
+  add({"model", "--num", "nan", "--den", "1,1"});
+  add({"design", "--distribution", "foo", "--tolerance", "5"});
+  add({"design", "--distribution", "foo"});
+  add({"design", "--method", "foo"});
+  add({"design", "--choose", "foo"});
+  add({"design", "--band-basis", "foo"});
+  add({"design", "--controller", "foo"});
+  add({"design", "--gain", "1e300"});
+  add({"design", "--umin", "5", "--ulimit", "0"});
+  add({"design", "--controller", "state-feedback", "--gain", "2"});
+  add({"identify", "--write-ladder-log", "l.csv", "--ladder-dt", "0"});
+  add({"identify", "--write-ladder-log", "l.csv", "--ladder-dt", "1", "--ladder-duration", "0.5"});
+  add({"identify", "--write-ladder-log", "l.csv", "--ladder-dt", "1e-9"});
+  add({"motor", "angle", "--gains", "nice"});
+  add({"motor", "angle", "--engine", "rk4"});
+  add({"dashboard"});
+  add({"dashboard", "--sim", "--listen", "0.0.0.0:8080"});
+  add({"dashboard", "--port", "/nonexistent/tty", "--duration", "5"});
+  // Usage errors: exit 2.
+  for (const char* command : {"sim", "hil", "model", "design", "rlc", "identify", "compare",
+                              "monitor", "flash", "dashboard"}) {
+    add({command, "--bogus"}, 2);
+    add({command, "--bogus=1"}, 2);
+  }
+  for (const char* sub : {"speed", "log", "identify", "angle"}) add({"motor", sub, "--bogus"}, 2);
+  add({}, 2);
+  add({"frobnicate"}, 2);
+  add({"compare"}, 2);            // LOG is required
+  add({"motor", "log"}, 2);       // --out is required
+  add({"motor", "identify"}, 2);  // --log is required
+  add({"sim", "--duration"}, 2);  // the value is missing
+  add({"sim", "extra-positional"}, 2);
+  add({"dashboard", "--sim", "--port", "/dev/null"}, 2);  // excluded together
+  return all;
+}
+
+// The fixtures of every case's folder: what a case must leave as it was.
+void makeFixtures(const fs::path& dir) {
+  const auto write = [&dir](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+  };
+  const auto record = [](unsigned count, unsigned address, unsigned type,
+                         const std::vector<unsigned>& data) {
+    std::vector<unsigned> b = {count, address >> 8, address & 255, type};
+    b.insert(b.end(), data.begin(), data.end());
+    unsigned sum = 0;
+    for (unsigned x : b) sum += x;
+    b.push_back((256 - sum % 256) % 256);
+    std::string line = ":";
+    char hex[3];
+    for (unsigned x : b) {
+      std::snprintf(hex, sizeof hex, "%02X", x & 255);
+      line += hex;
+    }
+    return line + "\n";
+  };
+  const std::string data = record(4, 0, 0, {0x0c, 0x94, 0x34, 0x00});
+  const std::string eof = ":00000001FF\n";
+  write("log.csv", "t,r,y,u\n0,1,0.98,1.23\n0.1,1,0.99,1.2\n");
+  write("keep.txt", "a file that must survive\n");
+  write("target.txt", "the target of a planted link\n");
+  fs::create_symlink("target.txt", dir / "link.csv");
+  fs::create_directory(dir / "dir");
+  write("journal.csv.part", "t,r,y,u\n0,1,1,1\n");
+  write("bad_checksum.hex", ":040000000C94340019\n" + eof);
+  write("truncated.hex", ":100000000C9434000C94\n" + eof);
+  write("no_eof.hex", data);
+  write("past_flash.hex", data + record(4, 0x7ffe, 0, {1, 2, 3, 4}) + eof);
+  write("not_hex.hex", "this is not an Intel hex file\n");
+  write("no_data.hex", eof);
+  write("after_eof.hex", data + eof + data);
+  write("no_descriptor.hex", data + eof);
+  write("bad.elf",
+        "\x7f"
+        "ELF garbage");
+}
+
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string name = fs::relative(e.path(), dir).string();
+    if (e.is_symlink()) {
+      files[name] = "-> " + fs::read_symlink(e.path()).string();
+    } else if (e.is_regular_file()) {
+      std::ifstream in(e.path(), std::ios::binary);
+      std::ostringstream text;
+      text << in.rdbuf();
+      files[name] = text.str();
+    } else {
+      files[name] = "(folder)";
+    }
+  }
+  return files;
+}
+
+struct Outcome {
+  int exitCode = -1;
+  std::string stderrText;
+  bool timedOut = false;
+};
+
+Outcome runLazo(const std::vector<std::string>& args, const fs::path& dir) {
+  int err[2];
+  if (::pipe(err) != 0) return {};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(err[1], 2);
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    ::close(err[0]);
+    if (::chdir(dir.c_str()) != 0) ::_exit(127);
+    ::alarm(60);  // a guard only: every case ends at parsing
+    std::vector<char*> argv;
+    std::string exe = LAZO_EXE;
+    argv.push_back(exe.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(exe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  ::close(err[1]);
+  Outcome o;
+  char buf[4096];
+  ssize_t n;
+  while ((n = ::read(err[0], buf, sizeof buf)) > 0) o.stderrText.append(buf, size_t(n));
+  ::close(err[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) o.exitCode = WEXITSTATUS(status);
+  o.timedOut = WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM;
+  return o;
+}
+
+class BadInput : public ::testing::TestWithParam<Case> {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("lazo-bad-input-" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_ / "template");
+    makeFixtures(root_ / "template");
+    // Oversize inputs, shared by every case (as ../big.*) rather than copied into each folder.
+    // Sparse: the size is what is checked, and nothing of it is written to the disk.
+    std::ofstream(root_ / "big.csv") << "t,r,y,u\n";
+    fs::resize_file(root_ / "big.csv", 65u << 20);
+    std::ofstream(root_ / "big.hex") << ":";
+    fs::resize_file(root_ / "big.hex", 2u << 20);
+    fixtures_ = snapshot(root_ / "template");
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static fs::path root_;
+  static std::map<std::string, std::string> fixtures_;
+};
+
+fs::path BadInput::root_;
+std::map<std::string, std::string> BadInput::fixtures_;
+
+TEST_P(BadInput, OneLineOnStderrTheRightExitCodeAndNothingWritten) {
+  const Case& c = GetParam();
+  const fs::path dir = root_ / "case";
+  fs::remove_all(dir);
+  fs::copy(root_ / "template", dir, fs::copy_options::recursive | fs::copy_options::copy_symlinks);
+  const Outcome o = runLazo(c.args, dir);
+  ASSERT_FALSE(o.timedOut) << c << ": still running after 60 s";
+  EXPECT_EQ(o.exitCode, c.exitCode) << c << "\n" << o.stderrText;
+  // Exactly one line: text, then a single newline at the end.
+  ASSERT_FALSE(o.stderrText.empty()) << c;
+  EXPECT_EQ(o.stderrText.find('\n'), o.stderrText.size() - 1) << c << "\n" << o.stderrText;
+  EXPECT_EQ(o.stderrText.rfind("lazo: ", 0), 0u) << c << "\n" << o.stderrText;
+  EXPECT_EQ(snapshot(dir), fixtures_) << c << ": a file was created, changed or removed";
+}
+
+std::string caseName(const ::testing::TestParamInfo<Case>& info) {
+  std::string name = std::to_string(info.index);
+  for (const auto& a : info.param.args) {
+    name += "_";
+    for (char ch : a) name += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+  }
+  return name.substr(0, 120);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllCommands, BadInput, ::testing::ValuesIn(cases()), caseName);
+
+// SIGTERM during `lazo hil --pty`: what was recorded is written (marked partial), the pty link
+// is removed, one line on stderr, exit 1. The signal comes after 1 s of wall time into a run of a
+// simulated day paced at 100x (864 s of wall time), so it always lands inside the run; what the
+// test asserts does not depend on how much was recorded by then.
+TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
+  const fs::path dir = fs::temp_directory_path() / ("lazo-sigterm-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  int err[2];
+  ASSERT_EQ(::pipe(err), 0);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(err[1], 2);
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    if (::chdir(dir.c_str()) != 0) ::_exit(127);
+    ::alarm(60);
+    ::execl(LAZO_EXE, LAZO_EXE, "hil", "--pty", "--pty-link", "tty.link", "--pace", "100",
+            "--duration", "86400", "--no-plot", "--csv", "run.csv", "--lines", "run.txt",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(err[1]);
+  ::sleep(1);
+  ::kill(pid, SIGTERM);
+  std::string text;
+  char buf[4096];
+  ssize_t n;
+  while ((n = ::read(err[0], buf, sizeof buf)) > 0) text.append(buf, size_t(n));
+  ::close(err[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal: " << text;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << text;
+  EXPECT_EQ(text.find('\n'), text.size() - 1) << text;
+  EXPECT_NE(text.find("interrupted by SIGTERM"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "tty.link"))) << "the pty link was left";
+  ASSERT_TRUE(fs::exists(dir / "run.csv"));
+  std::ifstream csv(dir / "run.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "t,r,y,u");
+  std::ifstream lines(dir / "run.txt");
+  std::ostringstream all;
+  all << lines.rdbuf();
+  EXPECT_NE(all.str().find("# partial: interrupted by SIGTERM"), std::string::npos);
+  // Nothing else: no temporaries left behind.
+  size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 2u);
+  fs::remove_all(dir);
+}
+
+TEST(BadInputTable, HoldsAtLeast300Cases) {
+  EXPECT_GE(cases().size(), 300u);
+}
+
+}  // namespace
