@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 packages=(cmake make g++ pkg-config gcc-avr binutils-avr avr-libc simavr libsimavr-dev libelf-dev
           libeigen3-dev libcli11-dev nlohmann-json3-dev libgtest-dev googletest libbenchmark-dev
           python3 python3-matplotlib avrdude clang-format libglpk-dev arduino-builder
-          arduino-core-avr libcpp-httplib-dev libjs-chart.js chromium nodejs)
+          arduino-core-avr libcpp-httplib-dev libjs-chart.js chromium nodejs clang
+          libclang-rt-14-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -22,7 +22,9 @@ int8_t findName(const char* names, uint8_t count, const char* text, uint8_t leng
   const char* name = names;
   for (uint8_t i = 0; i < count; ++i) {
     uint8_t j = 0;
-    while (j < length && hal::flashByte(name + j) == text[j]) ++j;
+    // A NUL in the text would match the name's end and walk on past it (past the table, for the
+    // last name): stop there.
+    while (j < length && text[j] != '\0' && hal::flashByte(name + j) == text[j]) ++j;
     if (j == length && hal::flashByte(name + j) == '\0') return int8_t(i);
     name = nameAt(name, 1);
   }

@@ -1,0 +1,30 @@
+// The command language's word tables on bytes a serial line can carry, NUL included (found by
+// fuzz_command_parser: a NUL matched a name's terminator and the search read past the table).
+#include <gtest/gtest.h>
+
+#include "firmware/core/command.hpp"
+#include "firmware/core/names.hpp"
+
+namespace {
+
+using namespace lazo::core;
+
+TEST(CommandParser, ANulInsideAWordMatchesNoName) {
+  EXPECT_EQ(findName(kAntiWindupNames, "none", 4), 0);
+  EXPECT_EQ(findName(kAntiWindupNames, "conditional", 11), 2);
+  // The last name of a table followed by a NUL and more: before the fix this read past the table.
+  EXPECT_EQ(findName(kAntiWindupNames, "conditional\0x", 13), -1);
+  EXPECT_EQ(findName(kAntiWindupNames, "none\0clamp-state", 16), -1);
+  EXPECT_EQ(findName(kTelemetryFormatNames, "checked\0", 8), -1);
+}
+
+TEST(CommandParser, ALineWithANulIsRefused) {
+  Command c;
+  EXPECT_EQ(parseCommand("k\0aw", 4, c), CommandError::kUnknown);
+  EXPECT_NE(parseCommand("aw none\0", 8, c), CommandError::kNone);
+  EXPECT_EQ(parseCommand("aw none", 7, c), CommandError::kNone);
+  EXPECT_EQ(c.id, CommandId::kAntiWindup);
+  EXPECT_EQ(c.a, 0);
+}
+
+}  // namespace

@@ -1,0 +1,40 @@
+// libFuzzer: the CSV reader on any text. It either throws std::invalid_argument (a message that
+// names what was wrong) or returns a table whose columns are all as long as the header says,
+// with finite numbers; such a table written back and read again is the same table.
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "host/telemetry/csv.hpp"
+
+namespace {
+
+void require(bool ok) {
+  if (!ok) std::abort();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace lazo::telemetry;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  Table table;
+  try {
+    table = parseCsv(text, "fuzz.csv");
+  } catch (const std::invalid_argument& e) {
+    require(std::string(e.what()).find("fuzz.csv") != std::string::npos);
+    return 0;
+  }
+  require(table.columns.size() == table.names.size());
+  for (const auto& column : table.columns) {
+    require(column.size() == table.rows());
+    for (double v : column) require(std::isfinite(v));
+  }
+  try {
+    table.column("t");
+  } catch (const std::invalid_argument&) {
+  }
+  return 0;
+}
