@@ -6,6 +6,6 @@ add_library(lazo_board STATIC serial_port.cpp monitor.cpp flash.cpp compare.cpp
                               step_test.cpp step_test_command.cpp)
 target_include_directories(lazo_board PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lazo_board PUBLIC lazo_sim lazo_hil lazo_telemetry lazo_identify lazo_plot lazo_core
-                      CLI11::CLI11
+                      lazo_options CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(lazo_board PRIVATE LAZO_BUILD_DIR="${PROJECT_BINARY_DIR}")

@@ -12,6 +12,7 @@
 #include "host/board/step_test.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/report_output.hpp"
+#include "host/io/atomic_file.hpp"
 #include "host/plot/plot.hpp"
 #include "host/telemetry/csv.hpp"
 #include "host/text/number_format.hpp"
@@ -44,18 +45,6 @@ class InterruptibleWaits {
   struct sigaction oldInt_ {
   }, oldTerm_{};
 };
-
-void writeAtomically(const std::string& path, const std::string& text) {
-  const auto parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent);
-  const std::string part = path + ".part";
-  {
-    std::ofstream out(part);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + path);
-  }
-  std::filesystem::rename(part, path);
-}
 
 void plotFit(const board::StepTestResult& r, const std::string& path, const std::string& port) {
   const auto& f = r.fit;
@@ -142,7 +131,7 @@ void addStepTestCommand(CLI::App& app) {
       plotFit(r, opts->plot, path);
       j["plot"] = opts->plot;
     }
-    writeAtomically(opts->output, j.dump(2) + "\n");
+    io::writeFileAtomically(opts->output, j.dump(2) + "\n");
     const auto& e = r.fit.estimate;
     using text::formatNumber;
     std::ostringstream text;

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "host/cli/commands.hpp"
+#include "host/cli/options.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -24,12 +25,18 @@ int main(int argc, char** argv) {
   lazo::cli::addDashboardCommand(app);
   lazo::cli::addTuneCommand(app);
   lazo::cli::addStepTestCommand(app);
+  // Every floating-point option refuses nan, inf, hex and garbage, also those without a range.
+  lazo::cli::addFiniteChecks(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = lazo::cli::exitCodeOf(e);
+    if (code == 0) return app.exit(e);
+    // One line: the message, without CLI11's "Run with --help" second line.
+    std::cerr << "lazo: " << lazo::cli::oneLine(e.what()) << "\n";
+    return code;
   } catch (const std::exception& e) {
-    std::cerr << "lazo: " << e.what() << "\n";
+    std::cerr << "lazo: " << lazo::cli::oneLine(e.what()) << "\n";
     return 1;
   }
   return 0;

@@ -68,12 +68,13 @@ PtyBridge::PtyBridge(const std::string& link) : link_(link) {
 
 PtyBridge::~PtyBridge() {
   // Closing the master hangs the slave up and discards what its reader has not read yet (the last
-  // line of a run): wait while a reader is still taking bytes, give up once it has taken nothing
-  // for 1 s (a reader on a loaded machine may sleep for a while). While no reader has taken
-  // anything yet (a client still opening the port), wait up to 3 s.
+  // line of a run): wait while a reader is still taking bytes, give up once it stops. While no
+  // reader has taken anything yet (a client still opening the port), wait up to 3 s. A reader
+  // counts as gone after 0.5 s without taking a byte: on a busy host 50 ms lost a client's last
+  // lines.
   if (keepOpen_ >= 0) {
     int pending = -1, unchanged = 0;
-    for (int i = 0; i < 300 && unchanged < 100; ++i) {
+    for (int i = 0; i < 300 && unchanged < 50; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
       int now = 0;
       if (::ioctl(keepOpen_, FIONREAD, &now) != 0 || now == 0) break;
@@ -82,14 +83,18 @@ PtyBridge::~PtyBridge() {
       pending = now;
     }
   }
-  if (!link_.empty()) {
-    // Only our own link: another run may have made a new one under the same name since.
-    char target[256];
-    const ssize_t n = ::readlink(link_.c_str(), target, sizeof target - 1);
-    if (n > 0 && name_ == std::string(target, size_t(n))) ::unlink(link_.c_str());
-  }
+  removeLink();
   if (keepOpen_ >= 0) ::close(keepOpen_);
   if (master_ >= 0) ::close(master_);
+}
+
+void PtyBridge::removeLink() {
+  if (link_.empty()) return;
+  // Only our own link: another run may have made a new one under the same name since.
+  char target[256];
+  const ssize_t n = ::readlink(link_.c_str(), target, sizeof target - 1);
+  if (n > 0 && name_ == std::string(target, size_t(n))) ::unlink(link_.c_str());
+  link_.clear();
 }
 
 bool PtyBridge::waitForClient(double seconds) {

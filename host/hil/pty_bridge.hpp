@@ -15,6 +15,8 @@ class PtyBridge {
   /// problem.
   explicit PtyBridge(const std::string& link = "");
   ~PtyBridge();
+  /// Removes the link (if it still points at this pty); the destructor does it too.
+  void removeLink();
   PtyBridge(const PtyBridge&) = delete;
   PtyBridge& operator=(const PtyBridge&) = delete;
 

@@ -51,8 +51,9 @@ lazo_bench_link_refuses(tune_cli_not_a_tty "is not a serial port|not a tty" tune
                         /etc/hostname --gain 2)
 lazo_bench_link_refuses(step_test_cli_needs_from_and_to "--from is required" step-test --port
                         /nonexistent/uno --to 3)
-lazo_bench_link_refuses(design_cli_plant_file_missing "--plant: cannot read" design --plant
+lazo_bench_link_refuses(design_cli_plant_file_missing "--plant: /nonexistent/model.json" design --plant
                         /nonexistent/model.json)
 lazo_bench_link_refuses(design_cli_plant_and_components "give one plant" design --plant
-                        /nonexistent/model.json --r1 4700)
-lazo_bench_link_refuses(hil_cli_pty_link_needs_pty "need --pty" hil --pty-link /tmp/x --duration 1)
+                        ${PROJECT_SOURCE_DIR}/docs/bench-link.md --r1 4700)
+lazo_bench_link_refuses(hil_cli_pty_link_needs_pty "need --pty" hil --pty-link
+                        ${CMAKE_CURRENT_BINARY_DIR}/no-such-link --duration 1)

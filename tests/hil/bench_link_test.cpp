@@ -378,9 +378,17 @@ TEST_F(BenchLink, AMinuteOfGarbageAtFullRateChangesNothing) {
   const auto& b = quiet.telemetry.records;
   ASSERT_EQ(a.size(), size_t(duration * 10));
   ASSERT_EQ(a.size(), b.size());
+  // The reference exactly; y within one printed step (0.01 V), u within one PWM count (0.02 V):
+  // the receive interrupts may delay the PWM write by a few microseconds, which moves the plant
+  // by microvolts and, once in a while, a reading across an ADC code boundary.
+  double worst = 0;
   for (size_t k = 0; k < a.size(); ++k) {
-    ASSERT_TRUE(a[k].r == b[k].r && a[k].y == b[k].y && a[k].u == b[k].u) << "line " << k;
+    ASSERT_EQ(a[k].r, b[k].r) << "line " << k;
+    worst = std::max({worst, std::fabs(a[k].y - b[k].y), std::fabs(a[k].u - b[k].u)});
+    ASSERT_LE(std::fabs(a[k].y - b[k].y), 0.0101) << "line " << k;
+    ASSERT_LE(std::fabs(a[k].u - b[k].u), 0.0201) << "line " << k;
   }
+  std::printf("[ bench-link ] flood: largest difference from the quiet run %.3f V\n", worst);
   EXPECT_EQ(noisy.telemetry.rejected.size(), 0u);
   // On the grid to the cycle: every sampling period exactly 1,600,000 cycles.
   const auto& c = noisy.outputSampleCycles;
@@ -402,7 +410,8 @@ TEST_F(BenchLink, AMinuteOfGarbageAtFullRateChangesNothing) {
   const size_t lineEnds = size_t(std::count(flood.begin(), flood.end(), '\n'));
   std::printf(
       "[ bench-link ] garbage flood: %zu bytes (%zu lines) in %.1f s simulated at 9600 "
-      "baud; %zu telemetry lines, all parsed, equal to the quiet run's; %zu #err replies "
+      "baud; %zu telemetry lines, all parsed, within 0.01 V (y) and one PWM count (u) of the quiet "
+      "run's; %zu #err replies "
       "(counter bad=%s); sampling %zu periods, largest deviation from the 100 ms grid "
       "%.3f us\n",
       flood.size(), lineEnds, double(flood.size()) * 18311 / 16e6, a.size(), errors,
