@@ -222,7 +222,7 @@ TEST(BoardCommands, FlashFailuresAreOneLine) {
                 "is not a serial port (not a tty)");
   expectFailure("flash --port-glob " + quote((dir / "ttyUSB*").string()) + hex, "no board found");
   expectFailure("flash --port " + pty.slave + " --hex " + quote((dir / "none.hex").string()),
-                "no firmware image");
+                "none.hex: No such file");
   const Result unknown = runLazo("flash --bogus");
   EXPECT_NE(unknown.status, 0);
 }
