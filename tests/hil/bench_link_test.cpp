@@ -569,16 +569,25 @@ TEST_F(BenchLink, StepTestDesignTuneOnTheSimulatedUno) {
                      "--csv " + quote((dir / "hil.csv").string()),
                  dir / "hil.err");
   hil.readLine();
+  // From rest: 25 s at u = 0 V first (the slow mode decays to 4e-6 of its start), so that the
+  // state the step starts from does not depend on when the host got to it.
+  {
+    board::SerialPort port(link, 9600);
+    board::BenchLink bench(port, 10);
+    bench.waitForBoard();
+    bench.command("u 0.00");
+    bench.collect(250);
+  }
   const fs::path model = dir / "step.json";
   Result r = runLazo("step-test --port " + quote(link) +
-                         " --from 1 --to 4 --settle 3 --record 40 " + "--output " +
+                         " --from 0 --to 4.8 --settle 3 --record 40 --timeout 10 " + "--output " +
                          quote(model.string()) + " --csv " + quote((dir / "step.csv").string()) +
                          " --plot " + quote((dir / "step.png").string()) + " --json",
                      dir);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto st = parseJson(r.out);
   ASSERT_FALSE(st.is_discarded()) << r.out;
-  EXPECT_EQ(st["restored"]["sent"], "auto");
+  EXPECT_EQ(st["restored"]["sent"], "u 0.00") << "the mode it found";
   const auto poles = st["model"]["poles"];
   const double slow = poles[0], fast = poles[1];
   EXPECT_NEAR(slow / truth[0], 1.0, 0.05) << "slow pole " << slow << " vs " << truth[0];
@@ -608,30 +617,34 @@ TEST_F(BenchLink, StepTestDesignTuneOnTheSimulatedUno) {
   }
   ASSERT_GT(predicted, 0) << d["experiment"].dump();
 
-  r = runLazo("tune --port " + quote(link) + " --settings " + quote(design.string()) + " --json",
+  r = runLazo("tune --port " + quote(link) + " --timeout 10 --settings " + quote(design.string()) +
+                  " --json",
               dir);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto tuned = parseJson(r.out);
   EXPECT_TRUE(tuned["checked"].get<bool>());
 
-  // The tuned board over two square-wave periods, sample by sample.
+  // The tuned board back in closed loop for 40 s, sample by sample.
   std::vector<telemetry::Record> samples;
   {
     board::SerialPort port(link, 9600);
     board::BenchLink bench(port, 5);
-    bench.collect(300);
-    samples = bench.samples();
+    bench.command("auto");
+    const size_t from = bench.samples().size();
+    bench.collect(400);
+    samples.assign(bench.samples().begin() + long(from), bench.samples().end());
   }
   hil.stop();
   hil.finish();
   double measured = -1;
   for (const auto& e : sim::findEdges(samples)) {
-    if (!e.isStart && e.to > e.from && e.metrics.settlingTime && samples.front().t + 1 < e.t) {
+    // A period after `auto` (the loop starts from the manual output): the tuned steady state.
+    if (!e.isStart && e.to > e.from && e.metrics.settlingTime && samples.front().t + 12 < e.t) {
       measured = *e.metrics.settlingTime;
       break;
     }
   }
-  ASSERT_GT(measured, 0) << "no settled rising edge in the 30 s after tuning";
+  ASSERT_GT(measured, 0) << "no settled rising edge from 12 to 40 s after tuning";
   EXPECT_NEAR(measured, predicted, 0.3);
   std::printf(
       "[ bench-link ] tuned from the step test's design: rising edge settles in %.2f s on "
