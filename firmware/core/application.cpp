@@ -111,7 +111,7 @@ void Application::onSample(const hal::Sample& sample) {
     snapshot_.outputCounts = sample.outputCounts;
   }
   if (due & (1u << kTelemetry)) sendTelemetry();
-  telemetrySent_ = true;
+  replyWindow_ = true;
   saveRetained();
   hal::kickWatchdog();
 }
@@ -279,8 +279,12 @@ void Application::queueReply(Reply reply, uint8_t arg) {
 
 void Application::sendReplies() {
   // Replies follow the sample's telemetry line, within the period's line budget: they never
-  // delay or drop one, on the UNO as in the host-native run.
-  if (!telemetrySent_) return;
+  // delay or drop one, on the UNO as in the host-native run. The budget counts bytes from the
+  // sample on, so it holds only while the transmitter has been busy since then: once its queue
+  // has run empty the window closes until the next sample (a reply queued late in a period would
+  // still be on the line when the next telemetry line is due).
+  if (hal::uartTxSpace() == hal::kUartTxQueueBytes) replyWindow_ = false;
+  if (!replyWindow_) return;
   for (;;) {
     // Acknowledgements first, then the state lines, one at a time as room allows.
     const bool ack = replyCount_ > 0;

@@ -141,8 +141,8 @@ class Application {
   hal::ResetCause resetCause_ = hal::ResetCause::kPowerOn;
   uint32_t tick_ = 0;
   uint32_t tickOffset_ = 0;
-  uint8_t lineBytes_ = 0;       ///< bytes sent in this sample period
-  bool telemetrySent_ = false;  ///< replies wait for the sample's telemetry line
+  uint8_t lineBytes_ = 0;     ///< bytes sent in this sample period
+  bool replyWindow_ = false;  ///< from the telemetry line until the transmit queue runs empty
   LoopSnapshot snapshot_;
   LoopCounters counters_;
   uint8_t replies_[kReplySlots] = {};  ///< Reply values
