@@ -1,14 +1,19 @@
 // Prints the firmware's figures measured in simavr against the nominal RC plant (seed scenario,
-// 48 s): flash and RAM (avr-size), cycles of one control step, sampling jitter, HIL speed.
+// 48 s): flash and RAM (avr-size), cycles of the control step of each controller (ADC result to
+// PWM write: Application::control, entry to return), of its update phase after the PWM write
+// (Application::prepareNextControl) and of the whole sample (Application::onSample), sampling
+// jitter, HIL speed. Every cycle figure is the min..max over every sample of the run.
 // Usage: firmware_figures [--runs N] [ELF]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "firmware/core/controller_record.hpp"
 #include "host/hil/hil_timing.hpp"
 #include "host/hil/simavr_board.hpp"
 #include "host/plant/rc_ladder.hpp"
@@ -17,6 +22,7 @@ namespace {
 
 constexpr const char* kControlSymbol = "_ZN4lazo4core11Application7control";
 constexpr const char* kPrepareSymbol = "_ZN4lazo4core11Application18prepareNextControl";
+constexpr const char* kSampleSymbol = "_ZN4lazo4core11Application8onSample";
 
 std::string run(const std::string& command) {
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
@@ -27,8 +33,54 @@ std::string run(const std::string& command) {
   return out;
 }
 
-lazo::hil::HilConfig seedScenario(const std::string& firmware) {
-  return lazo::hil::hilConfigFor(lazo::sim::Scenario(), firmware);
+lazo::hil::HilConfig seedScenario(
+    const std::string& firmware,
+    lazo::core::ControllerKind kind = lazo::core::ControllerKind::kPi) {
+  lazo::sim::Scenario s;
+  if (kind != lazo::core::ControllerKind::kPi) {
+    // The image's record with the other law selected, saved in the EEPROM (`ctl` + `save`).
+    lazo::core::Settings saved = lazo::core::defaultSettings();
+    saved.controller.kind = kind;
+    s.saved = saved;
+  }
+  return lazo::hil::hilConfigFor(s, firmware);
+}
+
+struct Cycles {
+  uint64_t lo = 0, hi = 0;
+  size_t calls = 0;
+};
+
+// Cycles from entering the function of an ELF symbol to its return, over the seed scenario.
+Cycles profile(const std::string& elf, lazo::core::ControllerKind kind, const char* symbol,
+               lazo::hil::HilResult* result = nullptr) {
+  auto config = seedScenario(elf, kind);
+  config.profileSymbol = symbol;
+  auto r = lazo::hil::runHil(config);
+  if (r.profileCycles.empty()) throw std::runtime_error(std::string(symbol) + " never ran");
+  const auto [lo, hi] = std::minmax_element(r.profileCycles.begin(), r.profileCycles.end());
+  Cycles c{*lo, *hi, r.profileCycles.size()};
+  if (result) *result = std::move(r);
+  return c;
+}
+
+// An image built before a function had its own symbol: say so and go on with the others.
+void print(const char* what, const std::string& elf, lazo::core::ControllerKind kind,
+           const char* symbol, lazo::hil::HilResult* result = nullptr);
+
+void print(const char* what, const Cycles& c) {
+  std::printf("  %-58s %5llu..%5llu cycles (%.2f..%.2f us), %zu calls\n", what,
+              static_cast<unsigned long long>(c.lo), static_cast<unsigned long long>(c.hi),
+              c.lo / 16.0, c.hi / 16.0, c.calls);
+}
+
+void print(const char* what, const std::string& elf, lazo::core::ControllerKind kind,
+           const char* symbol, lazo::hil::HilResult* result) {
+  try {
+    print(what, profile(elf, kind, symbol, result));
+  } catch (const std::runtime_error& e) {
+    std::printf("  %-58s n/a (%s)\n", what, e.what());
+  }
 }
 
 }  // namespace
@@ -62,28 +114,28 @@ int main(int argc, char** argv) {
     std::printf("%s",
                 run("avr-size -C --mcu=atmega328p '" + elf + "' | grep -E 'Program|Data'").c_str());
 
-    auto profiled = seedScenario(elf);
-    profiled.profileSymbol = kControlSymbol;
-    const auto p = lazo::hil::runHil(profiled);
-    if (p.profileCycles.empty()) throw std::runtime_error("the control step never ran");
-    const auto [lo, hi] = std::minmax_element(p.profileCycles.begin(), p.profileCycles.end());
-    std::printf(
-        "control step (Application::control: error, PI, clamp, PWM write; entry to return): "
-        "%llu..%llu cycles over %zu steps (%.2f..%.2f us at 16 MHz)\n",
-        static_cast<unsigned long long>(*lo), static_cast<unsigned long long>(*hi),
-        p.profileCycles.size(), *lo / 16.0, *hi / 16.0);
-    auto preparing = seedScenario(elf);
-    preparing.profileSymbol = kPrepareSymbol;
-    const auto q = lazo::hil::runHil(preparing);
-    if (q.profileCycles.empty()) throw std::runtime_error("the PI update never ran");
-    const auto [qlo, qhi] = std::minmax_element(q.profileCycles.begin(), q.profileCycles.end());
-    std::printf(
-        "PI update after the PWM write (Application::prepareNextControl, off the ADC-to-PWM "
-        "path): %llu..%llu cycles\n",
-        static_cast<unsigned long long>(*qlo), static_cast<unsigned long long>(*qhi));
+    lazo::hil::HilResult p;
+    using lazo::core::ControllerKind;
+    std::printf("PI (the seed's, the image's default; seed scenario, 48 s):\n");
+    print("ADC result to PWM write (Application::control)", elf, ControllerKind::kPi,
+          kControlSymbol, &p);
+    print("update after the PWM write (Application::prepareNextControl)", elf, ControllerKind::kPi,
+          kPrepareSymbol);
+    print("whole sample (Application::onSample)", elf, ControllerKind::kPi, kSampleSymbol);
+    std::printf("state feedback (the image's constants, saved as the running law):\n");
+    lazo::hil::HilResult f;
+    print("ADC result to PWM write (Application::control)", elf, ControllerKind::kStateFeedback,
+          kControlSymbol, &f);
+    print("update after the PWM write (Application::prepareNextControl)", elf,
+          ControllerKind::kStateFeedback, kPrepareSymbol);
+    print("whole sample (Application::onSample)", elf, ControllerKind::kStateFeedback,
+          kSampleSymbol);
+    const auto sf = lazo::hil::periodStats(f.outputSampleCycles, 100000.0);
+    std::printf("  sampling instants: largest deviation from the 100 ms grid %.4f us\n",
+                sf.maxDeviationUs);
     const auto s = lazo::hil::periodStats(p.outputSampleCycles, 100000.0);
     std::printf(
-        "sampling instants (A2 conversion starts): %zu periods %.4f..%.4f us, "
+        "sampling instants (A2 conversion starts, PI run): %zu periods %.4f..%.4f us, "
         "largest deviation from the 100 ms grid %.4f us\n",
         s.periods, s.minUs, s.maxUs, s.maxDeviationUs);
 

@@ -128,18 +128,21 @@ int16_t Application::reference(uint16_t potentiometerCounts) const {
 }
 
 uint8_t Application::control(int16_t referenceQ1, uint16_t outputCounts) {
-  uint8_t u;
-  if (loopMode_ == LoopMode::kManual) {
-    u = manualPwm_;
-    sf_.observe(outputCounts, u);  // the estimate follows the plant in manual mode too
-  } else if (settings_.controller.kind == ControllerKind::kStateFeedback) {
-    u = sf_.output(referenceQ1, outputCounts);
-  } else {
-    u = static_cast<uint8_t>(
-        pi_.output(static_cast<int16_t>(referenceQ1 - adcToSignalQ1(outputCounts))));
-  }
+  // The PI alone on this path; the other laws are out of line, so that it saves few registers.
+  const uint8_t u = loopMode_ == LoopMode::kAuto && settings_.controller.kind == ControllerKind::kPi
+                        ? static_cast<uint8_t>(pi_.output(
+                              static_cast<int16_t>(referenceQ1 - adcToSignalQ1(outputCounts))))
+                        : controlOther(referenceQ1, outputCounts);
   hal::writePwm(u);
   return u;
+}
+
+uint8_t Application::controlOther(int16_t referenceQ1, uint16_t outputCounts) {
+  if (loopMode_ == LoopMode::kManual) {
+    sf_.observe(outputCounts, manualPwm_);  // the estimate follows the plant in manual mode too
+    return manualPwm_;
+  }
+  return sf_.output(referenceQ1, outputCounts);
 }
 
 void Application::prepareNextControl() {

@@ -79,8 +79,9 @@ class Application {
   /// with the defaults of the image's descriptor, which `defaults` restores. imageDefaults is
   /// read with hal::flashByte(): on the AVR it points into program memory.
   void begin(const Settings* imageDefaults);
-  /// Runs the tasks due at this sample. Called once per sample from the main loop.
-  void onSample(const hal::Sample& sample);
+  /// Runs the tasks due at this sample. Called once per sample from the main loop; out of line so
+  /// that the HIL profiler times the whole sample by its symbol.
+  __attribute__((noinline)) void onSample(const hal::Sample& sample);
   /// Background work between samples: received bytes, replies, EEPROM.
   void onIdle();
 
@@ -112,6 +113,8 @@ class Application {
   // off that path. Kept out of line so that the HIL profiler can time them by their symbols (each
   // costs one call).
   __attribute__((noinline)) uint8_t control(int16_t referenceQ1, uint16_t outputCounts);
+  /// The state feedback, or the held output in manual mode: control() without the PI.
+  __attribute__((noinline)) uint8_t controlOther(int16_t referenceQ1, uint16_t outputCounts);
   __attribute__((noinline)) void prepareNextControl();
   int16_t reference(uint16_t potentiometerCounts) const;
   void sendTelemetry();

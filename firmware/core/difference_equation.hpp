@@ -91,9 +91,12 @@ class DifferenceEquation {
     gains_ = gains;
     lo_ = lo;
     hi_ = hi;
-    stateLo_ = lo - windupMargin;
-    stateHi_ = hi + windupMargin;
     policy_ = kTaps == 2 || policy != AntiWindup::kConditional ? policy : AntiWindup::kClampState;
+    // The state's bounds: the output range itself when the state is clamped to it (the margin is
+    // used by the other policies only), so that output() clamps without asking the policy.
+    const bool toLimits = policy_ == AntiWindup::kClampState;
+    stateLo_ = toLimits ? lo : lo - windupMargin;
+    stateHi_ = toLimits ? hi : hi + windupMargin;
   }
 
   /// Output phase: e(k) in, clamped u(k) out. Call update() before the next output().
@@ -109,8 +112,7 @@ class DifferenceEquation {
       saturation_ = u > hi_ ? 1 : (u < lo_ ? -1 : 0);
     } else {
       // Clamping the stored state to the output range leaves the clamped output unchanged.
-      const bool toLimits = policy_ == AntiWindup::kClampState;
-      state_ = Arith::clamp(next, toLimits ? lo_ : stateLo_, toLimits ? hi_ : stateHi_);
+      state_ = Arith::clamp(next, stateLo_, stateHi_);
       u = Arith::toOutput(state_);
     }
     return u < lo_ ? lo_ : (u > hi_ ? hi_ : u);
