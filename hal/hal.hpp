@@ -14,7 +14,7 @@ namespace hal {
 
 constexpr uint8_t kUartTxQueueBytes = 64;  ///< a telemetry line and a reply line
 constexpr uint8_t kUartRxQueueBytes = 16;  ///< drained by the loop between samples
-constexpr uint8_t kRetainedBytes = 40;     ///< RAM that survives a warm reset
+constexpr uint8_t kRetainedBytes = 16;     ///< RAM that survives a warm reset (10 B used)
 
 /// One sampling instant: the plant output (A2) converted at the tick, then the potentiometer (A1).
 struct Sample {

@@ -123,11 +123,17 @@ CommandError parseCommand(const char* line, uint8_t length, Command& out) {
     return decimal(kind == kPi ? kZero : kQ, arg + first + 1, uint8_t(size - first - 1), out.b);
   }
   if (kind >= kPolicy) {
-    const NameTable table = kind == kPolicy   ? kAntiWindupNames
-                            : kind == kFormat ? kTelemetryFormatNames
-                            : kind == kKind   ? kControllerKindNames
-                                              : kReferenceSourceNames;
-    out.a = findName(table, arg, size);
+    // Pointer and count chosen separately: selecting a whole NameTable would keep the tables in
+    // RAM.
+    const char* names = kind == kPolicy   ? kAntiWindupWords
+                        : kind == kFormat ? kTelemetryFormatWords
+                        : kind == kKind   ? kControllerKindWords
+                                          : kReferenceSourceWords;
+    const uint8_t count = kind == kPolicy   ? kAntiWindupNames.count
+                          : kind == kFormat ? kTelemetryFormatNames.count
+                          : kind == kKind   ? kControllerKindNames.count
+                                            : kReferenceSourceNames.count;
+    out.a = findName(names, count, arg, size);
     // "ref fixed" needs the value itself: "ref 2.5".
     if (out.a >= 0 && !(kind == kSource && out.a == int32_t(ReferenceSource::kFixed))) {
       return CommandError::kNone;

@@ -84,9 +84,9 @@ class StateFeedback {
   const StateFeedbackConstants* k_ = nullptr;
   int32_t z_[3] = {};  // v1, v2, d
   int32_t p_ = 0;
-  int16_t yHalf_ = 0;  // 2 n + 1 of the last output()
-  uint8_t pwm_ = 0;    // the count of the last output()
-  uint8_t lo_ = 0, hi_ = 255;
+  int16_t yHalf_ = 0;        // 2 n + 1 of the last output()
+  uint8_t pwm_ = 0;          // the count of the last output()
+  uint8_t lo_ = 0, hi_ = 0;  // configure() sets them; zero: the instance needs no .data
 };
 
 }  // namespace core

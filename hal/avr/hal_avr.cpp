@@ -41,7 +41,7 @@ volatile uint16_t readyPotentiometer;
 volatile bool guard;  // from compare B to the sample's last conversion
 volatile uint16_t rxErrors;
 uint16_t samplesTaken;
-uint32_t tick = 0xffffffffu;
+uint32_t samplesSeen;  // tick + 1 of the last sample handed out (zero at start: no .data)
 
 // Kept over a warm reset: not cleared by the C runtime.
 uint8_t retained[kRetainedBytes] __attribute__((section(".noinit")));
@@ -101,9 +101,9 @@ bool waitForWork(Sample& sample) {
       sample.outputCounts = readyOutput;
       sample.potentiometer = readyPotentiometer;
       sei();
-      tick += uint16_t(done - samplesTaken);  // > 1 when the loop missed samples
+      samplesSeen += uint16_t(done - samplesTaken);  // > 1 when the loop missed samples
       samplesTaken = done;
-      sample.tick = tick;
+      sample.tick = samplesSeen - 1;
       return true;
     }
     if (wokeOutsideGuard) {
