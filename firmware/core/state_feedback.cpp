@@ -1,12 +1,18 @@
 #include "state_feedback.hpp"
 
+#include <stddef.h>
+
 namespace lazo {
 namespace core {
+
+static_assert(offsetof(StateFeedbackConstants, md) == offsetof(StateFeedbackConstants, m) + 4,
+              "md follows m[1]: the correction loop reads the three as one row");
 
 namespace {
 constexpr int32_t kStateBound = int32_t(4096) << 16;  // LSB Q16: far outside 0..1024
 
-int32_t bounded(int32_t v) {
+// Out of line: one copy for the three uses.
+__attribute__((noinline)) int32_t bounded(int32_t v) {
   return v > kStateBound ? kStateBound : (v < -kStateBound ? -kStateBound : v);
 }
 }  // namespace
@@ -49,19 +55,25 @@ uint8_t StateFeedback::output(int16_t referenceQ1, uint16_t adc) {
 }
 
 void StateFeedback::update() {
-  // Correction with the innovation of the output read at this sample.
+  // Correction with the innovation of the output read at this sample: v1, v2 by m (Q15), d by md
+  // (Q18, the next constant), then d bounded. Loops rather than unrolled products: this phase is
+  // off the ADC-to-PWM path and the loops keep the image small.
   const int32_t innovation = (int32_t(yHalf_) << 15) - z_[1];
-  z_[0] += mulShift(k_->m[0], innovation, 15);
-  z_[1] += mulShift(k_->m[1], innovation, 15);
-  z_[2] = bounded(z_[2] + mulShift(k_->md, innovation, 18));
+  // m[0], m[1], then md, read as one row of the constants (no padding: checked above).
+  const int16_t* m =
+      reinterpret_cast<const int16_t*>(k_) + offsetof(StateFeedbackConstants, m) / sizeof(int16_t);
+  for (uint8_t i = 0; i < 3; ++i) z_[i] += mulShift(m[i], innovation, i == 2 ? 18 : 15);
+  z_[2] = bounded(z_[2]);
   // Prediction in delta form, x + (A - I) x + B (u + d): the small A - I keeps its precision.
   const int32_t input = pwmToLsbQ16(pwm_) + z_[2];
-  const int32_t d0 = mulShift(k_->aMinusI[0], z_[0], 14) + mulShift(k_->aMinusI[1], z_[1], 14) +
-                     mulShift(k_->b[0], input, 15);
-  const int32_t d1 = mulShift(k_->aMinusI[2], z_[0], 14) + mulShift(k_->aMinusI[3], z_[1], 14) +
-                     mulShift(k_->b[1], input, 15);
-  z_[0] = bounded(z_[0] + d0);
-  z_[1] = bounded(z_[1] + d1);
+  int32_t next[2];
+  for (uint8_t i = 0; i < 2; ++i) {
+    const int16_t* a = &k_->aMinusI[2 * i];
+    next[i] = bounded(z_[i] + (mulShift(a[0], z_[0], 14) + mulShift(a[1], z_[1], 14) +
+                               mulShift(k_->b[i], input, 15)));
+  }
+  z_[0] = next[0];
+  z_[1] = next[1];
   prepare();
 }
 
@@ -76,8 +88,9 @@ void StateFeedback::restart(uint16_t adc, uint8_t pwm) {
 }
 
 void StateFeedback::prepare() {
-  p_ =
-      mulShift(k_->p[0], z_[0], 18) + mulShift(k_->p[1], z_[1], 18) + mulShift(k_->p[2], z_[2], 18);
+  int32_t p = 0;
+  for (uint8_t i = 0; i < 3; ++i) p += mulShift(k_->p[i], z_[i], 18);
+  p_ = p;
 }
 
 }  // namespace core
