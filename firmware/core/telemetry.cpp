@@ -21,10 +21,17 @@ char* appendField(char* out, char name, uint16_t centivolts) {
   if (centivolts > 999) centivolts = 999;
   *out++ = name;
   *out++ = ':';
-  *out++ = char('0' + centivolts / 100);
+  // Digits by subtraction (at most 9 + 9 steps): the AVR has no divider, and the three divisions
+  // this replaces cost about 1,500 cycles a line.
+  char hundreds = '0';
+  for (; centivolts >= 100; centivolts = uint16_t(centivolts - 100)) ++hundreds;
+  uint8_t rest = uint8_t(centivolts);
+  char tens = '0';
+  for (; rest >= 10; rest = uint8_t(rest - 10)) ++tens;
+  *out++ = hundreds;
   *out++ = '.';
-  *out++ = char('0' + (centivolts / 10) % 10);
-  *out++ = char('0' + centivolts % 10);
+  *out++ = tens;
+  *out++ = char('0' + rest);
   return out;
 }
 
