@@ -3,8 +3,15 @@
 # (-DLAZO_CONTROLLER_HEADER=<file>); the image carries it in its descriptor.
 set(LAZO_CONTROLLER_HEADER "" CACHE FILEPATH "Header from `lazo design --emit-header` (optional)")
 
+# Size flags, measured on this image (docs/firmware.md): prologues and epilogues as calls into
+# libgcc (the big functions save up to 18 registers each), no switch tables (they sit in RAM) and
+# a few GCC 5 passes that grow AVR code at -Os. LTO optimises at link time, so the link gets them
+# too.
+set(avr_size_flags -mcall-prologues -fno-tree-switch-conversion -fno-early-inlining
+    -fno-split-wide-types -fno-tree-pre -fno-gcse -fno-tree-loop-ivcanon -fno-tree-vrp
+    -fno-ipa-sra)
 set(avr_flags -Os -mrelax -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti
-    -fno-threadsafe-statics -fno-use-cxa-atexit -flto -Wall -Wextra)
+    -fno-threadsafe-statics -fno-use-cxa-atexit -flto ${avr_size_flags} -Wall -Wextra)
 
 add_executable(lazo.elf
   main.cpp core/application.cpp core/command.cpp core/names.cpp core/settings_store.cpp
@@ -14,7 +21,7 @@ target_compile_options(lazo.elf PRIVATE ${avr_flags})
 if(LAZO_CONTROLLER_HEADER)
   target_compile_definitions(lazo.elf PRIVATE LAZO_CONTROLLER_HEADER="${LAZO_CONTROLLER_HEADER}")
 endif()
-target_link_options(lazo.elf PRIVATE -Os -flto -mrelax -Wl,--gc-sections)
+target_link_options(lazo.elf PRIVATE -Os -flto -mrelax ${avr_size_flags} -Wl,--gc-sections)
 set_target_properties(lazo.elf PROPERTIES SUFFIX "")
 add_custom_command(TARGET lazo.elf POST_BUILD
   COMMAND ${AVR_OBJCOPY} -O ihex -R .eeprom lazo.elf lazo.hex
