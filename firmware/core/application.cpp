@@ -111,7 +111,7 @@ void Application::onSample(const hal::Sample& sample) {
     snapshot_.outputCounts = sample.outputCounts;
   }
   if (due & (1u << kTelemetry)) sendTelemetry();
-  telemetrySent_ = true;
+  replyWindow_ = true;
   saveRetained();
   hal::kickWatchdog();
 }
@@ -128,18 +128,21 @@ int16_t Application::reference(uint16_t potentiometerCounts) const {
 }
 
 uint8_t Application::control(int16_t referenceQ1, uint16_t outputCounts) {
-  uint8_t u;
-  if (loopMode_ == LoopMode::kManual) {
-    u = manualPwm_;
-    sf_.observe(outputCounts, u);  // the estimate follows the plant in manual mode too
-  } else if (settings_.controller.kind == ControllerKind::kStateFeedback) {
-    u = sf_.output(referenceQ1, outputCounts);
-  } else {
-    u = static_cast<uint8_t>(
-        pi_.output(static_cast<int16_t>(referenceQ1 - adcToSignalQ1(outputCounts))));
-  }
+  // The PI alone on this path; the other laws are out of line, so that it saves few registers.
+  const uint8_t u = loopMode_ == LoopMode::kAuto && settings_.controller.kind == ControllerKind::kPi
+                        ? static_cast<uint8_t>(pi_.output(
+                              static_cast<int16_t>(referenceQ1 - adcToSignalQ1(outputCounts))))
+                        : controlOther(referenceQ1, outputCounts);
   hal::writePwm(u);
   return u;
+}
+
+uint8_t Application::controlOther(int16_t referenceQ1, uint16_t outputCounts) {
+  if (loopMode_ == LoopMode::kManual) {
+    sf_.observe(outputCounts, manualPwm_);  // the estimate follows the plant in manual mode too
+    return manualPwm_;
+  }
+  return sf_.output(referenceQ1, outputCounts);
 }
 
 void Application::prepareNextControl() {
@@ -279,8 +282,12 @@ void Application::queueReply(Reply reply, uint8_t arg) {
 
 void Application::sendReplies() {
   // Replies follow the sample's telemetry line, within the period's line budget: they never
-  // delay or drop one, on the UNO as in the host-native run.
-  if (!telemetrySent_) return;
+  // delay or drop one, on the UNO as in the host-native run. The budget counts bytes from the
+  // sample on, so it holds only while the transmitter has been busy since then: once its queue
+  // has run empty the window closes until the next sample (a reply queued late in a period would
+  // still be on the line when the next telemetry line is due).
+  if (hal::uartTxSpace() == hal::kUartTxQueueBytes) replyWindow_ = false;
+  if (!replyWindow_) return;
   for (;;) {
     // Acknowledgements first, then the state lines, one at a time as room allows.
     const bool ack = replyCount_ > 0;
