@@ -53,6 +53,7 @@ find_library(LIBELF elf REQUIRED)
 # The portable control core, compiled by the host compiler exactly as the firmware uses it.
 add_library(lazo_core STATIC firmware/core/application.cpp firmware/core/command.cpp
             firmware/core/names.cpp firmware/core/settings_store.cpp firmware/core/state_feedback.cpp
+            firmware/core/supervisor.cpp
             firmware/core/telemetry.cpp
             firmware/core/text_format.cpp)
 # hal/host/hal_platform.hpp is the host's platform header of hal/hal.hpp (modm-style).

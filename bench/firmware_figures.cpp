@@ -17,6 +17,7 @@ namespace {
 
 constexpr const char* kControlSymbol = "_ZN4lazo4core11Application7control";
 constexpr const char* kPrepareSymbol = "_ZN4lazo4core11Application18prepareNextControl";
+constexpr const char* kSuperviseSymbol = "_ZN4lazo4core10Supervisor5check";
 
 std::string run(const std::string& command) {
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
@@ -81,6 +82,15 @@ int main(int argc, char** argv) {
         "PI update after the PWM write (Application::prepareNextControl, off the ADC-to-PWM "
         "path): %llu..%llu cycles\n",
         static_cast<unsigned long long>(*qlo), static_cast<unsigned long long>(*qhi));
+    auto supervising = seedScenario(elf);
+    supervising.profileSymbol = kSuperviseSymbol;
+    const auto w = lazo::hil::runHil(supervising);
+    if (w.profileCycles.empty()) throw std::runtime_error("the supervisor never ran");
+    const auto [wlo, whi] = std::minmax_element(w.profileCycles.begin(), w.profileCycles.end());
+    std::printf(
+        "sensor and plant supervision after the PWM write (Supervisor::check, off the "
+        "ADC-to-PWM path): %llu..%llu cycles\n",
+        static_cast<unsigned long long>(*wlo), static_cast<unsigned long long>(*whi));
     const auto s = lazo::hil::periodStats(p.outputSampleCycles, 100000.0);
     std::printf(
         "sampling instants (A2 conversion starts): %zu periods %.4f..%.4f us, "

@@ -8,7 +8,7 @@ set(avr_flags -Os -mrelax -ffunction-sections -fdata-sections -fno-exceptions -f
 
 add_executable(lazo.elf
   main.cpp core/application.cpp core/command.cpp core/names.cpp core/settings_store.cpp
-  core/state_feedback.cpp core/telemetry.cpp core/text_format.cpp ${PROJECT_SOURCE_DIR}/hal/avr/hal_avr.cpp)
+  core/state_feedback.cpp core/supervisor.cpp core/telemetry.cpp core/text_format.cpp ${PROJECT_SOURCE_DIR}/hal/avr/hal_avr.cpp)
 target_include_directories(lazo.elf PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/hal/avr)
 target_compile_options(lazo.elf PRIVATE ${avr_flags})
 if(LAZO_CONTROLLER_HEADER)

@@ -13,6 +13,7 @@ namespace {
 const char kErrorWords[] LAZO_FLASH = "unknown\0syntax\0range\0long\0busy\0nodata";
 const char kEepromWords[] LAZO_FLASH = "loaded\0blank\0corrupt\0invalid";
 const char kStartWords[] LAZO_FLASH = "cold\0warm";
+const char kFaultWords[] LAZO_FLASH = "none\0rail\0still\0stuck";
 const char kOkText[] LAZO_FLASH = "#ok ";
 const char kHashText[] LAZO_FLASH = "#";
 
@@ -51,7 +52,13 @@ void Application::begin(const Settings* imageDefaults) {
   // on from the last output written before the reset. The state feedback's estimate always starts
   // from the measured output.
   restartPending_ = warmStart_ || settings_.controller.kind == ControllerKind::kStateFeedback;
-  stateLines_ = kStateLines;
+  // The boot line goes out at once, before the first sample (100 ms away), so that it need not
+  // fit a sample period's line budget beside a telemetry line; the rest of the state follows.
+  // After a reset that may have cut a line short, a line end first: the boot line stays whole.
+  char line[kMaxBootLine] = {'\r', '\n'};
+  if (resetCause_ != hal::ResetCause::kPowerOn) hal::uartTryWrite(line, 2);
+  hal::uartTryWrite(line, formatReply(uint8_t(Reply::kBoot), kStateLine, line));
+  stateLines_ = kStateLines - 1;
 }
 
 bool Application::restoreRetained() {
@@ -109,6 +116,11 @@ void Application::onSample(const hal::Sample& sample) {
     prepareNextControl();
     snapshot_.referenceQ1 = r;
     snapshot_.outputCounts = sample.outputCounts;
+    // From the next sample on, control() writes 0.
+    if (supervisor_.check(sample.outputCounts, snapshot_.pwmCounts)) {
+      faultTick_ = uint16_t(tick_);
+      queueReply(Reply::kFault, kStateLine);
+    }
   }
   if (due & (1u << kTelemetry)) sendTelemetry();
   telemetrySent_ = true;
@@ -129,8 +141,8 @@ int16_t Application::reference(uint16_t potentiometerCounts) const {
 
 uint8_t Application::control(int16_t referenceQ1, uint16_t outputCounts) {
   uint8_t u;
-  if (loopMode_ == LoopMode::kManual) {
-    u = manualPwm_;
+  if (loopMode_ == LoopMode::kManual || supervisor_.latched()) {
+    u = supervisor_.latched() ? 0 : manualPwm_;
     sf_.observe(outputCounts, u);  // the estimate follows the plant in manual mode too
   } else if (settings_.controller.kind == ControllerKind::kStateFeedback) {
     u = sf_.output(referenceQ1, outputCounts);
@@ -143,7 +155,8 @@ uint8_t Application::control(int16_t referenceQ1, uint16_t outputCounts) {
 }
 
 void Application::prepareNextControl() {
-  // The state feedback's observer runs whatever the mode; the PI only closes the loop.
+  // The state feedback's observer runs whatever the mode; the PI only closes the loop (under a
+  // latched fault it computes no output, and `clear` restarts it from u = 0).
   if (loopMode_ == LoopMode::kAuto && settings_.controller.kind == ControllerKind::kPi) {
     pi_.update();
   } else {
@@ -258,7 +271,8 @@ void Application::execute(const Command& c) {
       reply = Reply::kDefaults;
       break;
     default:  // kClear
-      reply = Reply::kLoop;
+      supervisor_.clear();
+      reply = Reply::kFault;
       break;
   }
   ++counters_.commands;
@@ -304,13 +318,14 @@ namespace {
 // Reply lines as text with field codes (bytes 1..31, an index into kFields + 1), in Reply order;
 // the state lines open with '#' when sent as the state, acknowledgements with "#ok ".
 const char kReplyFormats[] LAZO_FLASH =
-    "#boot lazo v=\x01 reset=\x02 start=\x03\0"
+    "#boot lazo v=\x01 reset=\x02 start=\x03 rec=\x1b\0"
     "pi k=\x04 z=\x05 aw=\x06\0"
     "loop ctl=\x07 mode=\x08 u=\x09 lim=\x0a..\x0b\0"
     "ref src=\x0c now=\x0d r=\x0e tm=\x0f\0"
     "#cnt n=\x10 drop=\x11 miss=\x12 rx=\x13 bad=\x14\0"
     "#ee status=\x15 slot=\x16 seq=\x17\0"
     "sf crc=\x1a\0"
+    "fault f=\x1c n=\x1d\0"
     "save slot=\x16 seq=\x17\0"
     "load slot=\x16 seq=\x17\0"
     "defaults\0"
@@ -344,17 +359,25 @@ struct Status {
   uint8_t reason;
   uint8_t command;
   uint16_t stateFeedbackCrc;
+  uint16_t recordCrc;
+  uint8_t fault;
+  uint16_t faultTick;
 };
 
 // How a field prints: its size in bytes (k1, k2, k4; kSigned: a signed 2-byte value), and its
 // decimals or, with kName, the index of its name table (low nibble).
 enum Format : uint8_t { k1 = 0x10, k2 = 0x20, kSigned = 0x30, k4 = 0x40, kName = 0x80 };
-const NameTable kTables[] LAZO_FLASH = {
-    {kResetCauseWords, 5},      {kStartWords, 2},
-    {kAntiWindupWords, 3},      {kControllerKindWords, 1},
-    {kLoopModeWords, 2},        {kReferenceSourceWords, 4},
-    {kTelemetryFormatWords, 2}, {kEepromWords, 4},
-    {kErrorWords, 6},           {kCommandWords, uint8_t(CommandId::kCount)}};
+const NameTable kTables[] LAZO_FLASH = {{kResetCauseWords, 5},
+                                        {kStartWords, 2},
+                                        {kAntiWindupWords, 3},
+                                        {kControllerKindWords, 1},
+                                        {kLoopModeWords, 2},
+                                        {kReferenceSourceWords, 4},
+                                        {kTelemetryFormatWords, 2},
+                                        {kEepromWords, 4},
+                                        {kErrorWords, 6},
+                                        {kCommandWords, uint8_t(CommandId::kCount)},
+                                        {kFaultWords, 4}};
 struct FieldSpec {
   uint8_t offset;
   uint8_t format;
@@ -388,6 +411,9 @@ const FieldSpec kFields[] LAZO_FLASH = {
     LAZO_FIELD(reason, k1 | kName | 8),
     LAZO_FIELD(command, k1 | kName | 9),
     LAZO_FIELD(stateFeedbackCrc, k2),
+    LAZO_FIELD(recordCrc, k2),
+    LAZO_FIELD(fault, k1 | kName | 10),
+    LAZO_FIELD(faultTick, k2),
 };
 #undef LAZO_FIELD
 
@@ -427,6 +453,9 @@ uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
   s.reason = uint8_t((arg >> 4) - 1);
   s.command = uint8_t(arg & 0x0F);
   s.stateFeedbackCrc = crc16(&record.stateFeedback, sizeof record.stateFeedback);
+  s.recordCrc = crc16(&record, sizeof record);
+  s.fault = uint8_t(supervisor_.fault());
+  s.faultTick = faultTick_;
 
   char* p = out;
   const char* text = nameAt(kReplyFormats, reply);

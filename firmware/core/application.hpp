@@ -12,6 +12,10 @@
 /// the last output), else from the newest valid EEPROM slot, else from the image's defaults; a
 /// boot line says which, with the reset cause.
 ///
+/// Supervision (supervisor.hpp), after the PWM write: a sensor at a rail, an output that does not
+/// move under a saturated input, or a stuck code latches a fault: u is held at 0, "#fault f=..."
+/// is sent, and only `clear` or a reset unlatches it (the loop then restarts from u = 0).
+///
 /// Replies are lines that start with '#' ("#ok ...", "#err ...", "#pi k=... z=..."): a telemetry
 /// reader tells them from r/y/u lines by their first byte, and the Arduino Serial Plotter, which
 /// plots "name:value" fields, finds none in them ('=' instead of ':').
@@ -25,6 +29,7 @@
 #include "scheduler.hpp"
 #include "settings_store.hpp"
 #include "state_feedback.hpp"
+#include "supervisor.hpp"
 
 namespace lazo {
 namespace core {
@@ -43,16 +48,17 @@ struct LoopCounters {
                                ///< commands dropped for want of room for their reply
 };
 
-/// Reply lines. The state is the lines kBoot..kEeprom; an acknowledgement is "#ok " and the line
+/// Reply lines. The state is the lines kBoot..kFault; an acknowledgement is "#ok " and the line
 /// the command changed, or kSaved, kLoaded, kDefaults; a refusal kError.
 enum class Reply : uint8_t {
-  kBoot,           ///< "#boot lazo v=0.2 reset=... start=cold|warm"
+  kBoot,           ///< "#boot lazo v=0.2 reset=... start=cold|warm rec=<CRC-16 of the record>"
   kPi,             ///< "#pi k=... z=... aw=..."
   kLoop,           ///< "#loop ctl=... mode=... u=... lim=0..255"
   kReference,      ///< "#ref src=... now=... r=... tm=..."
   kCounters,       ///< "#cnt n=... drop=... miss=... rx=... bad=..."
   kEeprom,         ///< "#ee status=... slot=... seq=..."
   kStateFeedback,  ///< "#sf crc=..." (CRC-16 of the state feedback's constants)
+  kFault,          ///< "#fault f=none|rail|still|stuck n=..." (sample of detection)
   kSaved,          ///< "#ok save slot=... seq=..."
   kLoaded,         ///< "#ok load slot=... seq=..."
   kDefaults,       ///< "#ok defaults"
@@ -94,19 +100,23 @@ class Application {
   ReferenceSource activeReference() const;
   EepromStatus eepromStatus() const { return store_.status(); }
   bool warmStart() const { return warmStart_; }
+  /// The latched sensor or plant fault (u is held at 0 while there is one).
+  Fault fault() const { return supervisor_.fault(); }
   /// Sample number since the first start (kept over warm resets).
   uint32_t tick() const { return tick_; }
 
  private:
   enum Task : uint8_t { kPollSwitch, kControl, kTelemetry };
   static constexpr uint8_t kReplySlots = 4;
-  static constexpr uint8_t kStateLines = uint8_t(Reply::kStateFeedback) + 1;
+  static constexpr uint8_t kStateLines = uint8_t(Reply::kFault) + 1;
   static constexpr uint8_t kStateLine = 0xFF;  ///< formatReply's arg for a line of the state
   /// Bytes a sample period may send: 84 bytes take 87.5 ms at 9600 baud (96 ms with simavr
   /// 1.6's slower UART), so the queue is empty before the next sample's guard window.
   static constexpr uint8_t kLineBudgetBytes = 84;
   /// The longest reply line with its "\r\n": fits the line budget after a checked telemetry line.
   static constexpr uint8_t kMaxReplyLine = 46;
+  /// The boot line, sent alone before the first sample: "... reset=watchdog start=warm rec=65535".
+  static constexpr uint8_t kMaxBootLine = 56;
 
   // The control step, ADC result to PWM write, and the preparation of the next one, which is
   // off that path. Kept out of line so that the HIL profiler can time them by their symbols (each
@@ -128,6 +138,8 @@ class Application {
 
   DifferenceEquation<CountsArithmetic, 2> pi_;
   StateFeedback sf_;
+  Supervisor supervisor_;
+  uint16_t faultTick_ = 0;
   Scheduler<3, ApplicationTasks<>::kTable> scheduler_;
   Settings settings_{};
   const Settings* imageDefaults_ = nullptr;

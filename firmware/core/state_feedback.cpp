@@ -5,9 +5,14 @@ namespace core {
 
 namespace {
 constexpr int32_t kStateBound = int32_t(4096) << 16;  // LSB Q16: far outside 0..1024
+// The disturbance estimate: the ladder's DC gain is 1 whatever its parts, so a healthy plant
+// needs a few LSB; a sensor that lies for an hour would push it towards a whole span, and the
+// law would then hold u at a rail long after the sensor recovered. 256 LSB (1.25 V) is what
+// the law may add or take away at most.
+constexpr int32_t kDisturbanceBound = int32_t(256) << 16;
 
-int32_t bounded(int32_t v) {
-  return v > kStateBound ? kStateBound : (v < -kStateBound ? -kStateBound : v);
+int32_t bounded(int32_t v, int32_t bound = kStateBound) {
+  return v > bound ? bound : (v < -bound ? -bound : v);
 }
 }  // namespace
 
@@ -53,7 +58,7 @@ void StateFeedback::update() {
   const int32_t innovation = (int32_t(yHalf_) << 15) - z_[1];
   z_[0] += mulShift(k_->m[0], innovation, 15);
   z_[1] += mulShift(k_->m[1], innovation, 15);
-  z_[2] = bounded(z_[2] + mulShift(k_->md, innovation, 18));
+  z_[2] = bounded(z_[2] + mulShift(k_->md, innovation, 18), kDisturbanceBound);
   // Prediction in delta form, x + (A - I) x + B (u + d): the small A - I keeps its precision.
   const int32_t input = pwmToLsbQ16(pwm_) + z_[2];
   const int32_t d0 = mulShift(k_->aMinusI[0], z_[0], 14) + mulShift(k_->aMinusI[1], z_[1], 14) +
@@ -70,7 +75,7 @@ void StateFeedback::restart(uint16_t adc, uint8_t pwm) {
   const int32_t y = (int32_t(2 * adc + 1)) << 15;
   z_[0] = y;
   z_[1] = y;
-  z_[2] = bounded(y - pwmToLsbQ16(pwm));
+  z_[2] = bounded(y - pwmToLsbQ16(pwm), kDisturbanceBound);
   pwm_ = pwm;
   prepare();
 }

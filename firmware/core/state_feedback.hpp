@@ -16,7 +16,8 @@
 /// or 1024 LSB (255), the UNO's (c + 1)/256 duty.
 // clang-format off
 ///   quantity        format                         range used (nominal design)
-///   z^-, z^         int32, LSB x 2^16 (Q16)        v 0..1024, d +-0.1 LSB; clamped to +-4096
+///   z^-, z^         int32, LSB x 2^16 (Q16)        v 0..1024 (clamped to +-4096), d +-0.1 LSB
+///                                                  (clamped to +-256: no lasting windup)
 ///   P, u_req        int32, LSB x 2^8 (Q8)          -30000..+32000 LSB
 ///   aMinusI[4]      int16, Q14 (+-2)               A - I = [[-0.187, 0.092], [0.091, -0.097]]
 ///   b[2]            int16, Q15 (+-1)               [0.096, 0.005]

@@ -14,6 +14,10 @@ Board::Board(BoardConfig config) : config_(std::move(config)), plant_(config_.pl
   if (config_.actuationDelayUs < 0 || config_.actuationDelayUs >= kSamplePeriodUs) {
     throw std::invalid_argument("host board: actuation delay must lie within one sample period");
   }
+  if (config_.uartBaud < 300 || config_.uartBaud > 1000000) {
+    throw std::invalid_argument("host board: UART rate must lie in 300..1000000 baud");
+  }
+  uartByteUs_ = 1e6 * 10 / config_.uartBaud;
   eeprom_.fill(0xFF);
 }
 

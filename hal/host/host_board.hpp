@@ -30,6 +30,8 @@ struct BoardConfig {
   std::function<double(double, double)> sensor;
   /// From the sampling instant to the new PWM duty on the pin (board::kActuationDelayUs).
   int64_t actuationDelayUs = board::kActuationDelayUs;
+  /// The UART's rate (a slower one makes a queue that cannot drain in time).
+  uint32_t uartBaud = board::kUartBaud;
 };
 
 class Board {
@@ -90,7 +92,7 @@ class Board {
   core::RingBuffer<kUartTxQueueBytes> txQueue_;
   core::RingBuffer<kUartRxQueueBytes> rxQueue_;
   double uartByteUs_ = 1e6 * 10 / board::kUartBaud;  // 8N1: ten bit times a byte
-  double uartFreeUs_ = 0;                          // when the transmitter has sent all it was given
+  double uartFreeUs_ = -kSamplePeriodUs;           // when the transmitter has sent all it was given
   std::deque<std::pair<int64_t, char>> incoming_;  // bytes on the receive line, by arrival time
   uint16_t rxErrors_ = 0;
   std::vector<telemetry::UartByte> transmitted_;

@@ -167,6 +167,7 @@ void Recorder::add(telemetry::LineAssembler::Line line, bool complete) {
   const size_t before = telemetry_.records.size();
   std::string why = "partial line: no line end before the port closed";
   if (complete) {
+    if (line.text.empty() || line.text == "\r") return;  // carries nothing (after a reset)
     const size_t replies = telemetry_.replies.size();
     telemetry_.add(line);
     if (telemetry_.replies.size() > replies) {

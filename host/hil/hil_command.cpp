@@ -24,7 +24,7 @@ void addHilCommand(CLI::App& app) {
     bool noCompare = false, pty = false;
     double pace = 1.0, silence = 1.0;
     std::string ptyLink;
-    std::vector<std::string> garbage;
+    std::vector<std::string> garbage, hangs;
   };
   auto opts = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand(
@@ -51,6 +51,9 @@ void addHilCommand(CLI::App& app) {
   c->add_option("--inject-garbage", opts->garbage,
                 "T:TEXT: mix TEXT (escapes \\n \\r \\t \\xNN) into the UART stream at T s, as "
                 "line noise would (repeatable)");
+  c->add_option("--hang-at", opts->hangs,
+                "T[:timer|adc]: stop the firmware's progress at T s from outside (Timer1's or the "
+                "ADC's interrupt off; default timer) until the watchdog resets it (repeatable)");
   c->callback([opts] {
     // The controller the image carries, from its descriptor: the host-native run beside runs it.
     const std::string firmware =
@@ -64,6 +67,23 @@ void addHilCommand(CLI::App& app) {
     for (const auto& spec : opts->garbage) {
       const sim::TimedBytes b = sim::parseTimedBytes(spec, "--inject-garbage");
       config.events.push_back({hil::Event::Kind::kInjectBytes, b.t, b.bytes});
+    }
+    for (const auto& spec : opts->hangs) {
+      const auto colon = spec.find(':');
+      const std::string what = colon == std::string::npos ? "timer" : spec.substr(colon + 1);
+      size_t used = 0;
+      double t = -1;
+      try {
+        t = std::stod(spec.substr(0, colon), &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != std::min(colon, spec.size()) || !(t >= 0 && t <= 1e6) ||
+          (what != "timer" && what != "adc")) {
+        throw std::invalid_argument("--hang-at: '" + spec +
+                                    "' is not T[:timer|adc] with T in 0..1e6 s");
+      }
+      config.events.push_back({hil::Event::Kind::kHang, t, what});
     }
     // The harness takes events in time order.
     std::stable_sort(config.events.begin(), config.events.end(),
@@ -93,12 +113,30 @@ void addHilCommand(CLI::App& app) {
                   config.firmware.c_str(), sampling.periods, sampling.minUs, sampling.maxUs,
                   sampling.maxDeviationUs);
     run.extraText = buf;
+    // Counted from the lines received, not from what the harness did.
+    const hil::BoardEvents board = hil::boardEvents(hil.telemetry);
+    run.missedSamples = board.linesMissing;
+    run.linesDropped = board.sequenceGaps;
+    std::snprintf(
+        buf, sizeof buf,
+        "board: %llu fault line(s)%s, %llu reset(s) (boot lines after the first; "
+        "injected: %llu resets, %llu hangs)\n",
+        static_cast<unsigned long long>(board.faults),
+        board.faults ? (", first at t = " + std::to_string(board.firstFault) + " s").c_str() : "",
+        static_cast<unsigned long long>(board.boots ? board.boots - 1 : 0),
+        static_cast<unsigned long long>(hil.resets), static_cast<unsigned long long>(hil.hangs));
+    run.extraText += buf;
     run.extra = {{"firmware", config.firmware},
                  {"cycles", hil.cycles},
                  {"sampling_periods", sampling.periods},
                  {"sampling_period_min_us", sampling.minUs},
                  {"sampling_period_max_us", sampling.maxUs},
-                 {"sampling_max_deviation_us", sampling.maxDeviationUs}};
+                 {"sampling_max_deviation_us", sampling.maxDeviationUs},
+                 {"fault_lines", board.faults},
+                 {"first_fault", board.firstFault},
+                 {"resets", board.boots ? board.boots - 1 : 0},
+                 {"resets_injected", hil.resets},
+                 {"hangs_injected", hil.hangs}};
     if (opts->noCompare) {
       opts->outputs.write(run, nullptr);
       return;

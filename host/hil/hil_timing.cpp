@@ -31,5 +31,27 @@ PeriodStats periodStats(const std::vector<uint64_t>& cycles, double nominalUs) {
   return periodStatsSeconds(t, nominalUs);
 }
 
+BoardEvents boardEvents(const telemetry::Telemetry& telemetry) {
+  BoardEvents e;
+  for (const auto& line : telemetry.replies) {
+    const auto fields = telemetry::replyFields(line.text);
+    const auto tag = fields.find("tag");
+    if (tag == fields.end() || fields.count("ok")) continue;
+    if (tag->second == "boot") ++e.boots;
+    const auto f = fields.find("f");
+    if (tag->second == "fault" && f != fields.end() && f->second != "none") {
+      if (e.faults++ == 0) e.firstFault = line.t;
+    }
+  }
+  const auto& r = telemetry.records;
+  for (size_t i = 1; i < r.size(); ++i) {
+    // A line arrives every 100 ms (within a few ms of UART and reply jitter).
+    const double slots = std::round((r[i].t - r[i - 1].t) / 0.1);
+    if (slots > 1) e.linesMissing += uint64_t(slots) - 1;
+  }
+  e.sequenceGaps = telemetry.sequenceGaps;
+  return e;
+}
+
 }  // namespace hil
 }  // namespace lazo

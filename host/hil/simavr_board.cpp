@@ -49,6 +49,9 @@ constexpr uint16_t kMcusr = 0x54;  // data-space address of MCUSR
 constexpr uint8_t kExtrf = 1 << 1;
 // simavr 1.6 counts a parity bit in 8N1 at 9600 baud (U2X0, UBRR 207): 18,311 cycles a byte.
 constexpr uint64_t kInputByteCycles = 18311;
+constexpr uint16_t kTimsk1 = 0x6f;  // data-space addresses of Timer1's and the ADC's enables
+constexpr uint16_t kAdcsra = 0x7a;
+constexpr uint8_t kAdie = 1 << 3;
 constexpr uint16_t kSpl = 0x5d;  // data-space addresses of the stack pointer
 constexpr uint16_t kSph = 0x5e;
 
@@ -341,6 +344,14 @@ HilResult Harness::run() {
         avr_reset(avr_);
         avr_->data[kMcusr] |= kExtrf;  // the reset pin's flag, which simavr does not set
         ++result_.resets;
+      } else if (ev.kind == Event::Kind::kHang) {
+        // From outside, as a wild pointer or a lost interrupt would: the image has no hook.
+        if (ev.bytes == "adc") {
+          avr_->data[kAdcsra] &= uint8_t(~kAdie);
+        } else {
+          avr_->data[kTimsk1] = 0;
+        }
+        ++result_.hangs;
       } else if (ev.kind == Event::Kind::kSend) {
         input_.insert(input_.end(), ev.bytes.begin(), ev.bytes.end());
       } else {

@@ -28,9 +28,11 @@ struct Event {
     kInjectBytes,  ///< bytes mixed into the board's output stream, as line noise on the way in
     kSend,         ///< bytes onto the board's receive line, at 9600 baud from t
     kReset,        ///< the reset pin
+    kHang,         ///< the firmware stops making progress: bytes "timer" (Timer1's interrupts
+                   ///< off) or "adc" (the ADC's interrupt off); only the watchdog gets it out
   } kind;
   double t = 0;       ///< s from tick 0
-  std::string bytes;  ///< kInjectBytes, kSend
+  std::string bytes;  ///< kInjectBytes, kSend, kHang
 };
 
 struct HilConfig {
@@ -74,6 +76,7 @@ struct HilResult {
   uint64_t cycles = 0;  ///< simulated cycles run
   uint64_t uartBytes = 0;
   uint64_t resets = 0;          ///< resets injected
+  uint64_t hangs = 0;           ///< hangs injected
   std::vector<uint8_t> eeprom;  ///< at the end
   double wallSeconds = 0;
   double simulatedSeconds() const { return double(cycles - tick0Cycle) / kCpuHz; }

@@ -92,13 +92,63 @@ void Scenario::validate() const {
   }
 }
 
+SensorFault SensorFault::parse(const std::string& spec) {
+  const std::string usage = "--a2-fault: '" + spec + "' is not T:open|short|stuck[:DURATION] (s)";
+  std::vector<std::string> parts;
+  std::istringstream in(spec);
+  for (std::string part; std::getline(in, part, ':');) parts.push_back(part);
+  if (parts.size() < 2 || parts.size() > 3 || spec.back() == ':') {
+    throw std::invalid_argument(usage);
+  }
+  const auto number = [&](const std::string& cell) {
+    size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(cell, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != cell.size() || !std::isfinite(v)) throw std::invalid_argument(usage);
+    return v;
+  };
+  SensorFault f;
+  f.t = number(parts[0]);
+  if (parts.size() == 3) f.duration = number(parts[2]);
+  if (parts[1] == "open") {
+    f.kind = Kind::kOpen;
+  } else if (parts[1] == "short") {
+    f.kind = Kind::kShort;
+  } else if (parts[1] == "stuck") {
+    f.kind = Kind::kStuck;
+  } else {
+    throw std::invalid_argument(usage);
+  }
+  if (f.t < 0 || f.t > 1e6 || (parts.size() == 3 && !(f.duration > 0 && f.duration <= 1e6))) {
+    throw std::invalid_argument("--a2-fault: '" + spec +
+                                "': T must lie in 0..1e6 s and DURATION in (0, 1e6] s");
+  }
+  return f;
+}
+
 std::function<double(double, double)> sensorModel(const Scenario& s) {
-  if (!(s.adcNoiseLsb > 0)) return nullptr;
+  const bool noisy = s.adcNoiseLsb > 0;
+  if (!noisy && s.sensorFaults.empty()) return nullptr;
   auto rng = std::make_shared<std::mt19937_64>(s.noiseSeed);
-  const double sigma = s.adcNoiseLsb * board::kSupplyVolts / 1024;
-  return [rng, sigma](double volts, double) {
-    std::normal_distribution<double> noise(0, sigma);
-    return volts + noise(*rng);
+  const double sigma = noisy ? s.adcNoiseLsb * board::kSupplyVolts / 1024 : 0.0;
+  auto held = std::make_shared<double>(0.0);  // the last value converted outside a fault
+  return [rng, sigma, held, faults = s.sensorFaults](double volts, double t) {
+    if (sigma > 0) {
+      std::normal_distribution<double> noise(0, sigma);
+      volts += noise(*rng);  // drawn for every conversion: faults leave the sequence alone
+    }
+    const SensorFault* active = nullptr;
+    for (const auto& f : faults) {
+      if (f.activeAt(t)) active = &f;
+    }
+    if (!active) return *held = volts;
+    if (active->kind == SensorFault::Kind::kOpen) return double(board::kSupplyVolts);
+    if (active->kind == SensorFault::Kind::kShort) return 0.0;
+    return *held;
   };
 }
 
@@ -213,6 +263,10 @@ void ScenarioOptions::add(CLI::App& c) {
                "e.g. '20:k 2.4 0.9594\\n' (repeatable)");
   c.add_option("--reset-at", scenario.resets, "Reset the board (reset pin) at T s (repeatable)")
       ->check(CLI::NonNegativeNumber);
+  c.add_option("--a2-fault", faultTexts,
+               "T:open|short|stuck[:DURATION]: the sensor on A2 fails at T s (open: reads full "
+               "scale, short: 0 V, stuck: the last value held), for DURATION s or to the end "
+               "(repeatable)");
 }
 
 Scenario ScenarioOptions::resolve(const core::Settings& image) const {
@@ -234,6 +288,9 @@ Scenario ScenarioOptions::resolve(const core::Settings& image) const {
   }
   s.saved = controller.resolve(image);
   for (const auto& text : sendTexts) s.sends.push_back(parseTimedBytes(text, "--send"));
+  for (const auto& text : faultTexts) s.sensorFaults.push_back(SensorFault::parse(text));
+  std::stable_sort(s.sensorFaults.begin(), s.sensorFaults.end(),
+                   [](const SensorFault& a, const SensorFault& b) { return a.t < b.t; });
   std::stable_sort(s.sends.begin(), s.sends.end(),
                    [](const TimedBytes& a, const TimedBytes& b) { return a.t < b.t; });
   std::sort(s.resets.begin(), s.resets.end());

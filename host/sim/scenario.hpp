@@ -31,6 +31,18 @@ struct TimedBytes {
   std::string bytes;
 };
 
+/// A2 failing during a run: open (the input floats high and reads full scale), short (0 V), or
+/// stuck (the last value converted before it began, held).
+struct SensorFault {
+  enum class Kind { kOpen, kShort, kStuck };
+  Kind kind = Kind::kOpen;
+  double t = 0;         ///< s from the first sample
+  double duration = 0;  ///< s; 0: to the end of the run
+  bool activeAt(double time) const { return time >= t && (duration == 0 || time < t + duration); }
+  /// "T:open|short|stuck[:DURATION]"; throws std::invalid_argument naming --a2-fault.
+  static SensorFault parse(const std::string& spec);
+};
+
 struct Scenario {
   double duration = 48;  ///< s: four periods of the 12-s square wave (seed Fig. 11)
   plant::RcLadder plant;
@@ -41,10 +53,11 @@ struct Scenario {
   core::Settings image = core::defaultSettings();
   /// Settings in the board's EEPROM at start, as if tuned and saved; empty: a blank EEPROM.
   std::optional<core::Settings> saved;
-  std::vector<TimedBytes> sends;  ///< in time order
-  std::vector<double> resets;     ///< s: external resets (the reset pin), in time order
-  double adcNoiseLsb = 0;         ///< rms Gaussian noise on A2, in ADC steps (5 V / 1024)
-  uint64_t noiseSeed = 1;         ///< of that noise: the same sequence in every run
+  std::vector<TimedBytes> sends;          ///< in time order
+  std::vector<double> resets;             ///< s: external resets (the reset pin), in time order
+  double adcNoiseLsb = 0;                 ///< rms Gaussian noise on A2, in ADC steps (5 V / 1024)
+  uint64_t noiseSeed = 1;                 ///< of that noise: the same sequence in every run
+  std::vector<SensorFault> sensorFaults;  ///< in time order
 
   /// What the board runs at start: the saved settings, else the image's.
   const core::Settings& settings() const { return saved ? *saved : image; }
@@ -72,14 +85,16 @@ struct ScenarioOptions {
   ControllerOptions controller;
   std::string potentiometerText, switchText;
   std::vector<std::string> sendTexts;
+  std::vector<std::string> faultTexts;
   void add(CLI::App& command);
   /// Parses the texts and validates, over the image's record; throws std::invalid_argument.
   Scenario resolve(const core::Settings& image = core::defaultSettings()) const;
 };
 
-/// A2 as the ADC sees it in a run of the scenario: the plant output with the scenario's noise
-/// (and faults), as a function of the plant output (V) and t (s). Both boards call it once per
-/// A2 conversion, in order, so they see the same noise. Empty when there is nothing to add.
+/// A2 as the ADC sees it in a run of the scenario: the plant output with the scenario's noise,
+/// then its sensor faults (a fault replaces what noise would add), as a function of the plant
+/// output (V) and t (s). Both boards call it once per A2 conversion, in order, so they see the same
+/// noise. Empty when there is nothing to add.
 std::function<double(double, double)> sensorModel(const Scenario& scenario);
 
 /// "T:TEXT" of --send and --inject-garbage, TEXT with C escapes (\n \r \t \\ \xNN); `option`

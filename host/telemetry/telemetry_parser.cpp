@@ -157,6 +157,8 @@ std::optional<LineAssembler::Line> LineAssembler::flush() {
 }
 
 void Telemetry::add(const LineAssembler::Line& line) {
+  // An empty line carries nothing (the board sends one after a reset, to end a line it cut).
+  if (line.text.empty() || line.text == "\r") return;
   if (!line.text.empty() && line.text[0] == '#') {
     replies.push_back(line);
     return;

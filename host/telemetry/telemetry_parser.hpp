@@ -5,6 +5,7 @@
 ///              "r:1.00\ty:0.98\tu:1.23\tn:123\tc:4F2A" with the sample number modulo 65536 and
 ///              a CRC-16/CCITT-FALSE of the bytes before "\tc:" (firmware/core/telemetry.hpp)
 ///   reply      "#..." (boot line, command acknowledgements, state; firmware/core/application.hpp)
+///   empty      skipped (the board ends a line a reset cut short with one)
 ///   malformed  anything else, kept for the reject log
 /// The parser is strict: each value is a decimal with one or two integer digits and exactly two
 /// decimals, within the converters' 0..5 V, fields in order, no blanks.

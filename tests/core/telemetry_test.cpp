@@ -51,19 +51,26 @@ TEST(Telemetry, ReferenceLevelsPrintAsTheSeedDoes) {
 }
 
 TEST(Telemetry, FullQueueDropsWholeLinesAndCountsThem) {
-  // A UART that never drains: a queue filled by hand takes no line, so the sample's line is
-  // dropped whole and counted, and the loop keeps running.
-  test::HostApp host;
-  ASSERT_TRUE(
-      hal::uartTryWrite("0123456789012345678901234567890123456789012345678901234567890\n", 62));
+  // A slow UART (1200 baud, 8.3 ms a byte) behind the boot line, the rest of the queue filled by
+  // hand 0.1 s before the first sample: 12 bytes have gone by then, too few for the sample's
+  // line, which is dropped whole and counted; the loop keeps running, and 0.1 s later there is
+  // room (24 bytes gone).
+  hal::host::BoardConfig config;
+  config.uartBaud = 1200;
+  test::HostApp host(config);
+  const uint8_t room = hal::uartTxSpace();
+  ASSERT_GT(room, 1);
+  const std::string filler =
+      std::string("0123456789012345678901234567890123456789").substr(0, room - 1) + "\n";
+  ASSERT_TRUE(hal::uartTryWrite(filler.data(), uint8_t(filler.size())));
   host.step();  // t = 0: the queue is full
   EXPECT_EQ(host.app->counters().linesDropped, 1u);
-  host.step();  // t = 0.1 s: the 62 bytes have gone (65 ms)
+  host.step();  // t = 0.1 s
   EXPECT_EQ(host.app->counters().linesDropped, 1u);
   const auto t = host.board.finishTelemetry();
   ASSERT_GE(t.records.size(), 1u);
   ASSERT_EQ(t.rejected.size(), 1u);  // the filler bytes, a line of their own
-  EXPECT_EQ(t.rejected[0].text, "0123456789012345678901234567890123456789012345678901234567890");
+  EXPECT_EQ(t.rejected[0].text, filler.substr(0, filler.size() - 1));
 }
 
 TEST(Telemetry, CheckedLineCarriesSequenceAndCrc) {

@@ -1,0 +1,61 @@
+#include "supervisor.hpp"
+
+namespace lazo {
+namespace core {
+
+namespace {
+constexpr uint16_t kTopCode = 1023;
+constexpr uint8_t kNoWindow = 1;  // not a rail level
+}  // namespace
+
+bool Supervisor::check(uint16_t y, uint8_t u) {
+  if (latched()) return false;
+  const uint8_t input = uPrev_;  // what the plant saw while y formed
+  uPrev_ = u;
+  // The input's level in ADC codes: the duty (c + 1)/256 of 5 V; how far the output is from it.
+  const uint16_t level = input == 0 ? 0 : (input == 255 ? kTopCode : uint16_t(4 * (input + 1)));
+  const uint16_t apart = level > y ? uint16_t(level - y) : uint16_t(y - level);
+  Fault found = Fault::kNone;
+
+  // Stuck: one code although the input is far from it (the output stays within a code only
+  // near the input's level).
+  if (y != stuckCode_) {
+    stuckCode_ = y;
+    stuckCount_ = 0;
+  }
+  if (apart >= kStuckOffset && ++stuckCount_ >= kStuckSamples) found = Fault::kStuck;
+
+  // Still: windows of kStillPeriods periods under an input held at a rail.
+  if (input == stillLevel_) {
+    if (y < stillMin_) stillMin_ = y;
+    if (y > stillMax_) stillMax_ = y;
+    if (++stillCount_ >= kStillPeriods) {
+      const uint16_t headroom = stillLevel_ ? uint16_t(kTopCode - stillStart_) : stillStart_;
+      // At a rail the rail check speaks (a shorted sensor would fill this window first).
+      if (railCount_ == 0 && headroom >= kStillMinHeadroom &&
+          stillMax_ - stillMin_ <= (headroom >> 8)) {
+        found = Fault::kStill;
+      }
+      stillLevel_ = kNoWindow;  // the next window opens below
+    }
+  } else {
+    stillLevel_ = kNoWindow;
+  }
+  if (stillLevel_ == kNoWindow && (u == 0 || u == 255)) {
+    stillLevel_ = u;
+    stillCount_ = 0;
+    stillStart_ = stillMin_ = stillMax_ = y;
+  }
+
+  // Rail: at a rail although the input pulls it away. A sensor at a rail also looks stuck:
+  // named for the rail.
+  const bool atRail = y <= kRailBand || y >= kTopCode - kRailBand;
+  railCount_ = atRail && apart >= kRailOffset ? uint8_t(railCount_ + 1) : 0;
+  if (railCount_ >= kRailSamples) found = Fault::kRail;
+
+  fault_ = found;
+  return found != Fault::kNone;
+}
+
+}  // namespace core
+}  // namespace lazo
