@@ -43,3 +43,37 @@ TEST(Scenario, NonPositiveComponentsAndDurationsAreRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Scenario, SensorFaultsParseAndActOnTheConvertedValue) {
+  using lazo::sim::SensorFault;
+  const SensorFault f = SensorFault::parse("2.5:stuck:1.5");
+  EXPECT_EQ(f.kind, SensorFault::Kind::kStuck);
+  EXPECT_DOUBLE_EQ(f.t, 2.5);
+  EXPECT_DOUBLE_EQ(f.duration, 1.5);
+  EXPECT_DOUBLE_EQ(SensorFault::parse("3:open").duration, 0.0);  // to the end
+  for (const char* bad : {"", "3", "3:", "x:open", "3:foo", "-1:open", "3:open:0", "3:open:nan",
+                          "3:open:1:2", "inf:short"}) {
+    try {
+      SensorFault::parse(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--a2-fault"), std::string::npos) << bad;
+    }
+  }
+  lazo::sim::Scenario s;
+  s.sensorFaults = {SensorFault::parse("1:open:1"), SensorFault::parse("3:short:1"),
+                    SensorFault::parse("5:stuck")};
+  const auto sensor = lazo::sim::sensorModel(s);
+  ASSERT_TRUE(sensor);
+  EXPECT_DOUBLE_EQ(sensor(2.0, 0.5), 2.0);
+  EXPECT_DOUBLE_EQ(sensor(2.0, 1.5), 5.0);
+  EXPECT_DOUBLE_EQ(sensor(2.1, 2.5), 2.1);
+  EXPECT_DOUBLE_EQ(sensor(2.0, 3.5), 0.0);
+  EXPECT_DOUBLE_EQ(sensor(2.2, 4.9), 2.2);
+  EXPECT_DOUBLE_EQ(sensor(3.0, 5.0), 2.2);  // held: the last value before the fault
+  EXPECT_DOUBLE_EQ(sensor(1.0, 9.0), 2.2);
+}
+
+}  // namespace
