@@ -23,6 +23,7 @@ namespace {
 constexpr const char* kControlSymbol = "_ZN4lazo4core11Application7control";
 constexpr const char* kPrepareSymbol = "_ZN4lazo4core11Application18prepareNextControl";
 constexpr const char* kSampleSymbol = "_ZN4lazo4core11Application8onSample";
+constexpr const char* kSuperviseSymbol = "_ZN4lazo4core10Supervisor5check";
 
 std::string run(const std::string& command) {
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
@@ -133,6 +134,8 @@ int main(int argc, char** argv) {
     const auto sf = lazo::hil::periodStats(f.outputSampleCycles, 100000.0);
     std::printf("  sampling instants: largest deviation from the 100 ms grid %.4f us\n",
                 sf.maxDeviationUs);
+    print("sensor and plant supervision after the PWM write (Supervisor::check)", elf,
+          ControllerKind::kPi, kSuperviseSymbol);
     const auto s = lazo::hil::periodStats(p.outputSampleCycles, 100000.0);
     std::printf(
         "sampling instants (A2 conversion starts, PI run): %zu periods %.4f..%.4f us, "

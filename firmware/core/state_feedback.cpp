@@ -10,10 +10,15 @@ static_assert(offsetof(StateFeedbackConstants, md) == offsetof(StateFeedbackCons
 
 namespace {
 constexpr int32_t kStateBound = int32_t(4096) << 16;  // LSB Q16: far outside 0..1024
+// The disturbance estimate: the ladder's DC gain is 1 whatever its parts, so a healthy plant
+// needs a few LSB; a sensor that lies for an hour would push it towards a whole span, and the
+// law would then hold u at a rail long after the sensor recovered. 256 LSB (1.25 V) is what
+// the law may add or take away at most.
+constexpr int32_t kDisturbanceBound = int32_t(256) << 16;
 
-// Out of line: one copy for the three uses.
-__attribute__((noinline)) int32_t bounded(int32_t v) {
-  return v > kStateBound ? kStateBound : (v < -kStateBound ? -kStateBound : v);
+// Out of line: one copy for its uses.
+__attribute__((noinline)) int32_t bounded(int32_t v, int32_t bound = kStateBound) {
+  return v > bound ? bound : (v < -bound ? -bound : v);
 }
 }  // namespace
 
@@ -62,8 +67,8 @@ void StateFeedback::update() {
   // m[0], m[1], then md, read as one row of the constants (no padding: checked above).
   const int16_t* m =
       reinterpret_cast<const int16_t*>(k_) + offsetof(StateFeedbackConstants, m) / sizeof(int16_t);
-  for (uint8_t i = 0; i < 3; ++i) z_[i] += mulShift(m[i], innovation, i == 2 ? 18 : 15);
-  z_[2] = bounded(z_[2]);
+  for (uint8_t i = 0; i < 2; ++i) z_[i] += mulShift(m[i], innovation, 15);
+  z_[2] = bounded(z_[2] + mulShift(m[2], innovation, 18), kDisturbanceBound);
   // Prediction in delta form, x + (A - I) x + B (u + d): the small A - I keeps its precision.
   const int32_t input = pwmToLsbQ16(pwm_) + z_[2];
   int32_t next[2];
@@ -82,7 +87,7 @@ void StateFeedback::restart(uint16_t adc, uint8_t pwm) {
   const int32_t y = (int32_t(2 * adc + 1)) << 15;
   z_[0] = y;
   z_[1] = y;
-  z_[2] = bounded(y - pwmToLsbQ16(pwm));
+  z_[2] = bounded(y - pwmToLsbQ16(pwm), kDisturbanceBound);
   pwm_ = pwm;
   prepare();
 }

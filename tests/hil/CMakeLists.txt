@@ -57,3 +57,9 @@ lazo_bench_link_refuses(design_cli_plant_and_components "give one plant" design 
                         ${PROJECT_SOURCE_DIR}/docs/bench-link.md --r1 4700)
 lazo_bench_link_refuses(hil_cli_pty_link_needs_pty "need --pty" hil --pty-link
                         ${CMAKE_CURRENT_BINARY_DIR}/no-such-link --duration 1)
+
+# Faults in simavr: sensor faults, hangs, resets, garbage (firmware/core/supervisor.hpp).
+add_executable(hil_fault_tests fault_test.cpp)
+target_link_libraries(hil_fault_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
+add_dependencies(hil_fault_tests firmware_avr)
+gtest_discover_tests(hil_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil)

@@ -144,7 +144,7 @@ TEST_F(BenchLink, EveryCommandIsAnsweredWithWhatItChanged) {
       {"ctl state-feedback", "loop", {{"ctl", "state-feedback"}, {"mode", "auto"}}},
       {"ctl pi", "loop", {{"ctl", "pi"}}},
       {"sf 13 9000", "sf", {}},
-      {"clear", "loop", {{"mode", "auto"}}},
+      {"clear", "fault", {{"f", "none"}}},
       {"save", "save", {{"slot", "0"}, {"seq", "1"}}},
       {"defaults", "defaults", {}},
       {"load", "load", {{"slot", "0"}, {"seq", "1"}}},
@@ -304,7 +304,10 @@ TEST_F(BenchLink, AResetInTheMiddleOfASaveKeepsTheLastGoodSettings) {
     EXPECT_TRUE(k == oldK || k == newK) << "reset at " << t << ": K " << k;
     if (k == oldK) {
       ++old;
-      EXPECT_EQ(ee.at("seq"), "1") << t;
+      // Sequence 1, or 2 when the reset came before the `save` was read: the board then saved
+      // its own (old) settings into the other slot.
+      EXPECT_TRUE(ee.at("seq") == "1" || (ee.at("seq") == "2" && ee.at("slot") == "1"))
+          << t << ": seq " << ee.at("seq");
     } else {
       ++fresh;
       EXPECT_EQ(ee.at("seq"), "2") << t;
