@@ -69,6 +69,8 @@ class Board {
 
   /// Sends what is still queued (advancing the UART, not the plant) and decodes the bytes sent.
   telemetry::Telemetry finishTelemetry();
+  /// Room for this many transmitted bytes up front (a run's record grows by one per byte).
+  void reserveUartBytes(size_t bytes) { transmitted_.reserve(bytes); }
   const std::vector<telemetry::UartByte>& transmitted() const { return transmitted_; }
   uint32_t watchdogTimeouts() const { return watchdogTimeouts_; }
   uint8_t pwm() const { return pwmApplied_; }

@@ -1,5 +1,6 @@
 #include "host/sim/host_run.hpp"
 
+#include <algorithm>
 #include <memory>
 
 #include "hal/host/host_board.hpp"
@@ -27,6 +28,8 @@ RunResult runHostNative(const Scenario& scenario) {
   hal::init();
   app->begin(&image);
   const uint32_t samples = scenario.samples();
+  // A telemetry line and some replies a sample: reserved at once, not grown byte by byte.
+  board.reserveUartBytes(std::min<size_t>(size_t(samples) * 64, size_t(1) << 20));
   size_t nextReset = 0;
   uint32_t sampled = 0;
   while (sampled < samples) {
