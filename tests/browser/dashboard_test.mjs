@@ -337,15 +337,23 @@ async function simTest() {
     check(run1.length === hilCsv.length && run1.length === host.length,
           "one row per sample in the first run", `${run1.length}, lazo hil ${hilCsv.length}, host-native ${host.length}`);
     const n = Math.min(run1.length, hilCsv.length, host.length);
-    // Values equal; a line's arrival may differ by the acknowledgement's bytes only if a reply
-    // was sent late in a period, which the firmware no longer does.
-    let lineShift = 0;
+    // r equal; y within one printed step (0.01 V) and u within one PWM count (0.02 V): the
+    // command's bytes reach the UART at another instant of the period than `lazo hil --send`'s,
+    // and the receive interrupt may delay a PWM write by microseconds, which moves the plant by
+    // microvolts and, once in a while, a reading across an ADC code. A line's arrival may differ
+    // by the acknowledgement's bytes only if a reply was sent late in a period, which the firmware
+    // no longer does.
+    let lineShift = 0, lineY = 0, lineU = 0;
     const same = run1.slice(0, n).every((r, i) => {
       lineShift = Math.max(lineShift, Math.abs(r[0] - hilCsv[i][0]));
-      return r[1] === hilCsv[i][1] && r[2] === hilCsv[i][2] && r[3] === hilCsv[i][3];
+      lineY = Math.max(lineY, Math.abs(r[2] - hilCsv[i][2]));
+      lineU = Math.max(lineU, Math.abs(r[3] - hilCsv[i][3]));
+      return r[1] === hilCsv[i][1] && Math.abs(r[2] - hilCsv[i][2]) <= 0.0101 &&
+        Math.abs(r[3] - hilCsv[i][3]) <= 0.0201;
     });
     check(same && lineShift <= 0.045, "the dashboard's telemetry is lazo hil's with the same command, line by line",
-          `r, y, u equal in all ${n} lines; arrival times within ${(lineShift * 1000).toFixed(1)} ms`);
+          `${n} lines: r equal, y within ${lineY.toFixed(3)} V, u within ${lineU.toFixed(3)} V; ` +
+          `arrival times within ${(lineShift * 1000).toFixed(1)} ms`);
     const firstAfter = run1.findIndex((r) => r[0] > command.t_reply);
     let worstY = 0, worstU = 0, rSame = true, worstUnchanged = 0;
     for (let i = 0; i < n; ++i) {
