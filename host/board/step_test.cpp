@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "firmware/core/board.hpp"
+#include "host/identify/fit_json.hpp"
 
 namespace lazo {
 namespace board {
@@ -97,6 +98,8 @@ StepTestResult runStepTest(BenchLink& link, const StepTestRequest& q) {
 
 nlohmann::json modelJson(const StepTestResult& r) {
   const auto& f = r.fit;
+  nlohmann::json stepJson = identify::stepSegmentJson(f.step);
+  stepJson["hold"] = r.holdSeconds;
   const auto& e = f.estimate;
   return {{"format", "lazo-plant"},
           {"model",
@@ -122,14 +125,7 @@ nlohmann::json modelJson(const StepTestResult& r) {
             {"beta", e.beta},
             {"rms", f.rms},
             {"rms_relative", f.rmsRelative}}},
-          {"step",
-           {{"t0", f.step.t0},
-            {"u0", f.step.u0},
-            {"amplitude", f.step.amplitude},
-            {"y0", f.step.y0},
-            {"final_value", f.step.yFinal},
-            {"samples", f.step.end - f.step.onset},
-            {"hold", r.holdSeconds}}},
+          {"step", stepJson},
           {"previous_mode", r.previousMode},
           {"restored", {{"sent", r.restoreCommand}, {"reply", r.restoreReply}}}};
 }

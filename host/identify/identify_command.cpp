@@ -11,6 +11,7 @@
 #include "host/cli/options.hpp"
 #include "host/cli/report_output.hpp"
 #include "host/identify/chen.hpp"
+#include "host/identify/fit_json.hpp"
 #include "host/identify/open_loop.hpp"
 #include "host/identify/rlc_parameters.hpp"
 #include "host/identify/step_log.hpp"
@@ -76,13 +77,7 @@ void writeLadderLog(const IdentifyArgs& a) {
 
 json fitJson(const identify::ChenFit& f) {
   const auto& e = f.estimate;
-  return {{"step",
-           {{"t0", f.step.t0},
-            {"u0", f.step.u0},
-            {"amplitude", f.step.amplitude},
-            {"y0", f.step.y0},
-            {"final_value", f.step.yFinal},
-            {"samples", f.step.end - f.step.onset}}},
+  return {{"step", identify::stepSegmentJson(f.step)},
           {"K", f.k},
           {"t1", e.t1},
           {"t1_automatic", f.automatic},
