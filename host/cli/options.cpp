@@ -13,6 +13,7 @@
 
 #include "host/io/atomic_file.hpp"
 #include "host/text/decimal.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace cli {
@@ -23,17 +24,13 @@ bool isDigit(char c) {
   return c >= '0' && c <= '9';
 }
 
-// Shortest round-trip text of a bound: 1e+08 reads worse than 100000000 and 1e8 alike.
+// A bound in a message, six significant digits.
 std::string show(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+  return text::formatNumber(v);
 }
 
 std::string canonical(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  return text::formatNumber(v, 17);
 }
 
 std::string rangeText(double lo, double hi, const std::string& unit) {

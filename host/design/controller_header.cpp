@@ -14,6 +14,7 @@
 #include "firmware/core/controller_record.hpp"
 #include "host/io/atomic_file.hpp"
 #include "host/record/record_json.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace design {
@@ -29,15 +30,11 @@ double asWritten(double v) {
 }
 
 std::string g9(double v) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.9g", v);
-  return text;
+  return text::formatNumber(v, 9);
 }
 
 std::string g5(double v) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.5g", v);
-  return text;
+  return text::formatNumber(v, 5);
 }
 
 void writeText(const std::string& text, const std::string& path) {
