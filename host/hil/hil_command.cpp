@@ -200,10 +200,12 @@ void addHilCommand(CLI::App& app) {
     std::unique_ptr<hil::PtyBridge> bridge;
     if (opts->pty) {
       bridge = std::make_unique<hil::PtyBridge>(opts->ptyLink);
-      std::printf("pty: %s (9600 baud telemetry and commands, %.3gx real time)%s\n",
-                  bridge->name().c_str(), opts->pace,
-                  opts->noWait ? "" : "; waiting for a client to open it");
-      std::fflush(stdout);
+      // With --json stdout holds the report alone: the notice goes to stderr.
+      std::FILE* notice = opts->outputs.json ? stderr : stdout;
+      std::fprintf(notice, "pty: %s (9600 baud telemetry and commands, %.3gx real time)%s\n",
+                   bridge->name().c_str(), opts->pace,
+                   opts->noWait ? "" : "; waiting for a client to open it");
+      std::fflush(notice);
       if (opts->noWait) {
         bridge->keepOpen();
       } else if (!bridge->waitForClient(opts->waitClient)) {

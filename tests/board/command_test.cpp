@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include "tests/board/board_test_support.hpp"
+#include "tests/support/wait_for_line.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -80,6 +81,8 @@ class Background {
     if (!pipe_ || !std::fgets(buf, sizeof buf, pipe_)) return "";
     return buf;
   }
+  /// The first line of its stderr so far that contains text, waiting for it.
+  std::string waitForStderr(const std::string& text) { return lazo::test::waitForLine(err_, text); }
   Result finish() {
     Result r;
     char buf[4096];
@@ -137,7 +140,8 @@ PtyRun runOnPty(const fs::path& dir, const std::string& hilArgs, const std::stri
   Background hil("hil --pty --pty-link " + quote(link) + " --no-compare --no-plot --json --csv " +
                  quote((dir / "hil.csv").string()) + " --lines " +
                  quote((dir / "hil.txt").string()) + " " + hilArgs);
-  const std::string first = hil.readLine();
+  // With --json the notice is on stderr, so that stdout is the report alone.
+  const std::string first = hil.waitForStderr("pty: ");
   EXPECT_EQ(first.rfind("pty: /dev/", 0), 0u) << first;
   // The harness already runs; what it sends before the monitor opens waits in the pty.
   Background monitor("monitor --port " + quote(link) + " --csv " +

@@ -32,6 +32,7 @@
 #include "host/sim/edge_report.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
+#include "tests/support/wait_for_line.hpp"
 
 #ifndef LAZO_BINARY
 #error "LAZO_BINARY names the lazo executable"
@@ -495,7 +496,8 @@ TEST_F(BenchLink, PtyCarriesCommandsBothWaysAndWaitsForItsClient) {
                      "--no-plot --json --csv " + quote((dir / "hil.csv").string()) + " --lines " +
                      quote((dir / "hil.txt").string()),
                  dir / "hil.err");
-  const std::string first = hil.readLine();
+  // With --json the notice is on stderr, so that stdout is the report alone.
+  const std::string first = test::waitForLine(dir / "hil.err", "pty: ");
   EXPECT_NE(first.find("waiting for a client"), std::string::npos) << first;
   ::usleep(300000);  // the simulator must not start before the client
   std::vector<telemetry::Record> got;
@@ -672,7 +674,7 @@ TEST_F(BenchLink, MonitorRecordsEverythingWhileCommandsAreSent) {
                      "--no-plot --json --csv " + quote((dir / "hil.csv").string()) + " --lines " +
                      quote((dir / "hil.txt").string()),
                  dir / "hil.err");
-  hil.readLine();
+  EXPECT_NE(test::waitForLine(dir / "hil.err", "pty: "), "");
   const Result m = runLazo("monitor --port " + quote(link) + " --commands --json --no-status " +
                                "--duration 60 --csv " + quote((dir / "monitor.csv").string()) +
                                " < " + quote((dir / "commands.txt").string()),
