@@ -88,13 +88,16 @@ void print(const char* what, const std::string& elf, lazo::core::ControllerKind 
 
 int main(int argc, char** argv) {
   int runs = 5;
+  std::vector<std::string> symbols;
   std::string elf = lazo::hil::defaultFirmwarePath(".elf");
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
       std::printf(
-          "usage: firmware_figures [--runs N] [ELF]\n"
+          "usage: firmware_figures [--runs N] [--symbol PREFIX]... [ELF]\n"
           "Flash/RAM, control-step cycles, sampling jitter and HIL speed of the firmware\n"
-          "in simavr on the seed's 48-s square-wave scenario.\n");
+          "in simavr on the seed's 48-s square-wave scenario.\n"
+          "--symbol PREFIX: also the cycles of the function whose mangled name starts so\n"
+          "(avr-nm lazo.elf lists them), under each law.\n");
       return 0;
     }
     if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) {
@@ -103,6 +106,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "firmware_figures: --runs takes a positive number\n");
         return 2;
       }
+    } else if (!std::strcmp(argv[i], "--symbol") && i + 1 < argc) {
+      symbols.push_back(argv[++i]);
     } else if (argv[i][0] == '-') {
       std::fprintf(stderr, "firmware_figures: unknown option %s\n", argv[i]);
       return 2;
@@ -136,6 +141,11 @@ int main(int argc, char** argv) {
                 sf.maxDeviationUs);
     print("sensor and plant supervision after the PWM write (Supervisor::check)", elf,
           ControllerKind::kPi, kSuperviseSymbol);
+    for (const std::string& symbol : symbols) {
+      print(("PI: " + symbol).c_str(), elf, ControllerKind::kPi, symbol.c_str());
+      print(("state feedback: " + symbol).c_str(), elf, ControllerKind::kStateFeedback,
+            symbol.c_str());
+    }
     const auto s = lazo::hil::periodStats(p.outputSampleCycles, 100000.0);
     std::printf(
         "sampling instants (A2 conversion starts, PI run): %zu periods %.4f..%.4f us, "

@@ -35,3 +35,11 @@ add_custom_target(flash
   COMMAND ${CMAKE_COMMAND} -DAVRDUDE=${AVRDUDE} -DPORT=${AVRDUDE_PORT}
           -DHEX=${CMAKE_CURRENT_BINARY_DIR}/lazo.hex -P ${PROJECT_SOURCE_DIR}/cmake/flash.cmake
   DEPENDS lazo.elf USES_TERMINAL)
+
+# A check image for the simulated ATmega328P (tests/avr): the state feedback's assembly product
+# against 64-bit arithmetic on the AVR itself; the host tree's test runs it in simavr.
+add_executable(mul_high_check.elf ${PROJECT_SOURCE_DIR}/tests/avr/mul_high_check.cpp
+               core/state_feedback.cpp)
+target_include_directories(mul_high_check.elf PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(mul_high_check.elf PRIVATE -Os -fno-exceptions -fno-rtti -Wall -Wextra)
+set_target_properties(mul_high_check.elf PROPERTIES SUFFIX "")

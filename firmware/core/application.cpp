@@ -93,6 +93,7 @@ void Application::applySettings() {
   pi_.configure({c.piG0Q15, c.piG1Q15, 0}, c.pwmMin, c.pwmMax, c.antiWindup,
                 int16_t(c.pwmMax - c.pwmMin));
   sf_.configure(&c.stateFeedback, c.pwmMin, c.pwmMax);
+  piSteps_ = piInCharge();
   saveRetained();
 }
 
@@ -106,11 +107,16 @@ void Application::onSample(const hal::Sample& sample) {
     const int16_t r = reference(sample.potentiometer);
     if (restartPending_) {
       // New settings, back to auto, another controller, a warm reset: go on from the last output
-      // (the PI with this error, the state feedback from the measured output at rest).
+      // (the PI with this error, the state feedback from the measured output at rest). Only the
+      // law that steps next: each change of law or mode comes back here. The state feedback's
+      // observer also runs in manual mode and under a latched fault.
       restartPending_ = false;
-      pi_.restart(snapshot_.pwmCounts,
-                  static_cast<int16_t>(r - adcToSignalQ1(sample.outputCounts)));
-      sf_.restart(sample.outputCounts, snapshot_.pwmCounts);
+      if (piSteps_) {
+        pi_.restart(snapshot_.pwmCounts,
+                    static_cast<int16_t>(r - adcToSignalQ1(sample.outputCounts)));
+      } else {
+        sf_.restart(sample.outputCounts, snapshot_.pwmCounts);
+      }
     }
     snapshot_.pwmCounts = control(r, sample.outputCounts);
     prepareNextControl();
@@ -120,6 +126,7 @@ void Application::onSample(const hal::Sample& sample) {
     if (supervisor_.check(sample.outputCounts, snapshot_.pwmCounts)) {
       faultTick_ = uint16_t(tick_);
       queueReply(Reply::kFault, kStateLine);
+      piSteps_ = piInCharge();  // latched: u = 0 from the next sample on
     }
   }
   if (due & (1u << kTelemetry)) sendTelemetry();
@@ -141,11 +148,9 @@ int16_t Application::reference(uint16_t potentiometerCounts) const {
 
 uint8_t Application::control(int16_t referenceQ1, uint16_t outputCounts) {
   // The PI alone on this path; the other laws are out of line, so that it saves few registers.
-  const uint8_t u = loopMode_ == LoopMode::kAuto && !supervisor_.latched() &&
-                            settings_.controller.kind == ControllerKind::kPi
-                        ? static_cast<uint8_t>(pi_.output(
-                              static_cast<int16_t>(referenceQ1 - adcToSignalQ1(outputCounts))))
-                        : controlOther(referenceQ1, outputCounts);
+  const uint8_t u = piSteps_ ? static_cast<uint8_t>(pi_.output(
+                                   static_cast<int16_t>(referenceQ1 - adcToSignalQ1(outputCounts))))
+                             : controlOther(referenceQ1, outputCounts);
   hal::writePwm(u);
   return u;
 }

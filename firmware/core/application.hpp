@@ -126,6 +126,11 @@ class Application {
   /// The state feedback, or the held output in manual mode: control() without the PI.
   __attribute__((noinline)) uint8_t controlOther(int16_t referenceQ1, uint16_t outputCounts);
   __attribute__((noinline)) void prepareNextControl();
+  /// The PI computes the next output (closed loop, no latched fault, the PI chosen).
+  bool piInCharge() const {
+    return loopMode_ == LoopMode::kAuto && !supervisor_.latched() &&
+           settings_.controller.kind == ControllerKind::kPi;
+  }
   int16_t reference(uint16_t potentiometerCounts) const;
   void sendTelemetry();
   void applySettings();
@@ -152,6 +157,9 @@ class Application {
   uint8_t manualPwm_ = 0;
   bool switchHigh_ = false;
   bool warmStart_ = false;
+  /// piInCharge(), decided where its inputs change (applySettings() after every command, the
+  /// supervisor's check after the PWM write): one flag to test on the ADC-to-PWM path.
+  bool piSteps_ = false;
   bool restartPending_ = false;  ///< the next control step resumes from the last output
   hal::ResetCause resetCause_ = hal::ResetCause::kPowerOn;
   uint32_t tick_ = 0;

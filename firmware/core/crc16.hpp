@@ -26,14 +26,16 @@ inline uint16_t crc16(const void* data, size_t length, uint16_t crc = kCrc16Init
 
 /// Fletcher-16: a cheap check (a few cycles a byte) for data rewritten every sample, where a CRC
 /// would cost a thousand cycles; it tells retained RAM from the garbage of a power-on.
-inline uint16_t fletcher16(const void* data, size_t length) {
+inline uint16_t fletcher16(const void* data, uint8_t length) {
   const uint8_t* p = static_cast<const uint8_t*>(data);
-  uint16_t a = 0x5A, b = 0xA5;  // not zero: all-zero RAM does not check
-  for (size_t i = 0; i < length; ++i) {
-    a = uint16_t(a + p[i]);
-    if (a >= 255) a = uint16_t(a - 255);  // both stay below 255: modulo without a division
-    b = uint16_t(b + a);
-    if (b >= 255) b = uint16_t(b - 255);
+  uint8_t a = 0x5A, b = 0xA5;  // not zero: all-zero RAM does not check
+  for (uint8_t i = 0; i < length; ++i) {
+    // Sums modulo 255 in ones' complement: the carry out of a byte added back in (255 and 0
+    // stand for the same residue), an add and an add-with-carry on the AVR.
+    uint16_t t = uint16_t(a + p[i]);
+    a = uint8_t(t + (t >> 8));
+    t = uint16_t(b + a);
+    b = uint8_t(t + (t >> 8));
   }
   return uint16_t((b << 8) | a);
 }

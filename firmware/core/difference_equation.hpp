@@ -111,9 +111,10 @@ class DifferenceEquation {
       u = Arith::toOutput(next);
       saturation_ = u > hi_ ? 1 : (u < lo_ ? -1 : 0);
     } else {
-      // Clamping the stored state to the output range leaves the clamped output unchanged.
-      state_ = Arith::clamp(next, stateLo_, stateHi_);
-      u = Arith::toOutput(state_);
+      // Stored as computed and clamped in update(), off the ADC-to-PWM path: the state's bounds
+      // lie on or beyond the output limits, so the clamped output is the same.
+      state_ = next;
+      u = Arith::toOutput(next);
     }
     return u < lo_ ? lo_ : (u > hi_ ? hi_ : u);
   }
@@ -126,6 +127,8 @@ class DifferenceEquation {
       const bool deepens =
           (saturation_ > 0 && e1_ > Sample()) || (saturation_ < 0 && e1_ < Sample());
       if (!deepens) state_ = Arith::clamp(state_ + Arith::mul(ki, e1_), stateLo_, stateHi_);
+    } else {
+      state_ = Arith::clamp(state_, stateLo_, stateHi_);
     }
     prepare();
   }

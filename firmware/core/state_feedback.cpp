@@ -22,30 +22,66 @@ __attribute__((noinline)) int32_t bounded(int32_t v, int32_t bound = kStateBound
 }
 }  // namespace
 
-namespace {
-// v >> shift (arithmetic) with whole-byte steps first: cheap on the AVR for any shift.
-int32_t shiftRight(int32_t v, uint8_t shift) {
-  if (shift >= 16) {
-    v >>= 16;
-    shift = uint8_t(shift - 16);
-  }
-  if (shift >= 8) {
-    v >>= 8;
-    shift = uint8_t(shift - 8);
-  }
-  while (shift-- > 0) v >>= 1;
-  return v;
+#if defined(__AVR__)
+int32_t mulHigh(int16_t c, int32_t v) {
+  // The eight 8 x 8 partial products of c v at their byte positions; the signed ones (MULS,
+  // MULSU) sign-extend through the upper bytes with the sign their C flag gives. Byte 0 of the
+  // product takes no carry, byte 1 only passes its carry on: bytes 2..5 are floor(c v / 2^16).
+  int32_t r;
+  uint8_t byte1, sign, zero;
+  asm("clr %[zero]\n\t"
+      "clr %A[r]\n\t"
+      "clr %B[r]\n\t"
+      "movw %C[r], %A[r]\n\t"
+      "mul %A[c], %A[v]\n\t"  // c0 v0 at byte 0
+      "mov %[byte1], __zero_reg__\n\t"
+      "mul %A[c], %B[v]\n\t"  // c0 v1 at byte 1
+      "add %[byte1], __tmp_reg__\n\t"
+      "adc %A[r], __zero_reg__\n\t"
+      "adc %B[r], %[zero]\n\t"
+      "adc %C[r], %[zero]\n\t"
+      "adc %D[r], %[zero]\n\t"
+      "mulsu %B[c], %A[v]\n\t"  // c1 v0 at byte 1, signed
+      "sbc %[sign], %[sign]\n\t"
+      "add %[byte1], __tmp_reg__\n\t"
+      "adc %A[r], __zero_reg__\n\t"
+      "adc %B[r], %[sign]\n\t"
+      "adc %C[r], %[sign]\n\t"
+      "adc %D[r], %[sign]\n\t"
+      "mul %A[c], %C[v]\n\t"  // c0 v2 at byte 2
+      "add %A[r], __tmp_reg__\n\t"
+      "adc %B[r], __zero_reg__\n\t"
+      "adc %C[r], %[zero]\n\t"
+      "adc %D[r], %[zero]\n\t"
+      "mulsu %B[c], %B[v]\n\t"  // c1 v1 at byte 2, signed
+      "sbc %[sign], %[sign]\n\t"
+      "add %A[r], __tmp_reg__\n\t"
+      "adc %B[r], __zero_reg__\n\t"
+      "adc %C[r], %[sign]\n\t"
+      "adc %D[r], %[sign]\n\t"
+      "mulsu %D[v], %A[c]\n\t"  // v3 c0 at byte 3, signed
+      "sbc %[sign], %[sign]\n\t"
+      "add %B[r], __tmp_reg__\n\t"
+      "adc %C[r], __zero_reg__\n\t"
+      "adc %D[r], %[sign]\n\t"
+      "mulsu %B[c], %C[v]\n\t"  // c1 v2 at byte 3, signed
+      "sbc %[sign], %[sign]\n\t"
+      "add %B[r], __tmp_reg__\n\t"
+      "adc %C[r], __zero_reg__\n\t"
+      "adc %D[r], %[sign]\n\t"
+      "muls %B[c], %D[v]\n\t"  // c1 v3 at byte 4, signed x signed
+      "add %C[r], __tmp_reg__\n\t"
+      "adc %D[r], __zero_reg__\n\t"
+      "clr __zero_reg__"
+      : [r] "=&r"(r), [byte1] "=&r"(byte1), [sign] "=&r"(sign), [zero] "=&r"(zero)
+      : [c] "a"(c), [v] "a"(v));
+  return r;
 }
-}  // namespace
-
-int32_t mulShift(int16_t c, int32_t v, uint8_t shift) {
-  const int32_t a = int32_t(c) * int16_t(v >> 16);      // the high half's product, x 2^16
-  const int32_t b = int32_t(c) * int32_t(uint16_t(v));  // the low half's: |c| x 65535 < 2^31
-  // (a 2^16 + b) >> shift, in two parts that each fit 32 bits (floor: within one unit).
-  const int32_t high =
-      shift >= 16 ? shiftRight(a, uint8_t(shift - 16)) : int32_t(uint32_t(a) << (16 - shift));
-  return high + shiftRight(b, shift);
+#else
+int32_t mulHigh(int16_t c, int32_t v) {
+  return mulHighPortable(c, v);
 }
+#endif
 
 uint8_t StateFeedback::output(int16_t referenceQ1, uint16_t adc) {
   yHalf_ = int16_t(2 * adc + 1);
@@ -67,15 +103,15 @@ void StateFeedback::update() {
   // m[0], m[1], then md, read as one row of the constants (no padding: checked above).
   const int16_t* m =
       reinterpret_cast<const int16_t*>(k_) + offsetof(StateFeedbackConstants, m) / sizeof(int16_t);
-  for (uint8_t i = 0; i < 2; ++i) z_[i] += mulShift(m[i], innovation, 15);
-  z_[2] = bounded(z_[2] + mulShift(m[2], innovation, 18), kDisturbanceBound);
+  for (uint8_t i = 0; i < 2; ++i) z_[i] += mulShift<15>(m[i], innovation);
+  z_[2] = bounded(z_[2] + mulShift<18>(m[2], innovation), kDisturbanceBound);
   // Prediction in delta form, x + (A - I) x + B (u + d): the small A - I keeps its precision.
   const int32_t input = pwmToLsbQ16(pwm_) + z_[2];
   int32_t next[2];
   for (uint8_t i = 0; i < 2; ++i) {
     const int16_t* a = &k_->aMinusI[2 * i];
-    next[i] = bounded(z_[i] + (mulShift(a[0], z_[0], 14) + mulShift(a[1], z_[1], 14) +
-                               mulShift(k_->b[i], input, 15)));
+    next[i] = bounded(z_[i] + (mulShift<14>(a[0], z_[0]) + mulShift<14>(a[1], z_[1]) +
+                               mulShift<15>(k_->b[i], input)));
   }
   z_[0] = next[0];
   z_[1] = next[1];
@@ -94,7 +130,7 @@ void StateFeedback::restart(uint16_t adc, uint8_t pwm) {
 
 void StateFeedback::prepare() {
   int32_t p = 0;
-  for (uint8_t i = 0; i < 3; ++i) p += mulShift(k_->p[i], z_[i], 18);
+  for (uint8_t i = 0; i < 3; ++i) p += mulShift<18>(k_->p[i], z_[i]);
   p_ = p;
 }
 

@@ -27,8 +27,9 @@
 ///   kr              int16, Q8, LSB per SignalQ1    Kr x 1024/2046 = 22.2
 ///   gy              int16, Q8, LSB per half LSB    gy / 2 = 17.9
 // clang-format on
-/// Products are 16 x 32 bits done as two 16 x 16 -> 32 multiplies (mulShift), exact to one unit
-/// of the result's format.
+/// Products are 16 x 32 bits (mulShift: on the AVR eight 8 x 8 multiplies), floor(c v / 2^16)
+/// exact, then shifted to the result's format: exact for shifts of 16 and more, within
+/// 2^(16 - shift) - 1 units below (3 units of Q16 at most, 5e-5 LSB).
 #include <stdint.h>
 
 namespace lazo {
@@ -45,10 +46,26 @@ struct StateFeedbackConstants {
 };
 static_assert(sizeof(StateFeedbackConstants) == 28, "no padding");
 
-/// (c x v) >> shift, 14 <= shift <= 24, from two 16 x 16 -> 32 multiplies (the AVR has an 8 x 8
-/// multiplier; a 32 x 32 product would cost three times as much); |v| < 2^30. One out-of-line
-/// function for the dozen products of the update phase, which is off the ADC-to-PWM path.
-int32_t mulShift(int16_t c, int32_t v, uint8_t shift);
+/// floor(c v / 2^16), exact: on the AVR eight hardware 8 x 8 multiplies in assembly (about 50
+/// cycles; the two libgcc 16 x 16 -> 32 calls it replaces took 170 with their register saves),
+/// elsewhere this portable form, which is also the AVR version's reference
+/// (tests/avr/mul_high_check.cpp runs both on the simulated ATmega328P).
+int32_t mulHigh(int16_t c, int32_t v);
+inline int32_t mulHighPortable(int16_t c, int32_t v) {
+  const int32_t high = int32_t(c) * int16_t(v >> 16);
+  const int32_t low = int32_t(c) * int32_t(uint16_t(v));  // |c| x 65535 < 2^31
+  return high + (low >> 16);
+}
+
+/// (c x v) >> kShift, 14 <= kShift <= 24, from the exact floor(c v / 2^16) and constant shifts
+/// to the result's format (no loop); |v| < 2^30. Below a shift of 16 the result's lowest
+/// 16 - kShift bits are zero.
+template <uint8_t kShift>
+inline int32_t mulShift(int16_t c, int32_t v) {
+  static_assert(kShift >= 14 && kShift <= 24, "the formats of the state feedback");
+  const int32_t r = mulHigh(c, v);
+  return kShift < 16 ? int32_t(uint32_t(r) << (16 - kShift)) : r >> (kShift - 16);
+}
 
 /// The input the plant sees for a PWM count, LSB x 2^16.
 inline int32_t pwmToLsbQ16(uint8_t counts) {

@@ -5,7 +5,7 @@ namespace core {
 
 namespace {
 constexpr uint16_t kTopCode = 1023;
-constexpr uint8_t kNoWindow = 1;  // not a rail level
+constexpr uint8_t kNoWindow = 1;  // not a rail level: stillWindow_ holds the rail XOR this
 }  // namespace
 
 bool Supervisor::check(uint16_t y, uint8_t u) {
@@ -19,30 +19,31 @@ bool Supervisor::check(uint16_t y, uint8_t u) {
 
   // Stuck: one code although the input is far from it (the output stays within a code only
   // near the input's level).
-  if (y != stuckCode_) {
-    stuckCode_ = y;
+  if (y != uint16_t(~stuckCodeInverted_)) {
+    stuckCodeInverted_ = uint16_t(~y);
     stuckCount_ = 0;
   }
   if (apart >= kStuckOffset && ++stuckCount_ >= kStuckSamples) found = Fault::kStuck;
 
   // Still: windows of kStillPeriods periods under an input held at a rail.
-  if (input == stillLevel_) {
+  if (uint8_t(input ^ kNoWindow) == stillWindow_) {
     if (y < stillMin_) stillMin_ = y;
     if (y > stillMax_) stillMax_ = y;
     if (++stillCount_ >= kStillPeriods) {
-      const uint16_t headroom = stillLevel_ ? uint16_t(kTopCode - stillStart_) : stillStart_;
+      const uint16_t headroom =
+          stillWindow_ != kNoWindow ? uint16_t(kTopCode - stillStart_) : stillStart_;
       // At a rail the rail check speaks (a shorted sensor would fill this window first).
       if (railCount_ == 0 && headroom >= kStillMinHeadroom &&
           stillMax_ - stillMin_ <= (headroom >> 8)) {
         found = Fault::kStill;
       }
-      stillLevel_ = kNoWindow;  // the next window opens below
+      stillWindow_ = 0;  // the next window opens below
     }
   } else {
-    stillLevel_ = kNoWindow;
+    stillWindow_ = 0;
   }
-  if (stillLevel_ == kNoWindow && (u == 0 || u == 255)) {
-    stillLevel_ = u;
+  if (stillWindow_ == 0 && (u == 0 || u == 255)) {
+    stillWindow_ = uint8_t(u ^ kNoWindow);
     stillCount_ = 0;
     stillStart_ = stillMin_ = stillMax_ = y;
   }

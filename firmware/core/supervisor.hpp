@@ -48,12 +48,14 @@ class Supervisor {
   Fault fault_ = Fault::kNone;
   uint8_t uPrev_ = 0;  ///< the count written at the previous sample: the plant's input since
   uint8_t railCount_ = 0;
-  uint8_t stillLevel_ = 1;  ///< the rail (0 or 255) of the running window; 1: none
+  // Zero is the reset state of every member (no start-up copy of the application): the window's
+  // rail and the counted code are stored so that 0 means none.
+  uint8_t stillWindow_ = 0;  ///< the rail (0 or 255) of the running window XOR 1; 0: none
   uint8_t stillCount_ = 0;
   uint16_t stillStart_ = 0;
   uint16_t stillMin_ = 0;
   uint16_t stillMax_ = 0;
-  uint16_t stuckCode_ = 0xFFFF;
+  uint16_t stuckCodeInverted_ = 0;  ///< ~ the code being counted; 0: none (0xFFFF is no code)
   uint8_t stuckCount_ = 0;
 };
 

@@ -129,8 +129,8 @@ void writePwm(uint8_t counts) {
     TCCR0A = kConnected;
     return;
   }
-  const uint8_t level = counts ? _BV(PORTD6) : 0;
-  if (TCCR0A != kDisconnected || (PORTD & _BV(PORTD6)) != level) {
+  const uint8_t level = counts & _BV(PORTD6);  // counts is 0 or 255 here: no branch
+  if (TCCR0A != kDisconnected || uint8_t(PORTD & _BV(PORTD6)) != level) {
     TCCR0A = kDisconnected;
     PORTD = uint8_t((PORTD & ~_BV(PORTD6)) | level);
   }

@@ -37,6 +37,21 @@ TEST(Reference, SquareWaveLevels) {
   EXPECT_NEAR(q1ToVolts(core::squareWaveQ1(120)), 3.5, 0.1001 * 5 / 1023);
 }
 
+TEST(Reference, SquarePhaseIsTheRemainderOfTheDivision) {
+  // Against the integer division: every tick of the first 2^24 (19 days of samples), the last
+  // 2^20 of the 32-bit range and a stride through all of it.
+  for (uint32_t t = 0; t < (1u << 24); ++t) {
+    ASSERT_EQ(core::squarePhaseOf(t), t % (2 * core::kSquareHalfPeriodSamples)) << t;
+  }
+  for (uint32_t t = 0xFFFFFFFFu; t > 0xFFFFFFFFu - (1u << 20); --t) {
+    ASSERT_EQ(core::squarePhaseOf(t), t % (2 * core::kSquareHalfPeriodSamples)) << t;
+  }
+  for (uint64_t t = 0; t <= 0xFFFFFFFFu; t += 65521) {
+    ASSERT_EQ(core::squarePhaseOf(uint32_t(t)), uint32_t(t) % (2 * core::kSquareHalfPeriodSamples))
+        << t;
+  }
+}
+
 // The application on the host board: which reference did each PI step use?
 struct AppRun {
   std::vector<int16_t> references;

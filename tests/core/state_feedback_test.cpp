@@ -19,18 +19,32 @@ namespace {
 
 using namespace lazo;
 
-TEST(StateFeedbackArithmetic, MulShiftIsExactToOneUnit) {
-  // Against the exact product in 64 bits, floor division: the two 16 x 16 parts lose at most one
-  // unit of the result.
+TEST(StateFeedbackArithmetic, MulShiftIsExactToItsStatedUnit) {
+  // Against the exact product in 64 bits, floor division: floor(c v / 2^16) is exact, so the
+  // result is exact for shifts of 16 and more and within 2^(16 - shift) - 1 units below
+  // (its lowest bits are zero).
   std::mt19937 rng(7);
   std::uniform_int_distribution<int32_t> value(-(1 << 29), (1 << 29) - 1);
   std::uniform_int_distribution<int> coefficient(-32768, 32767);
+  const auto product = [](int16_t c, int32_t v, uint8_t shift) {
+    switch (shift) {
+      case 14:
+        return core::mulShift<14>(c, v);
+      case 15:
+        return core::mulShift<15>(c, v);
+      case 18:
+        return core::mulShift<18>(c, v);
+      default:
+        return core::mulShift<20>(c, v);
+    }
+  };
   for (uint8_t shift : {14, 15, 18, 20}) {
     for (int i = 0; i < 20000; ++i) {
       const int16_t c = int16_t(coefficient(rng));
       const int32_t v = value(rng);
       const int64_t exact = (int64_t(c) * v) >> shift;  // arithmetic shift: floor
-      ASSERT_LE(std::llabs(core::mulShift(c, v, shift) - exact), 1)
+      const int64_t tolerance = shift < 16 ? (int64_t(1) << (16 - shift)) - 1 : 0;
+      ASSERT_LE(std::llabs(product(c, v, shift) - exact), tolerance)
           << int(c) << " " << v << " >> " << int(shift);
     }
   }

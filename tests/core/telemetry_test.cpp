@@ -44,6 +44,16 @@ TEST(Telemetry, PwmCountsRoundLikeArduinoPrint) {
   EXPECT_EQ(core::centivoltsFromPwm(255), 500);
 }
 
+TEST(Telemetry, ReferenceRoundsToTheNearestCentivolt) {
+  // Every SignalQ1 value of 0..5 V (half ADC counts, 5/2046 V each) against the double rounding;
+  // above 5 V it stays at 5 V.
+  for (int16_t q = 0; q <= 2046; ++q) {
+    EXPECT_EQ(core::centivoltsFromSignalQ1(q), uint16_t(std::floor(q * 500.0 / 2046 + 0.5 + 1e-9)))
+        << q;
+  }
+  EXPECT_EQ(core::centivoltsFromSignalQ1(32767), 500);
+}
+
 TEST(Telemetry, ReferenceLevelsPrintAsTheSeedDoes) {
   EXPECT_EQ(core::centivoltsFromSignalQ1(core::kReferenceHighQ1), 350);
   EXPECT_EQ(core::centivoltsFromSignalQ1(core::kReferenceLowQ1), 100);
@@ -96,6 +106,27 @@ TEST(Telemetry, CheckedLineCarriesSequenceAndCrc) {
 TEST(Crc16, CheckValueOfTheStandard) {
   // CRC-16/CCITT-FALSE's catalogued check value.
   EXPECT_EQ(core::crc16("123456789", 9), 0x29B1);
+}
+
+TEST(Fletcher16, SumsModulo255AsTheTextbookDefinition) {
+  // Against Fletcher's sums computed with %, from the same non-zero start (0x5A, 0xA5); the
+  // firmware's ones' complement bytes may hold 255 for 0, the same residue.
+  uint8_t data[16];
+  uint32_t seed = 12345;
+  for (int trial = 0; trial < 2000; ++trial) {
+    for (uint8_t& byte : data) {
+      seed = seed * 1103515245u + 12345u;
+      byte = trial < 2 ? uint8_t(trial * 255) : uint8_t(seed >> 16);  // all 0, all 255, random
+    }
+    unsigned a = 0x5A, b = 0xA5;
+    for (uint8_t byte : data) {
+      a = (a + byte) % 255;
+      b = (b + a) % 255;
+    }
+    const uint16_t check = core::fletcher16(data, sizeof data);
+    EXPECT_EQ((check & 0xFF) % 255, a) << trial;
+    EXPECT_EQ((check >> 8) % 255, b) << trial;
+  }
 }
 
 }  // namespace
