@@ -10,47 +10,18 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#ifndef LAZO_BINARY
-#error "LAZO_BINARY names the lazo executable"
-#endif
+#include "tests/support/lazo_command.hpp"
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out;
-};
-
-Result lazo(const std::string& args, bool mergeStderr = true) {
-  const std::string cmd =
-      std::string("'") + LAZO_BINARY + "' " + args + (mergeStderr ? " 2>&1" : " 2>/dev/null");
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
-}
-
-nlohmann::json json(const std::string& args) {
-  const Result r = lazo(args + " --json", false);
-  EXPECT_EQ(r.status, 0) << r.out;
-  return nlohmann::json::parse(r.out);  // pure JSON on stdout
-}
-
-void expectFailure(const std::string& args, const std::string& message) {
-  const Result r = lazo(args);
-  EXPECT_NE(r.status, 0) << args;
-  EXPECT_NE(r.out.find(message), std::string::npos) << args << "\n" << r.out;
-  EXPECT_EQ(r.out.find("terminate"), std::string::npos) << r.out;
-}
+using Result = lazo::test::CommandResult;
+using lazo::test::expectLazoFailure;
+using lazo::test::lazoJson;
+using lazo::test::runLazo;
 
 TEST(ControlCommand, TimeOptimalReferenceNumbers) {
   // reference-numbers.md, "Control under the 0..5 V limit": 2.69, 3.43, 3.24, 1.01 s.
-  const auto j = json("model --time-optimal");
+  const auto j = lazoJson("model --time-optimal");
   ASSERT_EQ(j["edges"].size(), 4u);
   const double expected[][3] = {{1, 3.5, 2.69}, {3.5, 1, 3.43}, {0, 3.5, 3.24}, {0, 1, 1.01}};
   for (size_t i = 0; i < 4; ++i) {
@@ -59,16 +30,16 @@ TEST(ControlCommand, TimeOptimalReferenceNumbers) {
     EXPECT_NEAR(j["edges"][i]["bound_s"].get<double>(), expected[i][2], 0.02);
   }
   // All parts +20 %, the slowest corner: rising 3.87 s.
-  const auto slow =
-      json("model --time-optimal --edge 1:3.5 --r1 11952 --r2 11832 --c1 113.4e-6 --c2 113.64e-6");
+  const auto slow = lazoJson(
+      "model --time-optimal --edge 1:3.5 --r1 11952 --r2 11832 --c1 113.4e-6 --c2 113.64e-6");
   EXPECT_NEAR(slow["edges"][0]["bound_s"].get<double>(), 3.87, 0.02);
-  const Result text = lazo("model --time-optimal --edge 3.5:1");
+  const Result text = runLazo("model --time-optimal --edge 3.5:1");
   EXPECT_EQ(text.status, 0);
   EXPECT_NE(text.out.find("3.43 s"), std::string::npos) << text.out;
 }
 
 TEST(ControlCommand, StateFeedbackRecord) {
-  const auto j = json("design --controller state-feedback");
+  const auto j = lazoJson("design --controller state-feedback");
   EXPECT_EQ(j["controller"], "state-feedback");
   EXPECT_EQ(j["ts"].get<double>(), 0.1);
   EXPECT_EQ(j["u_min"].get<double>(), 0);
@@ -95,7 +66,7 @@ TEST(ControlCommand, StateFeedbackRecord) {
   EXPECT_LE(p["steady_low"]["settling_s"].get<double>(), 3.75);
   EXPECT_LT(p["max_overshoot_percent"].get<double>(), 1.0);
   // Explicit weights are taken as given.
-  const auto w = json("design --controller state-feedback --q1 1 --q2 100 --r 2 --wd 1e-4");
+  const auto w = lazoJson("design --controller state-feedback --q1 1 --q2 100 --r 2 --wd 1e-4");
   EXPECT_EQ(w["weights"]["q"][1].get<double>(), 100);
   EXPECT_EQ(w["weights"]["r"].get<double>(), 2);
   EXPECT_NE(w["k"][1].get<double>(), k2);
@@ -106,7 +77,7 @@ TEST(ControlCommand, StateFeedbackTextCornersAndPlot) {
   std::remove((dir + "/state_feedback_square_wave.png").c_str());
   ASSERT_EQ(std::system(("mkdir -p '" + dir + "'").c_str()), 0);
   const Result r =
-      lazo("design --controller state-feedback --tolerance 20 --plots '" + dir + "'", false);
+      runLazo("design --controller state-feedback --tolerance 20 --plots '" + dir + "'", false);
   ASSERT_EQ(r.status, 0) << r.out;
   for (const char* s : {"K = [", "M = [", "Kr = ", "gy = ", "x the limit", "#15 R1+R2+C1+C2+",
                         "Ranges seen by the law"}) {
@@ -119,15 +90,16 @@ TEST(ControlCommand, StateFeedbackTextCornersAndPlot) {
 }
 
 TEST(ControlCommand, BadInput) {
-  expectFailure("design --controller lqg", "--controller: lqg not in {pi,state-feedback}");
-  expectFailure("design --controller state-feedback --gain 2", "--gain applies to --controller pi");
-  expectFailure("design --controller state-feedback --robust --q1 3",
-                "--robust chooses the weights");
-  expectFailure("design --controller state-feedback --num 1 --den 1,1", "RC ladder");
-  expectFailure("design --controller state-feedback --r 0", "--r: '0' is outside 1e-12..1e+12");
-  expectFailure("model --time-optimal --edge 2", "--edge must be FROM:TO");
-  expectFailure("model --time-optimal --edge 1:0", "non-zero");
-  expectFailure("model --edge 1:2", "--edge needs --time-optimal");
+  expectLazoFailure("design --controller lqg", "--controller: lqg not in {pi,state-feedback}");
+  expectLazoFailure("design --controller state-feedback --gain 2",
+                    "--gain applies to --controller pi");
+  expectLazoFailure("design --controller state-feedback --robust --q1 3",
+                    "--robust chooses the weights");
+  expectLazoFailure("design --controller state-feedback --num 1 --den 1,1", "RC ladder");
+  expectLazoFailure("design --controller state-feedback --r 0", "--r: '0' is outside 1e-12..1e+12");
+  expectLazoFailure("model --time-optimal --edge 2", "--edge must be FROM:TO");
+  expectLazoFailure("model --time-optimal --edge 1:0", "non-zero");
+  expectLazoFailure("model --edge 1:2", "--edge needs --time-optimal");
 }
 
 }  // namespace

@@ -8,43 +8,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#ifndef LAZO_BINARY
-#error "LAZO_BINARY names the lazo executable"
-#endif
+#include "tests/support/lazo_command.hpp"
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out;  ///< stdout and stderr together
-};
-
-Result lazo(const std::string& args, bool mergeStderr = true) {
-  const std::string cmd =
-      std::string("'") + LAZO_BINARY + "' " + args + (mergeStderr ? " 2>&1" : " 2>/dev/null");
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
-}
-
-nlohmann::json json(const std::string& args) {
-  const Result r = lazo(args + " --json", false);
-  EXPECT_EQ(r.status, 0) << r.out;
-  return nlohmann::json::parse(r.out);
-}
-
-void expectFailure(const std::string& args, const std::string& message) {
-  const Result r = lazo(args);
-  EXPECT_NE(r.status, 0) << args;
-  EXPECT_NE(r.out.find(message), std::string::npos) << args << "\n" << r.out;
-  EXPECT_EQ(r.out.find("terminate"), std::string::npos) << r.out;
-}
+using Result = lazo::test::CommandResult;
+using lazo::test::expectLazoFailure;
+using lazo::test::lazoJson;
+using lazo::test::runLazo;
 
 bool isPng(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -54,12 +25,12 @@ bool isPng(const std::string& path) {
 }
 
 TEST(DesignModelCommand, HelpAndSeedPlant) {
-  const Result help = lazo("model --help");
+  const Result help = runLazo("model --help");
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("--r1"), std::string::npos);
   // reference-numbers.md (checked): 0.87886 s^2 + 2.81817 s + 1, poles -0.40633 and -2.80031,
   // damping 1.5031 (seed: 0.8789, 2.8162, -0.4067, -2.7975, 1.5020).
-  const auto j = json("model");
+  const auto j = lazoJson("model");
   EXPECT_NEAR(j["plant"]["tf"]["den"][0].get<double>(), 0.87886, 5e-6);
   EXPECT_NEAR(j["plant"]["tf"]["den"][1].get<double>(), 2.81817, 5e-6);
   EXPECT_NEAR(j["poles"][0]["re"].get<double>(), -0.40633, 5e-6);
@@ -68,26 +39,26 @@ TEST(DesignModelCommand, HelpAndSeedPlant) {
   EXPECT_NEAR(j["dc_gain"].get<double>(), 1.0, 1e-12);
   EXPECT_EQ(j["seed"]["damping_ratio"].get<double>(), 1.5020);
   // Any TF: 24 / (s^3 + 6 s^2 + 11 s + 6) has DC gain 4 and poles -1, -2, -3.
-  const auto t = json("model --num 24 --den 1,6,11,6");
+  const auto t = lazoJson("model --num 24 --den 1,6,11,6");
   EXPECT_NEAR(t["dc_gain"].get<double>(), 4.0, 1e-12);
   EXPECT_NEAR(t["poles"][0]["re"].get<double>(), -1, 1e-9);
 }
 
 TEST(DesignModelCommand, BadInput) {
-  expectFailure("model --num 1,0,0 --den 1,1", "improper");
-  expectFailure("model --num 1 --den 0,1,1", "leading coefficient is zero");
-  expectFailure("model --r1 -5", "--r1: '-5' is outside 1..1e+08 Ohm");
-  expectFailure("model --c2 0", "--c2: '0' is outside 1e-12..10 F");
-  expectFailure("model --num 1", "both --num and --den");
-  expectFailure("model --ts 0", "--ts: '0' is outside 0.0001..10 s");
-  expectFailure("model --ts -0.1", "--ts: '-0.1' is outside");
+  expectLazoFailure("model --num 1,0,0 --den 1,1", "improper");
+  expectLazoFailure("model --num 1 --den 0,1,1", "leading coefficient is zero");
+  expectLazoFailure("model --r1 -5", "--r1: '-5' is outside 1..1e+08 Ohm");
+  expectLazoFailure("model --c2 0", "--c2: '0' is outside 1e-12..10 F");
+  expectLazoFailure("model --num 1", "both --num and --den");
+  expectLazoFailure("model --ts 0", "--ts: '0' is outside 0.0001..10 s");
+  expectLazoFailure("model --ts -0.1", "--ts: '-0.1' is outside");
 }
 
 TEST(DesignCommand, SeedNumbersSideBySide) {
-  const Result help = lazo("design --help");
+  const Result help = runLazo("design --help");
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("--emit-header"), std::string::npos);
-  const auto j = json("design");
+  const auto j = lazoJson("design");
   // reference-numbers.md: K about 1.6, zero 0.406, C(z) zero 0.9594, PM 77.2 deg,
   // continuous settling 4.64 s, peak control 1.69 V.
   EXPECT_NEAR(j["controller"]["gain"].get<double>(), 1.6, 0.03);
@@ -106,31 +77,31 @@ TEST(DesignCommand, SeedNumbersSideBySide) {
   EXPECT_NEAR(seedC["discrete"]["peak_control"].get<double>(), 1.6935, 1e-4);
   EXPECT_EQ(j["seed"]["published"]["settling_time_continuous"].get<double>(), 4.64);
   // The text report shows the columns.
-  const Result text = lazo("design");
+  const Result text = runLazo("design");
   EXPECT_EQ(text.status, 0);
   EXPECT_NE(text.out.find("Seed 001 side by side"), std::string::npos);
 }
 
 TEST(DesignCommand, UnmeetableAndBadInput) {
-  expectFailure("design --settling 1", "cannot all be met");
-  expectFailure("design --umax 1.2", "peak control");
-  expectFailure("design --ts 0", "--ts: '0' is outside 0.0001..10 s");
-  expectFailure("design --ts -0.1", "--ts: '-0.1' is outside");
-  expectFailure("design --num 1 --den 1,0.2,1", "complex");
-  expectFailure("design --overshoot 120", "--overshoot: '120' is outside 0..100 %");
-  expectFailure("design --tolerance 0", "tolerance");
-  expectFailure("design --method euler", "--method: euler not in {zoh,tustin,matched}");
+  expectLazoFailure("design --settling 1", "cannot all be met");
+  expectLazoFailure("design --umax 1.2", "peak control");
+  expectLazoFailure("design --ts 0", "--ts: '0' is outside 0.0001..10 s");
+  expectLazoFailure("design --ts -0.1", "--ts: '-0.1' is outside");
+  expectLazoFailure("design --num 1 --den 1,0.2,1", "complex");
+  expectLazoFailure("design --overshoot 120", "--overshoot: '120' is outside 0..100 %");
+  expectLazoFailure("design --tolerance 0", "tolerance");
+  expectLazoFailure("design --method euler", "--method: euler not in {zoh,tustin,matched}");
 }
 
 TEST(DesignCommand, EmitHeader) {
   const std::string dir = testing::TempDir();
   const std::string path = dir + "lazo_cmd_header.hpp";
   std::remove(path.c_str());
-  expectFailure("design --ts 0.2 --emit-header " + path, "100 ms");
+  expectLazoFailure("design --ts 0.2 --emit-header " + path, "100 ms");
   EXPECT_FALSE(std::ifstream(path).good());
-  expectFailure("design --gain 4.5 --emit-header " + path, "Q15");
+  expectLazoFailure("design --gain 4.5 --emit-header " + path, "Q15");
   EXPECT_FALSE(std::ifstream(path).good());
-  const Result ok = lazo("design --emit-header " + path);
+  const Result ok = runLazo("design --emit-header " + path);
   ASSERT_EQ(ok.status, 0) << ok.out;
   std::ifstream f(path);
   const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -141,10 +112,10 @@ TEST(DesignCommand, EmitHeader) {
 }
 
 TEST(DesignCommand, MonteCarloReportsShares) {
-  const Result r = lazo("design --tolerance 5 --samples 40 --json", true);
+  const Result r = runLazo("design --tolerance 5 --samples 40 --json", true);
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("monte carlo: 40/40"), std::string::npos);  // progress on stderr
-  const auto j = json("design --tolerance 5 --samples 40");
+  const auto j = lazoJson("design --tolerance 5 --samples 40");
   const double all = j["monte_carlo"]["share_meeting_all_both"].get<double>();
   EXPECT_GE(all, 0.0);
   EXPECT_LE(all, 1.0);
@@ -153,10 +124,10 @@ TEST(DesignCommand, MonteCarloReportsShares) {
 
 TEST(DesignPlots, ModelAndDesignWritePngs) {
   const std::string dir = testing::TempDir();
-  ASSERT_EQ(lazo("model --plots " + dir).status, 0);
+  ASSERT_EQ(runLazo("model --plots " + dir).status, 0);
   EXPECT_TRUE(isPng(dir + "/open_loop_step.png"));
   EXPECT_TRUE(isPng(dir + "/open_loop_bode.png"));
-  const Result d = lazo("design --plots " + dir);
+  const Result d = runLazo("design --plots " + dir);
   ASSERT_EQ(d.status, 0) << d.out;
   for (const char* name :
        {"loop_bode", "root_locus", "closed_loop_continuous", "closed_loop_discrete"}) {

@@ -13,37 +13,13 @@
 #include <vector>
 
 #include "host/telemetry/telemetry_parser.hpp"
-
-#ifndef LAZO_BINARY
-#error "LAZO_BINARY names the lazo executable"
-#endif
+#include "tests/support/lazo_command.hpp"
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out;
-};
-
-Result lazo(const std::string& args, bool mergeStderr = true) {
-  const std::string cmd =
-      std::string("'") + LAZO_BINARY + "' " + args + (mergeStderr ? " 2>&1" : " 2>/dev/null");
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
-}
-
-nlohmann::json json(const std::string& args) {
-  const Result r = lazo(args + " --json", false);
-  EXPECT_EQ(r.status, 0) << args << "\n" << r.out;
-  return nlohmann::json::parse(r.out);
-}
+using Result = lazo::test::CommandResult;
+using lazo::test::lazoJson;
+using lazo::test::runLazo;
 
 std::string dir() {
   return ::testing::TempDir() + "lazo_hil_command/";
@@ -68,7 +44,7 @@ std::vector<lazo::telemetry::Record> lines(const std::string& stem) {
 }
 
 std::string designJson(const std::string& options, const std::string& name) {
-  const Result r = lazo("design " + options + " --json", false);
+  const Result r = runLazo("design " + options + " --json", false);
   EXPECT_EQ(r.status, 0) << r.out;
   const std::string path = dir() + name;
   std::ofstream(path) << r.out;
@@ -85,8 +61,8 @@ class HilCommand : public ::testing::Test {
 TEST_F(HilCommand, DesignSettingsRunTheSameInSimavrAndHostNativeAndAreNamed) {
   const std::string settings = designJson("--gain 2.4", "k24.json");
   const auto hil =
-      json("hil --settings " + settings + " --duration 24 --no-compare" + outputs("k24_hil"));
-  const auto sim = json("sim --settings " + settings + " --duration 24" + outputs("k24_sim"));
+      lazoJson("hil --settings " + settings + " --duration 24 --no-compare" + outputs("k24_hil"));
+  const auto sim = lazoJson("sim --settings " + settings + " --duration 24" + outputs("k24_sim"));
   for (const auto* j : {&hil, &sim}) {
     const std::string controller = (*j)["controller"];
     EXPECT_NE(controller.find("PI K = 2.4000"), std::string::npos) << controller;
@@ -96,8 +72,8 @@ TEST_F(HilCommand, DesignSettingsRunTheSameInSimavrAndHostNativeAndAreNamed) {
   EXPECT_EQ(sim["kind"], "host-native");
   // The text reports name it too.
   for (const std::string command : {"hil", "sim"}) {
-    const Result text = lazo(command + " --settings " + settings + " --duration 2 --no-plot" +
-                             outputs("k24_text_" + command));
+    const Result text = runLazo(command + " --settings " + settings + " --duration 2 --no-plot" +
+                                outputs("k24_text_" + command));
     EXPECT_EQ(text.status, 0) << text.out;
     EXPECT_NE(text.out.find("controller: PI K = 2.4000"), std::string::npos) << text.out;
   }
@@ -114,7 +90,7 @@ TEST_F(HilCommand, DesignSettingsRunTheSameInSimavrAndHostNativeAndAreNamed) {
     worstU = std::max(worstU, std::fabs(a[k].u - b[k].u));
   }
   // K = 2.4 is not the seed's 1.5996: the run must differ from the image's own.
-  const auto seed = json("sim --duration 24" + outputs("seed_sim"));
+  const auto seed = lazoJson("sim --duration 24" + outputs("seed_sim"));
   const auto c = lines("seed_sim");
   ASSERT_EQ(c.size(), a.size());
   double differs = 0;
@@ -130,7 +106,7 @@ TEST_F(HilCommand, DesignPredictionOfThreeSecondsFivePercentMatchesTheHilRun) {
   std::ifstream in(settings);
   const auto design = nlohmann::json::parse(in);
   const auto& predicted = design["experiment"]["edges"];
-  const auto hil = json("hil --settings " + settings + " --no-compare" + outputs("d3s5_hil"));
+  const auto hil = lazoJson("hil --settings " + settings + " --no-compare" + outputs("d3s5_hil"));
   std::vector<nlohmann::json> measured;
   for (const auto& e : hil["edges"]) {
     if (!e["start"].get<bool>()) measured.push_back(e);
@@ -162,7 +138,7 @@ TEST_F(HilCommand, VersusShowsBothControllersAgainstTheLimit) {
   // The main job with the state feedback beside the seed's PI: both in simavr, every edge with
   // its time-optimal bound (reference-numbers.md: 3.43 s falling, 2.69 s rising) and the ratio.
   std::remove((dir() + "versus.png").c_str());
-  const auto j = json("hil --versus state-feedback --duration 24" + outputs("versus"));
+  const auto j = lazoJson("hil --versus state-feedback --duration 24" + outputs("versus"));
   EXPECT_TRUE(isPng(dir() + "versus.png"));
   EXPECT_EQ(j["compared_with"]["kind"], "simavr state-feedback");
   // The host-native run of the first controller, line by line: one ADC count, one PWM count.
@@ -196,7 +172,7 @@ TEST_F(HilCommand, VersusShowsBothControllersAgainstTheLimit) {
     }
   }
   const Result text =
-      lazo("hil --versus state-feedback --duration 24 --no-plot" + outputs("versus_text"));
+      runLazo("hil --versus state-feedback --duration 24 --no-plot" + outputs("versus_text"));
   EXPECT_EQ(text.status, 0) << text.out;
   EXPECT_NE(text.out.find("the limit"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("state-feedback"), std::string::npos) << text.out;
@@ -206,7 +182,7 @@ TEST_F(HilCommand, TableOfControllersAgainstTheBound) {
   // Every controller in simavr on the nominal plant and the 16 corners of +-20 % parts: the seed's
   // PI and its anti-windup variants never settle the low edge within its 6 s (README, issue 11),
   // the state feedback is within 1.10x of every bound.
-  const auto j = json("hil --table");
+  const auto j = lazoJson("hil --table");
   const auto& rows = j["controllers"];
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[0]["name"], "pi");
@@ -231,7 +207,7 @@ TEST_F(HilCommand, TableOfControllersAgainstTheBound) {
 TEST_F(HilCommand, VersusAndTableRefuseWhatTheyCannotRun) {
   for (const std::string args : {"hil --versus lqr", "hil --table --versus pi",
                                  "hil --pty --versus pi", "hil --table --tolerance 95"}) {
-    const Result r = lazo(args);
+    const Result r = runLazo(args);
     EXPECT_NE(r.status, 0) << args;
     EXPECT_NE(r.out.find(args.find("tolerance") != std::string::npos ? "--tolerance" : "--versus"),
               std::string::npos)

@@ -3,7 +3,6 @@
 // image carries agree line by line, and the reports name K = 2.4. Run by that script only, with
 // LAZO_TEST_FIRMWARE naming the image; without it every test fails.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -15,10 +14,7 @@
 #include "host/record/firmware_image.hpp"
 #include "host/record/record_json.hpp"
 #include "host/sim/host_run.hpp"
-
-#ifndef LAZO_BINARY
-#error "LAZO_BINARY names the lazo executable"
-#endif
+#include "tests/support/lazo_command.hpp"
 
 namespace {
 
@@ -37,16 +33,9 @@ class HeaderImage : public ::testing::Test {
 };
 
 std::string run(const std::string& args) {
-  const std::string cmd = std::string("'") + LAZO_BINARY + "' " + args + " 2>/dev/null";
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int s = pclose(p);
-  EXPECT_TRUE(WIFEXITED(s) && WEXITSTATUS(s) == 0) << args << "\n" << out;
-  return out;
+  const test::CommandResult r = test::runLazo(args, false);
+  EXPECT_EQ(r.status, 0) << args << "\n" << r.out;
+  return r.out;
 }
 
 TEST_F(HeaderImage, CarriesTheHeadersGain) {
