@@ -14,6 +14,7 @@
 #include "host/plant/rc_ladder.hpp"
 #include "host/record/record_json.hpp"
 #include "tests/support/host_app.hpp"
+#include "tests/support/state_feedback_model.hpp"
 
 namespace {
 
@@ -87,25 +88,6 @@ namespace {
 
 using namespace lazo;
 
-// The double model with the firmware's constants as they are after quantisation, so that only
-// the arithmetic differs.
-control::StateFeedbackDesign designFromRecord(const core::StateFeedbackConstants& c) {
-  control::StateFeedbackDesign d =
-      control::designStateFeedback(plant::RcLadder().model(), control::defaultLadderWeights());
-  const record::StateFeedbackValues v = record::fromFixedPoint(c);
-  d.a = Eigen::Matrix2d::Identity();
-  for (int i = 0; i < 4; ++i) d.a(i / 2, i % 2) += v.aMinusI[i];
-  for (int i = 0; i < 2; ++i) d.b(i) = v.b[i];
-  d.aa.topLeftCorner(2, 2) = d.a;
-  d.aa.topRightCorner(2, 1) = d.b;
-  d.ba.head(2) = d.b;
-  for (int i = 0; i < 3; ++i) d.m(i) = v.m[i];
-  for (int i = 0; i < 3; ++i) d.pRow(i) = v.p[i];
-  d.kr = v.kr;
-  d.gy = v.gy;
-  return d;
-}
-
 int nearestCount(double volts) {
   const long n = std::lround(volts * 1024 / 5 / 4);
   return n <= 1 ? 0 : (n >= 256 ? 255 : int(n - 1));
@@ -115,7 +97,7 @@ TEST(StateFeedbackFirmware, WithinOnePwmCountOfTheDoubleModelOverTheExperiment) 
   core::Settings image = core::defaultSettings();
   image.controller.kind = core::ControllerKind::kStateFeedback;
   test::HostApp host({}, image);
-  control::StateFeedbackLaw law(designFromRecord(image.controller.stateFeedback));
+  control::StateFeedbackLaw law(test::quantisedModelOf(image.controller.stateFeedback));
   const double lsb = 5.0 / 1024;
   int worst = 0, differing = 0;
   for (uint32_t k = 0; k < 480; ++k) {

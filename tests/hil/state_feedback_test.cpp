@@ -14,6 +14,7 @@
 #include "host/control/state_feedback_design.hpp"
 #include "host/hil/bounded_edges.hpp"
 #include "host/record/record_json.hpp"
+#include "tests/support/state_feedback_model.hpp"
 
 namespace {
 
@@ -128,25 +129,6 @@ TEST_F(HilStateFeedback, TwoLsbOfAdcNoiseStillWithinTenPercent) {
   }
 }
 
-// The double model of the law (host/control) with the constants the image holds, as the firmware
-// reads them after quantisation, so that only the arithmetic differs.
-control::StateFeedbackDesign modelOf(const core::StateFeedbackConstants& constants) {
-  control::StateFeedbackDesign d =
-      control::designStateFeedback(plant::RcLadder().model(), control::defaultLadderWeights());
-  const record::StateFeedbackValues v = record::fromFixedPoint(constants);
-  d.a = Eigen::Matrix2d::Identity();
-  for (int i = 0; i < 4; ++i) d.a(i / 2, i % 2) += v.aMinusI[i];
-  for (int i = 0; i < 2; ++i) d.b(i) = v.b[i];
-  d.aa.topLeftCorner(2, 2) = d.a;
-  d.aa.topRightCorner(2, 1) = d.b;
-  d.ba.head(2) = d.b;
-  for (int i = 0; i < 3; ++i) d.m(i) = v.m[i];
-  for (int i = 0; i < 3; ++i) d.pRow(i) = v.p[i];
-  d.kr = v.kr;
-  d.gy = v.gy;
-  return d;
-}
-
 TEST_F(HilStateFeedback, FixedPointWithinOnePwmCountOfTheDoubleModel) {
   // The whole 48-s experiment: at every sample the count the .hex wrote (telemetry u = 5 c / 255,
   // two decimals, one value per count) against the model's nearest PWM level for the ADC code the
@@ -156,7 +138,7 @@ TEST_F(HilStateFeedback, FixedPointWithinOnePwmCountOfTheDoubleModel) {
   s.duration = 48;
   const Checked c = run(s);
   ASSERT_EQ(c.samples.size(), 480u);
-  control::StateFeedbackLaw law(modelOf(s.saved->controller.stateFeedback));
+  control::StateFeedbackLaw law(test::quantisedModelOf(s.saved->controller.stateFeedback));
   const double lsb = 5.0 / 1024;
   const auto counts = [](double volts) {  // PWM count c of a level 4 (c + 1) LSB, nearest
     const long n = std::lround(volts / (5.0 / 1024) / 4);
