@@ -101,30 +101,13 @@ nlohmann::json modelJson(const StepTestResult& r) {
   nlohmann::json stepJson = identify::stepSegmentJson(f.step);
   stepJson["hold"] = r.holdSeconds;
   const auto& e = f.estimate;
+  nlohmann::json model = identify::ladderTermsJson(e);
+  model["num"] = {f.k * e.tau3, f.k};
+  model["den"] = {e.tau1 * e.tau2, e.tau1 + e.tau2, 1.0};
+  model["K"] = f.k;
   return {{"format", "lazo-plant"},
-          {"model",
-           {{"num", {f.k * e.tau3, f.k}},
-            {"den", {e.tau1 * e.tau2, e.tau1 + e.tau2, 1.0}},
-            {"K", f.k},
-            {"T1", e.tau1},
-            {"T2", e.tau2},
-            {"T3", e.tau3},
-            {"poles", {-1 / e.tau1, -1 / e.tau2}},
-            {"zero", e.tau3 != 0 ? -1 / e.tau3 : 0.0}}},
-          {"chen",
-           {{"t1", e.t1},
-            {"y1", f.y1},
-            {"y2", f.y2},
-            {"y3", f.y3},
-            {"k1", e.k1},
-            {"k2", e.k2},
-            {"k3", e.k3},
-            {"b", e.b},
-            {"alpha1", e.alpha1},
-            {"alpha2", e.alpha2},
-            {"beta", e.beta},
-            {"rms", f.rms},
-            {"rms_relative", f.rmsRelative}}},
+          {"model", model},
+          {"chen", identify::chenJson(f)},
           {"step", stepJson},
           {"previous_mode", r.previousMode},
           {"restored", {{"sent", r.restoreCommand}, {"reply", r.restoreReply}}}};

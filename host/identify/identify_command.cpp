@@ -76,29 +76,13 @@ void writeLadderLog(const IdentifyArgs& a) {
 }
 
 json fitJson(const identify::ChenFit& f) {
-  const auto& e = f.estimate;
-  return {{"step", identify::stepSegmentJson(f.step)},
-          {"K", f.k},
-          {"t1", e.t1},
-          {"t1_automatic", f.automatic},
-          {"t1_candidates_valid", f.candidatesValid},
-          {"y1", f.y1},
-          {"y2", f.y2},
-          {"y3", f.y3},
-          {"k1", e.k1},
-          {"k2", e.k2},
-          {"k3", e.k3},
-          {"b", e.b},
-          {"alpha1", e.alpha1},
-          {"alpha2", e.alpha2},
-          {"beta", e.beta},
-          {"T1", e.tau1},
-          {"T2", e.tau2},
-          {"T3", e.tau3},
-          {"poles", {-1 / e.tau1, -1 / e.tau2}},
-          {"zero", e.tau3 != 0 ? -1 / e.tau3 : 0.0},
-          {"rms", f.rms},
-          {"rms_relative", f.rmsRelative}};
+  json j = identify::chenJson(f);
+  j.update(identify::ladderTermsJson(f.estimate));
+  j["step"] = identify::stepSegmentJson(f.step);
+  j["K"] = f.k;
+  j["t1_automatic"] = f.automatic;
+  j["t1_candidates_valid"] = f.candidatesValid;
+  return j;
 }
 
 void printFit(std::ostream& out, const identify::ChenFit& f) {
