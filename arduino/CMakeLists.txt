@@ -13,7 +13,8 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT_DIR=${PROJECT_BINARY_DIR}/arduino
           -DURL=${LAZO_ARDUINO_URL} -P ${PROJECT_SOURCE_DIR}/cmake/arduino_library.cmake
   DEPENDS ${core_files} ${example_files} ${PROJECT_SOURCE_DIR}/cmake/arduino_library.cmake
-          ${PROJECT_SOURCE_DIR}/hal/hal.hpp ${PROJECT_SOURCE_DIR}/hal/arduino/hal_platform.hpp
+          ${PROJECT_SOURCE_DIR}/hal/hal.hpp ${PROJECT_SOURCE_DIR}/hal/avr/hal_platform.hpp
+          ${PROJECT_SOURCE_DIR}/hal/avr/reset_cause.hpp
           ${PROJECT_SOURCE_DIR}/hal/arduino/hal_arduino.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/library.properties.in ${CMAKE_CURRENT_SOURCE_DIR}/src/lazo.h
   COMMENT "Arduino library: build/arduino/lazo/, build/arduino/lazo.zip"

@@ -5,8 +5,10 @@
 #   lazo/src/lazo.h                         arduino/src/lazo.h (the header a sketch includes)
 #   lazo/src/firmware/core/                 firmware/core/*, as it is
 #   lazo/src/hal/hal.hpp                    hal/hal.hpp
-#   lazo/src/hal/hal_platform.hpp           hal/arduino/hal_platform.hpp, beside hal.hpp, where
-#                                           its #include "hal_platform.hpp" finds it
+#   lazo/src/hal/hal_platform.hpp           hal/avr/hal_platform.hpp (the Arduino core's boards are
+#                                           AVRs too), beside hal.hpp, where its
+#                                           #include "hal_platform.hpp" finds it
+#   lazo/src/hal/avr/reset_cause.hpp        hal/avr/reset_cause.hpp, shared with the bare-metal HAL
 #   lazo/src/hal/arduino/hal_arduino.cpp    hal/arduino/hal_arduino.cpp
 #   lazo/examples/                          arduino/examples/*
 # The IDE puts lazo/src on the include path (a 1.5-format library: library.properties and src/),
@@ -39,13 +41,14 @@ set(LAZO_ARDUINO_URL "${URL}")
 set(lib ${OUT_DIR}/lazo)
 file(REMOVE_RECURSE ${lib})
 file(REMOVE ${OUT_DIR}/lazo.zip)
-file(MAKE_DIRECTORY ${lib}/src/hal/arduino)
+file(MAKE_DIRECTORY ${lib}/src/hal/arduino ${lib}/src/hal/avr)
 configure_file(${SOURCE_DIR}/arduino/library.properties.in ${lib}/library.properties @ONLY)
 file(COPY ${SOURCE_DIR}/arduino/src/lazo.h DESTINATION ${lib}/src)
 file(COPY ${SOURCE_DIR}/firmware/core DESTINATION ${lib}/src/firmware
      FILES_MATCHING PATTERN "*.hpp" PATTERN "*.cpp" PATTERN "*.h")
-file(COPY ${SOURCE_DIR}/hal/hal.hpp ${SOURCE_DIR}/hal/arduino/hal_platform.hpp
+file(COPY ${SOURCE_DIR}/hal/hal.hpp ${SOURCE_DIR}/hal/avr/hal_platform.hpp
      DESTINATION ${lib}/src/hal)
+file(COPY ${SOURCE_DIR}/hal/avr/reset_cause.hpp DESTINATION ${lib}/src/hal/avr)
 file(COPY ${SOURCE_DIR}/hal/arduino/hal_arduino.cpp DESTINATION ${lib}/src/hal/arduino)
 file(COPY ${SOURCE_DIR}/arduino/examples DESTINATION ${lib})
 

@@ -24,6 +24,7 @@
 #include <avr/wdt.h>
 
 #include "firmware/core/board.hpp"
+#include "hal/avr/reset_cause.hpp"
 #include "hal/hal.hpp"
 
 #if !defined(__AVR_ATmega328P__)
@@ -140,11 +141,7 @@ ResetCause resetCause() {
   // On a UNO, Optiboot (before version 6) clears MCUSR before it starts the sketch: then no flag
   // is left, and the cause is kUnknown (the application then checks the retained RAM, whose
   // checksum tells a warm reset from a power-up).
-  if (resetFlags & _BV(PORF)) return ResetCause::kPowerOn;
-  if (resetFlags & _BV(WDRF)) return ResetCause::kWatchdog;
-  if (resetFlags & _BV(EXTRF)) return ResetCause::kExternal;
-  if (resetFlags & _BV(BORF)) return ResetCause::kBrownOut;
-  return ResetCause::kUnknown;
+  return resetCauseOf(resetFlags);
 }
 
 uint8_t* retainedRam() {

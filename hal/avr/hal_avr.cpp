@@ -16,6 +16,7 @@
 
 #include "firmware/core/board.hpp"
 #include "firmware/core/ring_buffer.hpp"
+#include "hal/avr/reset_cause.hpp"
 #include "hal/hal.hpp"
 
 namespace lazo {
@@ -170,11 +171,7 @@ void kickWatchdog() {
 }
 
 ResetCause resetCause() {
-  if (resetFlags & _BV(PORF)) return ResetCause::kPowerOn;
-  if (resetFlags & _BV(WDRF)) return ResetCause::kWatchdog;
-  if (resetFlags & _BV(EXTRF)) return ResetCause::kExternal;
-  if (resetFlags & _BV(BORF)) return ResetCause::kBrownOut;
-  return ResetCause::kUnknown;
+  return resetCauseOf(resetFlags);
 }
 
 uint8_t* retainedRam() {

@@ -1,5 +1,6 @@
 #pragma once
-/// ATmega328P: constant tables live in program memory and are read with LPM.
+/// ATmega328P: constant tables live in program memory and are read with LPM. Also the Arduino
+/// library's platform header (cmake/arduino_library.cmake puts it beside hal.hpp).
 #include <avr/pgmspace.h>
 
 #define LAZO_FLASH PROGMEM
