@@ -102,19 +102,6 @@ uint32_t lastCounter(const telemetry::Telemetry& t, const std::string& field) {
   return value;
 }
 
-void expectSameAsHostNative(const telemetry::Telemetry& hil, const telemetry::Telemetry& host) {
-  ASSERT_EQ(host.records.size(), hil.records.size());
-  for (size_t k = 0; k < hil.records.size(); ++k) {
-    const auto& a = hil.records[k];
-    const auto& b = host.records[k];
-    EXPECT_DOUBLE_EQ(a.r, b.r) << k;
-    EXPECT_LE(std::fabs(a.y - b.y), 0.0101) << k;
-    EXPECT_LE(std::fabs(a.u - b.u), 0.0201) << k;
-  }
-  EXPECT_EQ(countReplies(host, "#ok "), countReplies(hil, "#ok "));
-  EXPECT_EQ(countReplies(host, "#sf "), countReplies(hil, "#sf "));
-}
-
 // Commands that change the loop, with state requests among them; the checked format numbers the
 // lines, so a missing one shows as a sequence gap.
 const char* const kCommands[] = {
