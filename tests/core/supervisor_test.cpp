@@ -351,7 +351,9 @@ TEST(SupervisorClosedLoop, EachSensorFaultIsFoundWithinOneSecondAndHoldsUAtZero)
       EXPECT_GT(faults[0].t, c.t);
       // u = 0 from the line of the detecting sample on.
       for (const auto& r : run.telemetry.records) {
-        if (r.t > faults[0].t) ASSERT_EQ(r.u, 0.0) << r.t;
+        if (r.t > faults[0].t) {
+          ASSERT_EQ(r.u, 0.0) << r.t;
+        }
       }
     }
   }

@@ -214,7 +214,9 @@ TEST_F(BenchLink, GainChangeMidRunAsTheHostNativeRunPredicts) {
   // The change shows: identical before the command, a different response after the next edge.
   double differs = 0;
   for (size_t k = 0; k < a.size(); ++k) {
-    if (k < 150) EXPECT_EQ(a[k].u, plain.telemetry.records[k].u) << k;
+    if (k < 150) {
+      EXPECT_EQ(a[k].u, plain.telemetry.records[k].u) << k;
+    }
     if (k > 181) differs = std::max(differs, std::fabs(a[k].u - plain.telemetry.records[k].u));
   }
   EXPECT_GT(differs, 0.2) << "a 50 % higher gain moves u after the edge";
@@ -315,7 +317,9 @@ TEST_F(BenchLink, AResetInTheMiddleOfASaveKeepsTheLastGoodSettings) {
       EXPECT_EQ(ee.at("slot"), "1") << t;
     }
     // Once acknowledged, the new record is what the board keeps.
-    if (t > ackAt) EXPECT_EQ(k, newK) << "reset at " << t << " after the ack at " << ackAt;
+    if (t > ackAt) {
+      EXPECT_EQ(k, newK) << "reset at " << t << " after the ack at " << ackAt;
+    }
   }
   EXPECT_GT(old, 1) << "some resets must land before the write completed";
   EXPECT_GT(fresh, 1);

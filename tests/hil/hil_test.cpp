@@ -56,7 +56,9 @@ TEST_F(Hil, SeedScenarioMatchesHostNativeAndTheSeed) {
     // Overshoot in % of the 2.5 V step: 10 mV is 0.4 %.
     EXPECT_NEAR(m.overshootPercent, h.overshootPercent, 0.41) << edges[k].t;
     EXPECT_EQ(bool(m.settlingTime), bool(h.settlingTime)) << edges[k].t;
-    if (m.settlingTime && h.settlingTime) EXPECT_NEAR(*m.settlingTime, *h.settlingTime, 0.101);
+    if (m.settlingTime && h.settlingTime) {
+      EXPECT_NEAR(*m.settlingTime, *h.settlingTime, 0.101);
+    }
     if (edges[k].to > edges[k].from) {
       // Seed Fig. 11: 3.4992 V, ~4.1 s (checked 3.4987 V, 4.09 s).
       EXPECT_NEAR(m.finalValue, 3.4992, 0.02);
@@ -232,7 +234,9 @@ TEST_F(Hil, OtherComponentValuesRunAndReportMetrics) {
   }
   // A slower plant: the high edge settles later than the nominal one (4.1 s), if at all.
   for (const auto& e : edges) {
-    if (e.to > e.from && e.metrics.settlingTime) EXPECT_GT(*e.metrics.settlingTime, 4.1);
+    if (e.to > e.from && e.metrics.settlingTime) {
+      EXPECT_GT(*e.metrics.settlingTime, 4.1);
+    }
   }
 }
 
