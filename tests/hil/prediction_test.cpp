@@ -29,7 +29,9 @@ TEST(HilPrediction, SeedControllerAsPredicted) {
       const auto& b = (*edges)[k].metrics;
       const bool isPrinted = edges == &printed;
       ASSERT_EQ(bool(a.settlingTime), bool(b.settlingTime)) << p.edges[k].t << " " << isPrinted;
-      if (a.settlingTime) EXPECT_NEAR(*a.settlingTime, *b.settlingTime, 0.1001) << p.edges[k].t;
+      if (a.settlingTime) {
+        EXPECT_NEAR(*a.settlingTime, *b.settlingTime, 0.1001) << p.edges[k].t;
+      }
       EXPECT_NEAR(a.overshootPercent, b.overshootPercent, 0.5) << p.edges[k].t << " " << isPrinted;
     }
     if (p.edges[k].to > p.edges[k].from) {
@@ -40,7 +42,9 @@ TEST(HilPrediction, SeedControllerAsPredicted) {
       // The low edge never settles within its 6 s; the dip of 6.13 % of 1 V (Fig. 11: 6.18 %)
       // is 2.45 % of the 2.5 V step.
       EXPECT_FALSE(a.settlingTime);
-      if (k > 1) EXPECT_NEAR(a.overshootPercent, 6.13 / 2.5, 0.1);
+      if (k > 1) {
+        EXPECT_NEAR(a.overshootPercent, 6.13 / 2.5, 0.1);
+      }
     }
   }
 }
