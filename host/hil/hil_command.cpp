@@ -17,6 +17,7 @@
 #include "host/io/atomic_file.hpp"
 #include "host/io/stop_signal.hpp"
 #include "host/record/firmware_image.hpp"
+#include "host/record/record_json.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/sim/run_outputs.hpp"
 
@@ -307,9 +308,13 @@ void addHilCommand(CLI::App& app) {
       other.wallSeconds = runs[1].run.wallSeconds;
       other.extra = nlohmann::json::object();
       other.extraText.clear();
+      run.kind = "simavr " + first.name;  // both traces and rows named by their controller
       sim::RunOutputs outputs = opts->outputs;
-      if (outputs.title.empty())
-        outputs.title = "lazo simavr: " + first.name + " vs " + versus.name;
+      if (outputs.title.empty()) {
+        // Both controllers with their constants, one a line.
+        outputs.title = "lazo simavr: " + record::describe(first.settings.controller) + "\nvs " +
+                        record::describe(versus.settings.controller);
+      }
       outputs.write(run, &other);
       return;
     }
