@@ -8,8 +8,8 @@
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "lazo: PI control of the seed's RC plant on an Arduino UNO, in simulation and on "
-      "the bench"};
+      "lazo: PI and state-feedback control of the seed's RC plant on an Arduino UNO, in "
+      "simulation and on the bench"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "lazo 0.1");
   lazo::cli::addSimCommand(app);

@@ -596,8 +596,10 @@ void addDesignCommand(CLI::App& app) {
   auto a = std::make_shared<DesignArgs>();
   CLI::App* cmd = app.add_subcommand(
       "design",
-      "PI design from specs by cancelling the slow plant pole (the seed's method): gain range, "
-      "chosen gain, C(s), C(z), margins, predicted metrics");
+      "Controller design for the plant: the PI from specs by cancelling the slow plant pole (the "
+      "seed's method: gain range, chosen gain, C(s), C(z), margins) or, with --controller "
+      "state-feedback, a Kalman filter and LQR at the 0..5 V limit; predicted square-wave edges "
+      "and the controller record (--json, --emit-header)");
   design::addPlantOptions(*cmd, a->plant);
   cmd->add_option("--settling", a->settling, "2 % settling time must be <= this, s")
       ->transform(cli::number(0.01, 3600, "s"))
