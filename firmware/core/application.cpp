@@ -55,7 +55,9 @@ void Application::begin(const Settings* imageDefaults) {
   // The boot line goes out at once, before the first sample (100 ms away), so that it need not
   // fit a sample period's line budget beside a telemetry line; the rest of the state follows.
   // After a reset that may have cut a line short, a line end first: the boot line stays whole.
-  char line[kMaxBootLine] = {'\r', '\n'};
+  char line[kMaxBootLine];
+  line[0] = '\r';
+  line[1] = '\n';
   if (resetCause_ != hal::ResetCause::kPowerOn) hal::uartTryWrite(line, 2);
   hal::uartTryWrite(line, formatReply(uint8_t(Reply::kBoot), kStateLine, line));
   stateLines_ = kStateLines - 1;
@@ -82,10 +84,7 @@ void Application::saveRetained() {
 }
 
 void Application::loadImageDefaults(Settings& out) const {
-  for (uint8_t i = 0; i < sizeof(Settings); ++i) {
-    reinterpret_cast<char*>(&out)[i] =
-        hal::flashByte(reinterpret_cast<const char*>(imageDefaults_) + i);
-  }
+  copyFromFlash(&out, imageDefaults_, sizeof(Settings));
 }
 
 void Application::applySettings() {
@@ -103,7 +102,7 @@ void Application::onSample(const hal::Sample& sample) {
   lineBytes_ = uint8_t(hal::kUartTxQueueBytes - hal::uartTxSpace());
   const uint8_t due = scheduler_.due(sample.tick);
   if (due & (1u << kPollSwitch)) switchHigh_ = hal::readModeSwitch();
-  if (due & (1u << kControl)) {
+  {
     const int16_t r = reference(sample.potentiometer);
     if (restartPending_) {
       // New settings, back to auto, another controller, a warm reset: go on from the last output
@@ -129,7 +128,7 @@ void Application::onSample(const hal::Sample& sample) {
       piSteps_ = piInCharge();  // latched: u = 0 from the next sample on
     }
   }
-  if (due & (1u << kTelemetry)) sendTelemetry();
+  sendTelemetry();
   replyWindow_ = true;
   saveRetained();
   hal::kickWatchdog();
@@ -247,12 +246,17 @@ void Application::execute(const Command& c) {
       if (record.kind == ControllerKind::kStateFeedback) {
         return refuse(CommandError::kBusy, c.id);
       }
-      reinterpret_cast<int16_t*>(&record.stateFeedback)[c.a] = int16_t(c.b);
+      reinterpret_cast<int16_t*>(&record.stateFeedback)[uint8_t(c.a)] = int16_t(c.b);
       reply = Reply::kStateFeedback;
       break;
     case CommandId::kReference:
-      next.reference = c.b ? ReferenceSource::kFixed : ReferenceSource(c.a);
-      if (c.b) next.fixedReferenceQ1 = int16_t((c.a * 2046 + 250) / 500);  // cV to SignalQ1
+      // b is 1 for a value in volts: a is then centivolts, else a source's index.
+      if (uint8_t(c.b)) {
+        next.reference = ReferenceSource::kFixed;
+        next.fixedReferenceQ1 = centivoltsToSignalQ1(uint16_t(c.a));
+      } else {
+        next.reference = ReferenceSource(c.a);
+      }
       reply = Reply::kReference;
       break;
     case CommandId::kTelemetry:
@@ -261,7 +265,7 @@ void Application::execute(const Command& c) {
       break;
     case CommandId::kManual:
       loopMode_ = LoopMode::kManual;
-      manualPwm_ = uint8_t((c.a * 51 + 50) / 100);  // centivolts x 255 / 500
+      manualPwm_ = centivoltsToPwm(uint16_t(c.a));
       reply = Reply::kLoop;
       break;
     case CommandId::kAuto:
@@ -296,7 +300,7 @@ void Application::execute(const Command& c) {
 
 void Application::queueReply(Reply reply, uint8_t arg) {
   if (replyCount_ >= kReplySlots) return;
-  const uint8_t slot = uint8_t((replyHead_ + replyCount_) % kReplySlots);
+  const uint8_t slot = uint8_t(replyHead_ + replyCount_) % kReplySlots;
   replies_[slot] = uint8_t(reply);
   replyArgs_[slot] = arg;
   ++replyCount_;
@@ -320,7 +324,7 @@ void Application::sendReplies() {
     if (lineBytes_ + length > kLineBudgetBytes || !hal::uartTryWrite(line, length)) return;
     lineBytes_ = uint8_t(lineBytes_ + length);
     if (ack) {
-      replyHead_ = uint8_t((replyHead_ + 1) % kReplySlots);
+      replyHead_ = uint8_t(replyHead_ + 1) % kReplySlots;
       --replyCount_;
     } else {
       --stateLines_;

@@ -67,16 +67,15 @@ enum class Reply : uint8_t {
 };
 
 /// The task table of the Application (ArduPilot style); a class template's static member so that
-/// it has the linkage a template argument needs in C++14.
+/// it has the linkage a template argument needs in C++14. The control step and the telemetry line
+/// run at every sample, outside the table: a period-1 task is due at every tick.
 template <int = 0>
 struct ApplicationTasks {
-  static const TaskSpec kTable[3];
+  static const TaskSpec kTable[1];
 };
 template <int N>
-const TaskSpec ApplicationTasks<N>::kTable[3] LAZO_FLASH = {
+const TaskSpec ApplicationTasks<N>::kTable[1] LAZO_FLASH = {
     {500 / board::kSamplePeriodMs, 0},  // poll the switch
-    {1, 0},                             // control
-    {1, 0},                             // telemetry
 };
 
 class Application {
@@ -107,7 +106,7 @@ class Application {
   uint32_t tick() const { return tick_; }
 
  private:
-  enum Task : uint8_t { kPollSwitch, kControl, kTelemetry };
+  enum Task : uint8_t { kPollSwitch };
   static constexpr uint8_t kReplySlots = 4;
   static constexpr uint8_t kStateLines = uint8_t(Reply::kFault) + 1;
   static constexpr uint8_t kStateLine = 0xFF;  ///< formatReply's arg for a line of the state
@@ -148,7 +147,7 @@ class Application {
   StateFeedback sf_;
   Supervisor supervisor_;
   uint16_t faultTick_ = 0;
-  Scheduler<3, ApplicationTasks<>::kTable> scheduler_;
+  Scheduler<1, ApplicationTasks<>::kTable> scheduler_;
   Settings settings_{};
   const Settings* imageDefaults_ = nullptr;
   SettingsStore store_;

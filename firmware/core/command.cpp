@@ -31,31 +31,27 @@ static_assert(sizeof(kArguments) == uint8_t(CommandId::kCount), "one entry per c
 
 constexpr int32_t kMaxGain = 40117;  // K < 1023/255 = 4.0118 V/V (GainQ15), x 1e4
 
+// Digits after the point and the range of each number argument, kGain .. kQ.
+struct NumberSpec {
+  int32_t lo;
+  int32_t hi;
+  uint8_t decimals;
+};
+const NumberSpec kNumbers[] LAZO_FLASH = {
+    {1, kMaxGain, 4},                                         // kGain
+    {0, 100000, 5},                                           // kZero
+    {0, 500, 2},                                              // kVolts
+    {0, int32_t(sizeof(StateFeedbackConstants) / 2 - 1), 0},  // kIndex
+    {-32768, 32767, 0},                                       // kQ
+};
+static_assert(sizeof(kNumbers) / sizeof(kNumbers[0]) == kQ, "one entry per number kind");
+
 // A number argument of a kind (kGain .. kQ), range-checked.
 CommandError decimal(uint8_t kind, const char* text, uint8_t length, int32_t& value) {
-  const uint8_t decimals = kind == kGain ? 4 : (kind == kZero ? 5 : (kind == kVolts ? 2 : 0));
-  if (!parseDecimal(text, length, decimals, value)) return CommandError::kSyntax;
-  int32_t lo = 0, hi;
-  switch (kind) {
-    case kGain:
-      lo = 1;
-      hi = kMaxGain;
-      break;
-    case kZero:
-      hi = 100000;
-      break;
-    case kVolts:
-      hi = 500;
-      break;
-    case kIndex:
-      hi = int32_t(sizeof(StateFeedbackConstants) / 2 - 1);
-      break;
-    default:  // kQ
-      lo = -32768;
-      hi = 32767;
-      break;
-  }
-  return value < lo || value > hi ? CommandError::kRange : CommandError::kNone;
+  NumberSpec spec;
+  copyFromFlash(&spec, &kNumbers[kind - kGain], sizeof spec);
+  if (!parseDecimal(text, length, spec.decimals, value)) return CommandError::kSyntax;
+  return value < spec.lo || value > spec.hi ? CommandError::kRange : CommandError::kNone;
 }
 
 uint8_t wordLength(const char* text, uint8_t length) {
@@ -133,9 +129,10 @@ CommandError parseCommand(const char* line, uint8_t length, Command& out) {
                           : kind == kFormat ? kTelemetryFormatNames.count
                           : kind == kKind   ? kControllerKindNames.count
                                             : kReferenceSourceNames.count;
-    out.a = findName(names, count, arg, size);
+    const int8_t index = findName(names, count, arg, size);
+    out.a = index;
     // "ref fixed" needs the value itself: "ref 2.5".
-    if (out.a >= 0 && !(kind == kSource && out.a == int32_t(ReferenceSource::kFixed))) {
+    if (index >= 0 && !(kind == kSource && index == int8_t(ReferenceSource::kFixed))) {
       return CommandError::kNone;
     }
     if (kind != kSource) return CommandError::kSyntax;

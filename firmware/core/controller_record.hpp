@@ -101,7 +101,8 @@ inline RecordProblem checkRecord(const ControllerRecord& r) {
   if (uint8_t(r.antiWindup) > uint8_t(AntiWindup::kConditional)) return RecordProblem::kAntiWindup;
   if (r.samplePeriodMs != board::kSamplePeriodMs) return RecordProblem::kSamplePeriod;
   if (r.pwmMin >= r.pwmMax) return RecordProblem::kLimits;
-  if (r.piG0Q15 <= 0 || r.piG1Q15 > 0 || -int32_t(r.piG1Q15) > r.piG0Q15) return RecordProblem::kPi;
+  // -g0 <= g1 in 16 bits: g0 > 0 by then.
+  if (r.piG0Q15 <= 0 || r.piG1Q15 > 0 || r.piG1Q15 < -r.piG0Q15) return RecordProblem::kPi;
   return RecordProblem::kOk;
 }
 

@@ -31,5 +31,11 @@ int8_t findName(const char* names, uint8_t count, const char* text, uint8_t leng
   return -1;
 }
 
+void copyFromFlash(void* to, const void* from, uint8_t size) {
+  char* out = static_cast<char*>(to);
+  const char* in = static_cast<const char*>(from);
+  for (uint8_t i = 0; i < size; ++i) out[i] = hal::flashByte(in + i);
+}
+
 }  // namespace core
 }  // namespace lazo

@@ -41,5 +41,8 @@ inline int8_t findName(NameTable table, const char* text, uint8_t length) {
   return findName(table.names, table.count, text, length);
 }
 
+/// Copies `size` bytes of a constant in program memory (LAZO_FLASH) into RAM.
+void copyFromFlash(void* to, const void* from, uint8_t size);
+
 }  // namespace core
 }  // namespace lazo

@@ -54,6 +54,17 @@ TEST(Telemetry, ReferenceRoundsToTheNearestCentivolt) {
   EXPECT_EQ(core::centivoltsFromSignalQ1(32767), 500);
 }
 
+// The bench link's volts (`ref 2.5`, `u 1.5`, in centivolts) into the loop's formats: the
+// firmware's multiply-and-shift against the rounded divisions, exactly, over the whole range.
+TEST(SignalFormat, CentivoltsToSignalAndPwmEqualTheRoundedDivisions) {
+  for (int c = 0; c <= 500; ++c) {
+    EXPECT_EQ(core::centivoltsToSignalQ1(uint16_t(c)), (c * 2046 + 250) / 500) << c;
+    EXPECT_EQ(core::centivoltsToPwm(uint16_t(c)), (c * 51 + 50) / 100) << c;
+  }
+  EXPECT_EQ(core::centivoltsToSignalQ1(250), core::voltsToSignalQ1(2.5));
+  EXPECT_EQ(core::centivoltsToPwm(500), 255);
+}
+
 TEST(Telemetry, ReferenceLevelsPrintAsTheSeedDoes) {
   EXPECT_EQ(core::centivoltsFromSignalQ1(core::kReferenceHighQ1), 350);
   EXPECT_EQ(core::centivoltsFromSignalQ1(core::kReferenceLowQ1), 100);
