@@ -5,11 +5,11 @@ set(LAZO_CONTROLLER_HEADER "" CACHE FILEPATH "Header from `lazo design --emit-he
 
 # Size flags, measured on this image (docs/firmware.md): prologues and epilogues as calls into
 # libgcc (the big functions save up to 18 registers each), no switch tables (they sit in RAM) and
-# a few GCC 5 passes that grow AVR code at -Os. LTO optimises at link time, so the link gets them
-# too.
+# a few GCC 5 passes that grow AVR code at -Os (greedy search, each flag kept only while it
+# shrank the image). LTO optimises at link time, so the link gets them too.
 set(avr_size_flags -mcall-prologues -fno-tree-switch-conversion -fno-early-inlining
     -fno-split-wide-types -fno-tree-pre -fno-gcse -fno-tree-loop-ivcanon -fno-tree-vrp
-    -fno-ipa-sra)
+    -fno-ipa-sra -fno-move-loop-invariants -fno-tree-fre -mstrict-X -fno-inline-small-functions)
 set(avr_flags -Os -mrelax -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti
     -fno-threadsafe-statics -fno-use-cxa-atexit -flto ${avr_size_flags} -Wall -Wextra)
 

@@ -102,31 +102,29 @@ void Application::onSample(const hal::Sample& sample) {
   lineBytes_ = uint8_t(hal::kUartTxQueueBytes - hal::uartTxSpace());
   const uint8_t due = scheduler_.due(sample.tick);
   if (due & (1u << kPollSwitch)) switchHigh_ = hal::readModeSwitch();
-  {
-    const int16_t r = reference(sample.potentiometer);
-    if (restartPending_) {
-      // New settings, back to auto, another controller, a warm reset: go on from the last output
-      // (the PI with this error, the state feedback from the measured output at rest). Only the
-      // law that steps next: each change of law or mode comes back here. The state feedback's
-      // observer also runs in manual mode and under a latched fault.
-      restartPending_ = false;
-      if (piSteps_) {
-        pi_.restart(snapshot_.pwmCounts,
-                    static_cast<int16_t>(r - adcToSignalQ1(sample.outputCounts)));
-      } else {
-        sf_.restart(sample.outputCounts, snapshot_.pwmCounts);
-      }
+  const int16_t r = reference(sample.potentiometer);
+  if (restartPending_) {
+    // New settings, back to auto, another controller, a warm reset: go on from the last output
+    // (the PI with this error, the state feedback from the measured output at rest). Only the
+    // law that steps next: each change of law or mode comes back here. The state feedback's
+    // observer also runs in manual mode and under a latched fault.
+    restartPending_ = false;
+    if (piSteps_) {
+      pi_.restart(snapshot_.pwmCounts,
+                  static_cast<int16_t>(r - adcToSignalQ1(sample.outputCounts)));
+    } else {
+      sf_.restart(sample.outputCounts, snapshot_.pwmCounts);
     }
-    snapshot_.pwmCounts = control(r, sample.outputCounts);
-    prepareNextControl();
-    snapshot_.referenceQ1 = r;
-    snapshot_.outputCounts = sample.outputCounts;
-    // From the next sample on, control() writes 0.
-    if (supervisor_.check(sample.outputCounts, snapshot_.pwmCounts)) {
-      faultTick_ = uint16_t(tick_);
-      queueReply(Reply::kFault, kStateLine);
-      piSteps_ = piInCharge();  // latched: u = 0 from the next sample on
-    }
+  }
+  snapshot_.pwmCounts = control(r, sample.outputCounts);
+  prepareNextControl();
+  snapshot_.referenceQ1 = r;
+  snapshot_.outputCounts = sample.outputCounts;
+  // From the next sample on, control() writes 0.
+  if (supervisor_.check(sample.outputCounts, snapshot_.pwmCounts)) {
+    faultTick_ = uint16_t(tick_);
+    queueReply(Reply::kFault, kStateLine);
+    piSteps_ = piInCharge();  // latched: u = 0 from the next sample on
   }
   sendTelemetry();
   replyWindow_ = true;

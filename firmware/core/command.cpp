@@ -29,6 +29,12 @@ const uint8_t kArguments[] LAZO_FLASH = {kNone, kPi,   kPolicy, kSource, kVolts,
                                          kNone, kNone, kNone,   kNone,   kKind,  kPair};
 static_assert(sizeof(kArguments) == uint8_t(CommandId::kCount), "one entry per command");
 
+// The words of the name arguments, kPolicy .. kKind; in program memory, read field by field.
+const NameTable kArgumentNames[] LAZO_FLASH = {kAntiWindupNames, kTelemetryFormatNames,
+                                               kReferenceSourceNames, kControllerKindNames};
+static_assert(kKind - kPolicy + 1 == sizeof(kArgumentNames) / sizeof(kArgumentNames[0]),
+              "one table per name kind");
+
 constexpr int32_t kMaxGain = 40117;  // K < 1023/255 = 4.0118 V/V (GainQ15), x 1e4
 
 // Digits after the point and the range of each number argument, kGain .. kQ.
@@ -119,16 +125,9 @@ CommandError parseCommand(const char* line, uint8_t length, Command& out) {
     return decimal(kind == kPi ? kZero : kQ, arg + first + 1, uint8_t(size - first - 1), out.b);
   }
   if (kind >= kPolicy) {
-    // Pointer and count chosen separately: selecting a whole NameTable would keep the tables in
-    // RAM.
-    const char* names = kind == kPolicy   ? kAntiWindupWords
-                        : kind == kFormat ? kTelemetryFormatWords
-                        : kind == kKind   ? kControllerKindWords
-                                          : kReferenceSourceWords;
-    const uint8_t count = kind == kPolicy   ? kAntiWindupNames.count
-                          : kind == kFormat ? kTelemetryFormatNames.count
-                          : kind == kKind   ? kControllerKindNames.count
-                                            : kReferenceSourceNames.count;
+    const NameTable* table = &kArgumentNames[kind - kPolicy];
+    const char* names = hal::flashPointer(&table->names);
+    const uint8_t count = uint8_t(hal::flashByte(reinterpret_cast<const char*>(&table->count)));
     const int8_t index = findName(names, count, arg, size);
     out.a = index;
     // "ref fixed" needs the value itself: "ref 2.5".

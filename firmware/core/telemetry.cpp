@@ -49,7 +49,8 @@ char* appendField(char* out, char name, uint16_t centivolts) {
 
 }  // namespace
 
-uint16_t centivoltsFromSignalQ1(int16_t q1) {
+// Out of line: the telemetry line and the reply formatter both call it (inlined twice on the AVR).
+__attribute__((noinline)) uint16_t centivoltsFromSignalQ1(int16_t q1) {
   if (q1 < 0) return 0;
   static_assert(2 * kAdcMaxCounts * (scaleMultiplier(250, 1023, 20) >> 16) < 65536,
                 "the high part fits 16 bits");
@@ -63,7 +64,8 @@ uint16_t centivoltsFromAdc(uint16_t counts) {
   return scaleRounded16<17>(counts, uint16_t(scaleMultiplier(500, 1023, 17)));
 }
 
-uint16_t centivoltsFromPwm(uint8_t counts) {
+// Out of line, as centivoltsFromSignalQ1.
+__attribute__((noinline)) uint16_t centivoltsFromPwm(uint8_t counts) {
   static_assert(scaleMultiplier(100, 51, 15) < 65536, "a 16-bit multiplier");
   return scaleRounded16<15>(counts, uint16_t(scaleMultiplier(100, 51, 15)));
 }

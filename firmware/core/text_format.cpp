@@ -3,7 +3,7 @@
 namespace lazo {
 namespace core {
 
-char* appendFlash(char* p, const char* text) {
+__attribute__((noinline)) char* appendFlash(char* p, const char* text) {
   for (char c; (c = hal::flashByte(text++)) != '\0';) *p++ = c;
   return p;
 }
@@ -41,7 +41,7 @@ char* appendHex16(char* p, uint16_t value) {
   return p;
 }
 
-char* appendLineEnd(char* p) {
+__attribute__((noinline)) char* appendLineEnd(char* p) {
   *p++ = '\r';
   *p++ = '\n';
   return p;
