@@ -14,6 +14,11 @@ const char kErrorWords[] LAZO_FLASH = "unknown\0syntax\0range\0long\0busy\0nodat
 const char kEepromWords[] LAZO_FLASH = "loaded\0blank\0corrupt\0invalid";
 const char kStartWords[] LAZO_FLASH = "cold\0warm";
 const char kFaultWords[] LAZO_FLASH = "none\0rail\0still\0stuck";
+// The EEPROM slot + 1 (0: none, printed -1), so that a signed number is a name.
+const char kSlotWords[] LAZO_FLASH =
+    "-1\0"
+    "0\0"
+    "1";
 const char kOkText[] LAZO_FLASH = "#ok ";
 const char kHashText[] LAZO_FLASH = "#";
 
@@ -371,7 +376,7 @@ struct Status {
   uint16_t rxErrors;
   uint16_t bad;
   uint8_t eeprom;
-  int16_t slot;
+  uint8_t slotPlusOne;
   uint16_t sequence;
   uint8_t reason;
   uint8_t command;
@@ -381,20 +386,17 @@ struct Status {
   uint16_t faultTick;
 };
 
-// How a field prints: its size in bytes (k1, k2, k4; kSigned: a signed 2-byte value), and its
-// decimals or, with kName, the index of its name table (low nibble).
-enum Format : uint8_t { k1 = 0x10, k2 = 0x20, kSigned = 0x30, k4 = 0x40, kName = 0x80 };
-const NameTable kTables[] LAZO_FLASH = {{kResetCauseWords, 5},
-                                        {kStartWords, 2},
-                                        {kAntiWindupWords, 3},
-                                        {kControllerKindWords, 2},
-                                        {kLoopModeWords, 2},
-                                        {kReferenceSourceWords, 4},
-                                        {kTelemetryFormatWords, 2},
-                                        {kEepromWords, 4},
-                                        {kErrorWords, 6},
-                                        {kCommandWords, uint8_t(CommandId::kCount)},
-                                        {kFaultWords, 4}};
+// How a field prints: its size in bytes (k1, k2, k4), and its decimals or, with kName, the index
+// of its name table (low nibble).
+enum Format : uint8_t { k1 = 0x10, k2 = 0x20, k4 = 0x40, kName = 0x80 };
+const NameTable kTables[] LAZO_FLASH = {
+    {kResetCauseWords, 5},      {kStartWords, 2},
+    {kAntiWindupWords, 3},      {kControllerKindWords, 2},
+    {kLoopModeWords, 2},        {kReferenceSourceWords, 4},
+    {kTelemetryFormatWords, 2}, {kEepromWords, 4},
+    {kErrorWords, 6},           {kCommandWords, uint8_t(CommandId::kCount)},
+    {kFaultWords, 4},           {kSlotWords, 3},
+};
 struct FieldSpec {
   uint8_t offset;
   uint8_t format;
@@ -423,7 +425,7 @@ const FieldSpec kFields[] LAZO_FLASH = {
     LAZO_FIELD(rxErrors, k2),
     LAZO_FIELD(bad, k2),
     LAZO_FIELD(eeprom, k1 | kName | 7),
-    LAZO_FIELD(slot, kSigned),
+    LAZO_FIELD(slotPlusOne, k1 | kName | 11),
     LAZO_FIELD(sequence, k2),
     LAZO_FIELD(reason, k1 | kName | 8),
     LAZO_FIELD(command, k1 | kName | 9),
@@ -465,7 +467,7 @@ uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
   s.rxErrors = hal::uartRxErrors();
   s.bad = counters_.commandErrors;
   s.eeprom = uint8_t(store_.status());
-  s.slot = int8_t(store_.slot());  // 0xFF: -1, none
+  s.slotPlusOne = uint8_t(store_.slot() + 1);  // 0xFF: none
   s.sequence = store_.sequence();
   s.reason = uint8_t((arg >> 4) - 1);
   s.command = uint8_t(arg & 0x0F);
@@ -487,12 +489,10 @@ uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
     const uint8_t* at = reinterpret_cast<const uint8_t*>(&s) + flashU8(&spec->offset);
     const uint8_t size = uint8_t((format >> 4) & 7);
     uint32_t value = 0;
-    for (uint8_t i = size == 3 ? 2 : size; i-- > 0;) value = (value << 8) | at[i];
+    for (uint8_t i = size; i-- > 0;) value = (value << 8) | at[i];
     if (format & kName) {
       const NameTable* table = &kTables[format & 0x0F];
       p = appendName(p, {hal::flashPointer(&table->names), flashU8(&table->count)}, uint8_t(value));
-    } else if (size == 3) {
-      p = appendSigned(p, int16_t(value));
     } else {
       p = appendUnsigned(p, value, format & 0x0F);
     }

@@ -16,12 +16,13 @@ bool SettingsStore::load(Settings& out) {
   EepromSlot slot;
   uint8_t newest = 0;  // slot + 1 of the newest valid one
   uint16_t newestSequence = 0;
-  bool blank = true, anyCrc = false;
+  uint8_t allBits = 0xFF;  // AND of every byte read: 0xFF for an erased EEPROM
+  bool anyCrc = false;
   for (uint8_t i = 0; i < 2; ++i) {
     uint8_t* bytes = reinterpret_cast<uint8_t*>(&slot);
     for (uint8_t j = 0; j < sizeof slot; ++j) {
       bytes[j] = hal::eepromRead(uint16_t(i * kEepromSlotBytes + j));
-      blank = blank && bytes[j] == 0xFF;
+      allBits &= bytes[j];
     }
     if (slotCrc(slot) != slot.crc) continue;
     anyCrc = true;
@@ -35,10 +36,10 @@ bool SettingsStore::load(Settings& out) {
   }
   slotPlusOne_ = newest;
   sequence_ = newestSequence;
-  status_ = newest   ? EepromStatus::kLoaded
-            : blank  ? EepromStatus::kBlank
-            : anyCrc ? EepromStatus::kInvalid
-                     : EepromStatus::kCorrupt;
+  status_ = newest            ? EepromStatus::kLoaded
+            : allBits == 0xFF ? EepromStatus::kBlank
+            : anyCrc          ? EepromStatus::kInvalid
+                              : EepromStatus::kCorrupt;
   return newest != 0;
 }
 

@@ -27,11 +27,6 @@ char* appendUnsigned(char* p, uint32_t value, uint8_t decimals) {
   return p;
 }
 
-char* appendSigned(char* p, int16_t value) {
-  if (value < 0) *p++ = '-';
-  return appendUnsigned(p, value < 0 ? uint16_t(-value) : uint16_t(value));
-}
-
 char* appendHex16(char* p, uint16_t value) {
   for (uint8_t shift = 16; shift != 0;) {
     shift = uint8_t(shift - 4);

@@ -16,7 +16,6 @@ char* appendFlash(char* p, const char* text);
 char* appendName(char* p, NameTable table, uint8_t index);
 /// value / 10^decimals with exactly `decimals` digits after the point (none for 0).
 char* appendUnsigned(char* p, uint32_t value, uint8_t decimals = 0);
-char* appendSigned(char* p, int16_t value);
 /// Four upper-case hexadecimal digits.
 char* appendHex16(char* p, uint16_t value);
 /// "\r\n".
