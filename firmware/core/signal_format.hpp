@@ -69,14 +69,14 @@ inline int16_t adcToSignalQ1(uint16_t counts) {
 }
 
 /// Centivolts 0..500 (the bench link's `ref` and `u`) to SignalQ1, round(c x 2046 / 500), and
-/// to PWM counts, round(c x 255 / 500), as 16 x 16-bit multiplies and shifts: the AVR has no
-/// divider.
-/// Equal to the divisions for every input in range (tests/core/telemetry_test.cpp).
+/// to PWM counts, round(c x 255 / 500), as 16 x 16-bit products whose high word is the result
+/// (the AVR has no divider): equal to the divisions for every input in range
+/// (tests/core/telemetry_test.cpp).
 inline int16_t centivoltsToSignalQ1(uint16_t centivolts) {
-  return int16_t(4 * centivolts + ((uint32_t(centivolts) * 3015u + 16341u) >> 15));
+  return int16_t(4 * centivolts + uint16_t((uint32_t(centivolts) * 6029u + 32885u) >> 16));
 }
 inline uint8_t centivoltsToPwm(uint16_t centivolts) {
-  return uint8_t((uint32_t(centivolts) * 2089u + 2046u) >> 12);
+  return uint8_t((uint32_t(centivolts) * 33422u + 33380u) >> 16);
 }
 
 }  // namespace core
