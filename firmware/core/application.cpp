@@ -1,5 +1,7 @@
 #include "application.hpp"
 
+#include <stddef.h>
+
 #include "crc16.hpp"
 #include "image_descriptor.hpp"
 #include "telemetry.hpp"
@@ -28,9 +30,21 @@ struct Retained {
   uint16_t check;  ///< fletcher16 of the bytes above
 };
 static_assert(sizeof(Retained) <= hal::kRetainedBytes, "fits the retained RAM");
+// The bytes before the check (the host pads the struct after it: sizeof - 2 would include it).
+constexpr size_t kRetainedChecked = offsetof(Retained, check);
 
-Retained& retained() {
-  return *reinterpret_cast<Retained*>(hal::retainedRam());
+// Copied in and out, never cast in place: the HAL's bytes need not be aligned for the struct's
+// uint32_t (the host's are not), and a byte array read as a struct breaks aliasing rules.
+Retained loadRetained() {
+  Retained r;
+  const uint8_t* from = hal::retainedRam();
+  for (uint8_t i = 0; i < sizeof r; ++i) reinterpret_cast<uint8_t*>(&r)[i] = from[i];
+  return r;
+}
+
+void storeRetained(const Retained& r) {
+  uint8_t* to = hal::retainedRam();
+  for (uint8_t i = 0; i < sizeof r; ++i) to[i] = reinterpret_cast<const uint8_t*>(&r)[i];
 }
 
 }  // namespace
@@ -62,8 +76,8 @@ void Application::begin(const Settings* imageDefaults) {
 }
 
 bool Application::restoreRetained() {
-  const Retained& r = retained();
-  if (fletcher16(&r, sizeof r - sizeof r.check) != r.check) return false;
+  const Retained r = loadRetained();
+  if (fletcher16(&r, kRetainedChecked) != r.check) return false;
   loopMode_ = r.mode == LoopMode::kManual ? LoopMode::kManual : LoopMode::kAuto;
   manualPwm_ = r.manualPwm;
   snapshot_.pwmCounts = r.lastPwm;
@@ -73,12 +87,13 @@ bool Application::restoreRetained() {
 }
 
 void Application::saveRetained() {
-  Retained& r = retained();
+  Retained r = {};
   r.tick = tick_;
   r.mode = loopMode_;
   r.manualPwm = manualPwm_;
   r.lastPwm = snapshot_.pwmCounts;
-  r.check = fletcher16(&r, sizeof r - sizeof r.check);
+  r.check = fletcher16(&r, kRetainedChecked);
+  storeRetained(r);
 }
 
 void Application::loadImageDefaults(Settings& out) const {

@@ -114,8 +114,10 @@ class Application {
   /// Bytes a sample period may send: 84 bytes take 87.5 ms at 9600 baud (96 ms with simavr
   /// 1.6's slower UART), so the queue is empty before the next sample's guard window.
   static constexpr uint8_t kLineBudgetBytes = 84;
-  /// The longest reply line with its "\r\n": fits the line budget after a checked telemetry line.
-  static constexpr uint8_t kMaxReplyLine = 46;
+  /// The longest reply line with its "\r\n", formatReply's buffer: the acknowledgement
+  /// "#ok loop ctl=state-feedback mode=manual u=5.00 lim=255..255" (61 bytes); the state lines
+  /// of the state feedback are 54 and more.
+  static constexpr uint8_t kMaxReplyLine = 61;
   /// The boot line, sent alone before the first sample: "... reset=watchdog start=warm rec=65535".
   static constexpr uint8_t kMaxBootLine = 56;
 

@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "firmware/core/application.hpp"
 #include "firmware/core/crc16.hpp"
@@ -99,3 +101,50 @@ TEST(Crc16, CheckValueOfTheStandard) {
 }
 
 }  // namespace
+
+namespace {
+
+std::vector<std::string> bootLines(const telemetry::Telemetry& t) {
+  std::vector<std::string> boots;
+  for (const auto& r : t.replies) {
+    if (r.text.rfind("#boot", 0) == 0) boots.push_back(r.text);
+  }
+  return boots;
+}
+
+}  // namespace
+
+// The retained bytes carry the loop over an external reset on the host as on the AVR: the boot
+// line after it says start=warm. (The host pads the struct after its check, which the check
+// must not cover, and its bytes are not aligned for the struct: they are copied, not cast.)
+TEST(Application, AnExternalResetStartsWarmFromTheRetainedBytes) {
+  test::HostApp host;
+  host.steps(20);
+  host.reset(hal::ResetCause::kExternal);
+  host.steps(5);
+  const auto boots = bootLines(host.board.finishTelemetry());
+  ASSERT_EQ(boots.size(), 2u);
+  EXPECT_NE(boots[0].find("reset=power-on start=cold"), std::string::npos) << boots[0];
+  EXPECT_NE(boots[1].find("reset=external start=warm"), std::string::npos) << boots[1];
+}
+
+// The reply lines as long as they get: the state feedback's state and the acknowledgement of a
+// manual output under it ("#ok loop ctl=state-feedback mode=manual u=5.00 lim=0..255", 57
+// characters and the line end). Each goes out whole; under the sanitizers a line longer than the
+// buffer formatReply writes into is a stack-buffer-overflow.
+TEST(Application, TheLongestReplyLinesGoOutWhole) {
+  core::Settings image = core::defaultSettings();
+  image.controller.kind = core::ControllerKind::kStateFeedback;
+  test::HostApp host({}, image);
+  host.board.send(0.25, "u 5\n?\n");
+  host.steps(40);
+  const auto t = host.board.finishTelemetry();
+  std::vector<std::string> replies;
+  for (const auto& r : t.replies) replies.push_back(r.text);
+  const auto has = [&replies](const std::string& text) {
+    return std::find(replies.begin(), replies.end(), text) != replies.end();
+  };
+  EXPECT_TRUE(has("#ok loop ctl=state-feedback mode=manual u=5.00 lim=0..255"));
+  EXPECT_TRUE(has("#loop ctl=state-feedback mode=manual u=5.00 lim=0..255"));
+  EXPECT_TRUE(t.rejected.empty());
+}
