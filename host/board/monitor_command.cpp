@@ -90,7 +90,14 @@ void addMonitorCommand(CLI::App& app) {
                          opts->title.empty() ? "lazo monitor: " + result.port : opts->title);
     }
     const std::string rejectedWritten = recorder.wroteRejected() ? recorder.rejectedPath() : "";
+    // Counted from the sample numbers of checked lines; plain lines have none to count from.
+    const std::string gapsNote = telemetry.whyGapsNotMeasured();
+    const std::string dropped = gapsNote.empty()
+                                    ? std::to_string(telemetry.sequenceGaps) + " dropped"
+                                    : "dropped lines not measured (" + gapsNote + ")";
     if (opts->json) {
+      const nlohmann::json linesDropped =
+          gapsNote.empty() ? nlohmann::json(telemetry.sequenceGaps) : nlohmann::json();
       nlohmann::json j = {{"port", result.port},
                           {"ended", result.ended},
                           {"duration", result.seconds},
@@ -98,6 +105,7 @@ void addMonitorCommand(CLI::App& app) {
                           {"reconnects", result.reconnects},
                           {"lines", telemetry.records.size()},
                           {"lines_malformed", telemetry.rejected.size()},
+                          {"lines_dropped", linesDropped},
                           {"replies", telemetry.replies.size()},
                           {"commands_sent", recorder.commandsSent()},
                           {"timebase", board::timebaseName(timed.timebase)},
@@ -105,14 +113,15 @@ void addMonitorCommand(CLI::App& app) {
                            {{"csv", recorder.csvPath()},
                             {"rejected", rejectedWritten},
                             {"plot", plotted ? opts->plot : ""}}}};
+      if (!gapsNote.empty()) j["lines_dropped_not_measured"] = gapsNote;
       j["edges"] = nlohmann::json::array();
       for (const auto& e : edges) j["edges"].push_back(sim::edgeToJson(e));
       std::cout << j.dump(2) << "\n";
       return;
     }
-    std::printf("monitor: %s, %zu lines (%zu malformed), %llu bytes in %.1f s; ended: %s\n",
+    std::printf("monitor: %s, %zu lines (%zu malformed, %s), %llu bytes in %.1f s; ended: %s\n",
                 result.port.c_str(), telemetry.records.size(), telemetry.rejected.size(),
-                static_cast<unsigned long long>(result.bytes), result.seconds,
+                dropped.c_str(), static_cast<unsigned long long>(result.bytes), result.seconds,
                 result.ended.c_str());
     if (telemetry.records.empty()) {
       std::printf("nothing parsed: is the board running the lazo firmware, at %d baud?\n",

@@ -237,6 +237,7 @@ void addHilCommand(CLI::App& app) {
     const hil::BoardEvents board = hil::boardEvents(hil.telemetry);
     run.missedSamples = board.linesMissing;
     run.linesDropped = board.sequenceGaps;
+    run.droppedNotMeasured = hil.telemetry.whyGapsNotMeasured();
     std::snprintf(
         buf, sizeof buf,
         "board: %llu fault line(s)%s, %llu reset(s) (boot lines after the first; "
@@ -301,6 +302,10 @@ void addHilCommand(CLI::App& app) {
       other.kind = "simavr " + versus.name;
       other.scenario.saved = versus.settings;
       other.telemetry = &runs[1].run.telemetry;
+      const hil::BoardEvents otherBoard = hil::boardEvents(runs[1].run.telemetry);
+      other.missedSamples = otherBoard.linesMissing;
+      other.linesDropped = otherBoard.sequenceGaps;
+      other.droppedNotMeasured = runs[1].run.telemetry.whyGapsNotMeasured();
       other.simulatedSeconds = runs[1].run.simulatedSeconds();
       other.wallSeconds = runs[1].run.wallSeconds;
       other.extra = nlohmann::json::object();

@@ -32,9 +32,13 @@ RunResult runHostNative(const Scenario& scenario) {
   board.reserveUartBytes(std::min<size_t>(size_t(samples) * 64, size_t(1) << 20));
   size_t nextReset = 0;
   uint32_t sampled = 0;
+  // What the applications a reset ended had counted, added to the last one's.
+  uint64_t droppedBefore = 0, missedBefore = 0;
   while (sampled < samples) {
     if (nextReset < scenario.resets.size() && board.now() >= scenario.resets[nextReset]) {
       ++nextReset;
+      droppedBefore += app->counters().linesDropped;
+      missedBefore += app->missedSamples();
       board.reset(hal::ResetCause::kExternal);
       app = std::make_unique<core::Application>();  // RAM lost, retained bytes kept
       app->begin(&image);
@@ -53,7 +57,8 @@ RunResult runHostNative(const Scenario& scenario) {
   result.simulatedSeconds = samples * board::kSamplePeriodS;
   result.telemetry = board.finishTelemetry();
   result.counters = app->counters();
-  result.missedSamples = app->missedSamples();
+  result.linesDropped = droppedBefore + app->counters().linesDropped;
+  result.missedSamples = uint32_t(missedBefore + app->missedSamples());
   result.watchdogTimeouts = board.watchdogTimeouts();
   result.finalOutput = board.plantOutput();
   result.finalSettings = app->settings();

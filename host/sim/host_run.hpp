@@ -13,6 +13,8 @@ namespace sim {
 struct RunResult {
   telemetry::Telemetry telemetry;  ///< lines as they left the UART, stamped with simulated time
   core::LoopCounters counters;     ///< of the application running at the end
+  /// Over the whole run: what each application counted, also those a reset ended.
+  uint64_t linesDropped = 0;
   uint32_t missedSamples = 0;
   uint32_t watchdogTimeouts = 0;
   double simulatedSeconds = 0;

@@ -1,5 +1,7 @@
 #include "host/sim/run_outputs.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -13,6 +15,22 @@
 namespace lazo {
 namespace sim {
 
+namespace {
+
+// 100-ms slots between the first and the last line that no line arrived in (counted from the
+// lines, as lazo hil counts them: a reset loses the line it cuts, which no counter of the
+// firmware sees).
+uint64_t slotsWithoutALine(const std::vector<telemetry::Record>& r) {
+  uint64_t missing = 0;
+  for (size_t i = 1; i < r.size(); ++i) {
+    const double slots = std::round((r[i].t - r[i - 1].t) / 0.1);
+    if (slots > 1) missing += uint64_t(slots) - 1;
+  }
+  return missing;
+}
+
+}  // namespace
+
 RunSummary hostNativeSummary(const Scenario& scenario, const RunResult& result,
                              double wallSeconds) {
   RunSummary summary;
@@ -21,8 +39,9 @@ RunSummary hostNativeSummary(const Scenario& scenario, const RunResult& result,
   summary.telemetry = &result.telemetry;
   summary.simulatedSeconds = result.simulatedSeconds;
   summary.wallSeconds = wallSeconds;
-  summary.linesDropped = result.counters.linesDropped;
-  summary.missedSamples = result.missedSamples;
+  summary.linesDropped = result.linesDropped;
+  summary.missedSamples =
+      std::max<uint64_t>(result.missedSamples, slotsWithoutALine(result.telemetry.records));
   return summary;
 }
 
@@ -61,12 +80,15 @@ nlohmann::json boardLines(const telemetry::Telemetry& t) {
 }
 
 nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges) {
+  // null, with the reason beside, where plain telemetry gave nothing to count from.
+  const nlohmann::json dropped =
+      run.droppedNotMeasured.empty() ? nlohmann::json(run.linesDropped) : nlohmann::json();
   nlohmann::json j = {{"kind", run.kind},
                       {"simulated_time", run.simulatedSeconds},
                       {"wall_time", run.wallSeconds},
                       {"lines", run.telemetry->records.size()},
                       {"lines_malformed", run.telemetry->rejected.size()},
-                      {"lines_dropped", run.linesDropped},
+                      {"lines_dropped", dropped},
                       {"missed_samples", run.missedSamples},
                       {"controller", record::describe(run.scenario.settings().controller)},
                       {"settings", record::toJson(run.scenario.settings())},
@@ -76,6 +98,7 @@ nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges
                         {"r2", run.scenario.plant.r2},
                         {"c1", run.scenario.plant.c1},
                         {"c2", run.scenario.plant.c2}}}};
+  if (!run.droppedNotMeasured.empty()) j["lines_dropped_not_measured"] = run.droppedNotMeasured;
   j["edges"] = nlohmann::json::array();
   const bool seed = isSeedRun(run.scenario);
   for (const auto& e : edges) j["edges"].push_back(edgeToJson(e, seed));
@@ -131,9 +154,11 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
               run.wallSeconds > 0 ? run.simulatedSeconds / run.wallSeconds : 0.0);
   std::printf("controller: %s%s\n", record::describe(run.scenario.settings().controller).c_str(),
               run.scenario.saved ? " (saved in the board's EEPROM at start)" : " (the image's)");
-  std::printf("telemetry: %zu lines, %zu malformed, %llu dropped, %llu samples missed\n",
-              records.size(), run.telemetry->rejected.size(),
-              static_cast<unsigned long long>(run.linesDropped),
+  const std::string dropped = run.droppedNotMeasured.empty()
+                                  ? std::to_string(run.linesDropped) + " dropped"
+                                  : "dropped lines not measured (" + run.droppedNotMeasured + ")";
+  std::printf("telemetry: %zu lines, %zu malformed, %s, %llu samples missed\n", records.size(),
+              run.telemetry->rejected.size(), dropped.c_str(),
               static_cast<unsigned long long>(run.missedSamples));
   if (!run.extraText.empty()) std::printf("%s", run.extraText.c_str());
   if (!run.partial.empty()) std::printf("partial: %s\n", run.partial.c_str());

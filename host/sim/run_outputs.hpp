@@ -19,6 +19,8 @@ struct RunSummary {
   const telemetry::Telemetry* telemetry = nullptr;
   double simulatedSeconds = 0, wallSeconds = 0;
   uint64_t linesDropped = 0, missedSamples = 0;
+  /// Why linesDropped was not measured (plain telemetry carries no sample numbers); empty: it was.
+  std::string droppedNotMeasured;
   nlohmann::json extra = nlohmann::json::object();  ///< kind-specific figures for --json
   std::string extraText;                            ///< and for the text report
   std::string partial;  ///< why the run ended early (a signal); empty: it ran to its end

@@ -183,6 +183,13 @@ void Telemetry::add(const LineAssembler::Line& line) {
   }
 }
 
+std::string Telemetry::whyGapsNotMeasured() const {
+  if (records.empty()) return "no telemetry line received";
+  if (checkedLines == 0) return "plain telemetry";
+  if (checkedLines < records.size()) return "plain telemetry in part of the run";
+  return "";
+}
+
 std::optional<LineAssembler::Line> Telemetry::firstReply(const std::string& prefix) const {
   for (const auto& r : replies) {
     if (r.text.compare(0, prefix.size(), prefix) == 0) return r;

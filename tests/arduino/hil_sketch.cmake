@@ -20,13 +20,17 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "lazo hil --firmware ${HEX} failed (${rc}):\n${err}")
 endif()
 
-foreach(field lines lines_dropped lines_malformed missed_samples sampling_max_deviation_us)
+foreach(field lines lines_malformed missed_samples sampling_max_deviation_us)
   string(JSON ${field} GET "${json}" ${field})
 endforeach()
-if(lines LESS 239 OR NOT lines_dropped EQUAL 0 OR NOT lines_malformed EQUAL 0
-   OR NOT missed_samples EQUAL 0)
-  message(FATAL_ERROR "telemetry: ${lines} lines (240 expected), ${lines_dropped} dropped, "
+if(lines LESS 239 OR NOT lines_malformed EQUAL 0 OR NOT missed_samples EQUAL 0)
+  message(FATAL_ERROR "telemetry: ${lines} lines (240 expected), "
                       "${lines_malformed} malformed, ${missed_samples} samples missed")
+endif()
+# The sketch's lines are plain: they carry no sample number to count dropped lines from.
+string(JSON not_measured ERROR_VARIABLE no_field GET "${json}" lines_dropped_not_measured)
+if(NOT not_measured STREQUAL "plain telemetry")
+  message(FATAL_ERROR "plain telemetry, yet the report says dropped lines were measured: ${json}")
 endif()
 if(sampling_max_deviation_us GREATER kMaxDeviationUs)
   message(FATAL_ERROR "sampling ${sampling_max_deviation_us} us off the 100-ms grid "

@@ -185,3 +185,26 @@ TEST(TelemetryParser, CheckedModeRefusesPlainLinesAndTakesCheckedOnes) {
   EXPECT_EQ(records[0].sequence, 7);
   EXPECT_DOUBLE_EQ(records[0].u, 1.23);
 }
+
+// Dropped lines are counted from the gaps in the sample numbers: only where every line has one.
+TEST(TelemetryParser, GapsAreMeasuredOnlyWhenEveryLineIsChecked) {
+  const auto decoded = [](const std::string& text) {
+    lazo::telemetry::Telemetry t;
+    lazo::telemetry::LineAssembler assembler;
+    for (char c : text) {
+      if (auto line = assembler.feed(c, 0)) t.add(*line);
+    }
+    return t;
+  };
+  EXPECT_EQ(decoded("").whyGapsNotMeasured(), "no telemetry line received");
+  const auto plain = decoded("r:1.00\ty:0.98\tu:1.23\r\nr:1.00\ty:0.99\tu:1.22\r\n");
+  EXPECT_EQ(plain.whyGapsNotMeasured(), "plain telemetry");
+  EXPECT_EQ(plain.sequenceGaps, 0u);  // which says nothing: hence the reason
+  // Samples 7, 8 and 11 arrive: 9 and 10 were lost.
+  const auto checked = decoded(checkedLine(100, 98, 123, 7) + checkedLine(100, 98, 123, 8) +
+                               checkedLine(100, 98, 123, 11));
+  EXPECT_EQ(checked.whyGapsNotMeasured(), "");
+  EXPECT_EQ(checked.sequenceGaps, 2u);
+  const auto mixed = decoded("r:1.00\ty:0.98\tu:1.23\r\n" + checkedLine(100, 98, 123, 7));
+  EXPECT_EQ(mixed.whyGapsNotMeasured(), "plain telemetry in part of the run");
+}
