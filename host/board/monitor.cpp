@@ -159,8 +159,23 @@ Recorder::Recorder(std::string csvPath, std::string rejectedPath)
   if (csvPath_.empty()) throw std::invalid_argument("the CSV path is empty");
   cli::requireDistinctOutputs(
       {{"--csv", csvPath_}, {"--rejected", rejectedPath_}, {"the journal", journalPath_}});
-  rejected_ = std::make_unique<io::AtomicFile>(rejectedPath_);
-  journal_ = createJournal(journalPath_);
+  // What this run creates, so that a run that never starts leaves no empty folder behind.
+  createdFolders_ = io::missingFolders(rejectedPath_);
+  for (const auto& folder : io::missingFolders(journalPath_)) {
+    if (std::find(createdFolders_.begin(), createdFolders_.end(), folder) == createdFolders_.end())
+      createdFolders_.push_back(folder);
+  }
+  // The deepest first: a folder is removed only after the ones inside it.
+  std::sort(createdFolders_.begin(), createdFolders_.end(),
+            [](const std::string& a, const std::string& b) { return a.size() > b.size(); });
+  try {
+    rejected_ = std::make_unique<io::AtomicFile>(rejectedPath_);
+    journal_ = createJournal(journalPath_);
+  } catch (...) {
+    rejected_.reset();
+    io::removeEmptyFolders(createdFolders_);
+    throw;
+  }
   std::fprintf(journal_, "t,r,y,u\n");
   std::fflush(journal_);
   rejected_->write(
@@ -234,6 +249,7 @@ void Recorder::discard() {
   std::fclose(journal_);
   journal_ = nullptr;
   ::unlink(journalPath_.c_str());  // created by this run (O_EXCL)
+  io::removeEmptyFolders(createdFolders_);
 }
 
 void Recorder::finish() {

@@ -60,6 +60,7 @@ class Recorder {
   void add(telemetry::LineAssembler::Line line, bool complete);
 
   std::string csvPath_, rejectedPath_, journalPath_;
+  std::vector<std::string> createdFolders_;  ///< created for the outputs, the deepest first
   std::FILE* journal_ = nullptr;
   void rejectLine(const std::string& text);
   std::unique_ptr<io::AtomicFile> rejected_;  // renamed into place at finish, if anything

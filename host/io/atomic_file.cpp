@@ -121,6 +121,22 @@ void createFolders(const std::string& folder) {
   }
 }
 
+std::vector<std::string> missingFolders(const std::string& path) {
+  std::vector<std::string> missing;
+  struct stat st;
+  for (std::string folder = folderOf(path); ::lstat(folder.c_str(), &st) != 0 && errno == ENOENT;) {
+    missing.push_back(folder);
+    const std::string up = folderOf(folder);
+    if (up == folder) break;
+    folder = up;
+  }
+  return missing;
+}
+
+void removeEmptyFolders(const std::vector<std::string>& folders) {
+  for (const auto& folder : folders) ::rmdir(folder.c_str());
+}
+
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {
   const std::string problem = outputProblem(path);
   if (!problem.empty()) throw std::runtime_error("cannot write " + path + ": " + problem);

@@ -4,6 +4,7 @@
 /// the target. The target is never a device, a directory or a symlink: those are refused, so a
 /// `--csv /dev/sda` or a link planted at `out.csv` is left alone. Missing folders are created.
 #include <string>
+#include <vector>
 
 namespace lazo {
 namespace io {
@@ -47,6 +48,10 @@ void writeFileAtomically(const std::string& path, const std::string& text);
 
 /// Creates folder and its parents (mkdir -p); throws std::runtime_error.
 void createFolders(const std::string& folder);
+/// The folders above `path` that do not exist yet, the deepest first: what writing it creates.
+std::vector<std::string> missingFolders(const std::string& path);
+/// Removes each of folders that is empty, in order (rmdir: a folder holding anything stays).
+void removeEmptyFolders(const std::vector<std::string>& folders);
 
 }  // namespace io
 }  // namespace lazo

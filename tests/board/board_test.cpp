@@ -155,6 +155,33 @@ TEST(BoardRecorder, NoRejectFileWhenAllParse) {
             std::string::npos);
 }
 
+// A monitor whose port does not open: what the run created goes, what was there stays.
+TEST(BoardRecorder, DiscardLeavesNoFolderItCreatedAndKeepsEverythingElse) {
+  const fs::path dir = scratch("discard");
+  fs::create_directories(dir / "kept");
+  std::ofstream(dir / "kept" / "old.txt") << "a previous run's file\n";
+  {
+    Recorder rec((dir / "new" / "deeper" / "run.csv").string(),
+                 (dir / "kept" / "fresh" / "r.txt").string());
+    EXPECT_TRUE(fs::exists(dir / "new" / "deeper" / "run.csv.part"));
+    rec.discard();
+  }
+  EXPECT_FALSE(fs::exists(dir / "new"));
+  EXPECT_FALSE(fs::exists(dir / "kept" / "fresh"));
+  EXPECT_EQ(slurp(dir / "kept" / "old.txt"), "a previous run's file\n");
+  // A previous run's journal refuses the run; the folder made for the reject file goes too.
+  std::ofstream(dir / "kept" / "run.csv.part") << "t,r,y,u\n0,1,1,1\n";
+  EXPECT_NE(messageOf([&] {
+              Recorder r((dir / "kept" / "run.csv").string(), (dir / "other" / "r.txt").string());
+            }).find("previous run's journal"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "other"));
+  EXPECT_EQ(slurp(dir / "kept" / "run.csv.part"), "t,r,y,u\n0,1,1,1\n");
+  size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 2u);  // old.txt and the journal: no temporary left
+}
+
 TEST(BoardSerialPort, ReadsAPtyAndSeesItVanish) {
   Pty pty;
   SerialPort port(pty.slave, 9600);
