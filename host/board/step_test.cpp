@@ -28,7 +28,7 @@ void checkVolts(double v, const char* what) {
 
 }  // namespace
 
-StepTestResult runStepTest(BenchLink& link, const StepTestRequest& q) {
+void checkStepTestRequest(const StepTestRequest& q) {
   checkVolts(q.from, "--from");
   checkVolts(q.to, "--to");
   if (std::fabs(std::round(q.from * 100) - std::round(q.to * 100)) < 10) {
@@ -37,6 +37,10 @@ StepTestResult runStepTest(BenchLink& link, const StepTestRequest& q) {
   if (!(q.settle > 0) || !(q.record >= 2) || !(q.maxHold >= q.settle)) {
     throw std::invalid_argument("step-test: --settle > 0, --record >= 2 s, --max-hold >= --settle");
   }
+}
+
+StepTestResult runStepTest(BenchLink& link, const StepTestRequest& q) {
+  checkStepTestRequest(q);
   StepTestResult r;
   link.waitForBoard();
   const BoardState before = link.state();

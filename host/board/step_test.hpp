@@ -37,6 +37,9 @@ struct StepTestResult {
 /// with one line when the board does not answer, refuses, or the output does not settle (the
 /// previous mode is restored first whenever the board still answers).
 StepTestResult runStepTest(BenchLink& link, const StepTestRequest& request);
+/// The request's own checks (runStepTest makes them first): before a port is opened, which
+/// resets a UNO. Throws std::invalid_argument.
+void checkStepTestRequest(const StepTestRequest& request);
 
 /// The model as `lazo design --plant` reads it: {"format": "lazo-plant", "model": {"num",
 /// "den", "K", "T1", "T2", "T3", "poles", "zero"}, "chen": {...}, "step": {...}}.

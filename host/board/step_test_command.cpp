@@ -11,6 +11,7 @@
 #include "host/board/serial_port.hpp"
 #include "host/board/step_test.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/options.hpp"
 #include "host/cli/report_output.hpp"
 #include "host/io/atomic_file.hpp"
 #include "host/plot/plot.hpp"
@@ -83,29 +84,44 @@ void addStepTestCommand(CLI::App& app) {
       "step to --to, the response recorded, the previous mode restored; Chen's fit of the step "
       "saved as the plant model that `lazo design --plant FILE` takes");
   board::addPortOptions(*c, opts->port, opts->globs);
-  c->add_option("--baud", opts->baud, "Baud rate")->capture_default_str();
+  c->add_option("--baud", opts->baud, "Baud rate")
+      ->check(cli::integer(300, 4000000))
+      ->capture_default_str();
   c->add_option("--from", opts->request.from, "Manual output before the step, V (0..5)")
+      ->transform(cli::number(0, 5, "V"))
       ->required();
-  c->add_option("--to", opts->request.to, "Manual output after the step, V (0..5)")->required();
+  c->add_option("--to", opts->request.to, "Manual output after the step, V (0..5)")
+      ->transform(cli::number(0, 5, "V"))
+      ->required();
   c->add_option("--settle", opts->request.settle,
                 "Settled at --from: y within 10 mV over this many seconds")
-      ->check(CLI::PositiveNumber)
+      ->transform(cli::number(0.1, 3600, "s"))
       ->capture_default_str();
   c->add_option("--max-hold", opts->request.maxHold, "Give up when not settled after this, s")
-      ->check(CLI::PositiveNumber)
+      ->transform(cli::number(0.1, 86400, "s"))
       ->capture_default_str();
   c->add_option("--record", opts->request.record,
                 "Seconds recorded after the step (about 8 slow time constants)")
       ->check(CLI::Range(2.0, 3600.0))
       ->capture_default_str();
   c->add_option("--timeout", opts->timeout, "Wall seconds to wait for each answer or sample")
-      ->check(CLI::PositiveNumber)
+      ->transform(cli::number(0.01, 3600, "s"))
       ->capture_default_str();
-  c->add_option("--output,-o", opts->output, "The model JSON")->capture_default_str();
-  c->add_option("--csv", opts->csv, "CSV of the step: t,u,y,model (t: the board's samples)");
-  c->add_option("--plot", opts->plot, "PNG of the data against the fit");
+  c->add_option("--output,-o", opts->output, "The model JSON")
+      ->check(cli::outputFile())
+      ->capture_default_str();
+  c->add_option("--csv", opts->csv, "CSV of the step: t,u,y,model (t: the board's samples)")
+      ->check(cli::outputFile());
+  c->add_option("--plot", opts->plot, "PNG of the data against the fit")->check(cli::outputFile());
   c->add_flag("--json", opts->json, "Print the model JSON");
   c->callback([opts] {
+    // Everything that can be refused is, before the port opens (that resets a UNO).
+    board::checkStepTestRequest(opts->request);
+    cli::requireOutputFile("--output", opts->output);
+    if (!opts->csv.empty()) cli::requireOutputFile("--csv", opts->csv);
+    if (!opts->plot.empty()) cli::requireOutputFile("--plot", opts->plot);
+    cli::requireDistinctOutputs(
+        {{"--output", opts->output}, {"--csv", opts->csv}, {"--plot", opts->plot}});
     const std::string path = opts->port.empty() ? board::choosePort(opts->globs) : opts->port;
     board::SerialPort port(path, opts->baud);
     board::BenchLink link(port, opts->timeout);

@@ -7,6 +7,7 @@
 #include "host/board/serial_port.hpp"
 #include "host/board/tune.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/options.hpp"
 #include "host/cli/report_output.hpp"
 #include "host/record/record_json.hpp"
 
@@ -31,22 +32,28 @@ void addTuneCommand(CLI::App& app) {
       "or from `lazo design --json`, each command acknowledged, the state read back and checked; "
       "--save keeps them in EEPROM");
   board::addPortOptions(*c, opts->port, opts->globs);
-  c->add_option("--baud", opts->baud, "Baud rate")->capture_default_str();
+  c->add_option("--baud", opts->baud, "Baud rate")
+      ->check(cli::integer(300, 4000000))
+      ->capture_default_str();
+  // The bounds of the board's k command (tune.cpp checks K z0 against them too).
   opts->gainOption = c->add_option("--gain", opts->gain,
                                    "The PI's K, V/V (4 decimals; the board keeps its zero unless "
-                                   "--zero)");
+                                   "--zero)")
+                         ->transform(cli::number(1e-4, 4.0117, "V/V"));
   opts->zeroOption =
-      c->add_option("--zero", opts->zero, "The PI's zero z0 of C(z) = K (z - z0)/(z - 1), 0..1");
+      c->add_option("--zero", opts->zero, "The PI's zero z0 of C(z) = K (z - z0)/(z - 1), 0..1")
+          ->transform(cli::number(0, 1));
   c->add_option("--anti-windup", opts->antiWindup, "none, clamp-state or conditional")
       ->check(CLI::IsMember(record::antiWindupNames()));
   c->add_option("--controller", opts->controller, "The law that runs: pi or state-feedback")
       ->check(CLI::IsMember({"pi", "state-feedback"}));
   c->add_option("--settings", opts->request.settingsFile,
                 "Settings JSON: the output of `lazo design --json` (its record) or a record; "
-                "flags given beside it override it");
+                "flags given beside it override it")
+      ->check(cli::inputFile(cli::kMaxSettingsBytes));
   c->add_flag("--save", opts->request.save, "Save the settings to EEPROM once checked");
   c->add_option("--timeout", opts->timeout, "Wall seconds to wait for each answer")
-      ->check(CLI::PositiveNumber)
+      ->transform(cli::number(0.01, 3600, "s"))
       ->capture_default_str();
   c->add_flag("--json", opts->json, "Print the exchange and the result as JSON");
   c->callback([opts] {
@@ -58,6 +65,16 @@ void addTuneCommand(CLI::App& app) {
     if (!opts->controller.empty()) {
       request.controller = opts->controller == "pi" ? core::ControllerKind::kPi
                                                     : core::ControllerKind::kStateFeedback;
+    }
+    // Refused before the port opens (that resets a UNO): nothing to send, a settings file that
+    // does not read.
+    if (!request.gain && !request.zero && !request.antiWindup && !request.controller &&
+        request.settingsFile.empty()) {
+      throw std::invalid_argument(
+          "tune: nothing to send: give --gain, --zero, --anti-windup, --controller or --settings");
+    }
+    if (!request.settingsFile.empty()) {
+      record::readSettingsFile(request.settingsFile, core::defaultSettings());
     }
     const std::string path = opts->port.empty() ? board::choosePort(opts->globs) : opts->port;
     board::SerialPort port(path, opts->baud);

@@ -34,6 +34,7 @@ namespace fs = std::filesystem;
 struct Case {
   std::vector<std::string> args;
   int exitCode = 1;
+  std::string names = {};  // what the line must name (the option of a bad number), if anything
 };
 
 std::ostream& operator<<(std::ostream& out, const Case& c) {
@@ -169,6 +170,20 @@ std::vector<NumberOption> numberOptions() {
   o.push_back({{"dashboard", "--sim"}, "--pace", kPositive});
   o.push_back({{"dashboard", "--sim"}, "--window", kPositive});
   o.push_back({{"dashboard", "--port", "/nonexistent/tty"}, "--baud", kCount});
+  // The bench link's commands: refused at parsing, before the port opens (a UNO resets then).
+  const std::vector<std::string> tune = {"tune", "--port", "/nonexistent/tty"};
+  o.push_back({tune, "--gain", kPositive});
+  o.push_back({tune, "--zero", kSigned});
+  o.push_back({tune, "--timeout", kPositive});
+  o.push_back({tune, "--baud", kCount});
+  const std::vector<std::string> step = {"step-test", "--port", "/nonexistent/tty"};
+  o.push_back({step, "--from", kSigned, {"--to", "4"}});
+  o.push_back({step, "--to", kSigned, {"--from", "1"}});
+  for (const char* opt : {"--settle", "--max-hold", "--timeout"}) {
+    o.push_back({step, opt, kPositive, {"--from", "1", "--to", "4"}});
+  }
+  o.push_back({step, "--record", kPositive, {"--from", "1", "--to", "4"}});
+  o.push_back({step, "--baud", kCount, {"--from", "1", "--to", "4"}});
   return o;
 }
 
@@ -181,6 +196,7 @@ std::vector<Case> cases() {
       c.args.insert(c.args.end(), n.extra.begin(), n.extra.end());
       c.args.push_back(n.option);
       c.args.push_back(value);
+      c.names = n.option;
       all.push_back(c);
     }
   }
@@ -224,6 +240,13 @@ std::vector<Case> cases() {
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "X.csv", "--rejected", "X.csv"});
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "run.csv"});  // a port that is not there
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "journal.csv"});  // journal.csv.part left
+  // A port that is not there: no folder of the outputs is left behind, created or not.
+  add({"monitor", "--port", "/nonexistent/tty", "--csv", "new/deeper/run.csv"});
+  add({"monitor", "--port", "/nonexistent/tty", "--csv", "dir/new/run.csv", "--rejected",
+       "other/r.txt"});
+  add({"monitor", "--port", "/nonexistent/tty", "--csv", "new/journal.csv", "--rejected",
+       "journal.csv"});
+  add({"monitor", "--port", "dir", "--csv", "new/run.csv"});  // a folder, not a tty
   add({"rlc", "--csv", "a.csv", "--png", "a.csv"});
   add({"hil", "--no-plot", "--pty", "--pty-link", "keep.txt"});
   add({"hil", "--no-plot", "--pty-link", "tty.link"});  // needs --pty
@@ -276,20 +299,58 @@ std::vector<Case> cases() {
   add({"dashboard"});
   add({"dashboard", "--sim", "--listen", "0.0.0.0:8080"});
   add({"dashboard", "--port", "/nonexistent/tty", "--duration", "5"});
-  // Usage errors: exit 2.
-  for (const char* command : {"sim", "hil", "model", "design", "rlc", "identify", "compare",
-                              "monitor", "flash", "dashboard"}) {
-    add({command, "--bogus"}, 2);
-    add({command, "--bogus=1"}, 2);
+  // The bench link's commands refuse what they can before the port opens.
+  add({"tune", "--port", "/nonexistent/tty"});  // nothing to send
+  add({"tune", "--port", "/nonexistent/tty", "--settings", "/dev/zero"});
+  add({"tune", "--port", "/nonexistent/tty", "--settings", "log.csv"});  // not JSON
+  add({"tune", "--port", "/nonexistent/tty", "--anti-windup", "sometimes"});
+  add({"tune", "--port", "/nonexistent/tty", "--controller", "fuzzy"});
+  add({"step-test", "--port", "/nonexistent/tty", "--from", "1", "--to", "1.05"});
+  add({"step-test", "--port", "/nonexistent/tty", "--from", "1", "--to", "4", "--settle", "10",
+       "--max-hold", "5"});
+  for (const char* out : {"dir", "/dev/null", "link.csv", "/proc/lazo/x.csv"}) {
+    add({"step-test", "--port", "/nonexistent/tty", "--from", "1", "--to", "4", "--output", out});
+    add({"step-test", "--port", "/nonexistent/tty", "--from", "1", "--to", "4", "--csv", out});
+    add({"step-test", "--port", "/nonexistent/tty", "--from", "1", "--to", "4", "--plot", out});
   }
-  for (const char* sub : {"speed", "log", "identify", "angle"}) add({"motor", sub, "--bogus"}, 2);
+  add({"step-test", "--port", "/nonexistent/tty", "--from", "1", "--to", "4", "--csv", "s.csv",
+       "--plot", "s.csv"});
+  // Usage errors: exit 2.
+  // Each command (a motor subcommand with the arguments it requires): an unknown option, one
+  // with a value, an extra positional, and an option whose value is missing.
+  const std::vector<std::pair<std::vector<std::string>, std::string>> commands = {
+      {{"sim"}, "--duration"},
+      {{"hil"}, "--duration"},
+      {{"model"}, "--tend"},
+      {{"design"}, "--gain"},
+      {{"rlc"}, "--h"},
+      {{"identify"}, "--log"},
+      {{"compare", "log.csv"}, "--r1"},
+      {{"monitor"}, "--csv"},
+      {{"flash"}, "--hex"},
+      {{"dashboard"}, "--pace"},
+      {{"tune"}, "--gain"},
+      {{"step-test", "--from", "1", "--to", "4"}, "--settle"},
+      {{"motor", "speed"}, "--h"},
+      {{"motor", "log", "--out", "m.csv"}, "--dt"},
+      {{"motor", "identify", "--log", "log.csv"}, "--km"},
+      {{"motor", "angle"}, "--ts"}};
+  for (const auto& [command, valueOption] : commands) {
+    for (const std::vector<std::string>& tail : std::vector<std::vector<std::string>>{
+             {"--bogus"}, {"--bogus=1"}, {"extra-positional"}, {valueOption}}) {
+      std::vector<std::string> args = command;
+      args.insert(args.end(), tail.begin(), tail.end());
+      add(args, 2);
+    }
+  }
+  add({"motor"}, 2);  // a subcommand is missing
+  add({"motor", "frobnicate"}, 2);
+  add({"step-test", "--from", "1"}, 2);  // --to is required
   add({}, 2);
   add({"frobnicate"}, 2);
-  add({"compare"}, 2);            // LOG is required
-  add({"motor", "log"}, 2);       // --out is required
-  add({"motor", "identify"}, 2);  // --log is required
-  add({"sim", "--duration"}, 2);  // the value is missing
-  add({"sim", "extra-positional"}, 2);
+  add({"compare"}, 2);                                    // LOG is required
+  add({"motor", "log"}, 2);                               // --out is required
+  add({"motor", "identify"}, 2);                          // --log is required
   add({"dashboard", "--sim", "--port", "/dev/null"}, 2);  // excluded together
   return all;
 }
@@ -428,6 +489,11 @@ TEST_P(BadInput, OneLineOnStderrTheRightExitCodeAndNothingWritten) {
   ASSERT_FALSE(o.stderrText.empty()) << c;
   EXPECT_EQ(o.stderrText.find('\n'), o.stderrText.size() - 1) << c << "\n" << o.stderrText;
   EXPECT_EQ(o.stderrText.rfind("lazo: ", 0), 0u) << c << "\n" << o.stderrText;
+  if (!c.names.empty()) {
+    EXPECT_NE(o.stderrText.find(c.names), std::string::npos)
+        << c << ": the line does not name " << c.names << "\n"
+        << o.stderrText;
+  }
   EXPECT_EQ(snapshot(dir), fixtures_) << c << ": a file was created, changed or removed";
 }
 
@@ -443,9 +509,11 @@ std::string caseName(const ::testing::TestParamInfo<Case>& info) {
 INSTANTIATE_TEST_SUITE_P(AllCommands, BadInput, ::testing::ValuesIn(cases()), caseName);
 
 // SIGTERM during `lazo hil --pty`: what was recorded is written (marked partial), the pty link
-// is removed, one line on stderr, exit 1. The signal comes after 1 s of wall time into a run of a
-// simulated day paced at 100x (864 s of wall time), so it always lands inside the run; what the
-// test asserts does not depend on how much was recorded by then.
+// is removed, one line on stderr, exit 1. The signal comes once the pty link exists (lazo installs
+// its handlers before it makes the pty; a fixed wall-clock delay can end before a slow start
+// does, e.g. under the sanitizers), into a run of a simulated day paced at 100x (864 s of wall
+// time), so it always lands inside the run; what the test asserts does not depend on how much
+// was recorded by then.
 TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
   const fs::path dir = fs::temp_directory_path() / ("lazo-sigterm-" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -466,7 +534,15 @@ TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
     ::_exit(127);
   }
   ::close(err[1]);
-  ::sleep(1);
+  for (int i = 0; i < 600 && !fs::exists(fs::symlink_status(dir / "tty.link")); ++i) {
+    ::usleep(100000);  // up to the child's 60-s alarm
+  }
+  if (!fs::exists(fs::symlink_status(dir / "tty.link"))) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    FAIL() << "no pty link after 60 s";
+  }
+  ::usleep(500000);  // some of the run recorded (not asserted)
   ::kill(pid, SIGTERM);
   std::string text;
   char buf[4096];
