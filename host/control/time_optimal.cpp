@@ -292,5 +292,9 @@ TimeOptimalResult minimumSettlingTime(const lti::StateSpace& plant, double y0, d
   }
 }
 
+void releaseThreadSolver() {
+  glp_free_env();
+}
+
 }  // namespace control
 }  // namespace lazo

@@ -45,5 +45,10 @@ void equilibrium(const lti::StateSpace& plant, double y, Eigen::VectorXd& x, dou
 TimeOptimalResult minimumSettlingTime(const lti::StateSpace& plant, double y0, double y1,
                                       const TimeOptimalOptions& options = TimeOptimalOptions());
 
+/// GLPK keeps an environment per thread, made at the thread's first solve and freed only here: a
+/// thread other than main's that computed bounds calls this before it ends (its memory leaks
+/// otherwise). No GLPK object of the thread may be alive then.
+void releaseThreadSolver();
+
 }  // namespace control
 }  // namespace lazo

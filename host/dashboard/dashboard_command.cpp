@@ -11,6 +11,7 @@
 
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
+#include "host/control/time_optimal.hpp"
 #include "host/dashboard/links.hpp"
 #include "host/dashboard/server.hpp"
 #include "host/dashboard/session.hpp"
@@ -177,6 +178,7 @@ void addDashboardCommand(CLI::App& app) {
       } catch (const std::exception& e) {
         linkError = e.what();
       }
+      control::releaseThreadSolver();  // the edges' bounds were computed on this thread
     });
     while (!signals.raised() && linkError.empty()) {
       try {
