@@ -104,34 +104,34 @@ TEST_F(HilCommand, DesignSettingsRunTheSameInSimavrAndHostNativeAndAreNamed) {
 // line's number never arrives (1); plain lines carry none, and the report says so instead of 0.
 TEST_F(HilCommand, AResetMidLineShowsItsLostSampleAndDropsAreNeverAssumed) {
   const std::string run = " --reset-at 10.013 --duration 20 --no-compare --no-plot";
-  const Result plain = lazo("hil" + run + outputs("reset_plain"));
+  const Result plain = runLazo("hil" + run + outputs("reset_plain"));
   EXPECT_EQ(plain.status, 0) << plain.out;
   EXPECT_NE(plain.out.find("telemetry: 199 lines, 1 malformed, dropped lines not measured (plain "
                            "telemetry), 1 samples missed\n"),
             std::string::npos)
       << plain.out;
   EXPECT_EQ(plain.out.find(" 0 dropped"), std::string::npos) << plain.out;
-  const auto plainJson = json("hil" + run + outputs("reset_plain"));
+  const auto plainJson = lazoJson("hil" + run + outputs("reset_plain"));
   EXPECT_TRUE(plainJson["lines_dropped"].is_null());
   EXPECT_EQ(plainJson["lines_dropped_not_measured"], "plain telemetry");
   EXPECT_EQ(plainJson["missed_samples"], 1);
 
   // The board saved in checked mode: every line carries its sample number.
-  const Result design = lazo("design --json", false);
+  const Result design = runLazo("design --json", false);
   ASSERT_EQ(design.status, 0) << design.out;
   nlohmann::json record = nlohmann::json::parse(design.out)["record"];
   record["telemetry"] = "checked";
   const std::string settings = dir() + "checked.json";
   std::ofstream(settings) << record.dump();
-  const auto checked = json("hil --settings " + settings + run + outputs("reset_checked"));
+  const auto checked = lazoJson("hil --settings " + settings + run + outputs("reset_checked"));
   EXPECT_EQ(checked["lines"], 199);
   EXPECT_EQ(checked["lines_malformed"], 1);
   EXPECT_EQ(checked["lines_dropped"], 1);
   EXPECT_FALSE(checked.contains("lines_dropped_not_measured"));
   EXPECT_EQ(checked["missed_samples"], 1);
   // Without the reset nothing is lost: 0 dropped, measured.
-  const auto clean = json("hil --settings " + settings + " --duration 20 --no-compare --no-plot" +
-                          outputs("clean_checked"));
+  const auto clean = lazoJson("hil --settings " + settings +
+                              " --duration 20 --no-compare --no-plot" + outputs("clean_checked"));
   EXPECT_EQ(clean["lines"], 200);
   EXPECT_EQ(clean["lines_dropped"], 0);
   EXPECT_EQ(clean["missed_samples"], 0);
@@ -140,7 +140,7 @@ TEST_F(HilCommand, AResetMidLineShowsItsLostSampleAndDropsAreNeverAssumed) {
 // The host-native run of the same reset: the firmware's counters do not see the line the reset
 // cut, the lines' arrival times do.
 TEST_F(HilCommand, AResetInTheHostNativeRunShowsItsLostSample) {
-  const auto sim = json("sim --reset-at 10.013 --duration 20 --no-plot" + outputs("reset_sim"));
+  const auto sim = lazoJson("sim --reset-at 10.013 --duration 20 --no-plot" + outputs("reset_sim"));
   EXPECT_EQ(sim["lines"], 199);
   EXPECT_EQ(sim["missed_samples"], 1);
 }
