@@ -36,7 +36,8 @@ foreach(name telemetry_parser csv_reader hex_loader command_parser)
       OUTPUT ${exe}
       COMMAND ${LAZO_CLANGXX} ${fuzz_flags} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp
               ${fuzz_${name}_sources} ${fuzz_${name}_libs} -o ${exe}
-      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp ${fuzz_${name}_sources}
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_require.hpp
+              ${fuzz_${name}_sources}
       COMMENT "clang++ libFuzzer + ASan + UBSan: fuzz_${name}"
       VERBATIM)
     add_custom_target(fuzz_${name}_build ALL DEPENDS ${exe})

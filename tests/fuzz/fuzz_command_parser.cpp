@@ -2,18 +2,12 @@
 // every received byte: lines split by LineReader, each parsed. A parsed command's values lie in
 // the ranges command.hpp states; the decimal parser never accepts what its contract refuses.
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 
 #include "firmware/core/command.hpp"
+#include "tests/fuzz/fuzz_require.hpp"
 
-namespace {
-
-void require(bool ok) {
-  if (!ok) std::abort();
-}
-
-}  // namespace
+using lazo::fuzz::require;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace lazo::core;

@@ -2,19 +2,13 @@
 // std::runtime_error for a bad file, or returns 32 KB of flash with every byte it reports used
 // inside it; the descriptor search on what it returns never reads outside the image.
 #include <cstdint>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
 #include "host/record/firmware_image.hpp"
+#include "tests/fuzz/fuzz_require.hpp"
 
-namespace {
-
-void require(bool ok) {
-  if (!ok) std::abort();
-}
-
-}  // namespace
+using lazo::fuzz::require;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace lazo::record;
