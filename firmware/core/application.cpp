@@ -74,7 +74,7 @@ void Application::begin(const Settings* imageDefaults) {
   // The boot line goes out at once, before the first sample (100 ms away), so that it need not
   // fit a sample period's line budget beside a telemetry line; the rest of the state follows.
   // After a reset that may have cut a line short, a line end first: the boot line stays whole.
-  char line[kMaxBootLine];
+  char line[kMaxReplyLine];
   line[0] = '\r';
   line[1] = '\n';
   if (resetCause_ != hal::ResetCause::kPowerOn) hal::uartTryWrite(line, 2);
@@ -279,16 +279,16 @@ void Application::execute(const Command& c) {
       break;
     case CommandId::kTelemetry:
       next.telemetry = TelemetryFormat(c.a);
-      reply = Reply::kReference;
+      reply = Reply::kLink;
       break;
     case CommandId::kManual:
       loopMode_ = LoopMode::kManual;
       manualPwm_ = centivoltsToPwm(uint16_t(c.a));
-      reply = Reply::kLoop;
+      reply = Reply::kOutput;
       break;
     case CommandId::kAuto:
       loopMode_ = LoopMode::kAuto;
-      reply = Reply::kLoop;  // applySettings(): the PI goes on from the held output
+      reply = Reply::kOutput;  // applySettings(): the PI goes on from the held output
       break;
     case CommandId::kSave:
       if (!store_.startSave(settings_)) return refuse(CommandError::kBusy, c.id);
@@ -312,7 +312,11 @@ void Application::execute(const Command& c) {
   if (reply == Reply::kCount) return;
   settings_ = next;
   applySettings();
-  restartPending_ = true;  // go on from the output in use, with the integral action only
+  // A new law, new constants, another mode, a cleared fault: go on from the output in use, with
+  // the integral action only. A new reference is answered as the square wave's edges are, and
+  // the telemetry format leaves the loop alone (a tool switching to checked lines must not
+  // disturb what it records).
+  if (c.id != CommandId::kTelemetry && c.id != CommandId::kReference) restartPending_ = true;
   queueReply(reply, uint8_t(c.id));
 }
 
@@ -355,13 +359,15 @@ namespace {
 // Reply lines as text with field codes (bytes 1..31, an index into kFields + 1), in Reply order;
 // the state lines open with '#' when sent as the state, acknowledgements with "#ok ".
 const char kReplyFormats[] LAZO_FLASH =
-    "#boot lazo v=\x01 reset=\x02 start=\x03 rec=\x1b\0"
+    "#boot lazo v=\x01 reset=\x02 start=\x03\0"
     "pi k=\x04 z=\x05 aw=\x06\0"
-    "loop ctl=\x07 mode=\x08 u=\x09 lim=\x0a..\x0b\0"
-    "ref src=\x0c now=\x0d r=\x0e tm=\x0f\0"
-    "#cnt n=\x10 drop=\x11 miss=\x12 rx=\x13 bad=\x14\0"
+    "loop ctl=\x07 lim=\x0a..\x0b\0"
+    "out mode=\x08 u=\x09\0"
+    "ref src=\x0c now=\x0d r=\x0e\0"
+    "#cnt n=\x10 drop=\x11 miss=\x12\0"
+    "link tm=\x0f rx=\x13 bad=\x14\0"
     "#ee status=\x15 slot=\x16 seq=\x17\0"
-    "sf crc=\x1a\0"
+    "sf crc=\x1a rec=\x1b\0"
     "fault f=\x1c n=\x1d\0"
     "save slot=\x16 seq=\x17\0"
     "load slot=\x16 seq=\x17\0"

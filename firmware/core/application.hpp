@@ -30,6 +30,7 @@
 #include "settings_store.hpp"
 #include "state_feedback.hpp"
 #include "supervisor.hpp"
+#include "telemetry.hpp"
 
 namespace lazo {
 namespace core {
@@ -51,13 +52,15 @@ struct LoopCounters {
 /// Reply lines. The state is the lines kBoot..kFault; an acknowledgement is "#ok " and the line
 /// the command changed, or kSaved, kLoaded, kDefaults; a refusal kError.
 enum class Reply : uint8_t {
-  kBoot,           ///< "#boot lazo v=0.2 reset=... start=cold|warm rec=<CRC-16 of the record>"
+  kBoot,           ///< "#boot lazo v=0.2 reset=... start=cold|warm"
   kPi,             ///< "#pi k=... z=... aw=..."
-  kLoop,           ///< "#loop ctl=... mode=... u=... lim=0..255"
-  kReference,      ///< "#ref src=... now=... r=... tm=..."
-  kCounters,       ///< "#cnt n=... drop=... miss=... rx=... bad=..."
+  kLoop,           ///< "#loop ctl=... lim=0..255" (the law and its PWM limits)
+  kOutput,         ///< "#out mode=auto|manual u=..." (the output held or written last)
+  kReference,      ///< "#ref src=... now=... r=..."
+  kCounters,       ///< "#cnt n=... drop=... miss=..." (samples, lines dropped, samples missed)
+  kLink,           ///< "#link tm=plain|checked rx=... bad=..." (receive errors, refused lines)
   kEeprom,         ///< "#ee status=... slot=... seq=..."
-  kStateFeedback,  ///< "#sf crc=..." (CRC-16 of the state feedback's constants)
+  kStateFeedback,  ///< "#sf crc=... rec=..." (CRC-16 of its constants, of the whole record)
   kFault,          ///< "#fault f=none|rail|still|stuck n=..." (sample of detection)
   kSaved,          ///< "#ok save slot=... seq=..."
   kLoaded,         ///< "#ok load slot=... seq=..."
@@ -80,6 +83,15 @@ const TaskSpec ApplicationTasks<N>::kTable[1] LAZO_FLASH = {
 
 class Application {
  public:
+  /// Bytes a sample period may send: 84 bytes take 87.5 ms at 9600 baud (96 ms with simavr
+  /// 1.6's slower UART), so the queue is empty before the next sample's guard window.
+  static constexpr uint8_t kLineBudgetBytes = 84;
+  /// The longest reply line with its "\r\n", formatReply's buffer. Every reply line fits beside
+  /// the longest telemetry line in one period's budget, else in checked mode it would never be
+  /// sent: the widest are "#boot lazo v=0.2 reset=brown-out start=warm" and "#ok loop
+  /// ctl=state-feedback lim=255..255" (43 and 40 characters; tests/core/telemetry_test.cpp).
+  static constexpr uint8_t kMaxReplyLine = kLineBudgetBytes - kTelemetryLineMax;
+
   /// Boot: reads the reset cause and the settings, queues the boot lines. Call after hal::init(),
   /// with the defaults of the image's descriptor, which `defaults` restores. imageDefaults is
   /// read with hal::flashByte(): on the AVR it points into program memory.
@@ -110,15 +122,6 @@ class Application {
   static constexpr uint8_t kReplySlots = 4;
   static constexpr uint8_t kStateLines = uint8_t(Reply::kFault) + 1;
   static constexpr uint8_t kStateLine = 0xFF;  ///< formatReply's arg for a line of the state
-  /// Bytes a sample period may send: 84 bytes take 87.5 ms at 9600 baud (96 ms with simavr
-  /// 1.6's slower UART), so the queue is empty before the next sample's guard window.
-  static constexpr uint8_t kLineBudgetBytes = 84;
-  /// The longest reply line with its "\r\n", formatReply's buffer: the acknowledgement
-  /// "#ok loop ctl=state-feedback mode=manual u=5.00 lim=255..255" (61 bytes); the state lines
-  /// of the state feedback are 54 and more.
-  static constexpr uint8_t kMaxReplyLine = 61;
-  /// The boot line, sent alone before the first sample: "... reset=watchdog start=warm rec=65535".
-  static constexpr uint8_t kMaxBootLine = 56;
 
   // The control step, ADC result to PWM write, and the preparation of the next one, which is
   // off that path. Kept out of line so that the HIL profiler can time them by their symbols (each

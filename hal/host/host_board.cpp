@@ -40,21 +40,26 @@ bool Board::waitForWork(Sample& s) {
     sampleDelivered_ = true;
     return false;
   }
-  // The UNO's loop wakes at every byte the transmitter takes and retries a line that did not fit:
-  // offer a slot when the queue has room for it.
-  int64_t roomAtUs = INT64_MAX;
+  // The UNO's loop wakes at every byte the transmitter takes: it retries a line that did not fit
+  // (offer a slot when the queue has room for it) and writes the next byte of a save (offer the
+  // next byte's wake-up; with the queue empty the UNO sleeps until the next sample or byte).
+  int64_t wakeAtUs = INT64_MAX;
   if (wantedSpace_ > 0) {
     const int missing = int(wantedSpace_) - int(txQueue_.space());
-    roomAtUs = int64_t(std::ceil(uartFreeUs_ + std::max(0, missing) * uartByteUs_));
+    wakeAtUs = int64_t(std::ceil(uartFreeUs_ + std::max(0, missing) * uartByteUs_));
   }
+  drainUartUntil(nowUs_);
+  if (eepromPolled_ && !txQueue_.empty()) {
+    wakeAtUs = std::min(wakeAtUs, int64_t(std::ceil(uartFreeUs_ + uartByteUs_)));
+  }
+  wantedSpace_ = 0;
+  eepromPolled_ = false;
   const int64_t byteAtUs = incoming_.empty() ? INT64_MAX : incoming_.front().first;
-  if (roomAtUs < nextSampleUs_ - 1000 && roomAtUs <= byteAtUs) {
-    wantedSpace_ = 0;
-    nowUs_ = std::max(nowUs_, roomAtUs);
+  if (wakeAtUs < nextSampleUs_ - 1000 && wakeAtUs <= byteAtUs) {
+    nowUs_ = std::max(nowUs_, wakeAtUs);
     drainUartUntil(nowUs_);
     return false;
   }
-  wantedSpace_ = 0;
   if (!incoming_.empty() && incoming_.front().first < nextSampleUs_ - 1000) {
     const auto byte = incoming_.front();
     incoming_.pop_front();
@@ -118,6 +123,11 @@ void Board::kickWatchdog() {
 
 uint8_t Board::eepromRead(uint16_t address) const {
   return eeprom_.at(address % board::kEepromBytes);
+}
+
+bool Board::eepromBusy() {
+  eepromPolled_ = true;
+  return false;
 }
 
 void Board::eepromWrite(uint16_t address, uint8_t value) {
@@ -213,7 +223,7 @@ uint8_t eepromRead(uint16_t address) {
   return host::board().eepromRead(address);
 }
 bool eepromBusy() {
-  return false;  // the host writes at once (simavr 1.6 clears EEPE at once too)
+  return host::board().eepromBusy();
 }
 void eepromWrite(uint16_t address, uint8_t value) {
   host::board().eepromWrite(address, value);

@@ -57,6 +57,9 @@ class Board {
   ResetCause resetCause() const { return resetCause_; }
   uint8_t* retainedRam() { return retained_.data(); }
   uint8_t eepromRead(uint16_t address) const;
+  /// Never busy: the host writes at once (simavr 1.6 clears EEPE at once too). Asked only while
+  /// a save is in progress, so it also marks that the loop wants its next wake-up.
+  bool eepromBusy();
   void eepromWrite(uint16_t address, uint8_t value);
 
   /// Bytes arriving on the UART's receive line at time t (s from tick 0), at 9600 baud.
@@ -88,6 +91,7 @@ class Board {
   uint32_t nextTick_ = 0;
   bool sampleDelivered_ = false;  // the background slot right after a sample was offered
   uint8_t wantedSpace_ = 0;       // a write that did not fit: offer a slot once it would
+  bool eepromPolled_ = false;     // a save in progress: offer the wake-ups of transmitted bytes
   uint8_t pwmApplied_ = 0;
   uint8_t pwmPending_ = 0;
   int64_t pwmPendingAtUs_ = -1;  // < 0: nothing pending

@@ -24,8 +24,9 @@ std::string seconds(double s) {
   return buf;
 }
 
-// The seven lines of the state, in the order the board sends them; the last one ends it.
-const char* const kStateTags[] = {"boot", "pi", "loop", "ref", "cnt", "ee", "sf"};
+// The lines of the state, in the order the board sends them, up to "sf", which ends the ones
+// waited for ("#fault" follows).
+const char* const kStateTags[] = {"boot", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf"};
 
 }  // namespace
 
@@ -58,11 +59,29 @@ std::vector<std::string> BenchLink::pump(int timeoutMs) {
     if (!text.empty() && text.back() == '\r') text.pop_back();
     log_.push_back(std::to_string(samples_.size()) + "\t" + text);
     if (!text.empty() && text[0] == '#') {
+      // After a reset or `tm plain` the lines are plain again and their numbers start afresh.
+      const auto fields = telemetry::replyFields(text);
+      const auto tag = fields.find("tag"), tm = fields.find("tm");
+      if ((tag != fields.end() && tag->second == "boot") ||
+          (tm != fields.end() && tm->second == "plain")) {
+        lastSequence_ = -1;
+      }
       replies.push_back(text);
-    } else if (auto record = telemetry::parseLine(text)) {
-      record->t = double(samples_.size()) * kSamplePeriodS;
+    } else if (auto record = telemetry::parseLine(text, nullptr, lastSequence_ >= 0)) {
+      // In checked mode a plain-looking line is a checked one cut short: refused above.
+      uint64_t index = nextIndex_;
+      if (record->sequence >= 0 && lastSequence_ >= 0) {
+        const uint16_t step = uint16_t(record->sequence - lastSequence_);
+        index = nextIndex_ - 1 + step;
+        lost_ += step > 0 ? step - 1u : 0u;
+      }
+      lastSequence_ = record->sequence;
+      nextIndex_ = index + 1;
+      record->t = double(index) * kSamplePeriodS;
       samples_.push_back(*record);
       if (onSample) onSample(samples_.back());
+    } else {
+      ++rejected_;
     }
   }
   return replies;
@@ -146,6 +165,27 @@ void BenchLink::collect(size_t samples) {
     } else if (since(start) > timeout_) {
       throw std::runtime_error("no telemetry from " + port_.path() + " for " + seconds(timeout_));
     }
+  }
+}
+
+CheckedTelemetry::CheckedTelemetry(BenchLink& link, const BoardState& state) : link_(link) {
+  if (state.at("link", "tm") == "plain") {
+    link_.command("tm checked");
+    switched_ = true;
+  }
+}
+
+void CheckedTelemetry::restore() {
+  if (!switched_) return;
+  switched_ = false;
+  link_.command("tm plain");
+}
+
+CheckedTelemetry::~CheckedTelemetry() {
+  try {
+    restore();
+  } catch (const std::exception&) {
+    // The first failure is the one the caller reports.
   }
 }
 

@@ -45,8 +45,14 @@ class BenchLink {
   void drain(double seconds = 0.2);
 
   /// Every telemetry line since the link opened; t = sample index x 100 ms (the board's clock:
-  /// the host's would stretch with a paced simulator).
+  /// the host's would stretch with a paced simulator). With checked lines the index follows the
+  /// board's sample numbers, so a lost line leaves a gap in t instead of shifting what follows.
   const std::vector<telemetry::Record>& samples() const { return samples_; }
+  /// Samples the board numbered that never arrived whole (a gap in the checked lines' numbers;
+  /// a corrupted checked line fails its CRC and is one of them). Plain lines cannot tell.
+  uint64_t lostSamples() const { return lost_; }
+  /// Telemetry lines that did not parse (garbled, or cut short), dropped.
+  uint64_t rejectedLines() const { return rejected_; }
   /// Every line received, replies included, as "<sample index>\t<text>".
   const std::vector<std::string>& log() const { return log_; }
   /// Called with each telemetry sample as it arrives.
@@ -61,7 +67,30 @@ class BenchLink {
   double timeout_;
   telemetry::LineAssembler assembler_;
   std::vector<telemetry::Record> samples_;
+  uint64_t nextIndex_ = 0;  // the sample index of the next line, as far as the link knows
+  int lastSequence_ = -1;   // the last checked line's number; -1 after a plain line
+  uint64_t lost_ = 0;
+  uint64_t rejected_ = 0;
   std::vector<std::string> log_;
+};
+
+/// Checked telemetry while it lives (sample numbers and a CRC per line, so that the samples a
+/// tool records are counted, not assumed, complete): `tm checked` when the board sends plain
+/// lines, `tm plain` again at the end, so that a plotter reading the board afterwards gets the
+/// seed's lines. A board that already sends checked lines is left as it is.
+class CheckedTelemetry {
+ public:
+  CheckedTelemetry(BenchLink& link, const BoardState& state);
+  /// Switches back now; throws as BenchLink::command does.
+  void restore();
+  /// Best effort: a board that went away stays as it is.
+  ~CheckedTelemetry();
+  CheckedTelemetry(const CheckedTelemetry&) = delete;
+  CheckedTelemetry& operator=(const CheckedTelemetry&) = delete;
+
+ private:
+  BenchLink& link_;
+  bool switched_ = false;
 };
 
 }  // namespace board

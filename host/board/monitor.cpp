@@ -298,6 +298,19 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
   };
   std::string chunk, typed;
   int commandFd = config.commandFd;
+  // Checked telemetry: decided on the first line of each opening (a UNO resets when its port
+  // opens and comes back plain unless it saved checked lines).
+  size_t recordsAtOpen = 0;
+  bool formatDecided = !config.checked, switchedToChecked = false;
+  const auto sendLine = [&](const std::string& line) {
+    std::string why;
+    if (!port->write(line + "\n", 500, &why)) {
+      status.note("cannot send '" + line + "': " + why);
+      return false;
+    }
+    recorder.noteSent(line, haveFirstByte ? seconds(Clock::now() - firstByte) : 0.0);
+    return true;
+  };
   // Non-blocking for the run only: a terminal's stdin stays shared with the shell.
   struct Flags {
     int fd, saved;
@@ -320,12 +333,7 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
           std::string line = typed.substr(0, end);
           typed.erase(0, end + 1);
           if (!line.empty() && line.back() == '\r') line.pop_back();
-          std::string why;
-          if (!port->write(line + "\n", 500, &why)) {
-            status.note("cannot send '" + line + "': " + why);
-            continue;
-          }
-          recorder.noteSent(line, haveFirstByte ? seconds(Clock::now() - firstByte) : 0.0);
+          sendLine(line);
         }
       }
       if (signals.raised()) {
@@ -348,6 +356,8 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
           if (everOpened) ++result.reconnects;
           status.note((everOpened ? "reopened " : "opened ") + result.port);
           everOpened = true;
+          recordsAtOpen = recorder.telemetry().records.size();
+          formatDecided = !config.checked;
         } catch (const std::exception&) {
           std::this_thread::sleep_for(std::chrono::milliseconds(50));
           continue;
@@ -364,6 +374,11 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
         result.bytes += chunk.size();
         recorder.feed(chunk, seconds(now - firstByte));
         chunk.clear();
+        const auto& records = recorder.telemetry().records;
+        if (!formatDecided && records.size() > recordsAtOpen) {
+          formatDecided = true;
+          if (records.back().sequence < 0 && sendLine("tm checked")) switchedToChecked = true;
+        }
         status.show(seconds(now - firstByte), recorder);
       } else if (state == SerialPort::Status::kVanished) {
         recorder.endPartialLine();
@@ -382,6 +397,7 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
     recorder.finish();
     throw;
   }
+  if (switchedToChecked && port) sendLine("tm plain");
   status.show(haveFirstByte ? seconds(Clock::now() - firstByte) : 0.0, recorder, true);
   status.endLine();
   result.seconds = seconds(Clock::now() - start);

@@ -83,6 +83,9 @@ struct MonitorConfig {
   /// >= 0: lines read from this descriptor (stdin) are sent to the board as they come, while
   /// the recording goes on; end of file stops only the sending.
   int commandFd = -1;
+  /// A board that sends plain lines is switched to checked ones once it talks (`tm checked`),
+  /// so that dropped and corrupted lines are counted, and back to plain at the end.
+  bool checked = true;
   enum class Status { kAuto, kOn, kOff } status = Status::kAuto;  ///< live line on stderr
 };
 

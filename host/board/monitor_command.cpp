@@ -18,7 +18,7 @@ void addMonitorCommand(CLI::App& app) {
   struct Options {
     board::MonitorConfig config;
     std::string plot, title, timebase = "auto";
-    bool json = false, status = false, noStatus = false, commands = false;
+    bool json = false, status = false, noStatus = false, commands = false, plain = false;
     double edgeThreshold = 0.2;
   };
   auto opts = std::make_shared<Options>();
@@ -54,6 +54,10 @@ void addMonitorCommand(CLI::App& app) {
   c->add_flag("--commands", opts->commands,
               "Send the lines read from stdin to the board (bench-link commands, typed or piped) "
               "while recording; replies and sent lines are logged beside the rejected lines");
+  c->add_flag("--plain", opts->plain,
+              "Leave the board's telemetry format alone (by default a board that sends plain "
+              "lines is switched to checked ones, `tm checked`, so that dropped and corrupted "
+              "lines are counted, and back to plain at the end)");
   c->add_option("--timebase", opts->timebase,
                 "Time of each line for the metrics and the plot: host (when it arrived), samples "
                 "(0.1 s per line, the board's sample period), auto (host unless the lines are not "
@@ -66,6 +70,7 @@ void addMonitorCommand(CLI::App& app) {
       ->capture_default_str();
   c->callback([opts] {
     board::MonitorConfig config = opts->config;
+    config.checked = !opts->plain;
     const std::string rejected =
         config.rejected.empty() ? board::rejectedPathFor(config.csv) : config.rejected;
     cli::requireOutputFile("--csv", config.csv);
@@ -92,9 +97,8 @@ void addMonitorCommand(CLI::App& app) {
     const std::string rejectedWritten = recorder.wroteRejected() ? recorder.rejectedPath() : "";
     // Counted from the sample numbers of checked lines; plain lines have none to count from.
     const std::string gapsNote = telemetry.whyGapsNotMeasured();
-    const std::string dropped = gapsNote.empty()
-                                    ? std::to_string(telemetry.sequenceGaps) + " dropped"
-                                    : "dropped lines not measured (" + gapsNote + ")";
+    const std::string dropped = gapsNote.empty() ? telemetry.droppedText()
+                                                 : "dropped lines not measured (" + gapsNote + ")";
     if (opts->json) {
       const nlohmann::json linesDropped =
           gapsNote.empty() ? nlohmann::json(telemetry.sequenceGaps) : nlohmann::json();

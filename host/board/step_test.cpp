@@ -44,9 +44,12 @@ StepTestResult runStepTest(BenchLink& link, const StepTestRequest& q) {
   StepTestResult r;
   link.waitForBoard();
   const BoardState before = link.state();
-  r.previousMode = before.at("loop", "mode");
-  r.previousOutput = before.at("loop", "u");
+  r.previousMode = before.at("out", "mode");
+  r.previousOutput = before.at("out", "u");
   r.restoreCommand = r.previousMode == "manual" ? "u " + r.previousOutput : "auto";
+  CheckedTelemetry checked(link, before);
+  r.telemetryFormat = "checked";
+  const uint64_t lostBefore = link.lostSamples();
   const auto& s = link.samples();
   size_t stepAt = 0, end = 0;
   try {
@@ -84,6 +87,12 @@ StepTestResult runStepTest(BenchLink& link, const StepTestRequest& q) {
     throw;
   }
   r.restoreReply = link.command(r.restoreCommand);
+  checked.restore();
+  if (const uint64_t lost = link.lostSamples() - lostBefore) {
+    throw std::runtime_error("step-test: " + std::to_string(lost) +
+                             " telemetry lines of the test were lost or corrupted on the serial "
+                             "line (gaps in the board's sample numbers); run it again");
+  }
   // The log: the settled stretch at U0 (up to the settling window), then the response.
   const size_t window = size_t(std::lround(q.settle / kSamplePeriodS));
   const size_t begin = stepAt > window ? stepAt - window : 0;
@@ -114,6 +123,7 @@ nlohmann::json modelJson(const StepTestResult& r) {
           {"chen", identify::chenJson(f)},
           {"step", stepJson},
           {"previous_mode", r.previousMode},
+          {"telemetry", r.telemetryFormat},
           {"restored", {{"sent", r.restoreCommand}, {"reply", r.restoreReply}}}};
 }
 

@@ -27,15 +27,19 @@ constexpr double kSettledBand = 0.0101;
 struct StepTestResult {
   std::string previousMode, previousOutput;  ///< "auto"/"manual", V
   std::string restoreCommand, restoreReply;
-  double holdSeconds = 0;       ///< at U0 before the step
+  double holdSeconds = 0;  ///< at U0 before the step
+  /// The telemetry format the test recorded in ("checked": the board's sample numbers show that
+  /// no line was lost; the board's own format is restored at the end).
+  std::string telemetryFormat;
   std::vector<double> t, u, y;  ///< the log fitted (t: the board's samples)
   identify::OpenLoopCheck openLoop;
   identify::ChenFit fit;
 };
 
-/// Throws std::invalid_argument for voltages outside 0..5 V or equal ones, std::runtime_error
-/// with one line when the board does not answer, refuses, or the output does not settle (the
-/// previous mode is restored first whenever the board still answers).
+/// Records in checked telemetry. Throws std::invalid_argument for voltages outside 0..5 V or
+/// equal ones, std::runtime_error with one line when the board does not answer, refuses, the
+/// output does not settle, or a telemetry line of the test was lost or corrupted (the previous
+/// mode and format are restored first whenever the board still answers).
 StepTestResult runStepTest(BenchLink& link, const StepTestRequest& request);
 /// The request's own checks (runStepTest makes them first): before a port is opened, which
 /// resets a UNO. Throws std::invalid_argument.

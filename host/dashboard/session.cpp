@@ -28,8 +28,8 @@ bool startsWith(const std::string& s, const std::string& head) {
 }
 
 bool isBoardTag(const std::string& tag) {
-  return tag == "pi" || tag == "loop" || tag == "ref" || tag == "cnt" || tag == "ee" ||
-         tag == "boot";
+  return tag == "boot" || tag == "pi" || tag == "loop" || tag == "out" || tag == "ref" ||
+         tag == "cnt" || tag == "link" || tag == "ee" || tag == "sf";
 }
 
 }  // namespace

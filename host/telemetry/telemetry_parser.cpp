@@ -176,6 +176,8 @@ void Telemetry::add(const LineAssembler::Line& line) {
         sequenceGaps += uint64_t((rec->sequence - it->sequence - 1 + 65536) % 65536);
         break;
       }
+    } else if (checkedLines == 0) {
+      ++plainBeforeChecked;
     }
     records.push_back(*rec);
   } else {
@@ -186,8 +188,18 @@ void Telemetry::add(const LineAssembler::Line& line) {
 std::string Telemetry::whyGapsNotMeasured() const {
   if (records.empty()) return "no telemetry line received";
   if (checkedLines == 0) return "plain telemetry";
-  if (checkedLines < records.size()) return "plain telemetry in part of the run";
+  if (plainBeforeChecked + checkedLines < records.size())
+    return "plain telemetry in part of the run";
   return "";
+}
+
+std::string Telemetry::droppedText() const {
+  std::string text = std::to_string(sequenceGaps) + " dropped";
+  if (plainBeforeChecked > 0) {
+    text += " (counted from the first checked line, after " + std::to_string(plainBeforeChecked) +
+            " plain)";
+  }
+  return text;
 }
 
 std::optional<LineAssembler::Line> Telemetry::firstReply(const std::string& prefix) const {

@@ -68,9 +68,15 @@ struct Telemetry {
   uint64_t bytes = 0;
   uint64_t checkedLines = 0;  ///< records that carried a sequence number and a valid CRC
   uint64_t sequenceGaps = 0;  ///< samples missing between consecutive checked records
-  /// Why sequenceGaps does not count the lines lost, or "" when every record was checked: plain
-  /// lines carry no sample number, so what the board dropped is not measured from them.
+  /// Plain records before the first checked one (a tool that switches the board to checked
+  /// lines records a few plain ones first): sequenceGaps counts from the first checked record.
+  uint64_t plainBeforeChecked = 0;
+  /// Why sequenceGaps does not count the lines lost, or "" when every record from the first
+  /// checked one on was checked: plain lines carry no sample number, so what the board dropped
+  /// is not measured from them.
   std::string whyGapsNotMeasured() const;
+  /// "N dropped", and from when they were counted when plain records came first.
+  std::string droppedText() const;
   /// A terminated line: parsed into records, kept as a reply, or kept in rejected.
   void add(const LineAssembler::Line& line);
   /// What was left unterminated when the stream ended: rejected without parsing, since a line

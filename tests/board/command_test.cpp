@@ -314,8 +314,10 @@ TEST(BoardCommands, MonitorKeepsEveryLineThroughGarbageAndReset) {
 TEST(BoardCommands, CompareAPtyRunWithItsReplay) {
   requireBuild();
   const fs::path dir = scratch("compare");
+  // --plain: the harness stamps each line when its last byte leaves, so the longer checked lines
+  // the monitor would switch to after the first line would move the later edges by 14 ms.
   const PtyRun run =
-      runOnPty(dir, "--duration 13 --pace 25", "--plot " + quote((dir / "m.png").string()));
+      runOnPty(dir, "--duration 13 --pace 25", "--plain --plot " + quote((dir / "m.png").string()));
   const size_t lines = run.hil["lines"];
   EXPECT_EQ(lines, 130u);
   EXPECT_EQ(run.monitor["lines"], lines);

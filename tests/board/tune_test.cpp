@@ -17,7 +17,8 @@ using namespace lazo;
 board::BoardState boardRunning(const std::string& ctl) {
   board::BoardState s;
   s.lines["pi"] = {{"tag", "pi"}, {"k", "1.5995"}, {"z", "0.95943"}, {"aw", "none"}};
-  s.lines["loop"] = {{"tag", "loop"}, {"ctl", ctl}, {"mode", "auto"}, {"u", "1.00"}};
+  s.lines["loop"] = {{"tag", "loop"}, {"ctl", ctl}, {"lim", "0..255"}};
+  s.lines["out"] = {{"tag", "out"}, {"mode", "auto"}, {"u", "1.00"}};
   s.lines["sf"] = {{"tag", "sf"}, {"crc", "26861"}};
   return s;
 }

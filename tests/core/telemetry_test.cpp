@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "firmware/core/application.hpp"
 #include "firmware/core/crc16.hpp"
 #include "hal/host/host_board.hpp"
+#include "host/telemetry/telemetry_parser.hpp"
 #include "tests/support/host_app.hpp"
 
 namespace {
@@ -170,23 +172,119 @@ TEST(Application, AnExternalResetStartsWarmFromTheRetainedBytes) {
   EXPECT_NE(boots[1].find("reset=external start=warm"), std::string::npos) << boots[1];
 }
 
-// The reply lines as long as they get: the state feedback's state and the acknowledgement of a
-// manual output under it ("#ok loop ctl=state-feedback mode=manual u=5.00 lim=0..255", 57
-// characters and the line end). Each goes out whole; under the sanitizers a line longer than the
-// buffer formatReply writes into is a stack-buffer-overflow.
-TEST(Application, TheLongestReplyLinesGoOutWhole) {
+namespace {
+
+// A reply line with every number at its widest: the 16-bit counters and CRCs 65535, volts 5.00,
+// K 6.5535 (4 decimals, kMaxGain < 6.5535), z0 1.00000 (its range), the PWM limits 255..255.
+std::string widest(const std::string& line) {
+  std::string out;
+  size_t at = 0;
+  while (at < line.size()) {
+    const size_t eq = line.find('=', at);
+    if (eq == std::string::npos) break;
+    const size_t key = line.rfind(' ', eq) + 1;
+    const std::string name = line.substr(key, eq - key);
+    size_t end = line.find(' ', eq);
+    if (end == std::string::npos) end = line.size();
+    out += line.substr(at, eq + 1 - at);
+    const std::string value = line.substr(eq + 1, end - eq - 1);
+    if (name == "u" || name == "r") {
+      out += "5.00";
+    } else if (name == "k") {
+      out += "6.5535";
+    } else if (name == "z") {
+      out += "1.00000";
+    } else if (name == "lim") {
+      out += "255..255";
+    } else if (value.find_first_not_of("0123456789") == std::string::npos) {
+      out += "65535";
+    } else {
+      out += value;  // a name: the runs below bring out the longest ones
+    }
+    at = end;
+  }
+  return out + line.substr(at);
+}
+
+}  // namespace
+
+// Every reply line, each number at its widest and each name at its longest (the state
+// feedback, manual mode, the switch on the square wave, checked telemetry, a corrupt EEPROM),
+// fits a sample period's line budget beside the longest checked telemetry line: else, in checked
+// mode, it would never be sent and would block the replies behind it. Reference: the budget of
+// 84 bytes (application.hpp) less the 38 that kTelemetryLineMax allows for
+// "r:5.00\ty:5.00\tu:5.00\tn:65535\tc:FFFF\r\n".
+TEST(Application, EveryReplyLineFitsBesideTheLongestTelemetryLine) {
+  ASSERT_LE(std::string("r:5.00\ty:5.00\tu:5.00\tn:65535\tc:FFFF\r\n").size(),
+            size_t(core::kTelemetryLineMax));
   core::Settings image = core::defaultSettings();
   image.controller.kind = core::ControllerKind::kStateFeedback;
   test::HostApp host({}, image);
-  host.board.send(0.25, "u 5\n?\n");
-  host.steps(40);
+  host.board.send(0.25, "tm checked\n");
+  host.board.send(0.55, "u 5\n");
+  host.board.send(0.85, "ref switch\n");
+  host.board.send(1.15, "sf 1 2\n");  // refused: busy under the state feedback
+  host.board.send(1.45, "defaults\n");
+  host.board.send(1.75, "load\n");  // refused: no data
+  host.board.send(2.05, "save\n");
+  host.board.send(2.65, "clear\n");
+  host.board.send(2.95, "ctl state-feedback\n");
+  host.board.send(3.25, "tm checked\n");
+  host.board.send(3.55, "aw conditional\n");
+  host.board.send(3.85, "u 5\n");
+  host.board.send(4.15, "?\n");
+  host.steps(60);
   const auto t = host.board.finishTelemetry();
-  std::vector<std::string> replies;
-  for (const auto& r : t.replies) replies.push_back(r.text);
-  const auto has = [&replies](const std::string& text) {
-    return std::find(replies.begin(), replies.end(), text) != replies.end();
-  };
-  EXPECT_TRUE(has("#ok loop ctl=state-feedback mode=manual u=5.00 lim=0..255"));
-  EXPECT_TRUE(has("#loop ctl=state-feedback mode=manual u=5.00 lim=0..255"));
+  const size_t budget = core::Application::kMaxReplyLine - 2;  // without its "\r\n"
+  std::set<std::string> seen;
+  for (const auto& r : t.replies) {
+    const std::string w = widest(r.text);
+    EXPECT_LE(w.size(), budget) << r.text << " at its widest: " << w;
+    seen.insert(telemetry::replyFields(r.text).at("tag"));
+  }
+  for (const char* tag : {"boot", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf", "fault",
+                          "save", "defaults", "err"}) {
+    EXPECT_TRUE(seen.count(tag)) << tag;
+  }
+  EXPECT_EQ(core::Application::kMaxReplyLine + core::kTelemetryLineMax,
+            core::Application::kLineBudgetBytes);
   EXPECT_TRUE(t.rejected.empty());
+}
+
+// In checked mode the whole state, asked for under the state feedback in manual mode, arrives
+// within a second (ten lines, one or two a period beside the telemetry lines), none dropped.
+TEST(Application, TheStateArrivesInCheckedMode) {
+  core::Settings image = core::defaultSettings();
+  image.controller.kind = core::ControllerKind::kStateFeedback;
+  image.telemetry = core::TelemetryFormat::kChecked;
+  test::HostApp host({}, image);
+  host.board.send(2.05, "u 5\n");
+  host.board.send(3.05, "?\n");
+  host.steps(50);
+  const auto t = host.board.finishTelemetry();
+  std::set<std::string> state;
+  for (const auto& r : t.replies) {
+    if (r.t > 3.05 && r.t < 4.05) state.insert(telemetry::replyFields(r.text).at("tag"));
+  }
+  EXPECT_EQ(state, (std::set<std::string>{"boot", "pi", "loop", "out", "ref", "cnt", "link", "ee",
+                                          "sf", "fault"}));
+  EXPECT_EQ(t.records.size(), 50u);
+  EXPECT_TRUE(t.rejected.empty());
+}
+
+// A save goes on at every wake-up of the loop, as on the UNO, where each byte the transmitter
+// takes wakes it: acknowledged within the half second the simavr test allows
+// (BenchLink.EveryCommandIsAnsweredWithWhatItChanged), not one EEPROM byte a sample period.
+TEST(Application, ASaveIsAcknowledgedWithinHalfASecond) {
+  test::HostApp host;
+  host.board.send(1.03, "save\n");
+  host.steps(30);
+  const auto t = host.board.finishTelemetry();
+  double at = -1;
+  for (const auto& r : t.replies) {
+    if (r.text.rfind("#ok save", 0) == 0) at = r.t;
+  }
+  ASSERT_GT(at, 1.03) << "no #ok save";
+  EXPECT_LT(at - 1.03, 0.5);
+  std::printf("[ host ] save acknowledged %.3f s after the command\n", at - 1.03);
 }

@@ -124,25 +124,26 @@ core::Settings settingsWithGain(double k, double z) {
   return s;
 }
 
-TEST_F(BenchLink, EveryCommandIsAnsweredWithWhatItChanged) {
-  // One command a second; each answered within the sample period after it arrived (the reply
-  // follows that sample's telemetry line).
+// One command a second; each answered within the sample period after it arrived (the reply
+// follows that sample's telemetry line). In checked telemetry (switched on first) the replies
+// share each period's line budget with the longer checked lines.
+void expectEveryCommandAnswered(bool checked) {
   struct Case {
     std::string line, tag;
     Fields expect;
   };
-  const std::vector<Case> cases = {
+  std::vector<Case> cases = {
       {"k 2.4000 0.95940",
        "pi",
        {{"k", reportedGain(2.4)}, {"z", reportedZero(2.4, 0.9594)}, {"aw", "none"}}},
       {"aw clamp-state", "pi", {{"k", reportedGain(2.4)}, {"aw", "clamp-state"}}},
       {"ref 2.50", "ref", {{"src", "fixed"}, {"now", "fixed"}, {"r", "2.50"}}},
       {"ref square", "ref", {{"src", "square"}, {"now", "square"}}},
-      {"u 1.50", "loop", {{"mode", "manual"}, {"u", reportedManual(1.5)}, {"ctl", "pi"}}},
-      {"auto", "loop", {{"mode", "auto"}}},
-      {"tm checked", "ref", {{"tm", "checked"}}},
-      {"tm plain", "ref", {{"tm", "plain"}}},
-      {"ctl state-feedback", "loop", {{"ctl", "state-feedback"}, {"mode", "auto"}}},
+      {"u 1.50", "out", {{"mode", "manual"}, {"u", reportedManual(1.5)}}},
+      {"auto", "out", {{"mode", "auto"}}},
+      {"tm checked", "link", {{"tm", "checked"}}},
+      {"tm plain", "link", {{"tm", "plain"}}},
+      {"ctl state-feedback", "loop", {{"ctl", "state-feedback"}, {"lim", "0..255"}}},
       {"ctl pi", "loop", {{"ctl", "pi"}}},
       {"sf 13 9000", "sf", {}},
       {"clear", "fault", {{"f", "none"}}},
@@ -152,6 +153,12 @@ TEST_F(BenchLink, EveryCommandIsAnsweredWithWhatItChanged) {
       {"ref switch", "ref", {{"src", "switch"}, {"now", "square"}}},
   };
   std::vector<sim::TimedBytes> sends;
+  if (checked) {
+    cases.erase(std::remove_if(cases.begin(), cases.end(),
+                               [](const Case& c) { return c.line == "tm plain"; }),
+                cases.end());
+    sends.push_back({0.5, "tm checked\n"});
+  }
   for (size_t i = 0; i < cases.size(); ++i) sends.push_back({1.0 + i, cases[i].line + "\n"});
   // Refusals: unknown word, bad syntax, out of range, too long; then the state.
   const std::vector<std::pair<std::string, std::string>> refusals = {{"bogus", "unknown"},
@@ -165,7 +172,7 @@ TEST_F(BenchLink, EveryCommandIsAnsweredWithWhatItChanged) {
   }
   const double stateAt = refuseAt + refusals.size();
   sends.push_back({stateAt, "?\n"});
-  const auto r = run(scenario(stateAt + 2, sends));
+  const auto r = hil::runHil(hil::hilConfigFor(scenario(stateAt + 2, sends)));
   for (size_t i = 0; i < cases.size(); ++i) {
     double at = 0;
     Fields f = firstReply(r.telemetry, 1.0 + i, cases[i].tag, true, &at);
@@ -180,20 +187,29 @@ TEST_F(BenchLink, EveryCommandIsAnsweredWithWhatItChanged) {
     EXPECT_LT(at - (refuseAt + i), 0.2) << refusals[i].first;
     EXPECT_TRUE(f.count(refusals[i].second)) << refusals[i].first;
   }
-  // The state: seven lines; the settings as `load` brought them back (saved after "aw").
+  // The state: ten lines; the settings as `load` brought them back (saved after "aw").
   const auto state = repliesAfter(r.telemetry, stateAt);
   std::map<std::string, Fields> lines;
   for (const auto& f : state) lines[f.at("tag")] = f;
-  for (const char* tag : {"boot", "pi", "loop", "ref", "cnt", "ee", "sf"}) {
+  for (const char* tag : {"boot", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf", "fault"}) {
     EXPECT_TRUE(lines.count(tag)) << tag;
   }
   EXPECT_EQ(lines["pi"]["k"], reportedGain(2.4));
   EXPECT_EQ(lines["pi"]["aw"], "clamp-state");
   EXPECT_EQ(lines["ee"]["status"], "loaded");
   EXPECT_EQ(lines["cnt"]["drop"], "0");
-  EXPECT_EQ(lines["cnt"]["bad"], std::to_string(refusals.size()));
+  EXPECT_EQ(lines["link"]["bad"], std::to_string(refusals.size()));
+  EXPECT_EQ(lines["link"]["tm"], checked ? "checked" : "plain");
   EXPECT_EQ(r.telemetry.rejected.size(), 0u);
   EXPECT_EQ(r.telemetry.records.size(), size_t(std::lround((stateAt + 2) * 10)));
+}
+
+TEST_F(BenchLink, EveryCommandIsAnsweredWithWhatItChanged) {
+  expectEveryCommandAnswered(false);
+}
+
+TEST_F(BenchLink, EveryCommandIsAnsweredInCheckedTelemetry) {
+  expectEveryCommandAnswered(true);
 }
 
 TEST_F(BenchLink, GainChangeMidRunAsTheHostNativeRunPredicts) {
@@ -412,7 +428,7 @@ TEST_F(BenchLink, AMinuteOfGarbageAtFullRateChangesNothing) {
   EXPECT_EQ(lines["cnt"]["drop"], "0");
   EXPECT_EQ(lines["cnt"]["miss"], "0");
   EXPECT_EQ(lines["pi"]["k"], imagePi().first);
-  EXPECT_EQ(lines["loop"]["mode"], "auto");
+  EXPECT_EQ(lines["out"]["mode"], "auto");
   EXPECT_EQ(lines["ref"]["src"], "switch");
   EXPECT_GT(errors, 0u);
   const size_t lineEnds = size_t(std::count(flood.begin(), flood.end(), '\n'));
@@ -423,7 +439,7 @@ TEST_F(BenchLink, AMinuteOfGarbageAtFullRateChangesNothing) {
       "(counter bad=%s); sampling %zu periods, largest deviation from the 100 ms grid "
       "%.3f us\n",
       flood.size(), lineEnds, double(flood.size()) * 18311 / 16e6, a.size(), errors,
-      lines["cnt"]["bad"].c_str(), stats.periods, stats.maxDeviationUs);
+      lines["link"]["bad"].c_str(), stats.periods, stats.maxDeviationUs);
 }
 
 // ---- through the pty: `lazo hil --pty` and the host commands --------------------------------
@@ -690,7 +706,8 @@ TEST_F(BenchLink, MonitorRecordsEverythingWhileCommandsAreSent) {
   ASSERT_FALSE(j.is_discarded()) << m.out;
   EXPECT_EQ(j["lines"], 100) << "every telemetry line of the 10-s run";
   EXPECT_EQ(j["lines_malformed"], 0);
-  EXPECT_EQ(j["commands_sent"], 3);
+  EXPECT_EQ(j["commands_sent"], 3 + 1);  // and the monitor's own "tm checked"
+  EXPECT_EQ(j["lines_dropped"], 0) << "measured from the checked lines' sample numbers";
   EXPECT_GE(j["replies"].get<int>(), 2 + 7);  // boot state, #ok, #err, the state asked for
   std::ifstream in(dir / "monitor.rejected.txt");
   const std::string log((std::istreambuf_iterator<char>(in)), {});

@@ -2,6 +2,7 @@
 // (Timer1's or the ADC's interrupt switched off from outside), resets, and garbage on the line.
 // Every time is simulated time. These tests fail, never skip, when the firmware is missing.
 #include <gtest/gtest.h>
+#include <algorithm>
 
 #include <cmath>
 #include <fstream>
@@ -230,8 +231,13 @@ TEST_F(HilFault, ResetMidRunKeepsTheSettingsAndTheModeAndIsBumpless) {
     const auto boot = telemetry::replyFields(boots[1].text);
     EXPECT_EQ(boot.at("reset"), "external");
     EXPECT_EQ(boot.at("start"), "warm");
-    // The record it runs: the saved one (its CRC on the boot line, computed here from the bytes).
-    EXPECT_EQ(boot.at("rec"),
+    // The record it runs: the saved one (its CRC on the "#sf" line of the boot's state, computed
+    // here from the bytes).
+    const auto records = repliesTagged(r.telemetry, "sf");
+    const auto bootRecord = std::find_if(records.begin(), records.end(),
+                                         [&](const Line& line) { return line.t > boots[1].t; });
+    ASSERT_NE(bootRecord, records.end()) << "no #sf line after the reset";
+    EXPECT_EQ(telemetry::replyFields(bootRecord->text).at("rec"),
               std::to_string(core::crc16(&saved.controller, sizeof saved.controller)));
     const auto& before = lastBefore(r.telemetry, 10.013);
     const auto& back = firstAfter(r.telemetry, boots[1].t);
@@ -246,9 +252,9 @@ TEST_F(HilFault, ResetMidRunKeepsTheSettingsAndTheModeAndIsBumpless) {
       gainKept |= line.t > boots[1].t && line.text.find("k=2.4000") != std::string::npos;
     }
     EXPECT_TRUE(gainKept);
-    const auto loops = repliesTagged(r.telemetry, "loop");
-    ASSERT_FALSE(loops.empty());
-    EXPECT_NE(loops.back().text.find(manual ? "mode=manual" : "mode=auto"), std::string::npos);
+    const auto outs = repliesTagged(r.telemetry, "out");
+    ASSERT_FALSE(outs.empty());
+    EXPECT_NE(outs.back().text.find(manual ? "mode=manual" : "mode=auto"), std::string::npos);
   }
 }
 

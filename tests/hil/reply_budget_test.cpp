@@ -80,22 +80,28 @@ TEST_F(ReplyBudget, StateRequestsLeaveTheTelemetryUntouched) {
   // its last line: one whole state a burst), after the boot state; the counters report no
   // dropped line, no missed sample and no refused command.
   EXPECT_EQ(countReplies(b.telemetry, "#sf "), requests + 1) << "whole states sent";
-  size_t counterLines = 0;
+  size_t counterLines = 0, linkLines = 0;
   for (const auto& line : b.telemetry.replies) {
-    if (line.text.compare(0, 5, "#cnt ") != 0) continue;
-    ++counterLines;
     const auto fields = telemetry::replyFields(line.text);
-    EXPECT_EQ(fields.at("drop"), "0") << line.text;
-    EXPECT_EQ(fields.at("miss"), "0") << line.text;
-    EXPECT_EQ(fields.at("bad"), "0") << line.text;
+    if (line.text.compare(0, 5, "#cnt ") == 0) {
+      ++counterLines;
+      EXPECT_EQ(fields.at("drop"), "0") << line.text;
+      EXPECT_EQ(fields.at("miss"), "0") << line.text;
+    } else if (line.text.compare(0, 6, "#link ") == 0) {
+      ++linkLines;
+      EXPECT_EQ(fields.at("bad"), "0") << line.text;
+    }
   }
   EXPECT_GE(counterLines, requests);
+  EXPECT_GE(linkLines, requests);
 }
 
+// The last value of a counter of the state: drop and miss on "#cnt", rx and bad on "#link".
 uint32_t lastCounter(const telemetry::Telemetry& t, const std::string& field) {
+  const std::string head = field == "rx" || field == "bad" ? "#link " : "#cnt ";
   uint32_t value = 0;
   for (const auto& line : t.replies) {
-    if (line.text.compare(0, 5, "#cnt ") == 0) {
+    if (line.text.compare(0, head.size(), head) == 0) {
       value = uint32_t(std::stoul(telemetry::replyFields(line.text).at(field)));
     }
   }

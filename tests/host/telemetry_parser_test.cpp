@@ -187,7 +187,7 @@ TEST(TelemetryParser, CheckedModeRefusesPlainLinesAndTakesCheckedOnes) {
 }
 
 // Dropped lines are counted from the gaps in the sample numbers: only where every line has one.
-TEST(TelemetryParser, GapsAreMeasuredOnlyWhenEveryLineIsChecked) {
+TEST(TelemetryParser, GapsAreMeasuredOnlyFromCheckedLines) {
   const auto decoded = [](const std::string& text) {
     lazo::telemetry::Telemetry t;
     lazo::telemetry::LineAssembler assembler;
@@ -205,6 +205,14 @@ TEST(TelemetryParser, GapsAreMeasuredOnlyWhenEveryLineIsChecked) {
                                checkedLine(100, 98, 123, 11));
   EXPECT_EQ(checked.whyGapsNotMeasured(), "");
   EXPECT_EQ(checked.sequenceGaps, 2u);
-  const auto mixed = decoded("r:1.00\ty:0.98\tu:1.23\r\n" + checkedLine(100, 98, 123, 7));
+  // Plain lines before the first checked one (a tool switching the board): counted from there.
+  const auto switched = decoded("r:1.00\ty:0.98\tu:1.23\r\n" + checkedLine(100, 98, 123, 7) +
+                                checkedLine(100, 98, 123, 9));
+  EXPECT_EQ(switched.whyGapsNotMeasured(), "");
+  EXPECT_EQ(switched.droppedText(),
+            "1 dropped (counted from the first checked line, after 1 plain)");
+  // Plain lines after checked ones: what was lost among them is not known.
+  const auto mixed = decoded(checkedLine(100, 98, 123, 7) + "r:1.00\ty:0.98\tu:1.23\r\n");
   EXPECT_EQ(mixed.whyGapsNotMeasured(), "plain telemetry in part of the run");
+  EXPECT_EQ(checked.droppedText(), "2 dropped");
 }
