@@ -36,6 +36,10 @@ void init();
 /// sampling stays on the grid whatever the UART does; background work must finish within
 /// 1 ms (16,000 cycles).
 bool waitForWork(Sample& sample);
+/// True from the guard window's start until the sample is taken: background work that is still
+/// running stops at the next item (a received byte, a reply line) and leaves the rest for the
+/// next wake-up, so that it never runs into a sampling instant.
+bool inGuardWindow();
 
 /// Actuator on pin 6 (OC0A): 0 and 255 are constant low and high, as Arduino's analogWrite().
 void writePwm(uint8_t counts);

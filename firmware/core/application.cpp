@@ -208,8 +208,10 @@ void Application::sendTelemetry() {
 }
 
 void Application::onIdle() {
+  // One item at a time (a byte, a reply line), until the guard window opens: what is left waits
+  // for the wake-up after the sample, so that no background work runs into a sampling instant.
   char c;
-  while (hal::uartTryRead(c)) {
+  while (!hal::inGuardWindow() && hal::uartTryRead(c)) {
     if (!reader_.feed(c)) continue;
     Command command;
     const CommandError error = reader_.tooLong()
@@ -224,7 +226,7 @@ void Application::onIdle() {
                         : CommandId::kCount);
     }
   }
-  if (store_.poll()) queueReply(Reply::kSaved);
+  if (!hal::inGuardWindow() && store_.poll()) queueReply(Reply::kSaved);
   sendReplies();
 }
 
@@ -336,7 +338,7 @@ void Application::sendReplies() {
   // still be on the line when the next telemetry line is due).
   if (hal::uartTxSpace() == hal::kUartTxQueueBytes) replyWindow_ = false;
   if (!replyWindow_) return;
-  for (;;) {
+  while (!hal::inGuardWindow()) {
     // Acknowledgements first, then the state lines, one at a time as room allows.
     const bool ack = replyCount_ > 0;
     if (!ack && stateLines_ == 0) return;

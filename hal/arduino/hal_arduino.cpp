@@ -115,6 +115,10 @@ bool uartTryWrite(const char* data, uint8_t length) {
   return true;
 }
 
+bool inGuardWindow() {
+  return int32_t(nextSampleUs - micros()) <= kGuardUs;
+}
+
 uint8_t uartTxSpace() {
   const int room = Serial.availableForWrite();
   return uint8_t(room > 255 ? 255 : room);

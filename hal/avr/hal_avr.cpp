@@ -153,6 +153,10 @@ uint8_t uartTxSpace() {
   return txQueue.space();
 }
 
+bool inGuardWindow() {
+  return guard;
+}
+
 bool uartTryRead(char& byte) {
   if (rxQueue.empty()) return false;
   byte = rxQueue.pop();

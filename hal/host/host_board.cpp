@@ -55,12 +55,12 @@ bool Board::waitForWork(Sample& s) {
   wantedSpace_ = 0;
   eepromPolled_ = false;
   const int64_t byteAtUs = incoming_.empty() ? INT64_MAX : incoming_.front().first;
-  if (wakeAtUs < nextSampleUs_ - 1000 && wakeAtUs <= byteAtUs) {
+  if (wakeAtUs < nextSampleUs_ - kGuardUs && wakeAtUs <= byteAtUs) {
     nowUs_ = std::max(nowUs_, wakeAtUs);
     drainUartUntil(nowUs_);
     return false;
   }
-  if (!incoming_.empty() && incoming_.front().first < nextSampleUs_ - 1000) {
+  if (!incoming_.empty() && incoming_.front().first < nextSampleUs_ - kGuardUs) {
     const auto byte = incoming_.front();
     incoming_.pop_front();
     nowUs_ = std::max(nowUs_, byte.first);
@@ -203,6 +203,9 @@ bool uartTryWrite(const char* data, uint8_t length) {
 }
 uint8_t uartTxSpace() {
   return host::board().uartTxSpace();
+}
+bool inGuardWindow() {
+  return host::board().inGuardWindow();
 }
 bool uartTryRead(char& byte) {
   return host::board().uartTryRead(byte);

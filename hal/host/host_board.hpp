@@ -37,6 +37,8 @@ struct BoardConfig {
 class Board {
  public:
   static constexpr int64_t kSamplePeriodUs = board::kSamplePeriodUs;
+  /// No background work is offered this long before a sampling instant (hal_avr's compare B).
+  static constexpr int64_t kGuardUs = 1000;
   static constexpr int64_t kAdcConversionUs = board::kAdcConversionUs;
 
   explicit Board(BoardConfig config);
@@ -51,6 +53,7 @@ class Board {
   bool readModeSwitch() const;
   bool uartTryWrite(const char* data, uint8_t length);
   uint8_t uartTxSpace();
+  bool inGuardWindow() const { return nowUs_ >= nextSampleUs_ - kGuardUs; }
   bool uartTryRead(char& byte);
   uint16_t uartRxErrors() const { return rxErrors_; }
   void kickWatchdog();
