@@ -65,6 +65,7 @@ void addDashboardCommand(CLI::App& app) {
     std::string port, listen = "127.0.0.1:8080", csv = "out/dashboard.csv", firmware;
     int baud = 9600;
     double pace = 1.0, window = 60;
+    bool plain = false;
   };
   auto opts = std::make_shared<Options>();
   // A dashboard session outlasts the 48-s experiment: the simulator runs an hour, then restarts.
@@ -103,6 +104,11 @@ void addDashboardCommand(CLI::App& app) {
   c->add_option("--firmware", opts->firmware,
                 "With --sim: firmware image (.hex or .elf); default: this build's lazo.hex")
       ->check(cli::inputFile(1 << 20));
+  c->add_flag("--plain", opts->plain,
+              "With --port: leave the board's telemetry format alone (by default a board that "
+              "sends plain "
+              "lines is switched to checked ones, `tm checked`, so that dropped and corrupted "
+              "lines are counted, and back to plain at the end)");
   opts->scenario.add(*c);
   c->footer(
       "With --sim the scenario options are those of `lazo hil` (--duration is one run of the "
@@ -119,6 +125,7 @@ void addDashboardCommand(CLI::App& app) {
     dashboard::SessionConfig config;
     config.csvPath = opts->csv;
     config.windowSeconds = opts->window;
+    config.checkedTelemetry = !opts->sim && !opts->plain;
     config.log = note;
     dashboard::SimLinkConfig simLink;
     dashboard::PortLinkConfig portLink;

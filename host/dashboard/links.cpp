@@ -103,6 +103,7 @@ void runPortLink(Session& session, const PortLinkConfig& config, const std::atom
         break;
       }
     }
+    if (stop && port && session.restorePlain()) port->write(session.takeBytes(), 500, &why);
     port.reset();
     pause(config.retry, stop);
   }

@@ -69,6 +69,8 @@ void Session::connected(const std::string& what) {
   if (auto partial = assembler_.flush()) telemetry_.addUnterminated(*partial);
   connected_ = true;
   stateAsked_ = false;
+  formatDecided_ = false;
+  switchedToChecked_ = false;
   ++connections_;
   run_.clear();
   edgeStart_ = 0;
@@ -145,10 +147,23 @@ void Session::addRecord(telemetry::Record record) {
   }
   // Once the board talks, ask for its state (a UNO that resets when the port opens misses
   // what is sent during its bootloader's second).
+  if (!formatDecided_) {
+    formatDecided_ = true;
+    if (config_.checkedTelemetry && record.sequence < 0) {
+      switchedToChecked_ = submitLocked("tm checked", "dashboard").accepted;
+    }
+  }
   if (!stateAsked_) {
     stateAsked_ = true;
     submitLocked("?", "dashboard");
   }
+}
+
+bool Session::restorePlain() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!switchedToChecked_ || !connected_) return false;
+  switchedToChecked_ = false;
+  return submitLocked("tm plain", "dashboard").accepted;
 }
 
 void Session::endRun() {

@@ -52,6 +52,10 @@ struct SessionConfig {
   double edgeThreshold = 0.2;  ///< V: a reference change this large starts an edge
   double replyTimeout = 3;     ///< host s: a command without reply by then is marked "timeout"
   double csvEvery = 2;         ///< host s between atomic rewrites of the CSV while running
+  /// A board that sends plain lines is switched to checked ones on each connection's first line
+  /// (`tm checked`: dropped and corrupted lines counted) and back at the end (restorePlain()).
+  /// `lazo dashboard --port` does (not --sim: the simulator's bytes cannot be lost).
+  bool checkedTelemetry = false;
   /// Told every change of the connection ("connected: ...", "lost: ..."), e.g. for stderr.
   std::function<void(const std::string&)> log;
 };
@@ -84,6 +88,10 @@ class Session {
   bool nextByte(char& c);
   /// Every byte waiting for the board (a port writes them at once).
   std::string takeBytes();
+  /// Queues "tm plain" when this connection switched the board to checked lines (the link
+  /// writes it before it closes, so that a plotter reading the board next gets the seed's
+  /// lines); true when it did.
+  bool restorePlain();
 
   // The web server.
   struct Submitted {
@@ -142,7 +150,9 @@ class Session {
   std::vector<telemetry::Record> run_;
   size_t edgeStart_ = 0;  ///< index in run_ of the current edge's first record
   bool connected_ = false;
-  bool stateAsked_ = false;  ///< "?" sent on this connection
+  bool stateAsked_ = false;         ///< "?" sent on this connection
+  bool formatDecided_ = false;      ///< plain or checked seen on this connection
+  bool switchedToChecked_ = false;  ///< "tm checked" sent on this connection
   uint64_t connections_ = 0;
   std::string statusState_ = "waiting", statusText_ = "starting";
   std::map<std::pair<long, long>, nlohmann::json> bounds_;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "firmware/core/telemetry.hpp"
 #include "host/control/time_optimal.hpp"
 #include "host/dashboard/links.hpp"
 #include "host/dashboard/server.hpp"
@@ -29,6 +30,13 @@ std::string scratch(const std::string& name) {
 
 void feedLine(dashboard::Session& s, const std::string& text, double t) {
   for (char c : text + "\r\n") s.feed(c, t);
+}
+
+// The firmware's checked line, without its "\r\n".
+std::string checkedLine(uint16_t r, uint16_t y, uint16_t u, uint16_t n) {
+  char buf[core::kTelemetryLineMax];
+  const uint8_t length = core::formatCheckedTelemetryLine(buf, r, y, u, n);
+  return std::string(buf, length - 2);
 }
 
 std::string telemetryLine(const telemetry::Record& r) {
@@ -94,6 +102,29 @@ TEST(DashboardSession, WithoutThePlantNoBound) {
   ASSERT_EQ(edges.size(), 1u);
   EXPECT_TRUE(edges[0]["bound"].is_null());
   EXPECT_NE(edges[0]["bound_note"].get<std::string>().find("plant unknown"), std::string::npos);
+}
+
+// With checkedTelemetry (`lazo dashboard --port`), a board that sends plain lines is switched to
+// checked ones before the state is asked for, and back when the dashboard stops; a board that
+// already sends checked lines is left as it is.
+TEST(DashboardSession, SwitchesAPlainBoardToCheckedLinesAndBack) {
+  dashboard::SessionConfig config;
+  config.csvPath = scratch("checked.csv");
+  config.checkedTelemetry = true;
+  dashboard::Session session(config);
+  session.connected("test");
+  feedLine(session, "r:3.50\ty:0.00\tu:5.00", 0.1);
+  EXPECT_EQ(session.takeBytes(), "tm checked\n?\n");
+  feedLine(session, "#ok link tm=checked rx=0 bad=0", 0.15);
+  EXPECT_EQ(state(session)["commands"][0]["state"], "ok");
+  EXPECT_TRUE(session.restorePlain());
+  EXPECT_EQ(session.takeBytes(), "tm plain\n");
+  EXPECT_FALSE(session.restorePlain());  // once
+  // A new connection to a board already sending checked lines: only the state is asked for.
+  session.connected("again");
+  feedLine(session, checkedLine(350, 0, 500, 7), 0.2);
+  EXPECT_EQ(session.takeBytes(), "?\n");
+  EXPECT_FALSE(session.restorePlain());
 }
 
 TEST(DashboardSession, CommandsAreMatchedWithTheirReplies) {
