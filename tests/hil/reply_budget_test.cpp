@@ -118,9 +118,12 @@ constexpr size_t kChanges = 9;  // the commands above other than `?`: one "#ok" 
 TEST_F(ReplyBudget, CommandsOneAfterAnotherAreAllAnsweredAndNoLineIsLost) {
   sim::Scenario s;
   s.duration = 30;
-  // One command every 120 ms, faster than the 100-ms sample: the acknowledgements queue up.
+  // One command every 120 ms, faster than the 100-ms sample: the acknowledgements queue up. The
+  // starts are chosen so that no command's last byte lands within 5 ms of a guard window at
+  // either board's byte time (10 bits on the host, 11 in simavr 1.6): there a command would run
+  // one period later in one board than in the other.
   size_t sent = 0;
-  for (double t0 : {0.3, 7.25, 14.6, 21.05}) {
+  for (double t0 : {0.31, 7.26, 14.61, 21.06}) {
     for (size_t i = 0; i < sizeof kCommands / sizeof *kCommands; ++i) {
       s.sends.push_back({t0 + 0.12 * double(i), std::string(kCommands[i]) + "\n"});
       ++sent;
@@ -135,12 +138,18 @@ TEST_F(ReplyBudget, CommandsOneAfterAnotherAreAllAnsweredAndNoLineIsLost) {
   EXPECT_EQ(countReplies(hil.telemetry, "#err"), 0u);
   EXPECT_EQ(lastCounter(hil.telemetry, "drop"), 0u);
   EXPECT_EQ(lastCounter(hil.telemetry, "bad"), 0u);
-  // Not compared with the host-native run line by line: with commands 120 ms apart, a few lines
-  // after a burst (3 of 300) differ there by 2-4 PWM counts, a difference in when the two boards
-  // let a command take effect that is not yet modelled. The replies are the same.
+  // The host-native run with the same commands: the same lines, within one ADC count (y) and
+  // one PWM count (u), and the same replies.
   const auto host = sim::runHostNative(s).telemetry;
   EXPECT_EQ(countReplies(host, "#ok "), countReplies(hil.telemetry, "#ok "));
-  EXPECT_EQ(host.records.size(), hil.telemetry.records.size());
+  ASSERT_EQ(host.records.size(), hil.telemetry.records.size());
+  for (size_t k = 0; k < host.records.size(); ++k) {
+    const auto& a = host.records[k];
+    const auto& b = hil.telemetry.records[k];
+    EXPECT_EQ(a.r, b.r) << k;
+    EXPECT_LE(std::fabs(a.y - b.y), 0.0101) << k;
+    EXPECT_LE(std::fabs(a.u - b.u), 0.0201) << k;
+  }
 }
 
 TEST_F(ReplyBudget, BackToBackFloodDropsCommandsNeverTelemetry) {
