@@ -9,8 +9,10 @@
 namespace lazo {
 namespace core {
 
+/// 0.3: the state in ten lines, each short enough to share a period with a checked telemetry line
+/// (host/board's BenchLink refuses a board of another version by its boot line).
 constexpr uint8_t kFirmwareVersionMajor = 0;
-constexpr uint8_t kFirmwareVersionMinor = 2;
+constexpr uint8_t kFirmwareVersionMinor = 3;
 
 /// 8 bytes that open the descriptor; the marker is not text that the image prints.
 constexpr char kImageMarker[8] = {'l', 'a', 'z', 'o', '-', 'i', 'm', 'g'};

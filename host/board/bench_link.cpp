@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "firmware/core/board.hpp"
+#include "firmware/core/image_descriptor.hpp"
 
 namespace lazo {
 namespace board {
@@ -26,6 +27,9 @@ std::string seconds(double s) {
 
 // The lines of the state, in the order the board sends them, up to "sf", which ends the ones
 // waited for ("#fault" follows).
+const std::string kFirmwareVersion =
+    std::to_string(core::kFirmwareVersionMajor) + "." + std::to_string(core::kFirmwareVersionMinor);
+
 const char* const kStateTags[] = {"boot", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf"};
 
 }  // namespace
@@ -141,6 +145,13 @@ BoardState BenchLink::state() {
       auto fields = telemetry::replyFields(reply);
       if (fields.count("ok")) continue;  // a late acknowledgement
       const std::string tag = fields["tag"];
+      // The state's lines are those of this build's firmware: an older image answers with
+      // others, so say which it is instead of waiting for lines that never come.
+      if (tag == "boot" && fields["v"] != kFirmwareVersion) {
+        throw std::runtime_error("the board on " + port_.path() + " runs lazo firmware v" +
+                                 fields["v"] + ", this lazo talks to v" + kFirmwareVersion +
+                                 ": flash this build's image (lazo flash)");
+      }
       for (const char* known : kStateTags) {
         if (tag == known) state.lines[tag] = fields;
       }

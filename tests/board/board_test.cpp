@@ -16,7 +16,9 @@
 #include <sstream>
 #include <string>
 
+#include "firmware/core/telemetry.hpp"
 #include "hal/host/uno_converters.hpp"
+#include "host/board/bench_link.hpp"
 #include "host/board/compare.hpp"
 #include "host/board/flash.hpp"
 #include "host/board/monitor.hpp"
@@ -180,6 +182,44 @@ TEST(BoardRecorder, DiscardLeavesNoFolderItCreatedAndKeepsEverythingElse) {
   size_t files = 0;
   for (const auto& e : fs::recursive_directory_iterator(dir)) files += e.is_regular_file();
   EXPECT_EQ(files, 2u);  // old.txt and the journal: no temporary left
+}
+
+// The firmware's checked line, with its "\r\n".
+std::string checkedLine(uint16_t r, uint16_t y, uint16_t u, uint16_t n) {
+  char buf[lazo::core::kTelemetryLineMax];
+  return std::string(buf, lazo::core::formatCheckedTelemetryLine(buf, r, y, u, n));
+}
+
+// Checked lines are placed by their sample numbers: a lost line (n = 6) or one whose CRC fails
+// (n = 8, one digit changed) leaves a gap in t and is counted; after "#ok link tm=plain" plain
+// lines are taken again, numbered on from the last one.
+TEST(BoardBenchLink, ChecksLinesByTheirSampleNumbers) {
+  Pty pty;
+  SerialPort port(pty.slave, 9600);
+  lazo::board::BenchLink link(port, 1.0);
+  std::string corrupted = checkedLine(350, 120, 500, 8);
+  corrupted[11] = corrupted[11] == '2' ? '3' : '2';  // a digit of y
+  pty.send("r:3.50\ty:1.00\tu:5.00\r\n" + checkedLine(350, 110, 500, 5) +
+           checkedLine(350, 115, 500, 7) + corrupted + checkedLine(350, 125, 500, 9) +
+           "#ok link tm=plain rx=0 bad=0\r\nr:3.50\ty:1.30\tu:5.00\r\n");
+  link.collect(5);
+  const auto& s = link.samples();
+  ASSERT_EQ(s.size(), 5u);
+  const double t[] = {0.0, 0.1, 0.3, 0.5, 0.6};
+  for (size_t i = 0; i < s.size(); ++i) EXPECT_NEAR(s[i].t, t[i], 1e-9) << i;
+  EXPECT_DOUBLE_EQ(s[3].y, 1.25);
+  EXPECT_EQ(link.lostSamples(), 2u);  // n = 6 and the corrupted n = 8
+  EXPECT_EQ(link.rejectedLines(), 1u);
+}
+
+// A board that answers with another firmware version's state is named, not waited for.
+TEST(BoardBenchLink, NamesAnOlderFirmware) {
+  Pty pty;
+  SerialPort port(pty.slave, 9600);
+  lazo::board::BenchLink link(port, 1.0);
+  pty.send("#boot lazo v=0.2 reset=power-on start=cold rec=55861\r\n");
+  const std::string why = messageOf([&] { link.state(); });
+  EXPECT_NE(why.find("runs lazo firmware v0.2, this lazo talks to v0.3"), std::string::npos) << why;
 }
 
 TEST(BoardSerialPort, ReadsAPtyAndSeesItVanish) {
