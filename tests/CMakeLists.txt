@@ -1,12 +1,14 @@
 include(GoogleTest)
 
 # lazo_test(name sources... LIBS libs...): one GoogleTest executable, its tests discovered by ctest.
+# Every test ends in seconds (minutes under the sanitizers): TIMEOUT turns a hang into a failure
+# long before ctest's default 25 minutes.
 function(lazo_test name)
   cmake_parse_arguments(arg "" "" "LIBS" ${ARGN})
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # tests/support
   target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 600)
 endfunction()
 
 add_subdirectory(core)

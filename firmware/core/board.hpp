@@ -20,6 +20,11 @@ constexpr uint8_t kPotentiometerAdcChannel = 1;
 /// ADC: 10 bits, prescaler 128 (125 kHz), 13 ADC clocks a conversion.
 constexpr uint16_t kAdcMaxCounts = 1023;
 constexpr uint16_t kAdcConversionUs = 104;
+/// A2 is converted this many times in a row from the sampling instant, and the codes averaged
+/// (rounded to a code): ADC noise of s LSB rms comes out as s/2, the sample 312 us later.
+constexpr uint8_t kOutputConversions = 4;
+/// A1 is converted after the A2 burst.
+constexpr uint32_t kPotentiometerDelayUs = uint32_t(kOutputConversions) * kAdcConversionUs;
 
 /// Digital pins: PWM on pin 6 = PD6 = OC0A, the reference switch on pin 7 = PD7.
 constexpr uint8_t kPwmPin = 6;
@@ -37,9 +42,9 @@ constexpr double kSupplyVolts = kSupplyMillivolts / 1000.0;
 /// Serial: 9600 baud 8N1, 10 bit times a byte.
 constexpr uint32_t kUartBaud = 9600;
 
-/// From the sampling instant to the new duty on the pin, on average: two conversions (A2, A1)
-/// and half a PWM period until Timer0 loads OCR0A.
-constexpr uint32_t kActuationDelayUs = 2 * kAdcConversionUs + 512;
+/// From the sampling instant to the new duty on the pin, on average: the conversions (the A2
+/// burst, A1) and half a PWM period until Timer0 loads OCR0A.
+constexpr uint32_t kActuationDelayUs = kPotentiometerDelayUs + kAdcConversionUs + 512;
 
 /// The watchdog restarts the board if the loop stops for this long.
 constexpr uint16_t kWatchdogTimeoutMs = 500;

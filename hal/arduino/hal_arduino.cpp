@@ -94,8 +94,12 @@ bool waitForWork(Sample& sample) {
     nextSampleUs += kPeriodUs;
     ++nextTick;
   }
-  sample.outputCounts = uint16_t(analogRead(A2));   // the plant output, at the instant
-  sample.potentiometer = uint16_t(analogRead(A1));  // then the potentiometer, ~112 us later
+  // The plant output from the instant on, averaged over the burst (as the bare-metal HAL does),
+  // then the potentiometer, ~112 us a conversion later.
+  uint16_t sum = 0;
+  for (uint8_t i = 0; i < board::kOutputConversions; ++i) sum = uint16_t(sum + analogRead(A2));
+  sample.outputCounts = uint16_t((sum + board::kOutputConversions / 2) / board::kOutputConversions);
+  sample.potentiometer = uint16_t(analogRead(A1));
   sample.tick = nextTick++;
   nextSampleUs += kPeriodUs;
   return true;

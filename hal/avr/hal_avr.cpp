@@ -1,8 +1,9 @@
 // ATmega328P implementation of hal/hal.hpp (Arduino UNO, 16 MHz).
 //
-// Sampling: Timer1 CTC at exactly 10 Hz starts the A2 conversion from its compare-A interrupt,
-// so the sampling instant does not depend on what the main loop is doing. The ADC interrupt then
-// converts A1 and hands both results to the main loop.
+// Sampling: Timer1 CTC at exactly 10 Hz starts the A2 conversions from its compare-A interrupt,
+// so the sampling instant does not depend on what the main loop is doing. The ADC interrupt
+// converts A2 board::kOutputConversions times in a row, averages them, converts A1 and hands
+// both results to the main loop.
 //
 // The guard window: 1 ms before each instant the compare-B interrupt masks the UART interrupts
 // and stops the main loop's background work, so the CPU is asleep, with nothing else pending,
@@ -38,6 +39,8 @@ core::RingBuffer<kUartRxQueueBytes> rxQueue;
 // results are rewritten 100 ms later only, long after the loop has copied them.
 volatile uint16_t samplesDone;
 volatile uint16_t readyOutput;
+uint16_t outputSum;         // the A2 burst so far (ADC interrupt only)
+uint8_t outputConversions;  // conversions in it
 volatile uint16_t readyPotentiometer;
 volatile bool guard;  // from compare B to the sample's last conversion
 volatile uint16_t rxErrors;
@@ -226,7 +229,16 @@ ISR(TIMER1_COMPA_vect) {
 
 ISR(ADC_vect) {
   if ((ADMUX & 0x0f) == lazo::board::kOutputAdcChannel) {
-    readyOutput = ADC;
+    // The A2 burst: the next conversion at once, then the average, rounded, and A1.
+    outputSum = uint16_t(outputSum + ADC);
+    if (++outputConversions < lazo::board::kOutputConversions) {
+      ADCSRA |= _BV(ADSC);
+      return;
+    }
+    static_assert(lazo::board::kOutputConversions == 4, "the average is a shift by 2");
+    readyOutput = uint16_t((outputSum + 2) >> 2);
+    outputSum = 0;
+    outputConversions = 0;
     startConversion(lazo::board::kPotentiometerAdcChannel);
   } else {
     readyPotentiometer = ADC;

@@ -80,11 +80,18 @@ bool Board::waitForWork(Sample& s) {
     lastKickUs_ = nowUs_;
   }
   drainUartUntil(nowUs_);
-  advancePlantTo(nowUs_);
   s.tick = nextTick_++;
-  const double y = plant_.output();
-  s.outputCounts = adcCode(config_.sensor ? config_.sensor(y, now()) : y);
-  const double tPot = double(nowUs_ + kAdcConversionUs) * 1e-6;  // A1 is converted after A2
+  // The A2 burst from the instant on, each conversion of the plant's output then (the sensor's
+  // noise drawn for each, in order, as the simavr harness does), averaged and rounded.
+  uint32_t sum = 0;
+  for (uint8_t i = 0; i < board::kOutputConversions; ++i) {
+    const int64_t atUs = nowUs_ + int64_t(i) * kAdcConversionUs;
+    advancePlantTo(atUs);
+    const double y = plant_.output();
+    sum += adcCode(config_.sensor ? config_.sensor(y, double(atUs) * 1e-6) : y);
+  }
+  s.outputCounts = uint16_t((sum + board::kOutputConversions / 2) / board::kOutputConversions);
+  const double tPot = double(nowUs_ + int64_t(board::kPotentiometerDelayUs)) * 1e-6;
   s.potentiometer = adcCode(config_.potentiometer ? config_.potentiometer(tPot) : 0.0);
   sampleDelivered_ = false;
   return true;

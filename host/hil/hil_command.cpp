@@ -209,7 +209,12 @@ void addHilCommand(CLI::App& app) {
       std::fflush(notice);
       if (opts->noWait) {
         bridge->keepOpen();
-      } else if (!bridge->waitForClient(opts->waitClient)) {
+      } else if (!bridge->waitForClient(opts->waitClient, io::StopOnSignal::flag())) {
+        if (io::StopOnSignal::received()) {
+          throw std::runtime_error(std::string("hil: interrupted by ") + io::StopOnSignal::name() +
+                                   " while waiting for a client to open the pty " + bridge->name() +
+                                   " (nothing recorded)");
+        }
         throw std::runtime_error("hil: no client opened the pty " + bridge->name() + " within " +
                                  std::to_string(opts->waitClient) + " s (--wait-client)");
       }

@@ -97,12 +97,13 @@ void PtyBridge::removeLink() {
   link_.clear();
 }
 
-bool PtyBridge::waitForClient(double seconds) {
+bool PtyBridge::waitForClient(double seconds, const volatile std::sig_atomic_t* stop) {
   const auto end = std::chrono::steady_clock::now() +
                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                        std::chrono::duration<double>(seconds));
   while (keepOpen_ < 0 && masterHungUp(master_)) {
     if (seconds > 0 && std::chrono::steady_clock::now() >= end) return false;
+    if (stop && *stop) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   keepOpen();

@@ -1,6 +1,7 @@
 #pragma once
 /// A pseudo-terminal that carries the simulated UNO's UART both ways, so a serial monitor (or
 /// `lazo tune`, `lazo step-test`) can open it like a board's /dev/ttyACM0.
+#include <csignal>
 #include <cstdint>
 #include <string>
 
@@ -22,8 +23,9 @@ class PtyBridge {
 
   const std::string& name() const { return name_; }
   /// Blocks until a client has opened the slave (true), or `seconds` of wall time passed (false;
-  /// seconds <= 0: no limit). Afterwards the pty stays usable between clients.
-  bool waitForClient(double seconds = 0);
+  /// seconds <= 0: no limit), or *stop became non-zero (false; a signal: Ctrl-C ends the wait).
+  /// Afterwards the pty stays usable between clients.
+  bool waitForClient(double seconds = 0, const volatile std::sig_atomic_t* stop = nullptr);
   /// Keeps the pty usable between clients from now on, without waiting for one.
   void keepOpen();
   /// Sends one byte to whoever has the slave open; bytes nobody reads are discarded when the

@@ -155,6 +155,8 @@ class Harness {
   int switchLevel_ = -1;
   uint64_t plantCycle_ = 0;
   uint64_t pinChangeCycle_ = 0;
+  uint64_t lastOutputCycle_ = 0;                  // the last A2 conversion's start
+  uint32_t burstSum_ = 0, burstConversions_ = 0;  // the A2 codes given in this burst
   uint64_t lastActivityCycle_ = 0;
   record::FirmwareImage image_;
   std::deque<char> input_;  // bytes waiting for the receive line
@@ -255,6 +257,10 @@ void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
   const uint64_t now = h->avr_->cycle;
   double volts = 0;
   if (e.mux.src == kOutputChannel) {
+    // The firmware converts A2 board::kOutputConversions times in a row: the first conversion
+    // of a burst is the sampling instant, the others follow within half a millisecond.
+    const bool first = !h->started_ || now - h->lastOutputCycle_ > kCpuHz / 1000;
+    h->lastOutputCycle_ = now;
     if (!h->started_) {
       h->started_ = true;
       h->result_.tick0Cycle = now;
@@ -262,17 +268,19 @@ void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
       h->pinChangeCycle_ = now;
     }
     h->advancePlant();
-    if (!h->result_.pinPeriods.empty() && h->pinHigh_) {
-      h->result_.pinPeriods.back().highCycles += now - h->pinChangeCycle_;
+    if (first) {
+      h->burstSum_ = h->burstConversions_ = 0;
+      if (!h->result_.pinPeriods.empty() && h->pinHigh_) {
+        h->result_.pinPeriods.back().highCycles += now - h->pinChangeCycle_;
+      }
+      h->pinChangeCycle_ = now;
+      h->result_.pinPeriods.push_back({});
+      h->result_.outputSampleCycles.push_back(now);
+      h->result_.outputVolts.push_back(h->plant_.output());
+      h->setSwitch(h->config_.switchHigh && h->config_.switchHigh(h->secondsAt(now)));
     }
-    h->pinChangeCycle_ = now;
-    h->result_.pinPeriods.push_back({});
-    h->result_.outputSampleCycles.push_back(now);
-    h->result_.outputVolts.push_back(h->plant_.output());
     volts = h->plant_.output();
     if (h->config_.sensor) volts = h->config_.sensor(volts, h->secondsAt(now));
-    const double t = h->secondsAt(now);
-    h->setSwitch(h->config_.switchHigh && h->config_.switchHigh(t));
   } else if (e.mux.src == kPotentiometerChannel) {
     h->result_.potSampleCycles.push_back(now);
     const double t = h->started_ ? h->secondsAt(now) : 0.0;
@@ -283,6 +291,15 @@ void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
   // simavr 1.6 converts mV * 1023 / Vref; give it the millivolts that yield the UNO's code,
   // floor(V * 1024 / Vref), so both runs see the same numbers.
   const uint16_t code = hal::host::adcCode(volts);
+  // The code the firmware makes of a burst: the rounded mean, complete when A1 is converted.
+  if (e.mux.src == kOutputChannel) {
+    h->burstSum_ += code;
+    ++h->burstConversions_;
+  } else if (h->burstConversions_ > 0) {
+    h->result_.outputCodes.push_back(
+        uint16_t((h->burstSum_ + h->burstConversions_ / 2) / h->burstConversions_));
+    h->burstSum_ = h->burstConversions_ = 0;
+  }
   const uint32_t millivolts = uint32_t(std::ceil(code * 5000.0 / 1023.0));
   avr_raise_irq(h->adcIrq_[e.mux.src], millivolts);
 }

@@ -73,9 +73,11 @@ struct HilResult {
   std::vector<telemetry::UartByte> uart;     ///< every byte the board sent, with its time
   std::vector<uint64_t> outputSampleCycles;  ///< A2 conversion starts, absolute cycles
   std::vector<double> outputVolts;           ///< the plant's output at each of them, V
-  std::vector<uint64_t> potSampleCycles;     ///< A1 conversion starts
-  std::vector<PinPeriod> pinPeriods;         ///< PD6 per sample period (from each A2 sample)
-  std::vector<uint64_t> profileCycles;       ///< one per call of profileSymbol
+  /// The A2 code the firmware took for each sample: the rounded mean of its burst's codes.
+  std::vector<uint16_t> outputCodes;
+  std::vector<uint64_t> potSampleCycles;  ///< A1 conversion starts
+  std::vector<PinPeriod> pinPeriods;      ///< PD6 per sample period (from each A2 sample)
+  std::vector<uint64_t> profileCycles;    ///< one per call of profileSymbol
   uint64_t tick0Cycle = 0;
   uint64_t cycles = 0;  ///< simulated cycles run
   uint64_t uartBytes = 0;

@@ -137,9 +137,11 @@ struct PtyRun {
 PtyRun runOnPty(const fs::path& dir, const std::string& hilArgs, const std::string& monitorArgs) {
   PtyRun run;
   const std::string link = (dir / "uno").string();
-  Background hil("hil --pty --pty-link " + quote(link) + " --no-compare --no-plot --json --csv " +
-                 quote((dir / "hil.csv").string()) + " --lines " +
-                 quote((dir / "hil.txt").string()) + " " + hilArgs);
+  // --wait-client (here and below): a client that never opens the pty fails the test in a
+  // minute instead of hanging it.
+  Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
+                 " --no-compare --no-plot --json --csv " + quote((dir / "hil.csv").string()) +
+                 " --lines " + quote((dir / "hil.txt").string()) + " " + hilArgs);
   // With --json the notice is on stderr, so that stdout is the report alone.
   const std::string first = hil.waitForStderr("pty: ");
   EXPECT_EQ(first.rfind("pty: /dev/", 0), 0u) << first;
@@ -369,7 +371,7 @@ TEST(BoardCommands, MonitorReconnects) {
                      " --json --no-status --duration 60 --lines 40");
   size_t total = 0;
   for (int k = 0; k < 2; ++k) {
-    const Result hil = runLazo("hil --pty --pty-link " + quote(link) +
+    const Result hil = runLazo("hil --pty --wait-client 60 --pty-link " + quote(link) +
                                " --duration 2 --pace 5 --no-compare --no-plot --json --csv " +
                                quote((dir / "hil.csv").string()) + " --lines " +
                                quote((dir / "hil.txt").string()));
@@ -398,7 +400,7 @@ TEST(BoardCommands, MonitorStopsCleanlyOnCtrlC) {
                      true);
   const int pid = std::stoi(monitor.readLine());
   const Result hil =
-      runLazo("hil --pty --pty-link " + quote(link) +
+      runLazo("hil --pty --wait-client 60 --pty-link " + quote(link) +
               " --duration 2 --pace 5 --no-compare --no-plot --json --csv " +
               quote((dir / "hil.csv").string()) + " --lines " + quote((dir / "hil.txt").string()));
   ASSERT_EQ(hil.status, 0) << hil.err;

@@ -508,6 +508,48 @@ std::string caseName(const ::testing::TestParamInfo<Case>& info) {
 
 INSTANTIATE_TEST_SUITE_P(AllCommands, BadInput, ::testing::ValuesIn(cases()), caseName);
 
+// SIGTERM (or Ctrl-C) while `lazo hil --pty` waits for its first client: it stops waiting, says
+// so in one line, exits 1, and removes the pty link; no output file is written.
+TEST(Signals, SigtermWhileHilWaitsForAClientEndsIt) {
+  const fs::path dir = fs::temp_directory_path() / ("lazo-sigwait-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  int err[2];
+  ASSERT_EQ(::pipe(err), 0);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(err[1], 2);
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    if (::chdir(dir.c_str()) != 0) ::_exit(127);
+    ::alarm(60);
+    ::execl(LAZO_EXE, LAZO_EXE, "hil", "--pty", "--pty-link", "tty.link", "--duration", "10",
+            "--no-plot", "--csv", "run.csv", "--lines", "run.txt", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(err[1]);
+  for (int i = 0; i < 600 && !fs::exists(fs::symlink_status(dir / "tty.link")); ++i) {
+    ::usleep(100000);  // up to the child's 60-s alarm
+  }
+  ::usleep(200000);  // waiting for a client by now
+  ::kill(pid, SIGTERM);
+  std::string text;
+  char buf[4096];
+  ssize_t n;
+  while ((n = ::read(err[0], buf, sizeof buf)) > 0) text.append(buf, size_t(n));
+  ::close(err[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal (the 60-s alarm: it kept waiting): " << text;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << text;
+  EXPECT_NE(text.find("interrupted by SIGTERM while waiting for a client"), std::string::npos)
+      << text;
+  EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "tty.link"))) << "the pty link was left";
+  EXPECT_FALSE(fs::exists(dir / "run.csv"));
+  fs::remove_all(dir);
+}
+
 // SIGTERM during `lazo hil --pty`: what was recorded is written (marked partial), the pty link
 // is removed, one line on stderr, exit 1. The signal comes once the pty link exists (lazo installs
 // its handlers before it makes the pty; a fixed wall-clock delay can end before a slow start

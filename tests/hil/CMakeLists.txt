@@ -2,13 +2,13 @@
 add_executable(hil_tests hil_test.cpp reply_budget_test.cpp)
 target_link_libraries(hil_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
 add_dependencies(hil_tests firmware_avr)
-gtest_discover_tests(hil_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil)
+gtest_discover_tests(hil_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
 
 # The controllers on the real .hex against their bounds, their double models and the predictions.
 add_executable(hil_controller_tests state_feedback_test.cpp prediction_test.cpp)
 target_link_libraries(hil_controller_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
 add_dependencies(hil_controller_tests firmware_avr)
-gtest_discover_tests(hil_controller_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil)
+gtest_discover_tests(hil_controller_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
 
 # The commands as a user runs them with a designed controller (needs the lazo binary).
 add_executable(hil_command_tests command_test.cpp)
@@ -16,7 +16,7 @@ target_link_libraries(hil_command_tests PRIVATE lazo_telemetry nlohmann_json::nl
                       GTest::gtest_main)
 target_compile_definitions(hil_command_tests PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")
 add_dependencies(hil_command_tests lazo firmware_avr)
-gtest_discover_tests(hil_command_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil)
+gtest_discover_tests(hil_command_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
 
 # The firmware built with a K = 2.4 header (an extra AVR build at test time), against its
 # host-native run and its reports.
@@ -36,7 +36,7 @@ target_link_libraries(bench_link_tests PRIVATE lazo_board lazo_hil lazo_sim lazo
                       GTest::gtest_main)
 target_compile_definitions(bench_link_tests PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")
 add_dependencies(bench_link_tests firmware_avr lazo)
-gtest_discover_tests(bench_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil)
+gtest_discover_tests(bench_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
 
 # Bad input to the bench link's commands: one line on stderr, exit 1 (usage errors 2).
 function(lazo_bench_link_refuses name regex)
@@ -62,4 +62,4 @@ lazo_bench_link_refuses(hil_cli_pty_link_needs_pty "need --pty" hil --pty-link
 add_executable(hil_fault_tests fault_test.cpp)
 target_link_libraries(hil_fault_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
 add_dependencies(hil_fault_tests firmware_avr)
-gtest_discover_tests(hil_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil)
+gtest_discover_tests(hil_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)

@@ -512,8 +512,9 @@ nlohmann::json parseJson(const std::string& text) {
 TEST_F(BenchLink, PtyCarriesCommandsBothWaysAndWaitsForItsClient) {
   const fs::path dir = scratch("pty");
   const std::string link = (dir / "uno").string();
-  Background hil("hil --pty --pty-link " + quote(link) + " --duration 12 --pace 10 --no-compare " +
-                     "--no-plot --json --csv " + quote((dir / "hil.csv").string()) + " --lines " +
+  Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
+                     " --duration 12 --pace 10 --no-compare " + "--no-plot --json --csv " +
+                     quote((dir / "hil.csv").string()) + " --lines " +
                      quote((dir / "hil.txt").string()),
                  dir / "hil.err");
   // With --json the notice is on stderr, so that stdout is the report alone.
@@ -598,7 +599,8 @@ TEST_F(BenchLink, StepTestDesignTuneOnTheSimulatedUno) {
   const double truth[2] = {(-den(1) + disc) / (2 * den(0)), (-den(1) - disc) / (2 * den(0))};
   const fs::path dir = scratch("loop");
   const std::string link = (dir / "uno").string();
-  Background hil("hil --pty --pty-link " + quote(link) + " --duration 900 --pace 20 " +
+  Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
+                     " --duration 900 --pace 20 " +
                      "--no-compare --no-plot --r1 4700 --c1 220e-6 --r2 10000 --c2 100e-6 " +
                      "--csv " + quote((dir / "hil.csv").string()),
                  dir / "hil.err");
@@ -690,8 +692,9 @@ TEST_F(BenchLink, MonitorRecordsEverythingWhileCommandsAreSent) {
   const fs::path dir = scratch("monitor");
   const std::string link = (dir / "uno").string();
   std::ofstream(dir / "commands.txt") << "k 2.4000 0.95940\nbogus\n?\n";
-  Background hil("hil --pty --pty-link " + quote(link) + " --duration 10 --pace 10 --no-compare " +
-                     "--no-plot --json --csv " + quote((dir / "hil.csv").string()) + " --lines " +
+  Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
+                     " --duration 10 --pace 10 --no-compare " + "--no-plot --json --csv " +
+                     quote((dir / "hil.csv").string()) + " --lines " +
                      quote((dir / "hil.txt").string()),
                  dir / "hil.err");
   EXPECT_NE(test::waitForLine(dir / "hil.err", "pty: "), "");

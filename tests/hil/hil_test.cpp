@@ -9,6 +9,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "firmware/core/board.hpp"
 #include "hal/host/uno_converters.hpp"
 #include "host/hil/hil_timing.hpp"
 #include "host/hil/simavr_board.hpp"
@@ -106,11 +107,11 @@ TEST_F(Hil, SamplingInstantsLieOnTheHundredMillisecondGrid) {
   EXPECT_LE(100000.0 - stats.minUs, 1.0);
   EXPECT_LE(stats.maxDeviationUs, 1.0);
   RecordProperty("max_grid_deviation_ns", int(std::lround(stats.maxDeviationUs * 1000)));
-  // A1 follows A2 by one conversion (13 ADC clocks of 128 cycles; the very first one takes 25)
-  // plus the ADC interrupt's entry, the same every time.
+  // A1 follows the burst of A2 conversions (13 ADC clocks of 128 cycles each; the very first
+  // one takes 25), each plus the ADC interrupt's entry, the same every time.
   const uint64_t lag = r.potSampleCycles[1] - r.outputSampleCycles[1];
-  EXPECT_GE(lag, 13u * 128u);
-  EXPECT_LE(lag, 13u * 128u + 64u);
+  EXPECT_GE(lag, lazo::board::kOutputConversions * 13u * 128u);
+  EXPECT_LE(lag, lazo::board::kOutputConversions * (13u * 128u + 64u));
   for (size_t k = 1; k < r.outputSampleCycles.size(); ++k) {
     ASSERT_EQ(r.potSampleCycles[k] - r.outputSampleCycles[k], lag) << k;
   }

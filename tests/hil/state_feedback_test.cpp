@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "firmware/core/reference.hpp"
@@ -95,30 +96,52 @@ TEST_F(HilStateFeedback, NominalPlantMeetsItsTargets) {
   RecordProperty("low_settling_ms", int(std::lround(*steady.low->edge.metrics.settlingTime * 1e3)));
 }
 
-TEST_F(HilStateFeedback, EveryCornerWithinTenPercentOfItsOwnBound) {
-  // The 16 corners of +-20 % parts with the nominal design (the image's constants): every edge
-  // within 1.10x of that corner's bound, overshoot < 2 % of the step.
+// The 16 corners of +-20 % parts with the nominal design (the image's constants): every edge
+// within 1.10x of that corner's bound, overshoot < 2 % of the step; returns the worst ratio.
+double expectEveryCornerWithinTenPercent(double noiseLsb) {
   double worst = 0;
   for (const auto& corner : control::toleranceCorners(plant::RcLadder(), 0.2)) {
-    const Checked c = run(stateFeedbackOn(corner));
-    ASSERT_EQ(c.edges.size(), 4u);
-    for (const auto& e : c.edges) {
+    const hil::HilResult r = hil::runHil(hil::hilConfigFor(stateFeedbackOn(corner, noiseLsb)));
+    control::BoundTable bounds(corner.model());
+    const std::vector<hil::BoundedEdge> edges = hil::boundedEdges(hil::samplesOf(r), bounds);
+    EXPECT_EQ(edges.size(), 4u);
+    for (const auto& e : edges) {
       const std::string where = "R1 " + std::to_string(corner.r1) + " R2 " +
                                 std::to_string(corner.r2) + " C1 " + std::to_string(corner.c1) +
                                 " C2 " + std::to_string(corner.c2) + " edge at " +
                                 std::to_string(e.edge.t) + " s";
-      ASSERT_TRUE(e.ratio) << where << ": never settles";
+      if (!e.ratio) {
+        ADD_FAILURE() << where << ": never settles";
+        continue;
+      }
       EXPECT_LE(*e.ratio, 1.10) << where;
       EXPECT_LT(e.edge.metrics.overshootPercent, 2.0) << where;
       worst = std::max(worst, *e.ratio);
     }
   }
+  return worst;
+}
+
+TEST_F(HilStateFeedback, EveryCornerWithinTenPercentOfItsOwnBound) {
+  RecordProperty("worst_ratio_permille",
+                 int(std::lround(expectEveryCornerWithinTenPercent(0) * 1000)));
+}
+
+// The same with 2 LSB rms of noise on A2 (`--adc-noise 2`): the firmware averages a burst of four
+// conversions a sample (board::kOutputConversions), which halves it. With one conversion a
+// sample the worst corner's low edge took 1.17x its bound.
+TEST_F(HilStateFeedback, EveryCornerWithinTenPercentWithTwoLsbOfNoise) {
+  const double worst = expectEveryCornerWithinTenPercent(2.0);
   RecordProperty("worst_ratio_permille", int(std::lround(worst * 1000)));
+  std::printf(
+      "[ state feedback ] 16 corners of +-20 %% parts, 2 LSB rms ADC noise: worst edge "
+      "%.3fx its bound\n",
+      worst);
 }
 
 TEST_F(HilStateFeedback, TwoLsbOfAdcNoiseStillWithinTenPercent) {
-  // 2 LSB rms Gaussian noise on A2 (`--adc-noise 2`), three noise sequences, the nominal plant;
-  // the firmware converts once per sample (it has no oversampling).
+  // 2 LSB rms Gaussian noise on A2 (`--adc-noise 2`), three noise sequences, the nominal plant
+  // (the firmware averages four conversions a sample).
   for (uint64_t seed : {1, 2, 3}) {
     const Checked c = run(stateFeedbackOn(plant::RcLadder(), 2.0, seed));
     ASSERT_EQ(c.edges.size(), 4u);
@@ -132,8 +155,8 @@ TEST_F(HilStateFeedback, TwoLsbOfAdcNoiseStillWithinTenPercent) {
 TEST_F(HilStateFeedback, FixedPointWithinOnePwmCountOfTheDoubleModel) {
   // The whole 48-s experiment: at every sample the count the .hex wrote (telemetry u = 5 c / 255,
   // two decimals, one value per count) against the model's nearest PWM level for the ADC code the
-  // firmware read (floor(1024 V / 5) of the plant output at the sampling instant, its mid-point),
-  // the model then taking the count applied, so both follow one trajectory.
+  // firmware read (the rounded mean of the codes the harness gave its burst of conversions, taken
+  // at its mid-point), the model then taking the count applied, so both follow one trajectory.
   sim::Scenario s = stateFeedbackOn(plant::RcLadder());
   s.duration = 48;
   const Checked c = run(s);
@@ -145,8 +168,9 @@ TEST_F(HilStateFeedback, FixedPointWithinOnePwmCountOfTheDoubleModel) {
     return n <= 1 ? 0 : (n >= 256 ? 255 : int(n - 1));
   };
   int worst = 0, differing = 0;
+  ASSERT_GE(c.run.outputCodes.size(), c.samples.size());
   for (size_t k = 0; k < c.samples.size(); ++k) {
-    const int code = std::clamp(int(std::floor(c.samples[k].y * 1024 / 5)), 0, 1023);
+    const int code = c.run.outputCodes[k];
     const double y = (code + 0.5) * lsb;
     if (k == 0) law.initialise(y, 0);  // the board starts with the output at 0
     const double r = core::squareWaveQ1(uint32_t(k)) * 5.0 / 2046;
