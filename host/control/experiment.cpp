@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "firmware/core/board.hpp"
 #include "hal/host/uno_converters.hpp"
 #include "host/plant/rc_ladder.hpp"
 
@@ -99,13 +100,20 @@ ExperimentResult run(SampledController& law, const lti::StateSpace& plantModel,
   if (o.x0.size() > 0) plant.setState(o.x0);
   Gaussian noise(o.seed);
   const auto measure = [&](double v) {
+    // The burst: the codes' mean rounded to a code, as the firmware does, or the plain mean.
     double sum = 0;
+    long codes = 0;
     for (int i = 0; i < o.adcAverage; ++i) {
       const double noisy = v + (o.noiseLsb > 0 ? o.noiseLsb * kLsb * noise.next() : 0.0);
-      sum += o.adcQuantisation ? hal::host::adcCode(noisy) * kLsb : noisy;
+      if (o.adcQuantisation) {
+        codes += hal::host::adcCode(noisy);
+      } else {
+        sum += noisy;
+      }
     }
-    const double mean = sum / o.adcAverage;
-    return o.adcQuantisation && o.adcMidpoint ? mean + 0.5 * kLsb : mean;
+    if (!o.adcQuantisation) return sum / o.adcAverage;
+    const long code = (codes + o.adcAverage / 2) / o.adcAverage;
+    return (double(code) + (o.adcMidpoint ? 0.5 : 0.0)) * kLsb;
   };
   const long samples = std::lround(std::floor(o.duration / o.ts + 1e-9));
   const long perHalf = std::max(1L, std::lround(o.halfPeriod / o.ts));
@@ -179,8 +187,9 @@ ExperimentResult run(SampledController& law, const lti::StateSpace& plantModel,
 
 ExperimentOptions ExperimentOptions::uno(double noiseLsb) {
   ExperimentOptions o;
-  o.actuationDelay = 720e-6;
+  o.actuationDelay = board::kActuationDelayUs * 1e-6;
   o.adcQuantisation = true;
+  o.adcAverage = board::kOutputConversions;
   o.pwm = PwmModel::kNearest;
   o.noiseLsb = noiseLsb;
   return o;

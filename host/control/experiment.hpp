@@ -30,15 +30,16 @@ struct ExperimentOptions {
   double low = 1.0;      ///< V
   double halfPeriod = 6;      ///< s
   double uMin = 0, uMax = 5;  ///< V, actuator limits
-  /// s from the sampling instant to the new PWM duty (the UNO's mean: two ADC conversions plus
-  /// half a PWM period, 720e-6); the previous input holds until then.
+  /// s from the sampling instant to the new PWM duty (the UNO's mean, board::kActuationDelayUs:
+  /// the ADC conversions plus half a PWM period); the previous input holds until then.
   double actuationDelay = 0;
   bool adcQuantisation = false;  ///< code = floor(V 1024 / 5) clamped to 0..1023
   /// With quantisation, the law sees (code + 0.5) 5/1024 V (unbiased) instead of code 5/1024 V.
   bool adcMidpoint = true;
   double noiseLsb = 0;  ///< rms Gaussian noise added before the ADC, in LSB (5/1024 V)
   /// Conversions averaged per sample (a burst at the sampling instant, the noise independent
-  /// from one conversion to the next); the law sees the mean code. 1: a single conversion.
+  /// from one conversion to the next); with quantisation the law sees the codes' mean rounded
+  /// to a code, as the firmware (uno(): board::kOutputConversions). 1: a single conversion.
   int adcAverage = 1;
   uint64_t seed = 1;  ///< of the noise (mt19937_64, Box-Muller): runs repeat exactly
   PwmModel pwm = PwmModel::kIdeal;

@@ -1,4 +1,6 @@
 #include "host/design/state_feedback_command.hpp"
+
+#include "firmware/core/board.hpp"
 #include "host/cli/options.hpp"
 
 #include "firmware/core/controller_record.hpp"
@@ -289,7 +291,9 @@ void addStateFeedbackOptions(CLI::App& cmd, StateFeedbackArgs& a) {
       ->transform(cli::number(0, 1e6, "s"))
       ->capture_default_str();
   cmd.add_option("--adc-average", a.adcAverage,
-                 "state feedback: ADC conversions averaged per sample (a burst)")
+                 "state feedback: ADC conversions averaged per sample in the predictions and in "
+                 "the Kalman weight v (1: the image's default design; the firmware averages " +
+                     std::to_string(board::kOutputConversions) + ")")
       ->check(cli::integer(1, 64))
       ->capture_default_str();
 }
@@ -572,7 +576,8 @@ void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& 
     std::cout << "Predicted square wave (" << fmt(noiseFree.high) << " V first, "
               << fmt(noiseFree.low)
               << " V, 12-s period, 36 s; UNO converters: ADC read at its code's mid-point, "
-                 "nearest PWM level, 720 us actuation delay), no noise:\n";
+                 "nearest PWM level, "
+              << board::kActuationDelayUs << " us actuation delay), no noise:\n";
     printEdges(clean);
     std::cout << "  " << steadyText(summary) << "\n";
     if (withNoise) {

@@ -21,6 +21,8 @@ struct StateFeedbackArgs {
   double noiseLsb = 1;  ///< rms ADC noise, LSB: the design's v, the noisy prediction, the tuning
   int evaluations = 800;
   double maxObserverTau = 0;
+  /// Conversions a sample in the predictions and the Kalman weight v; 1 gives the image's
+  /// default design (the firmware itself averages board::kOutputConversions).
   int adcAverage = 1;
 };
 
