@@ -508,93 +508,86 @@ std::string caseName(const ::testing::TestParamInfo<Case>& info) {
 
 INSTANTIATE_TEST_SUITE_P(AllCommands, BadInput, ::testing::ValuesIn(cases()), caseName);
 
+// `lazo hil --pty ARGS... --pty-link tty.link` in a folder of its own, sent SIGTERM `settle`
+// seconds after its pty link appeared (lazo installs its handlers before it makes the pty; a
+// fixed wall-clock delay can end before a slow start does, e.g. under the sanitizers).
+struct Terminated {
+  fs::path dir;
+  int status = 0;
+  std::string stderrText;
+};
+Terminated sigtermHilOnPty(const std::string& name, std::vector<std::string> args,
+                           useconds_t settle) {
+  Terminated t;
+  t.dir = fs::temp_directory_path() / ("lazo-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(t.dir);
+  fs::create_directories(t.dir);
+  args.insert(args.begin(), {LAZO_EXE, "hil", "--pty", "--pty-link", "tty.link"});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int err[2];
+  if (::pipe(err) != 0) {
+    ADD_FAILURE() << "pipe: " << std::strerror(errno);
+    return t;
+  }
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(err[1], 2);
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    if (::chdir(t.dir.c_str()) != 0) ::_exit(127);
+    ::alarm(60);  // a child that ignores the signal ends here, and the test says so
+    ::execv(LAZO_EXE, argv.data());
+    ::_exit(127);
+  }
+  ::close(err[1]);
+  for (int i = 0; i < 600 && !fs::exists(fs::symlink_status(t.dir / "tty.link")); ++i) {
+    ::usleep(100000);  // up to the child's 60-s alarm
+  }
+  if (!fs::exists(fs::symlink_status(t.dir / "tty.link")))
+    ADD_FAILURE() << "no pty link after 60 s";
+  ::usleep(settle);
+  ::kill(pid, SIGTERM);
+  char buf[4096];
+  ssize_t n;
+  while ((n = ::read(err[0], buf, sizeof buf)) > 0) t.stderrText.append(buf, size_t(n));
+  ::close(err[0]);
+  ::waitpid(pid, &t.status, 0);
+  return t;
+}
+
 // SIGTERM (or Ctrl-C) while `lazo hil --pty` waits for its first client: it stops waiting, says
 // so in one line, exits 1, and removes the pty link; no output file is written.
 TEST(Signals, SigtermWhileHilWaitsForAClientEndsIt) {
-  const fs::path dir = fs::temp_directory_path() / ("lazo-sigwait-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  int err[2];
-  ASSERT_EQ(::pipe(err), 0);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::dup2(err[1], 2);
-    const int null = ::open("/dev/null", O_RDWR);
-    ::dup2(null, 0);
-    ::dup2(null, 1);
-    if (::chdir(dir.c_str()) != 0) ::_exit(127);
-    ::alarm(60);
-    ::execl(LAZO_EXE, LAZO_EXE, "hil", "--pty", "--pty-link", "tty.link", "--duration", "10",
-            "--no-plot", "--csv", "run.csv", "--lines", "run.txt", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ::close(err[1]);
-  for (int i = 0; i < 600 && !fs::exists(fs::symlink_status(dir / "tty.link")); ++i) {
-    ::usleep(100000);  // up to the child's 60-s alarm
-  }
-  ::usleep(200000);  // waiting for a client by now
-  ::kill(pid, SIGTERM);
-  std::string text;
-  char buf[4096];
-  ssize_t n;
-  while ((n = ::read(err[0], buf, sizeof buf)) > 0) text.append(buf, size_t(n));
-  ::close(err[0]);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal (the 60-s alarm: it kept waiting): " << text;
-  EXPECT_EQ(WEXITSTATUS(status), 1) << text;
+  const Terminated t = sigtermHilOnPty(
+      "sigwait", {"--duration", "10", "--no-plot", "--csv", "run.csv", "--lines", "run.txt"},
+      200000);
+  const std::string& text = t.stderrText;
+  ASSERT_TRUE(WIFEXITED(t.status))
+      << "ended by a signal (the 60-s alarm: it kept waiting): " << text;
+  EXPECT_EQ(WEXITSTATUS(t.status), 1) << text;
   EXPECT_NE(text.find("interrupted by SIGTERM while waiting for a client"), std::string::npos)
       << text;
-  EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "tty.link"))) << "the pty link was left";
-  EXPECT_FALSE(fs::exists(dir / "run.csv"));
-  fs::remove_all(dir);
+  EXPECT_FALSE(fs::exists(fs::symlink_status(t.dir / "tty.link"))) << "the pty link was left";
+  EXPECT_FALSE(fs::exists(t.dir / "run.csv"));
+  fs::remove_all(t.dir);
 }
 
 // SIGTERM during `lazo hil --pty`: what was recorded is written (marked partial), the pty link
-// is removed, one line on stderr, exit 1. The signal comes once the pty link exists (lazo installs
-// its handlers before it makes the pty; a fixed wall-clock delay can end before a slow start
-// does, e.g. under the sanitizers), into a run of a simulated day paced at 100x (864 s of wall
-// time), so it always lands inside the run; what the test asserts does not depend on how much
-// was recorded by then.
+// is removed, one line on stderr, exit 1. The signal comes half a second into a run of a
+// simulated day paced at 100x (864 s of wall time), so it always lands inside the run; what the
+// test asserts does not depend on how much was recorded by then.
 TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
-  const fs::path dir = fs::temp_directory_path() / ("lazo-sigterm-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  int err[2];
-  ASSERT_EQ(::pipe(err), 0);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::dup2(err[1], 2);
-    const int null = ::open("/dev/null", O_RDWR);
-    ::dup2(null, 0);
-    ::dup2(null, 1);
-    if (::chdir(dir.c_str()) != 0) ::_exit(127);
-    ::alarm(60);
-    ::execl(LAZO_EXE, LAZO_EXE, "hil", "--pty", "--no-wait", "--pty-link", "tty.link", "--pace",
-            "100", "--duration", "86400", "--no-plot", "--csv", "run.csv", "--lines", "run.txt",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ::close(err[1]);
-  for (int i = 0; i < 600 && !fs::exists(fs::symlink_status(dir / "tty.link")); ++i) {
-    ::usleep(100000);  // up to the child's 60-s alarm
-  }
-  if (!fs::exists(fs::symlink_status(dir / "tty.link"))) {
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, nullptr, 0);
-    FAIL() << "no pty link after 60 s";
-  }
-  ::usleep(500000);  // some of the run recorded (not asserted)
-  ::kill(pid, SIGTERM);
-  std::string text;
-  char buf[4096];
-  ssize_t n;
-  while ((n = ::read(err[0], buf, sizeof buf)) > 0) text.append(buf, size_t(n));
-  ::close(err[0]);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal: " << text;
-  EXPECT_EQ(WEXITSTATUS(status), 1) << text;
+  const Terminated t = sigtermHilOnPty("sigterm",
+                                       {"--no-wait", "--pace", "100", "--duration", "86400",
+                                        "--no-plot", "--csv", "run.csv", "--lines", "run.txt"},
+                                       500000);
+  const std::string& text = t.stderrText;
+  const fs::path& dir = t.dir;
+  ASSERT_TRUE(WIFEXITED(t.status)) << "ended by a signal: " << text;
+  EXPECT_EQ(WEXITSTATUS(t.status), 1) << text;
   EXPECT_EQ(text.find('\n'), text.size() - 1) << text;
   EXPECT_NE(text.find("interrupted by SIGTERM"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "tty.link"))) << "the pty link was left";
