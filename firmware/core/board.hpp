@@ -23,6 +23,11 @@ constexpr uint16_t kAdcConversionUs = 104;
 /// A2 is converted this many times in a row from the sampling instant, and the codes averaged
 /// (rounded to a code): ADC noise of s LSB rms comes out as s/2, the sample 312 us later.
 constexpr uint8_t kOutputConversions = 4;
+/// The code the loop takes from a burst: the sum of its codes divided by their count, rounded (a
+/// shift on the AVR). The one formula for the firmware, the host board and the simavr harness.
+constexpr uint16_t burstMean(uint16_t sum) {
+  return uint16_t((sum + kOutputConversions / 2u) / kOutputConversions);
+}
 /// A1 is converted after the A2 burst.
 constexpr uint32_t kPotentiometerDelayUs = uint32_t(kOutputConversions) * kAdcConversionUs;
 

@@ -98,7 +98,7 @@ bool waitForWork(Sample& sample) {
   // then the potentiometer, ~112 us a conversion later.
   uint16_t sum = 0;
   for (uint8_t i = 0; i < board::kOutputConversions; ++i) sum = uint16_t(sum + analogRead(A2));
-  sample.outputCounts = uint16_t((sum + board::kOutputConversions / 2) / board::kOutputConversions);
+  sample.outputCounts = board::burstMean(sum);
   sample.potentiometer = uint16_t(analogRead(A1));
   sample.tick = nextTick++;
   nextSampleUs += kPeriodUs;

@@ -235,8 +235,7 @@ ISR(ADC_vect) {
       ADCSRA |= _BV(ADSC);
       return;
     }
-    static_assert(lazo::board::kOutputConversions == 4, "the average is a shift by 2");
-    readyOutput = uint16_t((outputSum + 2) >> 2);
+    readyOutput = lazo::board::burstMean(outputSum);
     outputSum = 0;
     outputConversions = 0;
     startConversion(lazo::board::kPotentiometerAdcChannel);

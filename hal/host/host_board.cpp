@@ -83,14 +83,14 @@ bool Board::waitForWork(Sample& s) {
   s.tick = nextTick_++;
   // The A2 burst from the instant on, each conversion of the plant's output then (the sensor's
   // noise drawn for each, in order, as the simavr harness does), averaged and rounded.
-  uint32_t sum = 0;
+  uint16_t sum = 0;
   for (uint8_t i = 0; i < board::kOutputConversions; ++i) {
     const int64_t atUs = nowUs_ + int64_t(i) * kAdcConversionUs;
     advancePlantTo(atUs);
     const double y = plant_.output();
-    sum += adcCode(config_.sensor ? config_.sensor(y, double(atUs) * 1e-6) : y);
+    sum = uint16_t(sum + adcCode(config_.sensor ? config_.sensor(y, double(atUs) * 1e-6) : y));
   }
-  s.outputCounts = uint16_t((sum + board::kOutputConversions / 2) / board::kOutputConversions);
+  s.outputCounts = board::burstMean(sum);
   const double tPot = double(nowUs_ + int64_t(board::kPotentiometerDelayUs)) * 1e-6;
   s.potentiometer = adcCode(config_.potentiometer ? config_.potentiometer(tPot) : 0.0);
   sampleDelivered_ = false;

@@ -155,8 +155,9 @@ class Harness {
   int switchLevel_ = -1;
   uint64_t plantCycle_ = 0;
   uint64_t pinChangeCycle_ = 0;
-  uint64_t lastOutputCycle_ = 0;                  // the last A2 conversion's start
-  uint32_t burstSum_ = 0, burstConversions_ = 0;  // the A2 codes given in this burst
+  uint64_t lastOutputCycle_ = 0;  // the last A2 conversion's start
+  uint16_t burstSum_ = 0;         // the A2 codes given in this burst
+  uint8_t burstConversions_ = 0;  // and how many
   uint64_t lastActivityCycle_ = 0;
   record::FirmwareImage image_;
   std::deque<char> input_;  // bytes waiting for the receive line
@@ -295,9 +296,8 @@ void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
   if (e.mux.src == kOutputChannel) {
     h->burstSum_ += code;
     ++h->burstConversions_;
-  } else if (h->burstConversions_ > 0) {
-    h->result_.outputCodes.push_back(
-        uint16_t((h->burstSum_ + h->burstConversions_ / 2) / h->burstConversions_));
+  } else if (h->burstConversions_ == board::kOutputConversions) {
+    h->result_.outputCodes.push_back(board::burstMean(h->burstSum_));
     h->burstSum_ = h->burstConversions_ = 0;
   }
   const uint32_t millivolts = uint32_t(std::ceil(code * 5000.0 / 1023.0));
