@@ -64,24 +64,12 @@ std::vector<std::string> BenchLink::pump(int timeoutMs) {
     log_.push_back(std::to_string(samples_.size()) + "\t" + text);
     if (!text.empty() && text[0] == '#') {
       // After a reset or `tm plain` the lines are plain again and their numbers start afresh.
-      const auto fields = telemetry::replyFields(text);
-      const auto tag = fields.find("tag"), tm = fields.find("tm");
-      if ((tag != fields.end() && tag->second == "boot") ||
-          (tm != fields.end() && tm->second == "plain")) {
-        lastSequence_ = -1;
-      }
+      if (telemetry::restartsNumbering(text)) grid_.restart();
       replies.push_back(text);
-    } else if (auto record = telemetry::parseLine(text, nullptr, lastSequence_ >= 0)) {
+    } else if (auto record = telemetry::parseLine(text, nullptr, grid_.checked())) {
       // In checked mode a plain-looking line is a checked one cut short: refused above.
-      uint64_t index = nextIndex_;
-      if (record->sequence >= 0 && lastSequence_ >= 0) {
-        const uint16_t step = uint16_t(record->sequence - lastSequence_);
-        index = nextIndex_ - 1 + step;
-        lost_ += step > 0 ? step - 1u : 0u;
-      }
-      lastSequence_ = record->sequence;
-      nextIndex_ = index + 1;
-      record->t = double(index) * kSamplePeriodS;
+      record->sample = grid_.place(record->sequence);
+      record->t = double(record->sample) * kSamplePeriodS;
       samples_.push_back(*record);
       if (onSample) onSample(samples_.back());
     } else {

@@ -50,7 +50,7 @@ class BenchLink {
   const std::vector<telemetry::Record>& samples() const { return samples_; }
   /// Samples the board numbered that never arrived whole (a gap in the checked lines' numbers;
   /// a corrupted checked line fails its CRC and is one of them). Plain lines cannot tell.
-  uint64_t lostSamples() const { return lost_; }
+  uint64_t lostSamples() const { return grid_.lost(); }
   /// Telemetry lines that did not parse (garbled, or cut short), dropped.
   uint64_t rejectedLines() const { return rejected_; }
   /// Every line received, replies included, as "<sample index>\t<text>".
@@ -67,9 +67,7 @@ class BenchLink {
   double timeout_;
   telemetry::LineAssembler assembler_;
   std::vector<telemetry::Record> samples_;
-  uint64_t nextIndex_ = 0;  // the sample index of the next line, as far as the link knows
-  int lastSequence_ = -1;   // the last checked line's number; -1 after a plain line
-  uint64_t lost_ = 0;
+  telemetry::SampleGrid grid_;  // places the lines on the board's sample grid
   uint64_t rejected_ = 0;
   std::vector<std::string> log_;
 };

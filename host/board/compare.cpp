@@ -114,14 +114,18 @@ Retimed retime(const std::vector<telemetry::Record>& log, Timebase timebase) {
         timebase = Timebase::kSamples;
         out.note = "the log's median line spacing is " + fmt("%.4g", median) +
                    " s, not the firmware's 0.1 s (a paced `lazo hil --pty`, or lines that "
-                   "arrived in a burst?): timed at 0.1 s per line (--timebase samples)";
+                   "arrived in a burst?): timed by the board's samples (--timebase samples)";
       }
     }
   }
   out.timebase = timebase;
+  // A board's log places each line on the sample grid (k), so a lost line leaves a gap; a log
+  // without k is taken as one line a sample.
+  const bool placed =
+      std::all_of(log.begin(), log.end(), [](const telemetry::Record& r) { return r.sample >= 0; });
   for (size_t i = 0; i < log.size(); ++i) {
-    out.records[i].t =
-        timebase == Timebase::kHost ? log[i].t - log[0].t : double(i) * kSamplePeriod;
+    const double samples = placed ? double(log[i].sample - log[0].sample) : double(i);
+    out.records[i].t = timebase == Timebase::kHost ? log[i].t - log[0].t : samples * kSamplePeriod;
   }
   return out;
 }
@@ -171,12 +175,17 @@ Comparison compareRecords(const std::vector<telemetry::Record>& log, const Compa
   }
   c.measuredEdges = sim::findEdges(c.measured, config.edgeThreshold);
   c.simulatedEdges = sim::findEdges(c.simulated, config.edgeThreshold);
-  c.matchedLines = std::min(c.measured.size(), c.simulated.size());
+  // Each logged line against the simulated sample at its time (the simulation has one a sample),
+  // so that a line lost on the way shifts nothing after it.
   double sum = 0;
-  for (size_t i = 0; i < c.matchedLines; ++i) {
-    const double d = c.measured[i].y - c.simulated[i].y;
+  for (const auto& m : c.measured) {
+    if (c.simulated.empty()) break;
+    const double k = std::round((m.t - c.simulated.front().t) / kSamplePeriod);
+    if (k < 0 || k >= double(c.simulated.size())) continue;
+    const double d = m.y - c.simulated[size_t(k)].y;
     sum += d * d;
     c.maxOutputDifference = std::max(c.maxOutputDifference, std::fabs(d));
+    ++c.matchedLines;
   }
   if (c.matchedLines > 0) c.rmsOutputDifference = std::sqrt(sum / double(c.matchedLines));
   return c;

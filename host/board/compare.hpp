@@ -26,7 +26,7 @@ double potentiometerVoltsFor(uint16_t counts);
 enum class Timebase {
   kAuto,     ///< host, unless the log's median step is not 0.1 s (a paced simulator): samples
   kHost,     ///< the logged t (host clock)
-  kSamples,  ///< 0.1 s per line (the firmware's sample period)
+  kSamples,  ///< each line at its sample (Record::sample, k), or 0.1 s per line without one
 };
 
 /// A log on the chosen timebase, t from 0: kHost keeps the logged times, kSamples puts the lines

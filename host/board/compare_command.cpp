@@ -63,7 +63,8 @@ void addCompareCommand(CLI::App& app) {
                         ->transform(cli::number(-10, 10, "V"));
   opts->controller.add(*c);
   c->add_option("--timebase", opts->timebase,
-                "Time of each logged line: host (its t), samples (0.1 s per line), auto (host "
+                "Time of each logged line: host (its t), samples (its sample k on the board's "
+                "0.1 s grid, or 0.1 s per line in a log without k), auto (host "
                 "unless the lines are not 0.1 s apart)")
       ->check(CLI::IsMember({"auto", "host", "samples"}))
       ->capture_default_str();

@@ -176,7 +176,7 @@ Recorder::Recorder(std::string csvPath, std::string rejectedPath)
     io::removeEmptyFolders(createdFolders_);
     throw;
   }
-  std::fprintf(journal_, "t,r,y,u\n");
+  std::fprintf(journal_, "t,r,y,u,k\n");
   std::fflush(journal_);
   rejected_->write(
       "# lines that did not parse: host time (s), reason, the line with C escapes;\n"
@@ -207,7 +207,8 @@ void Recorder::add(telemetry::LineAssembler::Line line, bool complete) {
     }
     if (telemetry_.records.size() > before) {
       const auto& r = telemetry_.records.back();
-      std::fprintf(journal_, "%.6f,%.2f,%.2f,%.2f\n", r.t, r.r, r.y, r.u);
+      std::fprintf(journal_, "%.6f,%.2f,%.2f,%.2f,%lld\n", r.t, r.r, r.y, r.u,
+                   static_cast<long long>(r.sample));
       std::fflush(journal_);
       return;
     }
@@ -258,7 +259,7 @@ void Recorder::finish() {
   finished_ = true;
   std::fclose(journal_);
   journal_ = nullptr;
-  telemetry::writeCsv(csvPath_, telemetry::recordsToTable(telemetry_.records), kCsvDigits);
+  telemetry::writeCsv(csvPath_, telemetry::recordsToTable(telemetry_.records, true), kCsvDigits);
   ::unlink(journalPath_.c_str());
   if (!telemetry_.rejected.empty() || !telemetry_.replies.empty() || commandsSent_ > 0) {
     rejected_->commit();

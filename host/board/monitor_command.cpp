@@ -60,7 +60,8 @@ void addMonitorCommand(CLI::App& app) {
               "lines are counted, and back to plain at the end)");
   c->add_option("--timebase", opts->timebase,
                 "Time of each line for the metrics and the plot: host (when it arrived), samples "
-                "(0.1 s per line, the board's sample period), auto (host unless the lines are not "
+                "(its sample on the board's 0.1 s grid: a lost checked line leaves a gap), auto "
+                "(host unless the lines are not "
                 "0.1 s apart: a paced simulator, or lines that came in a burst). The CSV keeps "
                 "host time")
       ->check(CLI::IsMember({"auto", "host", "samples"}))

@@ -418,7 +418,8 @@ void Session::writeCsv() {
   const auto parent = std::filesystem::path(config_.csvPath).parent_path();
   std::error_code ignored;
   if (!parent.empty()) std::filesystem::create_directories(parent, ignored);
-  telemetry::writeCsv(config_.csvPath, telemetry::recordsToTable(records), 10);
+  // A board's log also places each line on its sample grid (k): its t is the host's clock.
+  telemetry::writeCsv(config_.csvPath, telemetry::recordsToTable(records, config_.pace == 0), 10);
 }
 
 void Session::finish() {

@@ -142,13 +142,18 @@ void writeCsv(const std::string& path, const Table& table, int digits) {
   writeFileAtomically(path, out.str());
 }
 
-Table recordsToTable(const std::vector<Record>& records) {
+Table recordsToTable(const std::vector<Record>& records, bool withSamples) {
   Table table{{"t", "r", "y", "u"}, std::vector<std::vector<double>>(4)};
+  if (withSamples) {
+    table.names.push_back("k");
+    table.columns.emplace_back();
+  }
   for (const auto& rec : records) {
     table.columns[0].push_back(rec.t);
     table.columns[1].push_back(rec.r);
     table.columns[2].push_back(rec.y);
     table.columns[3].push_back(rec.u);
+    if (withSamples) table.columns[4].push_back(double(rec.sample));
   }
   return table;
 }
@@ -159,13 +164,24 @@ std::vector<Record> readRecords(const std::string& path) {
   const auto& r = table.column("r");
   const auto& y = table.column("y");
   const auto& u = table.column("u");
+  const std::vector<double>* k = table.has("k") ? &table.column("k") : nullptr;
   std::vector<Record> records;
   for (size_t i = 0; i < t.size(); ++i) {
-    if (i > 0 && !(t[i] > t[i - 1])) {
-      throw std::invalid_argument(path + ": time does not increase at data row " +
-                                  std::to_string(i + 1));
+    const std::string row = " at data row " + std::to_string(i + 1);
+    if (i > 0 && !(t[i] > t[i - 1]))
+      throw std::invalid_argument(path + ": time does not increase" + row);
+    Record rec{t[i], r[i], y[i], u[i]};
+    if (k) {
+      const double sample = (*k)[i];
+      if (!(sample >= 0 && sample < 9e15 && sample == std::floor(sample))) {
+        throw std::invalid_argument(path + ": k is not a sample number (0, 1, 2, ...)" + row);
+      }
+      rec.sample = int64_t(sample);
+      if (i > 0 && rec.sample <= records.back().sample) {
+        throw std::invalid_argument(path + ": k does not increase" + row);
+      }
     }
-    records.push_back({t[i], r[i], y[i], u[i]});
+    records.push_back(rec);
   }
   return records;
 }

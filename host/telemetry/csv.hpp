@@ -31,10 +31,12 @@ Table parseCsv(const std::string& text, const std::string& path);
 /// 1000 s); atomic.
 void writeCsv(const std::string& path, const Table& table, int digits = 10);
 
-/// t,r,y,u (seconds and volts), the format of `lazo sim`, `lazo hil` and `lazo monitor`.
-Table recordsToTable(const std::vector<Record>& records);
-/// Reads a t,r,y,u file back; throws as readCsv, and std::invalid_argument when time does not
-/// increase.
+/// t,r,y,u (seconds and volts), the format of `lazo sim` and `lazo hil`; withSamples adds k, each
+/// line's sample on the board's 0.1 s grid (Record::sample), as in the logs of a board
+/// (`lazo monitor`, `lazo dashboard --port`), whose t is the host's clock.
+Table recordsToTable(const std::vector<Record>& records, bool withSamples = false);
+/// Reads a t,r,y,u[,k] file back; throws as readCsv, and std::invalid_argument when time or k does
+/// not increase or a k is not a whole number.
 std::vector<Record> readRecords(const std::string& path);
 
 /// Writes text to path atomically (temporary file, then rename); throws std::runtime_error.

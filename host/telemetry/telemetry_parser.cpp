@@ -160,25 +160,48 @@ std::optional<LineAssembler::Line> LineAssembler::flush() {
   return line;
 }
 
+int64_t SampleGrid::place(int sequence) {
+  int64_t index = next_;
+  if (sequence >= 0 && last_ >= 0) {
+    // A repeated number cannot be a lost line: the numbering started afresh unseen.
+    const uint16_t step = uint16_t(sequence - last_);
+    if (step > 0) {
+      index = next_ - 1 + step;
+      lost_ += step - 1u;
+    }
+  }
+  last_ = sequence;
+  next_ = index + 1;
+  return index;
+}
+
+bool restartsNumbering(const std::string& reply) {
+  const auto fields = replyFields(reply);
+  const auto tag = fields.find("tag"), tm = fields.find("tm");
+  // After a warm reset the board goes on counting from its retained sample number.
+  const auto start = fields.find("start");
+  const bool warm = start != fields.end() && start->second == "warm";
+  return (tag != fields.end() && tag->second == "boot" && !warm) ||
+         (tm != fields.end() && tm->second == "plain");
+}
+
 void Telemetry::add(const LineAssembler::Line& line) {
   // An empty line carries nothing (the board sends one after a reset, to end a line it cut).
   if (line.text.empty() || line.text == "\r") return;
   if (!line.text.empty() && line.text[0] == '#') {
+    if (restartsNumbering(line.text)) grid.restart();
     replies.push_back(line);
     return;
   }
   if (auto rec = parseLine(line.text, nullptr, checkedOnly)) {
     rec->t = line.t;
+    rec->sample = grid.place(rec->sequence);
     if (rec->sequence >= 0) {
       ++checkedLines;
-      for (auto it = records.rbegin(); it != records.rend(); ++it) {
-        if (it->sequence < 0) continue;
-        sequenceGaps += uint64_t((rec->sequence - it->sequence - 1 + 65536) % 65536);
-        break;
-      }
     } else if (checkedLines == 0) {
       ++plainBeforeChecked;
     }
+    sequenceGaps = grid.lost();
     records.push_back(*rec);
   } else {
     rejected.push_back(line);

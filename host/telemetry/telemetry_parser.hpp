@@ -24,7 +24,35 @@ struct Record {
   double y = 0;       ///< V, plant output
   double u = 0;       ///< V, control
   int sequence = -1;  ///< checked lines: the sample number modulo 65536; -1: a plain line
+  /// The line's sample on the board's 0.1 s grid, from 0 at the first line (SampleGrid): lost
+  /// checked lines leave gaps; -1: not placed.
+  int64_t sample = -1;
 };
+
+/// Places telemetry lines on the board's sample grid: a checked line by its sample number (a
+/// lost line leaves a gap instead of shifting what follows), a plain line one sample after the
+/// line before. The one place where sample numbers are unwrapped.
+class SampleGrid {
+ public:
+  /// The sample index, from 0 at the first line, of a line with this number (-1: plain).
+  int64_t place(int sequence);
+  /// The board numbers its lines afresh (a cold boot, `tm plain`): the next line follows the
+  /// last one by one sample.
+  void restart() { last_ = -1; }
+  /// Samples skipped between consecutive checked lines: the lines lost.
+  uint64_t lost() const { return lost_; }
+  /// The last line placed was a checked one (a plain line now would be one cut short).
+  bool checked() const { return last_ >= 0; }
+
+ private:
+  int64_t next_ = 0;
+  int last_ = -1;
+  uint64_t lost_ = 0;
+};
+
+/// Whether a reply restarts the board's line numbers: the boot line of a cold start (a warm one
+/// goes on from the retained sample number), or `#link tm=plain`.
+bool restartsNumbering(const std::string& reply);
 
 /// Parses one telemetry line without its terminator (a trailing '\r' is accepted). On failure
 /// returns nothing and, if why is given, says what was wrong.
@@ -68,6 +96,7 @@ struct Telemetry {
   uint64_t bytes = 0;
   uint64_t checkedLines = 0;  ///< records that carried a sequence number and a valid CRC
   uint64_t sequenceGaps = 0;  ///< samples missing between consecutive checked records
+  SampleGrid grid;            ///< places the records (Record::sample)
   /// Plain records before the first checked one (a tool that switches the board to checked
   /// lines records a few plain ones first): sequenceGaps counts from the first checked record.
   uint64_t plainBeforeChecked = 0;

@@ -95,6 +95,26 @@ TEST(BoardReplay, SquareWaveRunReplaysLineForLine) {
             std::string::npos);
 }
 
+TEST(BoardReplay, APacedLogThatLostLinesIsTimedByItsSamples) {
+  // Reference: the same run unpaced and whole, which replays with no difference at all.
+  lazo::sim::Scenario bench;
+  bench.duration = 8;
+  const auto whole = lazo::sim::runHostNative(bench).telemetry.records;
+  std::vector<lazo::telemetry::Record> log;
+  for (size_t i = 0; i < whole.size(); ++i) {
+    if (i % 7 == 3) continue;  // every seventh line lost on the way
+    log.push_back(whole[i]);
+    log.back().t /= 20;  // paced 20x, seen on the host clock
+  }
+  ASSERT_EQ(log[3].sample, 4);  // placed on the grid: the lost line left a gap
+  lazo::board::CompareConfig config;
+  const auto c = lazo::board::compareRecords(log, config);
+  EXPECT_EQ(c.timebase, "samples");
+  ASSERT_EQ(c.measured.size(), log.size());
+  EXPECT_NEAR(c.measured.back().t, whole.back().t - whole.front().t, 1e-9);
+  EXPECT_EQ(c.maxOutputDifference, 0.0);  // one line a sample would shift y by up to 0.3 V
+}
+
 TEST(BoardReplay, AutoTimebaseSeesAPacedLog) {
   lazo::sim::Scenario bench;
   bench.duration = 2;

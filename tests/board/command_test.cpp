@@ -301,12 +301,24 @@ TEST(BoardCommands, MonitorKeepsEveryLineThroughGarbageAndReset) {
   EXPECT_NE(rejected.find("\\x01gar\\xffbage"), std::string::npos) << rejected;
   EXPECT_EQ(run.monitor["files"]["rejected"], (dir / "monitor.rejected.txt").string());
 
-  // compare on the result: a paced log, so timed per line; runs and writes the overlay.
+  // The line the garbage split was lost: the CSV's k skips its sample, as the harness's t does
+  // (the monitor switched the board to checked lines after the first; after the reset they are
+  // plain again and carry no sample number).
+  int skipped = 0;
+  for (size_t i = 1; i < lines && harness[i].t < 3.0; ++i) {
+    const int64_t step = std::llround((harness[i].t - harness[i - 1].t) / 0.1);
+    EXPECT_EQ(logged[i].sample - logged[i - 1].sample, step) << i;
+    skipped += int(step - 1);
+  }
+  EXPECT_EQ(skipped, 1);
+
+  // compare on the result: a paced log, so timed by its samples; runs and writes the overlay.
   const Result c = runLazo("compare " + quote((dir / "monitor.csv").string()) + " --json");
   ASSERT_EQ(c.status, 0) << c.err;
   const auto j = nlohmann::json::parse(c.out);
   EXPECT_EQ(j["timebase"], "samples");
   EXPECT_EQ(j["lines_measured"], lines);
+  EXPECT_EQ(j["lines_matched"], lines);
   EXPECT_FALSE(j["edges"].empty());
   EXPECT_TRUE(fs::exists(dir / "monitor.compare.png"));
 }

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -123,8 +124,6 @@ std::vector<Record> acceptedInCheckedMode(const std::string& bytes) {
   return telemetry.records;
 }
 
-}  // namespace
-
 TEST(TelemetryParser, CheckedModeRejectsEverySingleByteCorruption) {
   // Exhaustive over the lines below: every byte replaced by each of the 255 others, every byte
   // deleted, each of the 97 printable bytes, tab, CR and LF inserted at every position. Reference:
@@ -216,3 +215,80 @@ TEST(TelemetryParser, GapsAreMeasuredOnlyFromCheckedLines) {
   EXPECT_EQ(mixed.whyGapsNotMeasured(), "plain telemetry in part of the run");
   EXPECT_EQ(checked.droppedText(), "2 dropped");
 }
+
+// Reference: the board's sample numbers, written out by hand for each case.
+TEST(SampleGrid, PlacesCheckedLinesByTheirNumbersAndPlainOnesOneAfterTheOther) {
+  SampleGrid grid;
+  EXPECT_EQ(grid.place(-1), 0);  // plain lines: one sample each
+  EXPECT_EQ(grid.place(-1), 1);
+  EXPECT_FALSE(grid.checked());
+  EXPECT_EQ(grid.place(7), 2);  // the first checked line follows the plain ones
+  EXPECT_TRUE(grid.checked());
+  EXPECT_EQ(grid.place(8), 3);
+  EXPECT_EQ(grid.place(11), 6);  // 9 and 10 lost: a gap, not a shift
+  EXPECT_EQ(grid.lost(), 2u);
+  EXPECT_EQ(grid.place(65535), 6 + 65524);  // the numbers wrap at 65536
+  EXPECT_EQ(grid.place(1), 6 + 65524 + 2);  // 0 lost across the wrap
+  EXPECT_EQ(grid.lost(), 2u + 65523 + 1);
+  grid.restart();  // a reset: the board counts from 0 again
+  EXPECT_EQ(grid.place(0), 6 + 65524 + 3);
+  EXPECT_EQ(grid.place(0), 6 + 65524 + 4);  // a repeated number: taken as the next sample
+  EXPECT_EQ(grid.lost(), 2u + 65523 + 1);
+}
+
+TEST(TelemetryParser, AResetBetweenCheckedLinesIsNoGap) {
+  Telemetry t;
+  LineAssembler assembler;
+  const std::string text = checkedLine(100, 98, 123, 500) + checkedLine(100, 98, 123, 501) +
+                           "#boot lazo v=0.3 reset=external start=cold\r\n" +
+                           checkedLine(100, 98, 123, 0) + checkedLine(100, 98, 123, 2);
+  for (char c : text) {
+    if (auto line = assembler.feed(c, 0)) t.add(*line);
+  }
+  ASSERT_EQ(t.records.size(), 4u);
+  EXPECT_EQ(t.sequenceGaps, 1u);  // sample 1 after the reset; none across it
+  const std::vector<int64_t> samples = {t.records[0].sample, t.records[1].sample,
+                                        t.records[2].sample, t.records[3].sample};
+  EXPECT_EQ(samples, (std::vector<int64_t>{0, 1, 2, 4}));
+  EXPECT_TRUE(restartsNumbering("#link tm=plain rx=3 bad=0"));
+  EXPECT_FALSE(restartsNumbering("#link tm=checked rx=3 bad=0"));
+  // A warm reset keeps the sample number: a line it cut is a lost one.
+  EXPECT_FALSE(restartsNumbering("#boot lazo v=0.3 reset=watchdog start=warm"));
+}
+
+TEST(Csv, ABoardLogKeepsEachLinesSampleAndReadsItBack) {
+  char path[] = "/tmp/lazo-csv-XXXXXX";
+  const int fd = mkstemp(path);
+  ASSERT_GE(fd, 0);
+  close(fd);
+  std::vector<Record> records = {{0.0, 1, 0.98, 1.23}, {0.1, 1, 0.99, 1.2}, {0.4, 1, 1, 1.1}};
+  records[0].sample = 0;
+  records[1].sample = 1;
+  records[2].sample = 4;
+  writeCsv(path, recordsToTable(records, true));
+  const auto back = readRecords(path);
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_EQ(back[2].sample, 4);
+  EXPECT_DOUBLE_EQ(back[2].u, 1.1);
+  EXPECT_EQ(recordsToTable(records).names, (std::vector<std::string>{"t", "r", "y", "u"}));
+  const auto refused = [&](const std::string& text) {
+    FILE* f = std::fopen(path, "w");
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+    try {
+      readRecords(path);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refused("t,r,y,u,k\n0,1,1,1,0\n0.1,1,1,1,2.5\n"),
+            std::string(path) + ": k is not a sample number (0, 1, 2, ...) at data row 2");
+  EXPECT_EQ(refused("t,r,y,u,k\n0,1,1,1,3\n0.1,1,1,1,3\n"),
+            std::string(path) + ": k does not increase at data row 2");
+  EXPECT_EQ(refused("t,r,y,u,k\n0,1,1,1,-1\n"),
+            std::string(path) + ": k is not a sample number (0, 1, 2, ...) at data row 1");
+  unlink(path);
+}
+
+}  // namespace
