@@ -1,5 +1,7 @@
 #include "host/board/command_options.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include "host/board/serial_port.hpp"
 
 namespace lazo {

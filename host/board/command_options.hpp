@@ -1,8 +1,9 @@
 #pragma once
 /// Options shared by `lazo flash`, `lazo monitor` and `lazo compare`.
-#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
+
+#include "host/cli/cli_fwd.hpp"
 
 namespace lazo {
 namespace board {

@@ -4,7 +4,7 @@
 /// potentiometer profile whose ADC counts map (1..3.5 V, firmware/core/reference.hpp) onto the
 /// logged r, one sample at a time; the square wave is reproduced exactly that way too.
 #include <cstdint>
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 

@@ -1,9 +1,11 @@
 // `lazo compare`: a logged bench run against the simulation of its reference, as the seed set
 // Fig. 12 (bench) beside Fig. 11 (Simulink).
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "host/board/command_options.hpp"
 #include "host/board/compare.hpp"

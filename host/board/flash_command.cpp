@@ -1,5 +1,6 @@
 // `lazo flash`: this build's firmware onto a UNO through its bootloader.
 #include <sys/stat.h>
+#include <CLI/CLI.hpp>
 
 #include <memory>
 

@@ -1,7 +1,9 @@
 // `lazo monitor`: the board's telemetry into a CSV, the seed's bench run (001, Figs. 10 and 12).
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "host/board/command_options.hpp"
 #include "host/board/compare.hpp"

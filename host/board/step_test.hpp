@@ -3,7 +3,7 @@
 /// U0 until the output settles, a step to U1, the response recorded, the previous mode restored,
 /// and Chen's three-point fit (host/identify, as `lazo identify`) of the step. The model's JSON
 /// is what `lazo design --plant FILE` takes.
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 

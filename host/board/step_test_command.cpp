@@ -1,5 +1,7 @@
 // `lazo step-test`: an open-loop step test on a running board and Chen's fit of its response.
 #include <signal.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>

@@ -1,5 +1,7 @@
 // `lazo tune`: settings onto a running board (or the simulated UNO behind `lazo hil --pty`).
+#include <CLI/CLI.hpp>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "host/board/bench_link.hpp"

@@ -2,7 +2,7 @@
 /// Each subcommand registers itself on the top-level app; its callback throws
 /// std::runtime_error / std::invalid_argument with a message naming what was wrong, which main()
 /// prints as one line with a non-zero exit.
-#include <CLI/CLI.hpp>
+#include "host/cli/cli_fwd.hpp"
 
 namespace lazo {
 namespace cli {

@@ -11,12 +11,13 @@
 /// Numbers are decimal ("0.5", "-2", "1e-3") with an optional SI suffix (p n u m k M G:
 /// "100u", "9.96k"); no blanks, no hex, no inf or nan. main() gives finiteChecks() to every
 /// floating-point option of every command, so an option without a range still refuses nan.
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "host/cli/cli_fwd.hpp"
 
 namespace lazo {
 namespace cli {

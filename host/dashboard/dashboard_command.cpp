@@ -1,6 +1,7 @@
 // `lazo dashboard`: a local web page on the board (a serial port) or the simulated UNO (the real
 // .hex in simavr, paced to wall time): r, y and u live, per-edge metrics, the controller, the
 // bench link's commands, and the session recorded to CSV.
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>

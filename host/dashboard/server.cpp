@@ -1,6 +1,7 @@
 #include "host/dashboard/server.hpp"
 
 #include <httplib.h>
+#include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <sstream>

@@ -1,10 +1,12 @@
 // `lazo design`: the seed's PI design (cancel the slow plant pole, choose K from the specs),
 // discretised at the firmware's sampling period, with margins, predicted metrics, the seed's
 // numbers side by side, an optional firmware header and a Monte Carlo over tolerances.
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "firmware/core/signal_format.hpp"

@@ -1,10 +1,12 @@
 // `lazo model`: the plant's TF, poles, damping, natural frequency, DC gain and open-loop step
 // metrics, from the RC ladder's components or any TF (replaces the seed's MATLAB, 001 Ap. E).
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "host/cli/commands.hpp"

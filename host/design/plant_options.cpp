@@ -1,5 +1,6 @@
 #include "host/design/plant_options.hpp"
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>

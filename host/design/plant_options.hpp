@@ -1,11 +1,11 @@
 #pragma once
 /// The plant options shared by `lazo model` and `lazo design`: the seed's RC ladder from its
 /// components (defaults: the seed's measured values) or any proper TF by its coefficients.
-#include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "host/cli/cli_fwd.hpp"
 #include "host/lti/transfer_function.hpp"
 #include "host/plant/rc_ladder.hpp"
 

@@ -1,6 +1,7 @@
 #include "host/design/report.hpp"
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "host/text/number_format.hpp"
 

@@ -2,7 +2,7 @@
 /// JSON and text renderings shared by `lazo model` and `lazo design`. Infinite values (a gain
 /// margin without phase crossover, a settling time never reached) are JSON null with a flag or
 /// a reason, never a large number.
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 

@@ -7,10 +7,12 @@
 #include "host/design/controller_header.hpp"
 #include "host/record/record_json.hpp"
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "host/control/state_feedback_design.hpp"

@@ -3,11 +3,11 @@
 /// host/control for the RC ladder, from explicit weights or a robust tuning, with its predicted
 /// square-wave response next to the time-optimal bound, and everything the firmware's constants
 /// need in --json. Kept apart from the PI's design_command.cpp.
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <optional>
 #include <string>
 
+#include "host/cli/cli_fwd.hpp"
 #include "host/design/plant_options.hpp"
 
 namespace lazo {

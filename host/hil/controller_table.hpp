@@ -4,7 +4,7 @@
 /// edge) and `lazo hil --table` (the seed PI, its anti-windup variants and the state feedback,
 /// nominal plant and worst corner of the component tolerance). Every controller but the image's
 /// default runs as the bench link leaves it: saved in the EEPROM at start.
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>

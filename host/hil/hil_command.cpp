@@ -1,5 +1,7 @@
 // `lazo hil`: the real firmware image in simavr against the simulated RC plant (the main job).
 #include <sys/stat.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>

@@ -1,5 +1,7 @@
 #include "host/identify/fit_json.hpp"
 
+#include <nlohmann/json.hpp>
+
 namespace lazo {
 namespace identify {
 

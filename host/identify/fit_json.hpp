@@ -1,6 +1,6 @@
 #pragma once
 /// The JSON of a fitted step, one shape for `lazo identify` and `lazo step-test`.
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "host/identify/chen.hpp"
 

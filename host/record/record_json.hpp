@@ -12,7 +12,7 @@
 /// Reading takes "gain" and "zero" (or "g0" and "g1"); "g0_q15"/"g1_q15", when present, must be
 /// what they give. Everything else is optional and keeps its value from the base settings.
 #include <array>
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 

@@ -1,7 +1,7 @@
 #pragma once
 /// Per-edge metrics of a telemetry record (square-wave or potentiometer steps), and the seed's
 /// figures to compare them with (001, Fig. 11 Simulink, Fig. 12 bench; reference-numbers.md).
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>

@@ -1,9 +1,11 @@
 #include "host/sim/run_outputs.hpp"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "host/cli/options.hpp"

@@ -1,11 +1,12 @@
 #pragma once
 /// What `lazo sim` and `lazo hil` write and print after a run: telemetry lines, CSV t,r,y,u, a PNG
 /// in the seed's layout, and per-edge metrics as text or JSON.
-#include <CLI/CLI.hpp>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "host/cli/cli_fwd.hpp"
 #include "host/sim/edge_report.hpp"
 #include "host/sim/scenario.hpp"
 #include "host/telemetry/telemetry_parser.hpp"

@@ -1,5 +1,6 @@
 #include "host/sim/scenario.hpp"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
 #include <cmath>

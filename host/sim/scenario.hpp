@@ -3,7 +3,6 @@
 /// plant, initial state, duration, potentiometer and switch profiles, and the controller: the
 /// record the image carries and the settings saved in the board's EEPROM, if any (what the
 /// board loads at start), with bytes sent to the board and resets during the run.
-#include <CLI/CLI.hpp>
 #include <functional>
 #include <optional>
 #include <string>
@@ -11,6 +10,7 @@
 #include <vector>
 
 #include "firmware/core/controller_record.hpp"
+#include "host/cli/cli_fwd.hpp"
 #include "host/cli/options.hpp"
 #include "host/plant/rc_ladder.hpp"
 

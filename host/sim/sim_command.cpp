@@ -1,4 +1,5 @@
 // `lazo sim`: the seed's experiment on the control core with hal/host (host-native).
+#include <CLI/CLI.hpp>
 #include <chrono>
 
 #include "host/cli/commands.hpp"

@@ -2,6 +2,7 @@
 // run is the logged bench run.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <stdlib.h>
 #include <sys/file.h>

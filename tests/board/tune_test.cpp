@@ -1,6 +1,7 @@
 // What `lazo tune` sends for a request over the board's state, without a board: the commands,
 // the values the board must report afterwards, and the refusals.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
