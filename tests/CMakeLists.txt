@@ -1,5 +1,10 @@
 include(GoogleTest)
 
+# The test files check; the libraries they call do the computing, at the build type's level.
+# -O1 compiles a test file up to a third faster than Release's -O3 (tests/core/supervisor_test.cpp:
+# 16.5 s -> 11.0 s).
+add_compile_options($<$<CONFIG:Release>:-O1>)
+
 # lazo_test(name sources... LIBS libs...): one GoogleTest executable, its tests discovered by ctest.
 # Every test ends in seconds (minutes under the sanitizers): TIMEOUT turns a hang into a failure
 # long before ctest's default 25 minutes.
