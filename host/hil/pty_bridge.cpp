@@ -70,11 +70,11 @@ PtyBridge::~PtyBridge() {
   // Closing the master hangs the slave up and discards what its reader has not read yet (the last
   // line of a run): wait while a reader is still taking bytes, give up once it stops. While no
   // reader has taken anything yet (a client still opening the port), wait up to 3 s. A reader
-  // counts as gone after 0.5 s without taking a byte: on a busy host 50 ms lost a client's last
-  // lines.
+  // counts as gone after 1.5 s without taking a byte: on a busy host 50 ms lost a client's last
+  // lines, and 0.5 s did once in 15 runs of a loaded test suite.
   if (keepOpen_ >= 0) {
     int pending = -1, unchanged = 0;
-    for (int i = 0; i < 300 && unchanged < 50; ++i) {
+    for (int i = 0; i < 300 && unchanged < 150; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
       int now = 0;
       if (::ioctl(keepOpen_, FIONREAD, &now) != 0 || now == 0) break;
