@@ -299,9 +299,9 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
   };
   std::string chunk, typed;
   int commandFd = config.commandFd;
-  // Checked telemetry: decided on the first line of each opening (a UNO resets when its port
-  // opens and comes back plain unless it saved checked lines).
-  size_t recordsAtOpen = 0;
+  // Checked telemetry: decided on the first line of each opening and after each reset (a UNO
+  // resets when its port opens and comes back plain unless it saved checked lines).
+  size_t recordsAtOpen = 0, repliesSeen = 0;
   bool formatDecided = !config.checked, switchedToChecked = false;
   const auto sendLine = [&](const std::string& line) {
     std::string why;
@@ -376,6 +376,14 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
         recorder.feed(chunk, seconds(now - firstByte));
         chunk.clear();
         const auto& records = recorder.telemetry().records;
+        // A reset brings the board back in its saved format: decided again after its boot line.
+        const auto& replies = recorder.telemetry().replies;
+        for (; repliesSeen < replies.size(); ++repliesSeen) {
+          if (config.checked && replies[repliesSeen].text.compare(0, 5, "#boot") == 0) {
+            formatDecided = false;
+            recordsAtOpen = records.size();
+          }
+        }
         if (!formatDecided && records.size() > recordsAtOpen) {
           formatDecided = true;
           if (records.back().sequence < 0 && sendLine("tm checked")) switchedToChecked = true;

@@ -299,6 +299,13 @@ TEST(BoardCommands, MonitorKeepsEveryLineThroughGarbageAndReset) {
   EXPECT_NE(rejected.find("# reply"), std::string::npos) << rejected;
   EXPECT_NE(rejected.find("reset=external"), std::string::npos) << rejected;
   EXPECT_NE(rejected.find("\\x01gar\\xffbage"), std::string::npos) << rejected;
+  // The board came back from the reset in plain lines: switched to checked ones again.
+  size_t switches = 0;
+  for (size_t at = rejected.find("\ttm checked"); at != std::string::npos;
+       at = rejected.find("\ttm checked", at + 1)) {
+    ++switches;
+  }
+  EXPECT_EQ(switches, 2u) << rejected;
   EXPECT_EQ(run.monitor["files"]["rejected"], (dir / "monitor.rejected.txt").string());
 
   // The line the garbage split was lost: the CSV's k skips its sample, as the harness's t does
