@@ -159,11 +159,18 @@ Table recordsToTable(const std::vector<Record>& records, bool withSamples) {
 }
 
 std::vector<Record> readRecords(const std::string& path) {
-  const Table table = readCsv(path);
-  const auto& t = table.column("t");
-  const auto& r = table.column("r");
-  const auto& y = table.column("y");
-  const auto& u = table.column("u");
+  return recordsFromTable(readCsv(path), path);
+}
+
+std::vector<Record> recordsFromTable(const Table& table, const std::string& path) {
+  const auto columnOf = [&](const char* name) -> const std::vector<double>& {
+    try {
+      return table.column(name);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(path + ": " + e.what());
+    }
+  };
+  const auto &t = columnOf("t"), &r = columnOf("r"), &y = columnOf("y"), &u = columnOf("u");
   const std::vector<double>* k = table.has("k") ? &table.column("k") : nullptr;
   std::vector<Record> records;
   for (size_t i = 0; i < t.size(); ++i) {

@@ -38,6 +38,8 @@ Table recordsToTable(const std::vector<Record>& records, bool withSamples = fals
 /// Reads a t,r,y,u[,k] file back; throws as readCsv, and std::invalid_argument when time or k does
 /// not increase or a k is not a whole number.
 std::vector<Record> readRecords(const std::string& path);
+/// The records of a table read from path (named in messages); throws as readRecords.
+std::vector<Record> recordsFromTable(const Table& table, const std::string& path);
 
 /// Writes text to path atomically (temporary file, then rename); throws std::runtime_error.
 void writeFileAtomically(const std::string& path, const std::string& text);

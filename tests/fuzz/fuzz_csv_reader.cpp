@@ -26,9 +26,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     require(column.size() == table.rows());
     for (double v : column) require(std::isfinite(v));
   }
+  // As a t,r,y,u[,k] log: records, or one message naming the file.
   try {
-    table.column("t");
-  } catch (const std::invalid_argument&) {
+    const auto records = recordsFromTable(table, "fuzz.csv");
+    require(records.size() == table.rows());
+    for (size_t i = 1; i < records.size(); ++i) {
+      require(records[i].t > records[i - 1].t);
+      require(!table.has("k") || records[i].sample > records[i - 1].sample);
+    }
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    require(what.compare(0, 9, "fuzz.csv:") == 0);
   }
   return 0;
 }

@@ -286,6 +286,7 @@ TEST(Csv, ABoardLogKeepsEachLinesSampleAndReadsItBack) {
             std::string(path) + ": k is not a sample number (0, 1, 2, ...) at data row 2");
   EXPECT_EQ(refused("t,r,y,u,k\n0,1,1,1,3\n0.1,1,1,1,3\n"),
             std::string(path) + ": k does not increase at data row 2");
+  EXPECT_EQ(refused("x,y\n1,2\n"), std::string(path) + ": no column 't' (the file has: x, y)");
   EXPECT_EQ(refused("t,r,y,u,k\n0,1,1,1,-1\n"),
             std::string(path) + ": k is not a sample number (0, 1, 2, ...) at data row 1");
   unlink(path);
