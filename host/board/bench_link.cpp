@@ -63,7 +63,7 @@ std::vector<std::string> BenchLink::pump(int timeoutMs) {
     if (!text.empty() && text.back() == '\r') text.pop_back();
     log_.push_back(std::to_string(samples_.size()) + "\t" + text);
     if (!text.empty() && text[0] == '#') {
-      // After a reset or `tm plain` the lines are plain again and their numbers start afresh.
+      // A cold reset or `tm plain` starts the board's line numbers afresh.
       if (telemetry::restartsNumbering(text)) grid_.restart();
       replies.push_back(text);
     } else if (auto record = telemetry::parseLine(text, nullptr, grid_.checked())) {

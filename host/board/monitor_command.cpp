@@ -104,7 +104,7 @@ void addMonitorCommand(CLI::App& app) {
                                                  : "dropped lines not measured (" + gapsNote + ")";
     if (opts->json) {
       const nlohmann::json linesDropped =
-          gapsNote.empty() ? nlohmann::json(telemetry.sequenceGaps) : nlohmann::json();
+          gapsNote.empty() ? nlohmann::json(telemetry.sequenceGaps()) : nlohmann::json();
       nlohmann::json j = {{"port", result.port},
                           {"ended", result.ended},
                           {"duration", result.seconds},

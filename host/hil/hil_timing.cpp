@@ -49,7 +49,7 @@ BoardEvents boardEvents(const telemetry::Telemetry& telemetry) {
     const double slots = std::round((r[i].t - r[i - 1].t) / 0.1);
     if (slots > 1) e.linesMissing += uint64_t(slots) - 1;
   }
-  e.sequenceGaps = telemetry.sequenceGaps;
+  e.sequenceGaps = telemetry.sequenceGaps();
   return e;
 }
 

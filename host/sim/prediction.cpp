@@ -31,7 +31,7 @@ Prediction predictExperiment(const Scenario& scenario, double edgeThreshold,
     }
     double r;
     if (source == core::ReferenceSource::kPotentiometer) {
-      // The firmware maps the A1 counts (converted 104 us after A2) onto 1..3.5 V.
+      // The firmware maps the A1 counts (converted after the A2 burst) onto 1..3.5 V.
       const double volts = scenario.potentiometer.at(t + board::kPotentiometerDelayUs * 1e-6);
       const double counts = std::min(1023.0, std::max(0.0, std::floor(volts * 1024 / 5)));
       r = core::potentiometerReferenceQ1(uint16_t(counts)) * q1Volts;

@@ -174,18 +174,18 @@ std::vector<Record> recordsFromTable(const Table& table, const std::string& path
   const std::vector<double>* k = table.has("k") ? &table.column("k") : nullptr;
   std::vector<Record> records;
   for (size_t i = 0; i < t.size(); ++i) {
-    const std::string row = " at data row " + std::to_string(i + 1);
+    const auto row = [i] { return " at data row " + std::to_string(i + 1); };
     if (i > 0 && !(t[i] > t[i - 1]))
-      throw std::invalid_argument(path + ": time does not increase" + row);
+      throw std::invalid_argument(path + ": time does not increase" + row());
     Record rec{t[i], r[i], y[i], u[i]};
     if (k) {
       const double sample = (*k)[i];
       if (!(sample >= 0 && sample < 9e15 && sample == std::floor(sample))) {
-        throw std::invalid_argument(path + ": k is not a sample number (0, 1, 2, ...)" + row);
+        throw std::invalid_argument(path + ": k is not a sample number (0, 1, 2, ...)" + row());
       }
       rec.sample = int64_t(sample);
       if (i > 0 && rec.sample <= records.back().sample) {
-        throw std::invalid_argument(path + ": k does not increase" + row);
+        throw std::invalid_argument(path + ": k does not increase" + row());
       }
     }
     records.push_back(rec);

@@ -201,7 +201,6 @@ void Telemetry::add(const LineAssembler::Line& line) {
     } else if (checkedLines == 0) {
       ++plainBeforeChecked;
     }
-    sequenceGaps = grid.lost();
     records.push_back(*rec);
   } else {
     rejected.push_back(line);
@@ -217,7 +216,7 @@ std::string Telemetry::whyGapsNotMeasured() const {
 }
 
 std::string Telemetry::droppedText() const {
-  std::string text = std::to_string(sequenceGaps) + " dropped";
+  std::string text = std::to_string(sequenceGaps()) + " dropped";
   if (plainBeforeChecked > 0) {
     text += " (counted from the first checked line, after " + std::to_string(plainBeforeChecked) +
             " plain)";

@@ -95,8 +95,9 @@ struct Telemetry {
   bool checkedOnly = false;
   uint64_t bytes = 0;
   uint64_t checkedLines = 0;  ///< records that carried a sequence number and a valid CRC
-  uint64_t sequenceGaps = 0;  ///< samples missing between consecutive checked records
   SampleGrid grid;            ///< places the records (Record::sample)
+  /// Samples missing between consecutive checked records.
+  uint64_t sequenceGaps() const { return grid.lost(); }
   /// Plain records before the first checked one (a tool that switches the board to checked
   /// lines records a few plain ones first): sequenceGaps counts from the first checked record.
   uint64_t plainBeforeChecked = 0;

@@ -132,7 +132,7 @@ TEST_F(ReplyBudget, CommandsOneAfterAnotherAreAllAnsweredAndNoLineIsLost) {
   const auto hil = hil::runHil(hil::hilConfigFor(s));
   ASSERT_EQ(hil.telemetry.records.size(), 300u);  // one line a sample, none dropped
   EXPECT_TRUE(hil.telemetry.rejected.empty());
-  EXPECT_EQ(hil.telemetry.sequenceGaps, 0u);
+  EXPECT_EQ(hil.telemetry.sequenceGaps(), 0u);
   EXPECT_GT(hil.telemetry.checkedLines, 290u);
   EXPECT_EQ(countReplies(hil.telemetry, "#ok "), 4 * kChanges);
   EXPECT_EQ(countReplies(hil.telemetry, "#err"), 0u);

@@ -198,12 +198,12 @@ TEST(TelemetryParser, GapsAreMeasuredOnlyFromCheckedLines) {
   EXPECT_EQ(decoded("").whyGapsNotMeasured(), "no telemetry line received");
   const auto plain = decoded("r:1.00\ty:0.98\tu:1.23\r\nr:1.00\ty:0.99\tu:1.22\r\n");
   EXPECT_EQ(plain.whyGapsNotMeasured(), "plain telemetry");
-  EXPECT_EQ(plain.sequenceGaps, 0u);  // which says nothing: hence the reason
+  EXPECT_EQ(plain.sequenceGaps(), 0u);  // which says nothing: hence the reason
   // Samples 7, 8 and 11 arrive: 9 and 10 were lost.
   const auto checked = decoded(checkedLine(100, 98, 123, 7) + checkedLine(100, 98, 123, 8) +
                                checkedLine(100, 98, 123, 11));
   EXPECT_EQ(checked.whyGapsNotMeasured(), "");
-  EXPECT_EQ(checked.sequenceGaps, 2u);
+  EXPECT_EQ(checked.sequenceGaps(), 2u);
   // Plain lines before the first checked one (a tool switching the board): counted from there.
   const auto switched = decoded("r:1.00\ty:0.98\tu:1.23\r\n" + checkedLine(100, 98, 123, 7) +
                                 checkedLine(100, 98, 123, 9));
@@ -246,7 +246,7 @@ TEST(TelemetryParser, AResetBetweenCheckedLinesIsNoGap) {
     if (auto line = assembler.feed(c, 0)) t.add(*line);
   }
   ASSERT_EQ(t.records.size(), 4u);
-  EXPECT_EQ(t.sequenceGaps, 1u);  // sample 1 after the reset; none across it
+  EXPECT_EQ(t.sequenceGaps(), 1u);  // sample 1 after the reset; none across it
   const std::vector<int64_t> samples = {t.records[0].sample, t.records[1].sample,
                                         t.records[2].sample, t.records[3].sample};
   EXPECT_EQ(samples, (std::vector<int64_t>{0, 1, 2, 4}));
