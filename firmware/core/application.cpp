@@ -16,6 +16,9 @@ const char kErrorWords[] LAZO_FLASH = "unknown\0syntax\0range\0long\0busy\0nodat
 const char kEepromWords[] LAZO_FLASH = "loaded\0blank\0corrupt\0invalid";
 const char kStartWords[] LAZO_FLASH = "cold\0warm";
 const char kFaultWords[] LAZO_FLASH = "none\0rail\0still\0stuck";
+// The first line of the state: "#boot" only at a start (a reader counts resets by it), "#fw" in
+// the answer to "?".
+const char kBannerWords[] LAZO_FLASH = "boot\0fw";
 // The EEPROM slot + 1 (0: none, printed -1), so that a signed number is a name.
 const char kSlotWords[] LAZO_FLASH =
     "-1\0"
@@ -78,7 +81,7 @@ void Application::begin(const Settings* imageDefaults) {
   line[0] = '\r';
   line[1] = '\n';
   if (resetCause_ != hal::ResetCause::kPowerOn) hal::uartTryWrite(line, 2);
-  hal::uartTryWrite(line, formatReply(uint8_t(Reply::kBoot), kStateLine, line));
+  hal::uartTryWrite(line, formatReply(uint8_t(Reply::kBoot), kBootLine, line));
   stateLines_ = kStateLines - 1;
 }
 
@@ -361,7 +364,7 @@ namespace {
 // Reply lines as text with field codes (bytes 1..31, an index into kFields + 1), in Reply order;
 // the state lines open with '#' when sent as the state, acknowledgements with "#ok ".
 const char kReplyFormats[] LAZO_FLASH =
-    "#boot lazo v=\x01 reset=\x02 start=\x03\0"
+    "#\x1e lazo v=\x01 reset=\x02 start=\x03\0"
     "pi k=\x04 z=\x05 aw=\x06\0"
     "loop ctl=\x07 lim=\x0a..\x0b\0"
     "out mode=\x08 u=\x09\0"
@@ -407,6 +410,7 @@ struct Status {
   uint16_t recordCrc;
   uint8_t fault;
   uint16_t faultTick;
+  uint8_t banner;  ///< 0: boot, 1: fw
 };
 
 // How a field prints: its size in bytes (k1, k2, k4), and its decimals or, with kName, the index
@@ -419,6 +423,7 @@ const NameTable kTables[] LAZO_FLASH = {
     {kTelemetryFormatWords, 2}, {kEepromWords, 4},
     {kErrorWords, 6},           {kCommandWords, uint8_t(CommandId::kCount)},
     {kFaultWords, 4},           {kSlotWords, 3},
+    {kBannerWords, 2},
 };
 struct FieldSpec {
   uint8_t offset;
@@ -456,6 +461,7 @@ const FieldSpec kFields[] LAZO_FLASH = {
     LAZO_FIELD(recordCrc, k2),
     LAZO_FIELD(fault, k1 | kName | 10),
     LAZO_FIELD(faultTick, k2),
+    LAZO_FIELD(banner, k1 | kName | 12),
 };
 #undef LAZO_FIELD
 
@@ -498,6 +504,7 @@ uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
   s.recordCrc = crc16(&record, sizeof record);
   s.fault = uint8_t(supervisor_.fault());
   s.faultTick = faultTick_;
+  s.banner = arg != kBootLine;
 
   char* p = out;
   const char* text = nameAt(kReplyFormats, reply);

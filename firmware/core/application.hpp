@@ -52,7 +52,7 @@ struct LoopCounters {
 /// Reply lines. The state is the lines kBoot..kFault; an acknowledgement is "#ok " and the line
 /// the command changed, or kSaved, kLoaded, kDefaults; a refusal kError.
 enum class Reply : uint8_t {
-  kBoot,           ///< "#boot lazo v=0.3 reset=... start=cold|warm"
+  kBoot,           ///< "#boot lazo v=0.4 reset=... start=cold|warm" at a start, "#fw ..." for "?"
   kPi,             ///< "#pi k=... z=... aw=..."
   kLoop,           ///< "#loop ctl=... lim=0..255" (the law and its PWM limits)
   kOutput,         ///< "#out mode=auto|manual u=..." (the output held or written last)
@@ -88,7 +88,7 @@ class Application {
   static constexpr uint8_t kLineBudgetBytes = 84;
   /// The longest reply line with its "\r\n", formatReply's buffer. Every reply line fits beside
   /// the longest telemetry line in one period's budget, else in checked mode it would never be
-  /// sent: the widest are "#boot lazo v=0.3 reset=brown-out start=warm" and "#ok loop
+  /// sent: the widest are "#boot lazo v=0.4 reset=brown-out start=warm" and "#ok loop
   /// ctl=state-feedback lim=255..255" (43 and 40 characters; tests/core/telemetry_test.cpp).
   static constexpr uint8_t kMaxReplyLine = kLineBudgetBytes - kTelemetryLineMax;
 
@@ -122,6 +122,7 @@ class Application {
   static constexpr uint8_t kReplySlots = 4;
   static constexpr uint8_t kStateLines = uint8_t(Reply::kFault) + 1;
   static constexpr uint8_t kStateLine = 0xFF;  ///< formatReply's arg for a line of the state
+  static constexpr uint8_t kBootLine = 0xFE;   ///< ... for the state's first line at a start
 
   // The control step, ADC result to PWM write, and the preparation of the next one, which is
   // off that path. Kept out of line so that the HIL profiler can time them by their symbols (each

@@ -30,7 +30,7 @@ std::string seconds(double s) {
 const std::string kFirmwareVersion =
     std::to_string(core::kFirmwareVersionMajor) + "." + std::to_string(core::kFirmwareVersionMinor);
 
-const char* const kStateTags[] = {"boot", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf"};
+const char* const kStateTags[] = {"fw", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf"};
 
 }  // namespace
 
@@ -135,7 +135,7 @@ BoardState BenchLink::state() {
       const std::string tag = fields["tag"];
       // The state's lines are those of this build's firmware: an older image answers with
       // others, so say which it is instead of waiting for lines that never come.
-      if (tag == "boot" && fields["v"] != kFirmwareVersion) {
+      if ((tag == "fw" || tag == "boot") && fields["v"] != kFirmwareVersion) {
         throw std::runtime_error("the board on " + port_.path() + " runs lazo firmware v" +
                                  fields["v"] + ", this lazo talks to v" + kFirmwareVersion +
                                  ": flash this build's image (lazo flash)");

@@ -32,7 +32,7 @@ class BenchLink {
   /// std::runtime_error with one line: "the board refused 'k 9 1': #err range k", or "no answer
   /// to 'k 9 1' from P within S s".
   std::string command(const std::string& line);
-  /// Sends "?" and collects the state lines (#boot .. #sf).
+  /// Sends "?" and collects the state lines (#fw .. #sf).
   BoardState state();
   /// Waits until `samples` telemetry lines more have arrived (throws after the timeout per line).
   void collect(size_t samples);

@@ -12,6 +12,7 @@
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
 #include "host/hil/simavr_board.hpp"
+#include "host/plot/plot.hpp"
 #include "host/record/firmware_image.hpp"
 #include "host/sim/telemetry_plot.hpp"
 #include "host/telemetry/csv.hpp"
@@ -90,6 +91,7 @@ void addCompareCommand(CLI::App& app) {
                              : opts->plot.empty() ? defaultPlotFor(opts->log)
                                                   : opts->plot;
     if (!plot.empty()) cli::requireOutputFile("--plot", plot);
+    plot::requireImagePath("--plot", plot);
     config.firmware = opts->firmware.empty() ? hil::defaultFirmwarePath() : opts->firmware;
     config.base.image =
         record::requireDescriptor(record::readFirmwareImage(config.firmware)).defaults;

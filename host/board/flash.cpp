@@ -206,8 +206,17 @@ void flash(const FlashConfig& config) {
                                "(or give --hex, or --build)");
     }
   }
-  std::string note;
-  const std::string port = config.port.empty() ? choosePort(config.portGlobs, &note) : config.port;
+  std::string note, port = config.port;
+  if (port.empty()) {
+    try {
+      port = choosePort(config.portGlobs, &note);
+    } catch (const std::runtime_error& e) {
+      // A dry run shows the command all the same, with the port it would need.
+      if (!config.dryRun) throw;
+      port = "PORT";
+      note = std::string(e.what()) + "; the command for a board on PORT:";
+    }
+  }
   if (!note.empty()) std::cerr << "lazo flash: " << note << "\n";
   std::vector<std::string> argv = avrdudeCommand(config, port);
   if (config.dryRun) {

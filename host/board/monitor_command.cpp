@@ -10,6 +10,7 @@
 #include "host/board/monitor.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
+#include "host/plot/plot.hpp"
 #include "host/sim/edge_report.hpp"
 #include "host/sim/telemetry_plot.hpp"
 
@@ -82,6 +83,7 @@ void addMonitorCommand(CLI::App& app) {
                                  {"--rejected", rejected},
                                  {"--plot", opts->plot},
                                  {"the journal (--csv + .part)", config.csv + ".part"}});
+    plot::requireImagePath("--plot", opts->plot);
     if (opts->noStatus) config.status = board::MonitorConfig::Status::kOff;
     if (opts->status) config.status = board::MonitorConfig::Status::kOn;
     if (opts->commands) config.commandFd = 0;

@@ -5,6 +5,8 @@
 #include <poll.h>
 #include <sys/file.h>
 #include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -116,6 +118,17 @@ std::string choosePort(const std::vector<std::string>& globs, std::string* note)
             "; give --port to choose another";
   }
   return ports.front();
+}
+
+void requireSerialPortIfPresent(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) return;  // not there (yet)
+  // Character devices of major 1 are /dev/null, /dev/zero and their kin, never a tty.
+  if (!S_ISCHR(st.st_mode) || major(st.st_rdev) == 1) {
+    throw std::runtime_error(path +
+                             " is not a serial port (not a tty): give the board's port, e.g. "
+                             "--port /dev/ttyACM0");
+  }
 }
 
 void checkPortUsable(const std::string& path) {

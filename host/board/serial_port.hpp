@@ -25,6 +25,11 @@ std::string choosePort(const std::vector<std::string>& globs, std::string* note 
 /// locked. Throws std::runtime_error with one line saying what is wrong and what to try.
 void checkPortUsable(const std::string& path);
 
+/// For the commands that wait for a port to appear: throws std::runtime_error when path exists
+/// but can never be a serial port (a regular file, a folder, /dev/null), without opening it
+/// (opening a UNO's port resets the board).
+void requireSerialPortIfPresent(const std::string& path);
+
 class SerialPort {
  public:
   /// Opens path at baud (8N1, raw, no flow control, non-blocking) and takes an exclusive lock

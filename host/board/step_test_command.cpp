@@ -122,6 +122,7 @@ void addStepTestCommand(CLI::App& app) {
     cli::requireOutputFile("--output", opts->output);
     if (!opts->csv.empty()) cli::requireOutputFile("--csv", opts->csv);
     if (!opts->plot.empty()) cli::requireOutputFile("--plot", opts->plot);
+    plot::requireImagePath("--plot", opts->plot);
     cli::requireDistinctOutputs(
         {{"--output", opts->output}, {"--csv", opts->csv}, {"--plot", opts->plot}});
     const std::string path = opts->port.empty() ? board::choosePort(opts->globs) : opts->port;

@@ -146,6 +146,7 @@ void runSpeed(SpeedArgs a) {
   if (!a.noSearch)
     cli::requireWork(a.searchDuration / a.o.h, kMaxEulerSteps, "--search-duration / --h");
   cli::requireDistinctOutputs({{"--csv", a.csv}, {"--png", a.png}});
+  plot::requireImagePath("--png", a.png);
   const cases::DcMotor& m = a.motor;
   m.validate();
   const double stall = m.stallTorque(a.o.vmax);
@@ -333,6 +334,8 @@ struct IdentifyArgs {
 
 void runIdentify(const IdentifyArgs& a) {
   if (a.log.empty()) throw std::invalid_argument("motor identify: --log FILE is required");
+  cli::requireDistinctOutputs({{"--log", a.log}, {"--csv", a.csv}, {"--png", a.png}});
+  plot::requireImagePath("--png", a.png);
   const telemetry::Table table = telemetry::readCsv(a.log);
   const cases::MotorIdentification r = cases::identifyMotor(table, a.columns, a.km, a.chen);
   const cases::DcMotor seed = cases::DcMotor::seedIdentified();
@@ -451,6 +454,7 @@ void runAngle(AngleArgs a) {
     cli::requireWork(a.o.duration / a.o.eulerStep, kMaxEulerSteps, "--duration / --euler-step");
   }
   cli::requireDistinctOutputs({{"--csv", a.csv}, {"--png", a.png}});
+  plot::requireImagePath("--png", a.png);
   const cases::DcMotor& m = a.motor;
   const lti::StateSpace sys = m.model();
   const Eigen::Vector3d den = m.denominator();

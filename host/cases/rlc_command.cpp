@@ -74,6 +74,7 @@ void run(const RlcArgs& a) {
                    "a larger --h or a shorter --duration");
   cli::requireWork(a.duration / a.halfPeriod, kMaxSteps, "--duration / --half-period");
   cli::requireDistinctOutputs({{"--csv", a.csv}, {"--png", a.png}, {"--step-log", a.stepLog}});
+  plot::requireImagePath("--png", a.png);
   if (!a.stepLog.empty()) {
     cli::requireWork(a.logOptions.duration / a.logOptions.dt, kMaxSteps,
                      "--log-duration / --log-dt");

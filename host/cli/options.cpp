@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "host/io/atomic_file.hpp"
@@ -62,10 +63,15 @@ std::string inputProblem(const std::string& path, uint64_t maxBytes) {
   return "";
 }
 
+// The file a path names: absolute, with "." and ".." and the links of the folders that exist
+// resolved, so that "x/../a.csv", "./a.csv" and a link to a.csv are the same file.
 std::string normalised(const std::string& path) {
-  std::string p = path;
-  while (p.size() > 2 && p.compare(0, 2, "./") == 0) p = p.substr(2);
-  return p;
+  // Absolute first: weakly_canonical leaves a relative path whose first part does not exist as
+  // it is ("a.csv"), but resolves "./a.csv".
+  std::error_code error;
+  const std::filesystem::path absolute = std::filesystem::absolute(path, error).lexically_normal();
+  const std::filesystem::path p = std::filesystem::weakly_canonical(absolute, error);
+  return error ? absolute.string() : p.string();
 }
 
 }  // namespace

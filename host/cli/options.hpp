@@ -60,8 +60,9 @@ void requireOutputFile(const std::string& what, const std::string& path);
 /// steps exceeds limit (or is not finite), so a run cannot go on for hours or fill the memory.
 void requireWork(double steps, double limit, const std::string& what, const std::string& hint = "");
 
-/// Outputs that name the same file (ignoring empty ones) would overwrite each other: throws
-/// std::invalid_argument naming both options.
+/// Outputs that name the same file (ignoring empty ones; "x/../a", links resolved) would
+/// overwrite each other: throws std::invalid_argument naming both options. An input file among
+/// them is checked the same way, so that no output replaces it.
 void requireDistinctOutputs(const std::vector<std::pair<std::string, std::string>>& outputs);
 
 /// Adds finiteNumber() to every floating-point option of app and its subcommands.

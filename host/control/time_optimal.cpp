@@ -14,6 +14,12 @@ namespace control {
 
 namespace {
 
+// The largest LP solved: held inputs (columns) and check instants (rows), and its dense
+// response matrix (inputs x checks doubles: 8 MB).
+constexpr int kMaxInputs = 1500;
+constexpr double kMaxChecks = 30000;
+constexpr double kMaxEntries = 1e6;
+
 // Time left between the settling time and the horizon in the automatic mode, s. The terminal
 // equilibrium is a stronger condition than "stays in the band for ever"; with this much time to
 // spare inside the band it does not bind on the RC ladders used here (the bound is the same with
@@ -252,6 +258,18 @@ TimeOptimalResult minimumSettlingTime(const lti::StateSpace& plant, double y0, d
   int inputs = static_cast<int>(std::ceil((automatic ? 6.0 : o.horizon) / o.ts - 1e-9));
   if (inputs < 1) inputs = 1;
   for (int attempt = 0;; ++attempt) {
+    // Bounded work: the LP's columns are the held inputs, its rows the check instants (the seed's
+    // plant at Ts = 0.1 s: 60 and 600, solved in milliseconds; 3,000 inputs took 17 s).
+    const double checks = inputs * o.ts / o.checkStep;
+    if (inputs > kMaxInputs || checks > kMaxChecks || inputs * checks > kMaxEntries) {
+      throw std::invalid_argument(
+          "time-optimal bound: a horizon of " + std::to_string(inputs * o.ts) + " s is " +
+          std::to_string(inputs) + " held inputs and " + std::to_string(std::lround(checks)) +
+          " check instants, more than the " + std::to_string(kMaxInputs) + " and " +
+          std::to_string(std::lround(kMaxChecks)) + " allowed, or a product over " +
+          std::to_string(std::lround(kMaxEntries)) +
+          " (a longer sample period, or a faster plant)");
+    }
     const AffineResponse r = affineResponse(plant, res.x0, inputs, o.ts, o.checkStep);
     BandLp lp(r, y1, halfBand, res.x1, o.uMin, o.uMax);
     const double horizon = inputs * o.ts;

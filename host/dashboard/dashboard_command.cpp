@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "host/board/serial_port.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
 #include "host/control/time_optimal.hpp"
@@ -154,11 +155,11 @@ void addDashboardCommand(CLI::App& app) {
         }
       }
       bool plantGiven = false;
-      for (const char* name : {"--r1", "--r2", "--c1", "--c2"}) plantGiven |= c->count(name) > 0;
-      if (plantGiven) {
-        opts->scenario.scenario.plant.validate();
-        config.plant = opts->scenario.scenario.plant;
+      for (const char* name : {"--r1", "--r2", "--c1", "--c2", "--plant"}) {
+        plantGiven |= c->count(name) > 0;
       }
+      if (plantGiven) config.plant = opts->scenario.resolve().plant;
+      board::requireSerialPortIfPresent(opts->port);  // else it would retry for ever
       portLink.port = opts->port;
       portLink.baud = opts->baud;
       config.source = "port " + opts->port;

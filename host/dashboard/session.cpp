@@ -29,8 +29,8 @@ bool startsWith(const std::string& s, const std::string& head) {
 }
 
 bool isBoardTag(const std::string& tag) {
-  return tag == "boot" || tag == "pi" || tag == "loop" || tag == "out" || tag == "ref" ||
-         tag == "cnt" || tag == "link" || tag == "ee" || tag == "sf";
+  return tag == "boot" || tag == "fw" || tag == "pi" || tag == "loop" || tag == "out" ||
+         tag == "ref" || tag == "cnt" || tag == "link" || tag == "ee" || tag == "sf";
 }
 
 }  // namespace
@@ -236,7 +236,8 @@ void Session::addReply(const telemetry::LineAssembler::Line& line) {
     values.erase("tag");
     values.erase("ok");
     values["t"] = line.t;
-    board_[tag] = values;
+    // The answer to "?" opens with "#fw", a start with "#boot": the same fields, one entry.
+    board_[tag == "fw" ? "boot" : tag] = values;
     publish("board", board_);
   }
   const bool ack = startsWith(line.text, "#ok ") || startsWith(line.text, "#err ");
@@ -246,7 +247,7 @@ void Session::addReply(const telemetry::LineAssembler::Line& line) {
     CommandRecord& c = commands_[*it - 1];
     if ((c.text == "?") != stateEnd) continue;
     c.state = stateEnd ? "ok" : (startsWith(line.text, "#ok ") ? "ok" : "err");
-    c.reply = stateEnd ? "state lines #boot .. #ee" : line.text;
+    c.reply = stateEnd ? "state lines #fw .. #ee" : line.text;
     c.tReply = line.t;
     pending_.erase(it);
     publishCommand(c);

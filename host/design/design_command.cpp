@@ -228,7 +228,7 @@ void printSeedComparison(const design::Design& d, const design::LoopMetrics& sc,
          "1.69 V.\n"
       << "  - discrete: lazo integrates the plant exactly between samples and applies u(k) "
          "at kT without delay\n    (4.28 s and 0.13 % for the seed's C(z), as checked "
-         "independently in reference-numbers.md); the\n    seed's 4.40 s and 0.0659 % come "
+         "independently: docs/seed.md); the\n    seed's 4.40 s and 0.0659 % come "
          "from its Simulink run.\n"
       << "  - lazo's own K is the centre of the gain range it found (see 'Gain'), not the "
          "seed's Sisotool pick;\n    --gain 1.5996 designs with the seed's gain.\n";

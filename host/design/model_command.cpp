@@ -67,7 +67,7 @@ std::pair<double, double> parseEdge(const std::string& text) {
   return {*from, *to};
 }
 
-// reference-numbers.md, "Control under the 0..5 V limit", for the seed's nominal plant.
+// The independent LP bounds for the seed's nominal plant (docs/controllers.md).
 std::optional<double> referenceBound(double from, double to) {
   const struct {
     double from, to, bound;
@@ -134,7 +134,7 @@ void runTimeOptimal(const ModelArgs& args, const design::PlantChoice& p) {
          << fmt(edges[i].second) << " V   " << std::setw(6) << fmt(results[i].settlingTime, 3)
          << " s";
     const auto ref = referenceBound(edges[i].first, edges[i].second);
-    if (p.seedNominal && ref) line << "   (reference-numbers.md: " << fmt(*ref, 3) << " s)";
+    if (p.seedNominal && ref) line << "   (docs/controllers.md: " << fmt(*ref, 3) << " s)";
     std::cout << line.str() << "\n";
   }
 }

@@ -2,13 +2,12 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "host/cli/options.hpp"
 #include "host/design/monte_carlo.hpp"
+#include "host/plant/plant_file.hpp"
 
 namespace lazo {
 namespace design {
@@ -40,43 +39,6 @@ void addPlantOptions(CLI::App& app, PlantOptions& o) {
       ->check(cli::inputFile());
 }
 
-namespace {
-
-// The num/den of a model file; throws std::invalid_argument naming the file and what is missing.
-void readPlantFile(const std::string& path, std::vector<double>& num, std::vector<double>& den) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("--plant: cannot read " + path);
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
-    throw std::invalid_argument("--plant: " + path + " is not a JSON object");
-  }
-  try {
-    if (j.contains("model")) {
-      num = j.at("model").at("num").get<std::vector<double>>();
-      den = j.at("model").at("den").get<std::vector<double>>();
-    } else if (j.contains("chen")) {
-      const auto& c = j.at("chen");
-      const double k = c.at("K"), t1 = c.at("T1"), t2 = c.at("T2"), t3 = c.at("T3");
-      num = {k * t3, k};
-      den = {t1 * t2, t1 + t2, 1.0};
-    } else {
-      num = j.at("num").get<std::vector<double>>();
-      den = j.at("den").get<std::vector<double>>();
-    }
-  } catch (const nlohmann::json::exception&) {
-    throw std::invalid_argument("--plant: " + path +
-                                " holds no model (model.num/den, chen K T1 T2 T3, or num/den)");
-  }
-  for (double v : num) {
-    if (!std::isfinite(v)) throw std::invalid_argument("--plant: " + path + ": a non-finite num");
-  }
-  for (double v : den) {
-    if (!std::isfinite(v)) throw std::invalid_argument("--plant: " + path + ": a non-finite den");
-  }
-}
-
-}  // namespace
-
 PlantChoice resolvePlant(const PlantOptions& o) {
   bool anyComponent = false;
   for (auto* c : o.components) anyComponent = anyComponent || (c && c->count() > 0);
@@ -87,7 +49,13 @@ PlantChoice resolvePlant(const PlantOptions& o) {
           "give one plant: --plant, the components (--r1 ...) or --num/--den");
     }
     PlantOptions fromFile;
-    readPlantFile(o.file, fromFile.num, fromFile.den);
+    try {
+      const plant::PlantModel m = plant::readPlantModel(o.file);
+      fromFile.num = m.num;
+      fromFile.den = m.den;
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--plant: ") + e.what());
+    }
     p = resolvePlant(fromFile);
     p.description = "model from " + o.file;
     return p;
@@ -128,6 +96,21 @@ PlantChoice resolvePlant(const PlantOptions& o) {
   p.seedNominal =
       o.rc.r1 == seed.r1 && o.rc.r2 == seed.r2 && o.rc.c1 == seed.c1 && o.rc.c2 == seed.c2;
   return p;
+}
+
+plant::RcLadder ladderOf(const PlantChoice& p, const std::string& what, std::string* note) {
+  if (note) note->clear();
+  if (p.ladder) return *p.ladder;
+  plant::PlantModel model;
+  model.num.assign(p.tf.num.data(), p.tf.num.data() + p.tf.num.size());
+  model.den.assign(p.tf.den.data(), p.tf.den.data() + p.tf.den.size());
+  try {
+    const plant::EquivalentLadder e = plant::equivalentLadder(model);
+    if (note) *note = e.describe();
+    return e.ladder;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(what + " works on an RC ladder: " + e.what());
+  }
 }
 
 }  // namespace design

@@ -34,5 +34,13 @@ struct PlantChoice {
 /// without --den, a zero leading coefficient, an improper TF, a component that is not positive.
 PlantChoice resolvePlant(const PlantOptions& options);
 
+/// The RC ladder a design that needs one works on (the state feedback's x = [v1, v2], the
+/// tolerance corners): the plant's own, or for a model (--plant, --num/--den) the ladder with the
+/// model's two poles (plant::ladderWithDenominator), described in *note. A ladder's DC gain is 1
+/// and it has no zero, so a model's other gain and its zero are left out, and the note says by
+/// how much. Throws std::invalid_argument, naming `what` needs it, for a model that is not
+/// second order with two real, distinct, stable poles.
+plant::RcLadder ladderOf(const PlantChoice& plant, const std::string& what, std::string* note);
+
 }  // namespace design
 }  // namespace lazo

@@ -301,11 +301,10 @@ void addStateFeedbackOptions(CLI::App& cmd, StateFeedbackArgs& a) {
 }
 
 void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& s) {
-  const PlantChoice plant = resolvePlant(*s.plant);
-  if (!plant.ladder) {
-    throw std::invalid_argument(
-        "--controller state-feedback works on the RC ladder's components (x = [v1, v2])");
-  }
+  PlantChoice plant = resolvePlant(*s.plant);
+  std::string ladderNote;  // a model's plant: the ladder with its poles
+  plant.ladder = ladderOf(plant, "the state feedback (x = [v1, v2])", &ladderNote);
+  if (!ladderNote.empty()) plant.description += "; designed on " + ladderNote;
   if (!(a.noiseLsb >= 0) || !std::isfinite(a.noiseLsb)) {
     throw std::invalid_argument("--noise-lsb must be >= 0");
   }

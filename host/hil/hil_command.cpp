@@ -28,15 +28,15 @@ namespace cli {
 
 namespace {
 
-// Where --pty-link may go: nothing there yet, or a link (a crashed run's), never a file.
+// Where --pty-link may go: nothing there yet, or an earlier run's link (hil::ptyLinkProblem), in
+// a folder that exists.
 CLI::Validator ptyLinkCheck() {
   return CLI::Validator(
       [](std::string& path) -> std::string {
         struct stat st;
         if (path.empty()) return "an empty name";
-        if (::lstat(path.c_str(), &st) == 0 && !S_ISLNK(st.st_mode)) {
-          return path + " exists and is not a symlink: lazo replaces only its links";
-        }
+        const std::string problem = hil::ptyLinkProblem(path);
+        if (!problem.empty()) return problem;
         const auto slash = path.find_last_of('/');
         const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash + 1);
         if (::stat(folder.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
@@ -110,8 +110,8 @@ void addHilCommand(CLI::App& app) {
       ->transform(cli::number(0.01, 1e4))
       ->capture_default_str();
   c->add_option("--pty-link", opts->ptyLink,
-                "With --pty: also make this symlink to the pty (a stale symlink is replaced, "
-                "anything else there is refused)")
+                "With --pty: also make this symlink to the pty (a stale symlink or one to a "
+                "pseudo-terminal is replaced, anything else there is refused)")
       ->check(ptyLinkCheck());
   c->add_flag("--no-wait", opts->noWait,
               "With --pty: start at once instead of waiting for the first client");
@@ -209,9 +209,7 @@ void addHilCommand(CLI::App& app) {
                    bridge->name().c_str(), opts->pace,
                    opts->noWait ? "" : "; waiting for a client to open it");
       std::fflush(notice);
-      if (opts->noWait) {
-        bridge->keepOpen();
-      } else if (!bridge->waitForClient(opts->waitClient, io::StopOnSignal::flag())) {
+      if (!opts->noWait && !bridge->waitForClient(opts->waitClient, io::StopOnSignal::flag())) {
         if (io::StopOnSignal::received()) {
           throw std::runtime_error(std::string("hil: interrupted by ") + io::StopOnSignal::name() +
                                    " while waiting for a client to open the pty " + bridge->name() +

@@ -120,6 +120,13 @@ void printFit(std::ostream& out, const identify::ChenFit& f) {
 void run(const IdentifyArgs& a) {
   cli::requireDistinctOutputs(
       {{"--write-ladder-log", a.writeLadderLog}, {"--csv", a.csv}, {"--png", a.png}});
+  cli::requireDistinctOutputs({{"--log", a.log}, {"--csv", a.csv}, {"--png", a.png}});
+  // Usage errors (exit 2), as CLI11's own for a required option; before any work.
+  if (a.rlc && a.current.empty()) {
+    throw CLI::RequiredError("identify: --rlc needs --current-column",
+                             CLI::ExitCodes::RequiredError);
+  }
+  plot::requireImagePath("--png", a.png);
   // A log read after --write-ladder-log writes it is checked then; any other before any work.
   if (!a.log.empty() && a.log != a.writeLadderLog) cli::requireInputFile("--log", a.log);
   if (!a.writeLadderLog.empty()) {
@@ -143,7 +150,8 @@ void run(const IdentifyArgs& a) {
     }
     if (a.log.empty()) return;
   }
-  if (a.log.empty()) throw std::invalid_argument("identify: --log FILE is required");
+  if (a.log.empty())
+    throw CLI::RequiredError("identify: --log FILE is required", CLI::ExitCodes::RequiredError);
   const telemetry::Table table = telemetry::readCsv(a.log);
   const identify::StepLog log = identify::stepLogFromTable(table, a.time, a.input, a.output, a.log);
   const auto steps = identify::findSteps(log.t, log.u, log.y);
@@ -231,7 +239,6 @@ void run(const IdentifyArgs& a) {
 
   std::optional<plot::Panel> second;
   if (a.rlc) {
-    if (a.current.empty()) throw std::invalid_argument("identify: --rlc needs --current-column");
     const std::vector<double>& i = table.column(a.current);
     const auto cap =
         identify::capacitanceFromStep(log.t, log.y, i, step.onset, step.end, options.smoothing);

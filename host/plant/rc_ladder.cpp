@@ -34,6 +34,22 @@ lti::StateSpace RcLadder::model() const {
   return s;
 }
 
+RcLadder ladderWithDenominator(double a, double b, double r1) {
+  if (!(a > 0 && b > 0 && r1 > 0) || !std::isfinite(a) || !std::isfinite(b) || !std::isfinite(r1) ||
+      !(b * b > 4 * a)) {
+    throw std::invalid_argument(
+        "no RC ladder has the denominator " + std::to_string(a) + " s^2 + " + std::to_string(b) +
+        " s + 1: a ladder's two poles are real, distinct and stable (b^2 > 4 a, a, b > 0)");
+  }
+  const double stage = std::sqrt(a);  // R1 C1 = R2 C2
+  RcLadder l;
+  l.r1 = r1;
+  l.c1 = stage / r1;
+  l.c2 = (b - 2 * stage) / r1;  // R1 C2
+  l.r2 = stage / l.c2;
+  return l;
+}
+
 Eigen::Vector3d RcLadder::denominator() const {
   validate();
   return {r1 * r2 * c1 * c2, r1 * c1 + r1 * c2 + r2 * c2, 1.0};

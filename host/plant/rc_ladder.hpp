@@ -23,6 +23,12 @@ struct RcLadder {
   Eigen::Vector3d denominator() const;
 };
 
+/// The RC ladder whose H(s) has the denominator a s^2 + b s + 1 (two real, distinct poles:
+/// b^2 > 4 a, a, b > 0), with R1 = r1 and equal stage time constants, R1 C1 = R2 C2 = sqrt(a),
+/// which leaves R1 C2 = b - 2 sqrt(a) > 0. Every such denominator has one: the ladder's inner node
+/// is then a model state, not necessarily the circuit's. Throws std::invalid_argument otherwise.
+RcLadder ladderWithDenominator(double a, double b, double r1 = 10e3);
+
 /// The plant integrated exactly for piecewise-constant inputs (no fixed-step integration).
 class PlantSimulator {
  public:

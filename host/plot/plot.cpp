@@ -1,7 +1,11 @@
 #include "host/plot/plot.hpp"
 
+#include <sys/wait.h>
+
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -29,9 +33,27 @@ std::string shellQuote(const std::string& s) {
 
 }  // namespace
 
+namespace {
+// The extension of path, lower case, without its dot; "" when there is none.
+std::string imageFormat(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  if (!e.empty()) e.erase(0, 1);
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+}  // namespace
+
+void requireImagePath(const std::string& option, const std::string& path) {
+  const std::string format = imageFormat(path);
+  if (path.empty() || format == "png" || format == "svg" || format == "pdf") return;
+  throw std::invalid_argument((option.empty() ? "" : option + ": ") + path +
+                              ": a plot is written as .png, .svg or .pdf; name it so");
+}
+
 void render(const Figure& figure, const std::string& path) {
-  // Drawn into a secure temporary (its name ends in .png: matplotlib picks the format from it),
-  // then renamed: a failed plot leaves no half-written PNG.
+  requireImagePath("", path);
+  // Drawn into a secure temporary (its name keeps the extension, which matplotlib picks the
+  // format from), then renamed: a failed plot leaves no half-written image.
   io::AtomicFile png(path);
   nlohmann::json spec = {{"output", png.temporaryPath()},
                          {"title", figure.title},
@@ -62,8 +84,9 @@ void render(const Figure& figure, const std::string& path) {
   const std::string command = shellQuote(paths::pythonInterpreter()) + " " +
                               shellQuote(paths::toolsDir() + "/lazo_plot.py") + " " +
                               shellQuote(specFile.temporaryPath());
-  const int rc = std::system(command.c_str());
-  if (rc != 0) {
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     throw std::runtime_error("plot: " + path + " was not written (lazo_plot.py exit " +
                              std::to_string(rc) + "; is python3-matplotlib installed for " +
                              paths::pythonInterpreter() +

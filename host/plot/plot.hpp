@@ -46,8 +46,13 @@ struct Figure {
   double width = 10, height = 0;  ///< inches; 0: 3.2 per panel
 };
 
-/// Writes the PNG at path (via a JSON file next to it, removed afterwards). Throws
-/// std::runtime_error with the reason when the plot cannot be made.
+/// Throws std::invalid_argument, naming option, unless path is empty or names an image matplotlib
+/// writes by its extension (.png, .svg, .pdf): commands check their plot paths before any work.
+void requireImagePath(const std::string& option, const std::string& path);
+
+/// Writes the image at path, PNG unless it ends in .svg or .pdf (via a JSON file next to it,
+/// removed afterwards). Throws std::invalid_argument for another extension, std::runtime_error
+/// with the reason when the plot cannot be made.
 void render(const Figure& figure, const std::string& path);
 
 }  // namespace plot

@@ -37,7 +37,8 @@ uint8_t indexOf(core::NameTable t, const std::string& name, const std::string& w
 }
 
 double number(const nlohmann::json& j, const char* key, const std::string& where) {
-  const auto& v = j.at(key);
+  if (!j.contains(key)) throw std::invalid_argument(where + key + " is missing");
+  const auto& v = j[key];
   if (!v.is_number()) throw std::invalid_argument(where + key + " is not a number");
   const double d = v.get<double>();
   if (!std::isfinite(d)) throw std::invalid_argument(where + key + " is not finite");
@@ -134,7 +135,10 @@ nlohmann::json stateFeedbackJson(const core::StateFeedbackConstants& c) {
 
 template <size_t N>
 void readArray(const nlohmann::json& j, const char* key, double (&out)[N]) {
-  const auto& a = j.at(key);
+  if (!j.contains(key)) {
+    throw std::invalid_argument(std::string("settings: state_feedback.") + key + " is missing");
+  }
+  const auto& a = j[key];
   if (!a.is_array() || a.size() != N) {
     throw std::invalid_argument(std::string("settings: state_feedback.") + key + " must have " +
                                 std::to_string(N) + " numbers");
@@ -185,9 +189,17 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
   }
   core::Settings s = base;
   core::ControllerRecord& c = s.controller;
-  if (j.contains("controller")) {
-    c.kind = core::ControllerKind(
-        indexOf(core::kControllerKindNames, j["controller"].get<std::string>(), "controller"));
+  // The law and its constants are the record: never taken from the base unsaid (a file without
+  // them would put the image's defaults on a board tuned otherwise).
+  if (!j.contains("controller") || !j["controller"].is_string()) {
+    throw std::invalid_argument("settings: \"controller\" (pi or state-feedback) is missing");
+  }
+  c.kind = core::ControllerKind(
+      indexOf(core::kControllerKindNames, j["controller"].get<std::string>(), "controller"));
+  const char* constants = c.kind == core::ControllerKind::kPi ? "pi" : "state_feedback";
+  if (!j.contains(constants)) {
+    throw std::invalid_argument(std::string("settings: the ") + j["controller"].get<std::string>() +
+                                " controller's constants, \"" + constants + "\", are missing");
   }
   if (j.contains("ts")) {
     const double ts = number(j, "ts", "settings: ");

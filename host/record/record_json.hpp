@@ -9,8 +9,9 @@
 ///    "pi": {"gain": 1.5996, "zero": 0.9594, "g0": 1.5996, "g1": -1.53465,
 ///           "g0_q15": 13066, "g1_q15": -12536},
 ///    "reference": "switch", "fixed_reference": 2.5, "telemetry": "plain"}
-/// Reading takes "gain" and "zero" (or "g0" and "g1"); "g0_q15"/"g1_q15", when present, must be
-/// what they give. Everything else is optional and keeps its value from the base settings.
+/// Reading needs "controller" and that law's constants ("pi" or "state_feedback"); the PI's are
+/// "gain" and "zero" (or "g0" and "g1"), and "g0_q15"/"g1_q15", when present, must be what they
+/// give. Everything else is optional and keeps its value from the base settings.
 #include <array>
 #include <nlohmann/json_fwd.hpp>
 #include <string>

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "host/cli/options.hpp"
+#include "host/plot/plot.hpp"
 #include "host/record/record_json.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/sim/telemetry_plot.hpp"
@@ -69,6 +70,7 @@ void RunOutputs::validate() const {
   cli::requireOutputFile("--csv", csv);
   cli::requireOutputFile("--lines", lines);
   if (!noPlot) cli::requireOutputFile("--plot", plot);
+  if (!noPlot) plot::requireImagePath("--plot", plot);
   cli::requireDistinctOutputs({{"--csv", csv}, {"--lines", lines}, {"--plot", noPlot ? "" : plot}});
 }
 
@@ -100,6 +102,7 @@ nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges
                         {"r2", run.scenario.plant.r2},
                         {"c1", run.scenario.plant.c1},
                         {"c2", run.scenario.plant.c2}}}};
+  if (!run.scenario.plantSource.empty()) j["plant"]["source"] = run.scenario.plantSource;
   if (!run.droppedNotMeasured.empty()) j["lines_dropped_not_measured"] = run.droppedNotMeasured;
   j["edges"] = nlohmann::json::array();
   const bool seed = isSeedRun(run.scenario);
@@ -156,6 +159,9 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
               run.wallSeconds > 0 ? run.simulatedSeconds / run.wallSeconds : 0.0);
   std::printf("controller: %s%s\n", record::describe(run.scenario.settings().controller).c_str(),
               run.scenario.saved ? " (saved in the board's EEPROM at start)" : " (the image's)");
+  if (!run.scenario.plantSource.empty()) {
+    std::printf("plant: %s\n", run.scenario.plantSource.c_str());
+  }
   const std::string dropped = run.droppedNotMeasured.empty()
                                   ? std::to_string(run.linesDropped) + " dropped"
                                   : "dropped lines not measured (" + run.droppedNotMeasured + ")";

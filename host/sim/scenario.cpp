@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "host/cli/options.hpp"
+#include "host/plant/plant_file.hpp"
 #include "host/record/record_json.hpp"
 
 namespace lazo {
@@ -238,18 +239,22 @@ void ScenarioOptions::add(CLI::App& c) {
   c.add_option("--duration", scenario.duration, "Simulated time, s")
       ->transform(cli::number(0.1, kMaxDurationS, "s"))
       ->capture_default_str();
-  c.add_option("--r1", scenario.plant.r1, "R1, Ohm")
-      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
-      ->capture_default_str();
-  c.add_option("--r2", scenario.plant.r2, "R2, Ohm")
-      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
-      ->capture_default_str();
-  c.add_option("--c1", scenario.plant.c1, "C1, F")
-      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
-      ->capture_default_str();
-  c.add_option("--c2", scenario.plant.c2, "C2, F")
-      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
-      ->capture_default_str();
+  components[0] = c.add_option("--r1", scenario.plant.r1, "R1, Ohm")
+                      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
+                      ->capture_default_str();
+  components[1] = c.add_option("--r2", scenario.plant.r2, "R2, Ohm")
+                      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
+                      ->capture_default_str();
+  components[2] = c.add_option("--c1", scenario.plant.c1, "C1, F")
+                      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
+                      ->capture_default_str();
+  components[3] = c.add_option("--c2", scenario.plant.c2, "C2, F")
+                      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
+                      ->capture_default_str();
+  c.add_option("--plant", plantFile,
+               "Plant model JSON instead of the components (`lazo step-test -o`): simulated as "
+               "the RC ladder with the model's poles")
+      ->check(cli::inputFile());
   c.add_option("--v1", scenario.v1Initial, "Initial voltage on C1, V")
       ->transform(cli::number(-10, 10, "V"))
       ->capture_default_str();
@@ -282,6 +287,21 @@ void ScenarioOptions::add(CLI::App& c) {
 Scenario ScenarioOptions::resolve(const core::Settings& image) const {
   Scenario s = scenario;
   s.image = image;
+  if (!plantFile.empty()) {
+    for (const auto* o : components) {
+      if (o && o->count() > 0) {
+        throw std::invalid_argument("give one plant: --plant or the components (" + o->get_name() +
+                                    ")");
+      }
+    }
+    try {
+      const plant::EquivalentLadder e = plant::equivalentLadder(plant::readPlantModel(plantFile));
+      s.plant = e.ladder;
+      s.plantSource = plantFile + ": " + e.describe();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--plant: ") + e.what());
+    }
+  }
   if (!potentiometerText.empty())
     s.potentiometer = Profile::parse(potentiometerText, "--pot", 0, 5);
   if (switchText == "low" || switchText == "LOW") {

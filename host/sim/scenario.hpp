@@ -53,6 +53,7 @@ struct SensorFault {
 struct Scenario {
   double duration = 48;  ///< s: four periods of the 12-s square wave (seed Fig. 11)
   plant::RcLadder plant;
+  std::string plantSource;              ///< "" for components; else what stands for --plant's model
   double v1Initial = 0, v2Initial = 0;  ///< V on C1 and C2 at t = 0
   Profile potentiometer{{{0.0, 0.0}}};  ///< V on A1
   Profile switchHigh{{{0.0, 0.0}}};     ///< 1: HIGH (potentiometer), 0: LOW
@@ -93,6 +94,8 @@ struct ScenarioOptions {
   std::string potentiometerText, switchText;
   std::vector<std::string> sendTexts;
   std::vector<std::string> faultTexts;
+  std::string plantFile;  ///< --plant: a model JSON, simulated as its equivalent ladder
+  CLI::Option* components[4] = {nullptr, nullptr, nullptr, nullptr};
   void add(CLI::App& command);
   /// Parses the texts and validates, over the image's record; throws std::invalid_argument.
   Scenario resolve(const core::Settings& image = core::defaultSettings()) const;

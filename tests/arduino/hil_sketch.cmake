@@ -37,9 +37,9 @@ if(sampling_max_deviation_us GREATER kMaxDeviationUs)
                       "(at most ${kMaxDeviationUs} us expected)")
 endif()
 
-# The replies to "?" (the state, from "#boot") and to "k" (the new gains).
+# The boot line, the replies to "?" (the state, from "#fw") and to "k" (the new gains).
 string(JSON board_lines GET "${json}" board_lines)
-foreach(reply "#boot lazo" "#cnt n=" "#ok pi k=2.4000 z=0.95939")
+foreach(reply "#boot lazo" "#fw lazo" "#cnt n=" "#ok pi k=2.4000 z=0.95939")
   string(FIND "${board_lines}" "${reply}" at)
   if(at LESS 0)
     message(FATAL_ERROR "no reply line \"${reply}\" from the sketch; its lines: ${board_lines}")

@@ -238,9 +238,10 @@ TEST(BoardBenchLink, NamesAnOlderFirmware) {
   Pty pty;
   SerialPort port(pty.slave, 9600);
   lazo::board::BenchLink link(port, 1.0);
-  pty.send("#boot lazo v=0.2 reset=power-on start=cold rec=55861\r\n");
+  // v0.3 answered "?" with a "#boot" line, as a start: named by that line too.
+  pty.send("#boot lazo v=0.3 reset=power-on start=cold\r\n");
   const std::string why = messageOf([&] { link.state(); });
-  EXPECT_NE(why.find("runs lazo firmware v0.2, this lazo talks to v0.3"), std::string::npos) << why;
+  EXPECT_NE(why.find("runs lazo firmware v0.3, this lazo talks to v0.4"), std::string::npos) << why;
 }
 
 TEST(BoardSerialPort, ReadsAPtyAndSeesItVanish) {

@@ -181,6 +181,20 @@ TEST(BoardCommands, FlashDryRunPrintsTheAvrdudeCommand) {
                        LAZO_FIRMWARE_HEX + ":i\n");
 }
 
+// With no board to be found, a dry run still shows the command, for a board on PORT, and says
+// why on stderr.
+TEST(BoardCommands, FlashDryRunWithoutABoardShowsTheCommandForOne) {
+  requireBuild();
+  const Result r =
+      runLazo("flash --dry-run --port-glob '/nonexistent/tty*' --hex " + quote(LAZO_FIRMWARE_HEX));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, std::string("avrdude -p m328p -c arduino -P PORT -b 115200 -D -U flash:w:") +
+                       LAZO_FIRMWARE_HEX + ":i\n");
+  EXPECT_NE(r.err.find("no board found"), std::string::npos) << r.err;
+  EXPECT_NE(
+      runLazo("flash --port-glob '/nonexistent/tty*' --hex " + quote(LAZO_FIRMWARE_HEX)).status, 0);
+}
+
 TEST(BoardCommands, FlashWithAFakeAvrdude) {
   requireBuild();
   const fs::path dir = scratch("flash");

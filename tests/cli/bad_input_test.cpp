@@ -250,7 +250,43 @@ std::vector<Case> cases() {
   add({"rlc", "--csv", "a.csv", "--png", "a.csv"});
   add({"hil", "--no-plot", "--pty", "--pty-link", "keep.txt"});
   add({"hil", "--no-plot", "--pty-link", "tty.link"});  // needs --pty
+  // An output that would replace an input, or the same file under two names.
+  add({"identify", "--log", "log.csv", "--csv", "log.csv"});
+  add({"identify", "--log", "log.csv", "--png", "./log.csv"});
+  add({"motor", "identify", "--log", "log.csv", "--csv", "log.csv"});
+  add({"sim", "--no-plot", "--csv", "dir/../same.csv", "--lines", "same.csv"});
+  add({"sim", "--no-plot", "--csv", "link.csv", "--lines", "target.txt"});
+  // A plot named as no image format: refused before any work (no CSV written beside it).
+  add({"sim", "--csv", "a.csv", "--plot", "noext"});
+  add({"sim", "--csv", "a.csv", "--plot", "plot.csv"});
+  add({"compare", "log.csv", "--plot", "out.csv"});
+  add({"rlc", "--csv", "a.csv", "--png", "a.txt"});
+  add({"monitor", "--port", "/nonexistent/tty", "--plot", "m.jpeg"});
+  // Settings without the law's constants, a plant no ladder stands for, two plants at once.
+  // (The settings fixtures are version 2, core::kRecordFormat: each line must name its own
+  // problem.)
+  all.push_back({{"sim", "--no-plot", "--settings", "no_pi.json"}, 1, "\"pi\", are missing"});
+  all.push_back(
+      {{"sim", "--no-plot", "--settings", "no_sf.json"}, 1, "\"state_feedback\", are missing"});
+  all.push_back(
+      {{"sim", "--no-plot", "--settings", "no_controller.json"}, 1, "\"controller\" (pi or"});
+  all.push_back({{"tune", "--port", "/nonexistent/tty", "--settings", "no_pi.json"},
+                 1,
+                 "\"pi\", are missing"});
+  all.push_back(
+      {{"sim", "--no-plot", "--plant", "complex_plant.json"}, 1, "--plant: no RC ladder has"});
+  all.push_back(
+      {{"sim", "--no-plot", "--plant", "plant.json", "--r1", "10k"}, 1, "give one plant"});
+  all.push_back({{"design", "--controller", "state-feedback", "--plant", "complex_plant.json"},
+                 1,
+                 "no RC ladder has"});
+  // A path that exists and can never be a port: refused at once, not waited for.
+  add({"dashboard", "--port", "keep.txt"});
+  add({"dashboard", "--port", "/dev/null"});
+  // A link to something other than a pty is somebody's: not replaced.
+  add({"hil", "--no-plot", "--pty", "--pty-link", "link.csv"});
   // Work that would be unbounded or an option that would be ignored.
+  add({"model", "--time-optimal", "--ts", "0.0001"});
   add({"rlc", "--h", "1e-11", "--duration", "1e5"});
   add({"rlc", "--h", "1e-15"});
   add({"rlc", "--step-log", "s.csv", "--log-dt", "1e-9", "--log-duration", "1e3"});
@@ -351,6 +387,8 @@ std::vector<Case> cases() {
   add({"compare"}, 2);                                    // LOG is required
   add({"motor", "log"}, 2);                               // --out is required
   add({"motor", "identify"}, 2);                          // --log is required
+  add({"identify"}, 2);                                   // --log is required
+  add({"identify", "--log", "log.csv", "--rlc"}, 2);      // --rlc needs --current-column
   add({"dashboard", "--sim", "--port", "/dev/null"}, 2);  // excluded together
   return all;
 }
@@ -378,6 +416,13 @@ void makeFixtures(const fs::path& dir) {
   const std::string data = record(4, 0, 0, {0x0c, 0x94, 0x34, 0x00});
   const std::string eof = ":00000001FF\n";
   write("log.csv", "t,r,y,u\n0,1,0.98,1.23\n0.1,1,0.99,1.2\n");
+  const std::string pi = R"("pi": {"gain": 1.5996, "zero": 0.9594})";
+  write("no_pi.json", R"({"format": "lazo-settings", "version": 2, "controller": "pi"})");
+  write("no_sf.json",
+        R"({"format": "lazo-settings", "version": 2, "controller": "state-feedback", )" + pi + "}");
+  write("no_controller.json", R"({"format": "lazo-settings", "version": 2, )" + pi + "}");
+  write("plant.json", R"({"model": {"num": [1], "den": [0.879, 2.818, 1]}})");
+  write("complex_plant.json", R"({"model": {"num": [1], "den": [1, 0.2, 1]}})");
   write("keep.txt", "a file that must survive\n");
   write("target.txt", "the target of a planted link\n");
   fs::create_symlink("target.txt", dir / "link.csv");

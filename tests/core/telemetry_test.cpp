@@ -242,8 +242,8 @@ TEST(Application, EveryReplyLineFitsBesideTheLongestTelemetryLine) {
     EXPECT_LE(w.size(), budget) << r.text << " at its widest: " << w;
     seen.insert(telemetry::replyFields(r.text).at("tag"));
   }
-  for (const char* tag : {"boot", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf", "fault",
-                          "save", "defaults", "err"}) {
+  for (const char* tag : {"boot", "fw", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf",
+                          "fault", "save", "defaults", "err"}) {
     EXPECT_TRUE(seen.count(tag)) << tag;
   }
   EXPECT_EQ(core::Application::kMaxReplyLine + core::kTelemetryLineMax,
@@ -266,7 +266,7 @@ TEST(Application, TheStateArrivesInCheckedMode) {
   for (const auto& r : t.replies) {
     if (r.t > 3.05 && r.t < 4.05) state.insert(telemetry::replyFields(r.text).at("tag"));
   }
-  EXPECT_EQ(state, (std::set<std::string>{"boot", "pi", "loop", "out", "ref", "cnt", "link", "ee",
+  EXPECT_EQ(state, (std::set<std::string>{"fw", "pi", "loop", "out", "ref", "cnt", "link", "ee",
                                           "sf", "fault"}));
   EXPECT_EQ(t.records.size(), 50u);
   EXPECT_TRUE(t.rejected.empty());

@@ -145,7 +145,7 @@ TEST(DashboardSession, CommandsAreMatchedWithTheirReplies) {
   while (session.nextByte(c)) sent += c;
   EXPECT_EQ(sent, "k 2 0.9594\nk 9 0.9594\n");
   for (const char* line :
-       {"#boot lazo v=0.3 reset=power-on start=cold", "#pi k=1.5995 z=0.95943 aw=none",
+       {"#fw lazo v=0.3 reset=power-on start=cold", "#pi k=1.5995 z=0.95943 aw=none",
         "#ok pi k=2.0000 z=0.95941 aw=none", "#ee status=blank slot=-1 seq=0", "#err range k"}) {
     feedLine(session, line, 0.2);
   }

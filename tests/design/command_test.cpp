@@ -93,6 +93,33 @@ TEST(DesignCommand, UnmeetableAndBadInput) {
   expectLazoFailure("design --method euler", "--method: euler not in {zoh,tustin,matched}");
 }
 
+// `lazo step-test`'s model JSON as the plant of the state feedback: designed on the ladder with
+// the model's poles. Reference: the design on the seed's components, whose TF the model is
+// (0.87886 s^2 + 2.81817 s + 1): each predicted edge within 0.1 s of it.
+TEST(DesignCommand, StateFeedbackOnAStepTestsModel) {
+  const std::string path = testing::TempDir() + "lazo_step_test_plant.json";
+  std::ofstream(path) << R"({"format": "lazo-plant", "model": {"num": [0.99],
+                             "den": [0.8788554, 2.8181723, 1]}})";
+  const auto model = lazoJson("design --controller state-feedback --plant " + path);
+  const auto seed = lazoJson("design --controller state-feedback");
+  const std::string description = model["plant"]["description"];
+  EXPECT_NE(description.find("left out the model's gain 0.99"), std::string::npos) << description;
+  EXPECT_EQ(model["plant"]["rc_ladder"]["r1"], 10e3);
+  const auto& m = model["predictions"]["noise_free"]["edges"];
+  const auto& s = seed["predictions"]["noise_free"]["edges"];
+  ASSERT_EQ(m.size(), s.size());
+  for (size_t i = 0; i < m.size(); ++i) {
+    EXPECT_NEAR(m[i]["settling_s"].get<double>(), s[i]["settling_s"].get<double>(), 0.1 + 1e-9)
+        << i;
+  }
+  EXPECT_FALSE(model["record"].is_null());
+  // A model no ladder has: refused, saying why.
+  std::ofstream(path) << R"({"model": {"num": [1], "den": [1, 0.2, 1]}})";
+  expectLazoFailure("design --controller state-feedback --plant " + path,
+                    "the state feedback (x = [v1, v2]) works on an RC ladder: no RC ladder has");
+  std::remove(path.c_str());
+}
+
 TEST(DesignCommand, EmitHeader) {
   const std::string dir = testing::TempDir();
   const std::string path = dir + "lazo_cmd_header.hpp";

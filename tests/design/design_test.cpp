@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "host/design/monte_carlo.hpp"
+#include "host/plant/plant_file.hpp"
 #include "host/plant/rc_ladder.hpp"
 
 namespace lazo {
@@ -181,6 +182,38 @@ TEST(DesignPi, BadInput) {
                std::invalid_argument);
   EXPECT_THROW(designPi(lti::TransferFunction::fromCoefficients({1}, {1, 1}, 0.1), Specs()),
                std::invalid_argument);
+}
+
+// A model's ladder has the model's denominator (closed form: R1 R2 C1 C2 and R1 C1 + R1 C2 +
+// R2 C2), with equal stage time constants; the model's gain and zero are reported, not kept.
+TEST(EquivalentLadder, HasTheModelsPolesAndSaysWhatItLeavesOut) {
+  const plant::RcLadder seed;
+  const Eigen::Vector3d den = seed.denominator();
+  const plant::EquivalentLadder e =
+      plant::equivalentLadder({{2 * 0.99 * 0.02, 2 * 0.99}, {2 * den(0), 2 * den(1), 2.0}});
+  const Eigen::Vector3d got = e.ladder.denominator();
+  EXPECT_NEAR(got(0), den(0), 1e-12 * den(0));
+  EXPECT_NEAR(got(1), den(1), 1e-12 * den(1));
+  EXPECT_NEAR(e.ladder.r1 * e.ladder.c1, e.ladder.r2 * e.ladder.c2, 1e-12);
+  EXPECT_EQ(e.ladder.r1, 10e3);
+  EXPECT_NEAR(e.gain, 0.99, 1e-12);
+  EXPECT_NEAR(e.t3, 0.02, 1e-12);
+  EXPECT_NE(e.describe().find("gain 0.99 and zero at -50 1/s"), std::string::npos) << e.describe();
+  // The seed's ladder is close to equal stages (0.941 and 0.934 s): so is its equivalent.
+  EXPECT_NEAR(e.ladder.c1, seed.c1, 0.01 * seed.c1);
+  EXPECT_NEAR(e.ladder.r2 * e.ladder.c2, seed.r2 * seed.c2, 0.01 * seed.r2 * seed.c2);
+  EXPECT_EQ(plant::equivalentLadder({{2}, {1, 3, 2}}).describe().find("left out"),
+            std::string::npos);
+  for (const plant::PlantModel& bad : std::vector<plant::PlantModel>{
+           {{1}, {1, 0.2, 1}},     // complex poles
+           {{1}, {1, 2, 1}},       // a double pole
+           {{1}, {1, -3, 2}},      // unstable
+           {{1}, {1, 3, 0}},       // a pole at 0
+           {{1}, {1, 3, 3, 1}},    // third order
+           {{1, 2, 3}, {1, 3, 2}}  // two zeros
+       }) {
+    EXPECT_THROW(plant::equivalentLadder(bad), std::invalid_argument);
+  }
 }
 
 TEST(DesignMonteCarlo, DeterministicAndBounded) {

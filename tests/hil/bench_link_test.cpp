@@ -191,7 +191,7 @@ void expectEveryCommandAnswered(bool checked) {
   const auto state = repliesAfter(r.telemetry, stateAt);
   std::map<std::string, Fields> lines;
   for (const auto& f : state) lines[f.at("tag")] = f;
-  for (const char* tag : {"boot", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf", "fault"}) {
+  for (const char* tag : {"fw", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf", "fault"}) {
     EXPECT_TRUE(lines.count(tag)) << tag;
   }
   EXPECT_EQ(lines["pi"]["k"], reportedGain(2.4));
@@ -507,6 +507,40 @@ Result runLazo(const std::string& args, const fs::path& dir) {
 
 nlohmann::json parseJson(const std::string& text) {
   return nlohmann::json::parse(text, nullptr, false);
+}
+
+// A client that opens the pty after another left reads from then on, as from a UNO's port: not
+// the lines sent while nobody had it open. Client 1 switches to checked lines and leaves; 0.5 s
+// of wall time later (50 samples at 10x pace) client 2 opens. Reference: with the backlog kept,
+// its first line would be the one after client 1's last; it must be at least 10 samples later.
+TEST_F(BenchLink, APtyClientReadsFromWhenItOpensNotABacklog) {
+  const fs::path dir = scratch("pty-backlog");
+  const std::string link = (dir / "uno").string();
+  Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
+                     " --duration 60 --pace 10 --no-compare --no-plot --json",
+                 dir / "hil.err");
+  ASSERT_NE(test::waitForLine(dir / "hil.err", "pty: "), "");
+  int64_t last = -1, first = -1;
+  {
+    board::SerialPort port(link, 9600);
+    board::BenchLink bench(port, 5);
+    bench.waitForBoard();
+    bench.command("tm checked");
+    bench.collect(5);
+    last = bench.samples().back().sequence;
+  }
+  ::usleep(500000);
+  {
+    board::SerialPort port(link, 9600);
+    board::BenchLink bench(port, 5);
+    bench.collect(3);
+    // The first line may be cut (the client opened mid-line): the first whole one counts.
+    first = bench.samples().front().sequence;
+  }
+  hil.stop();
+  hil.finish();
+  EXPECT_GE(last, 5);
+  EXPECT_GE(first, last + 10) << "the second client got the lines sent while nobody listened";
 }
 
 TEST_F(BenchLink, PtyCarriesCommandsBothWaysAndWaitsForItsClient) {

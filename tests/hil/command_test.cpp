@@ -137,6 +137,25 @@ TEST_F(HilCommand, AResetMidLineShowsItsLostSampleAndDropsAreNeverAssumed) {
   EXPECT_EQ(clean["missed_samples"], 0);
 }
 
+// "?" answers with the state, whose first line ("#fw") is not a boot line: a run asked for its
+// state twice and reset once counts one reset (reference: the one injected), and the checked
+// lines' numbering goes on across the answers (no line lost, none assumed).
+TEST_F(HilCommand, TheStateIsNotAReset) {
+  const std::string run =
+      " --duration 12 --no-compare --no-plot --send '1:tm checked\\n' --send '3:?\\n' --send "
+      "'8:?\\n' --reset-at 5.05";
+  const auto j = lazoJson("hil" + run + outputs("state_not_reset"));
+  EXPECT_EQ(j["resets"], 1);
+  size_t boots = 0, states = 0;
+  for (const auto& line : j["board_lines"]) {
+    const std::string text = line.get<std::string>();
+    boots += text.rfind("#boot ", 0) == 0;
+    states += text.rfind("#fw lazo v=", 0) == 0;
+  }
+  EXPECT_EQ(boots, 2u);  // the start and the reset
+  EXPECT_EQ(states, 2u);
+}
+
 // The host-native run of the same reset: the firmware's counters do not see the line the reset
 // cut, the lines' arrival times do.
 TEST_F(HilCommand, AResetInTheHostNativeRunShowsItsLostSample) {
