@@ -35,8 +35,6 @@ const NameTable kArgumentNames[] LAZO_FLASH = {kAntiWindupNames, kTelemetryForma
 static_assert(kKind - kPolicy + 1 == sizeof(kArgumentNames) / sizeof(kArgumentNames[0]),
               "one table per name kind");
 
-constexpr int32_t kMaxGain = 40117;  // K < 1023/255 = 4.0118 V/V (GainQ15), x 1e4
-
 // Digits after the point and the range of each number argument, kGain .. kQ.
 struct NumberSpec {
   int32_t lo;
@@ -44,7 +42,7 @@ struct NumberSpec {
   uint8_t decimals;
 };
 const NumberSpec kNumbers[] LAZO_FLASH = {
-    {1, kMaxGain, 4},                                         // kGain
+    {1, kMaxGainTimes1e4, 4},                                 // kGain
     {0, 100000, 5},                                           // kZero
     {0, 500, 2},                                              // kVolts
     {0, int32_t(sizeof(StateFeedbackConstants) / 2 - 1), 0},  // kIndex

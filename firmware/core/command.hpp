@@ -55,6 +55,9 @@ enum class CommandError : uint8_t {
 };
 
 constexpr uint8_t kMaxCommandLine = 32;  ///< bytes before the line end
+/// The largest K of `k`, x 1e4: K < 1023/255 = 4.0118 V/V fits GainQ15. The host's --gain options
+/// take the same range.
+constexpr int32_t kMaxGainTimes1e4 = 40117;
 
 /// A parsed command; values are scaled integers.
 struct Command {

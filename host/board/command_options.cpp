@@ -3,13 +3,15 @@
 #include <CLI/CLI.hpp>
 
 #include "host/board/serial_port.hpp"
+#include "host/cli/options.hpp"
 
 namespace lazo {
 namespace board {
 
 void addPortOptions(CLI::App& c, std::string& port, std::vector<std::string>& globs) {
   c.add_option("--port,-p", port,
-               "Serial port of the board (default: the first match of --port-glob)");
+               "Serial port of the board (default: the first match of --port-glob)")
+      ->check(cli::nonEmpty());
   globs = defaultPortGlobs();
   c.add_option("--port-glob", globs, "Where to look for the board when --port is not given")
       ->capture_default_str();

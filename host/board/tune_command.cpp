@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "firmware/core/command.hpp"
 #include "host/board/bench_link.hpp"
 #include "host/board/command_options.hpp"
 #include "host/board/serial_port.hpp"
@@ -41,7 +42,7 @@ void addTuneCommand(CLI::App& app) {
   opts->gainOption = c->add_option("--gain", opts->gain,
                                    "The PI's K, V/V (4 decimals; the board keeps its zero unless "
                                    "--zero)")
-                         ->transform(cli::number(1e-4, 4.0117, "V/V"));
+                         ->transform(cli::number(1e-4, core::kMaxGainTimes1e4 * 1e-4, "V/V"));
   opts->zeroOption =
       c->add_option("--zero", opts->zero, "The PI's zero z0 of C(z) = K (z - z0)/(z - 1), 0..1")
           ->transform(cli::number(0, 1));

@@ -330,6 +330,7 @@ struct IdentifyArgs {
   identify::ChenOptions chen;
   std::string csv, png;
   bool json = false;
+  bool tlGiven = false;  ///< --tl-column given: the log must have it
 };
 
 void runIdentify(const IdentifyArgs& a) {
@@ -337,6 +338,10 @@ void runIdentify(const IdentifyArgs& a) {
   cli::requireDistinctOutputs({{"--log", a.log}, {"--csv", a.csv}, {"--png", a.png}});
   plot::requireImagePath("--png", a.png);
   const telemetry::Table table = telemetry::readCsv(a.log);
+  // The default "tl" may be absent (a log without a load step); a column asked for may not.
+  if (a.tlGiven && !a.columns.tl.empty() && !table.has(a.columns.tl)) {
+    throw std::invalid_argument("--tl-column: " + a.log + " has no column '" + a.columns.tl + "'");
+  }
   const cases::MotorIdentification r = cases::identifyMotor(table, a.columns, a.km, a.chen);
   const cases::DcMotor seed = cases::DcMotor::seedIdentified();
   auto fitLine = [](const identify::ChenFit& f) {
@@ -719,8 +724,8 @@ void addMotorCommand(CLI::App& app) {
   i->add_option("--va-column", id->columns.va, "armature voltage column")->capture_default_str();
   i->add_option("--ia-column", id->columns.ia, "armature current column")->capture_default_str();
   i->add_option("--w-column", id->columns.w, "speed column")->capture_default_str();
-  i->add_option("--tl-column", id->columns.tl, "load torque column ('' for none)")
-      ->capture_default_str();
+  CLI::Option* tl = i->add_option("--tl-column", id->columns.tl, "load torque column ('' for none)")
+                        ->capture_default_str();
   i->add_option("--km", id->km, "known torque constant (N m/A), fixes the scale of J, B, Km")
       ->transform(cli::number(1e-9, 1e6, "N m/A"));
   i->add_option("--t1", id->chen.t1, "Chen's t1 (s); default automatic")
@@ -731,7 +736,10 @@ void addMotorCommand(CLI::App& app) {
   i->add_option("--csv", id->csv, "write t, w, w_model, ia, ia_model")->check(cli::outputFile());
   i->add_option("--png", id->png, "plot the fits")->check(cli::outputFile());
   i->add_flag("--json", id->json, "print the report as JSON");
-  i->callback([id] { runIdentify(*id); });
+  i->callback([id, tl] {
+    id->tlGiven = tl->count() > 0;
+    runIdentify(*id);
+  });
 
   auto an = std::make_shared<AngleArgs>();
   CLI::App* a = motor->add_subcommand(

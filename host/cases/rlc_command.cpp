@@ -220,7 +220,8 @@ void run(const RlcArgs& a) {
       for (std::size_t k = 0; k < euler.t.size(); ++k) {
         e.push_back(peak[o] > 0 ? (euler.y[k](o) - exact.y[k](o)) / peak[o] : 0);
       }
-      pe.series.push_back({tms, e, names[o], "-", false, ""});
+      // i and vR = R i have the same relative error: dashed and dotted, so both stay visible.
+      pe.series.push_back({tms, e, names[o], o == 2 ? "-" : (o == 1 ? "--" : ":"), false, ""});
     }
     fig.panels.push_back(pe);
     fig.height = 12;

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
@@ -32,6 +33,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = lazo::cli::exitCodeOf(e);
     if (code == 0) return app.exit(e);
+    // CLI11 says only "A subcommand is required" for a word that is none: name it.
+    if (dynamic_cast<const CLI::RequiredError*>(&e) && app.get_subcommands().empty() && argc > 1) {
+      const std::string first = argv[1];
+      std::cerr << "lazo: " << (first.rfind("-", 0) == 0 ? "unknown option " : "unknown command ")
+                << first << " (lazo --help lists the commands)\n";
+      return code;
+    }
     // One line: the message, without CLI11's "Run with --help" second line.
     std::cerr << "lazo: " << lazo::cli::oneLine(e.what()) << "\n";
     return code;

@@ -74,6 +74,9 @@ std::string normalised(const std::string& path) {
   return error ? absolute.string() : p.string();
 }
 
+// The name of number()'s validators, which addFiniteChecks() leaves alone.
+const char* const kNumberValidator = "lazo-number";
+
 }  // namespace
 
 std::optional<double> parseNumber(const std::string& text) {
@@ -91,7 +94,7 @@ CLI::Validator number(double lo, double hi, const std::string& unit) {
         text = canonical(*v);
         return "";
       },
-      "in " + rangeText(lo, hi, unit));
+      "in " + rangeText(lo, hi, unit), kNumberValidator);
 }
 
 CLI::Validator integer(int64_t lo, int64_t hi) {
@@ -108,6 +111,12 @@ CLI::Validator integer(int64_t lo, int64_t hi) {
         return "";
       },
       "in " + std::to_string(lo) + ".." + std::to_string(hi));
+}
+
+CLI::Validator nonEmpty() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string { return text.empty() ? "an empty value" : ""; },
+      "TEXT");
 }
 
 CLI::Validator finiteNumber() {
@@ -168,7 +177,15 @@ void requireDistinctOutputs(const std::vector<std::pair<std::string, std::string
 
 void addFiniteChecks(CLI::App& app) {
   for (CLI::Option* option : app.get_options()) {
-    if (option->get_type_name().rfind("FLOAT", 0) == 0) option->transform(finiteNumber());
+    if (option->get_type_name().rfind("FLOAT", 0) != 0) continue;
+    // number() checks finiteness itself, and its message must show the text as typed (a
+    // finiteNumber() run first would have turned "100u" into "1e-04").
+    try {
+      option->get_validator(kNumberValidator);
+      continue;
+    } catch (const CLI::OptionNotFound&) {
+    }
+    option->transform(finiteNumber());
   }
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) addFiniteChecks(*sub);
 }

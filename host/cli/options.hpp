@@ -41,6 +41,8 @@ CLI::Validator number(double lo, double hi, const std::string& unit = "");
 CLI::Validator integer(int64_t lo, int64_t hi);
 /// Any finite number (the check main() adds to every floating-point option).
 CLI::Validator finiteNumber();
+/// Some text: an option given as "" is refused, not taken as not given.
+CLI::Validator nonEmpty();
 
 /// An existing regular file (a link to one is fine) of at most maxBytes, readable.
 CLI::Validator inputFile(uint64_t maxBytes = kMaxInputBytes);

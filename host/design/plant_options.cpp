@@ -24,15 +24,39 @@ void addPlantOptions(CLI::App& app, PlantOptions& o) {
       app.add_option("--c1", o.rc.c1, "C1, F")->transform(farad)->capture_default_str();
   o.components[3] =
       app.add_option("--c2", o.rc.c2, "C2, F")->transform(farad)->capture_default_str();
-  app.add_option("--num", o.num,
-                 "plant numerator instead of the ladder: comma-separated, descending powers of s")
-      ->delimiter(',')
-      ->expected(1, 16)
-      ->transform(cli::number(-1e12, 1e12));
-  app.add_option("--den", o.den, "plant denominator, comma-separated, descending powers of s")
-      ->delimiter(',')
-      ->expected(1, 16)
-      ->transform(cli::number(-1e12, 1e12));
+  // Split here, not by CLI11, which drops empty items: "1,,2" must not become 1, 2.
+  const auto coefficients = [](const std::string& name, std::vector<double>& out) {
+    return [name, &out](const std::vector<std::string>& words) {
+      out.clear();
+      for (const std::string& word : words) {
+        size_t start = 0;
+        for (;;) {
+          const size_t comma = word.find(',', start);
+          const std::string item = word.substr(start, comma - start);
+          const auto v = cli::parseNumber(item);
+          if (item.empty()) {
+            throw CLI::ValidationError(name, "an empty item in '" + word +
+                                                 "': coefficients are separated by single commas");
+          }
+          if (!v || !(std::fabs(*v) <= 1e12)) {
+            throw CLI::ValidationError(name, "'" + item + "' is not a number in -1e12..1e12");
+          }
+          out.push_back(*v);
+          if (comma == std::string::npos) break;
+          start = comma + 1;
+        }
+      }
+      if (out.size() > 16) throw CLI::ValidationError(name, "at most 16 coefficients");
+    };
+  };
+  app.add_option_function<std::vector<std::string>>(
+         "--num", coefficients("--num", o.num),
+         "plant numerator instead of the ladder: comma-separated, descending powers of s")
+      ->expected(1, 16);
+  app.add_option_function<std::vector<std::string>>(
+         "--den", coefficients("--den", o.den),
+         "plant denominator, comma-separated, descending powers of s")
+      ->expected(1, 16);
   app.add_option("--plant", o.file,
                  "plant model JSON instead of the ladder: the output of `lazo step-test` (its "
                  "model's num/den) or of `lazo identify --json` (its chen K, T1, T2, T3)")

@@ -102,7 +102,8 @@ std::string outputFolderProblem(const std::string& folder) {
     if (S_ISLNK(st.st_mode) && ::stat(folder.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
       return folderProblem(folder);
     }
-    return folder + " is " + kindOf(st.st_mode) + ", not a folder";
+    return folder + " is " + (S_ISREG(st.st_mode) ? "a file" : kindOf(st.st_mode)) +
+           ", not a folder";
   }
   return folderProblem(folder);
 }

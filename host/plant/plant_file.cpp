@@ -14,9 +14,8 @@ PlantModel readPlantModel(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument("cannot read " + path);
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
-    throw std::invalid_argument(path + " is not a JSON object");
-  }
+  if (j.is_discarded()) throw std::invalid_argument(path + " is not JSON (or is cut short)");
+  if (!j.is_object()) throw std::invalid_argument(path + " is not a JSON object");
   PlantModel m;
   try {
     if (j.contains("model")) {
@@ -36,11 +35,21 @@ PlantModel readPlantModel(const std::string& path) {
                                 " holds no model (model.num/den, chen K T1 T2 T3, or num/den)");
   }
   for (const auto* v : {&m.num, &m.den}) {
+    const char* name = v == &m.num ? "num" : "den";
+    if (v->empty()) throw std::invalid_argument(path + ": the model's " + name + " is empty");
     for (double x : *v) {
-      if (!std::isfinite(x)) {
-        throw std::invalid_argument(path + ": a non-finite " + (v == &m.num ? "num" : "den"));
-      }
+      if (!std::isfinite(x)) throw std::invalid_argument(path + ": a non-finite " + name);
     }
+  }
+  while (m.num.size() > 1 && m.num.front() == 0) m.num.erase(m.num.begin());
+  if (m.num.front() == 0) throw std::invalid_argument(path + ": the model's num is zero (no gain)");
+  if (m.den.front() == 0) {
+    throw std::invalid_argument(path +
+                                ": the model's den has a zero leading coefficient (for "
+                                "chen: T1 T2 = 0)");
+  }
+  if (m.num.size() > m.den.size()) {
+    throw std::invalid_argument(path + ": the model is improper (more zeros than poles)");
   }
   return m;
 }

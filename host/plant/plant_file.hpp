@@ -15,7 +15,8 @@ struct PlantModel {
 };
 
 /// The model of a JSON file: `lazo step-test`'s (model.num/den), chen K T1 T2 T3, or a bare
-/// num/den. Throws std::invalid_argument naming the file and what is wrong with it.
+/// num/den; finite, proper, with a non-zero leading den coefficient (leading zeros of num
+/// dropped). Throws std::invalid_argument naming the file and what is wrong with it.
 PlantModel readPlantModel(const std::string& path);
 
 /// A second-order model as an RC ladder: the ladder with its poles (ladderWithDenominator, R1 =

@@ -230,6 +230,10 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
     if (pi.contains("gain") || pi.contains("zero")) {
       gain = number(pi, "gain", "settings: pi.");
       zero = number(pi, "zero", "settings: pi.");
+      // g0 and g1 beside them are the same PI written out: numbers, or not there.
+      for (const char* key : {"g0", "g1"}) {
+        if (pi.contains(key)) number(pi, key, "settings: pi.");
+      }
     } else {
       gain = number(pi, "g0", "settings: pi.");
       zero = -number(pi, "g1", "settings: pi.") / gain;

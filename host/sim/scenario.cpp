@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "firmware/core/command.hpp"
 #include "host/cli/options.hpp"
 #include "host/plant/plant_file.hpp"
 #include "host/record/record_json.hpp"
@@ -199,7 +200,7 @@ void ControllerOptions::add(CLI::App& c) {
   c.add_option("--anti-windup", antiWindupText, "The PI's anti-windup policy: " + policies)
       ->check(CLI::IsMember(record::antiWindupNames()));
   gainOption = c.add_option("--gain", gain, "The PI's gain K, V/V (keeps the zero unless --zero)")
-                   ->transform(cli::number(1e-4, 4, "V/V"));
+                   ->transform(cli::number(1e-4, core::kMaxGainTimes1e4 * 1e-4, "V/V"));
   zeroOption = c.add_option("--zero", zero, "The PI's zero z0 of C(z) = K (z - z0)/(z - 1)")
                    ->transform(cli::number(0, 1));
 }
@@ -262,10 +263,12 @@ void ScenarioOptions::add(CLI::App& c) {
       ->transform(cli::number(-10, 10, "V"))
       ->capture_default_str();
   c.add_option("--pot", potentiometerText,
-               "Potentiometer voltage on A1, V: constant 'v' or profile 't:v,t:v,...' (default 0)");
+               "Potentiometer voltage on A1, V: constant 'v' or profile 't:v,t:v,...' (default 0)")
+      ->check(cli::nonEmpty());
   c.add_option("--switch", switchText,
                "Pin 7 level: 'low', 'high' or profile 't:0|1,...' (1 = HIGH = potentiometer; "
-               "default low = square wave)");
+               "default low = square wave)")
+      ->check(cli::nonEmpty());
   controller.add(c);
   c.add_option("--adc-noise", scenario.adcNoiseLsb,
                "Gaussian noise on A2, rms in ADC steps (5 V / 1024), the same in both boards")

@@ -285,6 +285,20 @@ std::vector<Case> cases() {
   add({"dashboard", "--port", "/dev/null"});
   // A link to something other than a pty is somebody's: not replaced.
   add({"hil", "--no-plot", "--pty", "--pty-link", "link.csv"});
+  // What the line must show as typed, and values that are not there.
+  all.push_back({{"sim", "--no-plot", "--r1", "100u"}, 1, "'100u' is outside"});
+  all.push_back({{"sim", "--no-plot", "--pot", ""}, 1, "--pot: an empty value"});
+  all.push_back({{"sim", "--no-plot", "--switch", ""}, 1, "--switch: an empty value"});
+  all.push_back({{"monitor", "--port", ""}, 1, "--port: an empty value"});
+  all.push_back({{"model", "--num", "1,,2", "--den", "1,3,2"}, 1, "an empty item in '1,,2'"});
+  all.push_back({{"model", "--num", "1,", "--den", "1,3,2"}, 1, "an empty item"});
+  all.push_back({{"model", "--plant", "zero_gain.json"}, 1, "the model's num is zero"});
+  all.push_back({{"model", "--plant", "empty_den.json"}, 1, "the model's den is empty"});
+  all.push_back({{"model", "--plant", "cut.json"}, 1, "is not JSON (or is cut short)"});
+  all.push_back({{"design", "--plots", "keep.txt"}, 1, "keep.txt is a file, not a folder"});
+  all.push_back(
+      {{"motor", "identify", "--log", "log.csv", "--tl-column", "nope"}, 1, "no column 'nope'"});
+  all.push_back({{"sim", "--no-plot", "--settings", "g0_text.json"}, 1, "pi.g0 is not a number"});
   // Work that would be unbounded or an option that would be ignored.
   add({"model", "--time-optimal", "--ts", "0.0001"});
   add({"rlc", "--h", "1e-11", "--duration", "1e5"});
@@ -383,7 +397,8 @@ std::vector<Case> cases() {
   add({"motor", "frobnicate"}, 2);
   add({"step-test", "--from", "1"}, 2);  // --to is required
   add({}, 2);
-  add({"frobnicate"}, 2);
+  all.push_back({{"frobnicate"}, 2, "unknown command frobnicate"});
+  all.push_back({{"--frobnicate"}, 2, "unknown option --frobnicate"});
   add({"compare"}, 2);                                    // LOG is required
   add({"motor", "log"}, 2);                               // --out is required
   add({"motor", "identify"}, 2);                          // --log is required
@@ -422,6 +437,11 @@ void makeFixtures(const fs::path& dir) {
         R"({"format": "lazo-settings", "version": 2, "controller": "state-feedback", )" + pi + "}");
   write("no_controller.json", R"({"format": "lazo-settings", "version": 2, )" + pi + "}");
   write("plant.json", R"({"model": {"num": [1], "den": [0.879, 2.818, 1]}})");
+  write("zero_gain.json", R"({"chen": {"K": 0, "T1": 1, "T2": 2, "T3": 0}})");
+  write("empty_den.json", R"({"model": {"num": [1], "den": []}})");
+  write("cut.json", R"({"model": {"num": [1], )");
+  write("g0_text.json", R"({"format": "lazo-settings", "version": 2, "controller": "pi", )"
+                        R"("pi": {"gain": 1.5996, "zero": 0.9594, "g0": "abc"}})");
   write("complex_plant.json", R"({"model": {"num": [1], "den": [1, 0.2, 1]}})");
   write("keep.txt", "a file that must survive\n");
   write("target.txt", "the target of a planted link\n");
