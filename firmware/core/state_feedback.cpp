@@ -15,6 +15,9 @@ constexpr int32_t kStateBound = int32_t(4096) << 16;  // LSB Q16: far outside 0.
 // law would then hold u at a rail long after the sensor recovered. 256 LSB (1.25 V) is what
 // the law may add or take away at most.
 constexpr int32_t kDisturbanceBound = int32_t(256) << 16;
+// A restart's plant counts as at rest when its output is within this of the input's level: the
+// PWM's 4-LSB steps and a few LSB of disturbance (LSB Q16).
+constexpr int32_t kRestBand = int32_t(8) << 16;
 
 // Out of line: one copy for its uses.
 __attribute__((noinline)) int32_t bounded(int32_t v, int32_t bound = kStateBound) {
@@ -119,11 +122,17 @@ void StateFeedback::update() {
 }
 
 void StateFeedback::restart(uint16_t adc, uint8_t pwm) {
-  // At rest: v1 = v2 = y, and u + d = y (the ladder's DC gain is 1).
+  // v1 = v2 = y. A plant at rest (y within kRestBand of the input's level) has d = y - u, which
+  // makes the start bumpless (a warm reset, a switch between edges). In mid-edge y - u is no
+  // disturbance but the edge itself (u at a rail: up to 5 V): d = 0 there, since a ladder's DC
+  // gain is 1. (Taken as d, clamped to 1.25 V, it left an offset of 0.14 V that the slow estimate
+  // of d, time constant 45 min, kept.) v1, wrong in mid-edge, the observer corrects within a
+  // second.
   const int32_t y = (int32_t(2 * adc + 1)) << 15;
   z_[0] = y;
   z_[1] = y;
-  z_[2] = bounded(y - pwmToLsbQ16(pwm), kDisturbanceBound);
+  const int32_t atRest = y - pwmToLsbQ16(pwm);
+  z_[2] = atRest <= kRestBand && atRest >= -kRestBand ? atRest : 0;
   pwm_ = pwm;
   prepare();
 }

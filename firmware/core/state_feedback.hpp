@@ -91,7 +91,9 @@ class StateFeedback {
     yHalf_ = int16_t(2 * adc + 1);
     pwm_ = pwm;
   }
-  /// Bumpless start: the plant assumed at rest at the measured output, under the count in use.
+  /// Start (a boot, a warm reset, a switch from another law or from manual mode, a cleared
+  /// fault): v1 = v2 = the measured output, under the count in use; the disturbance that holds
+  /// the plant at rest there, or none in mid-edge (see state_feedback.cpp).
   void restart(uint16_t adc, uint8_t pwm);
 
   const int32_t* estimate() const { return z_; }  ///< z^- (after update) or z^ , LSB Q16

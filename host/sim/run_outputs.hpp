@@ -33,7 +33,8 @@ struct RunResult;
 RunSummary hostNativeSummary(const Scenario& scenario, const RunResult& result,
                              double wallSeconds = 0);
 
-/// The seed's controller on the seed's plant: only then do reports show the seed's figures.
+/// The seed's controller on the seed's plant, no commands sent: only then do reports show the
+/// seed's figures.
 bool isSeedRun(const Scenario& s);
 
 struct RunOutputs {

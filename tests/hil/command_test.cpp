@@ -154,6 +154,14 @@ TEST_F(HilCommand, TheStateIsNotAReset) {
   }
   EXPECT_EQ(boots, 2u);  // the start and the reset
   EXPECT_EQ(states, 2u);
+  // Commands were sent: the run need not be the seed's controller throughout, so no seed rows
+  // (the same run without them has them).
+  for (const auto& e : j["edges"]) EXPECT_TRUE(e["seed"].empty()) << e.dump();
+  bool seedRows = false;
+  const auto plain =
+      lazoJson("hil --duration 12 --no-compare --no-plot" + outputs("state_not_reset_plain"));
+  for (const auto& e : plain["edges"]) seedRows = seedRows || !e["seed"].empty();
+  EXPECT_TRUE(seedRows);
 }
 
 // The host-native run of the same reset: the firmware's counters do not see the line the reset

@@ -96,6 +96,25 @@ TEST_F(HilStateFeedback, NominalPlantMeetsItsTargets) {
   RecordProperty("low_settling_ms", int(std::lround(*steady.low->edge.metrics.settlingTime * 1e3)));
 }
 
+// Switched to in mid-edge (13 s: the PI has driven u to 5 V on the rising edge at 12 s), the state
+// feedback starts from the measured output and no disturbance (the output is far from the input's
+// level): the edges after it meet the same targets as from a start at rest (1.10x their bounds,
+// steady error <= 2 ADC counts). A start that took d = y - u had d at -1.25 V there, an offset of
+// 0.14 V that its slow estimate kept for minutes.
+TEST_F(HilStateFeedback, ASwitchInMidEdgeLeavesNoOffset) {
+  sim::Scenario s;
+  s.duration = 48;
+  s.sends = {{13.0, "ctl state-feedback\n"}};
+  const Checked c = run(s);
+  ASSERT_EQ(c.edges.size(), 8u);
+  for (const auto& e : c.edges) {
+    if (e.edge.t < 17) continue;  // the PI's edges and the one the switch cut
+    ASSERT_TRUE(e.ratio) << e.edge.t;
+    EXPECT_LE(*e.ratio, 1.10) << e.edge.t;
+    EXPECT_LE(std::fabs(e.steadyErrorCounts), 2.0) << e.edge.t;
+  }
+}
+
 // The 16 corners of +-20 % parts with the nominal design (the image's constants): every edge
 // within 1.10x of that corner's bound, overshoot < 2 % of the step; returns the worst ratio.
 double expectEveryCornerWithinTenPercent(double noiseLsb) {
@@ -172,7 +191,7 @@ TEST_F(HilStateFeedback, FixedPointWithinOnePwmCountOfTheDoubleModel) {
   for (size_t k = 0; k < c.samples.size(); ++k) {
     const int code = c.run.outputCodes[k];
     const double y = (code + 0.5) * lsb;
-    if (k == 0) law.initialise(y, 0);  // the board starts with the output at 0
+    if (k == 0) law.initialise(y, 0);  // the board starts at rest with the output at 0
     const double r = core::squareWaveQ1(uint32_t(k)) * 5.0 / 2046;
     ASSERT_NEAR(r, c.samples[k].r, 0.005) << k;
     const int firmware = int(std::lround(c.samples[k].u * 255 / 5));
