@@ -34,6 +34,7 @@ void addCompareCommand(CLI::App& app) {
   struct Options {
     std::string log, plot, title, firmware, timebase = "auto";
     sim::ControllerOptions controller;
+    sim::LadderOptions ladder;
     board::CompareConfig config;
     bool noPlot = false, json = false;
   };
@@ -45,19 +46,7 @@ void addCompareCommand(CLI::App& app) {
   c->add_option("log", opts->log, "The logged run, CSV t,r,y,u")
       ->required()
       ->check(cli::inputFile());
-  auto& plant = opts->config.base.plant;
-  c->add_option("--r1", plant.r1, "R1, Ohm")
-      ->transform(cli::number(sim::kMinOhm, sim::kMaxOhm, "Ohm"))
-      ->capture_default_str();
-  c->add_option("--r2", plant.r2, "R2, Ohm")
-      ->transform(cli::number(sim::kMinOhm, sim::kMaxOhm, "Ohm"))
-      ->capture_default_str();
-  c->add_option("--c1", plant.c1, "C1, F")
-      ->transform(cli::number(sim::kMinFarad, sim::kMaxFarad, "F"))
-      ->capture_default_str();
-  c->add_option("--c2", plant.c2, "C2, F")
-      ->transform(cli::number(sim::kMinFarad, sim::kMaxFarad, "F"))
-      ->capture_default_str();
+  opts->ladder.add(*c, opts->config.base.plant);
   CLI::Option* v1 = c->add_option("--v1", opts->config.base.v1Initial,
                                   "Initial voltage on C1, V (default: the first logged y)")
                         ->transform(cli::number(-10, 10, "V"));
@@ -92,6 +81,7 @@ void addCompareCommand(CLI::App& app) {
                                                   : opts->plot;
     if (!plot.empty()) cli::requireOutputFile("--plot", plot);
     plot::requireImagePath("--plot", plot);
+    config.base.plantSource = opts->ladder.resolve(config.base.plant);
     config.firmware = opts->firmware.empty() ? hil::defaultFirmwarePath() : opts->firmware;
     config.base.image =
         record::requireDescriptor(record::readFirmwareImage(config.firmware)).defaults;

@@ -236,26 +236,47 @@ std::optional<core::Settings> ControllerOptions::resolve(const core::Settings& i
   return settings;
 }
 
+void LadderOptions::add(CLI::App& c, plant::RcLadder& l) {
+  components[0] = c.add_option("--r1", l.r1, "R1, Ohm")
+                      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
+                      ->capture_default_str();
+  components[1] = c.add_option("--r2", l.r2, "R2, Ohm")
+                      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
+                      ->capture_default_str();
+  components[2] = c.add_option("--c1", l.c1, "C1, F")
+                      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
+                      ->capture_default_str();
+  components[3] = c.add_option("--c2", l.c2, "C2, F")
+                      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
+                      ->capture_default_str();
+  c.add_option("--plant", file,
+               "Plant model JSON instead of the components (`lazo step-test -o`): simulated as "
+               "the RC ladder with the model's poles")
+      ->check(cli::inputFile());
+}
+
+std::string LadderOptions::resolve(plant::RcLadder& l) const {
+  if (file.empty()) return "";
+  for (const auto* o : components) {
+    if (o && o->count() > 0) {
+      throw std::invalid_argument("give one plant: --plant or the components (" + o->get_name() +
+                                  ")");
+    }
+  }
+  try {
+    const plant::EquivalentLadder e = plant::equivalentLadder(plant::readPlantModel(file));
+    l = e.ladder;
+    return file + ": " + e.describe();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--plant: ") + e.what());
+  }
+}
+
 void ScenarioOptions::add(CLI::App& c) {
   c.add_option("--duration", scenario.duration, "Simulated time, s")
       ->transform(cli::number(0.1, kMaxDurationS, "s"))
       ->capture_default_str();
-  components[0] = c.add_option("--r1", scenario.plant.r1, "R1, Ohm")
-                      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
-                      ->capture_default_str();
-  components[1] = c.add_option("--r2", scenario.plant.r2, "R2, Ohm")
-                      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
-                      ->capture_default_str();
-  components[2] = c.add_option("--c1", scenario.plant.c1, "C1, F")
-                      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
-                      ->capture_default_str();
-  components[3] = c.add_option("--c2", scenario.plant.c2, "C2, F")
-                      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
-                      ->capture_default_str();
-  c.add_option("--plant", plantFile,
-               "Plant model JSON instead of the components (`lazo step-test -o`): simulated as "
-               "the RC ladder with the model's poles")
-      ->check(cli::inputFile());
+  ladder.add(c, scenario.plant);
   c.add_option("--v1", scenario.v1Initial, "Initial voltage on C1, V")
       ->transform(cli::number(-10, 10, "V"))
       ->capture_default_str();
@@ -290,21 +311,7 @@ void ScenarioOptions::add(CLI::App& c) {
 Scenario ScenarioOptions::resolve(const core::Settings& image) const {
   Scenario s = scenario;
   s.image = image;
-  if (!plantFile.empty()) {
-    for (const auto* o : components) {
-      if (o && o->count() > 0) {
-        throw std::invalid_argument("give one plant: --plant or the components (" + o->get_name() +
-                                    ")");
-      }
-    }
-    try {
-      const plant::EquivalentLadder e = plant::equivalentLadder(plant::readPlantModel(plantFile));
-      s.plant = e.ladder;
-      s.plantSource = plantFile + ": " + e.describe();
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--plant: ") + e.what());
-    }
-  }
+  s.plantSource = ladder.resolve(s.plant);
   if (!potentiometerText.empty())
     s.potentiometer = Profile::parse(potentiometerText, "--pot", 0, 5);
   if (switchText == "low" || switchText == "LOW") {

@@ -87,6 +87,18 @@ struct ControllerOptions {
   std::optional<core::Settings> resolve(const core::Settings& image) const;
 };
 
+/// The simulated circuit's options, shared by `lazo sim`, `lazo hil`, `lazo dashboard --sim` and
+/// `lazo compare`: --r1 --r2 --c1 --c2, or --plant FILE (a model JSON, simulated as the RC ladder
+/// with its poles, plant::equivalentLadder).
+struct LadderOptions {
+  std::string file;
+  CLI::Option* components[4] = {nullptr, nullptr, nullptr, nullptr};
+  void add(CLI::App& command, plant::RcLadder& ladder);
+  /// Replaces ladder by --plant's, if given; returns what stands for its model ("" for the
+  /// components). Throws std::invalid_argument for both at once or a model no ladder holds.
+  std::string resolve(plant::RcLadder& ladder) const;
+};
+
 /// Options shared by `lazo sim` and `lazo hil`; call resolve() in the callback.
 struct ScenarioOptions {
   Scenario scenario;
@@ -94,8 +106,7 @@ struct ScenarioOptions {
   std::string potentiometerText, switchText;
   std::vector<std::string> sendTexts;
   std::vector<std::string> faultTexts;
-  std::string plantFile;  ///< --plant: a model JSON, simulated as its equivalent ladder
-  CLI::Option* components[4] = {nullptr, nullptr, nullptr, nullptr};
+  LadderOptions ladder;
   void add(CLI::App& command);
   /// Parses the texts and validates, over the image's record; throws std::invalid_argument.
   Scenario resolve(const core::Settings& image = core::defaultSettings()) const;

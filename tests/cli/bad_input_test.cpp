@@ -277,6 +277,12 @@ std::vector<Case> cases() {
       {{"sim", "--no-plot", "--plant", "complex_plant.json"}, 1, "--plant: no RC ladder has"});
   all.push_back(
       {{"sim", "--no-plot", "--plant", "plant.json", "--r1", "10k"}, 1, "give one plant"});
+  all.push_back({{"compare", "log.csv", "--no-plot", "--plant", "plant.json", "--c2", "1u"},
+                 1,
+                 "give one plant"});
+  all.push_back({{"compare", "log.csv", "--no-plot", "--plant", "complex_plant.json"},
+                 1,
+                 "no RC ladder has"});
   all.push_back({{"design", "--controller", "state-feedback", "--plant", "complex_plant.json"},
                  1,
                  "no RC ladder has"});
