@@ -615,8 +615,12 @@ void addDesignCommand(CLI::App& app) {
   cmd->add_option("--gm", a->gainMarginDb, "gain margin must be > this, dB")
       ->transform(cli::number(0, 200, "dB"))
       ->capture_default_str();
-  a->umaxOpt = cmd->add_option("--umax", a->umax, "peak control must be <= this for the step, V")
-                   ->transform(cli::number(0.001, 1000, "V"));
+  a->umaxOpt =
+      cmd->add_option(
+             "--umax", a->umax,
+             "spec: the peak control of the step must be <= this, V (the actuator limits are "
+             "--umin/--ulimit)")
+          ->transform(cli::number(0.001, 1000, "V"));
   cmd->add_option("--step", a->step, "reference step, V")
       ->transform(cli::number(0.001, 1000, "V"))
       ->capture_default_str();
@@ -653,7 +657,10 @@ void addDesignCommand(CLI::App& app) {
   a->gainOpt = cmd->add_option("--gain", a->gain, "use this K (V/V) instead of choosing one")
                    ->transform(cli::number(1e-6, 1e4, "V/V"));
   a->zeroOpt =
-      cmd->add_option("--zero", a->zero, "use this zero a (rad/s) instead of the slow pole")
+      cmd->add_option(
+             "--zero", a->zero,
+             "use this continuous zero a (rad/s, C(s) = K (s + a)/s) instead of the slow pole "
+             "(not the discrete z0 of sim, hil and tune --zero: the design prints C(z)'s)")
           ->transform(cli::number(1e-6, 1e6, "rad/s"));
   cmd->add_option("--experiment-duration", a->experimentDuration,
                   "length of the predicted square-wave experiment, s")
