@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <iomanip>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -40,7 +41,8 @@ const std::vector<double>& Table::column(const std::string& name) const {
     if (names[i] == name) return columns[i];
   }
   std::string have;
-  for (const auto& n : names) have += (have.empty() ? "" : ", ") + n;
+  for (size_t i = 0; i < names.size() && i < 12; ++i) have += (i ? ", " : "") + names[i];
+  if (names.size() > 12) have += ", ... " + std::to_string(names.size()) + " in all";
   throw std::invalid_argument("no column '" + name + "' (the file has: " + have + ")");
 }
 
@@ -60,6 +62,26 @@ Table readCsv(const std::string& path) {
   return parseCsv(text.str(), path);
 }
 
+namespace {
+// A cell as a message shows it: bytes that are not printable ASCII as \xNN, at most 40 shown
+// (a binary file's bytes would otherwise go to the terminal as they are).
+std::string shown(const std::string& cell) {
+  std::string out;
+  for (size_t i = 0; i < cell.size() && i < 40; ++i) {
+    const unsigned char c = static_cast<unsigned char>(cell[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += char(c);
+    } else {
+      static const char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return cell.size() > 40 ? out + "..." : out;
+}
+}  // namespace
+
 Table parseCsv(const std::string& text, const std::string& path) {
   std::istringstream in(text);
   Table table;
@@ -70,16 +92,15 @@ Table parseCsv(const std::string& text, const std::string& path) {
     if (line.empty() || line == "\r" || line[0] == '#') continue;
     const auto cells = splitCells(line);
     if (table.names.empty()) {
+      std::set<std::string> seen;  // a wide header is checked in n log n, not n^2
       for (size_t i = 0; i < cells.size(); ++i) {
         if (cells[i].empty()) {
           throw std::invalid_argument(path + ":" + std::to_string(lineNumber) +
                                       ": an empty column name in the header");
         }
-        for (size_t k = 0; k < i; ++k) {
-          if (cells[k] == cells[i]) {
-            throw std::invalid_argument(path + ":" + std::to_string(lineNumber) + ": column '" +
-                                        cells[i] + "' twice in the header");
-          }
+        if (!seen.insert(cells[i]).second) {
+          throw std::invalid_argument(path + ":" + std::to_string(lineNumber) + ": column '" +
+                                      shown(cells[i]) + "' twice in the header");
         }
       }
       table.names = cells;
@@ -95,7 +116,8 @@ Table parseCsv(const std::string& text, const std::string& path) {
       const auto v = text::parseDecimal(cells[i], false);
       if (!v) {
         throw std::invalid_argument(path + ":" + std::to_string(lineNumber) + ": column '" +
-                                    table.names[i] + "' is not a number: '" + cells[i] + "'");
+                                    shown(table.names[i]) + "' is not a number: '" +
+                                    shown(cells[i]) + "'");
       }
       table.columns[i].push_back(*v);
     }

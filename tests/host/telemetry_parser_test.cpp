@@ -289,6 +289,17 @@ TEST(Csv, ABoardLogKeepsEachLinesSampleAndReadsItBack) {
   EXPECT_EQ(refused("x,y\n1,2\n"), std::string(path) + ": no column 't' (the file has: x, y)");
   EXPECT_EQ(refused("t,r,y,u,k\n0,1,1,1,-1\n"),
             std::string(path) + ": k is not a sample number (0, 1, 2, ...) at data row 1");
+  // A binary cell is shown escaped, not sent to the terminal as it is.
+  EXPECT_EQ(refused("t,r,y,u\n0,\x01\xff,1,1\n"),
+            std::string(path) + ":2: column 'r' is not a number: '\\x01\\xff'");
+  // A wide header: its duplicate found (in n log n), and a missing column's list cut short.
+  std::string wide = "t";
+  for (int i = 0; i < 100000; ++i) wide += ",c" + std::to_string(i);
+  EXPECT_EQ(refused(wide + ",c99999\n"),
+            std::string(path) + ":1: column 'c99999' twice in the header");
+  EXPECT_EQ(refused(wide + "\n"), std::string(path) +
+                                      ": no column 'r' (the file has: t, c0, c1, c2, c3, c4, c5, "
+                                      "c6, c7, c8, c9, c10, ... 100001 in all)");
   unlink(path);
 }
 
