@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "firmware/core/reference.hpp"
 #include "firmware/core/telemetry.hpp"
@@ -153,6 +155,18 @@ Comparison compareRecords(const std::vector<telemetry::Record>& log, const Compa
   if (log.size() < 2) {
     throw std::invalid_argument("the log holds " + std::to_string(log.size()) +
                                 " telemetry line(s); a comparison needs at least two");
+  }
+  // The board prints volts of a 0..5 V UNO: anything far outside is not its log.
+  for (size_t i = 0; i < log.size(); ++i) {
+    const telemetry::Record& r = log[i];
+    for (const auto& [name, v] :
+         {std::pair<const char*, double>{"r", r.r}, {"y", r.y}, {"u", r.u}}) {
+      if (!(v >= -1 && v <= 6)) {
+        throw std::invalid_argument("the log's line " + std::to_string(i + 1) + " has " + name +
+                                    " = " + std::to_string(v) +
+                                    " V, outside what a UNO prints (0..5 V)");
+      }
+    }
   }
   Comparison c;
   const Retimed retimed = retime(log, config.timebase);

@@ -302,6 +302,7 @@ std::vector<Case> cases() {
   all.push_back({{"model", "--plant", "empty_den.json"}, 1, "the model's den is empty"});
   all.push_back({{"model", "--plant", "cut.json"}, 1, "is not JSON (or is cut short)"});
   all.push_back({{"design", "--plots", "keep.txt"}, 1, "keep.txt is a file, not a folder"});
+  all.push_back({{"compare", "huge_y.csv", "--no-plot"}, 1, "line 1 has y = "});
   all.push_back(
       {{"motor", "identify", "--log", "log.csv", "--tl-column", "nope"}, 1, "no column 'nope'"});
   all.push_back({{"sim", "--no-plot", "--settings", "g0_text.json"}, 1, "pi.g0 is not a number"});
@@ -443,6 +444,7 @@ void makeFixtures(const fs::path& dir) {
         R"({"format": "lazo-settings", "version": 2, "controller": "state-feedback", )" + pi + "}");
   write("no_controller.json", R"({"format": "lazo-settings", "version": 2, )" + pi + "}");
   write("plant.json", R"({"model": {"num": [1], "den": [0.879, 2.818, 1]}})");
+  write("huge_y.csv", "t,r,y,u\n0,1,1e300,1\n0.1,1,1,1\n0.2,1,1,1\n");
   write("zero_gain.json", R"({"chen": {"K": 0, "T1": 1, "T2": 2, "T3": 0}})");
   write("empty_den.json", R"({"model": {"num": [1], "den": []}})");
   write("cut.json", R"({"model": {"num": [1], )");
