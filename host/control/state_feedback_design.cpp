@@ -88,9 +88,7 @@ RobustEvaluator::RobustEvaluator(const plant::RcLadder& nominal, const RobustTun
   for (size_t i = 0; i < cases_.size(); ++i) {
     size_t j = 0;
     while (j < seen.size() &&
-           !(seen[j].first.r1 == cases_[i].ladder.r1 && seen[j].first.r2 == cases_[i].ladder.r2 &&
-             seen[j].first.c1 == cases_[i].ladder.c1 && seen[j].first.c2 == cases_[i].ladder.c2 &&
-             seen[j].second == cases_[i].inputGain)) {
+           !(seen[j].first == cases_[i].ladder && seen[j].second == cases_[i].inputGain)) {
       ++j;
     }
     if (j == seen.size()) {

@@ -116,9 +116,7 @@ PlantChoice resolvePlant(const PlantOptions& o) {
   d << "RC ladder R1 = " << o.rc.r1 << " Ohm, R2 = " << o.rc.r2 << " Ohm, C1 = " << o.rc.c1 * 1e6
     << " uF, C2 = " << o.rc.c2 * 1e6 << " uF";
   p.description = d.str();
-  const plant::RcLadder seed;
-  p.seedNominal =
-      o.rc.r1 == seed.r1 && o.rc.r2 == seed.r2 && o.rc.c1 == seed.c1 && o.rc.c2 == seed.c2;
+  p.seedNominal = o.rc == plant::RcLadder();
   return p;
 }
 

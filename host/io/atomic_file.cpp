@@ -41,6 +41,7 @@ std::string kindOf(mode_t mode) {
   if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
   if (S_ISFIFO(mode)) return "a pipe";
   if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISREG(mode)) return "a file";
   return "not a regular file";
 }
 
@@ -102,8 +103,7 @@ std::string outputFolderProblem(const std::string& folder) {
     if (S_ISLNK(st.st_mode) && ::stat(folder.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
       return folderProblem(folder);
     }
-    return folder + " is " + (S_ISREG(st.st_mode) ? "a file" : kindOf(st.st_mode)) +
-           ", not a folder";
+    return folder + " is " + kindOf(st.st_mode) + ", not a folder";
   }
   return folderProblem(folder);
 }

@@ -23,6 +23,11 @@ struct RcLadder {
   Eigen::Vector3d denominator() const;
 };
 
+/// The same four parts, exactly.
+inline bool operator==(const RcLadder& a, const RcLadder& b) {
+  return a.r1 == b.r1 && a.r2 == b.r2 && a.c1 == b.c1 && a.c2 == b.c2;
+}
+
 /// The RC ladder whose H(s) has the denominator a s^2 + b s + 1 (two real, distinct poles:
 /// b^2 > 4 a, a, b > 0), with R1 = r1 and equal stage time constants, R1 C1 = R2 C2 = sqrt(a),
 /// which leaves R1 C2 = b - 2 sqrt(a) > 0. Every such denominator has one: the ladder's inner node

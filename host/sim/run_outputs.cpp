@@ -114,11 +114,9 @@ nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges
 }  // namespace
 
 bool isSeedRun(const Scenario& s) {
-  const plant::RcLadder seedPlant;
   // Commands sent during the run may change the law (`ctl`, `k`): then it is not the seed's run.
   return s.sends.empty() && record::isSeedController(s.settings().controller) &&
-         s.plant.r1 == seedPlant.r1 && s.plant.r2 == seedPlant.r2 && s.plant.c1 == seedPlant.c1 &&
-         s.plant.c2 == seedPlant.c2;
+         s.plant == plant::RcLadder();
 }
 
 void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
