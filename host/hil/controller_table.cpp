@@ -1,5 +1,6 @@
 #include "host/hil/controller_table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -49,7 +50,7 @@ const char* const kBasis =
     "settling: 2 % band of the new reference, at the 0.1-s samples of the plant output; "
     "overshoot: beyond the reference in the step's direction, % of the step; bound: the "
     "time-optimal 2 % settling of the edge from rest under 0..5 V (lazo model --time-optimal); "
-    "x the limit: settling / bound";
+    "x the limit: settling / bound; final: the output at the last sample before the next edge";
 
 }  // namespace
 
@@ -92,26 +93,53 @@ ContenderRun runContender(const Contender& c, sim::Scenario scenario, const std:
   return r;
 }
 
-std::string formatVersus(const std::vector<ContenderRun>& runs) {
+std::string formatVersus(const std::vector<ContenderRun>& runs, bool withSeed) {
   std::ostringstream out;
   for (const auto& r : runs) {
     out << r.contender.name << ": " << record::describe(r.contender.settings.controller) << "\n";
   }
-  out << "Edges in simavr, side by side (" << kBasis << "):\n";
+  // The basis a clause a line: kBasis is one string for the JSON.
+  std::string basis = kBasis;
+  if (withSeed)
+    basis += "; the seed's rows: its published figures, its own % of the reference in brackets";
+  out << "Edges in simavr, side by side, where\n";
+  for (size_t at = 0; at < basis.size();) {
+    const size_t end = std::min(basis.find("; ", at), basis.size());
+    out << "  " << basis.substr(at, end - at) << "\n";
+    at = end + 2;
+  }
   if (runs.empty()) return out.str();
+  const auto row = [&out](const std::string& who, const std::string& settling,
+                          const std::string& ratio, const std::string& final,
+                          const std::string& overshoot) {
+    char line[240];
+    std::snprintf(line, sizeof line, "    %-35s settling %-6s %5s the limit   final %-7s  %s\n",
+                  who.c_str(), settling.c_str(), ratio.c_str(), final.c_str(), overshoot.c_str());
+    out << line;
+  };
   for (size_t k = 0; k < runs[0].edges.size(); ++k) {
     const BoundedEdge& e = runs[0].edges[k];
+    const std::string word = sim::overshootWord(e.edge);
     out << fmt("  t = %6.2f s  ", e.edge.t) << (e.edge.isStart ? "start " : "")
         << fmt("r %.2f", e.edge.from) << fmt(" -> %.2f V", e.edge.to)
         << fmt("  bound %.2f s\n", e.bound);
     for (const auto& r : runs) {
       if (k >= r.edges.size()) continue;
       const BoundedEdge& o = r.edges[k];
-      char line[160];
-      std::snprintf(line, sizeof line, "    %-16s settling %-8s %6s the limit   %s %.2f %%\n",
-                    r.contender.name.c_str(), settlingText(o).c_str(), ratioText(o).c_str(),
-                    sim::overshootWord(o.edge), o.edge.metrics.overshootPercent);
-      out << line;
+      row(r.contender.name, settlingText(o), ratioText(o), fmt("%.3f V", o.edge.metrics.finalValue),
+          word + fmt(" %.2f %%", o.edge.metrics.overshootPercent));
+    }
+    for (const auto& s :
+         withSeed ? sim::seedFiguresFor(e.edge) : std::vector<sim::SeedEdgeFigures>()) {
+      std::string os = word + " -";
+      if (s.overshootPercent) {
+        os = word + fmt(" %.2f %%", *s.overshootPercent) +
+             fmt(" (%.4g %% of ", *s.overshootPercentOfTarget) + fmt("%.4g V)", e.edge.to);
+      }
+      const std::string settling =
+          s.settlingTime ? fmt("%.1f s", *s.settlingTime) : (s.neverSettles ? "never" : "-");
+      row(s.source, settling, s.settlingTime ? fmt("%.2fx", *s.settlingTime / e.bound) : "-",
+          s.finalValue ? fmt("%.3f V", *s.finalValue) : "-", os);
     }
   }
   return out.str();

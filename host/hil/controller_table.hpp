@@ -38,8 +38,9 @@ struct ContenderRun {
 ContenderRun runContender(const Contender& c, sim::Scenario scenario, const std::string& firmware,
                           control::BoundTable& bounds);
 
-/// `lazo hil --versus`: the runs edge by edge, as text and JSON.
-std::string formatVersus(const std::vector<ContenderRun>& runs);
+/// `lazo hil --versus`: the runs edge by edge, as text (with the seed's published figures under
+/// each of its edges when `withSeed`: the first run is the seed's) and JSON.
+std::string formatVersus(const std::vector<ContenderRun>& runs, bool withSeed);
 nlohmann::json versusJson(const std::vector<ContenderRun>& runs);
 
 /// One row of the table: a controller's steady edges on the nominal plant and the worst corner.

@@ -285,7 +285,8 @@ void addHilCommand(CLI::App& app) {
       std::vector<hil::ContenderRun> runs;
       runs.push_back({first, hil, hil::boundedEdges(hil::samplesOf(hil), bounds)});
       runs.push_back(hil::runContender(versus, scenario, firmware, bounds));
-      run.extraText += hil::formatVersus(runs);
+      run.extraText += hil::formatVersus(runs, sim::isSeedRun(scenario));
+      run.edgesInExtraText = true;
       run.extra["versus"] = hil::versusJson(runs);
       if (!opts->noCompare) {
         // The host-native run of the first controller, which the report no longer shows beside.

@@ -170,9 +170,11 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
               static_cast<unsigned long long>(run.missedSamples));
   if (!run.extraText.empty()) std::printf("%s", run.extraText.c_str());
   if (!run.partial.empty()) std::printf("partial: %s\n", run.partial.c_str());
-  std::printf("%s", formatEdgeTable(edges, other ? &otherEdges : nullptr, "lazo " + run.kind,
-                                    other ? "lazo " + other->kind : "", isSeedRun(run.scenario))
-                        .c_str());
+  if (!run.edgesInExtraText) {
+    std::printf("%s", formatEdgeTable(edges, other ? &otherEdges : nullptr, "lazo " + run.kind,
+                                      other ? "lazo " + other->kind : "", isSeedRun(run.scenario))
+                          .c_str());
+  }
   std::printf("wrote %s, %s%s%s\n", csv.c_str(), lines.c_str(), noPlot ? "" : ", ",
               noPlot ? "" : plot.c_str());
 }

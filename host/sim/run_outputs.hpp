@@ -24,6 +24,8 @@ struct RunSummary {
   std::string droppedNotMeasured;
   nlohmann::json extra = nlohmann::json::object();  ///< kind-specific figures for --json
   std::string extraText;                            ///< and for the text report
+  /// The text report's edges are in extraText (`lazo hil --versus`): no second table of them.
+  bool edgesInExtraText = false;
   std::string partial;  ///< why the run ended early (a signal); empty: it ran to its end
 };
 

@@ -250,6 +250,17 @@ TEST_F(HilCommand, VersusShowsBothControllersAgainstTheLimit) {
   EXPECT_EQ(text.status, 0) << text.out;
   EXPECT_NE(text.out.find("the limit"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("state-feedback"), std::string::npos) << text.out;
+  // One table of the edges, the seed's published rows in it (the first run is the seed's PI):
+  // Fig. 11's 4.1 s over the rising edge's bound of 2.69 s is 1.52x the limit.
+  size_t tables = 0;
+  for (size_t at = text.out.find("Edges"); at != std::string::npos;
+       at = text.out.find("Edges", at + 1)) {
+    ++tables;
+  }
+  EXPECT_EQ(tables, 1u) << text.out;
+  EXPECT_NE(text.out.find("seed Fig. 11 (Simulink, K 1.5996)   settling 4.1 s  1.52x the limit"),
+            std::string::npos)
+      << text.out;
 }
 
 TEST_F(HilCommand, TableOfControllersAgainstTheBound) {
