@@ -34,6 +34,13 @@ const char* const kStateTags[] = {"fw", "pi", "loop", "out", "ref", "cnt", "link
 
 }  // namespace
 
+bool isStateTag(const std::string& tag) {
+  for (const char* known : kStateTags) {
+    if (tag == known) return true;
+  }
+  return false;
+}
+
 const std::string& BoardState::at(const std::string& tag, const std::string& key) const {
   const auto line = lines.find(tag);
   if (line != lines.end()) {
@@ -140,9 +147,7 @@ BoardState BenchLink::state() {
                                  fields["v"] + ", this lazo talks to v" + kFirmwareVersion +
                                  ": flash this build's image (lazo flash)");
       }
-      for (const char* known : kStateTags) {
-        if (tag == known) state.lines[tag] = fields;
-      }
+      if (isStateTag(tag)) state.lines[tag] = fields;
       if (tag == "sf" && state.lines.size() == sizeof kStateTags / sizeof *kStateTags) {
         return state;
       }

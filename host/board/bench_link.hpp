@@ -23,6 +23,9 @@ struct BoardState {
   const std::string& at(const std::string& tag, const std::string& key) const;
 };
 
+/// The tag of a line of the board's answer to `?` ("fw", "pi", ... "sf").
+bool isStateTag(const std::string& tag);
+
 class BenchLink {
  public:
   /// timeout: wall seconds to wait for each answer.

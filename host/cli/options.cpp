@@ -97,6 +97,22 @@ CLI::Validator number(double lo, double hi, const std::string& unit) {
       "in " + rangeText(lo, hi, unit), kNumberValidator);
 }
 
+void addLadderParts(CLI::App& command, double& r1, double& r2, double& c1, double& c2,
+                    CLI::Option* (&options)[4]) {
+  const auto ohm = number(kMinOhm, kMaxOhm, "Ohm");
+  const auto farad = number(kMinFarad, kMaxFarad, "F");
+  options[0] = command.add_option("--r1", r1, "R1 of the RC ladder, from u to C1, Ohm")
+                   ->transform(ohm)
+                   ->capture_default_str();
+  options[1] = command.add_option("--r2", r2, "R2, from C1 to C2, Ohm")
+                   ->transform(ohm)
+                   ->capture_default_str();
+  options[2] = command.add_option("--c1", c1, "C1, F")->transform(farad)->capture_default_str();
+  options[3] = command.add_option("--c2", c2, "C2, the output y across it, F")
+                   ->transform(farad)
+                   ->capture_default_str();
+}
+
 CLI::Validator integer(int64_t lo, int64_t hi) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {

@@ -37,6 +37,10 @@ std::optional<double> parseNumber(const std::string& text);
 
 /// A number in [lo, hi] (unit named in the message); the option receives it in plain decimal.
 CLI::Validator number(double lo, double hi, const std::string& unit = "");
+/// --r1, --r2, --c1, --c2: the RC ladder's four parts (SI suffixes, kMinOhm.. and kMinFarad..
+/// ranges) into r1, r2, c1, c2; the options in `options`, to tell a given part from a default.
+void addLadderParts(CLI::App& command, double& r1, double& r2, double& c1, double& c2,
+                    CLI::Option* (&options)[4]);
 /// An integer in [lo, hi], decimal digits only.
 CLI::Validator integer(int64_t lo, int64_t hi);
 /// Any finite number (the check main() adds to every floating-point option).

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "host/board/bench_link.hpp"
 #include "host/control/time_optimal.hpp"
 #include "host/telemetry/csv.hpp"
 
@@ -28,9 +29,9 @@ bool startsWith(const std::string& s, const std::string& head) {
   return s.compare(0, head.size(), head) == 0;
 }
 
+// The board's own lines: its start and its state.
 bool isBoardTag(const std::string& tag) {
-  return tag == "boot" || tag == "fw" || tag == "pi" || tag == "loop" || tag == "out" ||
-         tag == "ref" || tag == "cnt" || tag == "link" || tag == "ee" || tag == "sf";
+  return tag == "boot" || board::isStateTag(tag);
 }
 
 }  // namespace

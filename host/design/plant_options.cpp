@@ -13,17 +13,7 @@ namespace lazo {
 namespace design {
 
 void addPlantOptions(CLI::App& app, PlantOptions& o) {
-  const auto ohm = cli::number(cli::kMinOhm, cli::kMaxOhm, "Ohm");
-  const auto farad = cli::number(cli::kMinFarad, cli::kMaxFarad, "F");
-  o.components[0] = app.add_option("--r1", o.rc.r1, "R1 of the RC ladder, Ohm")
-                        ->transform(ohm)
-                        ->capture_default_str();
-  o.components[1] =
-      app.add_option("--r2", o.rc.r2, "R2, Ohm")->transform(ohm)->capture_default_str();
-  o.components[2] =
-      app.add_option("--c1", o.rc.c1, "C1, F")->transform(farad)->capture_default_str();
-  o.components[3] =
-      app.add_option("--c2", o.rc.c2, "C2, F")->transform(farad)->capture_default_str();
+  cli::addLadderParts(app, o.rc.r1, o.rc.r2, o.rc.c1, o.rc.c2, o.components);
   // Split here, not by CLI11, which drops empty items: "1,,2" must not become 1, 2.
   const auto coefficients = [](const std::string& name, std::vector<double>& out) {
     return [name, &out](const std::vector<std::string>& words) {

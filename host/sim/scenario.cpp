@@ -237,18 +237,7 @@ std::optional<core::Settings> ControllerOptions::resolve(const core::Settings& i
 }
 
 void LadderOptions::add(CLI::App& c, plant::RcLadder& l) {
-  components[0] = c.add_option("--r1", l.r1, "R1, Ohm")
-                      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
-                      ->capture_default_str();
-  components[1] = c.add_option("--r2", l.r2, "R2, Ohm")
-                      ->transform(cli::number(kMinOhm, kMaxOhm, "Ohm"))
-                      ->capture_default_str();
-  components[2] = c.add_option("--c1", l.c1, "C1, F")
-                      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
-                      ->capture_default_str();
-  components[3] = c.add_option("--c2", l.c2, "C2, F")
-                      ->transform(cli::number(kMinFarad, kMaxFarad, "F"))
-                      ->capture_default_str();
+  cli::addLadderParts(c, l.r1, l.r2, l.c1, l.c2, components);
   c.add_option("--plant", file,
                "Plant model JSON instead of the components (`lazo step-test -o`): simulated as "
                "the RC ladder with the model's poles")
