@@ -336,8 +336,21 @@ MotorIdentification identifyMotor(const telemetry::Table& log, const MotorColumn
   }
   if (loadStep) first = identify::truncateSegment(first, loadStep->onset, w);
 
+  // Which of the two fits failed, and what else than the motor can spoil both.
+  const auto fit = [&](const std::vector<double>& y, const identify::StepSegment& segment,
+                       const char* what) {
+    try {
+      return identify::fitChen(t, y, segment, chen);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(
+          std::string(what) + ": " + e.what() +
+          (loadStep ? ""
+                    : "; or a load changed during the Va step and the log has no load column "
+                      "to end the fit there (--tl-column)"));
+    }
+  };
   MotorIdentification r;
-  r.speed = identify::fitChen(t, w, first, chen);
+  r.speed = fit(w, first, "the speed's fit (w/Va)");
   identify::StepSegment currentStep = first;
   currentStep.y0 = 0;
   {
@@ -347,7 +360,7 @@ MotorIdentification identifyMotor(const telemetry::Table& log, const MotorColumn
     currentStep.y0 = first.onset > from ? sum / double(first.onset - from) : ia[first.onset];
   }
   currentStep = identify::truncateSegment(currentStep, first.end, ia);
-  r.current = identify::fitChen(t, ia, currentStep, chen);
+  r.current = fit(ia, currentStep, "the current's fit (ia/Va)");
 
   double peak = 0;
   for (std::size_t k = first.onset; k < first.end; ++k) {

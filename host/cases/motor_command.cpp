@@ -1,5 +1,7 @@
 // `lazo motor`: seed 000, items 4 to 6 on the DC motor. Where the seed's numbers do not follow
 // from its own models, the command prints what the model gives and says where the seed differs.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -164,12 +166,18 @@ void runSpeed(SpeedArgs a) {
     << formatNumber(a.o.vmax) << " V, reference " << formatNumber(a.o.wref) << " rad/s\n";
   if (!plantCheck.stable) std::cerr << "lazo motor: " << plantCheck.warning << "\n";
 
-  auto progress = [](const char* what) {
-    return [what, last = -1](double f) mutable {
+  const bool tty = ::isatty(STDERR_FILENO);
+  auto progress = [tty](const char* what) {
+    return [what, tty, last = -1](double f) mutable {
       const int pct = static_cast<int>(f * 100);
       if (pct / 10 != last / 10 || pct == 100) {
-        std::cerr << "\rlazo motor: " << what << " " << pct << " %" << std::flush;
-        if (pct == 100) std::cerr << "\n";
+        // On a terminal one line rewritten; in a log a line each tenth.
+        if (tty) {
+          std::cerr << "\rlazo motor: " << what << " " << pct << " %" << std::flush;
+          if (pct == 100) std::cerr << "\n";
+        } else {
+          std::cerr << "lazo motor: " << what << " " << pct << " %\n";
+        }
         last = pct;
       }
     };
@@ -183,9 +191,16 @@ void runSpeed(SpeedArgs a) {
     << formatNumber(a.o.duration * 1e3) << " ms (" << seed.steps << " steps)\n"
     << "  TL reaches " << formatNumber(seed.finalTorque, 4) << " N m; speed at the end "
     << formatNumber(seed.finalSpeed, 5) << " rad/s: "
-    << (seed.reachedBand ? (seed.lossTime ? "the reference was lost" : "still holds the reference")
-                         : "never reached the reference band")
+    << (!seed.reachedBand ? "never reached the reference band"
+        : seed.lossTime   ? "the reference was lost"
+                        : "in the band since t = " + formatNumber(*seed.reachTime * 1e3, 4) + " ms")
     << "\n";
+  if (seed.reachedBand && !seed.lossTime && *seed.reachTime > 0.5 * a.o.duration) {
+    // The seed's 25 ms are mostly the start: the load's effect is not what ends the run.
+    t << "  (it reached the band in the run's second half: the run mostly shows the start"
+      << (a.noSearch ? "" : "; the search below loads the motor until it loses the reference")
+      << ")\n";
+  }
   json report = {{"motor", motorJson(m)},
                  {"pi", {{"kp", a.o.kp}, {"ki", a.o.ki}, {"vmax", a.o.vmax}, {"wref", a.o.wref}}},
                  {"h", a.o.h},
@@ -198,6 +213,7 @@ void runSpeed(SpeedArgs a) {
                    {"ramp_per_step", a.o.rampPerStep},
                    {"final_torque", seed.finalTorque},
                    {"final_speed", seed.finalSpeed},
+                   {"reach_time", seed.reachTime ? json(*seed.reachTime) : json(nullptr)},
                    {"held", seed.reachedBand && !seed.lossTime}}},
                  {"seed", {{"max_torque", 2.2e-5}}}};
   const cases::SpeedRampResult* shown = &seed;
@@ -426,10 +442,10 @@ void runIdentify(const IdentifyArgs& a) {
   if (!a.png.empty()) {
     plot::Figure fig;
     fig.title = "DC motor identification (seed 000, item 5), Chen three-point";
-    plot::Panel pw = plot::makePanel("w (rad/s)", "", "w/Va");
+    plot::Panel pw = plot::makePanel("w (rad/s)", "", "speed after the Va step: fit of w/Va");
     pw.series.push_back({ts, ws, "log", "-", false, "tab:blue"});
     pw.series.push_back({ts, r.speed.model, "Chen model", "--", false, "tab:red"});
-    plot::Panel pi = plot::makePanel("ia (A)", "t (s)", "ia/Va");
+    plot::Panel pi = plot::makePanel("ia (A)", "t (s)", "current after the Va step: fit of ia/Va");
     pi.series.push_back({ts, is, "log", "-", false, "tab:blue"});
     pi.series.push_back({ts, r.current.model, "Chen model", "--", false, "tab:red"});
     fig.panels = {pw, pi};
@@ -674,7 +690,9 @@ void addMotorCommand(CLI::App& app) {
                 "search run: TL increment per step (N m); default reaches 1.25 stall torque")
       ->transform(cli::number(0, 1e3, "N m"));
   s->add_flag("--no-search", sp->noSearch, "run the seed's scenario only");
-  s->add_option("--csv", sp->csv, "write t, w, tl, va, ia (decimated) of the search run")
+  s->add_option(
+       "--csv", sp->csv,
+       "write t, w, tl, va, ia (decimated) of the search run (of the seed's run with --no-search)")
       ->check(cli::outputFile());
   s->add_option("--png", sp->png, "plot speed, load and Va")->check(cli::outputFile());
   s->add_flag("--json", sp->json, "print the report as JSON");

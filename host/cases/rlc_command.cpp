@@ -2,6 +2,7 @@
 // Euler against the exact solution) and item 2's missing data (a synthetic step log).
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <complex>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -85,6 +86,9 @@ void run(const RlcArgs& a) {
     }
   }
   const cases::EulerStepCheck check = cases::checkEulerStep(sys.a, h);
+  // The seed's figures only beside the seed's circuit (and its step rule for h).
+  const cases::SeriesRlc seedRlc;
+  const bool seedCircuit = a.rlc.r == seedRlc.r && a.rlc.l == seedRlc.l && a.rlc.c == seedRlc.c;
   const double wn = 1 / std::sqrt(a.rlc.l * a.rlc.c);
   const double zeta = a.rlc.r / 2 * std::sqrt(a.rlc.c / a.rlc.l);
 
@@ -111,9 +115,9 @@ void run(const RlcArgs& a) {
   }
 
   std::ostringstream t;
-  t << "lazo rlc: series RLC (seed 000, item 1), R = " << formatNumber(a.rlc.r)
-    << " Ohm, L = " << formatNumber(a.rlc.l * 1e3) << " mH, C = " << formatNumber(a.rlc.c * 1e6)
-    << " uF\n"
+  t << "lazo rlc: series RLC" << (seedCircuit ? " (seed 000, item 1)" : "")
+    << ", R = " << formatNumber(a.rlc.r) << " Ohm, L = " << formatNumber(a.rlc.l * 1e3)
+    << " mH, C = " << formatNumber(a.rlc.c * 1e6) << " uF\n"
     << "  x = [i, vC], u = ve, dx/dt = A x + B u; outputs y = [vR, vC, i] = Cy x (the seed's C = "
        "[R 0] "
        "is the vR row)\n"
@@ -127,11 +131,12 @@ void run(const RlcArgs& a) {
     << (p[0] == std::conj(p[1]) && p[0].imag() != 0
             ? formatNumber(p[0].real()) + " +- j" + formatNumber(std::abs(p[0].imag()))
             : complexText(p[0]) + ", " + complexText(p[1]))
-    << " 1/s   (seed: -220 +- j927,74)\n";
+    << " 1/s" << (seedCircuit ? "   (seed: -220 +- j927,74)" : "") << "\n";
   t << "  step rule h = 2 pi / (100 "
     << (rule.complex ? "wd" : "|p|max (real poles: lazo's extension)") << "), "
     << (rule.complex ? "wd" : "|p|") << " = " << formatNumber(rule.omega)
-    << " rad/s: h = " << formatNumber(rule.h * 1e6, 4) << " us   (seed: 67,7 us)\n"
+    << " rad/s: h = " << formatNumber(rule.h * 1e6, 4) << " us"
+    << (seedCircuit ? "   (seed: 67,7 us)" : "") << "\n"
     << "  Euler stability bound (|1 + h p| < 1): h < " << formatNumber(check.bound * 1e6, 4)
     << " us; " << (a.h > 0 ? "given" : "using") << " h = " << formatNumber(h * 1e6, 4)
     << " us: " << (check.stable ? "stable" : "UNSTABLE") << "\n";
@@ -153,34 +158,42 @@ void run(const RlcArgs& a) {
                          {"max_error_relative", peak[o] > 0 ? maxErr[o] / peak[o] : 0},
                          {"max_error_integration", maxErrIntegration[o]}};
   }
+  // The mode Euler gets most wrong: the pair of complex poles, or the fastest real pole.
+  const std::complex<double> mode = std::abs(p[0]) >= std::abs(p[1]) ? p[0] : p[1];
+  const double eulerFactor = std::abs(1.0 + h * mode), exactFactor = std::exp(h * mode.real());
   t << "  'integration alone' compares with the exact response to the input Euler saw (sampled on "
        "its grid: a sign change between grid points acts up to one step late). Per step Euler "
-       "multiplies the oscillation by |1 + h p| = "
-    << formatNumber(std::abs(1.0 + h * p[0]), 6)
-    << " where the exact factor is |e^(h p)| = " << formatNumber(std::exp(h * p[0].real()), 6)
-    << ": with h = 2 pi/(100 wd) the damping is under-estimated by that much each step.\n";
+       "multiplies the mode of p = "
+    << complexText(mode) << " by |1 + h p| = " << formatNumber(eulerFactor, 6)
+    << " where the exact factor is |e^(h p)| = " << formatNumber(exactFactor, 6) << ": with "
+    << (a.h > 0 ? "the given h" : "the rule's h") << " Euler "
+    << (eulerFactor >= 1            ? "lets that mode grow (unstable)"
+        : eulerFactor > exactFactor ? "damps that mode less than the circuit does"
+                                    : "damps that mode more than the circuit does")
+    << ".\n";
 
-  json report = {{"R", a.rlc.r},
-                 {"L", a.rlc.l},
-                 {"C", a.rlc.c},
-                 {"A", matrixJson(sys.a)},
-                 {"B", matrixJson(sys.b)},
-                 {"C_outputs", matrixJson(sys.c)},
-                 {"output_names", {"vR", "vC", "i"}},
-                 {"poles", json::array({{{"re", p[0].real()}, {"im", p[0].imag()}},
-                                        {{"re", p[1].real()}, {"im", p[1].imag()}}})},
-                 {"wn", wn},
-                 {"zeta", zeta},
-                 {"step_rule", {{"h", rule.h}, {"omega", rule.omega}, {"complex", rule.complex}}},
-                 {"euler",
-                  {{"h", h},
-                   {"bound", check.bound},
-                   {"stable", check.stable},
-                   {"warning", check.warning},
-                   {"steps", euler.t.size()},
-                   {"finite", finite}}},
-                 {"outputs", outputs},
-                 {"seed", {{"poles", "-220 +- j927.74"}, {"h", 67.7e-6}}}};
+  json report = {
+      {"R", a.rlc.r},
+      {"L", a.rlc.l},
+      {"C", a.rlc.c},
+      {"A", matrixJson(sys.a)},
+      {"B", matrixJson(sys.b)},
+      {"C_outputs", matrixJson(sys.c)},
+      {"output_names", {"vR", "vC", "i"}},
+      {"poles", json::array({{{"re", p[0].real()}, {"im", p[0].imag()}},
+                             {{"re", p[1].real()}, {"im", p[1].imag()}}})},
+      {"wn", wn},
+      {"zeta", zeta},
+      {"step_rule", {{"h", rule.h}, {"omega", rule.omega}, {"complex", rule.complex}}},
+      {"euler",
+       {{"h", h},
+        {"bound", check.bound},
+        {"stable", check.stable},
+        {"warning", check.warning},
+        {"steps", euler.t.size()},
+        {"finite", finite}}},
+      {"outputs", outputs},
+      {"seed", seedCircuit ? json{{"poles", "-220 +- j927.74"}, {"h", 67.7e-6}} : json(nullptr)}};
 
   if (!a.csv.empty()) {
     telemetry::Table tab{{"t", "ve", "i", "vc", "vr", "i_exact", "vc_exact", "vr_exact"},
@@ -195,8 +208,10 @@ void run(const RlcArgs& a) {
   }
   if (!a.png.empty()) {
     plot::Figure fig;
-    fig.title =
-        "Series RLC (seed 000, item 1): Euler h = " + formatNumber(h * 1e6, 4) + " us vs exact";
+    fig.title = "Series RLC" + std::string(seedCircuit ? " (seed 000, item 1)" : "") +
+                ": R = " + formatNumber(a.rlc.r) + " Ohm, L = " + formatNumber(a.rlc.l * 1e3) +
+                " mH, C = " + formatNumber(a.rlc.c * 1e6) +
+                " uF; Euler h = " + formatNumber(h * 1e6, 4) + " us vs exact";
     std::vector<double> tms;
     for (double x : euler.t) tms.push_back(1e3 * x);
     auto series = [&](const cases::Trajectory& tr, int o, bool input) {
@@ -215,13 +230,14 @@ void run(const RlcArgs& a) {
       fig.panels.push_back(pp);
     }
     plot::Panel pe = plot::makePanel("Euler - exact (rel. to peak)", "t (ms)", "");
-    for (int o : {2, 1, 0}) {
+    // vR = R i has the same relative error as i: one curve for both.
+    for (int o : {2, 1}) {
       std::vector<double> e;
       for (std::size_t k = 0; k < euler.t.size(); ++k) {
         e.push_back(peak[o] > 0 ? (euler.y[k](o) - exact.y[k](o)) / peak[o] : 0);
       }
-      // i and vR = R i have the same relative error: dashed and dotted, so both stay visible.
-      pe.series.push_back({tms, e, names[o], o == 2 ? "-" : (o == 1 ? "--" : ":"), false, ""});
+      pe.series.push_back(
+          {tms, e, o == 2 ? "i and vR (= R i)" : "vC", o == 2 ? "-" : "--", false, ""});
     }
     fig.panels.push_back(pe);
     fig.height = 12;
@@ -235,9 +251,16 @@ void run(const RlcArgs& a) {
       << ": synthetic item-2 step log (t, ve, vc, i, vr) of R = " << formatNumber(a.logRlc.r)
       << " Ohm, L = " << formatNumber(a.logRlc.l * 1e3)
       << " mH, C = " << formatNumber(a.logRlc.c * 1e6) << " uF (zeta = " << formatNumber(lzeta, 4)
-      << "); the seed's measured data are not included.\n"
-      << "  identify it with: lazo identify --log " << a.stepLog
-      << " --input-column ve --output-column vc --rlc --current-column i\n";
+      << "); the seed's measured data are not included.\n";
+    if (lzeta > 1) {
+      t << "  identify it with: lazo identify --log " << a.stepLog
+        << " --input-column ve --output-column vc --rlc --current-column i\n";
+    } else {
+      t << "  this circuit is not overdamped (zeta <= 1): Chen's method (lazo identify) fits "
+           "only two real poles and refuses its log; --log-r above "
+        << formatNumber(2 * std::sqrt(a.logRlc.l / a.logRlc.c), 4)
+        << " Ohm (2 sqrt(L/C)) makes it overdamped\n";
+    }
     report["step_log"] = {{"path", a.stepLog},
                           {"R", a.logRlc.r},
                           {"L", a.logRlc.l},

@@ -243,12 +243,19 @@ void run(const IdentifyArgs& a) {
     const auto cap =
         identify::capacitanceFromStep(log.t, log.y, i, step.onset, step.end, options.smoothing);
     const auto rlc = identify::rlcFromDenominator(fit.estimate.tau1, fit.estimate.tau2, cap.c);
+    text << "RLC physical parameters (item 2; vC/ve = 1/(L C s^2 + R C s + 1), zero dropped):\n"
+         << "  C = median of " << cap.samples
+         << " pointwise i/(dvC/dt) (backward differences, |i| > 20 % of its peak) = "
+         << formatNumber(cap.c * 1e6, 5) << " uF (interquartile spread "
+         << formatNumber(100 * cap.spread, 3) << " %)\n";
+    const bool reliable = cap.spread <= identify::kMaxCapacitanceSpread;
+    if (!reliable) {
+      text << "  UNRELIABLE: the pointwise estimates spread more than "
+           << formatNumber(100 * identify::kMaxCapacitanceSpread)
+           << " % (a noisy vC's derivative), and R, L follow from C: try --smooth N (samples)"
+           << (options.smoothing > 1 ? " with a larger N" : "") << " or a log with less noise\n";
+    }
     text
-        << "RLC physical parameters (item 2; vC/ve = 1/(L C s^2 + R C s + 1), zero dropped):\n"
-        << "  C = median of " << cap.samples
-        << " pointwise i/(dvC/dt) (backward differences, |i| > 20 % of its peak) = "
-        << formatNumber(cap.c * 1e6, 5) << " uF (interquartile spread "
-        << formatNumber(100 * cap.spread, 3) << " %)\n"
         << "  R = (T1 + T2)/C = " << formatNumber(rlc.r, 5)
         << " Ohm,  L = T1 T2 / C = " << formatNumber(rlc.l * 1e3, 5) << " mH\n"
         << "  seed (from its own measurements, which are not included): R = 282.3 Ohm, L = 29.4 mH,"
@@ -256,6 +263,7 @@ void run(const IdentifyArgs& a) {
     json rj = {{"C", cap.c},
                {"C_samples", cap.samples},
                {"C_spread", cap.spread},
+               {"C_reliable", reliable},
                {"R", rlc.r},
                {"L", rlc.l},
                {"seed", {{"R", 282.3}, {"L", 29.4e-3}, {"C", 2.177e-6}}}};
@@ -269,15 +277,21 @@ void run(const IdentifyArgs& a) {
         {ts, theory, "1/(LC s^2 + RC s + 1), identified R, L, C", "-.", false, "tab:green"});
     if (static_cast<std::size_t>(a.step) < steps.size()) {
       const auto& next = steps[static_cast<std::size_t>(a.step)];
-      const auto check = identify::checkCurrent(log.t, log.y, i, cap.c, next.onset, next.end);
+      const auto check =
+          identify::checkCurrent(log.t, log.y, i, cap.c, next.onset, next.end, options.smoothing);
+      const bool agrees = check.rmsRelative <= identify::kMaxCurrentCheckRms;
       text << "Check on the next step (item 3) at t = " << formatNumber(next.t0)
            << " s (A = " << formatNumber(next.amplitude)
            << "): i_est = C dvC/dt against the measured current\n"
            << "  RMS error " << formatNumber(check.rms, 4) << " A ("
            << formatNumber(100 * check.rmsRelative, 3) << " % of the peak), peak |i| measured "
            << formatNumber(check.peakMeasured, 5) << " A, estimated "
-           << formatNumber(check.peakEstimated, 5) << " A\n";
+           << formatNumber(check.peakEstimated, 5) << " A\n"
+           << (agrees ? "  the estimate follows the measured current (RMS within "
+                      : "  POOR: the estimate does not follow the measured current (RMS above ")
+           << formatNumber(100 * identify::kMaxCurrentCheckRms) << " % of the peak)\n";
       rj["check"] = {{"t0", next.t0},
+                     {"agrees", agrees},
                      {"amplitude", next.amplitude},
                      {"rms", check.rms},
                      {"rms_relative", check.rmsRelative},

@@ -69,17 +69,20 @@ RlcParameters rlcFromDenominator(double tau1, double tau2, double c) {
   return {(tau1 + tau2) / c, tau1 * tau2 / c, c};
 }
 
-CurrentCheck checkCurrent(const std::vector<double>& t, const std::vector<double>& vc,
-                          const std::vector<double>& i, double c, std::size_t from,
-                          std::size_t to) {
-  if (to > t.size() || to > vc.size() || to > i.size() || to < from + 3) {
+CurrentCheck checkCurrent(const std::vector<double>& t, const std::vector<double>& vcIn,
+                          const std::vector<double>& iIn, double c, std::size_t from,
+                          std::size_t to, std::size_t smoothing) {
+  if (to > t.size() || to > vcIn.size() || to > iIn.size() || to < from + 3) {
     throw std::invalid_argument("current check: the window is empty or outside the log");
   }
+  // Smoothed as for the capacitance: the check judges the same derivative C was taken from.
+  const std::vector<double> vc = smoothed(vcIn, from, to, std::max<std::size_t>(1, smoothing));
+  const std::vector<double> i = smoothed(iIn, from, to, std::max<std::size_t>(1, smoothing));
   CurrentCheck r;
   double sum = 0;
-  for (std::size_t k = from + 1; k < to; ++k) {
-    r.tMid.push_back(0.5 * (t[k] + t[k - 1]));
-    r.estimated.push_back(c * (vc[k] - vc[k - 1]) / (t[k] - t[k - 1]));
+  for (std::size_t k = 1; k < vc.size(); ++k) {
+    r.tMid.push_back(0.5 * (t[from + k] + t[from + k - 1]));
+    r.estimated.push_back(c * (vc[k] - vc[k - 1]) / (t[from + k] - t[from + k - 1]));
     r.measured.push_back(0.5 * (i[k] + i[k - 1]));
     const double d = r.estimated.back() - r.measured.back();
     sum += d * d;

@@ -33,7 +33,8 @@ struct RlcParameters {
 RlcParameters rlcFromDenominator(double tau1, double tau2, double c);
 
 /// Item 3: i_est = C dvC/dt by backward differences over [from, to), one value per sample
-/// from + 1 .. to - 1, stamped at the midpoint of each difference interval (tMid).
+/// from + 1 .. to - 1, stamped at the midpoint of each difference interval (tMid); vC and i
+/// first smoothed over `smoothing` samples, as capacitanceFromStep does.
 struct CurrentCheck {
   std::vector<double> tMid;       ///< s
   std::vector<double> estimated;  ///< A, C (vC[k] - vC[k-1]) / (t[k] - t[k-1])
@@ -43,7 +44,14 @@ struct CurrentCheck {
   double rmsRelative = 0;                      ///< rms / peakMeasured
 };
 CurrentCheck checkCurrent(const std::vector<double>& t, const std::vector<double>& vc,
-                          const std::vector<double>& i, double c, std::size_t from, std::size_t to);
+                          const std::vector<double>& i, double c, std::size_t from, std::size_t to,
+                          std::size_t smoothing = 1);
+
+/// Verdicts printed with the estimates: C from pointwise ratios whose interquartile spread is
+/// above this is not trusted (a noisy derivative), nor an item-3 check whose RMS error is above
+/// this fraction of the measured peak.
+constexpr double kMaxCapacitanceSpread = 0.5;
+constexpr double kMaxCurrentCheckRms = 0.1;
 
 }  // namespace identify
 }  // namespace lazo

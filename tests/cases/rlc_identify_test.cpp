@@ -15,6 +15,7 @@ namespace {
 
 struct Identified {
   identify::ChenFit fit;
+  identify::CapacitanceEstimate capacitance;
   identify::RlcParameters rlc;
   identify::CurrentCheck check;
 };
@@ -32,8 +33,9 @@ Identified identifyRlc(const RlcStepLogOptions& o, std::size_t smoothing = 1) {
   const auto& i = table.column("i");
   const auto cap =
       identify::capacitanceFromStep(log.t, log.y, i, steps[0].onset, steps[0].end, smoothing);
+  r.capacitance = cap;
   r.rlc = identify::rlcFromDenominator(r.fit.estimate.tau1, r.fit.estimate.tau2, cap.c);
-  r.check = identify::checkCurrent(log.t, log.y, i, cap.c, steps[1].onset, steps[1].end);
+  r.check = identify::checkCurrent(log.t, log.y, i, cap.c, steps[1].onset, steps[1].end, smoothing);
   return r;
 }
 
@@ -64,6 +66,24 @@ TEST(RlcIdentification, RecoversTheCircuitWithNoise) {
   EXPECT_NEAR(r.rlc.c, truth.c, 0.05 * truth.c);
   EXPECT_NEAR(r.rlc.r, truth.r, 0.05 * truth.r);
   EXPECT_NEAR(r.rlc.l, truth.l, 0.05 * truth.l);
+}
+
+// More noise (50 mV, 0.5 mA): raw backward differences make C meaningless, and both verdicts say
+// so (spread above 50 %, check above 10 % of the peak); smoothing over 25 samples (125 us, a
+// twentieth of the step's slow time constant) brings C within 3 % of the truth and the check
+// within 10 % again. Reference: the circuit that generated the log.
+TEST(RlcIdentification, NoisyLogsAreFlaggedAndSmoothingRepairsThem) {
+  RlcStepLogOptions o;
+  o.noiseVoltage = 0.05;
+  o.noiseCurrent = 5e-4;
+  const SeriesRlc truth = SeriesRlc::seedIdentified();
+  const Identified raw = identifyRlc(o, 1);
+  EXPECT_GT(raw.capacitance.spread, identify::kMaxCapacitanceSpread);
+  EXPECT_GT(raw.check.rmsRelative, identify::kMaxCurrentCheckRms);
+  const Identified smooth = identifyRlc(o, 25);
+  EXPECT_LE(smooth.capacitance.spread, identify::kMaxCapacitanceSpread);
+  EXPECT_NEAR(smooth.rlc.c, truth.c, 0.03 * truth.c);
+  EXPECT_LE(smooth.check.rmsRelative, identify::kMaxCurrentCheckRms);
 }
 
 // Item 1's circuit is underdamped (zeta = 0.23): Chen's method must refuse it, not return
