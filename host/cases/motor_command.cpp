@@ -573,12 +573,14 @@ void runAngle(AngleArgs a) {
     } else {
       if (r.beforeLoad) {
         const auto& bm = *r.beforeLoad;
-        t << "  before the load: theta(" << formatNumber(a.o.loadStart) << " s) error "
-          << formatNumber(r.errorAtLoad, 4) << " rad; rise (10-90 %) "
-          << (bm.riseTime ? formatNumber(*bm.riseTime, 4) + " s" : std::string("not reached"))
+        // The metrics of the step alone: from 0 to the load's start.
+        const std::string before = "before the load at " + formatNumber(a.o.loadStart) + " s";
+        t << "  " << before << ": theta error " << formatNumber(r.errorAtLoad, 4)
+          << " rad; rise (10-90 %) "
+          << (bm.riseTime ? formatNumber(*bm.riseTime, 4) + " s" : std::string("not by then"))
           << "; settling (" << formatNumber(100 * a.o.band) << " % of the reference) "
           << (bm.settlingTime ? formatNumber(*bm.settlingTime, 4) + " s"
-                              : std::string("not within the window"))
+                              : std::string("not by then"))
           << "; overshoot " << formatNumber(bm.overshootPercent, 4) << " %\n";
         rj["rise_time"] = bm.riseTime ? json(*bm.riseTime) : json(nullptr);
         rj["settling_time"] = bm.settlingTime ? json(*bm.settlingTime) : json(nullptr);
@@ -627,8 +629,10 @@ void runAngle(AngleArgs a) {
       tab.columns.push_back(r.u);
     }
   }
-  t << "  seed: the suggested gains were 'very slow'; the final ones regulate 1 rad with a small "
-       "+-0.02 rad oscillation (the seed's figures; its data are not included)\n";
+  if (!(a.kp || a.ki || a.kd)) {
+    t << "  seed: the suggested gains were 'very slow'; the final ones regulate 1 rad with a "
+         "small +-0.02 rad oscillation (the seed's figures; its data are not included)\n";
+  }
   if (!a.csv.empty()) {
     telemetry::writeCsv(a.csv, tab, 10);
     t << "wrote " << a.csv << "\n";
@@ -768,7 +772,8 @@ void addMotorCommand(CLI::App& app) {
   a->add_option("--gains", an->gains, "suggested (0.1, 0.01, 5), final (2000, 5000, 10) or both")
       ->check(CLI::IsMember({"suggested", "final", "both"}))
       ->capture_default_str();
-  a->add_option("--kp", an->kp, "custom Kp (replaces --gains)")->transform(cli::number(0, 1e9));
+  a->add_option("--kp", an->kp, "custom Kp (replaces --gains; a gain not given is 0)")
+      ->transform(cli::number(0, 1e9));
   a->add_option("--ki-pid", an->ki, "custom Ki")->transform(cli::number(0, 1e9));
   a->add_option("--kd", an->kd, "custom Kd")->transform(cli::number(0, 1e9));
   a->add_option("--ts", an->o.ts, "controller period (s)")

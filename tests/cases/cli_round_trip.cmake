@@ -56,3 +56,6 @@ run("Ra  *2\\.4[01][0-9]* *2\\.415" motor identify --log ${WORK}/motor.csv)
 run("in the band since t = 24\\.[0-9]+ ms\n  \\(it reached the band in the run's second half"
     motor speed --no-search)
 run("never reached the reference band" motor speed --no-search --duration 0.024)
+# Item 6: the seed's words on its two gain sets only when those are the gains run.
+run("seed: the suggested gains were 'very slow'" motor angle)
+run_without("seed: the suggested gains" motor angle --kp 2000 --ki-pid 5000)
