@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <stdexcept>
 
 #include "firmware/core/board.hpp"
+#include "firmware/core/command.hpp"
 #include "firmware/core/image_descriptor.hpp"
+#include "firmware/core/state_feedback.hpp"
 
 namespace lazo {
 namespace board {
@@ -33,6 +36,48 @@ const std::string kFirmwareVersion =
 const char* const kStateTags[] = {"fw", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf"};
 
 }  // namespace
+
+std::string explainRefusal(const std::string& reply) {
+  if (reply.rfind("#err ", 0) != 0) return "";
+  const std::string rest = reply.substr(5);
+  const size_t space = rest.find(' ');
+  const std::string error = rest.substr(0, space);
+  const std::string command = space == std::string::npos ? "" : rest.substr(space + 1);
+  char gain[16];
+  std::snprintf(gain, sizeof gain, "%d.%04d", int(core::kMaxGainTimes1e4 / 10000),
+                int(core::kMaxGainTimes1e4 % 10000));
+  const std::map<std::string, std::string> usage = {
+      {"k", "k K z0, K 0.0001.." + std::string(gain) +
+                " V/V (4 decimals), z0 0..1 (5 decimals), e.g. k 1.5996 "
+                "0.95943"},
+      {"aw", "aw none | clamp-state | conditional"},
+      {"ctl", "ctl pi | state-feedback"},
+      {"sf", "sf i q, i 0.." + std::to_string(sizeof(core::StateFeedbackConstants) / 2 - 1) +
+                 ", q -32768..32767"},
+      {"ref", "ref switch | square | pot, or a fixed value 0..5 V (2 decimals), e.g. ref 2.5"},
+      {"u", "u V, 0..5 V (2 decimals), e.g. u 2.5"},
+      {"tm", "tm plain | checked"}};
+  const auto it = usage.find(command);
+  const std::string form =
+      it != usage.end() ? it->second : (command.empty() ? "" : command + " takes no arguments");
+  if (error == "unknown") {
+    return "no such command (? k aw ctl sf ref u auto tm save load defaults clear)";
+  }
+  if (error == "syntax") {
+    return "not the command's form: " + form +
+           " (one space between words, numbers with a decimal point)";
+  }
+  if (error == "range") return "a value out of range: " + form;
+  if (error == "long") {
+    return "longer than the " + std::to_string(core::kMaxCommandLine) + " bytes a command may have";
+  }
+  if (error == "busy") {
+    return command == "sf" ? "the state feedback runs: change its constants under the PI (ctl pi)"
+                           : "a save is still being written: send it again in a moment";
+  }
+  if (error == "nodata") return "no valid settings saved in the EEPROM (save first)";
+  return "";
+}
 
 bool isStateTag(const std::string& tag) {
   for (const char* known : kStateTags) {
@@ -120,7 +165,9 @@ std::string BenchLink::command(const std::string& line) {
     for (const auto& reply : pump(20)) {
       if (reply.rfind("#ok", 0) == 0) return reply;
       if (reply.rfind("#err", 0) == 0) {
-        throw std::runtime_error("the board refused '" + line + "': " + reply);
+        const std::string why = explainRefusal(reply);
+        throw std::runtime_error("the board refused '" + line + "': " + reply +
+                                 (why.empty() ? "" : " (" + why + ")"));
       }
     }
   }

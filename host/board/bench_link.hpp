@@ -26,6 +26,11 @@ struct BoardState {
 /// The tag of a line of the board's answer to `?` ("fw", "pi", ... "sf").
 bool isStateTag(const std::string& tag);
 
+/// What a refusal means and what the command takes, in one phrase ("#err range k" -> "a value
+/// out of range: k K z0, K 0.0001..4.0117 V/V ..."); "" for a line that is not a refusal. The
+/// firmware names only the error and the command (its flash holds no usage texts).
+std::string explainRefusal(const std::string& reply);
+
 class BenchLink {
  public:
   /// timeout: wall seconds to wait for each answer.

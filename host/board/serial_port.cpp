@@ -47,10 +47,19 @@ std::string joined(const std::vector<std::string>& items) {
 
 [[noreturn]] void throwOpenError(const std::string& path, int error) {
   switch (error) {
-    case ENOENT:
+    case ENOENT: {
+      // A link left behind (`lazo hil --pty --pty-link`) names its vanished pseudo-terminal.
+      char target[256];
+      const ssize_t n = ::readlink(path.c_str(), target, sizeof target - 1);
+      if (n > 0) {
+        throw std::runtime_error("no port " + path + ": the link points to " +
+                                 std::string(target, size_t(n)) +
+                                 ", which is gone (has the `lazo hil --pty` behind it ended?)");
+      }
       throw std::runtime_error("no port " + path +
                                ": is the board plugged in? (look with `ls /dev/ttyACM* "
                                "/dev/ttyUSB*`, then give --port)");
+    }
     case EACCES:
     case EPERM:
       throw std::runtime_error("permission denied on " + path +

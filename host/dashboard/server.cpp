@@ -3,6 +3,10 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/socket.h>
+
+#include <atomic>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +18,10 @@ namespace {
 
 constexpr auto kEventWait = std::chrono::milliseconds(250);
 constexpr int kKeepAliveEvery = 40;  // empty waits (10 s) between SSE comments
+// Each open page holds a worker for its event stream: the pool has room for the streams allowed
+// and for the page's other requests beside them.
+constexpr int kMaxEventStreams = 16;
+constexpr size_t kWorkers = kMaxEventStreams + 8;
 
 void sendJson(httplib::Response& res, int status, const nlohmann::json& j) {
   res.status = status;
@@ -76,6 +84,13 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
     : session_(session), server_(std::make_unique<httplib::Server>()), host_(address.host) {
   chartJs_ = slurp(chartJsPath());
   httplib::Server& s = *server_;
+  s.new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
+  // SO_REUSEADDR only: httplib's default SO_REUSEPORT let a second dashboard listen on the same
+  // port and share the requests with the first.
+  s.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
 
   s.Get("/", [](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
@@ -89,14 +104,36 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
     res.set_header("Cache-Control", "no-store");
     res.set_content(session_.snapshot(cursor), "application/json");
   });
+  s.Get("/api/csv", [this](const httplib::Request&, httplib::Response& res) {
+    // The recording as last written (every few seconds, replaced whole): never half a file.
+    const std::string path = session_.config().csvPath;
+    try {
+      res.set_content(slurp(path), "text/csv");
+      res.set_header("Cache-Control", "no-store");
+      res.set_header(
+          "Content-Disposition",
+          "attachment; filename=\"" + std::filesystem::path(path).filename().string() + "\"");
+    } catch (const std::exception&) {
+      sendJson(res, 404, {{"error", "no recording written yet (" + path + ")"}});
+    }
+  });
   s.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
+    if (streams_ >= kMaxEventStreams) {
+      sendJson(res, 503,
+               {{"error", "at most " + std::to_string(kMaxEventStreams) +
+                              " pages at once on this dashboard: close one"}});
+      return;
+    }
     struct Stream {
+      explicit Stream(std::atomic<int>& open) : open(open) { ++open; }
+      ~Stream() { --open; }
+      std::atomic<int>& open;
       uint64_t cursor = 0;
       std::string hello;
       bool helloSent = false;
       int idle = 0;
     };
-    auto stream = std::make_shared<Stream>();
+    auto stream = std::make_shared<Stream>(streams_);
     stream->hello = session_.snapshot(stream->cursor);
     res.set_header("Cache-Control", "no-store");
     res.set_header("X-Accel-Buffering", "no");
@@ -122,11 +159,21 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
         });
   });
   s.Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) {
-    // Only the page served here: a Host header of the loopback address and our port.
-    const std::string host = req.get_header_value("Host");
+    // Only the page served here: a Host header of the loopback address and our port, no other
+    // site's Origin, and a JSON body, which another site's page cannot send without asking first
+    // (a CORS preflight, which this server never grants).
     const std::string port = ":" + std::to_string(port_);
-    if (host != host_ + port && host != "localhost" + port) {
+    const auto ours = [&](const std::string& authority) {
+      return authority == host_ + port || authority == "localhost" + port;
+    };
+    const std::string origin = req.get_header_value("Origin");
+    if (!ours(req.get_header_value("Host")) ||
+        (!origin.empty() && !ours(origin.substr(origin.rfind("http://", 0) == 0 ? 7 : 0)))) {
       sendJson(res, 403, {{"error", "commands are taken from " + url() + " only"}});
+      return;
+    }
+    if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
+      sendJson(res, 415, {{"error", "commands come as application/json: {\"line\": \"...\"}"}});
       return;
     }
     std::string line;
@@ -166,6 +213,12 @@ std::string WebServer::url() const {
 
 void WebServer::start() {
   thread_ = std::thread([this] { server_->listen_after_bind(); });
+  // httplib's stop() does nothing before the loop runs: a stop right after the start would
+  // leave it listening and the join waiting forever.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!server_->is_running() && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
 }
 
 void WebServer::stop() {

@@ -5,9 +5,12 @@
 ///   GET  /api/events       Server-Sent Events: "hello" (the snapshot), then sample, reply,
 ///                          board, command, edge, status, reject (host/dashboard/session.hpp)
 ///   GET  /api/state        the snapshot as JSON
+///   GET  /api/csv          the recording (t, r, y, u, ...) as last written, as a download
 ///   POST /api/command      {"line": "k 2.0 0.9594"} -> {"id": 3} or 400 {"error": "..."}
-/// Commands are taken only with a Host header naming the loopback address (no other web page
-/// can drive the board through a browser).
+/// Commands are taken only with a Host header naming the loopback address, no foreign Origin and
+/// a JSON body (no other web page can drive the board through a browser); at most 16 event
+/// streams (pages) at once.
+#include <atomic>
 #include <memory>
 #include <string>
 #include <thread>
@@ -56,6 +59,7 @@ class WebServer {
   std::unique_ptr<httplib::Server> server_;
   std::string host_, chartJs_;
   int port_ = 0;
+  std::atomic<int> streams_{0};  // open /api/events streams
   std::thread thread_;
 };
 

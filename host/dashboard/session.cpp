@@ -1,10 +1,13 @@
 #include "host/dashboard/session.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "firmware/core/board.hpp"
 #include "host/board/bench_link.hpp"
 #include "host/control/time_optimal.hpp"
 #include "host/telemetry/csv.hpp"
@@ -18,7 +21,9 @@ constexpr size_t kMaxEvents = 20000;  // events kept for streams that lag behind
 constexpr size_t kRecentReplies = 60;
 constexpr size_t kSnapshotCommands = 60;
 constexpr size_t kMaxCommandLine = 32;  // firmware/core/command.hpp kMaxCommandLine
-constexpr double kTimeStep = 1e-6;      // s between records that arrived in one chunk
+constexpr size_t kMaxQueued = 8;        // commands waiting to be sent
+constexpr size_t kMaxStatusMarks = 200;
+constexpr double kTimeStep = 1e-6;  // s between records that arrived in one chunk
 
 // Text that may hold bytes off the line (noise): never let them break the JSON.
 std::string dumped(const nlohmann::json& j) {
@@ -52,6 +57,7 @@ nlohmann::json Session::commandJson(const CommandRecord& c) const {
           {"origin", c.origin},
           {"state", c.state},
           {"reply", c.reply},
+          {"explanation", c.explanation},
           {"t_sent", c.tSent},
           {"t_reply", c.tReply < 0 ? nlohmann::json(nullptr) : nlohmann::json(c.tReply)}};
 }
@@ -66,18 +72,34 @@ void Session::publishStatus() {
           {{"state", statusState_}, {"text", statusText_}, {"connections", connections_}});
 }
 
+void Session::loseWaiting() {
+  for (const auto* ids : {&pending_, &queued_}) {
+    for (uint64_t id : *ids) {
+      CommandRecord& c = commands_[id - 1];
+      c.state = "lost";
+      c.explanation = "the board went away before it answered";
+      publishCommand(c);
+    }
+  }
+  pending_.clear();
+  queued_.clear();
+}
+
 void Session::connected(const std::string& what) {
   std::lock_guard<std::mutex> lock(mutex_);
+  loseWaiting();  // nothing of the last connection is answered on this one
   if (auto partial = assembler_.flush()) telemetry_.addUnterminated(*partial);
   connected_ = true;
   stateAsked_ = false;
   formatDecided_ = false;
   switchedToChecked_ = false;
   ++connections_;
+  connectionStarts_.push_back(telemetry_.records.size());
   run_.clear();
   edgeStart_ = 0;
   statusState_ = "connected";
   statusText_ = what;
+  markStatus();
   publishStatus();
 }
 
@@ -88,16 +110,12 @@ void Session::disconnected(const std::string& why, bool waiting) {
   if (connected_) endRun();
   connected_ = false;
   if (auto partial = assembler_.flush()) telemetry_.addUnterminated(*partial);
-  for (uint64_t id : pending_) {
-    CommandRecord& c = commands_[id - 1];
-    c.state = "lost";
-    publishCommand(c);
-  }
-  pending_.clear();
+  loseWaiting();
   outgoing_.clear();
   haveOutgoing_ = false;
   statusState_ = state;
   statusText_ = why;
+  if (state == "lost") markStatus();
   publishStatus();
 }
 
@@ -128,11 +146,13 @@ void Session::addLine(const telemetry::LineAssembler::Line& line) {
 void Session::addRecord(telemetry::Record record) {
   run_.push_back(record);
   const size_t i = run_.size() - 1;
+  // The first sample of a connection after the first: the page breaks its lines there.
   publish("sample", {{"t", record.t},
                      {"r", record.r},
                      {"y", record.y},
                      {"u", record.u},
-                     {"n", telemetry_.records.size()}});
+                     {"n", telemetry_.records.size()},
+                     {"gap", i == 0 && connections_ > 1}});
   if (i > 0 && std::fabs(run_[i].r - run_[i - 1].r) >= config_.edgeThreshold) {
     // The edge that began at edgeStart_ is complete. Its metrics depend on its own records and
     // the one before it only, so a slice gives what findEdges over the whole run gives.
@@ -204,6 +224,28 @@ nlohmann::json Session::boundFor(const sim::Edge& edge) {
   return it->second;
 }
 
+std::string Session::edgeDisturbance(const sim::Edge& edge) const {
+  char buf[160];
+  for (const CommandRecord& c : commands_) {
+    // What leaves the loop as it was: not the state, the telemetry format or a save.
+    if (c.state != "ok" || c.text == "?" || startsWith(c.text, "tm ") || c.text == "save") continue;
+    // A reply before the edge's first sample started it (`ref 2.5`); one after its last sample,
+    // before the next edge's first, ended it.
+    if (c.tReply > edge.t && c.tReply <= edge.tLast + board::kSamplePeriodS) {
+      std::snprintf(buf, sizeof buf, "'%s' at t = %.2f s: not the controller's own edge",
+                    c.text.c_str(), c.tReply);
+      return buf;
+    }
+  }
+  // The bound is for a start at rest at the old reference.
+  if (std::fabs(edge.metrics.initial - edge.from) > 0.1 * std::fabs(edge.to - edge.from)) {
+    std::snprintf(buf, sizeof buf, "not from rest: y %.2f V at the edge, r was %.2f V",
+                  edge.metrics.initial, edge.from);
+    return buf;
+  }
+  return "";
+}
+
 void Session::reportEdge(const sim::Edge& edge, bool complete) {
   nlohmann::json j = sim::edgeToJson(edge, false);
   j.erase("seed");
@@ -215,7 +257,10 @@ void Session::reportEdge(const sim::Edge& edge, bool complete) {
   j["bound"] = b["bound"];
   j["bound_note"] = b["bound_note"];
   j["ratio"] = nullptr;
-  if (edge.metrics.settlingTime && b["bound"].is_number() && b["bound"].get<double>() > 0) {
+  const std::string disturbed = edgeDisturbance(edge);
+  j["disturbed"] = disturbed.empty() ? nlohmann::json(nullptr) : nlohmann::json(disturbed);
+  if (disturbed.empty() && edge.metrics.settlingTime && b["bound"].is_number() &&
+      b["bound"].get<double>() > 0) {
     j["ratio"] = *edge.metrics.settlingTime / b["bound"].get<double>();
   }
   edges_.push_back(j);
@@ -242,18 +287,21 @@ void Session::addReply(const telemetry::LineAssembler::Line& line) {
     publish("board", board_);
   }
   const bool ack = startsWith(line.text, "#ok ") || startsWith(line.text, "#err ");
-  // "?" has no acknowledgement: the state lines are its answer, the last one "#ee".
-  const bool stateEnd = tag == "ee" && !fields.count("ok");
+  // "?" has no acknowledgement: the state lines are its answer, the last one "#sf" (a "#fault"
+  // line may follow).
+  const bool stateEnd = tag == "sf" && !fields.count("ok");
   for (auto it = pending_.begin(); (ack || stateEnd) && it != pending_.end(); ++it) {
     CommandRecord& c = commands_[*it - 1];
     if ((c.text == "?") != stateEnd) continue;
     c.state = stateEnd ? "ok" : (startsWith(line.text, "#ok ") ? "ok" : "err");
-    c.reply = stateEnd ? "state lines #fw .. #ee" : line.text;
+    c.reply = stateEnd ? "state lines #fw .. #sf" : line.text;
+    c.explanation = board::explainRefusal(line.text);
     c.tReply = line.t;
     pending_.erase(it);
     publishCommand(c);
     break;
   }
+  sendNextLocked();
   // Settings replaced whole, or saved: ask for the state, so that the page shows what the board
   // now runs and holds.
   if (line.text == "#ok defaults" || startsWith(line.text, "#ok load ") ||
@@ -273,7 +321,7 @@ Session::Submitted Session::submitLocked(const std::string& line, const std::str
     s.error = "the dashboard is stopping";
     return s;
   }
-  if (line.empty()) {
+  if (line.find_first_not_of(' ') == std::string::npos) {
     s.error = "empty command";
     return s;
   }
@@ -291,22 +339,43 @@ Session::Submitted Session::submitLocked(const std::string& line, const std::str
     s.error = "no board connected (" + statusText_ + ")";
     return s;
   }
+  if (queued_.size() >= kMaxQueued) {
+    s.error = "busy: " + std::to_string(queued_.size()) +
+              " commands wait for the board; send this one when they are answered";
+    return s;
+  }
   CommandRecord c;
   c.id = commands_.size() + 1;
   c.text = line;
   c.origin = origin;
-  c.state = "sent";
+  c.state = "queued";
   c.tSent = lastByteT_;
-  c.hostSent = std::chrono::steady_clock::now();
-  outgoing_.insert(outgoing_.end(), line.begin(), line.end());
-  outgoing_.push_back('\n');
-  haveOutgoing_ = true;
-  pending_.push_back(c.id);
   commands_.push_back(c);
+  queued_.push_back(c.id);
   publishCommand(c);
+  sendNextLocked();
   s.accepted = true;
   s.id = c.id;
   return s;
+}
+
+void Session::sendNextLocked() {
+  if (!pending_.empty() || queued_.empty() || !connected_) return;
+  CommandRecord& c = commands_[queued_.front() - 1];
+  queued_.pop_front();
+  c.state = "sent";
+  c.tSent = lastByteT_;
+  c.hostSent = std::chrono::steady_clock::now();
+  outgoing_.insert(outgoing_.end(), c.text.begin(), c.text.end());
+  outgoing_.push_back('\n');
+  haveOutgoing_ = true;
+  pending_.push_back(c.id);
+  publishCommand(c);
+}
+
+void Session::markStatus() {
+  statusMarks_.push_back({{"t", lastByteT_}, {"state", statusState_}});
+  if (statusMarks_.size() > kMaxStatusMarks) statusMarks_.erase(statusMarks_.begin());
 }
 
 bool Session::nextByte(char& c) {
@@ -337,11 +406,14 @@ std::string Session::snapshot(uint64_t& cursor) const {
   size_t first = records.size();
   while (first > 0 && records[first - 1].t >= records.back().t - keep) --first;
   for (size_t i = first; i < records.size(); ++i) {
+    const bool gap = connectionStarts_.size() > 1 && i != connectionStarts_.front() &&
+                     std::binary_search(connectionStarts_.begin(), connectionStarts_.end(), i);
     samples.push_back({{"t", records[i].t},
                        {"r", records[i].r},
                        {"y", records[i].y},
                        {"u", records[i].u},
-                       {"n", i + 1}});
+                       {"n", i + 1},
+                       {"gap", gap}});
   }
   nlohmann::json commands = nlohmann::json::array();
   for (size_t i = commands_.size() > kSnapshotCommands ? commands_.size() - kSnapshotCommands : 0;
@@ -369,6 +441,7 @@ std::string Session::snapshot(uint64_t& cursor) const {
       {"edges", edges_},
       {"commands", commands},
       {"board", board_},
+      {"status_marks", statusMarks_},
       {"replies",
        nlohmann::json(std::vector<nlohmann::json>(recentReplies_.begin(), recentReplies_.end()))},
       {"status", {{"state", statusState_}, {"text", statusText_}, {"connections", connections_}}}};
@@ -398,12 +471,16 @@ void Session::housekeeping() {
       CommandRecord& c = commands_[*it - 1];
       if (std::chrono::duration<double>(now - c.hostSent).count() > config_.replyTimeout) {
         c.state = "timeout";
+        char why[96];
+        std::snprintf(why, sizeof why, "no reply within %g s", config_.replyTimeout);
+        c.explanation = why;
         publishCommand(c);
         it = pending_.erase(it);
       } else {
         ++it;
       }
     }
+    sendNextLocked();
     due = telemetry_.records.size() != csvRows_ &&
           std::chrono::duration<double>(now - csvWritten_).count() >= config_.csvEvery;
   }

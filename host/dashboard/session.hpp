@@ -63,12 +63,13 @@ struct SessionConfig {
 /// A command sent to the board and what became of it.
 struct CommandRecord {
   uint64_t id = 0;
-  std::string text;    ///< the line without its "\n"
-  std::string origin;  ///< "page" or "dashboard" (the "?" sent at connect)
-  std::string state;   ///< sent | ok | err | timeout | lost
-  std::string reply;   ///< the board's acknowledgement ("#ok ...", "#err ...")
-  double tSent = 0;    ///< session s: the last byte received before it was queued
-  double tReply = -1;  ///< session s: the reply line's time
+  std::string text;         ///< the line without its "\n"
+  std::string origin;       ///< "page" or "dashboard" (the "?" sent at connect)
+  std::string state;        ///< queued | sent | ok | err | timeout | lost
+  std::string reply;        ///< the board's acknowledgement ("#ok ...", "#err ...")
+  std::string explanation;  ///< what a refusal means (board::explainRefusal), or why no reply
+  double tSent = 0;         ///< session s: the last byte received before it was queued
+  double tReply = -1;       ///< session s: the reply line's time
   std::chrono::steady_clock::time_point hostSent;
 };
 
@@ -99,8 +100,10 @@ class Session {
     uint64_t id = 0;
     std::string error;  ///< why not accepted
   };
-  /// Queues a command line (without "\n") for the board. Refused here: an empty line, one longer
-  /// than the bench link takes (32 bytes) or with bytes that are not printable ASCII, and any
+  /// Queues a command line (without "\n") for the board, which gets one at a time: the next
+  /// when the last one's reply came or timed out (the firmware has room for a few replies and
+  /// a short receive buffer). Refused here: a blank line, one longer than the bench link takes
+  /// (32 bytes) or with bytes that are not printable ASCII, more than kMaxQueued waiting, and any
   /// command while no board is connected. Everything else is the firmware's to judge.
   Submitted submit(const std::string& line, const std::string& origin = "page");
   /// The hello event's data and the cursor to follow the events from.
@@ -136,6 +139,13 @@ class Session {
   void publishStatus();
   nlohmann::json commandJson(const CommandRecord& c) const;
   Submitted submitLocked(const std::string& line, const std::string& origin);
+  void sendNextLocked();
+  /// Marks every command not yet answered (sent or queued) lost.
+  void loseWaiting();
+  /// Why an edge is no measurement of the controller ("" when it is): a command that changed
+  /// the loop during it, or a start away from rest.
+  std::string edgeDisturbance(const sim::Edge& edge) const;
+  void markStatus();
 
   SessionConfig config_;
   mutable std::mutex mutex_;
@@ -162,7 +172,10 @@ class Session {
   std::deque<char> outgoing_;
   std::atomic<bool> haveOutgoing_{false};
   std::vector<CommandRecord> commands_;
-  std::deque<uint64_t> pending_;  ///< ids waiting for a reply, oldest first
+  std::deque<uint64_t> pending_;          ///< ids waiting for a reply (one at most), oldest first
+  std::deque<uint64_t> queued_;           ///< ids accepted, not yet sent
+  std::vector<size_t> connectionStarts_;  ///< index in telemetry_.records of each run's first
+  std::vector<nlohmann::json> statusMarks_;  ///< {t, state} of every connect and loss
 
   // The controller as the board last described it.
   nlohmann::json board_ = nlohmann::json::object();

@@ -271,6 +271,13 @@ TEST(BoardSerialPort, ClearMessagesForWrongPorts) {
             std::string::npos);
   EXPECT_NE(messageOf([&] { SerialPort p((dir / "ttyACM7").string(), 9600); }).find("no port"),
             std::string::npos);
+  // A link to a pseudo-terminal that is gone (a `lazo hil --pty-link` whose run was killed).
+  fs::remove(dir / "uno");
+  fs::create_symlink("/dev/pts/lazo-gone", dir / "uno");
+  EXPECT_NE(messageOf([&] {
+              SerialPort p((dir / "uno").string(), 9600);
+            }).find("the link points to /dev/pts/lazo-gone, which is gone"),
+            std::string::npos);
   Pty pty;
   EXPECT_NE(messageOf([&] { SerialPort p(pty.slave, 1234); }).find("baud rate 1234"),
             std::string::npos);

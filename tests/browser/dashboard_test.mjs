@@ -176,7 +176,8 @@ async function simTest() {
     }
     await page.click("#gain-send");
     const command = await (await page.waitForFunction(() => Object.values(window.lazo.commands)
-      .find((c) => c.text.startsWith("k ") && c.state !== "sent"), { timeout: 15000 })).jsonValue();
+      .find((c) => c.text.startsWith("k ") && !["sent", "queued"].includes(c.state)),
+      { timeout: 15000 })).jsonValue();
     check(command.text === `k ${gain} ${zero}`, "the page sends what was typed", command.text);
     if (!(command.t_reply < duration - 6)) {
       throw new Error(`the page took the gain change too late in the run: ${JSON.stringify(command)}`);
@@ -223,12 +224,13 @@ async function simTest() {
     check(drawn >= 600, "the page received and drew at least 600 samples", `${drawn} drawn`);
 
     // The edges the page shows, as text.
-    const shown = await page.$$eval("#edges tr", (rows) => rows.map((r) => {
+    const shown = (await page.$$eval("#edges tr", (rows) => rows.map((r) => {
       const cell = (f) => r.querySelector(`[data-field="${f}"]`).textContent;
       return { connection: Number(r.dataset.connection), t: cell("t"), edge: cell("edge"),
                final: cell("final"), settling: cell("settling"), overshoot: cell("overshoot"),
-               bound: cell("bound"), ratio: cell("ratio"), cut: r.classList.contains("cut") };
-    }));
+               bound: cell("bound"), ratio: cell("ratio"), cut: r.classList.contains("cut"),
+               title: r.title };
+    }))).sort((a, b) => a.connection - b.connection || Number(a.t) - Number(b.t));  // newest first
     check(pageErrors.length === 0, "no errors in the page's console", pageErrors.join("; "));
     await browser.close();
     const exit = await stop(dash);
@@ -289,14 +291,22 @@ async function simTest() {
       }
       const dt = Math.abs(Number(p.t) - h.t);
       const dFinal = Math.abs(Number(p.final) - h.final_value);
-      const bothUnsettled = p.settling === "not in window" && h.settling_time === null;
+      const bothUnsettled = p.settling === "never" && h.settling_time === null;
+      // The edge the gain change fell into is the commands', not the controller's: not scored.
+      const next = i + 1 < hilEdges.length ? hilEdges[i + 1].t : Infinity;
+      const commanded = command.t_reply > h.t && command.t_reply < next;
+      // Nor one that starts away from rest (the bound's assumption), by more than 10 % of its
+      // step: the output before the edge is the previous edge's final value.
+      const notAtRest = i > 0 &&
+        Math.abs(hilEdges[i - 1].final_value - h.from) > 0.1 * Math.abs(h.to - h.from);
+      const disturbed = commanded || notAtRest;
       const dSettling = bothUnsettled ? 0 : Math.abs(Number(p.settling) - h.settling_time);
       const overshoot = Number(p.overshoot.split(" ")[1]);
       const dOvershoot = Math.abs(overshoot - h.overshoot_percent);
       const dBound = Math.abs(Number(p.bound) - bounds[key]);
       const ratio = h.settling_time === null ? null : h.settling_time / bounds[key];
-      const ratioOk = ratio === null ? p.ratio === "–"
-                                     : Math.abs(Number(p.ratio.replace("×", "")) - ratio) <= 0.006;
+      const ratioOk = ratio === null || disturbed
+          ? p.ratio === "–" : Math.abs(Number(p.ratio.replace("×", "")) - ratio) <= 0.006;
       // Resolution: the 0.01 V of the telemetry and one 0.1-s sample; the page prints two decimals.
       // t: the page prints two decimals; an edge's first line may also arrive up to 40 ms late
       // behind an acknowledgement (see the telemetry check below).
@@ -305,7 +315,9 @@ async function simTest() {
         dOvershoot <= 100 * 0.0101 / Math.abs(h.to - h.from) && dBound <= 0.006 && ratioOk &&
         p.edge.includes(`${h.from.toFixed(2)} → ${h.to.toFixed(2)}`) &&
         p.overshoot.startsWith(h.direction === "falling" ? "undershoot" : "overshoot") &&
-        p.cut === (i === hilEdges.length - 1);
+        p.cut === (i === hilEdges.length - 1 || disturbed) &&
+        commanded === p.title.includes(`'k ${gain} ${zero}'`) &&
+        notAtRest === (!commanded && p.title.includes("not from rest"));
       agree = agree && ok;
       worst = { t: Math.max(worst.t, dt), final: Math.max(worst.final, dFinal),
                 settling: Math.max(worst.settling, dSettling),

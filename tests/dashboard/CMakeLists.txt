@@ -1,6 +1,8 @@
 # The dashboard's hub (edges, commands, CSV) without a browser, and `lazo dashboard` on
 # bad options. The page itself is tested in a real browser: tests/browser.
-lazo_test(dashboard_tests session_test.cpp LIBS lazo_dashboard)
+pkg_check_modules(TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+lazo_test(dashboard_tests session_test.cpp server_test.cpp LIBS lazo_dashboard
+          PkgConfig::TEST_HTTPLIB)
 add_dependencies(dashboard_tests firmware_avr)  # the sim link runs the .hex
 
 function(lazo_dashboard_refuses name regex)

@@ -114,9 +114,12 @@ TEST(DashboardSession, SwitchesAPlainBoardToCheckedLinesAndBack) {
   dashboard::Session session(config);
   session.connected("test");
   feedLine(session, "r:3.50\ty:0.00\tu:5.00", 0.1);
-  EXPECT_EQ(session.takeBytes(), "tm checked\n?\n");
+  // One command at a time: the "?" goes once "tm checked" is answered.
+  EXPECT_EQ(session.takeBytes(), "tm checked\n");
   feedLine(session, "#ok link tm=checked rx=0 bad=0", 0.15);
   EXPECT_EQ(state(session)["commands"][0]["state"], "ok");
+  EXPECT_EQ(session.takeBytes(), "?\n");
+  feedLine(session, "#sf crc=26861", 0.16);  // the state's last line answers "?"
   EXPECT_TRUE(session.restorePlain());
   EXPECT_EQ(session.takeBytes(), "tm plain\n");
   EXPECT_FALSE(session.restorePlain());  // once
@@ -140,15 +143,23 @@ TEST(DashboardSession, CommandsAreMatchedWithTheirReplies) {
   ASSERT_TRUE(k.accepted);
   const auto bad = session.submit("k 9 0.9594");
   ASSERT_TRUE(bad.accepted);  // the firmware judges it
+  // Each command waits for the one before it to be answered (the firmware has room for few
+  // replies): nothing more goes out while "?" is unanswered.
+  EXPECT_EQ(state(session)["commands"][1]["state"], "queued");
   char c;
   std::string sent;
   while (session.nextByte(c)) sent += c;
-  EXPECT_EQ(sent, "k 2 0.9594\nk 9 0.9594\n");
-  for (const char* line :
-       {"#fw lazo v=0.3 reset=power-on start=cold", "#pi k=1.5995 z=0.95943 aw=none",
-        "#ok pi k=2.0000 z=0.95941 aw=none", "#ee status=blank slot=-1 seq=0", "#err range k"}) {
+  EXPECT_EQ(sent, "");
+  for (const char* line : {"#fw lazo v=0.3 reset=power-on start=cold",
+                           "#pi k=1.5995 z=0.95943 aw=none", "#ee status=blank slot=-1 seq=0"}) {
     feedLine(session, line, 0.2);
   }
+  EXPECT_EQ(session.takeBytes(), "");  // "#ee" is not the state's end
+  feedLine(session, "#sf crc=26861", 0.2);
+  EXPECT_EQ(session.takeBytes(), "k 2 0.9594\n");
+  feedLine(session, "#ok pi k=2.0000 z=0.95941 aw=none", 0.2);
+  EXPECT_EQ(session.takeBytes(), "k 9 0.9594\n");
+  feedLine(session, "#err range k", 0.2);
   const auto j = state(session);
   const auto& commands = j["commands"];
   ASSERT_EQ(commands.size(), 3u);
@@ -159,19 +170,25 @@ TEST(DashboardSession, CommandsAreMatchedWithTheirReplies) {
   EXPECT_EQ(commands[1]["reply"], "#ok pi k=2.0000 z=0.95941 aw=none");
   EXPECT_EQ(commands[2]["state"], "err");
   EXPECT_EQ(commands[2]["reply"], "#err range k");
+  // What the refusal means, with the range from the core (kMaxGainTimes1e4 = 40117).
+  EXPECT_NE(commands[2]["explanation"].get<std::string>().find("K 0.0001..4.0117 V/V"),
+            std::string::npos)
+      << commands[2]["explanation"];
   // The controller as the board last described it: the acknowledgement's line.
   EXPECT_EQ(j["board"]["pi"]["k"], "2.0000");
   EXPECT_EQ(j["board"]["ee"]["status"], "blank");
 
   for (const char* refused :
-       {"", "a line that is far longer than thirty-two bytes", "k 2\n0.9", "k 2\x01"}) {
+       {"", "   ", "a line that is far longer than thirty-two bytes", "k 2\n0.9", "k 2\x01"}) {
     EXPECT_FALSE(session.submit(refused).accepted) << refused;
   }
   // A lost board: what waits for a reply is lost, the state says so.
   ASSERT_TRUE(session.submit("save").accepted);
+  ASSERT_TRUE(session.submit("load").accepted);  // queued behind it
   session.disconnected("unplugged");
   const auto after = state(session);
   EXPECT_EQ(after["commands"].back()["state"], "lost");
+  EXPECT_EQ(after["commands"][after["commands"].size() - 2]["state"], "lost");
   EXPECT_EQ(after["status"]["state"], "lost");
   EXPECT_EQ(session.takeBytes(), "");
 }
@@ -186,6 +203,74 @@ TEST(DashboardSession, UnansweredCommandsTimeOut) {
   std::this_thread::sleep_for(std::chrono::milliseconds(80));
   session.housekeeping();
   EXPECT_EQ(state(session)["commands"].back()["state"], "timeout");
+  EXPECT_EQ(state(session)["commands"].back()["explanation"], "no reply within 0.05 s");
+}
+
+// At most eight commands wait to be sent; the ninth is refused with the reason.
+TEST(DashboardSession, AFullQueueRefusesWithTheReason) {
+  dashboard::SessionConfig config;
+  config.csvPath = scratch("queue.csv");
+  dashboard::Session session(config);
+  session.connected("test");
+  ASSERT_TRUE(session.submit("auto").accepted);  // sent, waits for its reply
+  for (int i = 0; i < 8; ++i) ASSERT_TRUE(session.submit("u 1." + std::to_string(i)).accepted);
+  const auto ninth = session.submit("u 2");
+  EXPECT_FALSE(ninth.accepted);
+  EXPECT_NE(ninth.error.find("busy: 8 commands wait"), std::string::npos) << ninth.error;
+  EXPECT_EQ(session.takeBytes(), "auto\n");
+}
+
+// An edge is scored against the bound only when it is the controller's own: not when a command
+// changed the loop during it (here manual mode), nor when it started away from rest.
+TEST(DashboardSession, EdgesWithACommandInsideOrNotFromRestAreNotScored) {
+  dashboard::SessionConfig config;
+  config.csvPath = scratch("disturbed.csv");
+  config.plant = plant::RcLadder();
+  dashboard::Session session(config);
+  session.connected("test");
+  feedLine(session, "r:1.00\ty:1.00\tu:1.00", 0.1);
+  feedLine(session, "#sf crc=1", 0.12);              // answers the automatic "?"
+  feedLine(session, "r:3.50\ty:1.00\tu:5.00", 0.2);  // an edge from rest
+  ASSERT_TRUE(session.submit("u 1.5").accepted);
+  feedLine(session, "#ok out mode=manual u=1.50", 0.25);
+  feedLine(session, "r:3.50\ty:1.20\tu:1.50", 0.3);
+  feedLine(session, "r:3.50\ty:1.40\tu:1.50", 0.4);
+  feedLine(session, "r:1.00\ty:1.60\tu:1.50", 0.5);  // next edge: y was 1.4 V, not at 3.5 V
+  feedLine(session, "r:1.00\ty:1.50\tu:1.50", 0.6);
+  feedLine(session, "r:3.50\ty:1.40\tu:1.50", 0.7);
+  // Complete edges: 1 -> 3.5 V at 0.2 s and 3.5 -> 1 V at 0.5 s (the start has no step).
+  const auto edges = state(session)["edges"];
+  ASSERT_EQ(edges.size(), 2u) << edges.dump();
+  EXPECT_NE(edges[0]["disturbed"].get<std::string>().find("'u 1.5' at t = 0.25 s"),
+            std::string::npos)
+      << edges[0].dump();
+  EXPECT_TRUE(edges[0]["ratio"].is_null());
+  EXPECT_NE(edges[1]["disturbed"].get<std::string>().find("not from rest: y 1.40 V at the edge, r "
+                                                          "was 3.50 V"),
+            std::string::npos)
+      << edges[1].dump();
+  EXPECT_TRUE(edges[1]["ratio"].is_null());
+}
+
+// A reconnection's first sample carries "gap", live and in the snapshot, so the page breaks its
+// lines there; the snapshot keeps where the board was lost and came back.
+TEST(DashboardSession, AReconnectionIsAGapWithItsMarks) {
+  dashboard::SessionConfig config;
+  config.csvPath = scratch("gap.csv");
+  dashboard::Session session(config);
+  session.connected("first");
+  feedLine(session, "r:3.50\ty:0.00\tu:5.00", 1.0);
+  session.disconnected("lost");
+  session.connected("second");
+  feedLine(session, "r:3.50\ty:0.10\tu:5.00", 9.0);
+  const auto j = state(session);
+  ASSERT_EQ(j["samples"].size(), 2u);
+  EXPECT_FALSE(j["samples"][0]["gap"].get<bool>());
+  EXPECT_TRUE(j["samples"][1]["gap"].get<bool>());
+  ASSERT_EQ(j["status_marks"].size(), 3u);
+  EXPECT_EQ(j["status_marks"][1]["state"], "lost");
+  EXPECT_DOUBLE_EQ(j["status_marks"][1]["t"].get<double>(), 1.0);
+  EXPECT_EQ(j["status_marks"][2]["state"], "connected");
 }
 
 TEST(DashboardSession, TheCsvHoldsEveryRunWithIncreasingTime) {
@@ -220,7 +305,8 @@ TEST(DashboardSession, EventsFollowTheSnapshot) {
   std::string sse;
   ASSERT_TRUE(session.waitEvents(cursor, sse, std::chrono::milliseconds(10)));
   EXPECT_NE(sse.find("event: status\ndata: {"), std::string::npos);
-  EXPECT_NE(sse.find("event: sample\ndata: {\"n\":1,\"r\":3.5,\"t\":0.1,\"u\":5.0,\"y\":0.0}"),
+  EXPECT_NE(sse.find("event: sample\ndata: {\"gap\":false,\"n\":1,\"r\":3.5,\"t\":0.1,\"u\":5.0,"
+                     "\"y\":0.0}"),
             std::string::npos)
       << sse;
   EXPECT_NE(sse.find("event: command\ndata: {"), std::string::npos);  // the "?"
