@@ -297,11 +297,16 @@ void run(const IdentifyArgs& a) {
                      {"rms_relative", check.rmsRelative},
                      {"peak_measured", check.peakMeasured},
                      {"peak_estimated", check.peakEstimated}};
-      plot::Panel p = plot::makePanel("i (A)", "t (s)",
-                                      "item 3: current on the next step, measured vs C dvC/dt");
-      p.series.push_back({check.tMid, check.measured, "measured i", "-", false, "tab:blue"});
-      p.series.push_back({check.tMid, check.estimated, "C dvC/dt (backward differences)", "--",
-                          false, "tab:orange"});
+      // From the step, as the seed's Fig. 4; the measured current drawn over the estimate (which
+      // is noisier: a derivative).
+      std::vector<double> fromStep;
+      for (double t : check.tMid) fromStep.push_back(t - next.t0);
+      plot::Panel p =
+          plot::makePanel("i (A)", "t from the step at " + formatNumber(next.t0) + " s (s)",
+                          "item 3: current on the next step, measured vs C dvC/dt");
+      p.series.push_back({fromStep, check.estimated, "C dvC/dt (backward differences)", "--", false,
+                          "tab:orange"});
+      p.series.push_back({fromStep, check.measured, "measured i", "-", false, "tab:blue"});
       second = p;
     } else {
       text << "  (no following step in the log: item 3's check is skipped)\n";
