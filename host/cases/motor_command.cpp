@@ -642,6 +642,9 @@ void runAngle(AngleArgs a) {
     // A run that goes the wrong way (the suggested gains reach -10.9 rad) must not set the view.
     const auto [lo, hi] = robustView(pth.series, a.o.ref);
     t << keepInView(pth, lo, hi, "rad");
+    // Drawn last is on top: the final gains' u chatters across the whole +-12 V and would hide
+
+    std::reverse(pu.series.begin(), pu.series.end());
     fig.panels = {pth, ptl, pu};
     plot::render(fig, a.png);
     t << "wrote " << a.png << "\n";
