@@ -79,6 +79,36 @@ std::string explainRefusal(const std::string& reply) {
   return "";
 }
 
+bool replyAnswers(const std::string& command, const std::string& reply) {
+  // The line each command is acknowledged with (firmware/core/application.cpp, execute()).
+  static const std::map<std::string, std::string> kAckTag = {{"k", "pi"},
+                                                             {"aw", "pi"},
+                                                             {"ctl", "loop"},
+                                                             {"sf", "sf"},
+                                                             {"ref", "ref"},
+                                                             {"tm", "link"},
+                                                             {"u", "out"},
+                                                             {"auto", "out"},
+                                                             {"save", "save"},
+                                                             {"load", "load"},
+                                                             {"defaults", "defaults"},
+                                                             {"clear", "fault"}};
+  const std::string word = command.substr(0, command.find(' '));
+  const auto known = kAckTag.find(word);
+  if (reply.rfind("#ok ", 0) == 0) {
+    const size_t end = reply.find(' ', 4);
+    return known != kAckTag.end() && reply.substr(4, end - 4) == known->second;
+  }
+  if (reply.rfind("#err ", 0) == 0) {
+    // "#err <error> <word>"; no word for an unknown command or an overlong line.
+    const size_t space = reply.find(' ', 5);
+    const std::string named = space == std::string::npos ? "" : reply.substr(space + 1);
+    if (named.empty()) return known == kAckTag.end() || command.size() > core::kMaxCommandLine;
+    return named == word;
+  }
+  return false;
+}
+
 bool isStateTag(const std::string& tag) {
   for (const char* known : kStateTags) {
     if (tag == known) return true;
@@ -163,6 +193,7 @@ std::string BenchLink::command(const std::string& line) {
   const auto start = Clock::now();
   while (since(start) < timeout_) {
     for (const auto& reply : pump(20)) {
+      if (!replyAnswers(line, reply)) continue;  // the state's lines, a late answer
       if (reply.rfind("#ok", 0) == 0) return reply;
       if (reply.rfind("#err", 0) == 0) {
         const std::string why = explainRefusal(reply);

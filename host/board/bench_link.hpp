@@ -31,6 +31,11 @@ bool isStateTag(const std::string& tag);
 /// firmware names only the error and the command (its flash holds no usage texts).
 std::string explainRefusal(const std::string& reply);
 
+/// Whether a "#ok ..." or "#err ..." line is the answer to the command line (by the reply's tag,
+/// or the command word an "#err" names): a late answer to an earlier command is not taken for
+/// the answer to the next one.
+bool replyAnswers(const std::string& command, const std::string& reply);
+
 class BenchLink {
  public:
   /// timeout: wall seconds to wait for each answer.

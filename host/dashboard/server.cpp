@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 
 #include <atomic>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -172,7 +173,9 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
       sendJson(res, 403, {{"error", "commands are taken from " + url() + " only"}});
       return;
     }
-    if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
+    std::string type = req.get_header_value("Content-Type");
+    for (char& c : type) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (type.rfind("application/json", 0) != 0) {
       sendJson(res, 415, {{"error", "commands come as application/json: {\"line\": \"...\"}"}});
       return;
     }

@@ -99,7 +99,6 @@ void Session::connected(const std::string& what) {
   edgeStart_ = 0;
   statusState_ = "connected";
   statusText_ = what;
-  markStatus();
   publishStatus();
 }
 
@@ -107,6 +106,7 @@ void Session::disconnected(const std::string& why, bool waiting) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string state = waiting && !connected_ && connections_ == 0 ? "waiting" : "lost";
   if (!connected_ && statusState_ == state && statusText_ == why) return;  // no news
+  const bool wasConnected = connected_;
   if (connected_) endRun();
   connected_ = false;
   if (auto partial = assembler_.flush()) telemetry_.addUnterminated(*partial);
@@ -115,7 +115,7 @@ void Session::disconnected(const std::string& why, bool waiting) {
   haveOutgoing_ = false;
   statusState_ = state;
   statusText_ = why;
-  if (state == "lost") markStatus();
+  if (wasConnected) markStatus("lost", lastByteT_);  // once, where the board went away
   publishStatus();
 }
 
@@ -144,8 +144,15 @@ void Session::addLine(const telemetry::LineAssembler::Line& line) {
 }
 
 void Session::addRecord(telemetry::Record record) {
+  // The edge that ended at the last sample, now that the reply to a command that ended it (sent
+  // after that sample's line) is in.
+  if (edgeToReport_) {
+    reportEdge(*edgeToReport_, true);
+    edgeToReport_.reset();
+  }
   run_.push_back(record);
   const size_t i = run_.size() - 1;
+  if (i == 0 && connections_ > 1) markStatus("connected", record.t);  // where the lines resume
   // The first sample of a connection after the first: the page breaks its lines there.
   publish("sample", {{"t", record.t},
                      {"r", record.r},
@@ -163,7 +170,7 @@ void Session::addRecord(telemetry::Record record) {
       if (e.first != first - from) continue;
       e.first += from;
       e.last += from;
-      reportEdge(e, true);
+      edgeToReport_ = e;
     }
     edgeStart_ = i;
   }
@@ -189,6 +196,10 @@ bool Session::restorePlain() {
 }
 
 void Session::endRun() {
+  if (edgeToReport_) {
+    reportEdge(*edgeToReport_, true);
+    edgeToReport_.reset();
+  }
   if (!run_.empty() && edgeStart_ < run_.size()) {
     const size_t first = edgeStart_;
     const size_t from = first > 0 ? first - 1 : 0;
@@ -225,17 +236,27 @@ nlohmann::json Session::boundFor(const sim::Edge& edge) {
 }
 
 std::string Session::edgeDisturbance(const sim::Edge& edge) const {
-  char buf[160];
+  // A command's reply leaves after the telemetry line of the period it ran in, or of the next
+  // one: a reply within a sample of the edge's first sample started it; within a sample of the
+  // next edge's first, it ended this one; between, it changed the loop during it.
+  const double ts = board::kSamplePeriodS, t1 = edge.t, t2 = edge.tLast + ts;
+  std::string during, ended;
+  char buf[96];
   for (const CommandRecord& c : commands_) {
     // What leaves the loop as it was: not the state, the telemetry format or a save.
     if (c.state != "ok" || c.text == "?" || startsWith(c.text, "tm ") || c.text == "save") continue;
-    // A reply before the edge's first sample started it (`ref 2.5`); one after its last sample,
-    // before the next edge's first, ended it.
-    if (c.tReply > edge.t && c.tReply <= edge.tLast + board::kSamplePeriodS) {
-      std::snprintf(buf, sizeof buf, "'%s' at t = %.2f s: not the controller's own edge",
-                    c.text.c_str(), c.tReply);
-      return buf;
+    std::snprintf(buf, sizeof buf, "'%s' at t = %.2f s", c.text.c_str(), c.tReply);
+    if (c.tReply > t1 + ts && c.tReply <= t2 - ts) {
+      during += (during.empty() ? "" : ", ") + std::string(buf);
+    } else if (c.tReply > t2 - ts && c.tReply <= t2 + ts) {
+      ended = buf;
     }
+  }
+  if (!during.empty()) return during + " during the edge: not the controller's own";
+  // Ended by a command: a measurement only when the output had held the band for a second.
+  const auto& settling = edge.metrics.settlingTime;
+  if (!ended.empty() && !(settling && t2 - t1 - *settling >= 1.0)) {
+    return "ended by " + ended + " before it held the band for 1 s";
   }
   // The bound is for a start at rest at the old reference.
   if (std::fabs(edge.metrics.initial - edge.from) > 0.1 * std::fabs(edge.to - edge.from)) {
@@ -293,6 +314,7 @@ void Session::addReply(const telemetry::LineAssembler::Line& line) {
   for (auto it = pending_.begin(); (ack || stateEnd) && it != pending_.end(); ++it) {
     CommandRecord& c = commands_[*it - 1];
     if ((c.text == "?") != stateEnd) continue;
+    if (!stateEnd && !board::replyAnswers(c.text, line.text)) continue;  // a late answer
     c.state = stateEnd ? "ok" : (startsWith(line.text, "#ok ") ? "ok" : "err");
     c.reply = stateEnd ? "state lines #fw .. #sf" : line.text;
     c.explanation = board::explainRefusal(line.text);
@@ -341,7 +363,7 @@ Session::Submitted Session::submitLocked(const std::string& line, const std::str
   }
   if (queued_.size() >= kMaxQueued) {
     s.error = "busy: " + std::to_string(queued_.size()) +
-              " commands wait for the board; send this one when they are answered";
+              " commands queued behind the one the board is answering; send this one later";
     return s;
   }
   CommandRecord c;
@@ -373,8 +395,8 @@ void Session::sendNextLocked() {
   publishCommand(c);
 }
 
-void Session::markStatus() {
-  statusMarks_.push_back({{"t", lastByteT_}, {"state", statusState_}});
+void Session::markStatus(const std::string& state, double t) {
+  statusMarks_.push_back({{"t", t}, {"state", state}});
   if (statusMarks_.size() > kMaxStatusMarks) statusMarks_.erase(statusMarks_.begin());
 }
 
@@ -472,7 +494,8 @@ void Session::housekeeping() {
       if (std::chrono::duration<double>(now - c.hostSent).count() > config_.replyTimeout) {
         c.state = "timeout";
         char why[96];
-        std::snprintf(why, sizeof why, "no reply within %g s", config_.replyTimeout);
+        std::snprintf(why, sizeof why, "no reply within %g s (the board may still run it)",
+                      config_.replyTimeout);
         c.explanation = why;
         publishCommand(c);
         it = pending_.erase(it);

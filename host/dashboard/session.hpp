@@ -145,7 +145,7 @@ class Session {
   /// Why an edge is no measurement of the controller ("" when it is): a command that changed
   /// the loop during it, or a start away from rest.
   std::string edgeDisturbance(const sim::Edge& edge) const;
-  void markStatus();
+  void markStatus(const std::string& state, double t);
 
   SessionConfig config_;
   mutable std::mutex mutex_;
@@ -158,7 +158,8 @@ class Session {
   double lastByteT_ = 0;
   // The current connection's run: its records, for the edges.
   std::vector<telemetry::Record> run_;
-  size_t edgeStart_ = 0;  ///< index in run_ of the current edge's first record
+  size_t edgeStart_ = 0;                   ///< index in run_ of the current edge's first record
+  std::optional<sim::Edge> edgeToReport_;  ///< ended at the last record, reported at the next
   bool connected_ = false;
   bool stateAsked_ = false;         ///< "?" sent on this connection
   bool formatDecided_ = false;      ///< plain or checked seen on this connection

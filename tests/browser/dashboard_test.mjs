@@ -294,7 +294,13 @@ async function simTest() {
       const bothUnsettled = p.settling === "never" && h.settling_time === null;
       // The edge the gain change fell into is the commands', not the controller's: not scored.
       const next = i + 1 < hilEdges.length ? hilEdges[i + 1].t : Infinity;
-      const commanded = command.t_reply > h.t && command.t_reply < next;
+      // A reply within a sample of an edge's first sample started it; within a sample of the
+      // next edge's, it ended this one, which then counts only if it held the band for 1 s.
+      const t2 = next === Infinity ? h.t + 6 : next;
+      const during = command.t_reply > h.t + 0.1 && command.t_reply <= t2 - 0.1;
+      const endedBy = command.t_reply > t2 - 0.1 && command.t_reply <= t2 + 0.1;
+      const heldBand = h.settling_time !== null && t2 - h.t - h.settling_time >= 1.0;
+      const commanded = during || (endedBy && !heldBand);
       // Nor one that starts away from rest (the bound's assumption), by more than 10 % of its
       // step: the output before the edge is the previous edge's final value.
       const notAtRest = i > 0 &&

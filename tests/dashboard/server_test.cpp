@@ -60,6 +60,7 @@ TEST(DashboardServer, TakesCommandsFromItsOwnPageOnly) {
   EXPECT_EQ(s.post(line, "application/json", {{"Origin", "http://evil.example"}}), 403);
   EXPECT_EQ(s.post(line, "application/json", {{"Origin", "null"}}), 403);
   EXPECT_EQ(s.post(line, "text/plain"), 415);
+  EXPECT_EQ(s.post(line, "Application/JSON; charset=utf-8"), 200);  // media types ignore case
   EXPECT_EQ(s.post(line, "application/json", {{"Host", "evil.example"}}), 403);
   EXPECT_EQ(s.post("not json", "application/json"), 400);
 }

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "firmware/core/telemetry.hpp"
+#include "host/board/bench_link.hpp"
 #include "host/control/time_optimal.hpp"
 #include "host/dashboard/links.hpp"
 #include "host/dashboard/server.hpp"
@@ -98,6 +99,7 @@ TEST(DashboardSession, WithoutThePlantNoBound) {
   feedLine(session, "r:3.50\ty:0.00\tu:5.00", 0.1);
   feedLine(session, "r:3.50\ty:1.00\tu:5.00", 0.2);
   feedLine(session, "r:1.00\ty:2.00\tu:0.00", 0.3);
+  feedLine(session, "r:1.00\ty:1.90\tu:0.00", 0.4);  // the edge ended at 0.2 s is reported now
   const auto edges = state(session)["edges"];
   ASSERT_EQ(edges.size(), 1u);
   EXPECT_TRUE(edges[0]["bound"].is_null());
@@ -203,7 +205,33 @@ TEST(DashboardSession, UnansweredCommandsTimeOut) {
   std::this_thread::sleep_for(std::chrono::milliseconds(80));
   session.housekeeping();
   EXPECT_EQ(state(session)["commands"].back()["state"], "timeout");
-  EXPECT_EQ(state(session)["commands"].back()["explanation"], "no reply within 0.05 s");
+  EXPECT_EQ(state(session)["commands"].back()["explanation"],
+            "no reply within 0.05 s (the board may still run it)");
+  // Its late answer is not taken for the next command's.
+  EXPECT_EQ(session.takeBytes(), "auto\n");
+  ASSERT_TRUE(session.submit("zz").accepted);
+  EXPECT_EQ(session.takeBytes(), "zz\n");
+  feedLine(session, "#ok out mode=auto u=1.00", 0.2);
+  EXPECT_EQ(state(session)["commands"].back()["state"], "sent");
+  feedLine(session, "#err unknown ", 0.3);
+  EXPECT_EQ(state(session)["commands"].back()["state"], "err");
+}
+
+// Which reply answers which command (board::replyAnswers): by the acknowledgement's tag, or the
+// command word an "#err" names.
+TEST(BenchReplies, AnAnswerBelongsToItsCommand) {
+  EXPECT_TRUE(board::replyAnswers("k 2 0.95", "#ok pi k=2.0000 z=0.95001 aw=none"));
+  EXPECT_TRUE(board::replyAnswers("aw none", "#ok pi k=2.0000 z=0.95001 aw=none"));
+  EXPECT_FALSE(board::replyAnswers("ref 2.2", "#ok pi k=2.0000 z=0.95001 aw=none"));
+  EXPECT_TRUE(board::replyAnswers("u 1.5", "#ok out mode=manual u=1.51"));
+  EXPECT_TRUE(board::replyAnswers("auto", "#ok out mode=auto u=1.51"));
+  EXPECT_TRUE(board::replyAnswers("defaults", "#ok defaults"));
+  EXPECT_TRUE(board::replyAnswers("save", "#ok save slot=0 seq=1"));
+  EXPECT_TRUE(board::replyAnswers("ref 2,5", "#err syntax ref"));
+  EXPECT_FALSE(board::replyAnswers("k 9 1", "#err syntax ref"));
+  EXPECT_TRUE(board::replyAnswers("zz", "#err unknown "));
+  EXPECT_FALSE(board::replyAnswers("k 9 1", "#err unknown "));
+  EXPECT_FALSE(board::replyAnswers("k 2 0.95", "#pi k=2.0000 z=0.95001 aw=none"));  // state
 }
 
 // At most eight commands wait to be sent; the ninth is refused with the reason.
@@ -216,12 +244,15 @@ TEST(DashboardSession, AFullQueueRefusesWithTheReason) {
   for (int i = 0; i < 8; ++i) ASSERT_TRUE(session.submit("u 1." + std::to_string(i)).accepted);
   const auto ninth = session.submit("u 2");
   EXPECT_FALSE(ninth.accepted);
-  EXPECT_NE(ninth.error.find("busy: 8 commands wait"), std::string::npos) << ninth.error;
+  EXPECT_NE(ninth.error.find("busy: 8 commands queued behind the one the board is answering"),
+            std::string::npos)
+      << ninth.error;
   EXPECT_EQ(session.takeBytes(), "auto\n");
 }
 
 // An edge is scored against the bound only when it is the controller's own: not when a command
-// changed the loop during it (here manual mode), nor when it started away from rest.
+// changed the loop during it (here manual mode), nor when it started away from rest. Edges are
+// reported one sample after their end (the reply to a command that ended one comes then).
 TEST(DashboardSession, EdgesWithACommandInsideOrNotFromRestAreNotScored) {
   dashboard::SessionConfig config;
   config.csvPath = scratch("disturbed.csv");
@@ -230,18 +261,18 @@ TEST(DashboardSession, EdgesWithACommandInsideOrNotFromRestAreNotScored) {
   session.connected("test");
   feedLine(session, "r:1.00\ty:1.00\tu:1.00", 0.1);
   feedLine(session, "#sf crc=1", 0.12);              // answers the automatic "?"
-  feedLine(session, "r:3.50\ty:1.00\tu:5.00", 0.2);  // an edge from rest
+  feedLine(session, "r:3.50\ty:1.00\tu:5.00", 0.2);  // edge A, from rest
+  feedLine(session, "r:3.50\ty:1.20\tu:5.00", 0.3);
   ASSERT_TRUE(session.submit("u 1.5").accepted);
-  feedLine(session, "#ok out mode=manual u=1.50", 0.25);
-  feedLine(session, "r:3.50\ty:1.20\tu:1.50", 0.3);
+  feedLine(session, "#ok out mode=manual u=1.50", 0.35);  // during A
   feedLine(session, "r:3.50\ty:1.40\tu:1.50", 0.4);
-  feedLine(session, "r:1.00\ty:1.60\tu:1.50", 0.5);  // next edge: y was 1.4 V, not at 3.5 V
+  feedLine(session, "r:1.00\ty:1.60\tu:1.50", 0.5);  // edge B: y was 1.4 V, not at 3.5 V
   feedLine(session, "r:1.00\ty:1.50\tu:1.50", 0.6);
   feedLine(session, "r:3.50\ty:1.40\tu:1.50", 0.7);
-  // Complete edges: 1 -> 3.5 V at 0.2 s and 3.5 -> 1 V at 0.5 s (the start has no step).
+  feedLine(session, "r:3.50\ty:1.50\tu:1.50", 0.8);
   const auto edges = state(session)["edges"];
-  ASSERT_EQ(edges.size(), 2u) << edges.dump();
-  EXPECT_NE(edges[0]["disturbed"].get<std::string>().find("'u 1.5' at t = 0.25 s"),
+  ASSERT_EQ(edges.size(), 2u) << edges.dump();  // A and B (the start has no step)
+  EXPECT_NE(edges[0]["disturbed"].get<std::string>().find("'u 1.5' at t = 0.35 s during the edge"),
             std::string::npos)
       << edges[0].dump();
   EXPECT_TRUE(edges[0]["ratio"].is_null());
@@ -250,6 +281,35 @@ TEST(DashboardSession, EdgesWithACommandInsideOrNotFromRestAreNotScored) {
             std::string::npos)
       << edges[1].dump();
   EXPECT_TRUE(edges[1]["ratio"].is_null());
+}
+
+// The command that starts an edge (its reply after the edge's first sample, as simavr sends it)
+// does not disturb it; the one that ends it before the output held the band for a second does.
+TEST(DashboardSession, TheCommandThatStartsAnEdgeIsItsOwnTheOneThatCutsItIsNot) {
+  dashboard::SessionConfig config;
+  config.csvPath = scratch("started.csv");
+  config.plant = plant::RcLadder();
+  dashboard::Session session(config);
+  session.connected("test");
+  feedLine(session, "r:1.00\ty:1.00\tu:1.00", 0.1);
+  feedLine(session, "#sf crc=1", 0.12);
+  feedLine(session, "r:1.00\ty:1.00\tu:1.00", 0.2);
+  ASSERT_TRUE(session.submit("ref 2.5").accepted);
+  feedLine(session, "r:2.50\ty:1.00\tu:2.00", 0.3);  // edge E1
+  feedLine(session, "#ok ref src=fixed now=fixed r=2.50", 0.34);
+  feedLine(session, "r:2.50\ty:1.50\tu:2.00", 0.4);
+  feedLine(session, "r:2.50\ty:2.00\tu:2.00", 0.5);
+  ASSERT_TRUE(session.submit("ref 1").accepted);
+  feedLine(session, "r:1.00\ty:2.20\tu:1.00", 0.6);  // edge E2 cuts E1
+  feedLine(session, "#ok ref src=fixed now=fixed r=1.00", 0.64);
+  feedLine(session, "r:1.00\ty:2.00\tu:1.00", 0.7);
+  const auto edges = state(session)["edges"];
+  ASSERT_EQ(edges.size(), 1u) << edges.dump();
+  const std::string why = edges[0]["disturbed"].get<std::string>();
+  EXPECT_NE(why.find("ended by 'ref 1' at t = 0.64 s before it held the band for 1 s"),
+            std::string::npos)
+      << why;
+  EXPECT_EQ(why.find("ref 2.5"), std::string::npos) << why;
 }
 
 // A reconnection's first sample carries "gap", live and in the snapshot, so the page breaks its
@@ -267,10 +327,14 @@ TEST(DashboardSession, AReconnectionIsAGapWithItsMarks) {
   ASSERT_EQ(j["samples"].size(), 2u);
   EXPECT_FALSE(j["samples"][0]["gap"].get<bool>());
   EXPECT_TRUE(j["samples"][1]["gap"].get<bool>());
-  ASSERT_EQ(j["status_marks"].size(), 3u);
-  EXPECT_EQ(j["status_marks"][1]["state"], "lost");
-  EXPECT_DOUBLE_EQ(j["status_marks"][1]["t"].get<double>(), 1.0);
-  EXPECT_EQ(j["status_marks"][2]["state"], "connected");
+  // Lost where the last byte came, connected where the lines resume; once each.
+  session.disconnected("lost again, other words");
+  ASSERT_EQ(j["status_marks"].size(), 2u) << j["status_marks"].dump();
+  EXPECT_EQ(j["status_marks"][0]["state"], "lost");
+  EXPECT_DOUBLE_EQ(j["status_marks"][0]["t"].get<double>(), 1.0);
+  EXPECT_EQ(j["status_marks"][1]["state"], "connected");
+  EXPECT_DOUBLE_EQ(j["status_marks"][1]["t"].get<double>(), 9.0);
+  EXPECT_EQ(state(session)["status_marks"].size(), 3u);  // the second loss: a run had started
 }
 
 TEST(DashboardSession, TheCsvHoldsEveryRunWithIncreasingTime) {
