@@ -189,7 +189,7 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
     }
     const Session::Submitted s = session_.submit(line);
     if (!s.accepted) {
-      sendJson(res, 409, {{"error", s.error}});
+      sendJson(res, s.invalid ? 400 : 409, {{"error", s.error}});
       return;
     }
     sendJson(res, 200, {{"id", s.id}});

@@ -6,7 +6,9 @@
 ///                          board, command, edge, status, reject (host/dashboard/session.hpp)
 ///   GET  /api/state        the snapshot as JSON
 ///   GET  /api/csv          the recording (t, r, y, u, ...) as last written, as a download
-///   POST /api/command      {"line": "k 2.0 0.9594"} -> {"id": 3} or 400 {"error": "..."}
+///   POST /api/command      {"line": "k 2.0 0.9594"} -> {"id": 3}; 400 {"error": "..."} for a
+///                          line that is no command, 409 when none can be sent now (no board,
+///                          busy)
 /// Commands are taken only with a Host header naming the loopback address, no foreign Origin and
 /// a JSON body (no other web page can drive the board through a browser); at most 16 event
 /// streams (pages) at once.

@@ -345,15 +345,18 @@ Session::Submitted Session::submitLocked(const std::string& line, const std::str
   }
   if (line.find_first_not_of(' ') == std::string::npos) {
     s.error = "empty command";
+    s.invalid = true;
     return s;
   }
   if (line.size() > kMaxCommandLine) {
     s.error = "longer than the " + std::to_string(kMaxCommandLine) + " bytes a command may have";
+    s.invalid = true;
     return s;
   }
   for (unsigned char c : line) {
     if (c < 0x20 || c > 0x7e) {
       s.error = "not printable ASCII (one command per line)";
+      s.invalid = true;
       return s;
     }
   }

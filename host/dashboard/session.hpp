@@ -98,7 +98,8 @@ class Session {
   struct Submitted {
     bool accepted = false;
     uint64_t id = 0;
-    std::string error;  ///< why not accepted
+    std::string error;     ///< why not accepted
+    bool invalid = false;  ///< the line itself was refused (not the moment: no board, busy)
   };
   /// Queues a command line (without "\n") for the board, which gets one at a time: the next
   /// when the last one's reply came or timed out (the firmware has room for a few replies and

@@ -63,6 +63,9 @@ TEST(DashboardServer, TakesCommandsFromItsOwnPageOnly) {
   EXPECT_EQ(s.post(line, "Application/JSON; charset=utf-8"), 200);  // media types ignore case
   EXPECT_EQ(s.post(line, "application/json", {{"Host", "evil.example"}}), 403);
   EXPECT_EQ(s.post("not json", "application/json"), 400);
+  EXPECT_EQ(s.post(R"({"line": "   "})", "application/json"), 400);  // no command
+  for (int i = 0; i < 9; ++i) s.post(R"({"line": "auto"})", "application/json");
+  EXPECT_EQ(s.post(line, "application/json"), 409);  // a good line, but 8 wait already
 }
 
 // A second dashboard on a port in use is refused (httplib's SO_REUSEPORT let both listen and
