@@ -10,6 +10,7 @@
 #include "firmware/core/command.hpp"
 #include "firmware/core/image_descriptor.hpp"
 #include "firmware/core/state_feedback.hpp"
+#include "host/record/record_json.hpp"
 
 namespace lazo {
 namespace board {
@@ -46,22 +47,31 @@ std::string explainRefusal(const std::string& reply) {
   char gain[16];
   std::snprintf(gain, sizeof gain, "%d.%04d", int(core::kMaxGainTimes1e4 / 10000),
                 int(core::kMaxGainTimes1e4 % 10000));
+  // The words from the firmware's tables (firmware/core/names.hpp, command.hpp).
+  const auto joined = [](std::vector<std::string> words, const char* separator) {
+    std::string text;
+    for (const auto& w : words) text += (text.empty() ? "" : separator) + w;
+    return text;
+  };
+  std::vector<std::string> sources = record::namesOf(core::kReferenceSourceNames);
+  sources.erase(std::remove(sources.begin(), sources.end(), "fixed"), sources.end());  // volts
   const std::map<std::string, std::string> usage = {
       {"k", "k K z0, K 0.0001.." + std::string(gain) +
                 " V/V (4 decimals), z0 0..1 (5 decimals), e.g. k 1.5996 "
                 "0.95943"},
-      {"aw", "aw none | clamp-state | conditional"},
-      {"ctl", "ctl pi | state-feedback"},
+      {"aw", "aw " + joined(record::namesOf(core::kAntiWindupNames), " | ")},
+      {"ctl", "ctl " + joined(record::namesOf(core::kControllerKindNames), " | ")},
       {"sf", "sf i q, i 0.." + std::to_string(sizeof(core::StateFeedbackConstants) / 2 - 1) +
                  ", q -32768..32767"},
-      {"ref", "ref switch | square | pot, or a fixed value 0..5 V (2 decimals), e.g. ref 2.5"},
+      {"ref",
+       "ref " + joined(sources, " | ") + ", or a fixed value 0..5 V (2 decimals), e.g. ref 2.5"},
       {"u", "u V, 0..5 V (2 decimals), e.g. u 2.5"},
-      {"tm", "tm plain | checked"}};
+      {"tm", "tm " + joined(record::namesOf(core::kTelemetryFormatNames), " | ")}};
   const auto it = usage.find(command);
   const std::string form =
       it != usage.end() ? it->second : (command.empty() ? "" : command + " takes no arguments");
   if (error == "unknown") {
-    return "no such command (? k aw ctl sf ref u auto tm save load defaults clear)";
+    return "no such command (" + joined(record::namesOf(core::kCommandNames), " ") + ")";
   }
   if (error == "syntax") {
     return "not the command's form: " + form +

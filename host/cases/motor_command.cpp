@@ -643,7 +643,7 @@ void runAngle(AngleArgs a) {
     const auto [lo, hi] = robustView(pth.series, a.o.ref);
     t << keepInView(pth, lo, hi, "rad");
     // Drawn last is on top: the final gains' u chatters across the whole +-12 V and would hide
-
+    // the others' u, so the runs are drawn in reverse there.
     std::reverse(pu.series.begin(), pu.series.end());
     fig.panels = {pth, ptl, pu};
     plot::render(fig, a.png);

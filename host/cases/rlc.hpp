@@ -31,6 +31,11 @@ struct SeriesRlc {
   Eigen::Vector3d denominator() const;
 };
 
+/// The same three parts, exactly.
+inline bool operator==(const SeriesRlc& a, const SeriesRlc& b) {
+  return a.r == b.r && a.l == b.l && a.c == b.c;
+}
+
 /// Item 2's log, which the seed measured and does not include: ve is 0 until tStart, then
 /// +amplitude, changing sign every period; the columns t, ve, vc, i, vr are sampled every dt from
 /// the exact solution, with optional Gaussian noise (standard deviations in V and A) from a

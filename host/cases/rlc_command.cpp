@@ -87,8 +87,7 @@ void run(const RlcArgs& a) {
   }
   const cases::EulerStepCheck check = cases::checkEulerStep(sys.a, h);
   // The seed's figures only beside the seed's circuit (and its step rule for h).
-  const cases::SeriesRlc seedRlc;
-  const bool seedCircuit = a.rlc.r == seedRlc.r && a.rlc.l == seedRlc.l && a.rlc.c == seedRlc.c;
+  const bool seedCircuit = a.rlc == cases::SeriesRlc();
   const double wn = 1 / std::sqrt(a.rlc.l * a.rlc.c);
   const double zeta = a.rlc.r / 2 * std::sqrt(a.rlc.c / a.rlc.l);
 

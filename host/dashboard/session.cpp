@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "firmware/core/board.hpp"
+#include "firmware/core/command.hpp"
 #include "host/board/bench_link.hpp"
 #include "host/control/time_optimal.hpp"
 #include "host/telemetry/csv.hpp"
@@ -20,8 +21,7 @@ namespace {
 constexpr size_t kMaxEvents = 20000;  // events kept for streams that lag behind
 constexpr size_t kRecentReplies = 60;
 constexpr size_t kSnapshotCommands = 60;
-constexpr size_t kMaxCommandLine = 32;  // firmware/core/command.hpp kMaxCommandLine
-constexpr size_t kMaxQueued = 8;        // commands waiting to be sent
+constexpr size_t kMaxQueued = 8;  // commands waiting to be sent
 constexpr size_t kMaxStatusMarks = 200;
 constexpr double kTimeStep = 1e-6;  // s between records that arrived in one chunk
 
@@ -32,6 +32,12 @@ std::string dumped(const nlohmann::json& j) {
 
 bool startsWith(const std::string& s, const std::string& head) {
   return s.compare(0, head.size(), head) == 0;
+}
+
+// Whether a command leaves the loop as it was: the state, the telemetry format, a save. The page
+// marks only the others on its plot (commandJson's "changes_loop"); edges are judged by them.
+bool changesLoop(const std::string& command) {
+  return !(command == "?" || startsWith(command, "tm ") || command == "save");
 }
 
 // The board's own lines: its start and its state.
@@ -58,6 +64,7 @@ nlohmann::json Session::commandJson(const CommandRecord& c) const {
           {"state", c.state},
           {"reply", c.reply},
           {"explanation", c.explanation},
+          {"changes_loop", changesLoop(c.text)},
           {"t_sent", c.tSent},
           {"t_reply", c.tReply < 0 ? nlohmann::json(nullptr) : nlohmann::json(c.tReply)}};
 }
@@ -152,14 +159,15 @@ void Session::addRecord(telemetry::Record record) {
   }
   run_.push_back(record);
   const size_t i = run_.size() - 1;
-  if (i == 0 && connections_ > 1) markStatus("connected", record.t);  // where the lines resume
   // The first sample of a connection after the first: the page breaks its lines there.
+  const bool resumed = i == 0 && connections_ > 1;
+  if (resumed) markStatus("connected", record.t);
   publish("sample", {{"t", record.t},
                      {"r", record.r},
                      {"y", record.y},
                      {"u", record.u},
                      {"n", telemetry_.records.size()},
-                     {"gap", i == 0 && connections_ > 1}});
+                     {"gap", resumed}});
   if (i > 0 && std::fabs(run_[i].r - run_[i - 1].r) >= config_.edgeThreshold) {
     // The edge that began at edgeStart_ is complete. Its metrics depend on its own records and
     // the one before it only, so a slice gives what findEdges over the whole run gives.
@@ -243,8 +251,7 @@ std::string Session::edgeDisturbance(const sim::Edge& edge) const {
   std::string during, ended;
   char buf[96];
   for (const CommandRecord& c : commands_) {
-    // What leaves the loop as it was: not the state, the telemetry format or a save.
-    if (c.state != "ok" || c.text == "?" || startsWith(c.text, "tm ") || c.text == "save") continue;
+    if (c.state != "ok" || !changesLoop(c.text)) continue;
     std::snprintf(buf, sizeof buf, "'%s' at t = %.2f s", c.text.c_str(), c.tReply);
     if (c.tReply > t1 + ts && c.tReply <= t2 - ts) {
       during += (during.empty() ? "" : ", ") + std::string(buf);
@@ -348,8 +355,9 @@ Session::Submitted Session::submitLocked(const std::string& line, const std::str
     s.invalid = true;
     return s;
   }
-  if (line.size() > kMaxCommandLine) {
-    s.error = "longer than the " + std::to_string(kMaxCommandLine) + " bytes a command may have";
+  if (line.size() > core::kMaxCommandLine) {
+    s.error =
+        "longer than the " + std::to_string(core::kMaxCommandLine) + " bytes a command may have";
     s.invalid = true;
     return s;
   }

@@ -12,16 +12,17 @@
 /// CSV is a valid t,r,y,u file.
 ///
 /// Events (Server-Sent Events, one JSON object each):
-///   sample   {t, r, y, u, n}          a telemetry line (n: samples recorded so far)
+///   sample   {t, r, y, u, n, gap}     a telemetry line (n: samples recorded so far; gap: the
+///                                     first of a connection after the first)
 ///   reply    {t, text, fields}        a '#' line from the board, with its key=value words
 ///   board    {pi:{...}, loop:{...}, ref:{...}, cnt:{...}, ee:{...}, boot:{...}}
 ///                                     the controller and its state, from the reply lines
-///   command  {id, text, state, reply, t_sent, t_reply, origin}
-///                                     state: sent | ok | err | timeout | lost
-///   edge     sim::edgeToJson + {complete, bound, bound_note, ratio}
+///   command  {id, text, state, reply, explanation, changes_loop, t_sent, t_reply, origin}
+///                                     state: queued | sent | ok | err | timeout | lost
+///   edge     sim::edgeToJson + {complete, bound, bound_note, ratio, disturbed}
 ///   status   {state, text, connections}  state: waiting | connected | lost | stopped
 ///   hello    the snapshot a new client starts from (config, recent samples, edges, commands,
-///            board, status, recent replies)
+///            board, status, status_marks, recent replies)
 #include <atomic>
 #include <chrono>
 #include <condition_variable>

@@ -14,13 +14,13 @@
 namespace lazo {
 namespace record {
 
-namespace {
-
 std::vector<std::string> namesOf(core::NameTable t) {
   std::vector<std::string> names;
   for (uint8_t i = 0; i < t.count; ++i) names.emplace_back(core::nameAt(t, i));
   return names;
 }
+
+namespace {
 
 std::string nameOf(core::NameTable t, uint8_t i) {
   return i < t.count ? core::nameAt(t, i) : "?" + std::to_string(i);

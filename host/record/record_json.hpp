@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "firmware/core/controller_record.hpp"
+#include "firmware/core/names.hpp"
 #include "firmware/core/settings_store.hpp"
 
 namespace lazo {
@@ -62,6 +63,8 @@ bool isSeedController(const core::ControllerRecord& r);
 /// The EEPROM of a board that saved s once (slot 0, sequence 1); the rest erased.
 std::array<uint8_t, 1024> eepromWith(const core::Settings& s);
 
+/// A table's names in its enum's order (firmware/core/names.hpp).
+std::vector<std::string> namesOf(core::NameTable table);
 /// Enum names, one table (the firmware's): "none" <-> AntiWindup::kNone, ...
 std::string antiWindupName(core::AntiWindup a);
 core::AntiWindup antiWindupFromName(const std::string& name);  ///< throws std::invalid_argument

@@ -51,6 +51,23 @@ nlohmann::json state(const dashboard::Session& s) {
   return nlohmann::json::parse(s.snapshot(cursor));
 }
 
+// A session on the seed's plant, connected, at rest at 1 V at t = 0.1 s, its automatic "?"
+// answered: commands submitted next go out at once.
+struct SessionAtRest {
+  static dashboard::SessionConfig configFor(const std::string& csv) {
+    dashboard::SessionConfig config;
+    config.csvPath = scratch(csv);
+    config.plant = plant::RcLadder();
+    return config;
+  }
+  explicit SessionAtRest(const std::string& csv) : session(configFor(csv)) {
+    session.connected("test");
+    feedLine(session, "r:1.00\ty:1.00\tu:1.00", 0.1);
+    feedLine(session, "#sf crc=1", 0.12);  // the state's last line: "?" answered
+  }
+  dashboard::Session session;
+};
+
 TEST(DashboardSession, EdgesAreThoseOfTheWholeRunWithTheirBound) {
   sim::Scenario scenario;
   scenario.duration = 30;
@@ -254,13 +271,8 @@ TEST(DashboardSession, AFullQueueRefusesWithTheReason) {
 // changed the loop during it (here manual mode), nor when it started away from rest. Edges are
 // reported one sample after their end (the reply to a command that ended one comes then).
 TEST(DashboardSession, EdgesWithACommandInsideOrNotFromRestAreNotScored) {
-  dashboard::SessionConfig config;
-  config.csvPath = scratch("disturbed.csv");
-  config.plant = plant::RcLadder();
-  dashboard::Session session(config);
-  session.connected("test");
-  feedLine(session, "r:1.00\ty:1.00\tu:1.00", 0.1);
-  feedLine(session, "#sf crc=1", 0.12);              // answers the automatic "?"
+  SessionAtRest atRest("disturbed.csv");
+  dashboard::Session& session = atRest.session;
   feedLine(session, "r:3.50\ty:1.00\tu:5.00", 0.2);  // edge A, from rest
   feedLine(session, "r:3.50\ty:1.20\tu:5.00", 0.3);
   ASSERT_TRUE(session.submit("u 1.5").accepted);
@@ -286,13 +298,8 @@ TEST(DashboardSession, EdgesWithACommandInsideOrNotFromRestAreNotScored) {
 // The command that starts an edge (its reply after the edge's first sample, as simavr sends it)
 // does not disturb it; the one that ends it before the output held the band for a second does.
 TEST(DashboardSession, TheCommandThatStartsAnEdgeIsItsOwnTheOneThatCutsItIsNot) {
-  dashboard::SessionConfig config;
-  config.csvPath = scratch("started.csv");
-  config.plant = plant::RcLadder();
-  dashboard::Session session(config);
-  session.connected("test");
-  feedLine(session, "r:1.00\ty:1.00\tu:1.00", 0.1);
-  feedLine(session, "#sf crc=1", 0.12);
+  SessionAtRest atRest("started.csv");
+  dashboard::Session& session = atRest.session;
   feedLine(session, "r:1.00\ty:1.00\tu:1.00", 0.2);
   ASSERT_TRUE(session.submit("ref 2.5").accepted);
   feedLine(session, "r:2.50\ty:1.00\tu:2.00", 0.3);  // edge E1
