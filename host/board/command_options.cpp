@@ -17,5 +17,18 @@ void addPortOptions(CLI::App& c, std::string& port, std::vector<std::string>& gl
       ->capture_default_str();
 }
 
+void addBaudOption(CLI::App& c, int& baud, const std::string& description) {
+  const CLI::Validator rate(
+      [](std::string& text) {
+        // A rate of digits first: std::stoi then takes it whole.
+        if (!cli::integer(0, 10000000)(text).empty()) {
+          return "'" + text + "' is not one of " + supportedBauds();
+        }
+        return unsupportedBaud(std::stoi(text));
+      },
+      "one of " + supportedBauds());
+  c.add_option("--baud", baud, description)->check(rate)->capture_default_str();
+}
+
 }  // namespace board
 }  // namespace lazo

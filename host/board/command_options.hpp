@@ -1,5 +1,6 @@
 #pragma once
-/// Options shared by `lazo flash`, `lazo monitor` and `lazo compare`.
+/// Options shared by the commands that open the board's port (flash, monitor, tune, step-test,
+/// dashboard).
 #include <string>
 #include <vector>
 
@@ -10,6 +11,8 @@ namespace board {
 
 /// --port and --port-glob (default: board::defaultPortGlobs()).
 void addPortOptions(CLI::App& command, std::string& port, std::vector<std::string>& globs);
+/// --baud, one of the rates SerialPort opens at (its default: baud as given).
+void addBaudOption(CLI::App& command, int& baud, const std::string& description);
 
 }  // namespace board
 }  // namespace lazo

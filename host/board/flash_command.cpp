@@ -45,9 +45,7 @@ void addFlashCommand(CLI::App& app) {
               "Run `cmake --build " LAZO_BUILD_DIR " --target firmware_avr` first");
   c->add_option("--avrdude", opts->config.avrdude, "avrdude program (name on PATH, or a path)")
       ->capture_default_str();
-  c->add_option("--baud", opts->config.baud, "Bootloader baud rate (UNO optiboot: 115200)")
-      ->check(cli::integer(300, 4000000))
-      ->capture_default_str();
+  board::addBaudOption(*c, opts->config.baud, "Bootloader baud rate (UNO optiboot: 115200)");
   c->add_flag("--dry-run", opts->config.dryRun, "Print the commands instead of running them");
   c->add_flag("--verbose,-v", opts->config.verbose, "Show avrdude's own output");
   c->callback([opts] {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/board.hpp"
 #include "host/io/atomic_file.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
 
@@ -74,7 +75,7 @@ class Recorder {
 struct MonitorConfig {
   std::string port;                    ///< empty: the first of portGlobs
   std::vector<std::string> portGlobs;  ///< where to look when port is empty
-  int baud = 9600;
+  int baud = int(board::kUartBaud);
   std::string csv = "out/monitor.csv";
   std::string rejected;    ///< empty: rejectedPathFor(csv)
   double duration = 0;     ///< s of host time from opening the port; 0: until Ctrl-C

@@ -30,9 +30,7 @@ void addMonitorCommand(CLI::App& app) {
                          "Record the board's telemetry (9600 baud) to a CSV t,r,y,u with a host "
                          "timestamp; Ctrl-C ends it and prints per-edge metrics");
   board::addPortOptions(*c, opts->config.port, opts->config.portGlobs);
-  c->add_option("--baud", opts->config.baud, "Telemetry baud rate")
-      ->check(cli::integer(300, 4000000))
-      ->capture_default_str();
+  board::addBaudOption(*c, opts->config.baud, "Telemetry baud rate");
   c->add_option("--csv", opts->config.csv,
                 "CSV output t,r,y,u (t: host s since the first byte); FILE.part while running")
       ->check(cli::outputFile())

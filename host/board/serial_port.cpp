@@ -20,24 +20,37 @@ namespace board {
 
 namespace {
 
+// The rates a port opens at: the UNO's telemetry (board::kUartBaud) and bootloader among them.
+struct BaudSpeed {
+  int baud;
+  speed_t speed;
+};
+constexpr BaudSpeed kSpeeds[] = {
+    {9600, B9600}, {19200, B19200}, {38400, B38400}, {57600, B57600}, {115200, B115200}};
+
 speed_t speedFor(int baud) {
-  switch (baud) {
-    case 9600:
-      return B9600;
-    case 19200:
-      return B19200;
-    case 38400:
-      return B38400;
-    case 57600:
-      return B57600;
-    case 115200:
-      return B115200;
-    default:
-      break;
+  for (const BaudSpeed& s : kSpeeds) {
+    if (s.baud == baud) return s.speed;
   }
-  throw std::invalid_argument("baud rate " + std::to_string(baud) +
-                              " is not one of 9600, 19200, 38400, 57600, 115200");
+  throw std::invalid_argument(unsupportedBaud(baud));
 }
+
+}  // namespace
+
+std::string supportedBauds() {
+  std::string rates;
+  for (const BaudSpeed& s : kSpeeds) rates += (rates.empty() ? "" : ", ") + std::to_string(s.baud);
+  return rates;
+}
+
+std::string unsupportedBaud(int baud) {
+  for (const BaudSpeed& s : kSpeeds) {
+    if (s.baud == baud) return "";
+  }
+  return "baud rate " + std::to_string(baud) + " is not one of " + supportedBauds();
+}
+
+namespace {
 
 std::string joined(const std::vector<std::string>& items) {
   std::string s;

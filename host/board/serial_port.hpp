@@ -30,6 +30,11 @@ void checkPortUsable(const std::string& path);
 /// (opening a UNO's port resets the board).
 void requireSerialPortIfPresent(const std::string& path);
 
+/// The rates SerialPort opens at, "9600, 19200, 38400, 57600, 115200".
+std::string supportedBauds();
+/// "" when SerialPort opens at baud, else why not: "baud rate B is not one of " supportedBauds().
+std::string unsupportedBaud(int baud);
+
 class SerialPort {
  public:
   /// Opens path at baud (8N1, raw, no flow control, non-blocking) and takes an exclusive lock

@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 
+#include "firmware/core/board.hpp"
 #include "host/board/bench_link.hpp"
 #include "host/board/command_options.hpp"
 #include "host/board/serial_port.hpp"
@@ -76,7 +77,7 @@ void addStepTestCommand(CLI::App& app) {
     std::vector<std::string> globs;
     board::StepTestRequest request;
     double timeout = 3;
-    int baud = 9600;
+    int baud = int(board::kUartBaud);
     bool json = false;
   };
   auto opts = std::make_shared<Options>();
@@ -86,9 +87,7 @@ void addStepTestCommand(CLI::App& app) {
       "step to --to, the response recorded, the previous mode restored; Chen's fit of the step "
       "saved as the plant model that `lazo design --plant FILE` takes");
   board::addPortOptions(*c, opts->port, opts->globs);
-  c->add_option("--baud", opts->baud, "Baud rate")
-      ->check(cli::integer(300, 4000000))
-      ->capture_default_str();
+  board::addBaudOption(*c, opts->baud, "Baud rate");
   c->add_option("--from", opts->request.from, "Manual output before the step, V (0..5)")
       ->transform(cli::number(0, 5, "V"))
       ->required();

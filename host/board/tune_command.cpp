@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "firmware/core/board.hpp"
 #include "firmware/core/command.hpp"
 #include "host/board/bench_link.hpp"
 #include "host/board/command_options.hpp"
@@ -23,7 +24,7 @@ void addTuneCommand(CLI::App& app) {
     std::vector<std::string> globs;
     board::TuneRequest request;
     double gain = 0, zero = 0, timeout = 3;
-    int baud = 9600;
+    int baud = int(board::kUartBaud);
     bool json = false;
     CLI::Option* gainOption = nullptr;
     CLI::Option* zeroOption = nullptr;
@@ -35,9 +36,7 @@ void addTuneCommand(CLI::App& app) {
       "or from `lazo design --json`, each command acknowledged, the state read back and checked; "
       "--save keeps them in EEPROM");
   board::addPortOptions(*c, opts->port, opts->globs);
-  c->add_option("--baud", opts->baud, "Baud rate")
-      ->check(cli::integer(300, 4000000))
-      ->capture_default_str();
+  board::addBaudOption(*c, opts->baud, "Baud rate");
   // The bounds of the board's k command (tune.cpp checks K z0 against them too).
   opts->gainOption = c->add_option("--gain", opts->gain,
                                    "The PI's K, V/V (4 decimals; the board keeps its zero unless "

@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "firmware/core/board.hpp"
+#include "host/board/command_options.hpp"
 #include "host/board/serial_port.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
@@ -65,7 +67,7 @@ void addDashboardCommand(CLI::App& app) {
     sim::ScenarioOptions scenario;
     bool sim = false;
     std::string port, listen = "127.0.0.1:8080", csv = "out/dashboard.csv", firmware;
-    int baud = 9600;
+    int baud = int(board::kUartBaud);
     double pace = 1.0, window = 60;
     bool plain = false;
   };
@@ -86,9 +88,7 @@ void addDashboardCommand(CLI::App& app) {
                     "The board's serial port (/dev/ttyACM0, a USB adapter, the pty of `lazo hil "
                     "--pty`); reopened when it goes away");
   simFlag->excludes(portOption);
-  c->add_option("--baud", opts->baud, "With --port: baud rate")
-      ->check(cli::integer(300, 4000000))
-      ->capture_default_str();
+  board::addBaudOption(*c, opts->baud, "With --port: baud rate");
   c->add_option("--listen", opts->listen,
                 "Where the page is served: 127.0.0.1:PORT (loopback only; port 0: any free one)")
       ->capture_default_str();

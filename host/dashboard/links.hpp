@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/board.hpp"
 #include "host/dashboard/session.hpp"
 #include "host/sim/scenario.hpp"
 
@@ -30,7 +31,7 @@ void runSimLink(Session& session, const SimLinkConfig& config, const std::atomic
 
 struct PortLinkConfig {
   std::string port;
-  int baud = 9600;
+  int baud = int(board::kUartBaud);
   double retry = 0.5;  ///< wall s between attempts to open the port
 };
 

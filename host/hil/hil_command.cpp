@@ -10,6 +10,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "firmware/core/board.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
 #include "host/hil/controller_table.hpp"
@@ -205,8 +206,8 @@ void addHilCommand(CLI::App& app) {
       bridge = std::make_unique<hil::PtyBridge>(opts->ptyLink);
       // With --json stdout holds the report alone: the notice goes to stderr.
       std::FILE* notice = opts->outputs.json ? stderr : stdout;
-      std::fprintf(notice, "pty: %s (9600 baud telemetry and commands, %.3gx real time)%s\n",
-                   bridge->name().c_str(), opts->pace,
+      std::fprintf(notice, "pty: %s (%u baud telemetry and commands, %.3gx real time)%s\n",
+                   bridge->name().c_str(), unsigned(board::kUartBaud), opts->pace,
                    opts->noWait ? "" : "; waiting for a client to open it");
       std::fflush(notice);
       if (!opts->noWait && !bridge->waitForClient(opts->waitClient, io::StopOnSignal::flag())) {
