@@ -21,7 +21,7 @@ StepMetrics stepMetrics(const std::vector<double>& t, const std::vector<double>&
   StepMetrics m;
   m.initial = initial;
   m.target = target;
-  m.finalValue = y.back();
+  m.finalValue = options.finalValue ? *options.finalValue : y.back();
   m.steadyStateError = target - m.finalValue;
   const double direction = target > initial ? 1.0 : -1.0;
 

@@ -27,12 +27,17 @@ struct StepMetricsOptions {
   /// e.g. the reference before a square-wave edge, so that every run of one reference (and the
   /// seed's figures) is measured on the same step. Empty: the initial value yi.
   std::optional<double> stepFrom;
+  /// The final value when it is known (a stable loop's DC gain times the step, as MATLAB's
+  /// stepinfo(sys)): yf for the bands and the stepinfo overshoot, so that a window that ends
+  /// before the response has settled does not take its last sample for yf. Empty: the last
+  /// sample.
+  std::optional<double> finalValue;
 };
 
 struct StepMetrics {
   double initial = 0;     ///< yi, the value before the step
   double target = 0;      ///< the reference after the step
-  double finalValue = 0;  ///< yf, the last sample of the window
+  double finalValue = 0;  ///< yf, options.finalValue or the last sample of the window
   /// Time from the step to the first sample after which every sample stays in the band (no
   /// interpolation, as python-control); empty when the last sample is outside the band.
   std::optional<double> settlingTime;

@@ -195,10 +195,15 @@ void runModel(const ModelArgs& args) {
     j["second_order"] = zeta2
                             ? nlohmann::json{{"damping_ratio", *zeta2}, {"natural_frequency", *wn2}}
                             : nlohmann::json(nullptr);
-    j["open_loop_step"] = {{"t_end", tEnd},
-                           {"final_value_band", design::toJson(step)},
-                           {"span_band", design::toJson(stepSpan)},
-                           {"steady_state_error_unit_reference", 1 - r.output().back()}};
+    // An unstable plant's step has no final value: no settling, overshoot or error to report.
+    j["open_loop_step"] =
+        stable ? nlohmann::json{{"t_end", tEnd},
+                                {"final_value_band", design::toJson(step)},
+                                {"span_band", design::toJson(stepSpan)},
+                                {"steady_state_error_unit_reference", 1 - r.output().back()}}
+               : nlohmann::json{{"t_end", tEnd},
+                                {"diverges", true},
+                                {"value_at_end", design::finiteOrNull(r.output().back())}};
     if (gz) {
       j["discrete"] = {{"method", lti::toString(method)},
                        {"tf", design::toJson(*gz)},
@@ -235,17 +240,24 @@ void runModel(const ModelArgs& args) {
                 << ", wn = " << fmt(*wn2) << " rad/s\n";
     }
     std::cout << "DC gain: " << fmt(dc) << (stable ? "" : "   (the plant is not stable)") << "\n"
-              << "Open-loop step (unit input, " << fmt(tEnd, 3) << " s):\n"
-              << "  final value " << fmt(step.finalValue) << ", error to a unit reference "
-              << fmt(1 - step.finalValue) << "\n"
-              << "  rise time 10-90 % " << design::fmtOr(step.riseTime, "not reached") << " s\n"
-              << "  2 % settling " << design::fmtOr(step.settlingTime, "not within the window")
-              << " s (band on the final value, seed), "
-              << design::fmtOr(stepSpan.settlingTime, "not within the window")
-              << " s (band on |yf - yi|, MATLAB)\n"
-              << "  overshoot " << fmt(step.overshootPercentStepinfo)
-              << " % (stepinfo, of |yf - yi|), undershoot " << fmt(step.undershoot) << ", peak "
-              << fmt(step.peak) << " at " << fmt(step.peakTime) << " s\n";
+              << "Open-loop step (unit input, " << fmt(tEnd, 3) << " s):\n";
+    if (!stable) {
+      std::cout << "  the plant is not stable: its step response grows without bound (y = "
+                << fmt(r.output().back()) << " at " << fmt(tEnd, 3)
+                << " s), so it has no final value, settling or overshoot\n";
+    } else {
+      std::cout << "  final value " << fmt(step.finalValue) << ", error to a unit reference "
+                << fmt(1 - step.finalValue) << "\n"
+                << "  rise time 10-90 % "
+                << (step.riseTime ? fmt(*step.riseTime) + " s" : "not reached") << "\n"
+                << "  2 % settling " << design::fmtOr(step.settlingTime, "not within the window")
+                << " s (band on the final value, seed), "
+                << design::fmtOr(stepSpan.settlingTime, "not within the window")
+                << " s (band on |yf - yi|, MATLAB)\n"
+                << "  overshoot " << fmt(step.overshootPercentStepinfo)
+                << " % (stepinfo, of |yf - yi|), undershoot " << fmt(step.undershoot) << ", peak "
+                << fmt(step.peak) << " at " << fmt(step.peakTime) << " s\n";
+    }
     if (gz) {
       std::cout << "Discretised (" << lti::toString(method) << ", Ts = " << fmt(args.ts)
                 << " s): G(z) = " << gz->toString(6) << "\n";

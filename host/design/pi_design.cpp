@@ -35,7 +35,9 @@ double horizon(const std::vector<std::complex<double>>& poles, double ts, const 
     if (sigma > 0) slowest = std::min(slowest, sigma);
   }
   const double t = std::max(3 * specs.settlingTime, std::isfinite(slowest) ? 10 / slowest : 0.0);
-  return std::min(t, 20 * specs.settlingTime);
+  // Long enough to see the peak and the settling of the slowest pole even when the spec asks for
+  // far less (the cost is bounded by denseStep's 15,000 samples); a very slow pole is cut.
+  return std::min(t, 1000 * specs.settlingTime);
 }
 
 double denseStep(double tEnd, const Specs& specs, const EvaluationOptions& o) {
@@ -70,6 +72,8 @@ void stepFigures(LoopMetrics& m, const std::vector<double>& t, const std::vector
   o.band = specs.band;
   o.basis = specs.basis;
   o.interpolate = true;
+  // A stable loop's final value (judge() needs no window long enough to reach it).
+  o.finalValue = specs.stepAmplitude - m.steadyStateError;
   m.step = analysis::stepMetrics(t, y, 0, 0, specs.stepAmplitude, o);
   o.basis = analysis::SettlingBand::kFinalValue;
   m.settlingFinalValueBand = analysis::stepMetrics(t, y, 0, 0, specs.stepAmplitude, o).settlingTime;

@@ -51,7 +51,7 @@ struct EvaluationOptions {
   double uMin = 0;  ///< actuator limits in the discrete domain, V (UNO PWM: 0..5 V)
   double uMax = 5;
   core::AntiWindup antiWindup = core::AntiWindup::kNone;  ///< the seed firmware's behaviour
-  double tEnd = 0;  ///< s; 0: max(3 Ts_spec, 10 / slowest closed-loop |Re p|), <= 20 Ts_spec
+  double tEnd = 0;  ///< s; 0: max(3 Ts_spec, 10 / slowest closed-loop |Re p|), <= 1000 Ts_spec
   double dt = 0;    ///< dense output step, s; 0: Ts_spec / 1000 (times are interpolated)
 };
 

@@ -1,8 +1,10 @@
 // `lazo model` and `lazo design` as a user runs them: the seed's numbers in the JSON output, and
 // bad input giving one clear line and a non-zero exit.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -42,6 +44,20 @@ TEST(DesignModelCommand, HelpAndSeedPlant) {
   const auto t = lazoJson("model --num 24 --den 1,6,11,6");
   EXPECT_NEAR(t["dc_gain"].get<double>(), 4.0, 1e-12);
   EXPECT_NEAR(t["poles"][0]["re"].get<double>(), -1, 1e-9);
+}
+
+TEST(DesignModelCommand, AnUnstablePlantsStepHasNoSettling) {
+  // 1 / (s - 1): the step response is e^t - 1 (closed form), 22025.47 at the 10-s window's end;
+  // it once printed a settling time and 100 % overshoot.
+  const auto j = lazoJson("model --num 1 --den 1,-1");
+  EXPECT_FALSE(j["stable"].get<bool>());
+  EXPECT_TRUE(j["open_loop_step"]["diverges"].get<bool>());
+  EXPECT_NEAR(j["open_loop_step"]["value_at_end"].get<double>(), std::exp(10.0) - 1, 1e-3 * 22025);
+  EXPECT_FALSE(j["open_loop_step"].contains("final_value_band"));
+  const Result text = runLazo("model --num 1 --den 1,-1");
+  EXPECT_EQ(text.status, 0);
+  EXPECT_NE(text.out.find("grows without bound"), std::string::npos) << text.out;
+  EXPECT_EQ(text.out.find("2 % settling"), std::string::npos) << text.out;
 }
 
 TEST(DesignModelCommand, BadInput) {

@@ -143,6 +143,26 @@ TEST(DesignPi, UnmeetableSettlingSaysByHowMuch) {
   EXPECT_TRUE(named) << d.conflicts.front();
 }
 
+TEST(DesignPi, OvershootOfAFastSpecIsTheLoopsOwn) {
+  // A settling spec far below the plant's reach (0.1 s) once cut the step's window at 2 s, before
+  // the loop had settled, and took the last sample for yf: K = 4.73 printed 1.57 % "ok". After
+  // cancellation the loop is (K/a2) / (s^2 + p2 s + K/a2), no zero: its overshoot is
+  // exp(-zeta pi / sqrt(1 - zeta^2)), with wn^2 = K/a2 and 2 zeta wn = p2 (closed form, 1e-3 %).
+  Specs s;
+  s.settlingTime = 0.1;
+  const double zero = seedDesign().controller.zero;
+  const auto den = plant::RcLadder().denominator();
+  const double a2 = den(0), p2 = den(1) / a2 - zero;
+  for (const double k : {2.0, 4.7315}) {
+    const LoopMetrics m =
+        evaluate(seedPlant(), {k, zero}, s, Domain::kContinuous, EvaluationOptions());
+    const double wn = std::sqrt(k / a2), zeta = p2 / (2 * wn);
+    const double expected = 100 * std::exp(-zeta * M_PI / std::sqrt(1 - zeta * zeta));
+    EXPECT_NEAR(m.overshootPercentStepinfo, expected, 1e-3) << "K = " << k;
+    EXPECT_EQ(m.meets[static_cast<int>(Spec::kOvershoot)], expected < 100 * s.overshoot);
+  }
+}
+
 TEST(DesignPi, PeakControlAgainstSettlingConflict) {
   // u(0+) = K for a unit step, and settling needs K >= 1.5155: a 1.2 V limit cannot hold.
   Specs s;
