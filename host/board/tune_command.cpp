@@ -1,5 +1,6 @@
 // `lazo tune`: settings onto a running board (or the simulated UNO behind `lazo hil --pty`).
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -77,6 +78,12 @@ void addTuneCommand(CLI::App& app) {
     }
     if (!request.settingsFile.empty()) {
       record::readSettingsFile(request.settingsFile, core::defaultSettings());
+      // Sent all the same: a student may want to see a design fail on the bench.
+      const std::string caveat = record::designCaveat(request.settingsFile);
+      if (!caveat.empty()) {
+        std::fprintf(stderr, "lazo: note: %s: %s; sending it as it is\n",
+                     request.settingsFile.c_str(), caveat.c_str());
+      }
     }
     const std::string path = opts->port.empty() ? board::choosePort(opts->globs) : opts->port;
     board::SerialPort port(path, opts->baud);

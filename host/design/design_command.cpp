@@ -401,14 +401,29 @@ void runDesign(const DesignArgs& a) {
   // actuator limits and the anti-windup policy.
   std::optional<core::Settings> record;
   std::optional<sim::Prediction> experiment;
-  if (std::fabs(a.ts - board::kSamplePeriodS) < 1e-12 && core::fitsGainQ15(d.constants.g0) &&
-      d.constants.zero >= 0 && d.constants.zero <= 1 && d.constants.g0 > 0 && a.uMin >= 0 &&
-      a.uMax <= core::kFullScaleVolts) {
+  // Why the firmware cannot run this design, when it cannot (the JSON says so in place of the
+  // record, and a settings reader repeats it).
+  std::string recordProblem;
+  if (std::fabs(a.ts - board::kSamplePeriodS) >= 1e-12) {
+    recordProblem =
+        "Ts = " + fmt(a.ts) + " s is not the firmware's " + fmt(board::kSamplePeriodS) + " s";
+  } else if (!core::fitsGainQ15(d.constants.g0) || d.constants.g0 <= 0) {
+    recordProblem = "K = " + fmt(d.constants.g0) +
+                    " does not fit the firmware's gains (0 < K and |K| < 4.01 V/V, GainQ15)";
+  } else if (d.constants.zero < 0 || d.constants.zero > 1) {
+    recordProblem = "z0 = " + fmt(d.constants.zero) + " is outside the firmware's 0..1";
+  } else if (a.uMin < 0 || a.uMax > core::kFullScaleVolts) {
+    recordProblem = "the output limits " + fmt(a.uMin) + ".." + fmt(a.uMax) +
+                    " V are outside the UNO's 0.." + fmt(core::kFullScaleVolts) + " V";
+  } else {
     core::Settings s = core::defaultSettings();
     s.controller = record::piRecord(d.constants.g0, d.constants.zero, o.evaluation.antiWindup);
     s.controller.pwmMin = uint8_t(std::lround(a.uMin * core::kPwmMaxCounts / 5.0));
     s.controller.pwmMax = uint8_t(std::lround(a.uMax * core::kPwmMaxCounts / 5.0));
-    if (s.controller.pwmMin < s.controller.pwmMax) {
+    if (s.controller.pwmMin >= s.controller.pwmMax) {
+      recordProblem = "the output limits " + fmt(a.uMin) + ".." + fmt(a.uMax) +
+                      " V leave no PWM count between them";
+    } else {
       record = s;
       sim::Scenario scenario;
       scenario.image = s;
@@ -463,7 +478,11 @@ void runDesign(const DesignArgs& a) {
     j["continuous"] = design::toJson(d.continuous, specs);
     j["discrete"] = design::toJson(d.discrete, specs);
     j["anti_windup"] = a.antiWindup;
-    if (record) j["record"] = record::toJson(*record);
+    if (record) {
+      j["record"] = record::toJson(*record);
+    } else {
+      j["record_problem"] = recordProblem;
+    }
     if (experiment) j["experiment"] = experimentJson(*experiment, specs);
     if (compare) {
       j["seed"] = {{"published",

@@ -292,6 +292,11 @@ core::Settings readSettingsFile(const std::string& path, const core::Settings& b
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(path + ": not JSON (" + e.what() + ")");
   }
+  if (j.is_object() && !j.contains("record") && j.contains("record_problem") &&
+      j["record_problem"].is_string()) {
+    throw std::invalid_argument(path + ": the design holds no controller record: " +
+                                j["record_problem"].get<std::string>());
+  }
   if (j.is_object() && j.contains("record")) j = j["record"];
   try {
     return settingsFromJson(j, base);
@@ -300,6 +305,19 @@ core::Settings readSettingsFile(const std::string& path, const core::Settings& b
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }
+}
+
+std::string designCaveat(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read settings " + path + ": " + std::strerror(errno));
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (!j.is_object() || !j.contains("feasible") || j["feasible"] != false) return "";
+  std::string why = "its design does not meet its specs";
+  if (j.contains("conflicts") && j["conflicts"].is_array() && !j["conflicts"].empty() &&
+      j["conflicts"][0].is_string()) {
+    why += " (" + j["conflicts"][0].get<std::string>() + ")";
+  }
+  return why;
 }
 
 std::string describe(const core::ControllerRecord& r) {

@@ -39,6 +39,10 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
 /// Reads a settings file: a JSON object that is a record, or has one in its "record" member (the
 /// output of `lazo design --json`). Throws naming the file.
 core::Settings readSettingsFile(const std::string& path, const core::Settings& base);
+/// What a settings file that is a design (`lazo design --json`) says of itself beyond its
+/// record: "" or "its design does not meet its specs (the first conflict)". Throws as
+/// readSettingsFile.
+std::string designCaveat(const std::string& path);
 
 /// The state feedback's constants in volts (V/V): what the design computes and JSON shows.
 struct StateFeedbackValues {

@@ -109,6 +109,35 @@ TEST(DesignCommand, UnmeetableAndBadInput) {
   expectLazoFailure("design --method euler", "--method: euler not in {zoh,tustin,matched}");
 }
 
+// A design the firmware cannot run has no record and says why; the readers of settings files
+// repeat it. One that misses its specs keeps its record (a student may try it on the bench), and
+// `lazo tune` says so before it sends it.
+TEST(DesignCommand, ADesignWithoutARecordSaysWhy) {
+  const std::string path = testing::TempDir() + "lazo_design_k5.json";
+  const Result k5 = runLazo("design --gain 5 --json", false);
+  ASSERT_EQ(k5.status, 0);
+  const auto j = nlohmann::json::parse(k5.out);
+  EXPECT_FALSE(j.contains("record"));
+  const std::string problem = j["record_problem"];
+  EXPECT_NE(problem.find("K = 5 does not fit"), std::string::npos) << problem;
+  std::ofstream(path) << k5.out;
+  expectLazoFailure("hil --settings " + path, "the design holds no controller record: K = 5");
+  EXPECT_NE(lazoJson("design --ts 0.2")["record_problem"].get<std::string>().find(
+                "Ts = 0.2 s is not the firmware's 0.1 s"),
+            std::string::npos);
+
+  const Result missed = runLazo("design --settling 0.5 --json", false);
+  EXPECT_EQ(missed.status, 1);
+  EXPECT_TRUE(nlohmann::json::parse(missed.out).contains("record"));
+  std::ofstream(path) << missed.out;
+  const Result tune = runLazo("tune --port /nonexistent/tty --settings " + path);
+  EXPECT_NE(tune.status, 0);
+  EXPECT_NE(tune.out.find("its design does not meet its specs (2 % settling <= 0.5 s"),
+            std::string::npos)
+      << tune.out;
+  EXPECT_NE(tune.out.find("no port /nonexistent/tty"), std::string::npos) << tune.out;
+}
+
 // `lazo step-test`'s model JSON as the plant of the state feedback: designed on the ladder with
 // the model's poles. Reference: the design on the seed's components, whose TF the model is
 // (0.87886 s^2 + 2.81817 s + 1): each predicted edge within 0.1 s of it.
