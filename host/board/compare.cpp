@@ -190,11 +190,39 @@ Comparison compareRecords(const std::vector<telemetry::Record>& log, const Compa
   }
   c.measuredEdges = sim::findEdges(c.measured, config.edgeThreshold);
   c.simulatedEdges = sim::findEdges(c.simulated, config.edgeThreshold);
+  const std::string controller = record::describe(c.scenario.settings().controller);
+  if (!config.controllerGiven) {
+    c.notes.push_back("the controller simulated is the image's, " + controller +
+                      ": a log does not say which the board ran (give --settings or --gain and "
+                      "--zero if it ran another)");
+  }
+  // The simulation starts the firmware cold (its PI from u = 0) on a plant at rest at the first
+  // y: a first u far from the simulated one (more than 0.1 V, five PWM steps) is a board that
+  // was running before the log began, or another controller.
+  c.matchedFrom = c.measured.front().t;
+  if (!c.simulated.empty() && std::fabs(c.measured.front().u - c.simulated.front().u) > 0.1) {
+    const sim::Edge* next = nullptr;
+    for (const auto& e : c.measuredEdges) {
+      if (!e.isStart) {
+        next = &e;
+        break;
+      }
+    }
+    if (next) c.matchedFrom = next->t;
+    c.notes.push_back(
+        "the log's first u is " + fmt("%.2f V", c.measured.front().u) +
+        ", a cold start of this controller gives " + fmt("%.2f V", c.simulated.front().u) +
+        ": the board was running before the log began (or ran another "
+        "controller), so its start is not comparable" +
+        (next ? "; lines are matched from the first edge on (t = " + fmt("%.1f s)", next->t)
+              : "; the log has no edge after it"));
+  }
   // Each logged line against the simulated sample at its time (the simulation has one a sample),
   // so that a line lost on the way shifts nothing after it.
   double sum = 0;
   for (const auto& m : c.measured) {
     if (c.simulated.empty()) break;
+    if (m.t < c.matchedFrom) continue;
     const double k = std::round((m.t - c.simulated.front().t) / kSamplePeriod);
     if (k < 0 || k >= double(c.simulated.size())) continue;
     const double d = m.y - c.simulated[size_t(k)].y;
@@ -212,6 +240,7 @@ nlohmann::json comparisonToJson(const Comparison& c) {
                       {"lines_measured", c.measured.size()},
                       {"lines_simulated", c.simulated.size()},
                       {"lines_matched", c.matchedLines},
+                      {"matched_from", c.matchedFrom},
                       {"rms_output_difference", c.rmsOutputDifference},
                       {"max_output_difference", c.maxOutputDifference},
                       {"controller", record::describe(c.scenario.settings().controller)},
@@ -258,7 +287,9 @@ std::string formatComparison(const Comparison& c, const std::string& logName) {
                               "simulated (" + c.simulation + ")");
   out << "output y, measured - simulated, line by line: rms " << fmt("%.4f", c.rmsOutputDifference)
       << " V, largest " << fmt("%.4f", c.maxOutputDifference) << " V over " << c.matchedLines
-      << " lines\n";
+      << " lines"
+      << (c.matchedFrom > c.measured.front().t ? fmt(" (from t = %.1f s)", c.matchedFrom) : "")
+      << "\n";
   return out.str();
 }
 

@@ -49,6 +49,8 @@ struct CompareConfig {
   bool hil = false;            ///< the real .hex in simavr instead of the host-native run
   std::string firmware;        ///< with hil; empty: this build's image for the anti-windup policy
   double edgeThreshold = 0.2;  ///< V
+  /// The controller was given (--settings, --gain, ...), not assumed to be the image's.
+  bool controllerGiven = false;
 };
 
 struct Comparison {
@@ -61,6 +63,10 @@ struct Comparison {
   std::vector<std::string> notes;  ///< remarks for the user (timebase chosen, r clamped, ...)
   double rmsOutputDifference = 0, maxOutputDifference = 0;  ///< V, y matched line by line
   size_t matchedLines = 0;
+  /// The lines are matched from this time on (s, on the measured timebase): from the first line,
+  /// or from the first edge after the start when the log's first u is not what a cold start of
+  /// the simulated controller gives (the board ran before the log began, or ran another law).
+  double matchedFrom = 0;
 };
 
 /// The scenario that replays a log (times from 0, one line per sample): switch HIGH and the

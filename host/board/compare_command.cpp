@@ -14,6 +14,7 @@
 #include "host/hil/simavr_board.hpp"
 #include "host/plot/plot.hpp"
 #include "host/record/firmware_image.hpp"
+#include "host/record/record_json.hpp"
 #include "host/sim/telemetry_plot.hpp"
 #include "host/telemetry/csv.hpp"
 
@@ -86,6 +87,7 @@ void addCompareCommand(CLI::App& app) {
     config.base.image =
         record::requireDescriptor(record::readFirmwareImage(config.firmware)).defaults;
     config.base.saved = opts->controller.resolve(config.base.image);
+    config.controllerGiven = config.base.saved.has_value();
     config.timebase = board::timebaseFromName(opts->timebase);
     config.initialGiven = v1->count() > 0 || v2->count() > 0;
     if (config.initialGiven && v1->count() == 0) config.base.v1Initial = config.base.v2Initial;
@@ -105,7 +107,8 @@ void addCompareCommand(CLI::App& app) {
           plot,
           opts->title.empty()
               ? "lazo compare: " + std::filesystem::path(opts->log).filename().string() +
-                    " against the " + result.simulation + " run"
+                    " against the " + result.simulation + " run, " +
+                    record::describe(result.scenario.settings().controller)
               : opts->title);
     }
     if (opts->json) {

@@ -120,9 +120,7 @@ std::string formatVersus(const std::vector<ContenderRun>& runs, bool withSeed) {
   for (size_t k = 0; k < runs[0].edges.size(); ++k) {
     const BoundedEdge& e = runs[0].edges[k];
     const std::string word = sim::overshootWord(e.edge);
-    out << fmt("  t = %6.2f s  ", e.edge.t) << (e.edge.isStart ? "start " : "")
-        << fmt("r %.2f", e.edge.from) << fmt(" -> %.2f V", e.edge.to)
-        << fmt("  bound %.2f s\n", e.bound);
+    out << "  " << sim::edgeHeading(e.edge) << fmt("  bound %.2f s\n", e.bound);
     for (const auto& r : runs) {
       if (k >= r.edges.size()) continue;
       const BoundedEdge& o = r.edges[k];

@@ -25,7 +25,9 @@ std::vector<Edge> findEdges(const std::vector<telemetry::Record>& records, doubl
     e.to = records[e.first].r;
     e.from = e.isStart ? records[0].y : records[e.first - 1].r;
     const double initial = e.isStart ? records[0].y : records[e.first - 1].y;
-    if (e.to == initial) continue;  // no step to measure
+    // No step to measure: the run begins on (or near) its reference.
+    if (e.isStart ? std::fabs(e.to - initial) < threshold : e.to == initial) continue;
+    e.cutShort = e.last + 1 == records.size() && e.tLast - e.t < kMeasuredEdgeS;
     std::vector<double> t, y;
     for (size_t i = e.first; i <= e.last; ++i) {
       t.push_back(records[i].t);
@@ -41,6 +43,22 @@ std::vector<Edge> findEdges(const std::vector<telemetry::Record>& records, doubl
 
 const char* overshootWord(const Edge& edge) {
   return edge.to < edge.from ? "undershoot" : "overshoot";
+}
+
+namespace {
+
+std::string fmt(const char* format, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+}  // namespace
+
+std::string edgeHeading(const Edge& e) {
+  return fmt("t = %6.2f s  ", e.t) +
+         (e.isStart ? fmt("start y %.2f -> r", e.from) : fmt("r %.2f ->", e.from)) +
+         fmt(" %.2f V", e.to);
 }
 
 std::vector<SeedEdgeFigures> seedFiguresFor(const Edge& edge) {
@@ -76,6 +94,7 @@ nlohmann::json edgeToJson(const Edge& e, bool withSeed) {
       {"step", e.to - e.from},
       {"direction", e.to < e.from ? "falling" : "rising"},
       {"start", e.isStart},
+      {"cut_short", e.cutShort},
       {"samples", e.last - e.first + 1},
       {"final_value", e.metrics.finalValue},
       {"settling_time", optional(e.metrics.settlingTime)},
@@ -98,12 +117,6 @@ nlohmann::json edgeToJson(const Edge& e, bool withSeed) {
 }
 
 namespace {
-
-std::string fmt(const char* format, double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
 
 std::string settling(const analysis::StepMetrics& m) {
   return m.settlingTime ? fmt("%.2f s", *m.settlingTime) : "not in window";
@@ -130,15 +143,18 @@ std::string formatEdgeTable(const std::vector<Edge>& edges, const std::vector<Ed
   for (size_t k = 0; k < edges.size(); ++k) {
     const Edge& e = edges[k];
     const std::string word = overshootWord(e);
-    out << fmt("  t = %6.2f s  ", e.t) << (e.isStart ? "start " : "") << fmt("r %.2f", e.from)
-        << fmt(" -> %.2f V", e.to) << fmt(" (step %+.2f V)\n", e.to - e.from);
-    row(out, name, fmt("%.4f V", e.metrics.finalValue), settling(e.metrics),
-        word + fmt(" %.2f %%", e.metrics.overshootPercent));
-    if (other && k < other->size()) {
-      const Edge& o = (*other)[k];
-      row(out, otherName, fmt("%.4f V", o.metrics.finalValue), settling(o.metrics),
-          std::string(overshootWord(o)) + fmt(" %.2f %%", o.metrics.overshootPercent));
-    }
+    out << "  " << edgeHeading(e) << fmt(" (step %+.2f V)\n", e.to - e.from);
+    const auto measured = [&out](const std::string& who, const Edge& m) {
+      if (m.cutShort) {
+        out << "    " << who << ": cut short by the end of the records after "
+            << fmt("%.1f s\n", m.tLast - m.t);
+        return;
+      }
+      row(out, who, fmt("%.4f V", m.metrics.finalValue), settling(m.metrics),
+          std::string(overshootWord(m)) + fmt(" %.2f %%", m.metrics.overshootPercent));
+    };
+    measured(name, e);
+    if (other && k < other->size()) measured(otherName, (*other)[k]);
     for (const auto& s : withSeed ? seedFiguresFor(e) : std::vector<SeedEdgeFigures>()) {
       std::string os = word + " -";
       if (s.overshootPercent) {

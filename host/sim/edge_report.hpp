@@ -18,19 +18,28 @@ struct Edge {
   double tLast = 0;            ///< time of its last record, s
   double from = 0, to = 0;     ///< reference before and after, V
   bool isStart = false;        ///< the run's first reference, from the plant's initial output
+  /// The last edge, ended by the end of the records within kMeasuredEdgeS: its figures are
+  /// those of a fragment, and reports say so instead of giving them.
+  bool cutShort = false;
   analysis::StepMetrics metrics;
 };
 
+/// An edge shorter than this at the end of the records is cut short (s).
+constexpr double kMeasuredEdgeS = 1.0;
+
 /// Splits at every change of the reference by at least threshold volts; each edge ends where the
-/// next begins. Band: 2 % of the new reference (the seed's convention for these edges).
-/// Overshoot: beyond the new reference in the step's direction, in % of the reference step
-/// |to - from| (metrics.overshootPercent); on a falling edge that is the dip below the new, lower
-/// reference, which the text calls undershoot.
+/// next begins. The start is an edge only when the first reference is threshold away from the
+/// first output (a log that begins at rest on its reference has no step there). Band: 2 % of the
+/// new reference (the seed's convention for these edges). Overshoot: beyond the new reference in
+/// the step's direction, in % of the reference step |to - from| (metrics.overshootPercent); on a
+/// falling edge that is the dip below the new, lower reference, which the text calls undershoot.
 std::vector<Edge> findEdges(const std::vector<telemetry::Record>& records, double threshold = 0.2);
 
 /// "overshoot" on a rising edge, "undershoot" on a falling one (the same quantity: beyond the
 /// reference in the step's direction).
 const char* overshootWord(const Edge& edge);
+/// "t =   6.00 s  r 3.50 -> 1.00 V", or at the start "t =   0.00 s  start y 0.00 -> r 3.50 V".
+std::string edgeHeading(const Edge& edge);
 
 /// A seed figure for one kind of edge; empty fields: the seed gives none.
 struct SeedEdgeFigures {
