@@ -6,14 +6,15 @@ target_include_directories(lazo_lti PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lazo_lti PUBLIC Eigen3::Eigen)
 
 add_library(lazo_plant STATIC plant/rc_ladder.cpp plant/plant_file.cpp)
-target_link_libraries(lazo_plant PUBLIC lazo_lti PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(lazo_plant PUBLIC lazo_lti PRIVATE lazo_io nlohmann_json::nlohmann_json)
 
 add_library(lazo_analysis STATIC analysis/step_metrics.cpp)
 target_include_directories(lazo_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 
 # Every output file is written through lazo_io (a secure temporary renamed into place).
-add_library(lazo_io STATIC io/atomic_file.cpp io/stop_signal.cpp)
+add_library(lazo_io STATIC io/atomic_file.cpp io/stop_signal.cpp io/json_file.cpp)
 target_include_directories(lazo_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lazo_io PUBLIC nlohmann_json::nlohmann_json)
 
 # The option checks every command uses (host/cli/options.hpp).
 add_library(lazo_options STATIC cli/options.cpp)
@@ -25,7 +26,7 @@ target_link_libraries(lazo_telemetry PUBLIC lazo_core lazo_io)
 
 # The controller record on the host: firmware images and their descriptors, JSON, EEPROM bytes.
 add_library(lazo_record STATIC record/firmware_image.cpp record/record_json.cpp)
-target_link_libraries(lazo_record PUBLIC lazo_core nlohmann_json::nlohmann_json PRIVATE ${LIBELF})
+target_link_libraries(lazo_record PUBLIC lazo_core nlohmann_json::nlohmann_json PRIVATE lazo_io ${LIBELF})
 
 add_library(lazo_sim STATIC sim/scenario.cpp sim/host_run.cpp sim/edge_report.cpp
             sim/telemetry_plot.cpp sim/run_outputs.cpp sim/core_law.cpp sim/prediction.cpp)

@@ -197,10 +197,21 @@ Comparison compareRecords(const std::vector<telemetry::Record>& log, const Compa
                       "--zero if it ran another)");
   }
   // The simulation starts the firmware cold (its PI from u = 0) on a plant at rest at the first
-  // y: a first u far from the simulated one (more than 0.1 V, five PWM steps) is a board that
-  // was running before the log began, or another controller.
+  // y. A board that started there too gives the same first lines: within 0.1 V (five PWM steps)
+  // in u and 0.05 V in y for the first half second. Else the board was running before the log
+  // began (its plant not at rest, its integrator elsewhere), or ran another controller.
   c.matchedFrom = c.measured.front().t;
-  if (!c.simulated.empty() && std::fabs(c.measured.front().u - c.simulated.front().u) > 0.1) {
+  std::string startDiffers;
+  for (size_t k = 0; k < std::min<size_t>({5, c.measured.size(), c.simulated.size()}); ++k) {
+    const telemetry::Record &m = c.measured[k], &s = c.simulated[k];
+    if (std::fabs(m.u - s.u) > 0.1 || std::fabs(m.y - s.y) > 0.05) {
+      startDiffers = "the log's line " + std::to_string(k + 1) + " has y " + fmt("%.2f", m.y) +
+                     " V, u " + fmt("%.2f", m.u) + " V where a cold start of this controller on " +
+                     "a plant at rest gives y " + fmt("%.2f", s.y) + " V, u " + fmt("%.2f V", s.u);
+      break;
+    }
+  }
+  if (!startDiffers.empty()) {
     const sim::Edge* next = nullptr;
     for (const auto& e : c.measuredEdges) {
       if (!e.isStart) {
@@ -210,8 +221,7 @@ Comparison compareRecords(const std::vector<telemetry::Record>& log, const Compa
     }
     if (next) c.matchedFrom = next->t;
     c.notes.push_back(
-        "the log's first u is " + fmt("%.2f V", c.measured.front().u) +
-        ", a cold start of this controller gives " + fmt("%.2f V", c.simulated.front().u) +
+        startDiffers +
         ": the board was running before the log began (or ran another "
         "controller), so its start is not comparable" +
         (next ? "; lines are matched from the first edge on (t = " + fmt("%.1f s)", next->t)

@@ -259,12 +259,15 @@ void Recorder::finish() {
   finished_ = true;
   std::fclose(journal_);
   journal_ = nullptr;
-  telemetry::writeCsv(csvPath_, telemetry::recordsToTable(telemetry_.records, true), kCsvDigits);
+  if (!telemetry_.records.empty()) {
+    telemetry::writeCsv(csvPath_, telemetry::recordsToTable(telemetry_.records, true), kCsvDigits);
+  }
   ::unlink(journalPath_.c_str());
   if (!telemetry_.rejected.empty() || !telemetry_.replies.empty() || commandsSent_ > 0) {
     rejected_->commit();
   }
   rejected_.reset();
+  if (telemetry_.records.empty()) io::removeEmptyFolders(createdFolders_);
 }
 
 MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {

@@ -41,8 +41,9 @@ class Recorder {
   /// Logs a command line sent to the board at host time t (next to the replies).
   void noteSent(const std::string& line, double t);
   uint64_t commandsSent() const { return commandsSent_; }
-  /// Ends the partial line, writes the CSV (t,r,y,u), removes the journal, and removes the reject
-  /// file when nothing was rejected. Idempotent.
+  /// Ends the partial line, writes the CSV (t,r,y,u) when a line parsed (an earlier CSV of the
+  /// same name stays otherwise), removes the journal, and removes the reject file when nothing
+  /// was rejected. Idempotent.
   void finish();
 
   /// Closes and removes the journal and the reject file, writes no CSV (the run never started).
@@ -53,6 +54,7 @@ class Recorder {
   const std::string& csvPath() const { return csvPath_; }
   const std::string& rejectedPath() const { return rejectedPath_; }
   bool wroteRejected() const { return finished_ && !telemetry_.rejected.empty(); }
+  bool wroteCsv() const { return finished_ && !telemetry_.records.empty(); }
 
   static constexpr double kTimeStep = 1e-6;  ///< s
   static constexpr int kCsvDigits = 10;      ///< significant digits: microseconds over hours

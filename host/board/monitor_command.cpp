@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "host/board/command_options.hpp"
 #include "host/board/compare.hpp"
@@ -92,10 +93,23 @@ void addMonitorCommand(CLI::App& app) {
         board::retime(telemetry.records, board::timebaseFromName(opts->timebase));
     if (!timed.note.empty()) std::fprintf(stderr, "monitor: %s\n", timed.note.c_str());
     const auto edges = sim::findEdges(timed.records, opts->edgeThreshold);
+    // The law the board runs, as far as it said (its state at a start or on "?", its
+    // acknowledgements): a log of numbers alone does not say.
+    std::string controller = telemetry.lastSaid("loop");
+    const std::string law = telemetry.lastSaid(
+        controller.find("ctl=state-feedback") != std::string::npos ? "sf" : "pi");
+    if (!law.empty()) controller += (controller.empty() ? "" : "; ") + law;
     const bool plotted = !opts->plot.empty() && !telemetry.records.empty();
+    const std::string nothingParsed =
+        "nothing parsed in " + std::to_string(result.bytes) +
+        " bytes: is the board running the lazo firmware, at " + std::to_string(config.baud) +
+        " baud? No CSV or plot written" +
+        (recorder.wroteRejected() ? "; the lines received are in " + recorder.rejectedPath() : "");
     if (plotted) {
       sim::plotTelemetry({{timed.records, "board"}}, opts->plot,
-                         opts->title.empty() ? "lazo monitor: " + result.port : opts->title);
+                         opts->title.empty() ? "lazo monitor: " + result.port +
+                                                   (controller.empty() ? "" : ", " + controller)
+                                             : opts->title);
     }
     const std::string rejectedWritten = recorder.wroteRejected() ? recorder.rejectedPath() : "";
     // Counted from the sample numbers of checked lines; plain lines have none to count from.
@@ -115,15 +129,17 @@ void addMonitorCommand(CLI::App& app) {
                           {"lines_dropped", linesDropped},
                           {"replies", telemetry.replies.size()},
                           {"commands_sent", recorder.commandsSent()},
+                          {"controller", controller},
                           {"timebase", board::timebaseName(timed.timebase)},
                           {"files",
-                           {{"csv", recorder.csvPath()},
+                           {{"csv", recorder.wroteCsv() ? recorder.csvPath() : ""},
                             {"rejected", rejectedWritten},
                             {"plot", plotted ? opts->plot : ""}}}};
       if (!gapsNote.empty()) j["lines_dropped_not_measured"] = gapsNote;
       j["edges"] = nlohmann::json::array();
       for (const auto& e : edges) j["edges"].push_back(sim::edgeToJson(e));
       std::cout << j.dump(2) << "\n";
+      if (telemetry.records.empty()) throw std::runtime_error(nothingParsed);
       return;
     }
     std::printf("monitor: %s, %zu lines (%zu malformed, %s), %llu bytes in %.1f s; ended: %s\n",
@@ -131,11 +147,14 @@ void addMonitorCommand(CLI::App& app) {
                 dropped.c_str(), static_cast<unsigned long long>(result.bytes), result.seconds,
                 result.ended.c_str());
     if (telemetry.records.empty()) {
-      std::printf("nothing parsed: is the board running the lazo firmware, at %d baud?\n",
-                  config.baud);
-    } else {
-      std::printf("%s", sim::formatEdgeTable(edges, nullptr, "board").c_str());
+      if (!rejectedWritten.empty()) std::printf("wrote %s\n", rejectedWritten.c_str());
+      throw std::runtime_error(nothingParsed);
     }
+    std::printf("controller: %s\n",
+                controller.empty() ? "the board did not say (no state line in the log: it sends "
+                                     "its state at a start, and `?` asks for it)"
+                                   : (controller + " (the board's last word on it)").c_str());
+    std::printf("%s", sim::formatEdgeTable(edges, nullptr, "board").c_str());
     std::printf("wrote %s%s%s%s%s\n", recorder.csvPath().c_str(),
                 rejectedWritten.empty() ? "" : ", ", rejectedWritten.c_str(), plotted ? ", " : "",
                 plotted ? opts->plot.c_str() : "");

@@ -8,6 +8,7 @@
 
 #include "firmware/core/board.hpp"
 #include "host/identify/fit_json.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace board {
@@ -70,7 +71,7 @@ StepTestResult runStepTest(BenchLink& link, const StepTestRequest& q) {
       }
       if (double(held) * kSamplePeriodS > q.maxHold) {
         throw std::runtime_error("step-test: the output did not settle at u = " + volts(q.from) +
-                                 " V within " + std::to_string(q.maxHold) +
+                                 " V within " + text::formatNumber(q.maxHold) +
                                  " s (--max-hold); is the plant connected?");
       }
     }

@@ -103,7 +103,7 @@ void addStepTestCommand(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--record", opts->request.record,
                 "Seconds recorded after the step (about 8 slow time constants)")
-      ->check(CLI::Range(2.0, 3600.0))
+      ->transform(cli::number(2, 3600, "s"))
       ->capture_default_str();
   c->add_option("--timeout", opts->timeout, "Wall seconds to wait for each answer or sample")
       ->transform(cli::number(0.01, 3600, "s"))

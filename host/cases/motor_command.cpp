@@ -147,8 +147,8 @@ void runSpeed(SpeedArgs a) {
   cli::requireWork(a.o.duration / a.o.h, kMaxEulerSteps, "--duration / --h");
   if (!a.noSearch)
     cli::requireWork(a.searchDuration / a.o.h, kMaxEulerSteps, "--search-duration / --h");
-  cli::requireDistinctOutputs({{"--csv", a.csv}, {"--png", a.png}});
-  plot::requireImagePath("--png", a.png);
+  cli::requireDistinctOutputs({{"--csv", a.csv}, {"--plot", a.png}});
+  plot::requireImagePath("--plot", a.png);
   const cases::DcMotor& m = a.motor;
   m.validate();
   const double stall = m.stallTorque(a.o.vmax);
@@ -351,8 +351,8 @@ struct IdentifyArgs {
 
 void runIdentify(const IdentifyArgs& a) {
   if (a.log.empty()) throw std::invalid_argument("motor identify: --log FILE is required");
-  cli::requireDistinctOutputs({{"--log", a.log}, {"--csv", a.csv}, {"--png", a.png}});
-  plot::requireImagePath("--png", a.png);
+  cli::requireDistinctOutputs({{"--log", a.log}, {"--csv", a.csv}, {"--plot", a.png}});
+  plot::requireImagePath("--plot", a.png);
   const telemetry::Table table = telemetry::readCsv(a.log);
   // The default "tl" may be absent (a log without a load step); a column asked for may not.
   if (a.tlGiven && !a.columns.tl.empty() && !table.has(a.columns.tl)) {
@@ -474,8 +474,8 @@ void runAngle(AngleArgs a) {
   if (a.engine == "euler") {
     cli::requireWork(a.o.duration / a.o.eulerStep, kMaxEulerSteps, "--duration / --euler-step");
   }
-  cli::requireDistinctOutputs({{"--csv", a.csv}, {"--png", a.png}});
-  plot::requireImagePath("--png", a.png);
+  cli::requireDistinctOutputs({{"--csv", a.csv}, {"--plot", a.png}});
+  plot::requireImagePath("--plot", a.png);
   const cases::DcMotor& m = a.motor;
   const lti::StateSpace sys = m.model();
   const Eigen::Vector3d den = m.denominator();
@@ -701,7 +701,7 @@ void addMotorCommand(CLI::App& app) {
        "--csv", sp->csv,
        "write t, w, tl, va, ia (decimated) of the search run (of the seed's run with --no-search)")
       ->check(cli::outputFile());
-  s->add_option("--png", sp->png, "plot speed, load and Va")->check(cli::outputFile());
+  s->add_option("--plot", sp->png, "plot speed, load and Va")->check(cli::outputFile());
   s->add_flag("--json", sp->json, "print the report as JSON");
   s->callback([sp] { runSpeed(*sp); });
 
@@ -759,7 +759,7 @@ void addMotorCommand(CLI::App& app) {
       ->check(cli::integer(1, 100000))
       ->capture_default_str();
   i->add_option("--csv", id->csv, "write t, w, w_model, ia, ia_model")->check(cli::outputFile());
-  i->add_option("--png", id->png, "plot the fits")->check(cli::outputFile());
+  i->add_option("--plot", id->png, "plot the fits")->check(cli::outputFile());
   i->add_flag("--json", id->json, "print the report as JSON");
   i->callback([id, tl] {
     id->tlGiven = tl->count() > 0;
@@ -812,7 +812,7 @@ void addMotorCommand(CLI::App& app) {
       ->capture_default_str();
   a->add_option("--csv", an->csv, "write t, tl, theta and u of each gain set")
       ->check(cli::outputFile());
-  a->add_option("--png", an->png, "plot theta, TL and u")->check(cli::outputFile());
+  a->add_option("--plot", an->png, "plot theta, TL and u")->check(cli::outputFile());
   a->add_flag("--json", an->json, "print the report as JSON");
   a->callback([an] { runAngle(*an); });
 }

@@ -74,8 +74,8 @@ void run(const RlcArgs& a) {
   cli::requireWork(a.duration / h, kMaxSteps, "--duration / --h",
                    "a larger --h or a shorter --duration");
   cli::requireWork(a.duration / a.halfPeriod, kMaxSteps, "--duration / --half-period");
-  cli::requireDistinctOutputs({{"--csv", a.csv}, {"--png", a.png}, {"--step-log", a.stepLog}});
-  plot::requireImagePath("--png", a.png);
+  cli::requireDistinctOutputs({{"--csv", a.csv}, {"--plot", a.png}, {"--step-log", a.stepLog}});
+  plot::requireImagePath("--plot", a.png);
   if (!a.stepLog.empty()) {
     cli::requireWork(a.logOptions.duration / a.logOptions.dt, kMaxSteps,
                      "--log-duration / --log-dt");
@@ -298,7 +298,7 @@ void addRlcCommand(CLI::App& app) {
       ->transform(cli::number(1e-12, 1, "s"));
   c->add_option("--csv", args->csv, "write t, ve, Euler i, vc, vr and the exact ones")
       ->check(cli::outputFile());
-  c->add_option("--png", args->png, "plot ve, i, vC, vR and the Euler error")
+  c->add_option("--plot", args->png, "plot ve, i, vC, vR and the Euler error")
       ->check(cli::outputFile());
   c->add_flag("--json", args->json, "print the report as JSON");
   c->add_option("--step-log", args->stepLog,

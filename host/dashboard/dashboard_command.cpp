@@ -114,8 +114,10 @@ void addDashboardCommand(CLI::App& app) {
   opts->scenario.add(*c);
   c->footer(
       "With --sim the scenario options are those of `lazo hil` (--duration is one run of the "
-      "simulator, which then restarts). With --port only --r1 --r2 --c1 --c2 apply: given, they "
-      "describe the plant for the time-optimal bound of each edge. The page sends \"?\" when the "
+      "simulator, which then restarts). With --port only --r1 --r2 --c1 --c2 or --plant apply, "
+      "and only when given (the defaults shown are the simulator's): they describe the plant "
+      "for the time-optimal bound of each edge, which is 'plant unknown' without them. The page "
+      "sends \"?\" when the "
       "board first talks and shows each command's acknowledgement. Ctrl-C ends and writes the "
       "CSV.");
 
@@ -166,8 +168,8 @@ void addDashboardCommand(CLI::App& app) {
     }
 
     dashboard::Session session(config);
+    dashboard::WebServer server(session, address);  // a port in use fails here, before the CSV
     session.writeCsv();  // fails now, not at the end, when the CSV cannot be written
-    dashboard::WebServer server(session, address);
     StopSignals signals;
     server.start();
     note("serving " + config.source + "; open " + server.url() +

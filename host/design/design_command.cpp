@@ -190,7 +190,7 @@ void printSeedComparison(const design::Design& d, const design::LoopMetrics& sc,
          "printed; K = 1.5996: lazo's zero)\n"
       << row("", "seed", "lazo, seed's C", "lazo, K=1.5996", "lazo design", "note")
       << row("sigma (Re s < -sigma)", s.tSigma, fmt(design::sigmaForSettling(d.specs.settlingTime)),
-             "", "", "4 / Ts")
+             "", "", "4 / settling time")
       << row("zeta / angle (deg)", s.tZeta, zetaText, "", "")
       << row("K (V/V)", s.tGain, fmt(s.gain), fmt(s.gain), fmt(d.controller.gain))
       << row("zero a (rad/s)", s.tZero, fmt(s.zero), fmt(d.controller.zero), fmt(d.controller.zero),
@@ -360,13 +360,15 @@ void runDesign(const DesignArgs& a) {
   const lti::TransferFunction seedCz =
       lti::TransferFunction::fromCoefficients({seed.gain, -seed.gain * seed.zeroZ}, {1, -1}, a.ts);
   design::LoopMetrics seedCont, seedDisc, seedKCont, seedKDisc;
-  // The side-by-side table only means something for the seed's plant, specs and sample period.
+  // The side-by-side table only means something for the seed's plant, specs, sample period and
+  // discretisation (ZOH).
   const design::Specs seedSpecs;
   const bool compare =
       plant.seedNominal && std::fabs(a.ts - 0.1) < 1e-12 &&
-      specs.settlingTime == seedSpecs.settlingTime && specs.overshoot == seedSpecs.overshoot &&
-      specs.phaseMargin == seedSpecs.phaseMargin && specs.gainMarginDb == seedSpecs.gainMarginDb &&
-      !specs.peakControl && specs.stepAmplitude == 1 && specs.band == seedSpecs.band;
+      ev.method == lti::Discretization::kZoh && specs.settlingTime == seedSpecs.settlingTime &&
+      specs.overshoot == seedSpecs.overshoot && specs.phaseMargin == seedSpecs.phaseMargin &&
+      specs.gainMarginDb == seedSpecs.gainMarginDb && !specs.peakControl &&
+      specs.stepAmplitude == 1 && specs.band == seedSpecs.band;
   if (compare) {
     seedCont = design::evaluate(plant.tf, seedC, specs, design::Domain::kContinuous, ev);
     seedDisc = design::evaluateDiscrete(plant.tf, seedCz, specs, ev);
@@ -525,7 +527,7 @@ void runDesign(const DesignArgs& a) {
       first = false;
     }
     std::cout << "\n  s-plane: Re s < -" << fmt(design::sigmaForSettling(specs.settlingTime))
-              << " (4/Ts), zeta > " << fmt(zeta, 4) << " (angle "
+              << " (4 / the settling time), zeta > " << fmt(zeta, 4) << " (angle "
               << fmt(design::dampingAngleDeg(zeta), 5) << " deg)\n"
               << "Method: C(s) = K (s + a)/s, a cancels the slow plant pole "
               << fmt(d.cancelledPole, 6) << "\nGain ranges (V/V; * = edge of the scanned range):\n";

@@ -523,6 +523,17 @@ Design designPi(const lti::TransferFunction& plant, const Specs& specs,
     d.cancelledPole = slowPole(plant);
   }
   const double a = -d.cancelledPole;
+  // The seed's C(z) (ZOH of C(s)) has its zero at 1 - a Ts, which cancels the plant's sampled pole
+  // e^(-a Ts) only while a Ts is small: past 1 it is at or left of the origin and the design means
+  // nothing (a plant of 1 Ohm and 1 pF sampled at 0.1 s: a Ts = 1e10).
+  if (ev.method == lti::Discretization::kZoh && a * ev.ts > 1) {
+    throw std::invalid_argument(
+        "design: the zero a = " + fmt(a) + " rad/s (time constant " + fmt(1 / a) +
+        " s) is faster than the sample period " + fmt(ev.ts) +
+        " s: the ZOH C(z) zero 1 - a Ts = " + fmt(1 - a * ev.ts) +
+        " no longer cancels the sampled pole e^(-a Ts) = " + fmt(std::exp(-a * ev.ts)) +
+        "; sample faster, or discretise with the matched method");
+  }
   double kMin = options.kMin, kMax = options.kMax;
   if (!(kMin > 0) || !(kMax > kMin)) {
     const double dc = std::fabs(plant.dcGain());

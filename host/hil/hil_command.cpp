@@ -23,6 +23,7 @@
 #include "host/record/record_json.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/sim/run_outputs.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace cli {
@@ -97,7 +98,7 @@ void addHilCommand(CLI::App& app) {
           "--tolerance, each run in simavr (24 s per plant); writes no files");
   c->add_option("--tolerance", opts->tolerancePercent,
                 "With --table: +- percent of every part, 16 corners")
-      ->check(CLI::Range(0.0, 90.0))
+      ->transform(cli::number(0, 90, "%"))
       ->capture_default_str();
   c->add_flag("--pty", opts->pty,
               "Expose the simulated UNO's UART as a pseudo-terminal, both ways (telemetry out, "
@@ -217,7 +218,7 @@ void addHilCommand(CLI::App& app) {
                                    " (nothing recorded)");
         }
         throw std::runtime_error("hil: no client opened the pty " + bridge->name() + " within " +
-                                 std::to_string(opts->waitClient) + " s (--wait-client)");
+                                 text::formatNumber(opts->waitClient) + " s (--wait-client)");
       }
       config.pace = opts->pace;
       config.onUartByte = [b = bridge.get()](char c, double) { b->write(c); };

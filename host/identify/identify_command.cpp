@@ -119,14 +119,14 @@ void printFit(std::ostream& out, const identify::ChenFit& f) {
 
 void run(const IdentifyArgs& a) {
   cli::requireDistinctOutputs(
-      {{"--write-ladder-log", a.writeLadderLog}, {"--csv", a.csv}, {"--png", a.png}});
-  cli::requireDistinctOutputs({{"--log", a.log}, {"--csv", a.csv}, {"--png", a.png}});
+      {{"--write-ladder-log", a.writeLadderLog}, {"--csv", a.csv}, {"--plot", a.png}});
+  cli::requireDistinctOutputs({{"--log", a.log}, {"--csv", a.csv}, {"--plot", a.png}});
   // Usage errors (exit 2), as CLI11's own for a required option; before any work.
   if (a.rlc && a.current.empty()) {
     throw CLI::RequiredError("identify: --rlc needs --current-column",
                              CLI::ExitCodes::RequiredError);
   }
-  plot::requireImagePath("--png", a.png);
+  plot::requireImagePath("--plot", a.png);
   // A log read after --write-ladder-log writes it is checked then; any other before any work.
   if (!a.log.empty() && a.log != a.writeLadderLog) cli::requireInputFile("--log", a.log);
   if (!a.writeLadderLog.empty()) {
@@ -456,7 +456,7 @@ void addIdentifyCommand(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--csv", args->csv, "write t,u,y,model of the fitted step")
       ->check(cli::outputFile());
-  c->add_option("--png", args->png, "plot the fit (and item 3's check with --rlc)")
+  c->add_option("--plot", args->png, "plot the fit (and item 3's check with --rlc)")
       ->check(cli::outputFile());
   c->add_flag("--json", args->json, "print the report as JSON");
   c->callback([args] { run(*args); });

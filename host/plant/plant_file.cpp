@@ -7,14 +7,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "host/io/json_file.hpp"
+
 namespace lazo {
 namespace plant {
 
 PlantModel readPlantModel(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read " + path);
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded()) throw std::invalid_argument(path + " is not JSON (or is cut short)");
+  const nlohmann::json j = io::readJsonFile(path);
   if (!j.is_object()) throw std::invalid_argument(path + " is not a JSON object");
   PlantModel m;
   try {

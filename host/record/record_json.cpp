@@ -10,6 +10,7 @@
 
 #include "firmware/core/crc16.hpp"
 #include "firmware/core/names.hpp"
+#include "host/io/json_file.hpp"
 
 namespace lazo {
 namespace record {
@@ -284,14 +285,7 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
 }
 
 core::Settings readSettingsFile(const std::string& path, const core::Settings& base) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read settings " + path + ": " + std::strerror(errno));
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(path + ": not JSON (" + e.what() + ")");
-  }
+  nlohmann::json j = io::readJsonFile(path);
   if (j.is_object() && !j.contains("record") && j.contains("record_problem") &&
       j["record_problem"].is_string()) {
     throw std::invalid_argument(path + ": the design holds no controller record: " +
@@ -308,9 +302,7 @@ core::Settings readSettingsFile(const std::string& path, const core::Settings& b
 }
 
 std::string designCaveat(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read settings " + path + ": " + std::strerror(errno));
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  const nlohmann::json j = io::readJsonFile(path);
   if (!j.is_object() || !j.contains("feasible") || j["feasible"] != false) return "";
   std::string why = "its design does not meet its specs";
   if (j.contains("conflicts") && j["conflicts"].is_array() && !j["conflicts"].empty() &&

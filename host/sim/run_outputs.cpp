@@ -104,8 +104,12 @@ nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges
                         {"c2", run.scenario.plant.c2}}}};
   if (!run.scenario.plantSource.empty()) j["plant"]["source"] = run.scenario.plantSource;
   if (!run.droppedNotMeasured.empty()) j["lines_dropped_not_measured"] = run.droppedNotMeasured;
+  j["loop_changes"] = nlohmann::json::array();
+  for (const auto& c : run.telemetry->loopChanges()) {
+    j["loop_changes"].push_back({{"t", c.t}, {"reply", c.text}});
+  }
   j["edges"] = nlohmann::json::array();
-  const bool seed = isSeedRun(run.scenario);
+  const bool seed = isSeedRun(run.scenario) && run.telemetry->loopChanges().empty();
   for (const auto& e : edges) j["edges"].push_back(edgeToJson(e, seed));
   j.update(run.extra);
   return j;
@@ -121,6 +125,9 @@ bool isSeedRun(const Scenario& s) {
 
 void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
   const auto& records = run.telemetry->records;
+  // Commands through the pty (`lazo tune`, a terminal) may have changed the law: then the report
+  // names the changes, and the seed's figures are not this run's to compare with.
+  const auto changes = run.telemetry->loopChanges();
   std::ostringstream text;
   for (const auto& rec : records) {
     char buf[64];
@@ -139,7 +146,8 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
     options.scenario = &run.scenario;  // switch and potentiometer, drawn when they vary
     plotTelemetry(traces, plot,
                   title.empty() ? "lazo " + run.kind + ": " +
-                                      record::describe(run.scenario.settings().controller)
+                                      record::describe(run.scenario.settings().controller) +
+                                      (changes.empty() ? "" : " at start, then changed")
                                 : title,
                   options);
   }
@@ -159,6 +167,14 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
               run.wallSeconds > 0 ? run.simulatedSeconds / run.wallSeconds : 0.0);
   std::printf("controller: %s%s\n", record::describe(run.scenario.settings().controller).c_str(),
               run.scenario.saved ? " (saved in the board's EEPROM at start)" : " (the image's)");
+  if (!changes.empty()) {
+    std::printf("changed during the run by %zu command(s), the board's acknowledgements:\n",
+                changes.size());
+    for (size_t i = 0; i < changes.size() && i < 8; ++i) {
+      std::printf("  t = %.2f s  %s\n", changes[i].t, changes[i].text.c_str());
+    }
+    if (changes.size() > 8) std::printf("  ... and %zu more\n", changes.size() - 8);
+  }
   if (!run.scenario.plantSource.empty()) {
     std::printf("plant: %s\n", run.scenario.plantSource.c_str());
   }
@@ -172,7 +188,8 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
   if (!run.partial.empty()) std::printf("partial: %s\n", run.partial.c_str());
   if (!run.edgesInExtraText) {
     std::printf("%s", formatEdgeTable(edges, other ? &otherEdges : nullptr, "lazo " + run.kind,
-                                      other ? "lazo " + other->kind : "", isSeedRun(run.scenario))
+                                      other ? "lazo " + other->kind : "",
+                                      isSeedRun(run.scenario) && changes.empty())
                           .c_str());
   }
   std::printf("wrote %s, %s%s%s\n", csv.c_str(), lines.c_str(), noPlot ? "" : ", ",

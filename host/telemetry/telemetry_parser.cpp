@@ -215,6 +215,26 @@ std::string Telemetry::whyGapsNotMeasured() const {
   return "";
 }
 
+std::vector<LineAssembler::Line> Telemetry::loopChanges() const {
+  std::vector<LineAssembler::Line> changes;
+  for (const auto& reply : replies) {
+    const std::string& text = reply.text;
+    if (text.rfind("#ok ", 0) != 0) continue;
+    if (text.rfind("#ok link", 0) == 0 || text.rfind("#ok save", 0) == 0) continue;
+    changes.push_back(reply);
+  }
+  return changes;
+}
+
+std::string Telemetry::lastSaid(const std::string& tag) const {
+  for (auto it = replies.rbegin(); it != replies.rend(); ++it) {
+    for (const std::string& head : {"#" + tag + " ", "#ok " + tag + " "}) {
+      if (it->text.rfind(head, 0) == 0) return it->text.substr(head.size() - tag.size() - 1);
+    }
+  }
+  return "";
+}
+
 std::string Telemetry::droppedText() const {
   std::string text = std::to_string(sequenceGaps()) + " dropped";
   if (plainBeforeChecked > 0) {

@@ -107,6 +107,14 @@ struct Telemetry {
   std::string whyGapsNotMeasured() const;
   /// "N dropped", and from when they were counted when plain records came first.
   std::string droppedText() const;
+  /// The acknowledgements of commands that changed the loop while it ran (a law, its constants,
+  /// the reference, the mode, settings loaded, a fault cleared): every "#ok ..." reply but those
+  /// of the telemetry format ("#ok link") and of a save.
+  std::vector<LineAssembler::Line> loopChanges() const;
+  /// What the board said last of one part of its state, from its state lines ("#loop ctl=pi
+  /// lim=0..255") and acknowledgements ("#ok loop ..."): "loop ctl=pi lim=0..255", or "" when it
+  /// said nothing of it.
+  std::string lastSaid(const std::string& tag) const;
   /// A terminated line: parsed into records, kept as a reply, or kept in rejected.
   void add(const LineAssembler::Line& line);
   /// What was left unterminated when the stream ended: rejected without parsing, since a line

@@ -1,12 +1,15 @@
 // `lazo flash`, `lazo monitor` and `lazo compare` as a bench user runs them, without hardware:
 // `lazo hil --pty` is the board (paced, a few simulated seconds), a shell script is avrdude.
 // Counts of lines are compared with what the harness printed; wall times are never asserted.
+#include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/file.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -266,6 +269,16 @@ TEST(BoardCommands, MonitorAndCompareBadInput) {
   expectFailure(
       "monitor --baud 1234 --port " + pty.slave + " --csv " + quote((dir / "m.csv").string()),
       "baud rate 1234");
+  // A board that sends nothing (a pty no one writes to): a failure, and no CSV or plot of nothing
+  // (an earlier CSV of that name stays).
+  fs::remove(dir / "m.csv");
+  expectFailure("monitor --no-status --duration 0.5 --port " + pty.slave + " --csv " +
+                    quote((dir / "m.csv").string()) + " --plot " + quote((dir / "m.png").string()),
+                "nothing parsed in 0 bytes: is the board running the lazo firmware, at 9600 "
+                "baud? No CSV or plot written");
+  EXPECT_FALSE(fs::exists(dir / "m.csv"));
+  EXPECT_FALSE(fs::exists(dir / "m.csv.part"));
+  EXPECT_FALSE(fs::exists(dir / "m.png"));
   expectFailure("monitor --reconnect --port " + quote((dir / "file").string()) + " --csv " +
                     quote((dir / "m.csv").string()),
                 "is not a serial port");
@@ -362,6 +375,8 @@ TEST(BoardCommands, CompareAPtyRunWithItsReplay) {
   // (auto timebase), so its edges are the harness's own, to the sample (1 ms: the harness stamps
   // a line when its last byte leaves the UART, a few hundred microseconds after the sample).
   EXPECT_EQ(run.monitor["timebase"], "samples");
+  // The board's state at its start names the law it runs, in the report and the plot's title.
+  EXPECT_EQ(run.monitor["controller"], "loop ctl=pi lim=0..255; pi k=1.5995 z=0.95943 aw=none");
   ASSERT_EQ(run.monitor["edges"].size(), run.hil["edges"].size());
   for (size_t i = 0; i < run.hil["edges"].size(); ++i) {
     const auto& m = run.monitor["edges"][i];
@@ -391,6 +406,67 @@ TEST(BoardCommands, CompareAPtyRunWithItsReplay) {
     EXPECT_NEAR(j["edges"][1]["measured"]["t"].get<double>(), 6.0, 1e-9);
     EXPECT_EQ(j["plot"], "");
   }
+}
+
+// A log that begins while the board runs (a monitor started late; the simulated UNO is not reset
+// when its port opens) is not a cold start: compare says so and matches the lines from its first
+// edge on. Reference: the host-native run's own CSV, which compares to 0 V, and its tail from
+// 7.1 s (mid-edge), whose second line already differs from a start at rest.
+TEST(BoardCommands, CompareSaysWhenALogBeginsMidRun) {
+  requireBuild();
+  const fs::path dir = scratch("midrun");
+  const fs::path full = dir / "full.csv", tail = dir / "tail.csv";
+  ASSERT_EQ(runLazo("sim --duration 24 --no-plot --csv " + quote(full.string())).status, 0);
+  {
+    std::ifstream in(full);
+    std::ofstream out(tail);
+    std::string line;
+    for (int n = 0; std::getline(in, line); ++n) {
+      if (n == 0 || n > 71) out << line << "\n";
+    }
+  }
+  const auto compare = [](const fs::path& log, const std::string& extra) {
+    const Result r = runLazo("compare --json --no-plot " + quote(log.string()) + extra);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const std::string imageNote = "the controller simulated is the image's";
+  const auto whole = compare(full, "");
+  EXPECT_EQ(whole["rms_output_difference"].get<double>(), 0.0);
+  EXPECT_EQ(whole["matched_from"].get<double>(), whole["edges"][0]["measured"]["t"].get<double>());
+  ASSERT_EQ(whole["notes"].size(), 1u);
+  EXPECT_EQ(whole["notes"][0].get<std::string>().rfind(imageNote, 0), 0u);
+
+  const auto late = compare(tail, " --gain 1.5995");  // a controller given: no note of it
+  ASSERT_EQ(late["notes"].size(), 1u) << late["notes"].dump();
+  const std::string note = late["notes"][0];
+  EXPECT_NE(note.find("the board was running before the log began"), std::string::npos) << note;
+  // The tail's first edge after its start: 1 -> 3.5 V at 12 s, 4.9 s after its first line.
+  EXPECT_NEAR(late["matched_from"].get<double>() - late["edges"][0]["measured"]["t"].get<double>(),
+              4.9, 1e-6);
+  EXPECT_LT(late["lines_matched"].get<int>(), 170);
+}
+
+// A dashboard that cannot listen (the port is taken) fails before it writes its CSV.
+TEST(BoardCommands, ADashboardOnATakenPortWritesNothing) {
+  requireBuild();
+  const fs::path dir = scratch("dashboard_port");
+  const int taken = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(taken, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(::bind(taken, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  ASSERT_EQ(::listen(taken, 1), 0);
+  ASSERT_EQ(::getsockname(taken, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  const std::string port = std::to_string(ntohs(address.sin_port));
+  const Result r = runLazo("dashboard --sim --listen 127.0.0.1:" + port + " --csv " +
+                           quote((dir / "d.csv").string()));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("lazo: cannot listen on 127.0.0.1:" + port), std::string::npos) << r.err;
+  ::close(taken);
+  EXPECT_FALSE(fs::exists(dir / "d.csv"));
 }
 
 // Unplugged and plugged in again (two harness runs on the same link): with --reconnect the

@@ -247,12 +247,12 @@ std::vector<Case> cases() {
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "new/journal.csv", "--rejected",
        "journal.csv"});
   add({"monitor", "--port", "dir", "--csv", "new/run.csv"});  // a folder, not a tty
-  add({"rlc", "--csv", "a.csv", "--png", "a.csv"});
+  add({"rlc", "--csv", "a.csv", "--plot", "a.csv"});
   add({"hil", "--no-plot", "--pty", "--pty-link", "keep.txt"});
   add({"hil", "--no-plot", "--pty-link", "tty.link"});  // needs --pty
   // An output that would replace an input, or the same file under two names.
   add({"identify", "--log", "log.csv", "--csv", "log.csv"});
-  add({"identify", "--log", "log.csv", "--png", "./log.csv"});
+  add({"identify", "--log", "log.csv", "--plot", "./log.csv"});
   add({"motor", "identify", "--log", "log.csv", "--csv", "log.csv"});
   add({"sim", "--no-plot", "--csv", "dir/../same.csv", "--lines", "same.csv"});
   add({"sim", "--no-plot", "--csv", "link.csv", "--lines", "target.txt"});
@@ -260,7 +260,7 @@ std::vector<Case> cases() {
   add({"sim", "--csv", "a.csv", "--plot", "noext"});
   add({"sim", "--csv", "a.csv", "--plot", "plot.csv"});
   add({"compare", "log.csv", "--plot", "out.csv"});
-  add({"rlc", "--csv", "a.csv", "--png", "a.txt"});
+  add({"rlc", "--csv", "a.csv", "--plot", "a.txt"});
   add({"monitor", "--port", "/nonexistent/tty", "--plot", "m.jpeg"});
   // Settings without the law's constants, a plant no ladder stands for, two plants at once.
   // (The settings fixtures are version 2, core::kRecordFormat: each line must name its own
@@ -301,6 +301,14 @@ std::vector<Case> cases() {
   all.push_back({{"model", "--plant", "zero_gain.json"}, 1, "the model's num is zero"});
   all.push_back({{"model", "--plant", "empty_den.json"}, 1, "the model's den is empty"});
   all.push_back({{"model", "--plant", "cut.json"}, 1, "is not JSON (or is cut short)"});
+  // The same words for a settings file, without the JSON library's tag.
+  all.push_back({{"sim", "--no-plot", "--settings", "cut.json"},
+                 1,
+                 "cut.json is not JSON (or is cut short): parse error at line 1"});
+  all.push_back(
+      {{"step-test", "--port", "/nonexistent/tty", "--from", "1", "--to", "4", "--record", "1"},
+       1,
+       "--record: '1' is outside 2..3600 s"});
   all.push_back({{"design", "--plots", "keep.txt"}, 1, "keep.txt is a file, not a folder"});
   all.push_back({{"compare", "huge_y.csv", "--no-plot"}, 1, "line 1 has y = "});
   all.push_back(

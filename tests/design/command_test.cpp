@@ -107,6 +107,10 @@ TEST(DesignCommand, UnmeetableAndBadInput) {
   expectLazoFailure("design --overshoot 120", "--overshoot: '120' is outside 0..100 %");
   expectLazoFailure("design --tolerance 0", "tolerance");
   expectLazoFailure("design --method euler", "--method: euler not in {zoh,tustin,matched}");
+  // A slow pole faster than the sample period: the ZOH zero 1 - a Ts cancels nothing (a Ts =
+  // 4.06 at Ts = 10 s; 3.8e10 for 1 Ohm and 1 pF, which printed C(z) = 0 (z - 0)/(z - 1)).
+  expectLazoFailure("design --ts 10", "1 - a Ts = -3.063 no longer cancels the sampled pole");
+  expectLazoFailure("design --r1 1 --r2 1 --c1 1p --c2 1p", "no longer cancels the sampled pole");
 }
 
 // A design the firmware cannot run has no record and says why; the readers of settings files

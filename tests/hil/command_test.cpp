@@ -164,6 +164,26 @@ TEST_F(HilCommand, TheStateIsNotAReset) {
   EXPECT_TRUE(seedRows);
 }
 
+// What commands changed during a run is reported from the board's acknowledgements (a command
+// through the pty is no `--send`: the report has only its replies to go by), without those that
+// leave the loop alone (the telemetry format, the state).
+TEST_F(HilCommand, TheLoopsChangesAreReported) {
+  const auto j = lazoJson(
+      "hil --duration 3 --no-compare --no-plot --send '1:k 2.4 0.95943\\n' "
+      "--send '1.5:tm plain\\n' --send '2:?\\n'" +
+      outputs("loop_changes"));
+  ASSERT_EQ(j["loop_changes"].size(), 1u) << j["loop_changes"].dump();
+  const std::string reply = j["loop_changes"][0]["reply"];
+  EXPECT_EQ(reply.rfind("#ok pi k=2.4000 ", 0), 0u) << reply;
+  // Sent at 1 s: 17 bytes at 9600 baud and the reply's, in the next sample's reply window.
+  EXPECT_GT(j["loop_changes"][0]["t"].get<double>(), 1.0);
+  EXPECT_LT(j["loop_changes"][0]["t"].get<double>(), 1.2);
+  const Result text =
+      runLazo("hil --duration 3 --no-compare --no-plot --send '1:k 2.4 0.95943\\n'" +
+              outputs("loop_changes_text"));
+  EXPECT_NE(text.out.find("changed during the run by 1 command(s)"), std::string::npos) << text.out;
+}
+
 // The host-native run of the same reset: the firmware's counters do not see the line the reset
 // cut, the lines' arrival times do.
 TEST_F(HilCommand, AResetInTheHostNativeRunShowsItsLostSample) {

@@ -155,3 +155,47 @@ TEST(ClosedLoop, PlantMatchesItsClosedFormStepResponse) {
 }
 
 }  // namespace
+
+namespace {
+
+// Records of r stepping at the given times (s), y following r exactly one sample later.
+std::vector<telemetry::Record> stepRecords(double y0,
+                                           const std::vector<std::pair<double, double>>& r,
+                                           double end) {
+  std::vector<telemetry::Record> records;
+  double y = y0;
+  for (int k = 0; k * 0.1 < end - 1e-9; ++k) {
+    const double t = k * 0.1;
+    double ref = r.front().second;
+    for (const auto& [at, v] : r) {
+      if (t >= at - 1e-9) ref = v;
+    }
+    records.push_back({t, ref, y, ref});
+    y = ref;
+  }
+  return records;
+}
+
+}  // namespace
+
+// The start is an edge from the first output, named so; a run that begins within the threshold
+// of its reference has none there; a last edge shorter than kMeasuredEdgeS is no measurement.
+TEST(EdgeReport, TheStartAndACutShortEnd) {
+  const auto started = sim::findEdges(stepRecords(0, {{0, 3.5}, {6, 1}}, 12));
+  ASSERT_EQ(started.size(), 2u);
+  EXPECT_TRUE(started[0].isStart);
+  EXPECT_EQ(sim::edgeHeading(started[0]), "t =   0.00 s  start y 0.00 -> r 3.50 V");
+  EXPECT_EQ(sim::edgeHeading(started[1]), "t =   6.00 s  r 3.50 -> 1.00 V");
+  EXPECT_FALSE(started[1].cutShort);
+
+  // 3.43 V under a 3.5 V reference: 0.07 V, under the 0.2 V threshold (the percentages of such
+  // a step were hundreds of %). The last edge has 0.5 s of records.
+  const auto midRun = sim::findEdges(stepRecords(3.43, {{0, 3.5}, {6, 1}}, 6.5));
+  ASSERT_EQ(midRun.size(), 1u);
+  EXPECT_FALSE(midRun[0].isStart);
+  EXPECT_TRUE(midRun[0].cutShort);
+  const std::string table = sim::formatEdgeTable(midRun, nullptr, "board");
+  EXPECT_NE(table.find("board: cut short by the end of the records after 0.4 s"), std::string::npos)
+      << table;
+  EXPECT_EQ(table.find("final"), table.find("final value: last sample")) << table;
+}

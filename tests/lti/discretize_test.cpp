@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 namespace lazo {
 namespace lti {
@@ -20,6 +21,23 @@ TEST(LtiDiscretize, ZohOfAFirstOrderLag) {
   EXPECT_NEAR(d.num(0), (1 - e) / a, 1e-14);
   EXPECT_NEAR(d.den(1), -e, 1e-14);
   EXPECT_EQ(d.ts, ts);
+}
+
+TEST(LtiDiscretize, ZohOfAPlantFarFasterThanTheSamplePeriodIsOneSampleOfDelay) {
+  // The RC ladder of 1 Ohm and 1 uF (poles near -3.8e5 and -2.6e6 rad/s, e^(p Ts) = 0 in double):
+  // ZOH at 0.1 s is exactly 1/z (closed form). Its companion form has 1e12 beside 1, and the
+  // unbalanced exponential gave 0.999996 z / z^2 (with 1 pF: 0 / z^2). With 1 nF (1e18 beside 1)
+  // the characteristic polynomials' rounding leaves 1.5e-8.
+  for (const auto& [c, tolerance] : {std::pair<double, double>{1e-6, 1e-9}, {1e-9, 1e-7}}) {
+    const Tf g = Tf::fromCoefficients({1}, {c * c, 3 * c, 1});
+    const Tf d = c2d(g, 0.1).monic();
+    ASSERT_EQ(d.den.size(), 3) << c;
+    EXPECT_NEAR(d.den(1), 0, 1e-12) << c;
+    EXPECT_NEAR(d.den(2), 0, 1e-12) << c;
+    ASSERT_GE(d.num.size(), 2) << c;
+    EXPECT_NEAR(d.num(d.num.size() - 2), 1, tolerance) << c;  // the z coefficient
+    EXPECT_NEAR(d.dcGain(), 1, tolerance) << c;
+  }
 }
 
 TEST(LtiDiscretize, ZohOfThePiGivesTheSeedsZero) {
