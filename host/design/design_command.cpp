@@ -595,12 +595,18 @@ void runDesign(const DesignArgs& a) {
   if (!a.plots.empty()) {
     const lti::TransferFunction loopC = lti::series(d.controller.continuous(), plant.tf);
     const lti::TransferFunction loopZ = lti::series(d.cz, lti::c2d(plant.tf, a.ts));
-    design::plotBode(loopC, "Loop L = C P with margins (seed Fig. 8); dashed: discrete",
+    // Every figure names the plant and the controller it shows.
+    design::PlotLabels labels;
+    labels.seed = plant.seedNominal;
+    labels.subtitle = plant.description + "\nC(s) = K (s + a)/s, K = " + fmt(d.controller.gain) +
+                      " V/V, a = " + fmt(d.controller.zero) + " rad/s";
+    design::plotBode(loopC, labels.title("Loop L = C P with margins; dashed: discrete", 8),
                      a.plots + "/loop_bode.png", &loopZ);
-    design::plotRootLocus(d, a.plots + "/root_locus.png");
+    design::plotRootLocus(d, a.plots + "/root_locus.png", labels);
     design::plotClosedLoopStep(d, design::Domain::kContinuous,
-                               a.plots + "/closed_loop_continuous.png");
-    design::plotClosedLoopStep(d, design::Domain::kDiscrete, a.plots + "/closed_loop_discrete.png");
+                               a.plots + "/closed_loop_continuous.png", labels);
+    design::plotClosedLoopStep(d, design::Domain::kDiscrete, a.plots + "/closed_loop_discrete.png",
+                               labels);
     if (!a.json) {
       std::cout << "Plots: " << a.plots
                 << "/{loop_bode,root_locus,closed_loop_continuous,closed_loop_discrete}.png\n";

@@ -48,7 +48,13 @@ void renderAtomically(const plot::Figure& figure, const std::string& path) {
   plot::render(figure, path);  // atomic itself
 }
 
-void plotOpenLoopStep(const lti::TransferFunction& plant, double tEnd, const std::string& path) {
+std::string PlotLabels::title(const std::string& title, int seedFigure) const {
+  return title + (seed ? " (seed Fig. " + std::to_string(seedFigure) + ")" : "") +
+         (subtitle.empty() ? "" : "\n" + subtitle);
+}
+
+void plotOpenLoopStep(const lti::TransferFunction& plant, double tEnd, const std::string& path,
+                      const PlotLabels& labels) {
   const lti::TimeResponse r = lti::stepResponse(plant, tEnd, tEnd / 4000);
   analysis::StepMetricsOptions o;
   o.basis = analysis::SettlingBand::kFinalValue;
@@ -56,10 +62,15 @@ void plotOpenLoopStep(const lti::TransferFunction& plant, double tEnd, const std
   const double dc = plant.dcGain();
   const auto m = analysis::stepMetrics(r.t, r.output(), 0, 0, std::isfinite(dc) ? dc : 1, o);
   plot::Figure f;
-  f.title = "Open-loop step response (seed Fig. 4)";
+  f.title = labels.title("Open-loop step response", 4);
   plot::Panel p = plot::makePanel("amplitude", "t (s)", "");
   p.series.push_back(line(r.t, std::vector<double>(r.t.size(), 1.0), "reference r(t)", "r--"));
   p.series.push_back(line(r.t, r.output(), "output y(t)", "b-"));
+  // The band the settling time is measured in: 2 % of the final value.
+  const double half = o.band * std::fabs(m.finalValue);
+  p.bands.push_back({{"y0", m.finalValue - half},
+                     {"y1", m.finalValue + half},
+                     {"label", fmt(100 * o.band) + " % band of the final value"}});
   if (m.settlingTime) {
     p.vlines.push_back(vline(*m.settlingTime, "2 % settling " + fmt(*m.settlingTime) + " s"));
   }
@@ -138,7 +149,7 @@ void plotBode(const lti::TransferFunction& loop, const std::string& title, const
   renderAtomically(f, path);
 }
 
-void plotRootLocus(const Design& design, const std::string& path) {
+void plotRootLocus(const Design& design, const std::string& path, const PlotLabels& labels) {
   const lti::TransferFunction unit =
       lti::series(PiController{1.0, design.controller.zero}.continuous(), design.plant);
   const lti::RootLocus locus = lti::rootLocus(unit);
@@ -155,7 +166,7 @@ void plotRootLocus(const Design& design, const std::string& path) {
   const double theta = std::acos(zeta);
 
   plot::Figure f;
-  f.title = "Root locus of K (s + " + fmt(design.controller.zero) + ")/s P(s) (seed Fig. 6)";
+  f.title = labels.title("Root locus of K (s + " + fmt(design.controller.zero) + ")/s P(s)", 6);
   f.height = 6;
   f.width = 8;
   plot::Panel p = plot::makePanel("Im s (rad/s)", "Re s (1/s)", "");
@@ -186,21 +197,23 @@ void plotRootLocus(const Design& design, const std::string& path) {
     p.points.push_back(point(locus.openLoopPoles(i).real(), locus.openLoopPoles(i).imag(),
                              i == 0 ? "open-loop poles" : "", "kx"));
   }
-  for (Eigen::Index i = 0; i < locus.openLoopZeros.size(); ++i) {
-    p.points.push_back(point(locus.openLoopZeros(i).real(), locus.openLoopZeros(i).imag(),
-                             i == 0 ? "open-loop zeros" : "", "ko"));
-  }
   for (size_t i = 0; i < chosen.size(); ++i) {
     p.points.push_back(point(chosen[i].real(), chosen[i].imag(),
                              i == 0 ? "closed loop, K = " + fmt(design.controller.gain) : "",
                              "rs"));
+  }
+  // Drawn after the closed-loop poles: the cancelled pole's closed-loop pole sits on the zero.
+  for (Eigen::Index i = 0; i < locus.openLoopZeros.size(); ++i) {
+    p.points.push_back(point(locus.openLoopZeros(i).real(), locus.openLoopZeros(i).imag(),
+                             i == 0 ? "open-loop zeros" : "", "ko"));
   }
   p.extra = {{"xlim", {-1.3 * scale, 0.3 * scale}}, {"ylim", {-0.8 * scale, 0.8 * scale}}};
   f.panels.push_back(p);
   renderAtomically(f, path);
 }
 
-void plotClosedLoopStep(const Design& design, Domain domain, const std::string& path) {
+void plotClosedLoopStep(const Design& design, Domain domain, const std::string& path,
+                        const PlotLabels& labels) {
   const EvaluationOptions& ev = design.options.evaluation;
   LoopResponse cont, disc;
   const LoopMetrics mc =
@@ -212,11 +225,11 @@ void plotClosedLoopStep(const Design& design, Domain domain, const std::string& 
   const double a = design.specs.stepAmplitude;
 
   plot::Figure f;
-  f.title = domain == Domain::kDiscrete
-                ? "Closed loop, discrete controller at " + fmt(ev.ts) +
-                      " s, continuous plant "
-                      "(seed Fig. 9)"
-                : "Closed loop, continuous controller and plant (seed Fig. 7)";
+  f.title =
+      domain == Domain::kDiscrete
+          ? labels.title(
+                "Closed loop, discrete controller at " + fmt(ev.ts) + " s, continuous plant", 9)
+          : labels.title("Closed loop, continuous controller and plant", 7);
   f.height = 6.4;
   plot::Panel py = plot::makePanel("y (V)", "", ""), pu = plot::makePanel("u (V)", "t (s)", "");
   py.series.push_back(line(r.t, std::vector<double>(r.t.size(), a), "reference r(t)", "r--"));

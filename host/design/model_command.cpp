@@ -279,8 +279,11 @@ void runModel(const ModelArgs& args) {
     }
   }
   if (!args.plots.empty()) {
-    design::plotOpenLoopStep(g, tEnd, args.plots + "/open_loop_step.png");
-    design::plotBode(g, "Open-loop Bode of the plant P (seed Fig. 5)",
+    design::PlotLabels labels;
+    labels.seed = p.seedNominal;
+    labels.subtitle = p.description;
+    design::plotOpenLoopStep(g, tEnd, args.plots + "/open_loop_step.png", labels);
+    design::plotBode(g, labels.title("Open-loop Bode of the plant P", 5),
                      args.plots + "/open_loop_bode.png", nullptr, "P");
     if (!args.json)
       std::cout << "Plots: " << args.plots << "/open_loop_step.png, open_loop_bode.png\n";

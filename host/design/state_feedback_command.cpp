@@ -210,10 +210,13 @@ std::string cornerName(int corner) {
   return s;
 }
 
-void plotAgainstPi(const ExperimentResult& sf, const ExperimentResult& pi,
-                   const std::string& path) {
+void plotAgainstPi(const ExperimentResult& sf, const ExperimentResult& pi, const std::string& path,
+                   const std::string& subtitle) {
   plot::Figure f;
-  f.title = "Square wave on the UNO model: state feedback vs the seed's PI (K 1.5996, windup)";
+  f.title =
+      "Square wave on the UNO model, no noise: state feedback vs the seed's PI (K 1.5996, "
+      "windup)\n" +
+      subtitle;
   f.height = 7;
   plot::Panel y = plot::makePanel("output (V)", "", ""),
               u = plot::makePanel("input (V)", "t (s)", "");
@@ -228,6 +231,12 @@ void plotAgainstPi(const ExperimentResult& sf, const ExperimentResult& pi,
     return s;
   };
   y.series.push_back(series(sf.t, sf.r, "reference", "k--", true));
+  // The 2 % band of each level the square wave takes.
+  for (const double level : {1.0, 3.5}) {
+    y.bands.push_back({{"y0", 0.98 * level},
+                       {"y1", 1.02 * level},
+                       {"label", level == 1.0 ? "2 % band of the reference" : ""}});
+  }
   y.series.push_back(series(pi.tDense, pi.yDense, "PI (seed firmware)", "r-", false));
   y.series.push_back(series(sf.tDense, sf.yDense, "state feedback", "b-", false));
   u.series.push_back(series(pi.t, pi.u, "PI", "r-", true));
@@ -634,7 +643,9 @@ void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& 
     po.pwm = control::PwmModel::kSeed;
     po.adcMidpoint = false;  // the PI firmware compares codes with the reference in counts
     const ExperimentResult piRun = control::runExperiment(pi, model, po);
-    plotAgainstPi(clean, piRun, s.plots + "/state_feedback_square_wave.png");
+    plotAgainstPi(clean, piRun, s.plots + "/state_feedback_square_wave.png",
+                  plant.description + "\nKr = " + fmt(d.kr) + ", gy = " + fmt(d.gy) +
+                      ", K = " + vectorText(d.k.transpose()));
     if (!s.json) std::cout << "Plot: " << s.plots << "/state_feedback_square_wave.png\n";
   }
 }
