@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -157,6 +158,15 @@ std::string diagnoseAvrdude(const std::string& output, int exitStatus, const std
   }
   if (contains(output, "not in sync") || contains(output, "not responding") ||
       contains(output, "getsync") || contains(output, "protocol error")) {
+    // `lazo hil --pty`'s simulated UNO has no bootloader: it runs the image it was started with.
+    char real[PATH_MAX];
+    if (::realpath(port.c_str(), real) && std::string(real).rfind("/dev/pts/", 0) == 0) {
+      return "avrdude got no answer from a bootloader on " + port +
+             ", a pseudo-terminal: if it is the simulated UNO of `lazo hil --pty`, there is "
+             "nothing to flash (it runs the image given to `lazo hil --firmware`; restart it "
+             "with the new one)" +
+             more;
+    }
     return "avrdude got no answer from a bootloader on " + port +
            ": check that this port is the UNO, press its reset button just before flashing, and "
            "close other programs on the port (an old-bootloader Nano needs --baud 57600)" +

@@ -215,7 +215,7 @@ void Recorder::add(telemetry::LineAssembler::Line line, bool complete) {
     telemetry::parseLine(line.text, &why);
   } else {
     // Never parsed: "u:1.3" cut from "u:1.37" would pass for a number.
-    telemetry_.rejected.push_back(line);
+    ++partialLines_;
   }
   rejectLine(seconds(line.t) + "\t" + why + "\t" + escaped(line.text));
 }
@@ -263,7 +263,8 @@ void Recorder::finish() {
     telemetry::writeCsv(csvPath_, telemetry::recordsToTable(telemetry_.records, true), kCsvDigits);
   }
   ::unlink(journalPath_.c_str());
-  if (!telemetry_.rejected.empty() || !telemetry_.replies.empty() || commandsSent_ > 0) {
+  if (!telemetry_.rejected.empty() || partialLines_ > 0 || !telemetry_.replies.empty() ||
+      commandsSent_ > 0) {
     rejected_->commit();
   }
   rejected_.reset();

@@ -50,10 +50,17 @@ class Recorder {
   void discard();
 
   const telemetry::Telemetry& telemetry() const { return telemetry_; }
-  uint64_t linesReceived() const { return telemetry_.records.size() + telemetry_.rejected.size(); }
+  uint64_t linesReceived() const {
+    return telemetry_.records.size() + telemetry_.rejected.size() + partialLines_;
+  }
+  /// Lines cut off by the end of the recording or of the port (endPartialLine()): in the reject
+  /// file, but not counted as malformed (telemetry().rejected): nothing was wrong with them.
+  uint64_t partialLines() const { return partialLines_; }
   const std::string& csvPath() const { return csvPath_; }
   const std::string& rejectedPath() const { return rejectedPath_; }
-  bool wroteRejected() const { return finished_ && !telemetry_.rejected.empty(); }
+  bool wroteRejected() const {
+    return finished_ && (!telemetry_.rejected.empty() || partialLines_ > 0);
+  }
   bool wroteCsv() const { return finished_ && !telemetry_.records.empty(); }
 
   static constexpr double kTimeStep = 1e-6;  ///< s
@@ -70,6 +77,7 @@ class Recorder {
   telemetry::LineAssembler assembler_;
   telemetry::Telemetry telemetry_;
   double lastT_ = -1;
+  uint64_t partialLines_ = 0;
   bool finished_ = false;
   uint64_t commandsSent_ = 0;
 };

@@ -126,6 +126,7 @@ void addMonitorCommand(CLI::App& app) {
                           {"reconnects", result.reconnects},
                           {"lines", telemetry.records.size()},
                           {"lines_malformed", telemetry.rejected.size()},
+                          {"lines_cut_off", recorder.partialLines()},
                           {"lines_dropped", linesDropped},
                           {"replies", telemetry.replies.size()},
                           {"commands_sent", recorder.commandsSent()},
@@ -142,10 +143,14 @@ void addMonitorCommand(CLI::App& app) {
       if (telemetry.records.empty()) throw std::runtime_error(nothingParsed);
       return;
     }
-    std::printf("monitor: %s, %zu lines (%zu malformed, %s), %llu bytes in %.1f s; ended: %s\n",
+    const std::string partial =
+        recorder.partialLines() > 0
+            ? ", " + std::to_string(recorder.partialLines()) + " cut off by the end"
+            : "";
+    std::printf("monitor: %s, %zu lines (%zu malformed%s, %s), %llu bytes in %.1f s; ended: %s\n",
                 result.port.c_str(), telemetry.records.size(), telemetry.rejected.size(),
-                dropped.c_str(), static_cast<unsigned long long>(result.bytes), result.seconds,
-                result.ended.c_str());
+                partial.c_str(), dropped.c_str(), static_cast<unsigned long long>(result.bytes),
+                result.seconds, result.ended.c_str());
     if (telemetry.records.empty()) {
       if (!rejectedWritten.empty()) std::printf("wrote %s\n", rejectedWritten.c_str());
       throw std::runtime_error(nothingParsed);

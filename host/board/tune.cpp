@@ -118,10 +118,21 @@ TuneResult runTune(BenchLink& link, const TuneRequest& request) {
   TuneResult result;
   link.waitForBoard();
   result.before = link.state();
-  for (const auto& line : tuneCommands(request, result.before, result)) {
-    result.steps.push_back({line, link.command(line)});
+  const std::vector<std::string> lines = tuneCommands(request, result.before, result);
+  try {
+    for (const auto& line : lines) result.steps.push_back({line, link.command(line)});
+    result.after = link.state();
+  } catch (const std::exception& e) {
+    // Cut off part way (the board went away, a reply timed out): say what it had taken, so that
+    // nobody assumes either the old settings or the new.
+    std::string taken;
+    for (const auto& step : result.steps) taken += (taken.empty() ? "" : ", ") + step.sent;
+    throw std::runtime_error(std::string(e.what()) + "; the board had acknowledged " +
+                             std::to_string(result.steps.size()) + " of " +
+                             std::to_string(lines.size()) + " commands" +
+                             (taken.empty() ? "" : " (" + taken + ")") +
+                             " and saved nothing: it may run a mix of the old and new settings");
   }
-  result.after = link.state();
   const auto check = [&](const std::string& tag, const std::string& key, const std::string& want) {
     const std::string& got = result.after.at(tag, key);
     if (got != want) {

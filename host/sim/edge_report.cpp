@@ -32,6 +32,11 @@ std::vector<Edge> findEdges(const std::vector<telemetry::Record>& records, doubl
     for (size_t i = e.first; i <= e.last; ++i) {
       t.push_back(records[i].t);
       y.push_back(records[i].y);
+      if (i > e.first && !e.interrupted && records[i].t - records[i - 1].t > kGapS) {
+        e.interrupted = true;
+        e.gapFrom = records[i - 1].t;
+        e.gapLength = records[i].t - records[i - 1].t;
+      }
     }
     analysis::StepMetricsOptions options;
     options.stepFrom = e.from;
@@ -62,7 +67,7 @@ std::string edgeHeading(const Edge& e) {
 }
 
 std::vector<SeedEdgeFigures> seedFiguresFor(const Edge& edge) {
-  if (edge.isStart || edge.tLast - edge.t < 5.5) return {};
+  if (edge.isStart || !edge.measured() || edge.tLast - edge.t < 5.5) return {};
   std::vector<SeedEdgeFigures> figures;
   if (std::fabs(edge.to - 3.5) < 0.01 && std::fabs(edge.from - 1.0) < 0.01) {
     figures = {
@@ -95,6 +100,7 @@ nlohmann::json edgeToJson(const Edge& e, bool withSeed) {
       {"direction", e.to < e.from ? "falling" : "rising"},
       {"start", e.isStart},
       {"cut_short", e.cutShort},
+      {"interrupted", e.interrupted},
       {"samples", e.last - e.first + 1},
       {"final_value", e.metrics.finalValue},
       {"settling_time", optional(e.metrics.settlingTime)},
@@ -148,6 +154,11 @@ std::string formatEdgeTable(const std::vector<Edge>& edges, const std::vector<Ed
       if (m.cutShort) {
         out << "    " << who << ": cut short by the end of the records after "
             << fmt("%.1f s\n", m.tLast - m.t);
+        return;
+      }
+      if (m.interrupted) {
+        out << "    " << who << ": interrupted, no records for " << fmt("%.1f s", m.gapLength)
+            << " from t = " << fmt("%.2f s", m.gapFrom) << " (the port gone, a restart?)\n";
         return;
       }
       row(out, who, fmt("%.4f V", m.metrics.finalValue), settling(m.metrics),

@@ -21,11 +21,19 @@ struct Edge {
   /// The last edge, ended by the end of the records within kMeasuredEdgeS: its figures are
   /// those of a fragment, and reports say so instead of giving them.
   bool cutShort = false;
+  /// Records stopped for more than kGapS inside the edge (the port gone, the board restarted):
+  /// from gapFrom, for gapLength s. Reports give no figures for such an edge either.
+  bool interrupted = false;
+  double gapFrom = 0, gapLength = 0;
+  /// Its figures mean something: neither cut short nor interrupted.
+  bool measured() const { return !cutShort && !interrupted; }
   analysis::StepMetrics metrics;
 };
 
 /// An edge shorter than this at the end of the records is cut short (s).
 constexpr double kMeasuredEdgeS = 1.0;
+/// A pause in the records longer than this interrupts an edge (s; the board prints every 0.1 s).
+constexpr double kGapS = 1.0;
 
 /// Splits at every change of the reference by at least threshold volts; each edge ends where the
 /// next begins. The start is an edge only when the first reference is threshold away from the

@@ -2,6 +2,7 @@
 // run is the logged bench run.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <nlohmann/json.hpp>
 
 #include <stdlib.h>
@@ -10,12 +11,14 @@
 #include "tests/board/board_test_support.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "firmware/core/telemetry.hpp"
 #include "hal/host/uno_converters.hpp"
@@ -24,6 +27,7 @@
 #include "host/board/flash.hpp"
 #include "host/board/monitor.hpp"
 #include "host/board/serial_port.hpp"
+#include "host/board/tune.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/telemetry/csv.hpp"
 
@@ -146,10 +150,13 @@ TEST(BoardRecorder, KeepsEveryLineAndRejectsGarbage) {
     EXPECT_FALSE(fs::exists(csv));
     const std::string journal = slurp(csv + ".part");
     EXPECT_EQ(std::count(journal.begin(), journal.end(), '\n'), 3);  // header + 2 lines
-    // Ends with a partial line that would parse: malformed all the same (its number is cut).
+    // Ends with a partial line that would parse: rejected all the same (its number is cut), but
+    // not counted as malformed: the end of the recording cut it.
     rec.feed("3\tu:5.00\r\nr:3.50\ty:0.04\tu:4.9", 0.45);
     rec.finish();
     EXPECT_EQ(rec.linesReceived(), 5u);
+    EXPECT_EQ(rec.telemetry().rejected.size(), 1u);
+    EXPECT_EQ(rec.partialLines(), 1u);
   }
   EXPECT_FALSE(fs::exists(csv + ".part"));
   const auto records = lazo::telemetry::readRecords(csv);
@@ -231,6 +238,48 @@ TEST(BoardBenchLink, ChecksLinesByTheirSampleNumbers) {
   EXPECT_DOUBLE_EQ(s[3].y, 1.25);
   EXPECT_EQ(link.lostSamples(), 2u);  // n = 6 and the corrupted n = 8
   EXPECT_EQ(link.rejectedLines(), 1u);
+}
+
+// A tune cut off part way (here the board stops answering after the first command) says what the
+// board had taken, since it may now run a mix of the old and new settings.
+TEST(BoardBenchLink, ATuneCutOffSaysWhatTheBoardTook) {
+  Pty pty;
+  SerialPort port(pty.slave, 9600);
+  lazo::board::BenchLink link(port, 0.5);
+  std::atomic<bool> done{false};
+  std::thread board([&] {
+    const std::string state =
+        "#fw lazo v=0.4 reset=power-on start=cold\r\n#pi k=1.5995 z=0.95943 aw=none\r\n"
+        "#loop ctl=pi lim=0..255\r\n#out mode=auto u=1.00\r\n"
+        "#ref src=switch now=square r=2.50\r\n#cnt n=2 drop=0 miss=0\r\n"
+        "#link tm=plain rx=0 bad=0\r\n#ee status=blank slot=-1 seq=0\r\n"
+        "#sf crc=26861 rec=55861\r\n";
+    pty.send("r:1.00\ty:1.00\tu:1.00\r\n");
+    std::string in;
+    while (!done) {
+      pollfd fd{pty.master, POLLIN, 0};
+      if (::poll(&fd, 1, 20) <= 0) continue;
+      char buf[64];
+      const ssize_t n = ::read(pty.master, buf, sizeof buf);
+      if (n <= 0) break;
+      in.append(buf, size_t(n));
+      for (size_t end; (end = in.find('\n')) != std::string::npos; in.erase(0, end + 1)) {
+        const std::string line = in.substr(0, end);
+        if (line == "?") pty.send(state);
+        if (line.rfind("k ", 0) == 0) pty.send("#ok pi k=2.4000 z=0.95944 aw=none\r\n");
+      }
+    }
+  });
+  lazo::board::TuneRequest request;
+  request.gain = 2.4;
+  request.controller = lazo::core::ControllerKind::kStateFeedback;
+  const std::string why = messageOf([&] { lazo::board::runTune(link, request); });
+  done = true;
+  board.join();
+  EXPECT_NE(why.find("the board had acknowledged 1 of 2 commands (k 2.4000 0.95943) and saved "
+                     "nothing: it may run a mix of the old and new settings"),
+            std::string::npos)
+      << why;
 }
 
 // A board that answers with another firmware version's state is named, not waited for.

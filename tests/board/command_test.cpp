@@ -215,7 +215,10 @@ TEST(BoardCommands, FlashWithAFakeAvrdude) {
       "avrdude: stk500_recv(): programmer is not responding\\navrdude: stk500_getsync() "
       "attempt 10 of 10: not in sync: resp=0x00\\n",
       1);
-  expectFailure("flash --avrdude " + quote(sync.string()) + common, "no answer from a bootloader");
+  // The port here is a pty, as the simulated UNO's is: the message says what that means.
+  expectFailure("flash --avrdude " + quote(sync.string()) + common,
+                "no answer from a bootloader on " + pty.slave +
+                    ", a pseudo-terminal: if it is the simulated UNO of `lazo hil --pty`");
 
   const fs::path odd = fakeAvrdude(dir, "avrdude: something unheard of\\n", 2);
   expectFailure("flash --avrdude " + quote(odd.string()) + common,

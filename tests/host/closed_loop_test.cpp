@@ -198,4 +198,18 @@ TEST(EdgeReport, TheStartAndACutShortEnd) {
   EXPECT_NE(table.find("board: cut short by the end of the records after 0.4 s"), std::string::npos)
       << table;
   EXPECT_EQ(table.find("final"), table.find("final value: last sample")) << table;
+
+  // 3 s without records inside an edge (a board that restarted, a monitor that reconnected).
+  auto gap = stepRecords(0, {{0, 3.5}, {6, 1}}, 12);
+  gap.erase(gap.begin() + 80, gap.begin() + 110);
+  const auto gapped = sim::findEdges(gap);
+  ASSERT_EQ(gapped.size(), 2u);
+  EXPECT_TRUE(gapped[0].measured());
+  EXPECT_TRUE(gapped[1].interrupted);
+  EXPECT_NEAR(gapped[1].gapFrom, 7.9, 1e-9);
+  EXPECT_NEAR(gapped[1].gapLength, 3.1, 1e-9);
+  const std::string gappedTable = sim::formatEdgeTable(gapped, nullptr, "board");
+  EXPECT_NE(gappedTable.find("board: interrupted, no records for 3.1 s from t = 7.90 s"),
+            std::string::npos)
+      << gappedTable;
 }
