@@ -16,6 +16,7 @@
 #include "host/board/serial_port.hpp"
 #include "host/cli/options.hpp"
 #include "host/io/atomic_file.hpp"
+#include "host/io/stop_signal.hpp"
 #include "host/telemetry/csv.hpp"
 
 namespace lazo {
@@ -73,34 +74,6 @@ std::string seconds(double t) {
   std::snprintf(buf, sizeof buf, "%.6f", t);
   return buf;
 }
-
-volatile std::sig_atomic_t gStopSignal = 0;
-extern "C" void onStopSignal(int signal) {
-  gStopSignal = signal;
-}
-
-// Installs the Ctrl-C handler for the run and puts the previous ones back, also on a throw.
-class StopSignals {
- public:
-  StopSignals() {
-    gStopSignal = 0;
-    struct sigaction action {};
-    action.sa_handler = onStopSignal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR at once
-    sigaction(SIGINT, &action, &oldInt_);
-    sigaction(SIGTERM, &action, &oldTerm_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &oldInt_, nullptr);
-    sigaction(SIGTERM, &oldTerm_, nullptr);
-  }
-  bool raised() const { return gStopSignal != 0; }
-
- private:
-  struct sigaction oldInt_ {
-  }, oldTerm_{};
-};
 
 class StatusLine {
  public:
@@ -292,7 +265,7 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
     recorder.discard();
     throw;
   }
-  StopSignals signals;
+  io::StopOnSignal signals;  // Ctrl-C ends the run; the previous handlers come back after
   bool everOpened = port != nullptr;
   const auto start = Clock::now();
   bool haveFirstByte = false;

@@ -20,40 +20,13 @@
 #include "host/dashboard/server.hpp"
 #include "host/dashboard/session.hpp"
 #include "host/hil/simavr_board.hpp"
+#include "host/io/stop_signal.hpp"
 #include "host/record/firmware_image.hpp"
 
 namespace lazo {
 namespace cli {
 
 namespace {
-
-volatile std::sig_atomic_t gStop = 0;
-extern "C" void onDashboardStop(int) {
-  gStop = 1;
-}
-
-// Ctrl-C (SIGINT) and SIGTERM end the dashboard; the previous handlers come back after.
-class StopSignals {
- public:
-  StopSignals() {
-    gStop = 0;
-    struct sigaction action {};
-    action.sa_handler = onDashboardStop;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &oldInt_);
-    sigaction(SIGTERM, &action, &oldTerm_);
-    std::signal(SIGPIPE, SIG_IGN);  // a page that went away is a failed write, not an end
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &oldInt_, nullptr);
-    sigaction(SIGTERM, &oldTerm_, nullptr);
-  }
-  bool raised() const { return gStop != 0; }
-
- private:
-  struct sigaction oldInt_ {
-  }, oldTerm_{};
-};
 
 void note(const std::string& text) {
   std::fprintf(stderr, "lazo dashboard: %s\n", text.c_str());
@@ -169,8 +142,9 @@ void addDashboardCommand(CLI::App& app) {
 
     dashboard::Session session(config);
     dashboard::WebServer server(session, address);  // a port in use fails here, before the CSV
-    session.writeCsv();  // fails now, not at the end, when the CSV cannot be written
-    StopSignals signals;
+    session.writeCsv();             // fails now, not at the end, when the CSV cannot be written
+    io::StopOnSignal signals;       // Ctrl-C and SIGTERM end the dashboard
+    std::signal(SIGPIPE, SIG_IGN);  // a page that went away is a failed write, not an end
     server.start();
     note("serving " + config.source + "; open " + server.url() +
          " in a browser (Ctrl-C ends and "

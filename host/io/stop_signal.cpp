@@ -18,6 +18,7 @@ StopOnSignal::StopOnSignal() {
   struct sigaction action = {};
   action.sa_handler = onStop;
   sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;  // no SA_RESTART: a blocking poll() or read() returns EINTR at once
   sigaction(SIGINT, &action, &previousInt_);
   sigaction(SIGTERM, &action, &previousTerm_);
 }

@@ -19,6 +19,7 @@ class StopOnSignal {
   static int received() { return *flag(); }
   /// "SIGINT", "SIGTERM" or "" when none arrived.
   static const char* name();
+  bool raised() const { return received() != 0; }
 
  private:
   struct sigaction previousInt_, previousTerm_;
