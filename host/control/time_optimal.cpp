@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "host/text/number_format.hpp"
+
 namespace lazo {
 namespace control {
 
@@ -263,7 +265,7 @@ TimeOptimalResult minimumSettlingTime(const lti::StateSpace& plant, double y0, d
     const double checks = inputs * o.ts / o.checkStep;
     if (inputs > kMaxInputs || checks > kMaxChecks || inputs * checks > kMaxEntries) {
       throw std::invalid_argument(
-          "time-optimal bound: a horizon of " + std::to_string(inputs * o.ts) + " s is " +
+          "time-optimal bound: a horizon of " + text::formatNumber(inputs * o.ts) + " s is " +
           std::to_string(inputs) + " held inputs and " + std::to_string(std::lround(checks)) +
           " check instants, more than the " + std::to_string(kMaxInputs) + " and " +
           std::to_string(std::lround(kMaxChecks)) + " allowed, or a product over " +
@@ -283,7 +285,7 @@ TimeOptimalResult minimumSettlingTime(const lti::StateSpace& plant, double y0, d
       // The equilibrium of y1 cannot be reached within the horizon under the limits.
       if (grow(0)) continue;
       throw std::runtime_error("time-optimal bound: the target cannot be reached at rest within " +
-                               std::to_string(horizon) + " s under the input limits");
+                               text::formatNumber(horizon) + " s under the input limits");
     }
     int hi = lp.checks();
     if (lp.feasible(0)) {

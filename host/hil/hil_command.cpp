@@ -253,7 +253,8 @@ void addHilCommand(CLI::App& app) {
         "board: %llu fault line(s)%s, %llu reset(s) (boot lines after the first; "
         "injected: %llu resets, %llu hangs)\n",
         static_cast<unsigned long long>(board.faults),
-        board.faults ? (", first at t = " + std::to_string(board.firstFault) + " s").c_str() : "",
+        board.faults ? (", first at t = " + text::formatNumber(board.firstFault) + " s").c_str()
+                     : "",
         static_cast<unsigned long long>(board.boots ? board.boots - 1 : 0),
         static_cast<unsigned long long>(hil.resets), static_cast<unsigned long long>(hil.hangs));
     run.extraText += buf;

@@ -22,6 +22,7 @@
 #include "host/plant/rc_ladder.hpp"
 #include "host/record/firmware_image.hpp"
 #include "host/record/record_json.hpp"
+#include "host/text/number_format.hpp"
 
 extern "C" {
 #include <avr_adc.h>
@@ -351,7 +352,7 @@ HilResult Harness::run() {
     }
     if (state == cpu_Done) {
       throw std::runtime_error("firmware stopped (sleep with interrupts off, or a halt) at t = " +
-                               std::to_string(secondsAt(now)) + " s");
+                               text::formatNumber(secondsAt(now)) + " s");
     }
     if (profileEntry) {
       if (avr_->pc == profileEntry && profileReturn == UINT32_MAX) {

@@ -8,6 +8,7 @@
 #include "host/lti/conversions.hpp"
 #include "host/lti/polynomial.hpp"
 #include "host/lti/state_space.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace lti {
@@ -121,7 +122,7 @@ TransferFunction c2d(const TransferFunction& g, double ts, Discretization method
   if (g.isDiscrete()) throw std::invalid_argument("c2d: the TF is already discrete");
   if (!(ts > 0) || !std::isfinite(ts)) {
     throw std::invalid_argument("c2d: the sample period must be positive, got " +
-                                std::to_string(ts) + " s");
+                                text::formatNumber(ts) + " s");
   }
   switch (method) {
     case Discretization::kZoh:

@@ -16,7 +16,8 @@ namespace {
 void requireSameTs(const TransferFunction& a, const TransferFunction& b, const char* what) {
   if (a.ts != b.ts) {
     throw std::invalid_argument(std::string(what) + ": the sample periods differ (" +
-                                std::to_string(a.ts) + " s and " + std::to_string(b.ts) + " s)");
+                                text::formatNumber(a.ts) + " s and " + text::formatNumber(b.ts) +
+                                " s)");
   }
 }
 

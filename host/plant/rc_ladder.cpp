@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "host/text/number_format.hpp"
+
 namespace lazo {
 namespace plant {
 
@@ -38,7 +40,8 @@ RcLadder ladderWithDenominator(double a, double b, double r1) {
   if (!(a > 0 && b > 0 && r1 > 0) || !std::isfinite(a) || !std::isfinite(b) || !std::isfinite(r1) ||
       !(b * b > 4 * a)) {
     throw std::invalid_argument(
-        "no RC ladder has the denominator " + std::to_string(a) + " s^2 + " + std::to_string(b) +
+        "no RC ladder has the denominator " + text::formatNumber(a) + " s^2 + " +
+        text::formatNumber(b) +
         " s + 1: a ladder's two poles are real, distinct and stable (b^2 > 4 a, a, b > 0)");
   }
   const double stage = std::sqrt(a);  // R1 C1 = R2 C2
