@@ -27,8 +27,8 @@ StepLog stepLogFromTable(const telemetry::Table& table, const std::string& time,
   for (std::size_t k = 1; k < log.t.size(); ++k) {
     if (!(log.t[k] > log.t[k - 1])) {
       std::ostringstream m;
-      m << path << ": time column '" << time << "' does not increase at data row " << k + 1
-        << " (t = " << log.t[k] << " after " << log.t[k - 1] << ")";
+      m << table.where(path, k) << ": time column '" << time
+        << "' does not increase (t = " << log.t[k] << " after " << log.t[k - 1] << ")";
       throw std::invalid_argument(m.str());
     }
   }

@@ -82,6 +82,11 @@ std::string shown(const std::string& cell) {
 }
 }  // namespace
 
+std::string Table::where(const std::string& path, size_t row) const {
+  return row < lines.size() ? path + ":" + std::to_string(lines[row])
+                            : path + ", data row " + std::to_string(row + 1);
+}
+
 Table parseCsv(const std::string& text, const std::string& path) {
   std::istringstream in(text);
   Table table;
@@ -121,6 +126,7 @@ Table parseCsv(const std::string& text, const std::string& path) {
       }
       table.columns[i].push_back(*v);
     }
+    table.lines.push_back(lineNumber);
   }
   if (table.names.empty()) throw std::invalid_argument(path + ": empty file, no header");
   return table;
@@ -196,18 +202,17 @@ std::vector<Record> recordsFromTable(const Table& table, const std::string& path
   const std::vector<double>* k = table.has("k") ? &table.column("k") : nullptr;
   std::vector<Record> records;
   for (size_t i = 0; i < t.size(); ++i) {
-    const auto row = [i] { return " at data row " + std::to_string(i + 1); };
-    if (i > 0 && !(t[i] > t[i - 1]))
-      throw std::invalid_argument(path + ": time does not increase" + row());
+    const auto at = [&] { return table.where(path, i) + ": "; };
+    if (i > 0 && !(t[i] > t[i - 1])) throw std::invalid_argument(at() + "time does not increase");
     Record rec{t[i], r[i], y[i], u[i]};
     if (k) {
       const double sample = (*k)[i];
       if (!(sample >= 0 && sample < 9e15 && sample == std::floor(sample))) {
-        throw std::invalid_argument(path + ": k is not a sample number (0, 1, 2, ...)" + row());
+        throw std::invalid_argument(at() + "k is not a sample number (0, 1, 2, ...)");
       }
       rec.sample = int64_t(sample);
       if (i > 0 && rec.sample <= records.back().sample) {
-        throw std::invalid_argument(path + ": k does not increase" + row());
+        throw std::invalid_argument(at() + "k does not increase");
       }
     }
     records.push_back(rec);

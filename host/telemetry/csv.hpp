@@ -13,6 +13,11 @@ namespace telemetry {
 struct Table {
   std::vector<std::string> names;
   std::vector<std::vector<double>> columns;  ///< columns[i] holds names[i]
+  /// The file's line (from 1) of each row, when the table was read from text; else empty.
+  std::vector<size_t> lines = {};
+  /// Where row k (from 0) stands, for messages: "PATH:LINE" when the line is known, else
+  /// "PATH, data row k + 1".
+  std::string where(const std::string& path, size_t row) const;
 
   /// The column called name; throws std::invalid_argument listing the columns there are.
   const std::vector<double>& column(const std::string& name) const;

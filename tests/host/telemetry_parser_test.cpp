@@ -283,12 +283,12 @@ TEST(Csv, ABoardLogKeepsEachLinesSampleAndReadsItBack) {
     return std::string("accepted");
   };
   EXPECT_EQ(refused("t,r,y,u,k\n0,1,1,1,0\n0.1,1,1,1,2.5\n"),
-            std::string(path) + ": k is not a sample number (0, 1, 2, ...) at data row 2");
+            std::string(path) + ":3: k is not a sample number (0, 1, 2, ...)");
   EXPECT_EQ(refused("t,r,y,u,k\n0,1,1,1,3\n0.1,1,1,1,3\n"),
-            std::string(path) + ": k does not increase at data row 2");
+            std::string(path) + ":3: k does not increase");
   EXPECT_EQ(refused("x,y\n1,2\n"), std::string(path) + ": no column 't' (the file has: x, y)");
   EXPECT_EQ(refused("t,r,y,u,k\n0,1,1,1,-1\n"),
-            std::string(path) + ": k is not a sample number (0, 1, 2, ...) at data row 1");
+            std::string(path) + ":2: k is not a sample number (0, 1, 2, ...)");
   // A binary cell is shown escaped, not sent to the terminal as it is.
   EXPECT_EQ(refused("t,r,y,u\n0,\x01\xff,1,1\n"),
             std::string(path) + ":2: column 'r' is not a number: '\\x01\\xff'");

@@ -50,7 +50,8 @@ TEST(StepLog, MissingColumnIsNamed) {
 
 TEST(StepLog, NonMonotonicTimeNamesTheRow) {
   const std::string m = messageOf(writeTemp("mono.csv", rows(30, false)));
-  EXPECT_NE(m.find("does not increase at data row 8"), std::string::npos) << m;
+  // The eighth data row stands on the file's line 9, after the header.
+  EXPECT_NE(m.find("mono.csv:9: time column 't' does not increase"), std::string::npos) << m;
 }
 
 TEST(StepLog, TooFewSamples) {
