@@ -14,7 +14,7 @@ endfunction()
 set(D ${CMAKE_CURRENT_SOURCE_DIR}/data)
 lazo_identify_bad_input(missing_column "no column 'y' \\(the file has: t, u, v\\)"
                         identify --log ${D}/missing_column.csv)
-lazo_identify_bad_input(non_monotonic "time column 't' does not increase at data row 6"
+lazo_identify_bad_input(non_monotonic "non_monotonic.csv:7: time column 't' does not increase"
                         identify --log ${D}/non_monotonic.csv)
 lazo_identify_bad_input(no_step "no step in the input \\(it is constant at 1\\)"
                         identify --log ${D}/no_step.csv)
