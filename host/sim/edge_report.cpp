@@ -125,7 +125,7 @@ nlohmann::json edgeToJson(const Edge& e, bool withSeed) {
 namespace {
 
 std::string settling(const analysis::StepMetrics& m) {
-  return m.settlingTime ? fmt("%.2f s", *m.settlingTime) : "not in window";
+  return m.settlingTime ? fmt("%.2f s", *m.settlingTime) : "never";
 }
 
 void row(std::ostringstream& out, const std::string& who, const std::string& fin,
