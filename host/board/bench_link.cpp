@@ -11,6 +11,7 @@
 #include "firmware/core/image_descriptor.hpp"
 #include "firmware/core/state_feedback.hpp"
 #include "host/record/record_json.hpp"
+#include "host/text/join.hpp"
 
 namespace lazo {
 namespace board {
@@ -48,11 +49,7 @@ std::string explainRefusal(const std::string& reply) {
   std::snprintf(gain, sizeof gain, "%d.%04d", int(core::kMaxGainTimes1e4 / 10000),
                 int(core::kMaxGainTimes1e4 % 10000));
   // The words from the firmware's tables (firmware/core/names.hpp, command.hpp).
-  const auto joined = [](std::vector<std::string> words, const char* separator) {
-    std::string text;
-    for (const auto& w : words) text += (text.empty() ? "" : separator) + w;
-    return text;
-  };
+  using text::joined;
   std::vector<std::string> sources = record::namesOf(core::kReferenceSourceNames);
   sources.erase(std::remove(sources.begin(), sources.end(), "fixed"), sources.end());  // volts
   const std::map<std::string, std::string> usage = {

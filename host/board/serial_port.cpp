@@ -15,6 +15,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "host/text/join.hpp"
+
 namespace lazo {
 namespace board {
 
@@ -51,12 +53,6 @@ std::string unsupportedBaud(int baud) {
 }
 
 namespace {
-
-std::string joined(const std::vector<std::string>& items) {
-  std::string s;
-  for (const auto& item : items) s += (s.empty() ? "" : " ") + item;
-  return s;
-}
 
 [[noreturn]] void throwOpenError(const std::string& path, int error) {
   switch (error) {
@@ -132,11 +128,11 @@ std::vector<std::string> findPorts(const std::vector<std::string>& globs) {
 std::string choosePort(const std::vector<std::string>& globs, std::string* note) {
   const auto ports = findPorts(globs);
   if (ports.empty()) {
-    throw std::runtime_error("no board found (nothing matches " + joined(globs) +
+    throw std::runtime_error("no board found (nothing matches " + text::joined(globs, " ") +
                              "): plug the UNO in with a data USB cable, or give --port");
   }
   if (ports.size() > 1 && note) {
-    *note = "several ports (" + joined(ports) + "): using " + ports.front() +
+    *note = "several ports (" + text::joined(ports, " ") + "): using " + ports.front() +
             "; give --port to choose another";
   }
   return ports.front();

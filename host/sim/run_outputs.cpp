@@ -83,6 +83,12 @@ nlohmann::json boardLines(const telemetry::Telemetry& t) {
   return lines;
 }
 
+// The seed's figures belong to the seed's run only: its controller on its plant throughout, no
+// command sent (--send) or taken through the pty (an acknowledgement that changed the loop).
+bool showsSeedFigures(const RunSummary& run) {
+  return isSeedRun(run.scenario) && run.telemetry->loopChanges().empty();
+}
+
 nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges) {
   // null, with the reason beside, where plain telemetry gave nothing to count from.
   const nlohmann::json dropped =
@@ -109,7 +115,7 @@ nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges
     j["loop_changes"].push_back({{"t", c.t}, {"reply", c.text}});
   }
   j["edges"] = nlohmann::json::array();
-  const bool seed = isSeedRun(run.scenario) && run.telemetry->loopChanges().empty();
+  const bool seed = showsSeedFigures(run);
   for (const auto& e : edges) j["edges"].push_back(edgeToJson(e, seed));
   j.update(run.extra);
   return j;
@@ -188,8 +194,7 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
   if (!run.partial.empty()) std::printf("partial: %s\n", run.partial.c_str());
   if (!run.edgesInExtraText) {
     std::printf("%s", formatEdgeTable(edges, other ? &otherEdges : nullptr, "lazo " + run.kind,
-                                      other ? "lazo " + other->kind : "",
-                                      isSeedRun(run.scenario) && changes.empty())
+                                      other ? "lazo " + other->kind : "", showsSeedFigures(run))
                           .c_str());
   }
   std::printf("wrote %s, %s%s%s\n", csv.c_str(), lines.c_str(), noPlot ? "" : ", ",
