@@ -43,3 +43,34 @@ add_executable(mul_high_check.elf ${PROJECT_SOURCE_DIR}/tests/avr/mul_high_check
 target_include_directories(mul_high_check.elf PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(mul_high_check.elf PRIVATE -Os -fno-exceptions -fno-rtti -Wall -Wextra)
 set_target_properties(mul_high_check.elf PROPERTIES SUFFIX "")
+
+# The UNO's bootloader for the simulated UNO (host/hil): Optiboot 4.4 built from the source in
+# Debian's arduino-core-avr with its atmega328 target's options (LED_START_FLASHES=3, 115200
+# baud, 16 MHz). The package's own optiboot_atmega328.hex does not fit its 512-B section: built
+# with avr-gcc 5.4 it is 532 B, its last 20 bytes lie past the flash's end and the version word
+# at 0x7FFE overwrites an instruction of watchdogConfig(). Four code-size flags of GCC 5 (and
+# relaxation) bring it to 500 B, below 0x7FFE, as the 4.3-built original was.
+set(OPTIBOOT_SOURCE /usr/share/arduino/hardware/arduino/avr/bootloaders/optiboot/optiboot.c
+    CACHE FILEPATH "Optiboot's source (Debian's arduino-core-avr)")
+if(EXISTS ${OPTIBOOT_SOURCE})
+  add_executable(optiboot_atmega328.elf ${OPTIBOOT_SOURCE})
+  # F_CPU comes from the toolchain file (16 MHz).
+  target_compile_definitions(optiboot_atmega328.elf PRIVATE LED_START_FLASHES=3 BAUD_RATE=115200)
+  target_compile_options(optiboot_atmega328.elf PRIVATE -Os -fno-inline-small-functions
+    -fno-split-wide-types -mrelax -fno-jump-tables -fno-tree-scev-cprop -fno-caller-saves
+    -ffreestanding -fno-move-loop-invariants)
+  target_link_options(optiboot_atmega328.elf PRIVATE -Wl,--section-start=.text=0x7e00
+    -Wl,--section-start=.version=0x7ffe -Wl,--relax -Wl,--gc-sections -nostartfiles -nostdlib)
+  set_target_properties(optiboot_atmega328.elf PROPERTIES SUFFIX "")
+  add_custom_command(TARGET optiboot_atmega328.elf POST_BUILD
+    # Refuses a build that grew past its section (into the version word).
+    COMMAND ${CMAKE_COMMAND} -DELF=optiboot_atmega328.elf -DAVR_SIZE=${AVR_SIZE}
+            -P ${PROJECT_SOURCE_DIR}/cmake/check_bootloader_size.cmake
+    COMMAND ${AVR_OBJCOPY} -j .text -j .data -j .version --set-section-flags .version=alloc,load
+            -O ihex optiboot_atmega328.elf optiboot_atmega328.hex
+    BYPRODUCTS optiboot_atmega328.hex
+    COMMENT "optiboot_atmega328.hex (the UNO's bootloader, for the simulated UNO)")
+else()
+  message(STATUS "No ${OPTIBOOT_SOURCE} (Debian's arduino-core-avr): the simulated UNO runs "
+                 "without its bootloader")
+endif()

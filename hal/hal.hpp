@@ -14,7 +14,10 @@ namespace hal {
 
 constexpr uint8_t kUartTxQueueBytes = 64;  ///< a telemetry line and a reply line
 constexpr uint8_t kUartRxQueueBytes = 16;  ///< drained by the loop between samples
-constexpr uint8_t kRetainedBytes = 16;     ///< RAM that survives a warm reset (10 B used)
+/// RAM that survives a warm reset: the loop's state (10 B, rewritten every sample) from 0, the
+/// live settings with their check (44 B, rewritten when they change) from kRetainedSettingsAt.
+constexpr uint8_t kRetainedBytes = 60;
+constexpr uint8_t kRetainedSettingsAt = 16;
 
 /// One sampling instant: the plant output (A2) converted at the tick, then the potentiometer (A1).
 struct Sample {
@@ -23,7 +26,9 @@ struct Sample {
   uint16_t potentiometer;  ///< A1, 0..1023
 };
 
-/// Why the board (re)started, read before anything clears it.
+/// Why the board (re)started, read before anything clears it. kUnknown: no flag was left, as
+/// when a bootloader (the UNO's Optiboot) cleared MCUSR before the application started; the
+/// application then tells a power-on from an external reset by its retained RAM.
 enum class ResetCause : uint8_t { kPowerOn, kExternal, kBrownOut, kWatchdog, kUnknown };
 
 /// Sets up the clocks, ADC, PWM, UART, the switch input, the sample timer and the watchdog; PWM
@@ -60,8 +65,12 @@ uint16_t uartRxErrors();
 /// Restarts the watchdog (timeout board::kWatchdogTimeoutMs).
 void kickWatchdog();
 
-/// The cause of the last reset.
+/// The cause of the last reset: the reset flags (MCUSR) at start, kWatchdog also when the
+/// watchdog's early-warning interrupt marked the reset as its own (MCUSR cleared by a bootloader).
 ResetCause resetCause();
+
+/// AVcc in mV, measured once in init() (board::supplyMillivoltsFromBandgap).
+uint16_t supplyMillivolts();
 
 /// kRetainedBytes of RAM that keep their contents over a watchdog or external reset (not over a
 /// power cycle, when they hold garbage: check them).

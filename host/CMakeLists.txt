@@ -42,7 +42,7 @@ target_link_libraries(lazo_plot PUBLIC nlohmann_json::nlohmann_json lazo_io PRIV
 add_subdirectory(control)
 add_subdirectory(design)
 
-add_library(lazo_hil STATIC hil/simavr_board.cpp hil/hil_timing.cpp hil/pty_bridge.cpp
+add_library(lazo_hil STATIC hil/simavr_board.cpp hil/board_options.cpp hil/hil_timing.cpp hil/pty_bridge.cpp
             hil/bounded_edges.cpp hil/controller_table.cpp)
 target_link_libraries(lazo_hil PUBLIC lazo_sim lazo_plant lazo_hal_host lazo_telemetry lazo_control
                       lazo_io PRIVATE lazo_paths PkgConfig::SIMAVR ${LIBELF})

@@ -27,8 +27,9 @@ const char kSlotWords[] LAZO_FLASH =
 const char kOkText[] LAZO_FLASH = "#ok ";
 const char kHashText[] LAZO_FLASH = "#";
 
-/// Retained over a warm reset (hal::retainedRam()): the loop's state (the settings come from the
-/// EEPROM, the saved ones), with a check cheap enough to rewrite every sample.
+/// Retained over a warm reset (hal::retainedRam()): the loop's state, with a check cheap enough
+/// to rewrite every sample (the live settings follow at hal::kRetainedSettingsAt, checked by
+/// liveCheck()).
 struct Retained {
   uint32_t tick;
   LoopMode mode;
@@ -37,7 +38,14 @@ struct Retained {
   uint8_t reserved;
   uint16_t check;  ///< fletcher16 of the bytes above
 };
-static_assert(sizeof(Retained) <= hal::kRetainedBytes, "fits the retained RAM");
+static_assert(sizeof(Retained) <= hal::kRetainedSettingsAt, "before the live settings");
+static_assert(hal::kRetainedSettingsAt + sizeof(Settings) + 2 <= hal::kRetainedBytes,
+              "the live settings and their check fit the retained RAM");
+static_assert(hal::kRetainedSettingsAt % 2 == 0, "the settings' int16_t fields stay aligned");
+
+uint8_t* liveCheckBytes() {
+  return hal::retainedRam() + hal::kRetainedSettingsAt + sizeof(Settings);
+}
 // The bytes before the check (the host pads the struct after it: sizeof - 2 would include it).
 constexpr size_t kRetainedChecked = offsetof(Retained, check);
 
@@ -58,22 +66,44 @@ void storeRetained(const Retained& r) {
 }  // namespace
 
 ReferenceSource Application::activeReference() const {
-  if (settings_.reference != ReferenceSource::kSwitch) return settings_.reference;
+  if (live().reference != ReferenceSource::kSwitch) return live().reference;
   return switchHigh_ ? ReferenceSource::kPotentiometer : ReferenceSource::kSquareWave;
+}
+
+uint16_t Application::liveCheck() const {
+  return crc16(&live(), sizeof(Settings), imageCrc_);
+}
+
+bool Application::liveKept() const {
+  const uint8_t* at = liveCheckBytes();
+  return uint16_t(at[0] | (at[1] << 8)) == liveCheck();
 }
 
 void Application::begin(const Settings* imageDefaults) {
   imageDefaults_ = imageDefaults;
+  uint16_t crc = kCrc16Initial;
+  const char* image = reinterpret_cast<const char*>(imageDefaults);
+  for (uint8_t i = 0; i < sizeof(Settings); ++i) crc = crc16Update(crc, hal::flashByte(image + i));
+  imageCrc_ = crc;
   resetCause_ = hal::resetCause();
   switchHigh_ = hal::readModeSwitch();
-  // The saved settings, else the image's; after a warm reset the loop's mode and sample count too.
-  if (!store_.load(settings_)) loadImageDefaults(settings_);
+  // After a warm reset the live settings, if their check holds; else the saved ones, else the
+  // image's. The EEPROM is read either way: its status and the slot the next save goes to.
+  const bool kept = resetCause_ != hal::ResetCause::kPowerOn && liveKept();
+  if (resetCause_ == hal::ResetCause::kUnknown) {
+    resetCause_ = kept ? hal::ResetCause::kExternal : hal::ResetCause::kPowerOn;
+  }
+  Settings saved;
+  if (!store_.load(kept ? saved : live()) && !kept) loadImageDefaults(live());
+  // Plain after a warm start, so that a terminal or the Serial Plotter that opened the port (and
+  // so reset the board) sees r/y/u; a lazo tool asks for checked lines again.
+  if (kept) live().telemetry = TelemetryFormat::kPlain;
   warmStart_ = resetCause_ != hal::ResetCause::kPowerOn && restoreRetained();
   applySettings();
   // A cold start of the PI begins as the seed's firmware does, u(-1) = e(-1) = 0; a warm one goes
   // on from the last output written before the reset. The state feedback's estimate always starts
   // from the measured output.
-  restartPending_ = warmStart_ || settings_.controller.kind == ControllerKind::kStateFeedback;
+  restartPending_ = warmStart_ || live().controller.kind == ControllerKind::kStateFeedback;
   // The boot line goes out at once, before the first sample (100 ms away), so that it need not
   // fit a sample period's line budget beside a telemetry line; the rest of the state follows.
   // After a reset that may have cut a line short, a line end first: the boot line stays whole.
@@ -111,11 +141,14 @@ void Application::loadImageDefaults(Settings& out) const {
 }
 
 void Application::applySettings() {
-  const ControllerRecord& c = settings_.controller;
+  const ControllerRecord& c = live().controller;
   pi_.configure({c.piG0Q15, c.piG1Q15, 0}, c.pwmMin, c.pwmMax, c.antiWindup,
                 int16_t(c.pwmMax - c.pwmMin));
   sf_.configure(&c.stateFeedback, c.pwmMin, c.pwmMax);
   piSteps_ = piInCharge();
+  const uint16_t check = liveCheck();
+  liveCheckBytes()[0] = uint8_t(check);
+  liveCheckBytes()[1] = uint8_t(check >> 8);
   saveRetained();
 }
 
@@ -160,7 +193,7 @@ int16_t Application::reference(uint16_t potentiometerCounts) const {
     case ReferenceSource::kPotentiometer:
       return potentiometerReferenceQ1(potentiometerCounts);
     case ReferenceSource::kFixed:
-      return settings_.fixedReferenceQ1;
+      return live().fixedReferenceQ1;
     default:
       return squareWaveQ1(tick_);
   }
@@ -188,7 +221,7 @@ uint8_t Application::controlOther(int16_t referenceQ1, uint16_t outputCounts) {
 void Application::prepareNextControl() {
   // The state feedback's observer runs whatever the mode; the PI only closes the loop (under a
   // latched fault it computes no output, and `clear` restarts it from u = 0).
-  if (loopMode_ == LoopMode::kAuto && settings_.controller.kind == ControllerKind::kPi) {
+  if (loopMode_ == LoopMode::kAuto && live().controller.kind == ControllerKind::kPi) {
     pi_.update();
   } else {
     sf_.update();
@@ -200,7 +233,7 @@ void Application::sendTelemetry() {
   const uint16_t r = centivoltsFromSignalQ1(snapshot_.referenceQ1);
   const uint16_t y = centivoltsFromAdc(snapshot_.outputCounts);
   const uint16_t u = centivoltsFromPwm(snapshot_.pwmCounts);
-  const uint8_t length = settings_.telemetry == TelemetryFormat::kChecked
+  const uint8_t length = live().telemetry == TelemetryFormat::kChecked
                              ? formatCheckedTelemetryLine(line, r, y, u, uint16_t(tick_))
                              : formatTelemetryLine(line, r, y, u);
   if (hal::uartTryWrite(line, length)) {
@@ -245,7 +278,7 @@ void Application::execute(const Command& c) {
     return;
   }
   // Changes go to a copy, which replaces the settings only once everything checked.
-  Settings next = settings_;
+  Settings next = live();
   ControllerRecord& record = next.controller;
   Reply reply = Reply::kPi;
   switch (c.id) {
@@ -296,16 +329,21 @@ void Application::execute(const Command& c) {
       reply = Reply::kOutput;  // applySettings(): the PI goes on from the held output
       break;
     case CommandId::kSave:
-      if (!store_.startSave(settings_)) return refuse(CommandError::kBusy, c.id);
+      // Stored with plain telemetry whatever a lazo tool switched the board to: after a power
+      // cycle the Serial Plotter sees r/y/u, not the checked lines' sample number.
+      next.telemetry = TelemetryFormat::kPlain;
+      if (!store_.startSave(next)) return refuse(CommandError::kBusy, c.id);
       reply = Reply::kCount;  // acknowledged when its last byte is written (kSaved)
       break;
     case CommandId::kLoad:
       if (store_.saving()) return refuse(CommandError::kBusy, c.id);
       if (!store_.load(next)) return refuse(CommandError::kNoData, c.id);
+      next.telemetry = live().telemetry;  // the link's format, not the stored one
       reply = Reply::kLoaded;
       break;
     case CommandId::kDefaults:
       loadImageDefaults(next);
+      next.telemetry = live().telemetry;
       reply = Reply::kDefaults;
       break;
     default:  // kClear
@@ -315,7 +353,7 @@ void Application::execute(const Command& c) {
   }
   ++counters_.commands;
   if (reply == Reply::kCount) return;
-  settings_ = next;
+  live() = next;
   applySettings();
   // A new law, new constants, another mode, a cleared fault: go on from the output in use, with
   // the integral action only. A new reference is answered as the square wave's edges are, and
@@ -367,7 +405,7 @@ const char kReplyFormats[] LAZO_FLASH =
     "#\x1e lazo v=\x01 reset=\x02 start=\x03\0"
     "pi k=\x04 z=\x05 aw=\x06\0"
     "loop ctl=\x07 lim=\x0a..\x0b\0"
-    "out mode=\x08 u=\x09\0"
+    "out mode=\x08 u=\x09 vcc=\x1f\0"
     "ref src=\x0c now=\x0d r=\x0e\0"
     "#cnt n=\x10 drop=\x11 miss=\x12\0"
     "link tm=\x0f rx=\x13 bad=\x14\0"
@@ -410,7 +448,8 @@ struct Status {
   uint16_t recordCrc;
   uint8_t fault;
   uint16_t faultTick;
-  uint8_t banner;  ///< 0: boot, 1: fw
+  uint8_t banner;   ///< 0: boot, 1: fw
+  uint16_t supply;  ///< cV, AVcc as measured at start
 };
 
 // How a field prints: its size in bytes (k1, k2, k4), and its decimals or, with kName, the index
@@ -462,7 +501,9 @@ const FieldSpec kFields[] LAZO_FLASH = {
     LAZO_FIELD(fault, k1 | kName | 10),
     LAZO_FIELD(faultTick, k2),
     LAZO_FIELD(banner, k1 | kName | 12),
+    LAZO_FIELD(supply, k2 | 2),
 };
+static_assert(sizeof(kFields) / sizeof(kFields[0]) <= 31, "field codes are bytes 1..31");
 #undef LAZO_FIELD
 
 uint8_t flashU8(const void* p) {
@@ -472,7 +513,7 @@ uint8_t flashU8(const void* p) {
 }  // namespace
 
 uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
-  const ControllerRecord& record = settings_.controller;
+  const ControllerRecord& record = live().controller;
   Status s;
   s.version = kFirmwareVersionMajor * 10 + kFirmwareVersionMinor;
   s.reset = uint8_t(resetCause_);
@@ -486,10 +527,10 @@ uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
   s.output = centivoltsFromPwm(loopMode_ == LoopMode::kManual ? manualPwm_ : snapshot_.pwmCounts);
   s.pwmMin = record.pwmMin;
   s.pwmMax = record.pwmMax;
-  s.source = uint8_t(settings_.reference);
+  s.source = uint8_t(live().reference);
   s.active = uint8_t(activeReference());
-  s.fixed = centivoltsFromSignalQ1(settings_.fixedReferenceQ1);
-  s.format = uint8_t(settings_.telemetry);
+  s.fixed = centivoltsFromSignalQ1(live().fixedReferenceQ1);
+  s.format = uint8_t(live().telemetry);
   s.tick = uint16_t(tick_);  // n modulo 65536
   s.dropped = counters_.linesDropped;
   s.missed = uint16_t(missedSamples());
@@ -505,6 +546,7 @@ uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
   s.fault = uint8_t(supervisor_.fault());
   s.faultTick = faultTick_;
   s.banner = arg != kBootLine;
+  s.supply = uint16_t((hal::supplyMillivolts() + 5u) / 10u);
 
   char* p = out;
   const char* text = nameAt(kReplyFormats, reply);

@@ -7,10 +7,19 @@
 /// The square wave is a function of the sample number: 3.5 V for the first 6 s, then 1 V, 12-s
 /// period, exactly 60 samples a half period.
 ///
-/// Start: the settings come from the retained RAM after a warm reset (watchdog, reset pin: the
-/// live settings, the mode and the sample count survive, and the loop restarts bumplessly from
-/// the last output), else from the newest valid EEPROM slot, else from the image's defaults; a
-/// boot line says which, with the reset cause.
+/// Start, and what survives which reset:
+///   power-on         the newest valid EEPROM slot, else the image's defaults; the loop from rest
+///   external, watchdog, brown-out with RAM kept (the reset pin: a UNO's DTR pulse whenever a
+///                    program opens its port; a stuck loop): the live settings, as the last
+///                    command left them, saved or not, kept in the retained RAM and checked by a
+///                    CRC (seeded with the image's own defaults, so that a newly flashed image
+///                    starts from its EEPROM and defaults); the mode, the output and the sample
+///                    count too, and the loop goes on bumplessly from the last output. The
+///                    telemetry format always starts plain.
+/// A check that fails (RAM lost to a power cycle) falls back to the EEPROM and defaults. The
+/// boot line says the reset cause and whether the start was warm. Behind the UNO's Optiboot,
+/// which clears MCUSR, the cause is inferred: the watchdog's early-warning interrupt marks its own
+/// resets, RAM that still checks is an external reset, RAM lost a power-on.
 ///
 /// Supervision (supervisor.hpp), after the PWM write: a sensor at a rail, an output that does not
 /// move under a saturated input, or a stuck code latches a fault: u is held at 0, "#fault f=..."
@@ -104,7 +113,7 @@ class Application {
 
   const LoopSnapshot& snapshot() const { return snapshot_; }
   const LoopCounters& counters() const { return counters_; }
-  const Settings& settings() const { return settings_; }
+  const Settings& settings() const { return live(); }
   /// Samples that never reached the loop (it was still busy when the next one was converted).
   uint32_t missedSamples() const { return scheduler_.missedTicks(); }
   LoopMode loopMode() const { return loopMode_; }
@@ -134,8 +143,15 @@ class Application {
   /// The PI computes the next output (closed loop, no latched fault, the PI chosen).
   bool piInCharge() const {
     return loopMode_ == LoopMode::kAuto && !supervisor_.latched() &&
-           settings_.controller.kind == ControllerKind::kPi;
+           live().controller.kind == ControllerKind::kPi;
   }
+  /// The live settings, in the retained RAM (hal::kRetainedSettingsAt), with their check after
+  /// them. Written through applySettings() only, which renews the check.
+  static Settings& live() {
+    return *reinterpret_cast<Settings*>(hal::retainedRam() + hal::kRetainedSettingsAt);
+  }
+  uint16_t liveCheck() const;
+  bool liveKept() const;
   int16_t reference(uint16_t potentiometerCounts) const;
   void sendTelemetry();
   void applySettings();
@@ -154,8 +170,8 @@ class Application {
   Supervisor supervisor_;
   uint16_t faultTick_ = 0;
   Scheduler<1, ApplicationTasks<>::kTable> scheduler_;
-  Settings settings_{};
   const Settings* imageDefaults_ = nullptr;
+  uint16_t imageCrc_ = 0;  ///< CRC-16 of the image's defaults: the seed of liveCheck()
   SettingsStore store_;
   LineReader reader_;
   LoopMode loopMode_ = LoopMode::kAuto;

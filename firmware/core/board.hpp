@@ -19,6 +19,7 @@ constexpr uint8_t kOutputAdcChannel = 2;
 constexpr uint8_t kPotentiometerAdcChannel = 1;
 /// ADC: 10 bits, prescaler 128 (125 kHz), 13 ADC clocks a conversion.
 constexpr uint16_t kAdcMaxCounts = 1023;
+constexpr uint16_t kAdcSteps = kAdcMaxCounts + 1;  ///< a code is V x 1024 / AVcc, floored
 constexpr uint16_t kAdcConversionUs = 104;
 /// A2 is converted this many times in a row from the sampling instant, and the codes averaged
 /// (rounded to a code): ADC noise of s LSB rms comes out as s/2, the sample 312 us later.
@@ -40,9 +41,21 @@ constexpr uint32_t kPwmPrescaler = 64;
 constexpr uint32_t kPwmPeriodCycles = kPwmPrescaler * 256;
 constexpr double kPwmHz = double(kCpuHz) / kPwmPeriodCycles;
 
-/// AVCC = AREF = the PWM's high level: the loop is ratiometric.
+/// AVCC = AREF = the PWM's high level: the loop is ratiometric. Nominal: USB gives 4.75..5.25 V,
+/// and every volt the firmware prints is a volt of a 5.00 V supply (scale by Vcc / 5).
 constexpr uint16_t kSupplyMillivolts = 5000;
 constexpr double kSupplyVolts = kSupplyMillivolts / 1000.0;
+
+/// The supply is measured at start by converting the internal 1.1 V bandgap (ADC mux 14)
+/// against AVcc: Vcc = 1.1 V x 1024 / code. The bandgap is 1.0..1.2 V from part to part (the
+/// datasheet's spread), so the figure is good to about 10 % uncalibrated; one code is about 22 mV
+/// at 5 V (5.00 V reads code 225, printed 5.01 V).
+constexpr uint16_t kBandgapMillivolts = 1100;
+constexpr uint8_t kBandgapAdcChannel = 14;
+constexpr uint16_t supplyMillivoltsFromBandgap(uint16_t code) {
+  return code == 0 ? 0xFFFF
+                   : uint16_t((uint32_t(kBandgapMillivolts) * kAdcSteps + code / 2) / code);
+}
 
 /// Serial: 9600 baud 8N1, 10 bit times a byte.
 constexpr uint32_t kUartBaud = 9600;
@@ -51,7 +64,9 @@ constexpr uint32_t kUartBaud = 9600;
 /// burst, A1) and half a PWM period until Timer0 loads OCR0A.
 constexpr uint32_t kActuationDelayUs = kPotentiometerDelayUs + kAdcConversionUs + 512;
 
-/// The watchdog restarts the board if the loop stops for this long.
+/// The watchdog restarts the board if the loop stops for this long: its interrupt comes half-way
+/// (it marks the reset as the watchdog's in the retained RAM, since a bootloader clears MCUSR),
+/// the reset at the end.
 constexpr uint16_t kWatchdogTimeoutMs = 500;
 
 /// EEPROM of the ATmega328P.

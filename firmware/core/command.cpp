@@ -66,10 +66,11 @@ uint8_t wordLength(const char* text, uint8_t length) {
 }  // namespace
 
 bool LineReader::feed(char c) {
-  if (c == '\n') {
+  // LF, CR and CRLF all end a line (the Arduino IDE's Serial Monitor sends any of them): CRLF is
+  // a line and an empty one, which the Application skips as a terminal's bare Enter.
+  if (c == '\n' || c == '\r') {
     tooLong_ = pending_ > kMaxCommandLine;
     length_ = tooLong_ ? 0 : pending_;
-    if (length_ > 0 && buffer_[length_ - 1] == '\r') --length_;
     pending_ = 0;
     return true;
   }

@@ -18,7 +18,8 @@
 ///   save | load | defaults   settings to EEPROM, from EEPROM, the image's defaults
 ///   clear                 clears a latched fault
 /// Numbers are decimal, optionally signed, with a point and at most the stated digits after it.
-/// Words are separated by one space; a line ends with "\n" or "\r\n".
+/// Words are separated by one space; a line ends with "\n", "\r" or "\r\n" (empty lines are
+/// ignored).
 #include <stdint.h>
 
 #include "names.hpp"

@@ -56,6 +56,25 @@ uint32_t nextTick;      // its sample number
 // Kept over a warm reset: not cleared by the C runtime.
 uint8_t retained[kRetainedBytes] __attribute__((section(".noinit")));
 uint8_t resetFlags __attribute__((section(".noinit")));
+// Written by the watchdog's interrupt, half-way to its reset (as in hal/avr): the reset that
+// follows is the watchdog's even behind Optiboot, which clears MCUSR.
+constexpr uint16_t kWatchdogMark = 0xD06D;
+volatile uint16_t watchdogMark __attribute__((section(".noinit")));
+uint16_t supplyMv;
+
+// AVcc against the 1.1 V bandgap (analogRead() reaches only the pins' channels): four
+// conversions for the reference to settle, four averaged.
+uint16_t measureSupply() {
+  ADMUX = _BV(REFS0) | board::kBandgapAdcChannel;
+  uint16_t sum = 0;
+  for (uint8_t i = 0; i < 8; ++i) {
+    ADCSRA |= _BV(ADSC);
+    while (ADCSRA & _BV(ADSC)) {
+    }
+    if (i >= 4) sum = uint16_t(sum + ADC);
+  }
+  return board::supplyMillivoltsFromBandgap(uint16_t((sum + 2) / 4));
+}
 
 }  // namespace
 
@@ -67,10 +86,13 @@ void init() {
   pinMode(board::kSwitchPin, INPUT);
   // The ADC: the core's init() set the 125-kHz clock; AVCC reference, ratiometric with the PWM.
   analogReference(DEFAULT);
+  supplyMv = measureSupply();
   Serial.begin(board::kUartBaud);  // 9600 8N1 (U2X, UBRR 207: 9615 baud, as the bare-metal HAL)
 
-  static_assert(board::kWatchdogTimeoutMs == 500, "WDTO_500MS");
-  wdt_enable(WDTO_500MS);
+  // Interrupt and system reset mode: two 250-ms timeouts, the interrupt (the mark) then the reset.
+  static_assert(board::kWatchdogTimeoutMs == 2 * 250, "WDTO_250MS, twice");
+  wdt_enable(WDTO_250MS);
+  WDTCSR |= _BV(WDIE);
   set_sleep_mode(SLEEP_MODE_IDLE);
   nextTick = 0;  // the first instant, tick 0, one period after init
   nextSampleUs = micros() + kPeriodUs;
@@ -143,13 +165,21 @@ uint16_t uartRxErrors() {
 
 void kickWatchdog() {
   wdt_reset();
+  if (!(WDTCSR & _BV(WDIE))) {  // the interrupt ran and the loop recovered: arm it again
+    watchdogMark = 0;
+    WDTCSR |= _BV(WDIE);
+  }
 }
 
 ResetCause resetCause() {
   // On a UNO, Optiboot (before version 6) clears MCUSR before it starts the sketch: then no flag
-  // is left, and the cause is kUnknown (the application then checks the retained RAM, whose
-  // checksum tells a warm reset from a power-up).
+  // is left but the watchdog's mark, and the cause is kUnknown otherwise (the application then
+  // checks the retained RAM, whose check tells a warm reset from a power-up).
   return resetCauseOf(resetFlags);
+}
+
+uint16_t supplyMillivolts() {
+  return supplyMv;
 }
 
 uint8_t* retainedRam() {
@@ -181,4 +211,10 @@ extern "C" void lazoSaveResetFlagsEarly() {
   lazo::hal::resetFlags = MCUSR;
   MCUSR = 0;
   wdt_disable();
+  if (lazo::hal::watchdogMark == lazo::hal::kWatchdogMark) lazo::hal::resetFlags |= _BV(WDRF);
+  lazo::hal::watchdogMark = 0;
+}
+
+ISR(WDT_vect) {
+  lazo::hal::watchdogMark = lazo::hal::kWatchdogMark;
 }

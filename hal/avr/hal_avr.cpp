@@ -47,9 +47,33 @@ volatile uint16_t rxErrors;
 uint16_t samplesTaken;
 uint32_t samplesSeen;  // tick + 1 of the last sample handed out (zero at start: no .data)
 
-// Kept over a warm reset: not cleared by the C runtime.
+// Kept over a warm reset: not cleared by the C runtime. The UNO's Optiboot touches RAM only at
+// its two ends (its stack at the top, a page buffer at 0x100 while it programs), never .noinit.
 uint8_t retained[kRetainedBytes] __attribute__((section(".noinit")));
 uint8_t resetFlags __attribute__((section(".noinit")));
+// Written by the watchdog's interrupt, half-way to its reset: the reset that follows is the
+// watchdog's even when a bootloader clears MCUSR. Two bytes: RAM's garbage after a power-on
+// matches one time in 65,536.
+constexpr uint16_t kWatchdogMark = 0xD06D;
+volatile uint16_t watchdogMark __attribute__((section(".noinit")));
+uint16_t supplyMv;
+
+uint16_t convertPolled() {
+  ADCSRA |= _BV(ADSC);
+  while (ADCSRA & _BV(ADSC)) {
+  }
+  return ADC;
+}
+
+// AVcc against the 1.1 V bandgap, before the ADC interrupt is on: the reference takes some
+// conversions to settle after the mux switches to it (datasheet 24.5.2), then four are averaged.
+uint16_t measureSupply() {
+  ADMUX = _BV(REFS0) | board::kBandgapAdcChannel;
+  for (uint8_t i = 0; i < 4; ++i) convertPolled();
+  uint16_t sum = 0;
+  for (uint8_t i = 0; i < 4; ++i) sum = uint16_t(sum + convertPolled());
+  return board::supplyMillivoltsFromBandgap(uint16_t((sum + 2) / 4));
+}
 
 void startConversion(uint8_t channel) {
   ADMUX = _BV(REFS0) | channel;  // AVCC reference: ratiometric with the PWM high level
@@ -72,8 +96,12 @@ void init() {
   // ADC: 125 kHz clock (prescaler 128), interrupt on completion; digital inputs of A1, A2 off.
   static_assert(board::kOutputAdcChannel == 2 && board::kPotentiometerAdcChannel == 1, "ADC2D");
   DIDR0 = _BV(ADC1D) | _BV(ADC2D);
+  ADCSRA = _BV(ADEN) | _BV(ADPS2) | _BV(ADPS1) | _BV(ADPS0);
+  supplyMv = measureSupply();
   ADMUX = _BV(REFS0) | board::kOutputAdcChannel;
-  ADCSRA = _BV(ADEN) | _BV(ADIE) | _BV(ADPS2) | _BV(ADPS1) | _BV(ADPS0);
+  // Writing ADIF clears the flag of the last polled conversion on the UNO (simavr 1.6 cannot:
+  // see the end of this function).
+  ADCSRA = _BV(ADEN) | _BV(ADIE) | _BV(ADIF) | _BV(ADPS2) | _BV(ADPS1) | _BV(ADPS0);
 
   // UART0 9600 8N1, both directions, receive interrupt on. U2X0 before the baud rate register,
   // which simavr reads to time the UART (and the UNO does not care about the order).
@@ -90,9 +118,17 @@ void init() {
   TCCR1B = _BV(WGM12) | _BV(CS11) | _BV(CS10);
   TIMSK1 = _BV(OCIE1A) | _BV(OCIE1B);
 
-  static_assert(board::kWatchdogTimeoutMs == 500, "WDTO_500MS");
-  wdt_enable(WDTO_500MS);
+  // Interrupt and system reset mode: two 250-ms timeouts, the interrupt (the mark) then the reset.
+  static_assert(board::kWatchdogTimeoutMs == 2 * 250, "WDTO_250MS, twice");
+  wdt_enable(WDTO_250MS);
+  WDTCSR |= _BV(WDIE);
   set_sleep_mode(SLEEP_MODE_IDLE);
+  sei();
+  // simavr 1.6 keeps ADIF set and runs the ADC interrupt once here, which counts a sample that is
+  // none (the first real one comes 100 ms from now): it is dropped. On the UNO nothing is pending.
+  __asm__ __volatile__("nop");
+  cli();
+  samplesTaken = samplesDone;
   sei();
 }
 
@@ -175,10 +211,19 @@ uint16_t uartRxErrors() {
 
 void kickWatchdog() {
   wdt_reset();
+  // The interrupt ran and the loop recovered before the reset: arm it again, forget the mark.
+  if (!(WDTCSR & _BV(WDIE))) {
+    watchdogMark = 0;
+    WDTCSR |= _BV(WDIE);
+  }
 }
 
 ResetCause resetCause() {
   return resetCauseOf(resetFlags);
+}
+
+uint16_t supplyMillivolts() {
+  return supplyMv;
 }
 
 uint8_t* retainedRam() {
@@ -210,12 +255,19 @@ void eepromWrite(uint16_t address, uint8_t value) {
 using namespace lazo::hal;
 
 // After a watchdog reset the watchdog stays on at 15 ms: turn it off before the C runtime starts,
-// keeping the reset flags for resetCause() (MCUSR must be cleared for WDE to clear).
+// keeping the reset flags for resetCause() (MCUSR must be cleared for WDE to clear), and the
+// watchdog's own mark as its flag (Optiboot leaves MCUSR = 0).
 extern "C" void saveResetFlagsEarly() __attribute__((naked, used, section(".init3")));
 extern "C" void saveResetFlagsEarly() {
   resetFlags = MCUSR;
   MCUSR = 0;
   wdt_disable();
+  if (watchdogMark == kWatchdogMark) resetFlags |= _BV(WDRF);
+  watchdogMark = 0;
+}
+
+ISR(WDT_vect) {
+  watchdogMark = kWatchdogMark;
 }
 
 ISR(TIMER1_COMPB_vect) {

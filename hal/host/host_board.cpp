@@ -17,18 +17,22 @@ Board::Board(BoardConfig config) : config_(std::move(config)), plant_(config_.pl
   if (config_.uartBaud < 300 || config_.uartBaud > 1000000) {
     throw std::invalid_argument("host board: UART rate must lie in 300..1000000 baud");
   }
+  if (!(config_.supplyVolts >= kMinSupplyVolts && config_.supplyVolts <= kMaxSupplyVolts)) {
+    throw std::invalid_argument("host board: the supply must lie in 4.5..5.5 V");
+  }
   uartByteUs_ = 1e6 * 10 / config_.uartBaud;
   eeprom_.fill(0xFF);
 }
 
 void Board::advancePlantTo(int64_t us) {
   if (pwmPendingAtUs_ >= 0 && pwmPendingAtUs_ <= us) {
-    plant_.advance(double(pwmPendingAtUs_ - plantUs_) * 1e-6, pwmMeanVolts(pwmApplied_));
+    plant_.advance(double(pwmPendingAtUs_ - plantUs_) * 1e-6,
+                   pwmMeanVolts(pwmApplied_, config_.supplyVolts));
     plantUs_ = pwmPendingAtUs_;
     pwmApplied_ = pwmPending_;
     pwmPendingAtUs_ = -1;
   }
-  plant_.advance(double(us - plantUs_) * 1e-6, pwmMeanVolts(pwmApplied_));
+  plant_.advance(double(us - plantUs_) * 1e-6, pwmMeanVolts(pwmApplied_, config_.supplyVolts));
   plantUs_ = us;
 }
 
@@ -88,11 +92,13 @@ bool Board::waitForWork(Sample& s) {
     const int64_t atUs = nowUs_ + int64_t(i) * kAdcConversionUs;
     advancePlantTo(atUs);
     const double y = plant_.output();
-    sum = uint16_t(sum + adcCode(config_.sensor ? config_.sensor(y, double(atUs) * 1e-6) : y));
+    sum = uint16_t(sum + adcCode(config_.sensor ? config_.sensor(y, double(atUs) * 1e-6) : y,
+                                 config_.supplyVolts));
   }
   s.outputCounts = board::burstMean(sum);
   const double tPot = double(nowUs_ + int64_t(board::kPotentiometerDelayUs)) * 1e-6;
-  s.potentiometer = adcCode(config_.potentiometer ? config_.potentiometer(tPot) : 0.0);
+  s.potentiometer =
+      adcCode(config_.potentiometer ? config_.potentiometer(tPot) : 0.0, config_.supplyVolts);
   sampleDelivered_ = false;
   return true;
 }
@@ -150,8 +156,18 @@ void Board::send(double t, const std::string& bytes) {
   }
 }
 
+uint16_t Board::supplyMillivolts() const {
+  return board::supplyMillivoltsFromBandgap(bandgapCode(config_.supplyVolts));
+}
+
 void Board::reset(ResetCause cause) {
   resetCause_ = cause;
+  // A power cycle loses the RAM: what it holds then is garbage (a fixed pattern, so that runs
+  // repeat), which no check accepts.
+  if (cause == ResetCause::kPowerOn) {
+    uint8_t x = 0x3C;
+    for (uint8_t& b : retained_) b = x = uint8_t(x * 5 + 0x61);
+  }
   // The transmitter loses its queue, the pins their PWM, the receiver its buffer; the plant and
   // the line keep going. The sample clock restarts with Timer1.
   while (!txQueue_.empty()) txQueue_.pop();
@@ -228,6 +244,9 @@ ResetCause resetCause() {
 }
 uint8_t* retainedRam() {
   return host::board().retainedRam();
+}
+uint16_t supplyMillivolts() {
+  return host::board().supplyMillivolts();
 }
 uint8_t eepromRead(uint16_t address) {
   return host::board().eepromRead(address);

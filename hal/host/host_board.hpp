@@ -32,6 +32,8 @@ struct BoardConfig {
   int64_t actuationDelayUs = board::kActuationDelayUs;
   /// The UART's rate (a slower one makes a queue that cannot drain in time).
   uint32_t uartBaud = board::kUartBaud;
+  /// AVcc: the PWM's high level and the ADC's reference (kMinSupplyVolts..kMaxSupplyVolts).
+  double supplyVolts = board::kSupplyVolts;
 };
 
 class Board {
@@ -59,6 +61,7 @@ class Board {
   void kickWatchdog();
   ResetCause resetCause() const { return resetCause_; }
   uint8_t* retainedRam() { return retained_.data(); }
+  uint16_t supplyMillivolts() const;
   uint8_t eepromRead(uint16_t address) const;
   /// Never busy: the host writes at once (simavr 1.6 clears EEPE at once too). Asked only while
   /// a save is in progress, so it also marks that the loop wants its next wake-up.
@@ -67,8 +70,9 @@ class Board {
 
   /// Bytes arriving on the UART's receive line at time t (s from tick 0), at 9600 baud.
   void send(double t, const std::string& bytes);
-  /// A warm reset at the next sample: the caller builds a new Application (RAM is lost but for
-  /// the retained bytes); the sample clock restarts one period after it.
+  /// A reset at the next sample: the caller builds a new Application (RAM is lost but for the
+  /// retained bytes, which a power-on fills with garbage); the sample clock restarts one period
+  /// after it.
   void reset(ResetCause cause);
   /// The EEPROM's contents (1 KB, erased = 0xFF).
   std::array<uint8_t, board::kEepromBytes>& eeprom() { return eeprom_; }
@@ -108,7 +112,7 @@ class Board {
   int64_t lastKickUs_ = 0;
   uint32_t watchdogTimeouts_ = 0;
   ResetCause resetCause_ = ResetCause::kPowerOn;
-  std::array<uint8_t, kRetainedBytes> retained_{};
+  alignas(8) std::array<uint8_t, kRetainedBytes> retained_{};
   std::array<uint8_t, board::kEepromBytes> eeprom_;
 };
 

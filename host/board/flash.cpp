@@ -158,13 +158,13 @@ std::string diagnoseAvrdude(const std::string& output, int exitStatus, const std
   }
   if (contains(output, "not in sync") || contains(output, "not responding") ||
       contains(output, "getsync") || contains(output, "protocol error")) {
-    // `lazo hil --pty`'s simulated UNO has no bootloader: it runs the image it was started with.
+    // `lazo hil --pty`'s simulated UNO runs the UNO's bootloader unless told not to.
     char real[PATH_MAX];
     if (::realpath(port.c_str(), real) && std::string(real).rfind("/dev/pts/", 0) == 0) {
       return "avrdude got no answer from a bootloader on " + port +
-             ", a pseudo-terminal: if it is the simulated UNO of `lazo hil --pty`, there is "
-             "nothing to flash (it runs the image given to `lazo hil --firmware`; restart it "
-             "with the new one)" +
+             ", a pseudo-terminal: if it is the simulated UNO of `lazo hil --pty`, it must run "
+             "with its bootloader and reset when the port opens (not --no-bootloader or "
+             "--no-reset-on-open)" +
              more;
     }
     return "avrdude got no answer from a bootloader on " + port +

@@ -13,6 +13,7 @@
 #include "firmware/core/board.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
+#include "host/hil/board_options.hpp"
 #include "host/hil/controller_table.hpp"
 #include "host/hil/hil_timing.hpp"
 #include "host/hil/pty_bridge.hpp"
@@ -54,6 +55,7 @@ CLI::Validator ptyLinkCheck() {
 void addHilCommand(CLI::App& app) {
   struct Options {
     sim::ScenarioOptions scenario;
+    hil::BoardOptions board;
     sim::RunOutputs outputs{"out/hil"};
     std::string firmware, vcd;
     bool noCompare = false, pty = false, noWait = false;
@@ -71,6 +73,7 @@ void addHilCommand(CLI::App& app) {
       "Run the real firmware (.hex) in simavr against the simulated RC plant: the seed's "
       "square-wave experiment by default, compared with the host-native run and the seed");
   opts->scenario.add(*c);
+  opts->board.add(*c);
   opts->outputs.add(*c);
   c->add_option("--firmware", opts->firmware,
                 "Firmware image (.hex or .elf); default: this build's lazo.hex. Its controller "
@@ -159,6 +162,7 @@ void addHilCommand(CLI::App& app) {
       return;
     }
     hil::HilConfig config = hil::hilConfigFor(scenario, firmware);
+    opts->board.apply(config, scenario.saved.has_value());
     config.vcdPath = opts->vcd;
     config.silenceLimit = opts->silence;
     for (const auto& spec : opts->garbage) {
@@ -221,12 +225,23 @@ void addHilCommand(CLI::App& app) {
                                  text::formatNumber(opts->waitClient) + " s (--wait-client)");
       }
       config.pace = opts->pace;
+      if (!opts->board.noResetOnOpen) {
+        // The first client's open starts the run, with its DTR pulse; every later one resets.
+        config.startWithOpen = !opts->noWait;
+        config.pollOpen = [b = bridge.get(), seen = bridge->opens()]() mutable {
+          const uint64_t now = b->opens();
+          const bool opened = now > seen;
+          seen = now;
+          return opened;
+        };
+      }
       config.onUartByte = [b = bridge.get()](char c, double) { b->write(c); };
       config.pollInput = [b = bridge.get()](char& c) { return b->read(c); };
     }
     config.stop = io::StopOnSignal::flag();
     const hil::HilResult hil = hil::runHil(config);
     if (bridge) bridge->removeLink();
+    opts->board.save(hil.eeprom);
     if (vcd) vcd->commit();
 
     sim::RunSummary run;
@@ -251,12 +266,16 @@ void addHilCommand(CLI::App& app) {
     std::snprintf(
         buf, sizeof buf,
         "board: %llu fault line(s)%s, %llu reset(s) (boot lines after the first; "
-        "injected: %llu resets, %llu hangs)\n",
+        "injected: %llu resets, of which %llu port opens, %llu power cycles, %llu hangs); %s, "
+        "Vcc %.2f V\n",
         static_cast<unsigned long long>(board.faults),
         board.faults ? (", first at t = " + text::formatNumber(board.firstFault) + " s").c_str()
                      : "",
         static_cast<unsigned long long>(board.boots ? board.boots - 1 : 0),
-        static_cast<unsigned long long>(hil.resets), static_cast<unsigned long long>(hil.hangs));
+        static_cast<unsigned long long>(hil.resets), static_cast<unsigned long long>(hil.opens),
+        static_cast<unsigned long long>(hil.powerCycles),
+        static_cast<unsigned long long>(hil.hangs), opts->board.describe().c_str(),
+        scenario.supplyVolts);
     run.extraText += buf;
     run.extra = {{"firmware", config.firmware},
                  {"cycles", hil.cycles},
@@ -268,6 +287,11 @@ void addHilCommand(CLI::App& app) {
                  {"first_fault", board.firstFault},
                  {"resets", board.boots ? board.boots - 1 : 0},
                  {"resets_injected", hil.resets},
+                 {"port_opens", hil.opens},
+                 {"power_cycles_injected", hil.powerCycles},
+                 {"bootloader", !opts->board.noBootloader},
+                 {"bootloader_seconds", hil.bootloaderSeconds},
+                 {"vcc", scenario.supplyVolts},
                  {"hangs_injected", hil.hangs}};
     if (hil.interrupted) {
       // What was recorded is kept, marked partial; no host-native run of the whole scenario.

@@ -150,6 +150,7 @@ int PtyBridge::clients() {
   if (changed) {
     const int before = clients_;
     clients_ = descriptorsElsewhere(name_);
+    if (clients_ > before) opens_ += uint64_t(clients_ - before);
     if (before > 0 && clients_ == 0) discardUnread();  // the last client left
   }
   return clients_;

@@ -35,6 +35,11 @@ class PtyBridge {
   bool waitForClient(double seconds = 0, const volatile std::sig_atomic_t* stop = nullptr);
   /// Descriptors of the slave that other processes hold now.
   int clients();
+  /// Opens of the slave by other processes so far (each rise of clients()): a UNO resets at each.
+  uint64_t opens() {
+    clients();
+    return opens_;
+  }
   /// Sends one byte to the client; with none it is lost (see above). Bytes a client does not
   /// read are discarded, oldest first, when the pty's buffer is full.
   void write(char c);
@@ -48,6 +53,7 @@ class PtyBridge {
   int own_ = -1;    // our own slave descriptor: reads what nobody else will, counts what waits
   int watch_ = -1;  // inotify on the slave's opens and closes
   int clients_ = 0;
+  uint64_t opens_ = 0;
   std::string name_, link_;
   uint64_t written_ = 0;  // bytes queued since the queue was last emptied by us
 };

@@ -44,9 +44,15 @@ namespace {
 constexpr uint8_t kOutputChannel = board::kOutputAdcChannel;
 constexpr uint8_t kPotentiometerChannel = board::kPotentiometerAdcChannel;
 constexpr uint16_t kMcusr = 0x54;  // data-space address of MCUSR
+constexpr uint8_t kPorf = 1 << 0;
 constexpr uint8_t kExtrf = 1 << 1;
-// simavr 1.6 counts a parity bit in 8N1 at 9600 baud (U2X0, UBRR 207): 18,311 cycles a byte.
-constexpr uint64_t kInputByteCycles = 18311;
+// The UART's rate registers (data space), to pace the receive line at the rate the firmware (or
+// the bootloader, at 115200) set: simavr 1.6 counts a parity bit in 8N1, 11 bit times a byte,
+// 18,311 cycles at 9600 baud (U2X0, UBRR 207).
+constexpr uint16_t kUcsr0a = 0xc0;
+constexpr uint8_t kU2x0 = 1 << 1;
+constexpr uint16_t kUbrr0l = 0xc4;
+constexpr uint16_t kUbrr0h = 0xc5;
 constexpr uint16_t kTimsk1 = 0x6f;  // data-space addresses of Timer1's and the ADC's enables
 constexpr uint16_t kAdcsra = 0x7a;
 constexpr uint8_t kAdie = 1 << 3;
@@ -109,6 +115,7 @@ class Harness {
     if (config_.initialState.size() != 0) plant_.setState(config_.initialState);
     load();
     wire();
+    avr_->data[kMcusr] = uint8_t(kPorf | (config_.startWithOpen ? kExtrf : 0));
   }
   ~Harness() {
     if (vcdOpen_) avr_vcd_stop(&vcd_);
@@ -132,7 +139,7 @@ class Harness {
   void advancePlant() {
     const uint64_t now = avr_->cycle;
     if (started_ && now > plantCycle_) {
-      plant_.advance(double(now - plantCycle_) / kCpuHz, pinHigh_ ? hal::host::kSupplyVolts : 0.0);
+      plant_.advance(double(now - plantCycle_) / kCpuHz, pinHigh_ ? config_.supplyVolts : 0.0);
       plantCycle_ = now;
     }
   }
@@ -143,6 +150,17 @@ class Harness {
   static void onUart(avr_irq_t*, uint32_t value, void* self);
 
   void receiveByte(char c, double t);
+  uint64_t inputByteCycles() const {
+    const uint32_t ubrr = avr_->data[kUbrr0l] | (uint32_t(avr_->data[kUbrr0h] & 0x0f) << 8);
+    return uint64_t(avr_->data[kUcsr0a] & kU2x0 ? 8 : 16) * (ubrr + 1) * 11 + 7;
+  }
+  /// A reset at the pin: the reset vector (the bootloader's, if loaded), MCUSR's EXTRF.
+  void resetPin() {
+    avr_reset(avr_);
+    avr_->data[kMcusr] |= kExtrf;  // the reset pin's flag, which simavr does not set
+    ++result_.resets;
+  }
+  void powerCycle();
 
   const HilConfig& config_;
   plant::PlantSimulator plant_;
@@ -176,13 +194,43 @@ void Harness::load() {
   avr_init(avr_);
   elf_firmware_t f;
   std::memset(&f, 0, sizeof f);
+  if (!config_.bootloader.empty()) {
+    // The UNO's flash: the application below the boot section, the bootloader in it.
+    if (image_.used > kBootloaderAddress) {
+      throw std::runtime_error(config_.firmware + ": the image (" + std::to_string(image_.used) +
+                               " B) reaches into the bootloader's section at 0x7E00 (a UNO "
+                               "leaves 32,256 B to the application); run it with --no-bootloader");
+    }
+    record::FirmwareImage boot;
+    try {
+      boot = record::readFirmwareImage(config_.bootloader);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("the UNO's bootloader: ") + e.what() +
+                               " (built from the source in Debian's arduino-core-avr: install "
+                               "it and rebuild; or run with --no-bootloader)");
+    }
+    if (boot.used <= kBootloaderAddress || boot.used > 0x8000) {
+      throw std::runtime_error(config_.bootloader + " is not a bootloader for 0x7E00..0x7FFF");
+    }
+    image_.flash.resize(0x8000, 0xFF);
+    std::copy(boot.flash.begin() + kBootloaderAddress, boot.flash.begin() + boot.used,
+              image_.flash.begin() + kBootloaderAddress);
+  }
   f.flash = image_.flash.data();
-  f.flashsize = image_.used;
+  f.flashsize = config_.bootloader.empty() ? image_.used : 0x8000;
   f.flashbase = 0;
   std::strcpy(f.mmcu, "atmega328p");
   f.frequency = uint32_t(kCpuHz);
-  f.vcc = f.avcc = f.aref = 5000;  // if avcc stayed 0 the ADC would silently use 3300 mV
+  // AVcc = AREF = Vcc; if avcc stayed 0 the ADC would silently use 3300 mV.
+  f.vcc = f.avcc = f.aref = uint32_t(std::lround(config_.supplyVolts * 1000));
   avr_load_firmware(avr_, &f);
+  if (!config_.bootloader.empty()) {
+    // BOOTRST: every reset starts the bootloader. The whole flash is code (what avrdude writes
+    // through it runs too).
+    avr_->reset_pc = kBootloaderAddress;
+    avr_->pc = kBootloaderAddress;
+    avr_->codeend = avr_->flashend;
+  }
   if (!config_.eeprom.empty()) {
     avr_eeprom_desc_t e;
     e.ee = const_cast<uint8_t*>(config_.eeprom.data());
@@ -292,7 +340,7 @@ void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
   }
   // simavr 1.6 converts mV * 1023 / Vref; give it the millivolts that yield the UNO's code,
   // floor(V * 1024 / Vref), so both runs see the same numbers.
-  const uint16_t code = hal::host::adcCode(volts);
+  const uint16_t code = hal::host::adcCode(volts, h->config_.supplyVolts);
   // The code the firmware makes of a burst: the rounded mean, complete when A1 is converted.
   if (e.mux.src == kOutputChannel) {
     h->burstSum_ += code;
@@ -301,7 +349,8 @@ void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
     h->result_.outputCodes.push_back(board::burstMean(h->burstSum_));
     h->burstSum_ = h->burstConversions_ = 0;
   }
-  const uint32_t millivolts = uint32_t(std::ceil(code * 5000.0 / 1023.0));
+  const uint32_t millivolts =
+      uint32_t(std::ceil(code * h->config_.supplyVolts * 1000.0 / board::kAdcMaxCounts));
   avr_raise_irq(h->adcIrq_[e.mux.src], millivolts);
 }
 
@@ -309,7 +358,22 @@ void Harness::onUart(avr_irq_t*, uint32_t value, void* param) {
   auto* h = static_cast<Harness*>(param);
   h->lastActivityCycle_ = h->avr_->cycle;
   ++h->result_.uartBytes;
+  if (!h->config_.bootloader.empty() && h->avr_->pc >= kBootloaderAddress) {
+    // The bootloader's answers to avrdude (STK500, 115200 baud): to the port, not telemetry.
+    ++h->result_.bootloaderBytes;
+    if (h->config_.onUartByte) h->config_.onUartByte(char(value & 0xff), 0.0);
+    return;
+  }
   h->receiveByte(char(value & 0xff), h->started_ ? h->secondsAt(h->avr_->cycle) : 0.0);
+}
+
+void Harness::powerCycle() {
+  // What RAM holds after a power-up: garbage (a fixed pattern, so that runs repeat).
+  uint8_t x = 0xA7;
+  for (uint32_t a = 0x100; a <= avr_->ramend; ++a) avr_->data[a] = x = uint8_t(x * 5 + 0x3B);
+  avr_reset(avr_);
+  avr_->data[kMcusr] = kPorf;
+  ++result_.powerCycles;
 }
 
 void Harness::receiveByte(char c, double t) {
@@ -336,14 +400,32 @@ HilResult Harness::run() {
                    [](const Event& a, const Event& b) { return a.t < b.t; });
   size_t nextEvent = 0;
   uint64_t paceCheck = 0;
+  uint64_t openCheck = 0;
+  uint64_t bootCycles = 0;  // spent in the bootloader: not the application's silence or time
+  uint64_t lastCycle = avr_->cycle;
+  const bool bootloader = !config_.bootloader.empty();
 
   for (;;) {
     if (config_.stop && *config_.stop) {
       result_.interrupted = true;
       break;
     }
+    const bool inBootloader = bootloader && avr_->pc >= kBootloaderAddress;
     const int state = avr_run(avr_);
     const uint64_t now = avr_->cycle;
+    if (inBootloader) {
+      bootCycles += now - lastCycle;
+      lastActivityCycle_ = now;
+    }
+    lastCycle = now;
+    if (config_.pollOpen && now >= openCheck) {
+      openCheck = now + uint64_t(kCpuHz / 1000);
+      if (config_.pollOpen()) {
+        resetPin();
+        ++result_.opens;
+        lastActivityCycle_ = now;
+      }
+    }
     if (state == cpu_Crashed) {
       char buf[96];
       std::snprintf(buf, sizeof buf, "firmware crashed at pc 0x%04x, t = %.6f s (cycle %llu)",
@@ -368,9 +450,9 @@ HilResult Harness::run() {
         now >= result_.tick0Cycle + cyclesIn(events[nextEvent].t)) {
       const Event& ev = events[nextEvent++];
       if (ev.kind == Event::Kind::kReset) {
-        avr_reset(avr_);
-        avr_->data[kMcusr] |= kExtrf;  // the reset pin's flag, which simavr does not set
-        ++result_.resets;
+        resetPin();
+      } else if (ev.kind == Event::Kind::kPowerCycle) {
+        powerCycle();
       } else if (ev.kind == Event::Kind::kHang) {
         // From outside, as a wild pointer or a lost interrupt would: the image has no hook.
         if (ev.bytes == "adc") {
@@ -394,12 +476,10 @@ HilResult Harness::run() {
       if (!input_.empty()) {
         avr_raise_irq(uartInput_, uint8_t(input_.front()));
         input_.pop_front();
-        nextInputCycle_ = now + kInputByteCycles;
-      } else {
-        // Nothing to send: look again one byte time later (a read() of the pty per poll; polling
-        // 16 times a byte slowed a paced run down on a busy host).
-        nextInputCycle_ = now + kInputByteCycles;
       }
+      // Nothing sent: look again one byte time later (a read() of the pty per poll; polling 16
+      // times a byte slowed a paced run down on a busy host).
+      nextInputCycle_ = now + inputByteCycles();
     }
     if (now - lastActivityCycle_ > silence) {
       throw std::runtime_error(
@@ -410,7 +490,7 @@ HilResult Harness::run() {
         now > result_.outputSampleCycles[config_.samples - 1] + tailCycles) {
       break;
     }
-    if (now > cap) {
+    if (now > cap + bootCycles) {
       throw std::runtime_error("firmware took " +
                                std::to_string(result_.outputSampleCycles.size()) + " samples of " +
                                std::to_string(config_.samples) + " in the time allowed");
@@ -426,6 +506,7 @@ HilResult Harness::run() {
   advancePlant();
   result_.telemetry = telemetry::decode(result_.uart);
   result_.cycles = avr_->cycle;
+  result_.bootloaderSeconds = double(bootCycles) / kCpuHz;
   result_.eeprom.assign(board::kEepromBytes, 0xFF);
   avr_eeprom_desc_t e;
   e.ee = result_.eeprom.data();
@@ -445,6 +526,9 @@ HilResult runHil(const HilConfig& config) {
   if (!(config.silenceLimit > 0 && config.silenceLimit <= kMaxSeconds)) {
     throw std::invalid_argument("HIL: the silence limit must lie in (0, 1e6] s");
   }
+  if (!(config.supplyVolts >= 4.5 && config.supplyVolts <= 5.5)) {
+    throw std::invalid_argument("HIL: the supply must lie in 4.5..5.5 V");
+  }
   if (!(config.pace == 0 || (config.pace >= 1e-3 && config.pace <= 1e6))) {
     throw std::invalid_argument("HIL: the pace must be 0 or lie in 0.001..1e6");
   }
@@ -457,6 +541,10 @@ HilResult runHil(const HilConfig& config) {
   return harness.run();
 }
 
+std::string defaultBootloaderPath() {
+  return paths::firmwareDir() + "/optiboot_atmega328.hex";
+}
+
 std::string defaultFirmwarePath(const std::string& extension) {
   return paths::firmwareDir() + "/lazo" + extension;
 }
@@ -465,10 +553,11 @@ HilConfig hilConfigFor(const sim::Scenario& scenario, const std::string& firmwar
   scenario.validate();
   HilConfig config;
   config.firmware = firmware.empty() ? defaultFirmwarePath() : firmware;
-  config.plant = scenario.plant.model();
+  config.plant = scenario.circuit();
+  config.supplyVolts = scenario.supplyVolts;
   config.initialState = Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial);
   config.potentiometer = [p = scenario.potentiometer](double t) { return p.at(t); };
-  config.switchHigh = [p = scenario.switchHigh](double t) { return p.at(t) > 0.5; };
+  config.switchHigh = scenario.switchLevel();
   config.samples = scenario.samples();
   config.sensor = sim::sensorModel(scenario);
   if (scenario.saved) {
@@ -477,6 +566,9 @@ HilConfig hilConfigFor(const sim::Scenario& scenario, const std::string& firmwar
   }
   for (const auto& s : scenario.sends) config.events.push_back({Event::Kind::kSend, s.t, s.bytes});
   for (double t : scenario.resets) config.events.push_back({Event::Kind::kReset, t, ""});
+  for (double t : scenario.powerCycles) {
+    config.events.push_back({Event::Kind::kPowerCycle, t, ""});
+  }
   std::stable_sort(config.events.begin(), config.events.end(),
                    [](const Event& a, const Event& b) { return a.t < b.t; });
   return config;

@@ -28,7 +28,8 @@ struct Event {
   enum class Kind {
     kInjectBytes,  ///< bytes mixed into the board's output stream, as line noise on the way in
     kSend,         ///< bytes onto the board's receive line, at 9600 baud from t
-    kReset,        ///< the reset pin
+    kReset,        ///< the reset pin (a UNO's DTR line pulses it when a program opens the port)
+    kPowerCycle,   ///< power off and on: RAM lost (garbage), MCUSR = PORF
     kHang,         ///< the firmware stops making progress: bytes "timer" (Timer1's interrupts
                    ///< off) or "adc" (the ADC's interrupt off); only the watchdog gets it out
   } kind;
@@ -36,8 +37,27 @@ struct Event {
   std::string bytes;  ///< kInjectBytes, kSend, kHang
 };
 
+/// The UNO's bootloader, Optiboot 4.4 built from Debian's arduino-core-avr
+/// (firmware/CMakeLists.txt), beside the firmware image.
+std::string defaultBootloaderPath();
+/// The first byte of the UNO's bootloader section (BOOTSZ = 512 B): the application's flash ends
+/// here, and the reset vector points here (BOOTRST) when a bootloader is loaded.
+constexpr uint32_t kBootloaderAddress = 0x7E00;
+
 struct HilConfig {
   std::string firmware;  ///< .hex or .elf
+  /// The bootloader's .hex, loaded at kBootloaderAddress with the reset vector there, as on a UNO
+  /// (Optiboot: after an external reset it waits ~1 s for avrdude, then starts the application
+  /// through a watchdog reset, MCUSR cleared); empty: none, the reset vector is the application's.
+  std::string bootloader;
+  /// The board starts as after opening its port: power-on and the DTR pulse (the bootloader
+  /// waits for avrdude first). Else a plain power-on.
+  bool startWithOpen = false;
+  /// Polled about every millisecond of simulated time: true when a program opened the board's
+  /// port since the last call, which resets it as a UNO's DTR line does. Empty: never.
+  std::function<bool()> pollOpen;
+  /// AVcc in V (4.5..5.5): the PWM's high level, and the reference of the ADC and the bandgap.
+  double supplyVolts = 5.0;
   lti::StateSpace plant;
   Eigen::VectorXd initialState;                 ///< empty: at rest
   std::function<double(double)> potentiometer;  ///< V on A1 at t (s); empty: 0 V
@@ -81,9 +101,13 @@ struct HilResult {
   uint64_t tick0Cycle = 0;
   uint64_t cycles = 0;  ///< simulated cycles run
   uint64_t uartBytes = 0;
-  uint64_t resets = 0;          ///< resets injected
-  uint64_t hangs = 0;           ///< hangs injected
-  std::vector<uint8_t> eeprom;  ///< at the end
+  uint64_t resets = 0;           ///< resets injected (events and port opens)
+  uint64_t opens = 0;            ///< of which port opens
+  uint64_t powerCycles = 0;      ///< power cycles injected
+  double bootloaderSeconds = 0;  ///< simulated time the CPU spent in the bootloader
+  uint64_t bootloaderBytes = 0;  ///< sent by the bootloader (to avrdude), not in uart
+  uint64_t hangs = 0;            ///< hangs injected
+  std::vector<uint8_t> eeprom;   ///< at the end
   double wallSeconds = 0;
   bool interrupted = false;  ///< ended by HilConfig::stop before its samples
   double simulatedSeconds() const { return double(cycles - tick0Cycle) / kCpuHz; }

@@ -12,10 +12,11 @@ namespace sim {
 RunResult runHostNative(const Scenario& scenario) {
   scenario.validate();
   hal::host::BoardConfig config;
-  config.plant = scenario.plant.model();
+  config.plant = scenario.circuit();
+  config.supplyVolts = scenario.supplyVolts;
   config.initialState = Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial);
   config.potentiometer = [p = scenario.potentiometer](double t) { return p.at(t); };
-  config.switchHigh = [p = scenario.switchHigh](double t) { return p.at(t) > 0.5; };
+  config.switchHigh = scenario.switchLevel();
   config.sensor = sensorModel(scenario);
   hal::host::Board board(config);
   if (scenario.saved) board.eeprom() = record::eepromWith(*scenario.saved);
@@ -30,16 +31,21 @@ RunResult runHostNative(const Scenario& scenario) {
   const uint32_t samples = scenario.samples();
   // A telemetry line and some replies a sample: reserved at once, not grown byte by byte.
   board.reserveUartBytes(std::min<size_t>(size_t(samples) * 64, size_t(1) << 20));
+  // The resets and power cycles, in time order.
+  std::vector<std::pair<double, hal::ResetCause>> resets;
+  for (double t : scenario.resets) resets.emplace_back(t, hal::ResetCause::kExternal);
+  for (double t : scenario.powerCycles) resets.emplace_back(t, hal::ResetCause::kPowerOn);
+  std::stable_sort(resets.begin(), resets.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   size_t nextReset = 0;
   uint32_t sampled = 0;
   // What the applications a reset ended had counted, added to the last one's.
   uint64_t droppedBefore = 0, missedBefore = 0;
   while (sampled < samples) {
-    if (nextReset < scenario.resets.size() && board.now() >= scenario.resets[nextReset]) {
-      ++nextReset;
+    if (nextReset < resets.size() && board.now() >= resets[nextReset].first) {
       droppedBefore += app->counters().linesDropped;
       missedBefore += app->missedSamples();
-      board.reset(hal::ResetCause::kExternal);
+      board.reset(resets[nextReset++].second);
       app = std::make_unique<core::Application>();  // RAM lost, retained bytes kept
       app->begin(&image);
     }

@@ -13,6 +13,8 @@
 #include "host/cli/options.hpp"
 #include "host/plant/plant_file.hpp"
 #include "host/record/record_json.hpp"
+#include "host/text/join.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace sim {
@@ -78,12 +80,67 @@ uint32_t Scenario::samples() const {
   return static_cast<uint32_t>(std::floor(duration / board::kSamplePeriodS + 1e-9));
 }
 
+const std::vector<std::string>& wiringNames() {
+  static const std::vector<std::string> kNames{"correct",        "a2-open",    "a2-on-c1",
+                                               "c2-missing",     "c1-missing", "switch-floating",
+                                               "pwm-unconnected"};
+  return kNames;
+}
+
+lti::StateSpace Scenario::circuit() const {
+  lti::StateSpace s = plant.model();
+  const double r1 = plant.r1, r2 = plant.r2, c1 = plant.c1, c2 = plant.c2;
+  switch (wiring) {
+    case Wiring::kA2OnC1:
+      s.c << 1, 0;
+      break;
+    case Wiring::kC2Missing:
+      // C1 through R1 alone: R2 leads to the ADC's input only, which draws no current, so A2 is
+      // C1's voltage; v2 is left as a state of no consequence.
+      s.a << -1 / (r1 * c1), 0, 0, 0;
+      s.c << 1, 0;
+      break;
+    case Wiring::kC1Missing:
+      // R1 and R2 in series into C2; v1 is left as a state of no consequence.
+      s.a << 0, 0, 0, -1 / ((r1 + r2) * c2);
+      s.b << 0, 1 / ((r1 + r2) * c2);
+      break;
+    case Wiring::kPwmUnconnected:
+      s.b << 0, 0;
+      break;
+    default:
+      break;
+  }
+  return s;
+}
+
+std::function<bool(double)> Scenario::switchLevel() const {
+  if (wiring != Wiring::kSwitchFloating) {
+    return [p = switchHigh](double t) { return p.at(t) > 0.5; };
+  }
+  // A floating CMOS input follows whatever it picks up: a new level every 50..550 ms, drawn from
+  // a fixed sequence so that runs repeat.
+  auto rng = std::make_shared<std::mt19937_64>(noiseSeed ^ 0x5DEECE66Dull);
+  auto next = std::make_shared<double>(0.0);
+  auto level = std::make_shared<bool>(false);
+  return [rng, next, level](double t) {
+    while (t >= *next) {
+      *level = ((*rng)() & 1) != 0;
+      *next += 0.05 + 0.5 * double((*rng)() % 1000) / 1000.0;
+    }
+    return *level;
+  };
+}
+
 void Scenario::validate() const {
   if (!(duration > 0) || !std::isfinite(duration) || duration > kMaxDurationS) {
     throw std::invalid_argument("duration must be in (0, 86400] s");
   }
   if (samples() < 1) throw std::invalid_argument("duration must cover at least one 100-ms sample");
   plant.validate();
+  if (!(supplyVolts >= 4.5 && supplyVolts <= 5.5)) {
+    throw std::invalid_argument("the supply (--vcc) must lie in 4.5..5.5 V");
+  }
   for (double v : {v1Initial, v2Initial}) {
     if (!std::isfinite(v) || v < -10 || v > 10) {
       throw std::invalid_argument("initial capacitor voltages must lie in -10..10 V");
@@ -131,11 +188,23 @@ SensorFault SensorFault::parse(const std::string& spec) {
 
 std::function<double(double, double)> sensorModel(const Scenario& s) {
   const bool noisy = s.adcNoiseLsb > 0;
-  if (!noisy && s.sensorFaults.empty()) return nullptr;
   auto rng = std::make_shared<std::mt19937_64>(s.noiseSeed);
-  const double sigma = noisy ? s.adcNoiseLsb * board::kSupplyVolts / 1024 : 0.0;
+  const bool floating = s.wiring == Wiring::kA2Open;
+  if (!noisy && s.sensorFaults.empty() && !floating) return nullptr;
+  const double sigma = noisy ? s.adcNoiseLsb * s.supplyVolts / board::kAdcSteps : 0.0;
   auto held = std::make_shared<double>(0.0);  // the last value converted outside a fault
-  return [rng, sigma, held, faults = s.sensorFaults](double volts, double t) {
+  // A floating A2 reads the charge its sample-and-hold kept, which wanders with what the pin picks
+  // up: a slow random walk over the range, not the circuit (seeded apart from the noise).
+  auto pickUp = std::make_shared<std::mt19937_64>(s.noiseSeed ^ 0x9E3779B97F4A7C15ull);
+  auto wander = std::make_shared<double>(0.4 * s.supplyVolts);
+  const double supply = s.supplyVolts;
+  return [rng, sigma, held, faults = s.sensorFaults, floating, pickUp, wander, supply](double volts,
+                                                                                       double t) {
+    if (floating) {
+      std::normal_distribution<double> step(0, 0.02 * supply);
+      *wander = std::min(supply, std::max(0.0, *wander + step(*pickUp)));
+      volts = *wander;
+    }
     if (sigma > 0) {
       std::normal_distribution<double> noise(0, sigma);
       volts += noise(*rng);  // drawn for every conversion: faults leave the sequence alone
@@ -145,7 +214,7 @@ std::function<double(double, double)> sensorModel(const Scenario& s) {
       if (f.activeAt(t)) active = &f;
     }
     if (!active) return *held = volts;
-    if (active->kind == SensorFault::Kind::kOpen) return double(board::kSupplyVolts);
+    if (active->kind == SensorFault::Kind::kOpen) return supply;
     if (active->kind == SensorFault::Kind::kShort) return 0.0;
     return *held;
   };
@@ -289,8 +358,23 @@ void ScenarioOptions::add(CLI::App& c) {
   c.add_option("--send", sendTexts,
                "T:TEXT: send TEXT to the board's UART at T s (escapes \\n \\r \\t \\xNN), "
                "e.g. '20:k 2.4 0.9594\\n' (repeatable)");
-  c.add_option("--reset-at", scenario.resets, "Reset the board (reset pin) at T s (repeatable)")
+  c.add_option("--reset-at", scenario.resets,
+               "Reset the board (reset pin, as a program opening a UNO's port does) at T s: the "
+               "live settings survive (repeatable)")
       ->transform(cli::number(0, kMaxDurationS, "s"));
+  c.add_option("--power-cycle-at", scenario.powerCycles,
+               "Power the board off and on at T s: RAM is lost, it starts from its EEPROM "
+               "(repeatable)")
+      ->transform(cli::number(0, kMaxDurationS, "s"));
+  c.add_option("--vcc", scenario.supplyVolts,
+               "The board's supply (USB: 4.75..5.25 V): the PWM's high level and the ADC's "
+               "reference")
+      ->transform(cli::number(4.5, 5.5, "V"))
+      ->capture_default_str();
+  c.add_option(
+       "--wiring", wiringText,
+       "Simulate a wiring mistake: " + text::joined(wiringNames(), ", ") + " (default correct)")
+      ->check(CLI::IsMember(wiringNames()));
   c.add_option("--a2-fault", faultTexts,
                "T:open|short|stuck[:DURATION]: the sensor on A2 fails at T s (open: reads full "
                "scale, short: 0 V, stuck: the last value held), for DURATION s or to the end "
@@ -323,18 +407,25 @@ Scenario ScenarioOptions::resolve(const core::Settings& image) const {
                                   " s lies after the run's end (--duration)");
     }
   }
-  for (double t : s.resets) {
-    if (t > s.duration) {
-      throw std::invalid_argument("--reset-at: " + std::to_string(t) +
-                                  " s lies after the run's end (--duration)");
+  for (const auto& [option, times] : {std::make_pair("--reset-at", &s.resets),
+                                      std::make_pair("--power-cycle-at", &s.powerCycles)}) {
+    for (double t : *times) {
+      if (t > s.duration) {
+        throw std::invalid_argument(std::string(option) + ": " + text::formatNumber(t) +
+                                    " s lies after the run's end (--duration)");
+      }
     }
+    std::sort(times->begin(), times->end());
+  }
+  if (!wiringText.empty()) {
+    const auto& names = wiringNames();
+    s.wiring = Wiring(std::find(names.begin(), names.end(), wiringText) - names.begin());
   }
   for (const auto& text : faultTexts) s.sensorFaults.push_back(SensorFault::parse(text));
   std::stable_sort(s.sensorFaults.begin(), s.sensorFaults.end(),
                    [](const SensorFault& a, const SensorFault& b) { return a.t < b.t; });
   std::stable_sort(s.sends.begin(), s.sends.end(),
                    [](const TimedBytes& a, const TimedBytes& b) { return a.t < b.t; });
-  std::sort(s.resets.begin(), s.resets.end());
   s.validate();
   return s;
 }

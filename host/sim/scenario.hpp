@@ -50,6 +50,20 @@ struct SensorFault {
   static SensorFault parse(const std::string& spec);
 };
 
+/// How the circuit is wired: as the lab draws it, or one of the mistakes of a first hour on the
+/// breadboard, each simulated as that circuit really behaves.
+enum class Wiring {
+  kCorrect,
+  kA2Open,          ///< A2 on nothing: a floating input reads what its sample-and-hold kept
+  kA2OnC1,          ///< A2 on the R1/C1 node instead of C2's
+  kC2Missing,       ///< no C2: A2 reads C1's node through R2 (no current flows)
+  kC1Missing,       ///< no C1: R1 + R2 charge C2, one time constant
+  kSwitchFloating,  ///< pin 7 on nothing: it reads whatever it picks up
+  kPwmUnconnected,  ///< pin 6 does not reach R1: the circuit sees 0 V
+};
+/// The names of --wiring, in Wiring order ("correct", "a2-open", ...).
+const std::vector<std::string>& wiringNames();
+
 struct Scenario {
   double duration = 48;  ///< s: four periods of the 12-s square wave (seed Fig. 11)
   plant::RcLadder plant;
@@ -61,8 +75,11 @@ struct Scenario {
   core::Settings image = core::defaultSettings();
   /// Settings in the board's EEPROM at start, as if tuned and saved; empty: a blank EEPROM.
   std::optional<core::Settings> saved;
-  std::vector<TimedBytes> sends;          ///< in time order
-  std::vector<double> resets;             ///< s: external resets (the reset pin), in time order
+  std::vector<TimedBytes> sends;    ///< in time order
+  std::vector<double> resets;       ///< s: external resets (the reset pin), in time order
+  std::vector<double> powerCycles;  ///< s: power off and on (RAM lost), in time order
+  double supplyVolts = 5.0;         ///< AVcc: the PWM's high level, the ADC's reference
+  Wiring wiring = Wiring::kCorrect;
   double adcNoiseLsb = 0;                 ///< rms Gaussian noise on A2, in ADC steps (5 V / 1024)
   uint64_t noiseSeed = 1;                 ///< of that noise: the same sequence in every run
   std::vector<SensorFault> sensorFaults;  ///< in time order
@@ -70,6 +87,10 @@ struct Scenario {
   /// What the board runs at start: the saved settings, else the image's.
   const core::Settings& settings() const { return saved ? *saved : image; }
   uint32_t samples() const;  ///< 100-ms samples in the run
+  /// The circuit as wired: the ladder's model, x = [v1, v2], y what A2 is connected to.
+  lti::StateSpace circuit() const;
+  /// Pin 7's level at t: the switch profile, or what a floating pin picks up.
+  std::function<bool(double)> switchLevel() const;
   /// Throws std::invalid_argument naming what is out of range.
   void validate() const;
 };
@@ -106,6 +127,7 @@ struct ScenarioOptions {
   std::string potentiometerText, switchText;
   std::vector<std::string> sendTexts;
   std::vector<std::string> faultTexts;
+  std::string wiringText;
   LadderOptions ladder;
   void add(CLI::App& command);
   /// Parses the texts and validates, over the image's record; throws std::invalid_argument.

@@ -59,7 +59,7 @@ lazo_bench_link_refuses(hil_cli_pty_link_needs_pty "need --pty" hil --pty-link
                         ${CMAKE_CURRENT_BINARY_DIR}/no-such-link --duration 1)
 
 # Faults in simavr: sensor faults, hangs, resets, garbage (firmware/core/supervisor.hpp).
-add_executable(hil_fault_tests fault_test.cpp)
+add_executable(hil_fault_tests fault_test.cpp bootloader_test.cpp)
 target_link_libraries(hil_fault_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
 add_dependencies(hil_fault_tests firmware_avr)
 gtest_discover_tests(hil_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)

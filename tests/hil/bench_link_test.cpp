@@ -32,6 +32,7 @@
 #include "host/sim/edge_report.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
+#include "tests/support/background_lazo.hpp"
 #include "tests/support/wait_for_line.hpp"
 
 #ifndef LAZO_BINARY
@@ -297,9 +298,10 @@ TEST_F(BenchLink, SavedSettingsSurviveAReset) {
 }
 
 TEST_F(BenchLink, AResetInTheMiddleOfASaveKeepsTheLastGoodSettings) {
-  // The board has K 2.0 saved (slot 0, sequence 1); it is told K 2.6 and to save, and reset at
-  // instants before, during and after the EEPROM write. It must come back with one of the two
-  // records, never the defaults nor a corrupt status.
+  // The board has K 2.0 saved (slot 0, sequence 1); it is told K 2.6 and to save, and powered
+  // off and on at instants before, during and after the EEPROM write (a power cycle: the live
+  // settings in RAM are lost, the board starts from its EEPROM). It must come back with one of
+  // the two records, never the defaults nor a corrupt status.
   sim::Scenario base = scenario(6, {{1.05, "k 2.6000 0.95940\n"}, {2.0, "save\n"}});
   base.saved = settingsWithGain(2.0, 0.9594);
   double ackAt = 0;
@@ -313,7 +315,7 @@ TEST_F(BenchLink, AResetInTheMiddleOfASaveKeepsTheLastGoodSettings) {
   for (double t = 2.0; t < ackAt + 0.15; t += 0.004) instants.push_back(t);
   for (double t : instants) {
     sim::Scenario s = base;
-    s.resets = {t};
+    s.powerCycles = {t};
     const auto r = run(s);
     const Fields pi = firstReply(r.telemetry, t, "pi", false);
     const Fields ee = firstReply(r.telemetry, t, "ee", false);
@@ -444,9 +446,10 @@ TEST_F(BenchLink, AMinuteOfGarbageAtFullRateChangesNothing) {
 
 // ---- through the pty: `lazo hil --pty` and the host commands --------------------------------
 
-std::string quote(const std::string& s) {
-  return "'" + s + "'";
-}
+using test::shellQuote;
+const auto& quote = shellQuote;
+using Background = test::BackgroundLazo;
+using Result = test::LazoRun;
 
 fs::path scratch(const std::string& name) {
   const fs::path p = fs::path(::testing::TempDir()) /
@@ -456,53 +459,8 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-// A lazo command in the background: stdout through a pipe, stderr to a file; the first line of
-// stdout is its process id.
-class Background {
- public:
-  Background(const std::string& args, const fs::path& err) : err_(err) {
-    const std::string cmd =
-        "echo $$; exec " + quote(LAZO_BINARY) + " " + args + " 2>" + quote(err_.string());
-    pipe_ = popen(cmd.c_str(), "r");
-    pid_ = std::atoi(readLine().c_str());
-  }
-  ~Background() {
-    if (pipe_) finish();
-  }
-  std::string readLine() {
-    char buf[512];
-    if (!pipe_ || !std::fgets(buf, sizeof buf, pipe_)) return "";
-    return buf;
-  }
-  void stop() {
-    if (pid_ > 0) ::kill(pid_, SIGTERM);
-  }
-  Result finish() {
-    Result r;
-    char buf[4096];
-    size_t n;
-    while (pipe_ && (n = std::fread(buf, 1, sizeof buf, pipe_)) > 0) r.out.append(buf, n);
-    const int s = pipe_ ? pclose(pipe_) : -1;
-    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-    pipe_ = nullptr;
-    std::ifstream in(err_);
-    r.err.assign(std::istreambuf_iterator<char>(in), {});
-    return r;
-  }
-
- private:
-  FILE* pipe_ = nullptr;
-  fs::path err_;
-  int pid_ = -1;
-};
-
 Result runLazo(const std::string& args, const fs::path& dir) {
-  return Background(args, dir / "stderr.txt").finish();
+  return test::runLazoIn(args, dir);
 }
 
 nlohmann::json parseJson(const std::string& text) {
@@ -516,7 +474,8 @@ nlohmann::json parseJson(const std::string& text) {
 TEST_F(BenchLink, APtyClientReadsFromWhenItOpensNotABacklog) {
   const fs::path dir = scratch("pty-backlog");
   const std::string link = (dir / "uno").string();
-  Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
+  // Without the reset that each open causes (it would restart the telemetry plain).
+  Background hil("hil --pty --no-reset-on-open --wait-client 60 --pty-link " + quote(link) +
                      " --duration 60 --pace 10 --no-compare --no-plot --json",
                  dir / "hil.err");
   ASSERT_NE(test::waitForLine(dir / "hil.err", "pty: "), "");
@@ -699,6 +658,7 @@ TEST_F(BenchLink, StepTestDesignTuneOnTheSimulatedUno) {
   {
     board::SerialPort port(link, 9600);
     board::BenchLink bench(port, 5);
+    bench.waitForBoard();  // the open reset the board: its bootloader first
     bench.command("auto");
     const size_t from = bench.samples().size();
     bench.collect(400);

@@ -103,7 +103,8 @@ TEST_F(HilCommand, DesignSettingsRunTheSameInSimavrAndHostNativeAndAreNamed) {
 // slot is empty. Dropped lines are counted only from checked lines' sample numbers: the cut
 // line's number never arrives (1); plain lines carry none, and the report says so instead of 0.
 TEST_F(HilCommand, AResetMidLineShowsItsLostSampleAndDropsAreNeverAssumed) {
-  const std::string run = " --reset-at 10.013 --duration 20 --no-compare --no-plot";
+  // Without the bootloader, whose 1.4-s wait after an external reset would miss 14 samples more.
+  const std::string run = " --no-bootloader --reset-at 10.013 --duration 20 --no-compare --no-plot";
   const Result plain = runLazo("hil" + run + outputs("reset_plain"));
   EXPECT_EQ(plain.status, 0) << plain.out;
   EXPECT_NE(plain.out.find("telemetry: 199 lines, 1 malformed, dropped lines not measured (plain "
@@ -124,10 +125,12 @@ TEST_F(HilCommand, AResetMidLineShowsItsLostSampleAndDropsAreNeverAssumed) {
   const std::string settings = dir() + "checked.json";
   std::ofstream(settings) << record.dump();
   const auto checked = lazoJson("hil --settings " + settings + run + outputs("reset_checked"));
+  // The reset pin keeps the live settings but restarts the telemetry plain (the format a terminal
+  // or the Serial Plotter that opened the port reads): from the reset on, drops are not measured.
   EXPECT_EQ(checked["lines"], 199);
   EXPECT_EQ(checked["lines_malformed"], 1);
-  EXPECT_EQ(checked["lines_dropped"], 1);
-  EXPECT_FALSE(checked.contains("lines_dropped_not_measured"));
+  EXPECT_TRUE(checked["lines_dropped"].is_null());
+  EXPECT_EQ(checked["lines_dropped_not_measured"], "plain telemetry in part of the run");
   EXPECT_EQ(checked["missed_samples"], 1);
   // Without the reset nothing is lost: 0 dropped, measured.
   const auto clean = lazoJson("hil --settings " + settings +
