@@ -144,13 +144,21 @@ int PtyBridge::clients() {
   // Events only say that the count may have changed (inotify merges repeated ones): it is taken
   // from /proc then. An open or a close queues its event during the call itself, so a count
   // taken after the queue was emptied includes every open and close made before.
+  // Opens are counted from the events themselves: a close and the next program's open between
+  // two calls leave the count as it was.
   alignas(inotify_event) char events[4096];
   bool changed = false;
-  while (::read(watch_, events, sizeof events) > 0) changed = true;
+  for (ssize_t n; (n = ::read(watch_, events, sizeof events)) > 0;) {
+    changed = true;
+    for (ssize_t at = 0; at + ssize_t(sizeof(inotify_event)) <= n;) {
+      const auto* e = reinterpret_cast<const inotify_event*>(events + at);
+      if (e->mask & IN_OPEN) ++opens_;
+      at += ssize_t(sizeof(inotify_event) + e->len);
+    }
+  }
   if (changed) {
     const int before = clients_;
     clients_ = descriptorsElsewhere(name_);
-    if (clients_ > before) opens_ += uint64_t(clients_ - before);
     if (before > 0 && clients_ == 0) discardUnread();  // the last client left
   }
   return clients_;

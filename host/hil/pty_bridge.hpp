@@ -35,7 +35,8 @@ class PtyBridge {
   bool waitForClient(double seconds = 0, const volatile std::sig_atomic_t* stop = nullptr);
   /// Descriptors of the slave that other processes hold now.
   int clients();
-  /// Opens of the slave by other processes so far (each rise of clients()): a UNO resets at each.
+  /// Opens of the slave by other processes so far (inotify: two at once count once): a UNO resets
+  /// at each.
   uint64_t opens() {
     clients();
     return opens_;

@@ -403,6 +403,9 @@ HilResult Harness::run() {
   uint64_t openCheck = 0;
   uint64_t bootCycles = 0;  // spent in the bootloader: not the application's silence or time
   uint64_t lastCycle = avr_->cycle;
+  double paceNow = config_.pace;  // the pace in force, from paceOrigin* on
+  uint64_t paceOriginCycle = 0;
+  auto paceOriginWall = wallStart;
   const bool bootloader = !config_.bootloader.empty();
 
   for (;;) {
@@ -497,9 +500,18 @@ HilResult Harness::run() {
     }
     if (config_.pace > 0 && now > paceCheck) {
       paceCheck = now + uint64_t(kCpuHz / 1000);  // keep pace at 1-ms resolution
-      const double simSeconds = double(now) / kCpuHz;
-      const auto due = wallStart + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                       std::chrono::duration<double>(simSeconds / config_.pace));
+      // The bootloader runs at wall-clock pace whatever the run's: avrdude times its protocol
+      // in wall time (it waits ~0.3 s after opening the port before its first sync).
+      const double pace = inBootloader ? 1.0 : config_.pace;
+      if (pace != paceNow) {
+        paceNow = pace;
+        paceOriginCycle = now;
+        paceOriginWall = std::chrono::steady_clock::now();
+      }
+      const double simSeconds = double(now - paceOriginCycle) / kCpuHz;
+      const auto due =
+          paceOriginWall + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               std::chrono::duration<double>(simSeconds / pace));
       std::this_thread::sleep_until(due);
     }
   }

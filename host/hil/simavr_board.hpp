@@ -70,7 +70,9 @@ struct HilConfig {
   std::string vcdPath;        ///< empty: no trace
   /// Cycles from entering this function (ELF symbol, .elf only) to its return are measured.
   std::string profileSymbol;
-  double pace = 0;  ///< > 0: simulated seconds per wall second (0: as fast as possible)
+  /// > 0: simulated seconds per wall second (0: as fast as possible); the bootloader then runs
+  /// at 1 (avrdude times its protocol in wall time).
+  double pace = 0;
   /// Called with each UART byte and its time (s); for the pty bridge.
   std::function<void(char, double)> onUartByte;
   /// Polled between instructions for bytes to put on the board's receive line now (the pty).

@@ -21,7 +21,7 @@ gtest_discover_tests(hil_command_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hi
 # The firmware built with a K = 2.4 header (an extra AVR build at test time), against its
 # host-native run and its reports.
 add_executable(header_image_test header_image_test.cpp)
-target_link_libraries(header_image_test PRIVATE lazo_hil lazo_sim GTest::gtest_main)
+target_link_libraries(header_image_test PRIVATE lazo_board lazo_hil lazo_sim GTest::gtest_main)
 target_compile_definitions(header_image_test PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")
 add_dependencies(header_image_test lazo)
 add_test(NAME hil_header_image

@@ -502,6 +502,59 @@ TEST_F(BenchLink, APtyClientReadsFromWhenItOpensNotABacklog) {
   EXPECT_GE(first, last + 10) << "the second client got the lines sent while nobody listened";
 }
 
+// The simulated UNO resets when a program opens its port, as a UNO's DTR line does, with its
+// bootloader first: settings tuned without `save` survive the next program's open; a power-on
+// (a new run on the same --eeprom file) starts from what was saved, and `load` brings back the
+// same record.
+TEST_F(BenchLink, TunedSettingsSurviveTheNextOpenSavedOnesAPowerCycle) {
+  const fs::path dir = scratch("reset-on-open");
+  const std::string link = (dir / "uno").string();
+  const std::string eeprom = (dir / "eeprom.bin").string();
+  const std::string board = "hil --pty --wait-client 60 --pty-link " + quote(link) + " --eeprom " +
+                            quote(eeprom) +
+                            " --duration 600 --pace 10 --no-compare --no-plot --json";
+  {
+    Background hil(board, dir / "hil.err");
+    ASSERT_NE(test::waitForLine(dir / "hil.err", "pty: "), "");
+    Result r = runLazo("tune --port " + quote(link) + " --gain 2.4 --zero 0.9594", dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    {
+      board::SerialPort port(link, 9600);  // a second program: the board resets
+      board::BenchLink bench(port, 5);
+      bench.waitForBoard();
+      const board::BoardState state = bench.state();
+      EXPECT_EQ(state.at("pi", "k"), reportedGain(2.4)) << "lost at the reset of the open";
+      EXPECT_EQ(state.at("fw", "reset"), "external");
+      EXPECT_EQ(state.at("fw", "start"), "warm");
+    }
+    r = runLazo("tune --port " + quote(link) + " --gain 2.2 --zero 0.95 --save", dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    hil.stop();  // the simulated board's power off: its EEPROM goes into the file
+    const Result h = hil.finish();
+    const auto j = parseJson(h.out);
+    ASSERT_FALSE(j.is_discarded()) << h.out << h.err;
+    EXPECT_GE(j["port_opens"].get<int>(), 2) << h.out;
+  }
+  ASSERT_EQ(fs::file_size(eeprom), 1024u);
+  Background hil(board, dir / "hil2.err");
+  ASSERT_NE(test::waitForLine(dir / "hil2.err", "pty: "), "");
+  board::SerialPort port(link, 9600);
+  board::BenchLink bench(port, 5);
+  bench.waitForBoard();
+  const board::BoardState state = bench.state();
+  EXPECT_EQ(state.at("pi", "k"), reportedGain(2.2));
+  EXPECT_EQ(state.at("pi", "z"), reportedZero(2.2, 0.95));
+  EXPECT_EQ(state.at("fw", "reset"), "power-on");
+  EXPECT_EQ(state.at("ee", "status"), "loaded");
+  const std::string record = state.at("sf", "rec");
+  EXPECT_EQ(bench.command("k 3.0 0.9").rfind("#ok pi k=3.0000", 0), 0u);
+  EXPECT_EQ(bench.command("load").rfind("#ok load", 0), 0u);
+  const board::BoardState loaded = bench.state();
+  EXPECT_EQ(loaded.at("sf", "rec"), record) << "load brought back another record";
+  EXPECT_EQ(loaded.at("pi", "k"), reportedGain(2.2));
+  hil.stop();
+}
+
 TEST_F(BenchLink, PtyCarriesCommandsBothWaysAndWaitsForItsClient) {
   const fs::path dir = scratch("pty");
   const std::string link = (dir / "uno").string();

@@ -4,17 +4,23 @@
 // LAZO_TEST_FIRMWARE naming the image; without it every test fails.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "host/board/bench_link.hpp"
+#include "host/board/serial_port.hpp"
 #include "host/hil/simavr_board.hpp"
 #include "host/record/firmware_image.hpp"
 #include "host/record/record_json.hpp"
 #include "host/sim/host_run.hpp"
+#include "tests/support/background_lazo.hpp"
 #include "tests/support/lazo_command.hpp"
+#include "tests/support/wait_for_line.hpp"
 
 namespace {
 
@@ -84,6 +90,48 @@ TEST_F(HeaderImage, ReportsNameTheGain) {
         << (*r)["kind"];
     EXPECT_NEAR(double((*r)["settings"]["pi"]["gain"]), 2.4, 1e-4);
   }
+}
+
+// `lazo flash` onto the simulated UNO, exactly as onto a board: avrdude through the pty talks
+// to the bootloader (the open reset the board), writes and verifies the K = 2.4 image; the board
+// then runs it: the telemetry's state names K = 2.4 where this build's image runs 1.5995.
+TEST_F(HeaderImage, FlashedThroughTheSimulatedUnosBootloader) {
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / ("lazo_flash_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string link = (dir / "uno").string();
+  test::BackgroundLazo hil("hil --pty --wait-client 60 --pty-link " + test::shellQuote(link) +
+                               " --duration 600 --pace 5 --no-compare --no-plot --json",
+                           dir / "hil.err");
+  ASSERT_NE(test::waitForLine(dir / "hil.err", "pty: "), "");
+  std::string before;
+  {
+    board::SerialPort port(link, 9600);
+    board::BenchLink bench(port, 5);
+    bench.waitForBoard();
+    before = bench.state().at("pi", "k");
+  }
+  const test::LazoRun flashed = test::runLazoIn(
+      "flash --port " + test::shellQuote(link) + " --hex " + test::shellQuote(firmware()), dir);
+  ASSERT_EQ(flashed.status, 0) << flashed.out << flashed.err;
+  EXPECT_NE(flashed.out.find("flashed"), std::string::npos) << flashed.out;
+  std::string after, reset;
+  {
+    board::SerialPort port(link, 9600);
+    board::BenchLink bench(port, 5);
+    bench.waitForBoard();
+    const board::BoardState state = bench.state();
+    after = state.at("pi", "k");
+  }
+  hil.stop();
+  const test::LazoRun h = hil.finish();
+  EXPECT_EQ(before, "1.5995");
+  EXPECT_EQ(after, "2.4000") << "the board does not run the flashed image";
+  const auto j = nlohmann::json::parse(h.out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << h.out << h.err;
+  EXPECT_GE(j["port_opens"].get<int>(), 2);
+  EXPECT_GT(j["bootloader_seconds"].get<double>(), 1.3);
 }
 
 }  // namespace
