@@ -152,6 +152,21 @@ int main(int argc, char** argv) {
         "largest deviation from the 100 ms grid %.4f us\n",
         s.periods, s.minUs, s.maxUs, s.maxDeviationUs);
 
+    {
+      // A program opens the port of a UNO with its bootloader (reset on open): from the open to
+      // the end of the first telemetry line, in simulated time.
+      lazo::hil::HilConfig open = seedScenario(elf);
+      open.samples = 10;
+      open.bootloader = lazo::hil::defaultBootloaderPath();
+      open.startWithOpen = true;
+      const auto r = lazo::hil::runHil(open);
+      const double tick0 = double(r.tick0Cycle) / lazo::hil::kCpuHz;
+      const double line = tick0 + r.telemetry.records.front().t;
+      std::printf(
+          "port open to the first telemetry line, with the UNO's bootloader: %.3f s (bootloader "
+          "%.3f s, then the first sample at %.3f s)\n",
+          line, r.bootloaderSeconds, tick0);
+    }
     std::vector<double> walls;
     for (int i = 0; i < runs; ++i) {
       const auto r = lazo::hil::runHil(seedScenario(elf));

@@ -38,6 +38,7 @@ void note(const std::string& text) {
 void addDashboardCommand(CLI::App& app) {
   struct Options {
     sim::ScenarioOptions scenario;
+    hil::BoardOptions simBoard;
     bool sim = false;
     std::string port, listen = "127.0.0.1:8080", csv = "out/dashboard.csv", firmware;
     int baud = int(board::kUartBaud);
@@ -85,6 +86,7 @@ void addDashboardCommand(CLI::App& app) {
               "lines is switched to checked ones, `tm checked`, so that dropped and corrupted "
               "lines are counted, and back to plain at the end)");
   opts->scenario.add(*c);
+  opts->simBoard.add(*c, false);
   c->footer(
       "With --sim the scenario options are those of `lazo hil` (--duration is one run of the "
       "simulator, which then restarts). With --port only --r1 --r2 --c1 --c2 or --plant apply, "
@@ -112,6 +114,9 @@ void addDashboardCommand(CLI::App& app) {
           record::requireDescriptor(record::readFirmwareImage(simLink.firmware));
       simLink.scenario = opts->scenario.resolve(descriptor.defaults);
       simLink.pace = opts->pace;
+      simLink.board = opts->simBoard;
+      hil::HilConfig check;  // the EEPROM's file and the bootloader refused now, not in a run
+      simLink.board.apply(check, simLink.scenario.saved.has_value());
       config.plant = simLink.scenario.plant;
       config.pace = opts->pace;
       config.source = "simulated UNO (" +
@@ -122,7 +127,8 @@ void addDashboardCommand(CLI::App& app) {
     } else {
       for (const char* name :
            {"--duration", "--v1", "--v2", "--pot", "--switch", "--settings", "--anti-windup",
-            "--gain", "--zero", "--send", "--reset-at", "--pace", "--firmware"}) {
+            "--gain", "--zero", "--send", "--reset-at", "--pace", "--firmware", "--eeprom",
+            "--no-bootloader", "--power-cycle-at", "--vcc", "--wiring"}) {
         if (c->count(name) > 0) {
           throw std::invalid_argument(std::string("dashboard: ") + name +
                                       " is for --sim (the board runs what it was flashed "

@@ -42,6 +42,7 @@ void runSimLink(Session& session, const SimLinkConfig& config, const std::atomic
   std::vector<uint8_t> eeprom;  // what the board saved: it keeps it over a restart
   for (int run = 1; !stop; ++run) {
     hil::HilConfig hc = hil::hilConfigFor(config.scenario, firmware);
+    config.board.apply(hc, config.scenario.saved.has_value());
     if (!eeprom.empty()) hc.eeprom = eeprom;
     hc.pace = config.pace;
     hc.onUartByte = [&session, &offset](char c, double t) { session.feed(c, offset + t); };
@@ -56,6 +57,7 @@ void runSimLink(Session& session, const SimLinkConfig& config, const std::atomic
     try {
       const hil::HilResult result = hil::runHil(hc);
       eeprom = result.eeprom;
+      config.board.save(eeprom);
       session.disconnected("the simulation ended at t = " + seconds(result.simulatedSeconds()) +
                            " of its run (--duration); restarting it");
     } catch (const Stopped&) {

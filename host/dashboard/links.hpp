@@ -10,6 +10,7 @@
 
 #include "firmware/core/board.hpp"
 #include "host/dashboard/session.hpp"
+#include "host/hil/board_options.hpp"
 #include "host/sim/scenario.hpp"
 
 namespace lazo {
@@ -20,6 +21,7 @@ struct SimLinkConfig {
   std::string firmware;       ///< .hex or .elf; empty: this build's lazo.hex
   double pace = 1;            ///< simulated seconds per wall second, > 0
   double restartPause = 1.0;  ///< wall s between the end of a run and the next
+  hil::BoardOptions board;    ///< the bootloader, the EEPROM's file (written after each run)
 };
 
 /// Runs the scenario in simavr again and again until stop; bytes from the board arrive through

@@ -14,13 +14,15 @@
 namespace lazo {
 namespace hil {
 
-void BoardOptions::add(CLI::App& c) {
+void BoardOptions::add(CLI::App& c, bool withPty) {
   c.add_flag("--no-bootloader", noBootloader,
              "Run the application alone, without the UNO's bootloader (Optiboot, from Debian's "
              "arduino-core-avr) in front of it: no 1-s wait after an external reset");
-  c.add_flag("--no-reset-on-open", noResetOnOpen,
-             "With --pty: the board does not reset when a program opens its port (a UNO's DTR "
-             "line resets it)");
+  if (withPty) {
+    c.add_flag("--no-reset-on-open", noResetOnOpen,
+               "With --pty: the board does not reset when a program opens its port (a UNO's DTR "
+               "line resets it)");
+  }
   c.add_option("--eeprom", eepromFile,
                "The board's EEPROM, kept in this file across runs (1024 B; a new file is a "
                "blank board, all 0xFF); written back at the end of the run")

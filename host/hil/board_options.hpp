@@ -15,7 +15,8 @@ struct BoardOptions {
   bool noBootloader = false;
   bool noResetOnOpen = false;
   std::string eepromFile;
-  void add(CLI::App& command);
+  /// withPty: also --no-reset-on-open (the port's DTR reset exists with --pty only).
+  void add(CLI::App& command, bool withPty = true);
   /// Puts the bootloader and the EEPROM (the file's, or blank when it does not exist yet) into
   /// config; throws std::invalid_argument for a file that is not a 1 KB EEPROM image, or one given
   /// with settings to save (both would write the EEPROM).

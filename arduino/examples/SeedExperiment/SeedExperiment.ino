@@ -19,7 +19,8 @@
 //   save / load / defaults   settings in EEPROM
 // Replies start with '#' and hold no "name:value" field: the Serial Plotter plots only r, y, u.
 // Opening either window resets the UNO: "#boot" lines, then the loop goes on where it was (a
-// warm start: the settings and the sample count survive in RAM; a power cycle starts afresh).
+// warm start: the live settings, saved or not, the mode and the sample count survive in RAM; a
+// power cycle starts from what `save` stored). Any line ending works (LF, CR, CRLF).
 //
 // Sampling: lazo paces the samples with micros(), on a 100-ms grid but not as exactly as lazo's
 // bare-metal firmware (a hardware timer there): within about 5 microseconds. Keep loop() as it is:
