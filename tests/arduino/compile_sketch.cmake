@@ -9,29 +9,10 @@
 # turns some errors into warnings), when the image lacks its descriptor, or when the RAM use
 # reaches the IDE's "Low memory" threshold (75 %). Reports the flash and RAM figures, also in
 # WORK/footprint.txt.
-if(NOT DEFINED HARDWARE)
-  set(HARDWARE /usr/share/arduino/hardware)
-endif()
-if(NOT DEFINED BUILDER_DIR)
-  set(BUILDER_DIR /usr/share/arduino-builder)
-endif()
-if(NOT DEFINED FQBN)
-  set(FQBN arduino:avr:uno)
-endif()
 if(NOT DEFINED SKETCH)
   set(SKETCH SeedExperiment)
 endif()
-
-find_program(ARDUINO_BUILDER arduino-builder)
-if(NOT ARDUINO_BUILDER)
-  message(FATAL_ERROR "arduino-builder not found: install the Debian packages arduino-builder "
-                      "and arduino-core-avr (apt-get install arduino-builder arduino-core-avr; "
-                      "tools/setup.sh installs them)")
-endif()
-if(NOT EXISTS ${HARDWARE}/arduino/avr/platform.txt)
-  message(FATAL_ERROR "no Arduino AVR core in ${HARDWARE}/arduino/avr: install the Debian "
-                      "package arduino-core-avr (tools/setup.sh installs it)")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/arduino_builder.cmake)
 if(NOT EXISTS ${ZIP})
   message(FATAL_ERROR "${ZIP} is missing: cmake --build build --target arduino-library")
 endif()
@@ -50,11 +31,7 @@ if(NOT rc EQUAL 0 OR NOT EXISTS ${lib}/library.properties OR NOT EXISTS ${ino})
                       "lazo/examples/${SKETCH}/${SKETCH}.ino")
 endif()
 
-# Debian 12's arduino-core-avr 1.8.7 needs DECIMAL_DIG in WString.cpp, which avr-gcc 5.4's
-# <float.h> defines for C99 only, not for C++11 (upstream's avr-gcc 7.3 does): every sketch, Blink
-# too, fails without this definition. It has the value <float.h> would give, and is harmless
-# where <float.h> defines it (it #undefs first).
-set(prefs "compiler.cpp.extra_flags=-DDECIMAL_DIG=__DECIMAL_DIG__")
+set(prefs "${ARDUINO_BUILDER_PREFS}")
 execute_process(
   COMMAND ${ARDUINO_BUILDER} -compile -hardware ${HARDWARE} -hardware ${BUILDER_DIR}
           -tools ${BUILDER_DIR} -fqbn ${FQBN} -libraries ${WORK}/libraries

@@ -2,6 +2,9 @@
 // fuzz_command_parser: a NUL matched a name's terminator and the search read past the table).
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "firmware/core/command.hpp"
 #include "firmware/core/names.hpp"
 
@@ -25,6 +28,28 @@ TEST(CommandParser, ALineWithANulIsRefused) {
   EXPECT_EQ(parseCommand("aw none", 7, c), CommandError::kNone);
   EXPECT_EQ(c.id, CommandId::kAntiWindup);
   EXPECT_EQ(c.a, 0);
+}
+
+// The Arduino IDE's Serial Monitor ends a line with "Newline" (LF), "Carriage return" (CR) or
+// "Both NL & CR" (CRLF): each is one line; the LF of a CRLF is an empty line, which the
+// application skips as a terminal's bare Enter.
+TEST(LineReader, LfCrAndCrlfEachEndALine) {
+  for (const std::string ending : {"\n", "\r", "\r\n"}) {
+    LineReader reader;
+    std::vector<std::string> lines;
+    for (char c : "k 2.2 0.95" + ending + "?" + ending) {
+      if (c == '\0') break;
+      if (reader.feed(c)) lines.emplace_back(reader.line(), reader.length());
+    }
+    std::vector<std::string> nonEmpty;
+    for (const auto& l : lines) {
+      if (!l.empty()) nonEmpty.push_back(l);
+    }
+    ASSERT_EQ(nonEmpty.size(), 2u) << "ending of " << ending.size() << " bytes";
+    EXPECT_EQ(nonEmpty[0], "k 2.2 0.95");
+    EXPECT_EQ(nonEmpty[1], "?");
+    EXPECT_EQ(lines.size(), ending.size() == 2 ? 4u : 2u);
+  }
 }
 
 }  // namespace

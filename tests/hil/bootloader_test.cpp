@@ -150,4 +150,51 @@ TEST(UnoBootloader, AnImageReachingIntoTheBootSectionIsRefused) {
   EXPECT_THROW(hil::runHil(c), std::runtime_error);
 }
 
+TEST(UnoBootloader, SaveStoresPlainTelemetryForTheSerialPlotter) {
+  // A lazo tool switched the board to checked lines and saved; after a power cycle the board
+  // starts from that record, and prints the Serial Plotter's r/y/u lines (no sample number n).
+  sim::Scenario s;
+  s.duration = 6;
+  s.sends = {{1.0, "tm checked\n"}, {1.5, "save\n"}};
+  hil::HilConfig c = withBootloader(s);
+  c.events.push_back({hil::Event::Kind::kPowerCycle, 3.0, ""});
+  const hil::HilResult r = hil::runHil(c);
+  int checkedBefore = 0, plainAfter = 0, checkedAfter = 0;
+  for (const auto& rec : r.telemetry.records) {
+    if (rec.t > 2.0 && rec.t < 3.0 && rec.sequence >= 0) ++checkedBefore;
+    if (rec.t > 3.2) (rec.sequence >= 0 ? checkedAfter : plainAfter)++;
+  }
+  EXPECT_GE(checkedBefore, 9);
+  EXPECT_EQ(checkedAfter, 0);
+  EXPECT_GE(plainAfter, 25);
+  bool saved = false;
+  for (const auto& line : r.telemetry.replies) saved |= line.text.rfind("#ok save", 0) == 0;
+  EXPECT_TRUE(saved);
+}
+
+TEST(UnoBootloader, TheLoopIsRatiometricToItsSupply) {
+  // The reference is a code and the ADC converts against Vcc, the PWM's high level: at 4.75 V
+  // the firmware runs the same codes as at 5 V (its telemetry, in volts of a 5.00 V supply, is
+  // the same line by line) while the plant's real volts scale by 4.75 / 5 (a closed form; within
+  // an ADC step where the two runs' conversions round apart).
+  sim::Scenario s;
+  s.duration = 6;
+  s.supplyVolts = 4.75;
+  sim::Scenario ref = s;
+  ref.supplyVolts = 5.0;
+  const hil::HilResult low = hil::runHil(withBootloader(s));
+  const hil::HilResult nominal = hil::runHil(withBootloader(ref));
+  const auto& a = low.telemetry.records;
+  const auto& b = nominal.telemetry.records;
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_NEAR(a[k].y, b[k].y, 0.0101) << k;  // one ADC step of the print
+    EXPECT_NEAR(a[k].u, b[k].u, 0.0201) << k;  // one PWM step
+  }
+  ASSERT_EQ(low.outputVolts.size(), nominal.outputVolts.size());
+  for (size_t k = 10; k < low.outputVolts.size(); ++k) {
+    EXPECT_NEAR(low.outputVolts[k], nominal.outputVolts[k] * 4.75 / 5, 5.0 / 1024) << k;
+  }
+}
+
 }  // namespace

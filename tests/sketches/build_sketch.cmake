@@ -3,27 +3,14 @@
 # Builds a sketch for the UNO with arduino-builder from Debian's arduino-core-avr, as the Arduino
 # IDE does ("Export compiled binary": WORK/NAME.ino.hex and .elf), with the DECIMAL_DIG
 # workaround that Debian 12's core needs. Fails, never skips, without arduino-builder or the core.
-if(NOT DEFINED HARDWARE)
-  set(HARDWARE /usr/share/arduino/hardware)
-endif()
-if(NOT DEFINED BUILDER_DIR)
-  set(BUILDER_DIR /usr/share/arduino-builder)
-endif()
-if(NOT DEFINED FQBN)
-  set(FQBN arduino:avr:uno)
-endif()
-find_program(ARDUINO_BUILDER arduino-builder)
-if(NOT ARDUINO_BUILDER OR NOT EXISTS ${HARDWARE}/arduino/avr/platform.txt)
-  message(FATAL_ERROR "arduino-builder or the Arduino AVR core is missing: install the Debian "
-                      "packages arduino-builder and arduino-core-avr (tools/setup.sh does)")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/arduino_builder.cmake)
 get_filename_component(name ${SKETCH_DIR} NAME)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 execute_process(
   COMMAND ${ARDUINO_BUILDER} -compile -hardware ${HARDWARE} -hardware ${BUILDER_DIR}
           -tools ${BUILDER_DIR} -fqbn ${FQBN} -libraries ${LIBRARIES} -build-path ${WORK}
-          -warnings default "-prefs=compiler.cpp.extra_flags=-DDECIMAL_DIG=__DECIMAL_DIG__"
+          -warnings default "-prefs=${ARDUINO_BUILDER_PREFS}"
           ${SKETCH_DIR}/${name}.ino
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
 file(WRITE ${WORK}/arduino-builder.log "${out}")
