@@ -82,9 +82,14 @@ install(DIRECTORY ${LAZO_FIRMWARE_DIR}/ DESTINATION share/lazo/firmware
 # The core as an Arduino library (build/arduino/lazo.zip), with the Arduino HAL (hal/arduino).
 add_subdirectory(arduino)
 
+# The tests and benchmarks (tools/setup.sh --main configures a fresh tree without them, for the
+# main job alone: the lazo program and the images).
 include(CTest)
+option(LAZO_BENCHMARKS "Build the benchmarks (Google Benchmark)" ${BUILD_TESTING})
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
-add_subdirectory(bench)
+if(LAZO_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

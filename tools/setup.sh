@@ -1,15 +1,44 @@
 #!/usr/bin/env bash
-# Installs what lazo needs from Debian's packages (through sudo when not root) and builds the host
-# tree in build/ (which builds the AVR firmware tree in build/avr as well).
-# Usage: tools/setup.sh [--no-build]
+# Installs what lazo needs from Debian's packages (through sudo when not root) and builds it in
+# build/ (the AVR firmware tree in build/avr as well).
+# Usage: tools/setup.sh [--main] [--no-build]
+#   --main      only what the main job needs (`lazo hil` on the real image): its packages, then
+#               the lazo program and the firmware images; no tests, benchmarks or browser
+#   (default)   everything: the test suite's packages too (GoogleTest, Google Benchmark, Chromium,
+#               clang's fuzzer, arduino-builder, ...), and the whole tree
+#   --no-build  install only
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+main=0
+build=1
+for arg in "$@"; do
+  case "$arg" in
+    --main) main=1 ;;
+    --no-build) build=0 ;;
+    -h | --help)
+      sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'
+      exit 0
+      ;;
+    *)
+      echo "setup: unknown option $arg (see --help)" >&2
+      exit 2
+      ;;
+  esac
+done
+
+# The main job's: the host compiler and CMake, the AVR toolchain, simavr, the host libraries the
+# lazo program links, matplotlib for its plots, and Debian's Arduino core (the source of the UNO's
+# bootloader, which the simulated UNO runs); avrdude and Chart.js for `lazo flash` and
+# `lazo dashboard`, which are small.
 packages=(cmake make g++ pkg-config gcc-avr binutils-avr avr-libc simavr libsimavr-dev libelf-dev
-          libeigen3-dev libcli11-dev nlohmann-json3-dev libgtest-dev googletest libbenchmark-dev
-          python3 python3-matplotlib avrdude clang-format libglpk-dev arduino-builder
-          arduino-core-avr libcpp-httplib-dev libjs-chart.js chromium nodejs clang
-          libclang-rt-14-dev)
+          libeigen3-dev libcli11-dev nlohmann-json3-dev libglpk-dev libcpp-httplib-dev python3
+          python3-matplotlib arduino-core-avr avrdude libjs-chart.js)
+# The tests' and benchmarks' only.
+if ((main == 0)); then
+  packages+=(libgtest-dev googletest libbenchmark-dev clang-format arduino-builder chromium nodejs
+             clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -23,9 +52,25 @@ if ((${#missing[@]})); then
     sudo="sudo"
   fi
   $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq
-  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+  # The main job's packages alone need none of their recommendations (python3-tk, ...).
+  recommends=()
+  ((main == 0)) || recommends=(--no-install-recommends)
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${recommends[@]}" \
+    "${missing[@]}" >/dev/null
 fi
 
-[ "${1:-}" = "--no-build" ] && exit 0
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc)"
+((build)) || exit 0
+if ((main)); then
+  # A fresh tree without the tests and benchmarks; one configured for them before keeps them.
+  # Either way only the program and the images are built.
+  if [ -f build/CMakeCache.txt ]; then
+    cmake -S . -B build >/dev/null
+  else
+    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DLAZO_BENCHMARKS=OFF \
+      >/dev/null
+  fi
+  cmake --build build -j"$(nproc)" --target lazo
+else
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON -DLAZO_BENCHMARKS=ON >/dev/null
+  cmake --build build -j"$(nproc)"
+fi
