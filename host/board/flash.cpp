@@ -107,10 +107,13 @@ std::string lastLine(const std::string& text) {
 }  // namespace
 
 std::vector<std::string> avrdudeCommand(const FlashConfig& config, const std::string& port) {
+  // An .elf is handed to avrdude as ELF (its format e), anything else as Intel HEX (i).
+  const std::string& f = config.hex;
+  const bool elf = f.size() > 4 && f.compare(f.size() - 4, 4, ".elf") == 0;
   return {config.avrdude, "-p",      "m328p",
           "-c",           "arduino", "-P",
           port,           "-b",      std::to_string(config.baud),
-          "-D",           "-U",      "flash:w:" + config.hex + ":i"};
+          "-D",           "-U",      "flash:w:" + f + (elf ? ":e" : ":i")};
 }
 
 std::string shellLine(const std::vector<std::string>& argv) {
@@ -247,7 +250,7 @@ void flash(const FlashConfig& config) {
   const Ran ran = run(argv, config.verbose);
   if (ran.status != 0) throw std::runtime_error(diagnoseAvrdude(ran.output, ran.status, port));
   std::cout << "flashed " << config.hex << " to " << port << " (avrdude -p m328p -c arduino -b "
-            << config.baud << ")\n";
+            << config.baud << ", " << argv.back() << ")\n";
 }
 
 }  // namespace board

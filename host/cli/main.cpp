@@ -1,5 +1,9 @@
 // The `lazo` command: one subcommand per tool, each registered by the library that owns it.
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -7,7 +11,40 @@
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
 
+namespace {
+
+// CLI11 takes `--csv=` (an empty value) as `--csv` with the next word for its value: `lazo sim
+// --csv= --no-plot` wrote a file named --no-plot. Refused before parsing, as a usage error.
+bool refuseEmptyValues(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--") break;
+    if (a.size() > 3 && a.rfind("--", 0) == 0 && a.find('=') == a.size() - 1) {
+      std::cerr << "lazo: " << a.substr(0, a.size() - 1) << " needs a value (it was given "
+                << "an empty one)\n";
+      return true;
+    }
+  }
+  return false;
+}
+
+// Output that could not be written (the reader of stdout went away, a full disk) fails the
+// command: SIGPIPE is ignored so that the write reports it instead of ending the process.
+int checkedExit(int code) {
+  std::cout.flush();
+  if (code == 0 && (!std::cout || std::fflush(stdout) != 0)) {
+    std::cerr << "lazo: could not write the output to stdout (" << std::strerror(errno)
+              << ": did its reader go away?)\n";
+    return 1;
+  }
+  return code;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  std::signal(SIGPIPE, SIG_IGN);
+  if (refuseEmptyValues(argc, argv)) return 2;
   CLI::App app{
       "lazo: PI and state-feedback control of the seed's RC plant on an Arduino UNO, in "
       "simulation and on the bench"};
@@ -45,7 +82,7 @@ int main(int argc, char** argv) {
     return code;
   } catch (const std::exception& e) {
     std::cerr << "lazo: " << lazo::cli::oneLine(e.what()) << "\n";
-    return 1;
+    return checkedExit(1);
   }
-  return 0;
+  return checkedExit(0);
 }

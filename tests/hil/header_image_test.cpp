@@ -93,7 +93,8 @@ TEST_F(HeaderImage, ReportsNameTheGain) {
 }
 
 // `lazo flash` onto the simulated UNO, exactly as onto a board: avrdude through the pty talks
-// to the bootloader (the open reset the board), writes and verifies the K = 2.4 image; the board
+// to the bootloader (the open reset the board), writes and verifies the K = 2.4 image (its .elf,
+// which avrdude reads as ELF); the board
 // then runs it: the telemetry's state names K = 2.4 where this build's image runs 1.5995.
 TEST_F(HeaderImage, FlashedThroughTheSimulatedUnosBootloader) {
   const std::filesystem::path dir =
@@ -112,10 +113,14 @@ TEST_F(HeaderImage, FlashedThroughTheSimulatedUnosBootloader) {
     bench.waitForBoard();
     before = bench.state().at("pi", "k");
   }
+  // The .elf beside the .hex: lazo flash hands it to avrdude as ELF (format e), not as HEX.
+  std::string elf = firmware();
+  elf.replace(elf.size() - 4, 4, ".elf");
   const test::LazoRun flashed = test::runLazoIn(
-      "flash --port " + test::shellQuote(link) + " --hex " + test::shellQuote(firmware()), dir);
+      "flash --port " + test::shellQuote(link) + " --hex " + test::shellQuote(elf), dir);
   ASSERT_EQ(flashed.status, 0) << flashed.out << flashed.err;
   EXPECT_NE(flashed.out.find("flashed"), std::string::npos) << flashed.out;
+  EXPECT_NE(flashed.out.find(".elf:e"), std::string::npos) << flashed.out;
   std::string after, reset;
   {
     board::SerialPort port(link, 9600);
