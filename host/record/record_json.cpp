@@ -46,6 +46,20 @@ double number(const nlohmann::json& j, const char* key, const std::string& where
   return d;
 }
 
+// An integer field, range-checked before any conversion (a value past 2^31 wrapped into range).
+int64_t integer(const nlohmann::json& j, const char* key, const std::string& where, int64_t lo,
+                int64_t hi) {
+  const auto& v = j[key];
+  if (!v.is_number_integer()) throw std::invalid_argument(where + key + " is not an integer");
+  const bool fits = v.is_number_unsigned() ? v.get<uint64_t>() <= uint64_t(hi)
+                                           : v.get<int64_t>() >= lo && v.get<int64_t>() <= hi;
+  if (!fits) {
+    throw std::invalid_argument(where + key + " = " + v.dump() + " lies outside " +
+                                std::to_string(lo) + ".." + std::to_string(hi));
+  }
+  return v.get<int64_t>();
+}
+
 std::string fixed(double v, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
@@ -184,7 +198,8 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
     throw std::invalid_argument("settings: \"format\" must be \"lazo-settings\"");
   }
   if (!j.contains("version") || !j["version"].is_number_integer() ||
-      j["version"].get<int>() != core::kRecordFormat) {
+      !(j["version"].is_number_unsigned() ? j["version"].get<uint64_t>() == core::kRecordFormat
+                                          : j["version"].get<int64_t>() == core::kRecordFormat)) {
     throw std::invalid_argument("settings: \"version\" must be " +
                                 std::to_string(core::kRecordFormat));
   }
@@ -231,18 +246,27 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
     if (pi.contains("gain") || pi.contains("zero")) {
       gain = number(pi, "gain", "settings: pi.");
       zero = number(pi, "zero", "settings: pi.");
-      // g0 and g1 beside them are the same PI written out: numbers, or not there.
-      for (const char* key : {"g0", "g1"}) {
-        if (pi.contains(key)) number(pi, key, "settings: pi.");
-      }
     } else {
       gain = number(pi, "g0", "settings: pi.");
       zero = -number(pi, "g1", "settings: pi.") / gain;
     }
     const core::ControllerRecord pr = piRecord(gain, zero, c.antiWindup);
+    // g0, g1 and their Q15 values beside gain and zero are the same PI written out: each must be
+    // what gain and zero give (g0 and g1 within half a Q15 step, as toJson() rounds them).
+    const double halfStep = core::gainQ15ToVoltsPerVolt(1) / 2 + 1e-12;
+    for (const auto& [key, value] : {std::pair<const char*, int16_t>{"g0", pr.piG0Q15},
+                                     std::pair<const char*, int16_t>{"g1", pr.piG1Q15}}) {
+      if (!pi.contains(key)) continue;
+      const double given = number(pi, key, "settings: pi.");
+      const double expected = core::gainQ15ToVoltsPerVolt(value);
+      if (std::fabs(given - expected) > halfStep) {
+        throw std::invalid_argument(std::string("settings: pi.") + key + " = " + pi[key].dump() +
+                                    " is not what gain and zero give (" + fixed(expected, 6) + ")");
+      }
+    }
     for (const auto& [key, value] : {std::pair<const char*, int16_t>{"g0_q15", pr.piG0Q15},
                                      std::pair<const char*, int16_t>{"g1_q15", pr.piG1Q15}}) {
-      if (pi.contains(key) && (!pi[key].is_number_integer() || pi[key].get<int>() != value)) {
+      if (pi.contains(key) && integer(pi, key, "settings: pi.", -32768, 32767) != value) {
         throw std::invalid_argument(std::string("settings: pi.") + key + " = " + pi[key].dump() +
                                     " is not what gain and zero give (" + std::to_string(value) +
                                     ")");
@@ -262,6 +286,36 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
     v.kr = number(sf, "kr", "settings: state_feedback.");
     v.gy = number(sf, "gy", "settings: state_feedback.");
     c.stateFeedback = toFixedPoint(v);
+    // The fixed-point constants and their CRC beside the values are the same record written
+    // out: each must be what the values give.
+    const auto* q = reinterpret_cast<const int16_t*>(&c.stateFeedback);
+    constexpr size_t kConstants = sizeof c.stateFeedback / 2;
+    if (sf.contains("fixed_point")) {
+      const auto& fp = sf["fixed_point"];
+      if (!fp.is_array() || fp.size() != kConstants) {
+        throw std::invalid_argument("settings: state_feedback.fixed_point must have " +
+                                    std::to_string(kConstants) + " integers");
+      }
+      for (size_t i = 0; i < kConstants; ++i) {
+        const nlohmann::json cell = {{"fixed_point", fp[i]}};
+        const int64_t given =
+            integer(cell, "fixed_point", "settings: state_feedback.", -32768, 32767);
+        if (given != q[i]) {
+          throw std::invalid_argument("settings: state_feedback.fixed_point[" + std::to_string(i) +
+                                      "] = " + std::to_string(given) +
+                                      " is not what the values give (" + std::to_string(q[i]) +
+                                      ")");
+        }
+      }
+    }
+    if (sf.contains("crc")) {
+      const uint16_t crc = core::crc16(&c.stateFeedback, sizeof c.stateFeedback);
+      if (integer(sf, "crc", "settings: state_feedback.", 0, 65535) != crc) {
+        throw std::invalid_argument("settings: state_feedback.crc = " + sf["crc"].dump() +
+                                    " is not the CRC of its constants (" + std::to_string(crc) +
+                                    "): the file was changed by hand, or is damaged");
+      }
+    }
   }
   if (j.contains("reference")) {
     s.reference = core::ReferenceSource(
