@@ -69,7 +69,7 @@ void addCompareCommand(CLI::App& app) {
   c->add_option("--plot", opts->plot, "Overlay PNG (default: LOG's name with .compare.png)")
       ->check(cli::outputFile());
   c->add_flag("--no-plot", opts->noPlot, "Do not write the PNG");
-  c->add_option("--title", opts->title, "Plot title");
+  c->add_option("--title", opts->title, "Plot title")->check(cli::plotTitle());
   c->add_flag("--json", opts->json, "Print the comparison as JSON");
   c->add_option("--edge-threshold", opts->config.edgeThreshold,
                 "Reference change that starts an edge, V")

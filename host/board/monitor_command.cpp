@@ -49,7 +49,7 @@ void addMonitorCommand(CLI::App& app) {
               "When the port vanishes (unplugged), wait for it and go on instead of stopping");
   c->add_option("--plot", opts->plot, "Also write a PNG in the seed's layout (Fig. 12)")
       ->check(cli::outputFile());
-  c->add_option("--title", opts->title, "Plot title");
+  c->add_option("--title", opts->title, "Plot title")->check(cli::plotTitle());
   c->add_flag("--status", opts->status, "Show the live status line even when stderr is no tty");
   c->add_flag("--no-status", opts->noStatus, "No live status line");
   c->add_flag("--json", opts->json, "Print the summary and metrics as JSON");

@@ -117,16 +117,32 @@ CLI::Validator integer(int64_t lo, int64_t hi) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
         size_t i = (!text.empty() && (text[0] == '-' || text[0] == '+')) ? 1 : 0;
-        bool ok = i < text.size() && text.size() - i <= 18;
+        bool ok = i < text.size();
         for (size_t k = i; ok && k < text.size(); ++k) ok = isDigit(text[k]);
         if (!ok) return "'" + text + "' is not an integer";
-        const long long v = std::strtoll(text.c_str(), nullptr, 10);
-        if (v < lo || v > hi) {
+        // More than 18 digits: an integer all the same, and out of every range lazo takes.
+        const long long v = text.size() - i <= 18 ? std::strtoll(text.c_str(), nullptr, 10) : 0;
+        if (text.size() - i > 18 || v < lo || v > hi) {
           return "'" + text + "' is outside " + std::to_string(lo) + ".." + std::to_string(hi);
         }
         return "";
       },
       "in " + std::to_string(lo) + ".." + std::to_string(hi));
+}
+
+CLI::Validator plotTitle() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.size() > kMaxTitleChars) {
+          return "a title of " + std::to_string(text.size()) + " characters (at most " +
+                 std::to_string(kMaxTitleChars) + ")";
+        }
+        for (unsigned char c : text) {
+          if (c < 0x20 && c != '\n') return "a title with control characters";
+        }
+        return "";
+      },
+      "TEXT");
 }
 
 CLI::Validator nonEmpty() {

@@ -47,6 +47,9 @@ CLI::Validator integer(int64_t lo, int64_t hi);
 CLI::Validator finiteNumber();
 /// Some text: an option given as "" is refused, not taken as not given.
 CLI::Validator nonEmpty();
+/// A plot's title: at most kMaxTitleChars characters, no control characters but newlines.
+constexpr size_t kMaxTitleChars = 300;
+CLI::Validator plotTitle();
 
 /// An existing regular file (a link to one is fine) of at most maxBytes, readable.
 CLI::Validator inputFile(uint64_t maxBytes = kMaxInputBytes);

@@ -633,11 +633,13 @@ void addDesignCommand(CLI::App& app) {
   cmd->add_option("--settling", a->settling, "2 % settling time must be <= this, s")
       ->transform(cli::number(0.01, 3600, "s"))
       ->capture_default_str();
+  // The specs' own ranges (design/specs.cpp: the overshoot below 100 %, the margin below 180 deg),
+  // so that --help says what is enforced.
   cmd->add_option("--overshoot", a->overshootPercent, "overshoot must be < this, %")
-      ->transform(cli::number(0, 100, "%"))
+      ->transform(cli::number(0, 99.9, "%"))
       ->capture_default_str();
   cmd->add_option("--pm", a->phaseMargin, "phase margin must be > this, deg")
-      ->transform(cli::number(0, 180, "deg"))
+      ->transform(cli::number(0, 179.9, "deg"))
       ->capture_default_str();
   cmd->add_option("--gm", a->gainMarginDb, "gain margin must be > this, dB")
       ->transform(cli::number(0, 200, "dB"))

@@ -421,7 +421,13 @@ Scenario ScenarioOptions::resolve(const core::Settings& image) const {
     const auto& names = wiringNames();
     s.wiring = Wiring(std::find(names.begin(), names.end(), wiringText) - names.begin());
   }
-  for (const auto& text : faultTexts) s.sensorFaults.push_back(SensorFault::parse(text));
+  for (const auto& text : faultTexts) {
+    s.sensorFaults.push_back(SensorFault::parse(text));
+    if (s.sensorFaults.back().t > s.duration) {
+      throw std::invalid_argument("--a2-fault: '" + text + "' begins after the run's end (" +
+                                  text::formatNumber(s.duration) + " s, --duration)");
+    }
+  }
   std::stable_sort(s.sensorFaults.begin(), s.sensorFaults.end(),
                    [](const SensorFault& a, const SensorFault& b) { return a.t < b.t; });
   std::stable_sort(s.sends.begin(), s.sends.end(),

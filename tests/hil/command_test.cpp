@@ -368,4 +368,26 @@ TEST(LazoCommandLine, AnOutputThatCannotBeWrittenIsExitOne) {
   EXPECT_EQ(closed.status, 1);
 }
 
+// What --help says a value may be is what is taken, and a refusal names the real cause.
+TEST(LazoCommandLine, HelpRangesAreTheRangesEnforced) {
+  const Result pm = runLazo("design --pm 180 --json");
+  EXPECT_EQ(pm.status, 1);
+  EXPECT_NE(pm.out.find("'180' is outside 0..179.9 deg"), std::string::npos) << pm.out;
+  EXPECT_NE(runLazo("design --help").out.find("--pm FLOAT:in 0..179.9 deg"), std::string::npos);
+  EXPECT_EQ(runLazo("design --overshoot 99.9 --json", false).status, 0);
+  const Result big = runLazo("identify --step 99999999999999999999");
+  EXPECT_NE(big.out.find("'99999999999999999999' is outside 1..1000000"), std::string::npos)
+      << big.out;
+  const Result late = runLazo("sim --a2-fault 100:open --duration 10 --no-plot");
+  EXPECT_EQ(late.status, 1);
+  EXPECT_NE(late.out.find("begins after the run's end (10 s, --duration)"), std::string::npos)
+      << late.out;
+  const std::string log = dir() + "title.csv";
+  std::ofstream(log) << "t,r,y,u\n0,3.5,0,5\n0.1,3.5,0.02,5\n";
+  const Result title = runLazo("compare " + log + " --title " + std::string(400, 'x'));
+  EXPECT_NE(title.out.find("a title of 400 characters (at most 300)"), std::string::npos)
+      << title.out;
+  EXPECT_EQ(title.out.find("Traceback"), std::string::npos) << title.out;
+}
+
 }  // namespace
