@@ -7,10 +7,15 @@
 
 #include <atomic>
 #include <cctype>
+#include <condition_variable>
+#include <deque>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
+#include <vector>
 
 namespace lazo {
 namespace dashboard {
@@ -22,7 +27,62 @@ constexpr int kKeepAliveEvery = 40;  // empty waits (10 s) between SSE comments
 // Each open page holds a worker for its event stream: the pool has room for the streams allowed
 // and for the page's other requests beside them.
 constexpr int kMaxEventStreams = 16;
-constexpr size_t kWorkers = kMaxEventStreams + 8;
+// Connections served at once: the streams, the page's other requests, and room beside them for
+// clients that hold a connection without finishing a request (each idle one lets go after
+// kReadTimeout; a trickling one holds its worker, but cannot take them all).
+constexpr size_t kWorkers = 64;
+// A command is a short JSON line; nothing the page sends is larger.
+constexpr size_t kMaxBodyBytes = 4096;
+// The page's requests arrive whole at once: a connection that sends nothing for this long, or
+// waits this long for its next request, is closed.
+constexpr time_t kReadTimeoutMs = 500;
+constexpr time_t kKeepAliveSeconds = 2;
+
+// httplib's ThreadPool serves the oldest connection first: 300 idle sockets held ahead of the
+// page kept it waiting for all of them. Newest first, the page waits for one worker at most,
+// which an idle socket frees within the read timeout.
+class NewestFirstPool : public httplib::TaskQueue {
+ public:
+  explicit NewestFirstPool(size_t n) {
+    for (size_t i = 0; i < n; ++i) threads_.emplace_back([this] { work(); });
+  }
+  ~NewestFirstPool() override = default;
+  void enqueue(std::function<void()> fn) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      jobs_.push_back(std::move(fn));
+    }
+    cond_.notify_one();
+  }
+  void shutdown() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      shutdown_ = true;
+    }
+    cond_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+
+ private:
+  void work() {
+    for (;;) {
+      std::function<void()> fn;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cond_.wait(lock, [this] { return !jobs_.empty() || shutdown_; });
+        if (shutdown_ && jobs_.empty()) return;
+        fn = std::move(jobs_.back());
+        jobs_.pop_back();
+      }
+      fn();
+    }
+  }
+  std::vector<std::thread> threads_;
+  std::deque<std::function<void()>> jobs_;
+  bool shutdown_ = false;
+  std::condition_variable cond_;
+  std::mutex mutex_;
+};
 
 void sendJson(httplib::Response& res, int status, const nlohmann::json& j) {
   res.status = status;
@@ -85,7 +145,33 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
     : session_(session), server_(std::make_unique<httplib::Server>()), host_(address.host) {
   chartJs_ = slurp(chartJsPath());
   httplib::Server& s = *server_;
-  s.new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
+  s.new_task_queue = [] { return new NewestFirstPool(kWorkers); };
+  s.set_payload_max_length(kMaxBodyBytes);  // a larger body is answered 413, not read
+  s.set_read_timeout(0, kReadTimeoutMs * 1000);
+  s.set_write_timeout(2, 0);
+  s.set_keep_alive_timeout(kKeepAliveSeconds);
+  // Every route, reads included, answers only requests addressed to this server: exactly one
+  // Host, the address it listens on (a DNS-rebinding page names its own host), and at most one
+  // Origin, ours. Two headers of a kind, one of them good, are refused, not read as the good one.
+  s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    const std::string port = ":" + std::to_string(port_);
+    const auto ours = [&](const std::string& authority) {
+      return authority == host_ + port || authority == "localhost" + port;
+    };
+    const std::string origin = req.get_header_value("Origin");
+    const bool oneHost = req.get_header_value_count("Host") == 1;
+    const bool atMostOneOrigin = req.get_header_value_count("Origin") <= 1;
+    if (!oneHost || !atMostOneOrigin) {
+      sendJson(res, 400, {{"error", "one Host header and at most one Origin header"}});
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (!ours(req.get_header_value("Host")) ||
+        (!origin.empty() && !ours(origin.substr(origin.rfind("http://", 0) == 0 ? 7 : 0)))) {
+      sendJson(res, 403, {{"error", "this dashboard answers " + url() + " only"}});
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
   // SO_REUSEADDR only: httplib's default SO_REUSEPORT let a second dashboard listen on the same
   // port and share the requests with the first.
   s.set_socket_options([](socket_t sock) {
@@ -160,19 +246,9 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
         });
   });
   s.Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) {
-    // Only the page served here: a Host header of the loopback address and our port, no other
-    // site's Origin, and a JSON body, which another site's page cannot send without asking first
-    // (a CORS preflight, which this server never grants).
-    const std::string port = ":" + std::to_string(port_);
-    const auto ours = [&](const std::string& authority) {
-      return authority == host_ + port || authority == "localhost" + port;
-    };
-    const std::string origin = req.get_header_value("Origin");
-    if (!ours(req.get_header_value("Host")) ||
-        (!origin.empty() && !ours(origin.substr(origin.rfind("http://", 0) == 0 ? 7 : 0)))) {
-      sendJson(res, 403, {{"error", "commands are taken from " + url() + " only"}});
-      return;
-    }
+    // Only the page served here (the Host and Origin checked before routing) and a JSON body,
+    // which another site's page cannot send without asking first (a CORS preflight, which this
+    // server never grants).
     std::string type = req.get_header_value("Content-Type");
     for (char& c : type) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (type.rfind("application/json", 0) != 0) {
