@@ -296,6 +296,9 @@ nlohmann::json experimentJson(const sim::Prediction& p, const design::Specs& spe
           {"meets_specs", all}};
 }
 
+constexpr double kMaxStepSamples = 12000;
+constexpr double kMaxExperimentSamples = 600000;
+
 void runDesign(const DesignArgs& a) {
   const design::PlantChoice plant = design::resolvePlant(a.plant);
   design::Specs specs;
@@ -724,6 +727,14 @@ void addDesignCommand(CLI::App& app) {
       ->capture_default_str();
   design::addStateFeedbackOptions(*cmd, a->stateFeedback);
   cmd->callback([a] {
+    // Bounded before any work: the step is evaluated at every sample over at least three settling
+    // times for each candidate (12,000 samples take about 40 s and 400 MB), the experiment once
+    // per candidate over its duration.
+    cli::requireWork(3 * a->settling / a->ts, kMaxStepSamples, "3 x --settling / --ts",
+                     "a shorter --settling or a longer --ts");
+    cli::requireWork(a->experimentDuration / a->ts, kMaxExperimentSamples,
+                     "--experiment-duration / --ts",
+                     "a shorter --experiment-duration or a longer --ts");
     if (a->controller == "state-feedback") {
       runStateFeedback(*a);
     } else if (a->controller == "pi") {

@@ -104,7 +104,7 @@ TEST(DesignCommand, UnmeetableAndBadInput) {
   expectLazoFailure("design --ts 0", "--ts: '0' is outside 0.0001..10 s");
   expectLazoFailure("design --ts -0.1", "--ts: '-0.1' is outside");
   expectLazoFailure("design --num 1 --den 1,0.2,1", "complex");
-  expectLazoFailure("design --overshoot 120", "--overshoot: '120' is outside 0..100 %");
+  expectLazoFailure("design --overshoot 120", "--overshoot: '120' is outside 0..99.9 %");
   expectLazoFailure("design --tolerance 0", "tolerance");
   expectLazoFailure("design --method euler", "--method: euler not in {zoh,tustin,matched}");
   // A slow pole faster than the sample period: the ZOH zero 1 - a Ts cancels nothing (a Ts =

@@ -390,4 +390,19 @@ TEST(LazoCommandLine, HelpRangesAreTheRangesEnforced) {
   EXPECT_EQ(title.out.find("Traceback"), std::string::npos) << title.out;
 }
 
+// Work that a valid option would make unbounded is refused before it starts, with the limit
+// (design --ts 0.0001 and --settling 3600 ran out of 4 GB).
+TEST(LazoCommandLine, DesignWorkIsBoundedBeforeItStarts) {
+  for (const auto& [args, what] :
+       {std::make_pair("design --ts 0.0001", "3 x --settling / --ts: 150000 steps"),
+        std::make_pair("design --settling 3600", "3 x --settling / --ts: 108000 steps"),
+        std::make_pair("design --settling 0.1 --ts 0.0001 --experiment-duration 600",
+                       "--experiment-duration / --ts: 6e+06 steps")}) {
+    const Result r = runLazo(args);
+    EXPECT_EQ(r.status, 1) << args;
+    EXPECT_NE(r.out.find(what), std::string::npos) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find("allowed"), std::string::npos) << r.out;
+  }
+}
+
 }  // namespace
