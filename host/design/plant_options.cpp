@@ -28,7 +28,7 @@ void addPlantOptions(CLI::App& app, PlantOptions& o) {
             throw CLI::ValidationError(name, "an empty item in '" + word +
                                                  "': coefficients are separated by single commas");
           }
-          if (!v || !(std::fabs(*v) <= 1e12)) {
+          if (!v || !(std::fabs(*v) <= plant::kMaxCoefficientMagnitude)) {
             throw CLI::ValidationError(name, "'" + item + "' is not a number in -1e12..1e12");
           }
           out.push_back(*v);
@@ -36,17 +36,20 @@ void addPlantOptions(CLI::App& app, PlantOptions& o) {
           start = comma + 1;
         }
       }
-      if (out.size() > 16) throw CLI::ValidationError(name, "at most 16 coefficients");
+      if (out.size() > plant::kMaxCoefficients) {
+        throw CLI::ValidationError(
+            name, "at most " + std::to_string(plant::kMaxCoefficients) + " coefficients");
+      }
     };
   };
   app.add_option_function<std::vector<std::string>>(
          "--num", coefficients("--num", o.num),
          "plant numerator instead of the ladder: comma-separated, descending powers of s")
-      ->expected(1, 16);
+      ->expected(1, int(plant::kMaxCoefficients));
   app.add_option_function<std::vector<std::string>>(
          "--den", coefficients("--den", o.den),
          "plant denominator, comma-separated, descending powers of s")
-      ->expected(1, 16);
+      ->expected(1, int(plant::kMaxCoefficients));
   app.add_option("--plant", o.file,
                  "plant model JSON instead of the ladder: the output of `lazo step-test` (its "
                  "model's num/den) or of `lazo identify --json` (its chen K, T1, T2, T3)")

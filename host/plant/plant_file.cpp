@@ -36,8 +36,17 @@ PlantModel readPlantModel(const std::string& path) {
   for (const auto* v : {&m.num, &m.den}) {
     const char* name = v == &m.num ? "num" : "den";
     if (v->empty()) throw std::invalid_argument(path + ": the model's " + name + " is empty");
+    if (v->size() > kMaxCoefficients) {
+      throw std::invalid_argument(path + ": the model's " + name + " has " +
+                                  std::to_string(v->size()) + " coefficients, more than the " +
+                                  std::to_string(kMaxCoefficients) + " allowed");
+    }
     for (double x : *v) {
       if (!std::isfinite(x)) throw std::invalid_argument(path + ": a non-finite " + name);
+      if (!(std::fabs(x) <= kMaxCoefficientMagnitude)) {
+        throw std::invalid_argument(path + ": a coefficient of the model's " + name +
+                                    " outside -1e12..1e12");
+      }
     }
   }
   while (m.num.size() > 1 && m.num.front() == 0) m.num.erase(m.num.begin());

@@ -9,14 +9,20 @@
 namespace lazo {
 namespace plant {
 
+/// What a plant's TF may hold, from the command line (--num, --den) or a file alike: so many
+/// coefficients, each within this magnitude (a file of 100,001 coefficients ran out of memory).
+constexpr size_t kMaxCoefficients = 16;
+constexpr double kMaxCoefficientMagnitude = 1e12;
+
 /// A TF's coefficients, descending powers of s.
 struct PlantModel {
   std::vector<double> num, den;
 };
 
 /// The model of a JSON file: `lazo step-test`'s (model.num/den), chen K T1 T2 T3, or a bare
-/// num/den; finite, proper, with a non-zero leading den coefficient (leading zeros of num
-/// dropped). Throws std::invalid_argument naming the file and what is wrong with it.
+/// num/den; at most kMaxCoefficients each, finite and within kMaxCoefficientMagnitude, proper,
+/// with a non-zero leading den coefficient (leading zeros of num dropped). Throws
+/// std::invalid_argument naming the file and what is wrong with it.
 PlantModel readPlantModel(const std::string& path);
 
 /// A second-order model as an RC ladder: the ladder with its poles (ladderWithDenominator, R1 =

@@ -405,4 +405,23 @@ TEST(LazoCommandLine, DesignWorkIsBoundedBeforeItStarts) {
   }
 }
 
+// A plant file is capped like --num and --den (16 coefficients within 1e12): one of 2,000 took
+// 73-78 s in lazo model, one of 100,001 ran out of memory.
+TEST(LazoCommandLine, PlantFilesAreCappedLikeTheCommandLine) {
+  const std::string path = dir() + "big_plant.json";
+  {
+    std::ofstream out(path);
+    out << R"({"num": [1], "den": [1)";
+    for (int i = 1; i < 2000; ++i) out << ", 1";
+    out << "]}";
+  }
+  const Result r = runLazo("model --plant " + path);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("the model's den has 2000 coefficients, more than the 16 allowed"),
+            std::string::npos)
+      << r.out;
+  std::ofstream(path) << R"({"num": [1], "den": [1, 1e13]})";
+  EXPECT_NE(runLazo("model --plant " + path).out.find("outside -1e12..1e12"), std::string::npos);
+}
+
 }  // namespace
