@@ -157,12 +157,20 @@ void runModel(const ModelArgs& args) {
   std::optional<double> zeta2, wn2;
   if (g.order() == 2 && g.den(2) / g.den(0) > 0) {
     wn2 = std::sqrt(g.den(2) / g.den(0));
-    zeta2 = g.den(1) / (2 * std::sqrt(g.den(0) * g.den(2)));
+    // a1 / (2 sqrt(a2 a0)) with the product formed of ratios: a0 a2 of a plant scaled by 1e-300
+    // underflows to 0 (zeta = inf); divided through by a2 it is a1/a2 / (2 sqrt(a0/a2)).
+    zeta2 = g.den(1) / g.den(0) / (2 * *wn2);
   }
-  double slowest = 0;
-  for (const auto& pi : poles)
+  // The window: ten of the slowest time constant; for an unstable plant ten of its fastest
+  // growth (e^10), since a pole next to the imaginary axis has a time constant of 1e16 s and the
+  // response overflowed long before (y = nan).
+  double slowest = 0, growth = 0;
+  for (const auto& pi : poles) {
     slowest = std::max(slowest, std::isfinite(pi.timeConstant) ? pi.timeConstant : 0);
-  const double tEnd = args.tEnd > 0 ? args.tEnd : (slowest > 0 ? 10 * slowest : 20);
+    growth = std::max(growth, pi.pole.real());
+  }
+  const double window = growth > 0 ? 10 / growth : (slowest > 0 ? 10 * slowest : 20);
+  const double tEnd = args.tEnd > 0 ? args.tEnd : window;
   if (!(tEnd > 0) || !std::isfinite(tEnd)) throw std::invalid_argument("--tend must be positive");
   const lti::TimeResponse r = lti::stepResponse(g, tEnd, tEnd / 10000);
   const double target = std::isfinite(dc) && dc != 0 ? dc : 1.0;

@@ -424,4 +424,16 @@ TEST(LazoCommandLine, PlantFilesAreCappedLikeTheCommandLine) {
   EXPECT_NE(runLazo("model --plant " + path).out.find("outside -1e12..1e12"), std::string::npos);
 }
 
+// lazo model on extreme but valid plants: a plant scaled by 1e-300 is the same plant (s^2 + s + 1:
+// zeta = 1/2, a closed form; it printed inf), and an unstable 16-coefficient denominator's step
+// is shown over its growth, finite (it printed y = nan at 5e16 s).
+TEST(LazoCommandLine, ModelOfExtremeButValidPlants) {
+  const Result scaled = runLazo("model --num 1e-300 --den 1e-300,1e-300,1e-300");
+  EXPECT_NE(scaled.out.find("zeta = a1 / (2 sqrt(a2 a0)) = 0.5 (under-damped)"), std::string::npos)
+      << scaled.out;
+  const Result wide = runLazo("model --num 1 --den 1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1");
+  EXPECT_NE(wide.out.find("grows without bound"), std::string::npos) << wide.out;
+  EXPECT_EQ(wide.out.find("nan"), std::string::npos) << wide.out;
+}
+
 }  // namespace
