@@ -143,20 +143,32 @@ AtomicFile::AtomicFile(const std::string& path) : path_(path) {
   if (!problem.empty()) throw std::runtime_error("cannot write " + path + ": " + problem);
   const std::string folder = folderOf(path);
   createFolders(folder);
-  const std::string base = baseOf(path);
-  const std::string extension = extensionOf(base);
-  std::string pattern = folder + "/." + base + ".XXXXXX" + extension;
+  // The temporary lives in a folder of its own, made by mkdtemp (0700, beside the target, so that
+  // the rename stays on one file system): the plot helper and simavr, which reopen it by name,
+  // write there and nowhere else, whatever another user does to the output folder meanwhile (it
+  // can neither enter nor move a folder it may not write).
+  std::string pattern = folder + "/." + baseOf(path) + ".XXXXXX";
   std::vector<char> name(pattern.begin(), pattern.end());
   name.push_back('\0');
-  fd_ = ::mkstemps(name.data(), int(extension.size()));
-  if (fd_ < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-  temporary_ = name.data();
+  if (!::mkdtemp(name.data())) {
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  }
+  private_ = name.data();
+  temporary_ = private_ + "/" + baseOf(path);  // the target's name: tools pick formats by it
+  fd_ =
+      ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, fileMode());
+  if (fd_ < 0) {
+    const std::string why = std::strerror(errno);
+    ::rmdir(private_.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + why);
+  }
   ::fchmod(fd_, fileMode());
 }
 
 AtomicFile::~AtomicFile() {
   if (fd_ >= 0) ::close(fd_);
   if (!committed_ && !temporary_.empty()) ::unlink(temporary_.c_str());
+  if (!private_.empty()) ::rmdir(private_.c_str());
 }
 
 void AtomicFile::write(const std::string& bytes) {
@@ -184,6 +196,11 @@ void AtomicFile::commit() {
   // Checked again: a link or device may have been planted while the run went on.
   const std::string problem = targetProblem(path_);
   if (!problem.empty()) throw std::runtime_error("cannot write " + path_ + ": " + problem);
+  // A file replaced keeps its mode (a 0600 output came back 0644).
+  struct stat st;
+  if (::lstat(path_.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+    ::chmod(temporary_.c_str(), st.st_mode & 07777);
+  }
   if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
     throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
   }

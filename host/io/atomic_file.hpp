@@ -1,7 +1,9 @@
 #pragma once
-/// Every file lazo writes goes through here: a temporary created with mkstemp in the target's own
-/// folder (O_EXCL: a link planted under any name is never followed), written, then renamed over
-/// the target. The target is never a device, a directory or a symlink: those are refused, so a
+/// Every file lazo writes goes through here: a temporary created in a private folder (mkdtemp,
+/// 0700) in the target's own folder (O_EXCL | O_NOFOLLOW: a link planted under any name is never
+/// followed; the tools that reopen it by name write inside that folder only), written, then
+/// renamed over the target, keeping the mode of a file it replaces. The target is never a device, a
+/// directory or a symlink: those are refused, so a
 /// `--csv /dev/sda` or a link planted at `out.csv` is left alone. Missing folders are created.
 #include <string>
 #include <vector>
@@ -20,8 +22,8 @@ std::string outputFolderProblem(const std::string& folder);
 /// not committed (an error, or an exception on the way).
 class AtomicFile {
  public:
-  /// Creates the folders and the temporary (its name ends in the target's extension, so tools
-  /// that pick a format by the name, e.g. matplotlib, see it). Throws std::runtime_error.
+  /// Creates the folders, the private folder and the temporary in it (named as the target, so
+  /// tools that pick a format by the name, e.g. matplotlib, see it). Throws std::runtime_error.
   explicit AtomicFile(const std::string& path);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
@@ -38,7 +40,7 @@ class AtomicFile {
   void commit();
 
  private:
-  std::string path_, temporary_;
+  std::string path_, temporary_, private_;
   int fd_ = -1;
   bool committed_ = false;
 };
