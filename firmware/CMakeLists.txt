@@ -74,3 +74,6 @@ else()
   message(STATUS "No ${OPTIBOOT_SOURCE} (Debian's arduino-core-avr): the simulated UNO runs "
                  "without its bootloader")
 endif()
+
+# Foreign images (bare-metal C, no lazo descriptor) for the simulated bench's tests.
+add_subdirectory(${PROJECT_SOURCE_DIR}/tests/hil/foreign ${CMAKE_BINARY_DIR}/foreign)

@@ -20,7 +20,8 @@ target_link_libraries(lazo_io PUBLIC nlohmann_json::nlohmann_json)
 add_library(lazo_options STATIC cli/options.cpp)
 target_link_libraries(lazo_options PUBLIC lazo_io CLI11::CLI11)
 
-add_library(lazo_telemetry STATIC telemetry/telemetry_parser.cpp telemetry/csv.cpp)
+add_library(lazo_telemetry STATIC telemetry/telemetry_parser.cpp telemetry/plotter_parser.cpp
+            telemetry/csv.cpp)
 target_include_directories(lazo_telemetry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lazo_telemetry PUBLIC lazo_core lazo_io)
 
@@ -42,8 +43,9 @@ target_link_libraries(lazo_plot PUBLIC nlohmann_json::nlohmann_json lazo_io PRIV
 add_subdirectory(control)
 add_subdirectory(design)
 
-add_library(lazo_hil STATIC hil/simavr_board.cpp hil/board_options.cpp hil/hil_timing.cpp hil/pty_bridge.cpp
-            hil/bounded_edges.cpp hil/controller_table.cpp)
+add_library(lazo_hil STATIC hil/simavr_board.cpp hil/uno_pins.cpp hil/elf_image.cpp hil/board_options.cpp hil/hil_timing.cpp hil/pty_bridge.cpp
+            hil/bounded_edges.cpp hil/controller_table.cpp hil/sketch_grade.cpp
+            hil/sketch_report.cpp hil/sketch_run.cpp)
 target_link_libraries(lazo_hil PUBLIC lazo_sim lazo_plant lazo_hal_host lazo_telemetry lazo_control
                       lazo_io PRIVATE lazo_paths PkgConfig::SIMAVR ${LIBELF})
 add_dependencies(lazo_hil firmware_avr)

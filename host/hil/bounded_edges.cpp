@@ -1,6 +1,8 @@
 #include "host/hil/bounded_edges.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "firmware/core/board.hpp"
@@ -38,6 +40,47 @@ std::vector<BoundedEdge> boundedEdges(const std::vector<telemetry::Record>& samp
   }
   return result;
 }
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+nlohmann::json optional(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+std::string settlingText(const BoundedEdge& e) {
+  return e.edge.metrics.settlingTime ? fmt("%.1f s", *e.edge.metrics.settlingTime) : "never";
+}
+
+std::string ratioText(const BoundedEdge& e) {
+  return e.ratio ? fmt("%.2fx", *e.ratio) : "-";
+}
+
+nlohmann::json boundedEdgeJson(const BoundedEdge& e) {
+  return {{"t", e.edge.t},
+          {"from", e.edge.from},
+          {"to", e.edge.to},
+          {"start", e.edge.isStart},
+          {"settling_time", optional(e.edge.metrics.settlingTime)},
+          {"overshoot_percent", e.edge.metrics.overshootPercent},
+          {"final_value", e.edge.metrics.finalValue},
+          {"steady_error_counts", e.steadyErrorCounts},
+          {"bound", e.bound},
+          {"ratio", optional(e.ratio)}};
+}
+
+const char* const kBoundedEdgeBasis =
+    "settling: 2 % band of the new reference, at the 0.1-s samples of the plant output; "
+    "overshoot: beyond the reference in the step's direction, % of the step; bound: the "
+    "time-optimal 2 % settling of the edge from rest under 0..5 V (lazo model --time-optimal); "
+    "x the limit: settling / bound; final: the output at the last sample before the next edge";
 
 SteadyEdges steadyEdges(const std::vector<BoundedEdge>& edges) {
   SteadyEdges s;

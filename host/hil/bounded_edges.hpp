@@ -3,7 +3,9 @@
 /// Measured on the plant's true output at the sampling instants, which the harness knows exactly,
 /// not on the two-decimal print (10 mV, two ADC counts), so that ratios and steady errors are
 /// not rounded by the telemetry format.
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "host/control/experiment.hpp"
@@ -28,6 +30,13 @@ struct BoundedEdge {
 /// The edges of the samples with their bounds (computed once per (from, to) by `bounds`).
 std::vector<BoundedEdge> boundedEdges(const std::vector<telemetry::Record>& samples,
                                       control::BoundTable& bounds);
+
+/// "3.8 s" or "never"; "1.17x" or "-" (never settles): the cells of the edge tables.
+std::string settlingText(const BoundedEdge& e);
+std::string ratioText(const BoundedEdge& e);
+nlohmann::json boundedEdgeJson(const BoundedEdge& e);
+/// How the edge tables measure, clauses separated by "; ".
+extern const char* const kBoundedEdgeBasis;
 
 /// The last edge of each direction (the steady square wave), if any.
 struct SteadyEdges {

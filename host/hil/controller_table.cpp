@@ -21,37 +21,6 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-std::string settlingText(const BoundedEdge& e) {
-  return e.edge.metrics.settlingTime ? fmt("%.1f s", *e.edge.metrics.settlingTime) : "never";
-}
-
-std::string ratioText(const BoundedEdge& e) {
-  return e.ratio ? fmt("%.2fx", *e.ratio) : "-";
-}
-
-nlohmann::json optional(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
-nlohmann::json edgeJson(const BoundedEdge& e) {
-  return {{"t", e.edge.t},
-          {"from", e.edge.from},
-          {"to", e.edge.to},
-          {"start", e.edge.isStart},
-          {"settling_time", optional(e.edge.metrics.settlingTime)},
-          {"overshoot_percent", e.edge.metrics.overshootPercent},
-          {"final_value", e.edge.metrics.finalValue},
-          {"steady_error_counts", e.steadyErrorCounts},
-          {"bound", e.bound},
-          {"ratio", optional(e.ratio)}};
-}
-
-const char* const kBasis =
-    "settling: 2 % band of the new reference, at the 0.1-s samples of the plant output; "
-    "overshoot: beyond the reference in the step's direction, % of the step; bound: the "
-    "time-optimal 2 % settling of the edge from rest under 0..5 V (lazo model --time-optimal); "
-    "x the limit: settling / bound; final: the output at the last sample before the next edge";
-
 }  // namespace
 
 std::vector<std::string> contenderNames() {
@@ -98,8 +67,8 @@ std::string formatVersus(const std::vector<ContenderRun>& runs, bool withSeed) {
   for (const auto& r : runs) {
     out << r.contender.name << ": " << record::describe(r.contender.settings.controller) << "\n";
   }
-  // The basis a clause a line: kBasis is one string for the JSON.
-  std::string basis = kBasis;
+  // The basis a clause a line: kBoundedEdgeBasis is one string for the JSON.
+  std::string basis = kBoundedEdgeBasis;
   if (withSeed)
     basis += "; the seed's rows: its published figures, its own % of the reference in brackets";
   out << "Edges in simavr, side by side, where\n";
@@ -147,13 +116,13 @@ nlohmann::json versusJson(const std::vector<ContenderRun>& runs) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& r : runs) {
     nlohmann::json edges = nlohmann::json::array();
-    for (const auto& e : r.edges) edges.push_back(edgeJson(e));
+    for (const auto& e : r.edges) edges.push_back(boundedEdgeJson(e));
     j.push_back({{"name", r.contender.name},
                  {"controller", record::describe(r.contender.settings.controller)},
                  {"settings", record::toJson(r.contender.settings)},
                  {"edges", edges}});
   }
-  return {{"basis", kBasis}, {"runs", j}};
+  return {{"basis", kBoundedEdgeBasis}, {"runs", j}};
 }
 
 namespace {
@@ -233,9 +202,10 @@ std::string worstCell(const TableEdge& t) {
 std::string formatTable(const std::vector<TableRow>& rows, const sim::Scenario& base,
                         const TableOptions& options) {
   std::ostringstream out;
-  out << "Controllers on the real .hex in simavr, steady square wave 1 V <-> 3.5 V (" << kBasis
-      << ";\n  nominal: R1 " << base.plant.r1 << " Ohm, R2 " << base.plant.r2 << " Ohm, C1 "
-      << base.plant.c1 << " F, C2 " << base.plant.c2 << " F; worst corner: the largest ratio over "
+  out << "Controllers on the real .hex in simavr, steady square wave 1 V <-> 3.5 V ("
+      << kBoundedEdgeBasis << ";\n  nominal: R1 " << base.plant.r1 << " Ohm, R2 " << base.plant.r2
+      << " Ohm, C1 " << base.plant.c1 << " F, C2 " << base.plant.c2
+      << " F; worst corner: the largest ratio over "
       << "the 16 corners of +-" << options.tolerance * 100 << " % parts"
       << (options.adcNoiseLsb > 0 ? fmt("; ADC noise %.3g LSB rms", options.adcNoiseLsb) : "")
       << "):\n";
@@ -269,9 +239,10 @@ nlohmann::json tableJson(const std::vector<TableRow>& rows, const sim::Scenario&
                          const TableOptions& options) {
   const auto corners = control::toleranceCorners(base.plant, options.tolerance);
   const auto edge = [&](const TableEdge& t) {
-    nlohmann::json j = {{"nominal", t.nominal ? edgeJson(*t.nominal) : nlohmann::json(nullptr)},
-                        {"worst_corner", t.worst ? edgeJson(*t.worst) : nlohmann::json(nullptr)},
-                        {"corners_never_settling", t.cornersNeverSettling}};
+    nlohmann::json j = {
+        {"nominal", t.nominal ? boundedEdgeJson(*t.nominal) : nlohmann::json(nullptr)},
+        {"worst_corner", t.worst ? boundedEdgeJson(*t.worst) : nlohmann::json(nullptr)},
+        {"corners_never_settling", t.cornersNeverSettling}};
     if (t.worstCorner >= 0) {
       const auto& c = corners[size_t(t.worstCorner)];
       j["worst_corner_plant"] = {{"r1", c.r1}, {"r2", c.r2}, {"c1", c.c1}, {"c2", c.c2}};
@@ -286,7 +257,7 @@ nlohmann::json tableJson(const std::vector<TableRow>& rows, const sim::Scenario&
                  {"low", edge(r.low)},
                  {"max_overshoot_percent", r.maxOvershootPercent}});
   }
-  return {{"basis", kBasis},
+  return {{"basis", kBoundedEdgeBasis},
           {"tolerance_relative", options.tolerance},
           {"duration", options.duration},
           {"adc_noise_lsb", options.adcNoiseLsb},

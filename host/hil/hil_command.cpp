@@ -18,6 +18,8 @@
 #include "host/hil/hil_timing.hpp"
 #include "host/hil/pty_bridge.hpp"
 #include "host/hil/simavr_board.hpp"
+#include "host/hil/sketch_run.hpp"
+#include "host/hil/uno_pins.hpp"
 #include "host/io/atomic_file.hpp"
 #include "host/io/stop_signal.hpp"
 #include "host/record/firmware_image.hpp"
@@ -50,6 +52,100 @@ CLI::Validator ptyLinkCheck() {
       "LINK");
 }
 
+// --versus: a controller of the image, or a second image (.hex, .elf).
+CLI::Validator versusCheck() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        for (const auto& n : hil::contenderNames()) {
+          if (value == n) return "";
+        }
+        struct stat st;
+        const bool image = value.size() > 4 && (value.compare(value.size() - 4, 4, ".hex") == 0 ||
+                                                value.compare(value.size() - 4, 4, ".elf") == 0);
+        if (!image) return "'" + value + "' is neither a controller nor an image (.hex, .elf)";
+        if (::stat(value.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
+          return "the image " + value + " does not exist";
+        }
+        return "";
+      },
+      "CONTROLLER|IMAGE");
+}
+
+bool isImagePath(const std::string& s) {
+  return s.size() > 4 &&
+         (s.compare(s.size() - 4, 4, ".hex") == 0 || s.compare(s.size() - 4, 4, ".elf") == 0);
+}
+
+// A usage error from the callback: exit 2, as CLI11's own.
+[[noreturn]] void usage(const std::string& message) {
+  throw CLI::ArgumentMismatch("hil: " + message);
+}
+
+// The sketch's summary for sim::RunOutputs: its samples as the lines file, CSV and plot show them.
+sim::RunSummary sketchSummary(const hil::SketchRun& s, const sim::Scenario& scenario) {
+  sim::RunSummary run;
+  run.kind = "simavr";
+  run.scenario = scenario;
+  run.telemetry = &s.shown;
+  run.simulatedSeconds = s.run.simulatedSeconds();
+  run.wallSeconds = s.run.wallSeconds;
+  run.controller = s.graded.foreign ? "unknown: a foreign image (no lazo descriptor), "
+                                      "measured from the simulation and from what it prints"
+                                    : "the image's, measured as a sketch's (--foreign)";
+  run.droppedNotMeasured = "a sketch's lines carry no sample numbers";
+  const size_t lines = s.lines.records.size(), samples = s.samples.size();
+  run.missedSamples = samples > lines ? samples - lines : 0;
+  run.edgesInExtraText = true;
+  return run;
+}
+
+// What `lazo hil` does with an image run as a sketch (a foreign one, --foreign, --versus IMAGE):
+// one or two images measured and graded, side by side; exit 1 when a spec is missed.
+void reportSketches(hil::HilConfig config, hil::HilResult first, const std::string& versusImage,
+                    const hil::SketchOptions& options, const sim::Scenario& scenario,
+                    bool forceForeign, sim::RunOutputs outputs) {
+  control::BoundTable bounds(scenario.plant.model());
+  const auto foreignImage = [&](const std::string& path) {
+    return forceForeign || !record::findDescriptor(record::readFirmwareImage(path));
+  };
+  std::vector<hil::SketchRun> runs;
+  const bool foreign = foreignImage(config.firmware);
+  runs.push_back(hil::gradeSketch(config, std::move(first), options, foreign, bounds));
+  if (!versusImage.empty()) {
+    config.pollOpen = nullptr;  // the second image runs alone, without the pty
+    config.onUartByte = nullptr;
+    config.pollInput = nullptr;
+    config.pace = 0;
+    config.startWithOpen = false;
+    config.firmware = versusImage;
+    config.vcdPath.clear();
+    runs.push_back(hil::runSketch(config, options, foreignImage(versusImage), bounds));
+  }
+  std::vector<hil::GradedImage> graded;
+  for (const auto& r : runs) graded.push_back(r.graded);
+  sim::RunSummary run = sketchSummary(runs[0], scenario);
+  run.extraText = "reference: " + options.reference.describe() + "\n" +
+                  hil::formatGrades(graded, options.specs);
+  run.extra = {{"foreign", runs[0].graded.foreign},
+               {"grade", hil::gradesJson(graded, options.specs)}};
+  if (outputs.title.empty()) {
+    outputs.title = "lazo simavr: " + runs[0].graded.name +
+                    (runs.size() > 1 ? " vs " + runs[1].graded.name : "");
+  }
+  if (runs.size() > 1) {
+    sim::RunSummary other = sketchSummary(runs[1], scenario);
+    run.kind = "simavr " + runs[0].graded.name;
+    other.kind = "simavr " + runs[1].graded.name;
+    outputs.write(run, &other);
+  } else {
+    outputs.write(run, nullptr);
+  }
+  for (const auto& g : graded) {
+    if (!g.grade.pass())
+      throw std::runtime_error("hil: " + g.name + " graded FAIL (a spec missed)");
+  }
+}
+
 }  // namespace
 
 void addHilCommand(CLI::App& app) {
@@ -65,6 +161,9 @@ void addHilCommand(CLI::App& app) {
     std::vector<std::string> garbage, hangs;
     std::string versus;
     bool table = false;
+    bool foreign = false, grade = false;
+    hil::SketchOptions sketch;
+    std::string columns, reference;
     double tolerancePercent = 20;
   };
   auto opts = std::make_shared<Options>();
@@ -76,9 +175,42 @@ void addHilCommand(CLI::App& app) {
   opts->board.add(*c);
   opts->outputs.add(*c);
   c->add_option("--firmware", opts->firmware,
-                "Firmware image (.hex or .elf); default: this build's lazo.hex. Its controller "
-                "record is read from the image")
+                "Firmware image (.hex or .elf, any ATmega328P image); default: this build's "
+                "lazo.hex. A lazo image's controller record is read from it; an image without "
+                "one (any sketch) is run as a foreign image: wired by --pwm-pin and --output-pin, "
+                "measured from the simulation, read from what it prints and graded")
       ->check(cli::inputFile(1 << 20));
+  c->add_flag("--foreign", opts->foreign,
+              "Run a lazo image as a foreign one: measured and graded from what it prints, "
+              "without its controller record");
+  c->add_flag("--grade", opts->grade,
+              "Grade a lazo image's edges too (foreign images always are): --settling, "
+              "--overshoot, the time-optimal bound, PASS/FAIL per spec; exit 1 when one fails");
+  CLI::Option* settlingOption = c->add_option("--settling", opts->sketch.specs.settlingS,
+                                              "Grade: the 2 % settling spec, s (the seed's: 5 s)")
+                                    ->transform(cli::number(0.1, 3600, "s"))
+                                    ->capture_default_str();
+  CLI::Option* overshootOption =
+      c->add_option("--overshoot", opts->sketch.specs.overshootPercent,
+                    "Grade: the overshoot spec, % of the step (the seed's: 5 %)")
+          ->transform(cli::number(0, 100, "%"))
+          ->capture_default_str();
+  c->add_option("--pwm-pin", opts->sketch.pwmPin,
+                "Foreign image: the PWM pin that drives the plant (3, 5, 6, 9, 10, 11)")
+      ->check(CLI::IsMember(hil::pwmPinNumbers()))
+      ->capture_default_str();
+  c->add_option("--output-pin", opts->sketch.outputPin,
+                "Foreign image: the analog pin that reads the plant's output (A0, A2..A5)")
+      ->capture_default_str();
+  c->add_option("--columns", opts->columns,
+                "Foreign image: the names of bare numbers in its lines, in order (default r,y,u)");
+  c->add_option("--reference", opts->reference,
+                "Foreign image: the reference to grade against when it prints no r: "
+                "square:LOW,HIGH,HALF (V, V, s: HIGH first, e.g. the seed's square:1,3.5,6) or "
+                "fixed:V (default: the r it prints)");
+  c->add_option("--profile", opts->sketch.profileSymbol,
+                "Foreign image (.elf): cycles per call of this function (a symbol's name or "
+                "prefix, e.g. _Z7controlv)");
   c->add_option("--vcd", opts->vcd, "Write a VCD trace (PD6, ADC triggers, UART, PD7) for GTKWave")
       ->check(cli::outputFile());
   c->add_flag("--no-compare", opts->noCompare, "Skip the host-native run of the same scenario");
@@ -91,9 +223,10 @@ void addHilCommand(CLI::App& app) {
   CLI::Option* versusOption =
       c->add_option("--versus", opts->versus,
                     "Also run this controller of the image (" + contenders +
-                        ") on the same scenario: both edge by edge against the time-optimal bound "
-                        "(x the limit), both in the plot")
-          ->check(CLI::IsMember(hil::contenderNames()));
+                        ") on the same scenario, or a second image (B.hex, B.elf), graded as a "
+                        "sketch: both edge by edge against the time-optimal bound (x the limit), "
+                        "side by side, both in the plot")
+          ->check(versusCheck());
   CLI::Option* tableOption = c->add_flag(
       "--table", opts->table,
       "Print the table of controllers (" + contenders +
@@ -130,7 +263,7 @@ void addHilCommand(CLI::App& app) {
   c->add_option("--hang-at", opts->hangs,
                 "T[:timer|adc]: stop the firmware's progress at T s from outside (Timer1's or the "
                 "ADC's interrupt off; default timer) until the watchdog resets it (repeatable)");
-  c->callback([opts] {
+  c->callback([opts, settlingOption, overshootOption] {
     // From the start of the work: a signal at any point ends the run with what it has.
     io::StopOnSignal stop;
     opts->outputs.validate();
@@ -142,9 +275,28 @@ void addHilCommand(CLI::App& app) {
     // The controller the image carries, from its descriptor: the host-native run beside runs it.
     const std::string firmware =
         opts->firmware.empty() ? hil::defaultFirmwarePath() : opts->firmware;
-    const core::ImageDescriptor descriptor =
-        record::requireDescriptor(record::readFirmwareImage(firmware));
-    const sim::Scenario scenario = opts->scenario.resolve(descriptor.defaults);
+    const auto descriptor = record::findDescriptor(record::readFirmwareImage(firmware));
+    const bool versusImage = isImagePath(opts->versus);
+    const bool asSketch = !descriptor || opts->foreign || versusImage;
+    const bool grade = opts->grade || !settlingOption->empty() || !overshootOption->empty();
+    const sim::Scenario scenario =
+        opts->scenario.resolve(descriptor ? descriptor->defaults : core::defaultSettings());
+    if (asSketch) {
+      if (scenario.saved) {
+        usage(std::string(descriptor ? "--foreign" : "a foreign image (no lazo descriptor)") +
+              " runs the image's own controller: no --settings, --controller, --gain or "
+              "--eeprom settings to save");
+      }
+      if (opts->table || (!opts->versus.empty() && !versusImage)) {
+        usage("--table and --versus CONTROLLER need a lazo image run as one (" +
+              std::string(descriptor ? "without --foreign)" : "this image has no descriptor)"));
+      }
+      opts->sketch.reference =
+          opts->reference.empty() ? hil::ReferenceSpec() : hil::parseReference(opts->reference);
+      if (!opts->columns.empty())
+        opts->sketch.columns = telemetry::parsePlotterColumns(opts->columns);
+      hil::analogChannel(opts->sketch.outputPin);
+    }
     if (opts->table) {
       std::vector<hil::Contender> rows;
       for (const auto& n : hil::contenderNames()) {
@@ -163,6 +315,8 @@ void addHilCommand(CLI::App& app) {
     }
     hil::HilConfig config = hil::hilConfigFor(scenario, firmware);
     opts->board.apply(config, scenario.saved.has_value());
+    if (asSketch) config = hil::sketchConfig(config, opts->sketch);
+    if (grade && !asSketch) config.profileSerialWrite = true;
     config.vcdPath = opts->vcd;
     config.silenceLimit = opts->silence;
     for (const auto& spec : opts->garbage) {
@@ -243,6 +397,16 @@ void addHilCommand(CLI::App& app) {
     if (bridge) bridge->removeLink();
     opts->board.save(hil.eeprom);
     if (vcd) vcd->commit();
+    if (asSketch) {
+      if (hil.interrupted) {
+        throw std::runtime_error(std::string("hil: interrupted by ") + io::StopOnSignal::name() +
+                                 " at t = " + text::formatNumber(hil.simulatedSeconds(), 4) +
+                                 " s (simulated): a sketch is graded on a whole run");
+      }
+      reportSketches(config, hil, versusImage ? opts->versus : "", opts->sketch, scenario,
+                     opts->foreign, opts->outputs);
+      return;
+    }
 
     sim::RunSummary run;
     run.kind = "simavr";
@@ -293,6 +457,19 @@ void addHilCommand(CLI::App& app) {
                  {"bootloader_seconds", hil.bootloaderSeconds},
                  {"vcc", scenario.supplyVolts},
                  {"hangs_injected", hil.hangs}};
+    // A lazo image graded on request (--grade, --settling, --overshoot): its run as measured above.
+    std::optional<hil::GradedImage> graded;
+    if (grade) {
+      control::BoundTable bounds(scenario.plant.model());
+      graded = hil::gradeLazoRun(config, hil, opts->sketch.specs, bounds);
+      run.extraText += hil::formatGrades({*graded}, opts->sketch.specs);
+      run.extra["grade"] = hil::gradesJson({*graded}, opts->sketch.specs);
+    }
+    const auto failIfGradedFail = [&graded] {
+      if (graded && !graded->grade.pass()) {
+        throw std::runtime_error("hil: " + graded->name + " graded FAIL (a spec missed)");
+      }
+    };
     if (hil.interrupted) {
       // What was recorded is kept, marked partial; no host-native run of the whole scenario.
       char why[160];
@@ -354,15 +531,18 @@ void addHilCommand(CLI::App& app) {
                         record::describe(versus.settings.controller);
       }
       outputs.write(run, &other);
+      failIfGradedFail();
       return;
     }
     if (opts->noCompare) {
       opts->outputs.write(run, nullptr);
+      failIfGradedFail();
       return;
     }
     const sim::RunResult host = sim::runHostNative(scenario);
     const sim::RunSummary other = sim::hostNativeSummary(scenario, host);
     opts->outputs.write(run, &other);
+    failIfGradedFail();
   });
 }
 

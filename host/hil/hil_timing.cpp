@@ -31,6 +31,59 @@ PeriodStats periodStats(const std::vector<uint64_t>& cycles, double nominalUs) {
   return periodStatsSeconds(t, nominalUs);
 }
 
+GridFit fitGrid(const std::vector<uint64_t>& cycles, double nominalUs) {
+  GridFit g;
+  g.instants = cycles.size();
+  if (cycles.size() < 2) return g;
+  // t_k = a + b k in least squares, on us from the first instant (exact in double for hours).
+  const double n = double(cycles.size());
+  double sumK = 0, sumT = 0, sumKK = 0, sumKT = 0;
+  std::vector<double> t(cycles.size());
+  for (size_t k = 0; k < cycles.size(); ++k) {
+    t[k] = double(cycles[k] - cycles.front()) / kCpuHz * 1e6;
+    sumK += double(k);
+    sumT += t[k];
+    sumKK += double(k) * double(k);
+    sumKT += double(k) * t[k];
+  }
+  const double b = (n * sumKT - sumK * sumT) / (n * sumKK - sumK * sumK);
+  const double a = (sumT - b * sumK) / n;
+  g.periodUs = b;
+  for (size_t k = 0; k < t.size(); ++k) {
+    g.fitDeviationUs = std::max(g.fitDeviationUs, std::fabs(t[k] - (a + b * double(k))));
+    g.nominalDeviationUs = std::max(g.nominalDeviationUs, std::fabs(t[k] - nominalUs * double(k)));
+  }
+  g.driftSecondsPerMinute = (b - nominalUs) / nominalUs * 60.0;
+  return g;
+}
+
+LatencyStats latencyStats(const std::vector<int64_t>& cycles) {
+  LatencyStats s;
+  s.samples = cycles.size();
+  s.minUs = 1e300;
+  for (int64_t c : cycles) {
+    if (c < 0) continue;
+    const double us = double(c) / kCpuHz * 1e6;
+    ++s.measured;
+    s.minUs = std::min(s.minUs, us);
+    s.maxUs = std::max(s.maxUs, us);
+    s.meanUs += us;
+  }
+  if (s.measured == 0) s.minUs = 0;
+  if (s.measured) s.meanUs /= double(s.measured);
+  return s;
+}
+
+CallStats callStats(const std::vector<uint64_t>& cycles) {
+  CallStats s;
+  s.calls = cycles.size();
+  if (cycles.empty()) return s;
+  s.minCycles = *std::min_element(cycles.begin(), cycles.end());
+  s.maxCycles = *std::max_element(cycles.begin(), cycles.end());
+  for (uint64_t c : cycles) s.totalCycles += c;
+  return s;
+}
+
 BoardEvents boardEvents(const telemetry::Telemetry& telemetry) {
   BoardEvents e;
   for (const auto& line : telemetry.replies) {

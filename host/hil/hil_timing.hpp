@@ -20,6 +20,32 @@ PeriodStats periodStats(const std::vector<uint64_t>& cycles, double nominalUs);
 /// Same for line arrival times in s.
 PeriodStats periodStatsSeconds(const std::vector<double>& times, double nominalUs);
 
+/// Sampling instants against the grid that fits them best (least squares of instant against
+/// index) and against the nominal grid through the first instant.
+struct GridFit {
+  size_t instants = 0;
+  double periodUs = 0;               ///< the best-fitting grid's period
+  double fitDeviationUs = 0;         ///< largest |instant - best-fitting grid|
+  double nominalDeviationUs = 0;     ///< largest |instant - (first + k nominal)|
+  double driftSecondsPerMinute = 0;  ///< (period - nominal) / nominal x 60 s
+};
+/// Instants in cycles at 16 MHz; fewer than two give a fit of zeros.
+GridFit fitGrid(const std::vector<uint64_t>& cycles, double nominalUs);
+
+/// Sample-to-PWM-write latencies (HilResult::pwmWriteLatency, cycles; -1: none in that period).
+struct LatencyStats {
+  size_t samples = 0, measured = 0;
+  double minUs = 0, meanUs = 0, maxUs = 0;
+};
+LatencyStats latencyStats(const std::vector<int64_t>& cycles);
+
+/// Calls of a function (HilResult::profileCycles, serialWriteCycles).
+struct CallStats {
+  size_t calls = 0;
+  uint64_t totalCycles = 0, minCycles = 0, maxCycles = 0;
+};
+CallStats callStats(const std::vector<uint64_t>& cycles);
+
 /// What the board's own lines say about a run, counted from the telemetry as received.
 struct BoardEvents {
   uint64_t faults = 0;        ///< "#fault f=..." lines naming a fault (not "f=none")

@@ -1,10 +1,5 @@
 #include "host/hil/simavr_board.hpp"
 
-#include <fcntl.h>
-#include <gelf.h>
-#include <libelf.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +13,8 @@
 
 #include "firmware/core/board.hpp"
 #include "hal/host/uno_converters.hpp"
+#include "host/hil/elf_image.hpp"
+#include "host/hil/uno_pins.hpp"
 #include "host/paths/install_paths.hpp"
 #include "host/plant/rc_ladder.hpp"
 #include "host/record/firmware_image.hpp"
@@ -32,6 +29,7 @@ extern "C" {
 #include <sim_avr.h>
 #include <sim_elf.h>
 #include <sim_hex.h>
+#include <sim_io.h>
 #include <sim_irq.h>
 #include <sim_vcd_file.h>
 }
@@ -41,7 +39,6 @@ namespace hil {
 
 namespace {
 
-constexpr uint8_t kOutputChannel = board::kOutputAdcChannel;
 constexpr uint8_t kPotentiometerChannel = board::kPotentiometerAdcChannel;
 constexpr uint16_t kMcusr = 0x54;  // data-space address of MCUSR
 constexpr uint8_t kPorf = 1 << 0;
@@ -65,41 +62,25 @@ void quietLogger(avr_t*, const int level, const char* format, va_list ap) {
   std::vfprintf(stderr, format, ap);
 }
 
-bool endsWith(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
-// Address of the first function whose name starts with `name` in an AVR .elf (byte address in
-// flash), via libelf.
-uint32_t elfSymbolAddress(const std::string& path, const std::string& name) {
-  if (elf_version(EV_CURRENT) == EV_NONE) throw std::runtime_error("libelf: version mismatch");
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
-  Elf* elf = elf_begin(fd, ELF_C_READ, nullptr);
-  uint32_t address = 0;
-  bool found = false;
-  Elf_Scn* section = nullptr;
-  while (elf && !found && (section = elf_nextscn(elf, section)) != nullptr) {
-    GElf_Shdr header;
-    if (!gelf_getshdr(section, &header) || header.sh_type != SHT_SYMTAB) continue;
-    Elf_Data* data = elf_getdata(section, nullptr);
-    const size_t count = header.sh_size / header.sh_entsize;
-    for (size_t i = 0; i < count && !found; ++i) {
-      GElf_Sym symbol;
-      if (!gelf_getsym(data, int(i), &symbol)) continue;
-      const char* symbolName = elf_strptr(elf, header.sh_link, symbol.st_name);
-      // A prefix names a clone too (".constprop.N" suffixes vary with the compiler's mood).
-      if (symbolName && std::strncmp(symbolName, name.c_str(), name.size()) == 0) {
-        address = uint32_t(symbol.st_value);
-        found = true;
-      }
+// Cycles from a function's entry to its return, one per call (not re-entrant: a call inside a
+// call of the same function counts as part of the outer one).
+struct CallProfile {
+  uint32_t entry = 0;  // byte address in flash; 0: not profiled
+  uint64_t start = 0;
+  uint32_t returnAddress = UINT32_MAX;
+  std::vector<uint64_t>* calls = nullptr;
+  void step(const avr_t* avr, uint64_t now) {
+    if (!entry) return;
+    if (avr->pc == entry && returnAddress == UINT32_MAX) {
+      start = now;
+      const uint16_t sp = uint16_t(avr->data[kSpl] | (avr->data[kSph] << 8));
+      returnAddress = 2u * ((uint32_t(avr->data[sp + 1]) << 8) | avr->data[sp + 2]);
+    } else if (avr->pc == returnAddress) {
+      calls->push_back(now - start);
+      returnAddress = UINT32_MAX;
     }
   }
-  if (elf) elf_end(elf);
-  ::close(fd);
-  if (!found) throw std::runtime_error(path + ": no symbol " + name);
-  return address;
-}
+};
 
 // Simulated seconds accepted anywhere (silence limit, event times): 1e6 s is 1.6e13 cycles.
 constexpr double kMaxSeconds = 1e6;
@@ -111,7 +92,8 @@ uint64_t cyclesIn(double seconds) {
 
 class Harness {
  public:
-  explicit Harness(const HilConfig& config) : config_(config), plant_(config.plant) {
+  explicit Harness(const HilConfig& config)
+      : config_(config), plant_(config.plant), pin_(pwmPin(config.pwmPin)) {
     if (config_.initialState.size() != 0) plant_.setState(config_.initialState);
     load();
     wire();
@@ -136,18 +118,34 @@ class Harness {
   double secondsAt(uint64_t cycle) const {
     return double(int64_t(cycle - result_.tick0Cycle)) / kCpuHz;
   }
+  // The plant input's level as a fraction of the supply: the pin's, or the mean duty its
+  // registers give on a timer whose PWM simavr does not simulate (uno_pins.hpp).
+  double level() const { return duty_ >= 0 ? duty_ : (pinHigh_ ? 1.0 : 0.0); }
   void advancePlant() {
     const uint64_t now = avr_->cycle;
     if (started_ && now > plantCycle_) {
-      plant_.advance(double(now - plantCycle_) / kCpuHz, pinHigh_ ? config_.supplyVolts : 0.0);
+      plant_.advance(double(now - plantCycle_) / kCpuHz, level() * config_.supplyVolts);
       plantCycle_ = now;
     }
   }
+  // The high time since the last level change into the current sample period, up to now.
+  void accountLevel(uint64_t now) {
+    if (started_ && !result_.pinPeriods.empty()) {
+      result_.pinPeriods.back().highCycles +=
+          uint64_t(std::llround(level() * double(now - pinChangeCycle_)));
+    }
+    pinChangeCycle_ = now;
+  }
+  void pollDuty();
+  void prepareProfiles();
+  void checkWiring(uint64_t applicationCycles) const;
   void setSwitch(bool high);
 
   static void onPin(avr_irq_t*, uint32_t value, void* self);
   static void onAdcTrigger(avr_irq_t*, uint32_t value, void* self);
   static void onUart(avr_irq_t*, uint32_t value, void* self);
+  static void onPwmWrite(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* self);
+  static void onDdrWrite(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* self);
 
   void receiveByte(char c, double t);
   uint64_t inputByteCycles() const {
@@ -164,6 +162,11 @@ class Harness {
 
   const HilConfig& config_;
   plant::PlantSimulator plant_;
+  PwmPin pin_;
+  double duty_ = -1;        // the registers' mean duty; < 0: the pin's level counts
+  bool pwmDriven_ = false;  // the PWM pin was made an output, or had an edge
+  bool stores_[256] = {};   // registers whose only write hook is ours: it stores the value
+  CallProfile profile_, serialWrite_;
   avr_t* avr_ = nullptr;
   avr_irq_t* adcIrq_[8] = {};
   avr_irq_t* switchIrq_ = nullptr;
@@ -216,6 +219,8 @@ void Harness::load() {
     std::copy(boot.flash.begin() + kBootloaderAddress, boot.flash.begin() + boot.used,
               image_.flash.begin() + kBootloaderAddress);
   }
+  result_.flashBytes = image_.used;
+  if (isElfPath(config_.firmware)) result_.ramBytes = elfStaticRam(config_.firmware);
   f.flash = image_.flash.data();
   f.flashsize = config_.bootloader.empty() ? image_.used : 0x8000;
   f.flashbase = 0;
@@ -246,8 +251,16 @@ void Harness::load() {
 }
 
 void Harness::wire() {
-  avr_irq_t* pd6 = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_PIN6);
+  avr_irq_t* pd6 = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ(pin_.port), pin_.bit);
   avr_irq_register_notify(pd6, onPin, this);
+  // The writes that change the plant's input: its compare register, the timer's TCCRnA (the
+  // compare output connected or not), the port (a plain level), and the pin's direction.
+  const uint16_t pwmRegisters[] = {pin_.ocrAddr, pin_.tccrAAddr, pin_.portAddr, pin_.ddrAddr};
+  for (uint16_t addr : pwmRegisters) {
+    // simavr 1.6 chains hooks on a register that has one; a register with none is stored by ours.
+    stores_[addr] = avr_->io[AVR_DATA_TO_IO(addr)].w.c == nullptr;
+    avr_register_io_write(avr_, addr, addr == pin_.ddrAddr ? onDdrWrite : onPwmWrite, this);
+  }
   avr_irq_t* trigger = avr_io_getirq(avr_, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_OUT_TRIGGER);
   avr_irq_register_notify(trigger, onAdcTrigger, this);
   for (int ch = 0; ch < 8; ++ch)
@@ -287,14 +300,34 @@ void Harness::onPin(avr_irq_t*, uint32_t value, void* param) {
   const bool high = value & 1;
   if (high == h->pinHigh_) return;  // a PORTD write re-drives the same level
   h->advancePlant();
-  const uint64_t now = h->avr_->cycle;
-  if (h->started_ && !h->result_.pinPeriods.empty()) {
-    PinPeriod& p = h->result_.pinPeriods.back();
-    if (h->pinHigh_) p.highCycles += now - h->pinChangeCycle_;
-    ++p.edges;
-  }
-  h->pinChangeCycle_ = now;
+  h->pwmDriven_ = true;
+  if (h->started_ && !h->result_.pinPeriods.empty()) ++h->result_.pinPeriods.back().edges;
+  h->accountLevel(h->avr_->cycle);
   h->pinHigh_ = high;
+}
+
+void Harness::onPwmWrite(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
+  auto* h = static_cast<Harness*>(param);
+  if (h->stores_[addr]) avr->data[addr] = v;
+  auto& latency = h->result_.pwmWriteLatency;
+  if (h->started_ && !latency.empty() && latency.back() < 0) {
+    latency.back() = int64_t(avr->cycle - h->result_.outputSampleCycles.back());
+  }
+}
+
+void Harness::onDdrWrite(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
+  auto* h = static_cast<Harness*>(param);
+  if (h->stores_[addr]) avr->data[addr] = v;
+  if (v & (1u << h->pin_.bit)) h->pwmDriven_ = true;
+}
+
+void Harness::pollDuty() {
+  const double duty = registerDuty(pin_, avr_->data);
+  if (duty == duty_) return;
+  advancePlant();
+  accountLevel(avr_->cycle);
+  duty_ = duty;
+  if (duty >= 0) pwmDriven_ = true;
 }
 
 void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
@@ -306,7 +339,8 @@ void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
   e.v = value;
   const uint64_t now = h->avr_->cycle;
   double volts = 0;
-  if (e.mux.src == kOutputChannel) {
+  const bool output = e.mux.src == h->config_.outputChannel;
+  if (output) {
     // The firmware converts A2 board::kOutputConversions times in a row: the first conversion
     // of a burst is the sampling instant, the others follow within half a millisecond.
     const bool first = !h->started_ || now - h->lastOutputCycle_ > kCpuHz / 1000;
@@ -320,12 +354,10 @@ void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
     h->advancePlant();
     if (first) {
       h->burstSum_ = h->burstConversions_ = 0;
-      if (!h->result_.pinPeriods.empty() && h->pinHigh_) {
-        h->result_.pinPeriods.back().highCycles += now - h->pinChangeCycle_;
-      }
-      h->pinChangeCycle_ = now;
+      h->accountLevel(now);
       h->result_.pinPeriods.push_back({});
       h->result_.outputSampleCycles.push_back(now);
+      h->result_.pwmWriteLatency.push_back(-1);
       h->result_.outputVolts.push_back(h->plant_.output());
       h->setSwitch(h->config_.switchHigh && h->config_.switchHigh(h->secondsAt(now)));
     }
@@ -342,7 +374,8 @@ void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
   // floor(V * 1024 / Vref), so both runs see the same numbers.
   const uint16_t code = hal::host::adcCode(volts, h->config_.supplyVolts);
   // The code the firmware makes of a burst: the rounded mean, complete when A1 is converted.
-  if (e.mux.src == kOutputChannel) {
+  if (output) {
+    h->result_.outputConversions.push_back({now, h->plant_.output(), code});
     h->burstSum_ += code;
     ++h->burstConversions_;
   } else if (h->burstConversions_ == board::kOutputConversions) {
@@ -381,20 +414,58 @@ void Harness::receiveByte(char c, double t) {
   result_.uart.push_back({t, c});
 }
 
+void Harness::prepareProfiles() {
+  const bool elf = isElfPath(config_.firmware);
+  if (!config_.profileSymbol.empty()) {
+    if (!elf) {
+      throw std::runtime_error("profiling needs the .elf (symbols), not " + config_.firmware);
+    }
+    const auto entry = elfSymbolAddress(config_.firmware, config_.profileSymbol);
+    if (!entry) throw std::runtime_error(config_.firmware + ": no symbol " + config_.profileSymbol);
+    profile_.entry = *entry;
+    profile_.calls = &result_.profileCycles;
+  }
+  if (!config_.profileSerialWrite) return;
+  const char* symbol = "_ZN14HardwareSerial5writeEh";  // HardwareSerial::write(uint8_t)
+  const auto entry = elf ? elfSymbolAddress(config_.firmware, symbol) : std::nullopt;
+  if (!elf) {
+    result_.serialWriteNotMeasured = "no symbols: a .hex";
+  } else if (!entry) {
+    result_.serialWriteNotMeasured =
+        "the image has no HardwareSerial::write: not the Arduino core's Serial";
+  } else {
+    result_.serialWriteNotMeasured.clear();
+    serialWrite_.entry = *entry;
+    serialWrite_.calls = &result_.serialWriteCycles;
+  }
+}
+
+void Harness::checkWiring(uint64_t applicationCycles) const {
+  const std::string within =
+      " in " + text::formatNumber(double(applicationCycles) / kCpuHz, 3) + " s";
+  if (!started_) {
+    const std::string pin = analogPinName(config_.outputChannel);
+    throw std::runtime_error("the image never converted " + pin + within +
+                             ": it does not read the plant's output (is analogRead on " + pin +
+                             "?)");
+  }
+  if (!pwmDriven_) {
+    const std::string pin = "pin " + std::to_string(pin_.arduinoPin);
+    throw std::runtime_error("the image never drove " + pin + within +
+                             ": it does not drive the plant's input (is analogWrite on " + pin +
+                             "?)");
+  }
+}
+
 HilResult Harness::run() {
   const auto wallStart = std::chrono::steady_clock::now();
   const uint64_t silence = cyclesIn(config_.silenceLimit);
   const uint64_t tailCycles = uint64_t(0.06 * kCpuHz);  // the last line takes ~26 ms to send
-  const uint64_t cap = uint64_t((config_.samples * 0.1 + 5.0) * kCpuHz);
-  uint32_t profileEntry = 0;
-  if (!config_.profileSymbol.empty()) {
-    if (!endsWith(config_.firmware, ".elf")) {
-      throw std::runtime_error("profiling needs the .elf (symbols), not " + config_.firmware);
-    }
-    profileEntry = elfSymbolAddress(config_.firmware, config_.profileSymbol);
-  }
-  uint64_t profileStart = 0;
-  uint32_t profileReturn = UINT32_MAX;
+  const double runSeconds = config_.seconds > 0 ? config_.seconds : config_.samples * 0.1;
+  const uint64_t cap = uint64_t((runSeconds + 5.0) * kCpuHz);
+  const uint64_t endCycles = config_.seconds > 0 ? cyclesIn(config_.seconds) + tailCycles : 0;
+  const uint64_t deadline = cyclesIn(config_.wiringDeadline);
+  prepareProfiles();
   std::vector<Event> events = config_.events;
   std::stable_sort(events.begin(), events.end(),
                    [](const Event& a, const Event& b) { return a.t < b.t; });
@@ -439,15 +510,11 @@ HilResult Harness::run() {
       throw std::runtime_error("firmware stopped (sleep with interrupts off, or a halt) at t = " +
                                text::formatNumber(secondsAt(now)) + " s");
     }
-    if (profileEntry) {
-      if (avr_->pc == profileEntry && profileReturn == UINT32_MAX) {
-        profileStart = now;
-        const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
-        profileReturn = 2u * ((uint32_t(avr_->data[sp + 1]) << 8) | avr_->data[sp + 2]);
-      } else if (avr_->pc == profileReturn) {
-        result_.profileCycles.push_back(now - profileStart);
-        profileReturn = UINT32_MAX;
-      }
+    profile_.step(avr_, now);
+    serialWrite_.step(avr_, now);
+    if (!pin_.simulatedEdges) pollDuty();
+    if (deadline && (!started_ || !pwmDriven_) && now - bootCycles > deadline) {
+      checkWiring(now - bootCycles);
     }
     if (started_ && nextEvent < events.size() &&
         now >= result_.tick0Cycle + cyclesIn(events[nextEvent].t)) {
@@ -484,16 +551,21 @@ HilResult Harness::run() {
       // times a byte slowed a paced run down on a busy host).
       nextInputCycle_ = now + inputByteCycles();
     }
-    if (now - lastActivityCycle_ > silence) {
+    if (config_.seconds == 0 && now - lastActivityCycle_ > silence) {
       throw std::runtime_error(
           "firmware printed nothing for " + std::to_string(config_.silenceLimit) +
           " s (simulated) at t = " + std::to_string(started_ ? secondsAt(now) : 0.0) + " s");
     }
-    if (result_.outputSampleCycles.size() >= config_.samples &&
-        now > result_.outputSampleCycles[config_.samples - 1] + tailCycles) {
+    if (endCycles ? started_ && now > result_.tick0Cycle + endCycles
+                  : result_.outputSampleCycles.size() >= config_.samples &&
+                        now > result_.outputSampleCycles[config_.samples - 1] + tailCycles) {
       break;
     }
     if (now > cap + bootCycles) {
+      if (endCycles) {
+        throw std::runtime_error("the image took no sample in " +
+                                 text::formatNumber(runSeconds + 5.0) + " s (simulated)");
+      }
       throw std::runtime_error("firmware took " +
                                std::to_string(result_.outputSampleCycles.size()) + " samples of " +
                                std::to_string(config_.samples) + " in the time allowed");
@@ -543,6 +615,17 @@ HilResult runHil(const HilConfig& config) {
   }
   if (!(config.pace == 0 || (config.pace >= 1e-3 && config.pace <= 1e6))) {
     throw std::invalid_argument("HIL: the pace must be 0 or lie in 0.001..1e6");
+  }
+  if (!(config.seconds >= 0 && config.seconds <= kMaxSeconds) ||
+      !(config.wiringDeadline >= 0 && config.wiringDeadline <= kMaxSeconds)) {
+    throw std::invalid_argument(
+        "HIL: the run's seconds and the wiring deadline must lie in 0..1e6");
+  }
+  if (config.outputChannel > 5 || config.outputChannel == kPotentiometerChannel) {
+    throw std::invalid_argument(
+        "HIL: the plant's output must be on A0, A2..A5 (A1 is the "
+        "potentiometer's), not " +
+        analogPinName(config.outputChannel));
   }
   for (const Event& e : config.events) {
     if (!(e.t >= 0 && e.t <= kMaxSeconds)) {

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,20 @@ struct HilConfig {
   std::string vcdPath;        ///< empty: no trace
   /// Cycles from entering this function (ELF symbol, .elf only) to its return are measured.
   std::string profileSymbol;
+  /// The plant's input: an Arduino PWM pin (3, 5, 6, 9, 10, 11; host/hil/uno_pins.hpp).
+  int pwmPin = 6;
+  /// The plant's output: the ADC channel of an analog pin (A0..A5).
+  uint8_t outputChannel = 2;
+  /// > 0: run this many simulated seconds from tick 0 instead of `samples` sampling instants, and
+  /// without the silence limit (a foreign image may print nothing).
+  double seconds = 0;
+  /// > 0: the image must convert the output pin and drive the PWM pin (an output, or an edge)
+  /// within this many simulated seconds of the application's start; else runHil throws one line
+  /// that says which it never did (foreign images: 3 s, instead of a run that never settles).
+  double wiringDeadline = 0;
+  /// Measure the Arduino core's HardwareSerial::write (an .elf's symbol) entry to return: with a
+  /// full 64-byte buffer it waits there for room.
+  bool profileSerialWrite = false;
   /// > 0: simulated seconds per wall second (0: as fast as possible); the bootloader then runs
   /// at 1 (avrdude times its protocol in wall time).
   double pace = 0;
@@ -90,6 +105,13 @@ struct PinPeriod {
   uint32_t edges = 0;
 };
 
+/// One conversion of the output pin.
+struct Conversion {
+  uint64_t cycle = 0;  ///< its start, absolute cycles
+  double volts = 0;    ///< the plant's output then
+  uint16_t code = 0;   ///< the code the ADC gave
+};
+
 struct HilResult {
   telemetry::Telemetry telemetry;
   std::vector<telemetry::UartByte> uart;     ///< every byte the board sent, with its time
@@ -100,6 +122,17 @@ struct HilResult {
   std::vector<uint64_t> potSampleCycles;  ///< A1 conversion starts
   std::vector<PinPeriod> pinPeriods;      ///< PD6 per sample period (from each A2 sample)
   std::vector<uint64_t> profileCycles;    ///< one per call of profileSymbol
+  /// Every conversion of the output pin (outputSampleCycles holds the first of each burst: the
+  /// sampling instants).
+  std::vector<Conversion> outputConversions;
+  /// Per sampling instant: cycles from it to the first write, before the next instant, of the
+  /// PWM pin's compare register, its timer's TCCRnA or its port register; -1: none.
+  std::vector<int64_t> pwmWriteLatency;
+  std::vector<uint64_t> serialWriteCycles;  ///< one per call of HardwareSerial::write
+  /// Why serialWriteCycles was not measured ("no symbols (a .hex)"); empty: it was.
+  std::string serialWriteNotMeasured = "not asked";
+  uint32_t flashBytes = 0;           ///< the image's (one past its highest address)
+  std::optional<uint32_t> ramBytes;  ///< static RAM, .data + .bss (.elf only)
   uint64_t tick0Cycle = 0;
   uint64_t cycles = 0;  ///< simulated cycles run
   uint64_t uartBytes = 0;

@@ -93,21 +93,24 @@ nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges
   // null, with the reason beside, where plain telemetry gave nothing to count from.
   const nlohmann::json dropped =
       run.droppedNotMeasured.empty() ? nlohmann::json(run.linesDropped) : nlohmann::json();
-  nlohmann::json j = {{"kind", run.kind},
-                      {"simulated_time", run.simulatedSeconds},
-                      {"wall_time", run.wallSeconds},
-                      {"lines", run.telemetry->records.size()},
-                      {"lines_malformed", run.telemetry->rejected.size()},
-                      {"lines_dropped", dropped},
-                      {"missed_samples", run.missedSamples},
-                      {"controller", record::describe(run.scenario.settings().controller)},
-                      {"settings", record::toJson(run.scenario.settings())},
-                      {"board_lines", boardLines(*run.telemetry)},
-                      {"plant",
-                       {{"r1", run.scenario.plant.r1},
-                        {"r2", run.scenario.plant.r2},
-                        {"c1", run.scenario.plant.c1},
-                        {"c2", run.scenario.plant.c2}}}};
+  nlohmann::json j = {
+      {"kind", run.kind},
+      {"simulated_time", run.simulatedSeconds},
+      {"wall_time", run.wallSeconds},
+      {"lines", run.telemetry->records.size()},
+      {"lines_malformed", run.telemetry->rejected.size()},
+      {"lines_dropped", dropped},
+      {"missed_samples", run.missedSamples},
+      {"controller", run.controller.empty() ? record::describe(run.scenario.settings().controller)
+                                            : run.controller},
+      {"settings",
+       run.controller.empty() ? record::toJson(run.scenario.settings()) : nlohmann::json(nullptr)},
+      {"board_lines", boardLines(*run.telemetry)},
+      {"plant",
+       {{"r1", run.scenario.plant.r1},
+        {"r2", run.scenario.plant.r2},
+        {"c1", run.scenario.plant.c1},
+        {"c2", run.scenario.plant.c2}}}};
   if (!run.scenario.plantSource.empty()) j["plant"]["source"] = run.scenario.plantSource;
   if (!run.droppedNotMeasured.empty()) j["lines_dropped_not_measured"] = run.droppedNotMeasured;
   j["loop_changes"] = nlohmann::json::array();
@@ -171,8 +174,12 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
   std::printf("%s run: %.1f s simulated in %.3f s wall (%.0fx real time)\n", run.kind.c_str(),
               run.simulatedSeconds, run.wallSeconds,
               run.wallSeconds > 0 ? run.simulatedSeconds / run.wallSeconds : 0.0);
-  std::printf("controller: %s%s\n", record::describe(run.scenario.settings().controller).c_str(),
-              run.scenario.saved ? " (saved in the board's EEPROM at start)" : " (the image's)");
+  if (!run.controller.empty()) {
+    std::printf("controller: %s\n", run.controller.c_str());
+  } else {
+    std::printf("controller: %s%s\n", record::describe(run.scenario.settings().controller).c_str(),
+                run.scenario.saved ? " (saved in the board's EEPROM at start)" : " (the image's)");
+  }
   if (!changes.empty()) {
     std::printf("changed during the run by %zu command(s), the board's acknowledgements:\n",
                 changes.size());

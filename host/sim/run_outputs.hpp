@@ -27,6 +27,9 @@ struct RunSummary {
   /// The text report's edges are in extraText (`lazo hil --versus`): no second table of them.
   bool edgesInExtraText = false;
   std::string partial;  ///< why the run ended early (a signal); empty: it ran to its end
+  /// What the image runs, when its record does not say (a foreign image); empty: the
+  /// scenario's controller.
+  std::string controller;
 };
 
 struct RunResult;

@@ -63,3 +63,10 @@ add_executable(hil_fault_tests fault_test.cpp bootloader_test.cpp)
 target_link_libraries(hil_fault_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
 add_dependencies(hil_fault_tests firmware_avr)
 gtest_discover_tests(hil_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
+
+# Foreign images (tests/hil/foreign, built in the AVR tree): measured and graded as sketches.
+add_executable(foreign_tests foreign_test.cpp)
+target_link_libraries(foreign_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
+target_compile_definitions(foreign_tests PRIVATE LAZO_FOREIGN_DIR="${PROJECT_BINARY_DIR}/avr/foreign")
+add_dependencies(foreign_tests firmware_avr)
+gtest_discover_tests(foreign_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
