@@ -70,3 +70,22 @@ target_link_libraries(foreign_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
 target_compile_definitions(foreign_tests PRIVATE LAZO_FOREIGN_DIR="${PROJECT_BINARY_DIR}/avr/foreign")
 add_dependencies(foreign_tests firmware_avr)
 gtest_discover_tests(foreign_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
+
+# Arduino sketches graded (the students' of tests/sketches, the library's SeedExperiment).
+add_executable(sketch_grade_tests sketch_grade_test.cpp)
+target_link_libraries(sketch_grade_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
+target_compile_definitions(sketch_grade_tests PRIVATE
+  LAZO_SKETCHES_DIR="${PROJECT_BINARY_DIR}/tests/sketches"
+  LAZO_SEED_EXPERIMENT_HEX="${PROJECT_BINARY_DIR}/tests/arduino/SeedExperiment/build/SeedExperiment.ino.hex"
+  LAZO_BINARY="$<TARGET_FILE:lazo>")
+target_include_directories(sketch_grade_tests PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(sketch_grade_tests firmware_avr lazo)
+# One ctest test each (gtest_discover_tests splits list-valued properties): labels arduino and hil,
+# the arduino-builder builds as fixtures.
+foreach(t Sketches.ADelay100LoopDriftsByItsLoopsOwnWork Sketches.AMillisScheduledLoopStaysOnTheGrid
+          Sketches.SeedExperimentGradesTheSameAsALazoImageAndAsAForeignOne
+          SketchCommand.ExitZeroWhenEverySpecIsMetOneWhenOneIsNotTwoForUsage)
+  add_test(NAME ${t} COMMAND sketch_grade_tests --gtest_filter=${t})
+  set_tests_properties(${t} PROPERTIES LABELS "arduino;hil" TIMEOUT 600
+                       FIXTURES_REQUIRED "arduino_sketch;sketch_delay_loop;sketch_millis_loop")
+endforeach()
