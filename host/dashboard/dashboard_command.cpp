@@ -110,9 +110,21 @@ void addDashboardCommand(CLI::App& app) {
     dashboard::PortLinkConfig portLink;
     if (opts->sim) {
       simLink.firmware = opts->firmware.empty() ? hil::defaultFirmwarePath() : opts->firmware;
-      const core::ImageDescriptor descriptor =
-          record::requireDescriptor(record::readFirmwareImage(simLink.firmware));
-      simLink.scenario = opts->scenario.resolve(descriptor.defaults);
+      const auto descriptor = record::findDescriptor(record::readFirmwareImage(simLink.firmware));
+      simLink.scenario =
+          opts->scenario.resolve(descriptor ? descriptor->defaults : core::defaultSettings());
+      if (!descriptor) {
+        if (simLink.scenario.saved) {
+          throw std::invalid_argument(
+              "dashboard: " + simLink.firmware +
+              " has no lazo descriptor (a foreign image): it runs its own controller, no "
+              "--settings, --controller or --gain to save");
+        }
+        simLink.foreign = true;
+        config.noBenchLink = std::filesystem::path(simLink.firmware).filename().string() +
+                             " has no lazo descriptor: it does not speak the bench link, so no "
+                             "command is sent to it (plant on pin 6 and A2)";
+      }
       simLink.pace = opts->pace;
       simLink.board = opts->simBoard;
       hil::HilConfig check;  // the EEPROM's file and the bootloader refused now, not in a run

@@ -9,6 +9,7 @@
 #include "firmware/core/board.hpp"
 #include "host/board/serial_port.hpp"
 #include "host/hil/simavr_board.hpp"
+#include "host/hil/sketch_run.hpp"
 
 namespace lazo {
 namespace dashboard {
@@ -44,6 +45,7 @@ void runSimLink(Session& session, const SimLinkConfig& config, const std::atomic
     hil::HilConfig hc = hil::hilConfigFor(config.scenario, firmware);
     config.board.apply(hc, config.scenario.saved.has_value());
     if (!eeprom.empty()) hc.eeprom = eeprom;
+    if (config.foreign) hc = hil::sketchConfig(hc, hil::SketchOptions());
     hc.pace = config.pace;
     hc.onUartByte = [&session, &offset](char c, double t) { session.feed(c, offset + t); };
     hc.pollInput = [&session, &stop](char& c) {

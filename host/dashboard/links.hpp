@@ -22,6 +22,9 @@ struct SimLinkConfig {
   double pace = 1;            ///< simulated seconds per wall second, > 0
   double restartPause = 1.0;  ///< wall s between the end of a run and the next
   hil::BoardOptions board;    ///< the bootloader, the EEPROM's file (written after each run)
+  /// A foreign image (no lazo descriptor): wired and timed as a sketch (hil::sketchConfig,
+  /// default pins: PWM on 6, output on A2).
+  bool foreign = false;
 };
 
 /// Runs the scenario in simavr again and again until stop; bytes from the board arrive through

@@ -190,7 +190,7 @@ void Session::addRecord(telemetry::Record record) {
       switchedToChecked_ = submitLocked("tm checked", "dashboard").accepted;
     }
   }
-  if (!stateAsked_) {
+  if (!stateAsked_ && config_.noBenchLink.empty()) {
     stateAsked_ = true;
     submitLocked("?", "dashboard");
   }
@@ -368,6 +368,10 @@ Session::Submitted Session::submitLocked(const std::string& line, const std::str
       return s;
     }
   }
+  if (!config_.noBenchLink.empty()) {
+    s.error = config_.noBenchLink;
+    return s;
+  }
   if (!connected_) {
     s.error = "no board connected (" + statusText_ + ")";
     return s;
@@ -467,6 +471,7 @@ std::string Session::snapshot(uint64_t& cursor) const {
         {"pace", config_.pace},
         {"csv", config_.csvPath},
         {"edge_threshold", config_.edgeThreshold},
+        {"no_bench_link", config_.noBenchLink},
         {"plant", plant}}},
       {"samples", samples},
       {"sample_count", records.size()},

@@ -57,6 +57,9 @@ struct SessionConfig {
   /// (`tm checked`: dropped and corrupted lines counted) and back at the end (restorePlain()).
   /// `lazo dashboard --port` does (not --sim: the simulator's bytes cannot be lost).
   bool checkedTelemetry = false;
+  /// Non-empty: the board does not speak the bench link (a foreign image, no lazo descriptor):
+  /// why. No command is sent to it (not even "?" at connect), and the page says so.
+  std::string noBenchLink;
   /// Told every change of the connection ("connected: ...", "lost: ..."), e.g. for stderr.
   std::function<void(const std::string&)> log;
 };

@@ -4,6 +4,8 @@ pkg_check_modules(TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 lazo_test(dashboard_tests session_test.cpp server_test.cpp LIBS lazo_dashboard
           PkgConfig::TEST_HTTPLIB)
 add_dependencies(dashboard_tests firmware_avr)  # the sim link runs the .hex
+target_compile_definitions(dashboard_tests PRIVATE
+                           LAZO_FOREIGN_DIR="${PROJECT_BINARY_DIR}/avr/foreign")
 
 function(lazo_dashboard_refuses name regex)
   add_test(NAME ${name}

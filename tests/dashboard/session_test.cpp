@@ -439,5 +439,36 @@ TEST(DashboardListen, LoopbackOnly) {
   EXPECT_THROW(dashboard::ListenAddress::parse("127.0.0.1:70000"), std::invalid_argument);
 }
 
+// A foreign image (no lazo descriptor) behind the session: its lines are shown, no command is
+// sent to it (not even the "?" at connect), and the page is told why.
+TEST(DashboardSimLink, AForeignImageRunsAndGetsNoCommands) {
+  dashboard::SessionConfig config;
+  config.csvPath = scratch("simlink-foreign.csv");
+  config.noBenchLink = "foreign_grid.hex has no lazo descriptor: it does not speak the bench link";
+  dashboard::Session session(config);
+  dashboard::SimLinkConfig link;
+  link.firmware = std::string(LAZO_FOREIGN_DIR) + "/foreign_grid.hex";
+  link.foreign = true;
+  link.scenario.duration = 3;
+  link.pace = 100;  // as fast as it runs (a busy loop: a few times real time)
+  link.restartPause = 0.05;
+  std::atomic<bool> stop{false};
+  std::thread thread([&] { dashboard::runSimLink(session, link, stop); });
+  bool lines = false;
+  for (int i = 0; i < 1000 && !lines; ++i) {
+    lines = state(session)["sample_count"].get<size_t>() >= 10;
+    if (!lines) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const auto refused = session.submit("?");
+  stop = true;
+  thread.join();
+  EXPECT_TRUE(lines);
+  EXPECT_FALSE(refused.accepted);
+  EXPECT_EQ(refused.error, config.noBenchLink);
+  const auto j = state(session);
+  EXPECT_TRUE(j["commands"].empty()) << j["commands"];
+  EXPECT_EQ(j["config"]["no_bench_link"], config.noBenchLink);
+}
+
 }  // namespace
 }  // namespace lazo
