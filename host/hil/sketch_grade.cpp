@@ -157,7 +157,9 @@ SketchGrade gradeEdges(const std::vector<BoundedEdge>& edges, const GradeSpecs& 
                 {"final value within 2 % of r"}};
   for (const auto& e : edges) {
     EdgeGrade eg{e};
-    eg.graded = e.edge.measured();
+    // Not an edge to grade: cut short by the run's end, interrupted, or under a second long (a
+    // sketch that starts on one reference and switches at once).
+    eg.graded = e.edge.measured() && e.edge.tLast - e.edge.t >= sim::kMeasuredEdgeS;
     const auto& m = e.edge.metrics;
     eg.settlingOk = m.settlingTime && *m.settlingTime <= specs.settlingS + 1e-9;
     eg.overshootOk = m.overshootPercent < specs.overshootPercent;

@@ -67,7 +67,7 @@ std::vector<telemetry::Record> sketchSamples(const HilResult& run,
 
 struct EdgeGrade {
   BoundedEdge edge;
-  bool graded = false;  ///< measured (not cut short by the run's end)
+  bool graded = false;  ///< measured (not cut short by the run's end) and 1 s long at least
   bool settlingOk = false, overshootOk = false, finalOk = false;
 };
 struct Verdict {

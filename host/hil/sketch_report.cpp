@@ -67,7 +67,7 @@ std::string measuresText(const GradedImage& image) {
 
 std::string edgeRow(const std::string& who, const EdgeGrade& g) {
   const BoundedEdge& e = g.edge;
-  std::string verdict = "not graded (cut short)";
+  std::string verdict = "not graded (cut short or under 1 s)";
   if (g.graded) {
     std::string failed;
     if (!g.settlingOk) failed += " settling";
