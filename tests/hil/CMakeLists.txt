@@ -77,6 +77,7 @@ target_link_libraries(sketch_grade_tests PRIVATE lazo_hil lazo_sim GTest::gtest_
 target_compile_definitions(sketch_grade_tests PRIVATE
   LAZO_SKETCHES_DIR="${PROJECT_BINARY_DIR}/tests/sketches"
   LAZO_SEED_EXPERIMENT_HEX="${PROJECT_BINARY_DIR}/tests/arduino/SeedExperiment/build/SeedExperiment.ino.hex"
+  LAZO_FOREIGN_DIR="${PROJECT_BINARY_DIR}/avr/foreign"
   LAZO_BINARY="$<TARGET_FILE:lazo>")
 target_include_directories(sketch_grade_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(sketch_grade_tests firmware_avr lazo)
@@ -84,7 +85,8 @@ add_dependencies(sketch_grade_tests firmware_avr lazo)
 # the arduino-builder builds as fixtures.
 foreach(t Sketches.ADelay100LoopDriftsByItsLoopsOwnWork Sketches.AMillisScheduledLoopStaysOnTheGrid
           Sketches.SeedExperimentGradesTheSameAsALazoImageAndAsAForeignOne
-          SketchCommand.ExitZeroWhenEverySpecIsMetOneWhenOneIsNotTwoForUsage)
+          SketchCommand.ExitZeroWhenEverySpecIsMetOneWhenOneIsNotTwoForUsage
+          SketchCommand.VersusPutsTwoImagesSideBySide)
   add_test(NAME ${t} COMMAND sketch_grade_tests --gtest_filter=${t})
   set_tests_properties(${t} PROPERTIES LABELS "arduino;hil" TIMEOUT 600
                        FIXTURES_REQUIRED "arduino_sketch;sketch_delay_loop;sketch_millis_loop")

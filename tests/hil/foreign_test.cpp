@@ -4,6 +4,7 @@
 // and its reason stated; footprints against avr-size. Fails, never skips, when an image is missing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -148,6 +149,38 @@ TEST(ForeignImage, ItsLinesAreGradedOnItsOwnReference) {
   }
   EXPECT_EQ(run.lines.rejected.size(), 0u);
   EXPECT_EQ(run.graded.measures.parsed, run.graded.measures.sampling.instants);
+}
+
+// u as the plant saw it (the mean PWM voltage over each sample period) against the u the image
+// prints for that sample, OCR / 255 x 5 V to two decimals (truncated: 0.01 V). Tolerance: that,
+// plus pin 6's fast PWM duty (OCR + 1)/256 against OCR/255 (up to 0.02 V), plus the part of the
+// period (its 0.73-ms latency of 100.7 ms) that still held the previous u.
+void expectPrintedDuty(const std::string& path, int pin, double pwmTolerance) {
+  sim::Scenario s;
+  s.duration = 12;
+  control::BoundTable bounds(s.plant.model());
+  hil::SketchOptions o;
+  o.pwmPin = pin;
+  const hil::SketchRun run = hil::runSketch(hil::hilConfigFor(s, path), o, true, bounds);
+  ASSERT_GE(run.samples.size(), 100u);
+  ASSERT_GE(run.lines.records.size(), run.samples.size());
+  for (size_t k = 1; k < run.samples.size(); ++k) {
+    const double printed = *run.lines.records[k].get("u");
+    const double before = *run.lines.records[k - 1].get("u");
+    const double tolerance = 0.01 + pwmTolerance + 0.0075 * std::fabs(printed - before);
+    EXPECT_NEAR(run.samples[k].u, printed, tolerance) << k;
+  }
+  // And the loop closes on that pin: the output reaches its 3.5 V reference within 5 %.
+  EXPECT_GT(run.graded.grade.edges.front().edge.edge.metrics.finalValue, 3.5 * 0.95);
+}
+
+TEST(ForeignImage, ThePlantSeesTheDutyItPrintsOnPin6) {
+  expectPrintedDuty(image("foreign_delay.hex"), 6, 0.02);
+}
+
+TEST(ForeignImage, ThePlantSeesTheDutyItPrintsOnPin9PhaseCorrect) {
+  // Timer1 phase correct, which simavr 1.6 does not simulate: the harness applies OCR1A / 255.
+  expectPrintedDuty(image("foreign_pin9.hex"), 9, 0.0);
 }
 
 TEST(PlotterLines, TheSerialPlottersForms) {

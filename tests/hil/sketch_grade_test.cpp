@@ -138,4 +138,23 @@ TEST(SketchCommand, ExitZeroWhenEverySpecIsMetOneWhenOneIsNotTwoForUsage) {
   EXPECT_EQ(usage.status, 2) << usage.out;
 }
 
+TEST(SketchCommand, VersusPutsTwoImagesSideBySide) {
+  const std::string dir = LAZO_FOREIGN_DIR;
+  const std::string files = " --no-plot --csv " + ::testing::TempDir() + "versus.csv --lines " +
+                            ::testing::TempDir() + "versus.txt";
+  const auto r = lazo::test::runLazo("hil --firmware " + dir + "/foreign_grid.hex --versus " + dir +
+                                         "/foreign_delay.elf --duration 12 --json" + files,
+                                     false);
+  EXPECT_EQ(r.status, 1) << r.out;  // both sluggish: neither settles within 5 s
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& images = j.at("grade").at("images");
+  ASSERT_EQ(images.size(), 2u);
+  EXPECT_EQ(images[0].at("image"), "foreign_grid.hex");
+  EXPECT_EQ(images[1].at("image"), "foreign_delay.elf");
+  EXPECT_EQ(images[0].at("edges").size(), images[1].at("edges").size());
+  EXPECT_TRUE(images[0].at("measured").at("ram_bytes").is_null());  // a .hex
+  EXPECT_FALSE(images[1].at("measured").at("ram_bytes").is_null());
+  EXPECT_EQ(j.at("compared_with").at("kind"), "simavr foreign_delay.elf");
+}
+
 }  // namespace

@@ -9,7 +9,9 @@
  *     TIMING_GRID=0: after each sample a busy delay of 1,600,000 cycles (100 ms), so the period
  *     is 100 ms + the body (a delay(100) loop);
  *   - OUTPUT_CHANNEL=0: converts A0 instead of A2 (an image that never reads the plant's output);
- *   - DRIVE_PWM=0: pin 6 stays an input and the compare output disconnected (never drives it).
+ *   - DRIVE_PWM=0: pin 6 stays an input and the compare output disconnected (never drives it);
+ *   - PWM_PIN9=1 (with TIMING_GRID=0): the PWM on pin 9 instead (OC1A, Timer1 8-bit phase correct
+ *     as the Arduino core sets it, which simavr 1.6 does not simulate: duty OCR1A / 255).
  * The reference is the seed's square wave: 3.5 V for 60 samples, then 1 V for 60. */
 #include <avr/interrupt.h>
 #include <avr/io.h>
@@ -24,6 +26,12 @@
 #endif
 #ifndef DRIVE_PWM
 #define DRIVE_PWM 1
+#endif
+#ifndef PWM_PIN9
+#define PWM_PIN9 0
+#endif
+#if PWM_PIN9 && TIMING_GRID
+#error "PWM_PIN9 takes Timer1 from the grid: build it with TIMING_GRID=0"
 #endif
 
 enum { kLatencyLoops = 2500 }; /* 4 cycles a loop: 10,000 cycles, 625 us */
@@ -79,6 +87,17 @@ static uint16_t convert(uint8_t channel) {
 /* As Arduino's analogWrite: 0 and 255 drive the pin as a plain low and high (compare output
  * disconnected; fast PWM would give a 1/256 spike at 0, and simavr 1.6 gives 0 % at 255). */
 static void write(int32_t value) {
+#if PWM_PIN9
+  if (value <= 0 || value >= 255) {
+    TCCR1A = 1 << WGM10;
+    if (value <= 0) PORTB &= (uint8_t)~(1 << PB1);
+    else PORTB |= 1 << PB1;
+    return;
+  }
+  TCCR1A = (1 << COM1A1) | (1 << WGM10);
+  OCR1A = (uint16_t)value;
+  return;
+#endif
 #if DRIVE_PWM
   if (value <= 0 || value >= 255) {
     TCCR0A = (1 << WGM01) | (1 << WGM00);
@@ -99,7 +118,11 @@ int main(void) {
   UCSR0B = 1 << TXEN0;
   ADCSRA = (1 << ADEN) | 7; /* prescaler 128: 125 kHz */
   TCCR0B = 3;               /* Timer0 /64: 976.5625 Hz fast PWM */
-#if DRIVE_PWM
+#if PWM_PIN9
+  TCCR1A = 1 << WGM10; /* 8-bit phase correct, /64: 490 Hz, as the Arduino core */
+  TCCR1B = 3;
+  DDRB |= 1 << PB1;
+#elif DRIVE_PWM
   TCCR0A = (1 << COM0A1) | (1 << WGM01) | (1 << WGM00);
   DDRD |= 1 << PD6;
 #else
