@@ -22,6 +22,7 @@
 #include "host/hil/uno_pins.hpp"
 #include "host/io/atomic_file.hpp"
 #include "host/io/stop_signal.hpp"
+#include "host/plant/rc_ladder.hpp"
 #include "host/record/firmware_image.hpp"
 #include "host/record/record_json.hpp"
 #include "host/sim/host_run.hpp"
@@ -125,7 +126,7 @@ void reportSketches(hil::HilConfig config, hil::HilResult first, const std::stri
   for (const auto& r : runs) graded.push_back(r.graded);
   sim::RunSummary run = sketchSummary(runs[0], scenario);
   run.extraText = "reference: " + options.reference.describe() + "\n" +
-                  hil::formatGrades(graded, options.specs);
+                  hil::formatGrades(graded, options.specs, scenario.plant == plant::RcLadder());
   run.extra = {{"foreign", runs[0].graded.foreign},
                {"grade", hil::gradesJson(graded, options.specs)}};
   if (outputs.title.empty()) {

@@ -90,8 +90,10 @@ struct GradedImage {
   SketchMeasures measures;
   SketchGrade grade;
 };
-/// The measures and the edge table of one or two images side by side, the verdicts, "overall".
-std::string formatGrades(const std::vector<GradedImage>& images, const GradeSpecs& specs);
+/// The measures and the edge table of one or two images side by side, the verdicts, "overall";
+/// withSeed: the seed's published figures under each edge of its square wave (the seed's plant).
+std::string formatGrades(const std::vector<GradedImage>& images, const GradeSpecs& specs,
+                         bool withSeed = false);
 nlohmann::json gradesJson(const std::vector<GradedImage>& images, const GradeSpecs& specs);
 
 }  // namespace hil

@@ -77,10 +77,32 @@ std::string edgeRow(const std::string& who, const EdgeGrade& g) {
   }
   char line[320];
   std::snprintf(
-      line, sizeof line, "    %-28s settling %-6s %5s the limit   final %.3f V  %s %.2f %%  %s\n",
+      line, sizeof line, "    %-35s settling %-6s %5s the limit   final %.3f V  %s %.2f %%  %s\n",
       who.c_str(), settlingText(e).c_str(), ratioText(e).c_str(), e.edge.metrics.finalValue,
       sim::overshootWord(e.edge), e.edge.metrics.overshootPercent, verdict.c_str());
   return line;
+}
+
+// The seed's published figures for an edge of its square wave (Fig. 11 Simulink, Fig. 12 bench).
+std::string seedRows(const sim::Edge& edge, double bound) {
+  std::string out;
+  for (const auto& f : sim::seedFiguresFor(edge)) {
+    const std::string settling =
+        f.settlingTime ? fmt("%.1f s", *f.settlingTime) : (f.neverSettles ? "never" : "-");
+    const std::string ratio = f.settlingTime ? fmt("%.2fx", *f.settlingTime / bound) : "-";
+    const std::string final = f.finalValue ? fmt("%.3f V", *f.finalValue) : "-";
+    std::string os = "-";
+    if (f.overshootPercent) {
+      os = fmt("%.2f %%", *f.overshootPercent) + fmt(" (%.4g %% of ", *f.overshootPercentOfTarget) +
+           fmt("%.4g V)", edge.to);
+    }
+    char line[320];
+    std::snprintf(line, sizeof line, "    %-35s settling %-6s %5s the limit   final %s  %s %s\n",
+                  f.source.c_str(), settling.c_str(), ratio.c_str(), final.c_str(),
+                  sim::overshootWord(edge), os.c_str());
+    out += line;
+  }
+  return out;
 }
 
 std::string verdictText(const Verdict& v) {
@@ -131,7 +153,8 @@ nlohmann::json measuresJson(const SketchMeasures& m) {
 
 }  // namespace
 
-std::string formatGrades(const std::vector<GradedImage>& images, const GradeSpecs& specs) {
+std::string formatGrades(const std::vector<GradedImage>& images, const GradeSpecs& specs,
+                         bool withSeed) {
   std::ostringstream out;
   for (const auto& image : images) out << measuresText(image);
   if (images.empty()) return out.str();
@@ -145,6 +168,7 @@ std::string formatGrades(const std::vector<GradedImage>& images, const GradeSpec
     for (const auto& image : images) {
       if (k < image.grade.edges.size()) out << edgeRow(image.name, image.grade.edges[k]);
     }
+    if (withSeed) out << seedRows(e.edge, e.bound);
   }
   out << "verdicts:\n";
   for (size_t v = 0; v < images[0].grade.verdicts.size(); ++v) {
