@@ -128,6 +128,7 @@ void reportSketches(hil::HilConfig config, hil::HilResult first, const std::stri
   run.extraText = "reference: " + options.reference.describe() + "\n" +
                   hil::formatGrades(graded, options.specs, scenario.plant == plant::RcLadder());
   run.extra = {{"foreign", runs[0].graded.foreign},
+               {"reference", options.reference.describe()},
                {"grade", hil::gradesJson(graded, options.specs)}};
   if (outputs.title.empty()) {
     outputs.title = "lazo simavr: " + runs[0].graded.name +

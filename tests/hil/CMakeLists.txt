@@ -86,7 +86,8 @@ add_dependencies(sketch_grade_tests firmware_avr lazo)
 foreach(t Sketches.ADelay100LoopDriftsByItsLoopsOwnWork Sketches.AMillisScheduledLoopStaysOnTheGrid
           Sketches.SeedExperimentGradesTheSameAsALazoImageAndAsAForeignOne
           SketchCommand.ExitZeroWhenEverySpecIsMetOneWhenOneIsNotTwoForUsage
-          SketchCommand.VersusPutsTwoImagesSideBySide)
+          SketchCommand.VersusPutsTwoImagesSideBySide
+          SketchCommand.APtyRunsAForeignImageAndGradesIt)
   add_test(NAME ${t} COMMAND sketch_grade_tests --gtest_filter=${t})
   set_tests_properties(${t} PROPERTIES LABELS "arduino;hil" TIMEOUT 600
                        FIXTURES_REQUIRED "arduino_sketch;sketch_delay_loop;sketch_millis_loop")

@@ -157,4 +157,19 @@ TEST(SketchCommand, VersusPutsTwoImagesSideBySide) {
   EXPECT_EQ(j.at("compared_with").at("kind"), "simavr foreign_delay.elf");
 }
 
+TEST(SketchCommand, APtyRunsAForeignImageAndGradesIt) {
+  const std::string files = " --no-plot --csv " + ::testing::TempDir() + "pty.csv --lines " +
+                            ::testing::TempDir() + "pty.txt";
+  // --no-wait: no client needed; the pty's notice goes to stderr with --json (dropped here).
+  const auto r = lazo::test::runLazo("hil --pty --no-wait --pace 1000 --firmware " +
+                                         std::string(LAZO_FOREIGN_DIR) +
+                                         "/foreign_grid.hex --duration 3 --json" + files,
+                                     false);
+  EXPECT_EQ(r.status, 1) << r.out;  // its first edge needs more than 3 s: not met
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("foreign").get<bool>());
+  EXPECT_EQ(j.at("reference"), "the r the image prints");
+  EXPECT_GE(j.at("grade").at("images").at(0).at("measured").at("sampling").at("instants"), 30);
+}
+
 }  // namespace
