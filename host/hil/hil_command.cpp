@@ -22,7 +22,6 @@
 #include "host/hil/uno_pins.hpp"
 #include "host/io/atomic_file.hpp"
 #include "host/io/stop_signal.hpp"
-#include "host/plant/rc_ladder.hpp"
 #include "host/record/firmware_image.hpp"
 #include "host/record/record_json.hpp"
 #include "host/sim/host_run.hpp"
@@ -126,7 +125,7 @@ void reportSketches(hil::HilConfig config, hil::HilResult first, const std::stri
   for (const auto& r : runs) graded.push_back(r.graded);
   sim::RunSummary run = sketchSummary(runs[0], scenario);
   run.extraText = "reference: " + options.reference.describe() + "\n" +
-                  hil::formatGrades(graded, options.specs, scenario.plant == plant::RcLadder());
+                  hil::formatGrades(graded, options.specs, options.seedRows);
   run.extra = {{"foreign", runs[0].graded.foreign},
                {"reference", options.reference.describe()},
                {"grade", hil::gradesJson(graded, options.specs)}};
@@ -210,6 +209,9 @@ void addHilCommand(CLI::App& app) {
                 "Foreign image: the reference to grade against when it prints no r: "
                 "square:LOW,HIGH,HALF (V, V, s: HIGH first, e.g. the seed's square:1,3.5,6) or "
                 "fixed:V (default: the r it prints)");
+  c->add_flag("--seed-rows", opts->sketch.seedRows,
+              "Foreign image: set the seed's published figures (Fig. 11 Simulink, Fig. 12 bench) "
+              "under the edges of its square wave (1 V <-> 3.5 V, 6 s)");
   c->add_option("--profile", opts->sketch.profileSymbol,
                 "Foreign image (.elf): cycles per call of this function (a symbol's name or "
                 "prefix, e.g. _Z7controlv)");
