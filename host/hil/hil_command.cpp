@@ -299,7 +299,7 @@ void addHilCommand(CLI::App& app) {
           opts->reference.empty() ? hil::ReferenceSpec() : hil::parseReference(opts->reference);
       if (!opts->columns.empty())
         opts->sketch.columns = telemetry::parsePlotterColumns(opts->columns);
-      hil::analogChannel(opts->sketch.outputPin);
+      hil::outputChannel(opts->sketch.outputPin);
     }
     if (opts->table) {
       std::vector<hil::Contender> rows;

@@ -13,7 +13,7 @@ std::string imageName(const std::string& path) {
 HilConfig sketchConfig(HilConfig config, const SketchOptions& options) {
   pwmPin(options.pwmPin);  // refuses a pin that is not the UNO's PWM before the run
   config.pwmPin = options.pwmPin;
-  config.outputChannel = analogChannel(options.outputPin);
+  config.outputChannel = outputChannel(options.outputPin);
   config.seconds = double(config.samples) * 0.1;
   config.wiringDeadline = options.wiringDeadline;
   config.profileSerialWrite = true;

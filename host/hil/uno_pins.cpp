@@ -50,6 +50,16 @@ uint8_t analogChannel(const std::string& name) {
   return uint8_t(digits[0] - '0');
 }
 
+uint8_t outputChannel(const std::string& name) {
+  const uint8_t channel = analogChannel(name);
+  if (channel == 1) {
+    throw std::invalid_argument(
+        "--output-pin: A1 is the potentiometer's; the plant's output "
+        "goes on A0 or A2..A5");
+  }
+  return channel;
+}
+
 std::string analogPinName(uint8_t channel) {
   return "A" + std::to_string(channel);
 }

@@ -33,6 +33,8 @@ PwmPin pwmPin(int arduinoPin);
 
 /// "A0".."A5" (or "0".."5") to the ADC channel; throws std::invalid_argument otherwise.
 uint8_t analogChannel(const std::string& name);
+/// analogChannel for --output-pin, which A1 cannot be (the potentiometer's).
+uint8_t outputChannel(const std::string& name);
 /// "A2" for channel 2.
 std::string analogPinName(uint8_t channel);
 

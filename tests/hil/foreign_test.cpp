@@ -122,6 +122,23 @@ TEST(ForeignImage, OneThatNeverConvertsA2IsToldSoWithinThreeSeconds) {
   }
 }
 
+TEST(ForeignImage, ItsOutputPinIsWhereverItReadsThePlant) {
+  // The image that converts A0 instead of A2, wired so: the loop closes (its first edge reaches
+  // 3.5 V within 5 %), one conversion per sample as on A2.
+  sim::Scenario s;
+  s.duration = 6;
+  control::BoundTable bounds(s.plant.model());
+  hil::SketchOptions o;
+  o.outputPin = "A0";
+  const hil::SketchRun run =
+      hil::runSketch(hil::hilConfigFor(s, image("foreign_no_a2.hex")), o, true, bounds);
+  EXPECT_EQ(run.run.outputConversions.size(), run.run.outputSampleCycles.size());
+  EXPECT_GT(run.graded.grade.edges.front().edge.edge.metrics.finalValue, 3.5 * 0.95);
+  o.outputPin = "A1";
+  EXPECT_THROW(hil::sketchConfig(hil::hilConfigFor(s, image("foreign_no_a2.hex")), o),
+               std::invalid_argument);
+}
+
 TEST(ForeignImage, OneThatNeverDrivesPin6IsToldSoWithinThreeSeconds) {
   const hil::HilConfig c = configFor(image("foreign_no_pwm.hex"), 48);
   try {
