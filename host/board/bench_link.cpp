@@ -133,7 +133,8 @@ const std::string& BoardState::at(const std::string& tag, const std::string& key
                            " line: is it running the lazo firmware?");
 }
 
-BenchLink::BenchLink(SerialPort& port, double timeout) : port_(port), timeout_(timeout) {
+BenchLink::BenchLink(SerialPort& port, double timeout)
+    : port_(port), timeout_(timeout), gate_(port.takeWaiting()) {
   if (!(timeout > 0)) throw std::invalid_argument("the answer timeout must be > 0 s");
 }
 
@@ -145,7 +146,7 @@ std::vector<std::string> BenchLink::pump(int timeoutMs) {
     throw std::runtime_error("the port " + port_.path() + " went away (" + why + ")");
   }
   if (status == SerialPort::Status::kInterrupted) throw std::runtime_error("interrupted");
-  for (char c : bytes) {
+  for (char c : gate_.pass(bytes)) {
     const auto line = assembler_.feed(c, 0);
     if (!line) continue;
     std::string text = line->text;
@@ -154,6 +155,7 @@ std::vector<std::string> BenchLink::pump(int timeoutMs) {
     if (!text.empty() && text[0] == '#') {
       // A cold reset or `tm plain` starts the board's line numbers afresh.
       if (telemetry::restartsNumbering(text)) grid_.restart();
+      if (text.rfind("#boot ", 0) == 0) bootVersion_ = telemetry::replyFields(text)["v"];
       replies.push_back(text);
     } else if (auto record = telemetry::parseLine(text, nullptr, grid_.checked())) {
       // In checked mode a plain-looking line is a checked one cut short: refused above.
@@ -169,6 +171,7 @@ std::vector<std::string> BenchLink::pump(int timeoutMs) {
 }
 
 void BenchLink::send(const std::string& line) {
+  if (!gate_.talked()) waitForBoard();  // nothing reaches a board still in its bootloader
   std::string why;
   if (!port_.write(line + "\n", 1000, &why)) {
     throw std::runtime_error("cannot send '" + line + "' to " + port_.path() + ": " + why);
@@ -178,11 +181,14 @@ void BenchLink::send(const std::string& line) {
 
 void BenchLink::waitForBoard() {
   const auto start = Clock::now();
-  const size_t lines = log_.size();
-  while (log_.size() == lines) {
+  while (!gate_.talked()) {
     if (since(start) > std::max(timeout_, 2.5)) {
+      const std::string stale = gate_.dropped() > 0
+                                    ? " (only the " + std::to_string(gate_.dropped()) +
+                                          " bytes of an old line it held when it opened)"
+                                    : "";
       throw std::runtime_error("the board on " + port_.path() + " sent nothing within " +
-                               seconds(std::max(timeout_, 2.5)) +
+                               seconds(std::max(timeout_, 2.5)) + stale +
                                " (is it running the lazo firmware, at this baud rate?)");
     }
     pump(20);
@@ -213,8 +219,21 @@ std::string BenchLink::command(const std::string& line) {
                            seconds(timeout_) + " (is the board running the lazo firmware?)");
 }
 
+namespace {
+
+void requireVersion(const std::string& version, const std::string& port) {
+  if (version == kFirmwareVersion) return;
+  throw std::runtime_error("the board on " + port + " runs lazo firmware v" + version +
+                           ", this lazo talks to v" + kFirmwareVersion +
+                           ": flash this build's image (lazo flash)");
+}
+
+}  // namespace
+
 BoardState BenchLink::state() {
   send("?");
+  // The boot line waited for: the state's lines are this build's firmware's only.
+  if (!bootVersion_.empty()) requireVersion(bootVersion_, port_.path());
   BoardState state;
   const auto start = Clock::now();
   while (since(start) < timeout_) {
@@ -227,11 +246,7 @@ BoardState BenchLink::state() {
       const std::string tag = fields["tag"];
       // The state's lines are those of this build's firmware: an older image answers with
       // others, so say which it is instead of waiting for lines that never come.
-      if ((tag == "fw" || tag == "boot") && fields["v"] != kFirmwareVersion) {
-        throw std::runtime_error("the board on " + port_.path() + " runs lazo firmware v" +
-                                 fields["v"] + ", this lazo talks to v" + kFirmwareVersion +
-                                 ": flash this build's image (lazo flash)");
-      }
+      if (tag == "fw" || tag == "boot") requireVersion(fields["v"], port_.path());
       if (isStateTag(tag)) state.lines[tag] = fields;
       if (tag == "sf" && state.lines.size() == sizeof kStateTags / sizeof *kStateTags) {
         return state;

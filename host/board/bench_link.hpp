@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "host/board/first_line.hpp"
 #include "host/board/serial_port.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
 
@@ -38,10 +39,12 @@ bool replyAnswers(const std::string& command, const std::string& reply);
 
 class BenchLink {
  public:
-  /// timeout: wall seconds to wait for each answer.
+  /// timeout: wall seconds to wait for each answer. The bytes the port holds now are stale
+  /// (FirstLineGate): open the port just before.
   BenchLink(SerialPort& port, double timeout);
 
-  /// Sends line (without its end) and waits for its "#ok ..." reply, which it returns. Throws
+  /// Sends line (without its end) and waits for its "#ok ..." reply, which it returns; before
+  /// the board has talked, waits for it first (waitForBoard). Throws
   /// std::runtime_error with one line: "the board refused 'k 9 1': #err range k", or "no answer
   /// to 'k 9 1' from P within S s".
   std::string command(const std::string& line);
@@ -49,9 +52,11 @@ class BenchLink {
   BoardState state();
   /// Waits until `samples` telemetry lines more have arrived (throws after the timeout per line).
   void collect(size_t samples);
-  /// Waits until the board has sent a whole line (a UNO resets when its port opens and talks
-  /// again after its bootloader; the simulated one starts with its first client), then drains.
-  /// Throws std::runtime_error when nothing comes within the timeout.
+  /// Waits until the board has sent its `#boot` line or a whole line after the partial one the
+  /// open cut into (FirstLineGate: the bytes waiting at the open do not count; a UNO resets when
+  /// its port opens and talks again after its bootloader's second; the simulated one starts
+  /// with its first client), then drains. Throws std::runtime_error when nothing comes within
+  /// the timeout (at least 2.5 s).
   void waitForBoard();
   /// Drops what has arrived so far and what the port still holds (a stale reply of a command
   /// sent before this link existed would otherwise pass for the answer to ours).
@@ -68,6 +73,8 @@ class BenchLink {
   uint64_t rejectedLines() const { return rejected_; }
   /// Every line received, replies included, as "<sample index>\t<text>".
   const std::vector<std::string>& log() const { return log_; }
+  /// Bytes dropped as stale at the open (FirstLineGate::dropped).
+  size_t droppedAtOpen() const { return gate_.dropped(); }
   /// Called with each telemetry sample as it arrives.
   std::function<void(const telemetry::Record&)> onSample;
 
@@ -78,6 +85,8 @@ class BenchLink {
 
   SerialPort& port_;
   double timeout_;
+  FirstLineGate gate_;
+  std::string bootVersion_;  // v= of the last #boot line
   telemetry::LineAssembler assembler_;
   std::vector<telemetry::Record> samples_;
   telemetry::SampleGrid grid_;  // places the lines on the board's sample grid

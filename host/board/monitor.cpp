@@ -250,11 +250,15 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
   std::string note;
   StatusLine status(config.status);
   std::unique_ptr<SerialPort> port;
+  FirstLineGate gate;  // per opening: what the port held, and the line it cut into, are dropped
   try {
     result.port = config.port.empty() ? choosePort(config.portGlobs, &note) : config.port;
     if (!note.empty()) status.note(note);
     try {
       port = std::make_unique<SerialPort>(result.port, config.baud);
+      gate = FirstLineGate(port->takeWaiting());
+      result.bytes += gate.dropped();
+      result.droppedAtOpen += gate.dropped();
     } catch (const std::runtime_error& e) {
       // Only a port that is not there yet is worth waiting for; a file that is no tty is not.
       if (!config.reconnect || ::access(result.port.c_str(), F_OK) == 0) throw;
@@ -300,9 +304,10 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
   try {
     for (;;) {
       // Commands typed (or piped) while recording: whole lines to the board, each logged.
-      // Sent once the board has talked: a UNO resets when its port opens, and the simulated
-      // one starts with its first client, so earlier bytes would meet a UART not yet enabled.
-      if (commandFd >= 0 && port && haveFirstByte) {
+      // Sent once the board has talked (a whole line since the open): a UNO resets when its
+      // port opens and its bootloader listens for a second, and the simulated one starts with
+      // its first client, so earlier bytes would meet a UART not yet enabled.
+      if (commandFd >= 0 && port && gate.talked()) {
         char buf[256];
         const ssize_t n = ::read(commandFd, buf, sizeof buf);
         if (n == 0) commandFd = -1;  // end of input: go on recording
@@ -331,6 +336,9 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
         // Reconnecting: a UNO unplugged and plugged in comes back under the same name (usually).
         try {
           port = std::make_unique<SerialPort>(result.port, config.baud);
+          gate = FirstLineGate(port->takeWaiting());
+          result.bytes += gate.dropped();
+          result.droppedAtOpen += gate.dropped();
           if (everOpened) ++result.reconnects;
           status.note((everOpened ? "reopened " : "opened ") + result.port);
           everOpened = true;
@@ -344,12 +352,16 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
       std::string why;
       const auto state = port->read(chunk, 100, &why);
       if (state == SerialPort::Status::kData) {
+        result.bytes += chunk.size();
+        const size_t dropped = gate.dropped();
+        chunk = gate.pass(chunk);
+        result.droppedAtOpen += gate.dropped() - dropped;
+        if (chunk.empty()) continue;
         const auto now = Clock::now();
         if (!haveFirstByte) {
           haveFirstByte = true;
           firstByte = now;
         }
-        result.bytes += chunk.size();
         recorder.feed(chunk, seconds(now - firstByte));
         chunk.clear();
         const auto& records = recorder.telemetry().records;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "firmware/core/board.hpp"
+#include "host/board/first_line.hpp"
 #include "host/io/atomic_file.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
 
@@ -104,6 +105,9 @@ struct MonitorResult {
   std::string port;
   std::string ended;  ///< "interrupted", "duration", "lines", "port closed (...)"
   uint64_t bytes = 0;
+  /// Of those, bytes the port held when it opened and the rest of the line they cut into
+  /// (FirstLineGate), recorded nowhere.
+  uint64_t droppedAtOpen = 0;
   uint64_t reconnects = 0;
   double seconds = 0;  ///< host s from opening the port to the end
 };

@@ -123,6 +123,7 @@ void addMonitorCommand(CLI::App& app) {
                           {"ended", result.ended},
                           {"duration", result.seconds},
                           {"bytes", result.bytes},
+                          {"bytes_dropped_at_open", result.droppedAtOpen},
                           {"reconnects", result.reconnects},
                           {"lines", telemetry.records.size()},
                           {"lines_malformed", telemetry.rejected.size()},

@@ -218,6 +218,13 @@ SerialPort::Status SerialPort::read(std::string& out, int timeoutMs, std::string
   return Status::kTimeout;
 }
 
+std::string SerialPort::takeWaiting() {
+  std::string bytes;
+  while (read(bytes, 0) == Status::kData) {
+  }
+  return bytes;
+}
+
 bool SerialPort::write(const std::string& bytes, int timeoutMs, std::string* why) {
   size_t sent = 0;
   while (sent < bytes.size()) {

@@ -39,7 +39,8 @@ class SerialPort {
  public:
   /// Opens path at baud (8N1, raw, no flow control, non-blocking) and takes an exclusive lock
   /// (flock and TIOCEXCL), so a second monitor or avrdude gets "busy" instead of half the bytes.
-  /// Throws std::runtime_error as checkPortUsable. Input already queued is kept, not flushed.
+  /// Throws std::runtime_error as checkPortUsable. Input already queued is kept, not flushed:
+  /// takeWaiting() hands it to a FirstLineGate (host/board/first_line.hpp).
   SerialPort(const std::string& path, int baud);
   ~SerialPort();
   SerialPort(const SerialPort&) = delete;
@@ -57,6 +58,9 @@ class SerialPort {
   /// Writes all of bytes (a command line), waiting up to timeoutMs (ms) for room; false when the
   /// port refused them or stayed full, with why saying what happened.
   bool write(const std::string& bytes, int timeoutMs = 500, std::string* why = nullptr);
+  /// The bytes there are now, without waiting (right after the open: those the port held when
+  /// it opened). A port that went away gives what it had; the next read() says so.
+  std::string takeWaiting();
 
   const std::string& path() const { return path_; }
 

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "firmware/core/board.hpp"
+#include "host/board/first_line.hpp"
 #include "host/board/serial_port.hpp"
 #include "host/hil/simavr_board.hpp"
 
@@ -85,10 +86,14 @@ void runPortLink(Session& session, const PortLinkConfig& config, const std::atom
       continue;
     }
     everOpened = true;
+    // What the port held at the open, and the line it cut into, are not the board's.
+    board::FirstLineGate gate(port->takeWaiting());
     session.connected("port " + config.port + " (" + std::to_string(config.baud) + " baud)");
     std::string bytes, why;
     while (!stop) {
-      const std::string out = session.takeBytes();
+      // The page's commands wait until the board has talked (a UNO resets when its port opens
+      // and its bootloader listens for a second).
+      const std::string out = gate.talked() ? session.takeBytes() : std::string();
       if (!out.empty() && !port->write(out, 500, &why)) {
         session.disconnected("cannot write to " + config.port + ": " + why + "; reopening it");
         break;
@@ -97,7 +102,7 @@ void runPortLink(Session& session, const PortLinkConfig& config, const std::atom
       const auto status = port->read(bytes, 20, &why);
       if (status == board::SerialPort::Status::kData) {
         const double t = now();
-        for (char c : bytes) session.feed(c, t);
+        for (char c : gate.pass(bytes)) session.feed(c, t);
       } else if (status == board::SerialPort::Status::kVanished) {
         session.disconnected("port " + config.port + " lost (" + why + "); reopening it");
         break;

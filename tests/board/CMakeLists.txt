@@ -1,5 +1,7 @@
 # Board workflow tests: the serial port, the recorder, the replay and the commands, all
 # without hardware (a pty from the test or `lazo hil --pty` is the board, a script is avrdude).
+# Every test here also carries the label board (ctest -L board).
+set_property(DIRECTORY PROPERTY LABELS board)
 lazo_test(board_test board_test.cpp LIBS lazo_board)
 
 # The commands as a bench user runs them (needs the lazo binary and the firmware .hex).

@@ -227,8 +227,10 @@ TEST(BoardBenchLink, ChecksLinesByTheirSampleNumbers) {
   lazo::board::BenchLink link(port, 1.0);
   std::string corrupted = checkedLine(350, 120, 500, 8);
   corrupted[11] = corrupted[11] == '2' ? '3' : '2';  // a digit of y
-  pty.send("r:3.50\ty:1.00\tu:5.00\r\n" + checkedLine(350, 110, 500, 5) +
-           checkedLine(350, 115, 500, 7) + corrupted + checkedLine(350, 125, 500, 9) +
+  // A board's first line after the open is its boot line (a UNO resets when the port opens).
+  pty.send("#boot lazo v=0.4 reset=external start=warm\r\nr:3.50\ty:1.00\tu:5.00\r\n" +
+           checkedLine(350, 110, 500, 5) + checkedLine(350, 115, 500, 7) + corrupted +
+           checkedLine(350, 125, 500, 9) +
            "#ok link tm=plain rx=0 bad=0\r\nr:3.50\ty:1.30\tu:5.00\r\n");
   link.collect(5);
   const auto& s = link.samples();
@@ -254,7 +256,7 @@ TEST(BoardBenchLink, ATuneCutOffSaysWhatTheBoardTook) {
         "#ref src=switch now=square r=2.50\r\n#cnt n=2 drop=0 miss=0\r\n"
         "#link tm=plain rx=0 bad=0\r\n#ee status=blank slot=-1 seq=0\r\n"
         "#sf crc=26861 rec=55861\r\n";
-    pty.send("r:1.00\ty:1.00\tu:1.00\r\n");
+    pty.send("#boot lazo v=0.4 reset=external start=warm\r\nr:1.00\ty:1.00\tu:1.00\r\n");
     std::string in;
     while (!done) {
       pollfd fd{pty.master, POLLIN, 0};
@@ -280,6 +282,141 @@ TEST(BoardBenchLink, ATuneCutOffSaysWhatTheBoardTook) {
                      "nothing: it may run a mix of the old and new settings"),
             std::string::npos)
       << why;
+}
+
+// The gate on its own: the stale bytes and the rest of the line they cut into are dropped; the
+// first line is passed whole only when its start was seen (after a line end) or it is `#boot`.
+TEST(BoardFirstLineGate, DropsWhatThePortHeldAndTheLineItCutInto) {
+  using lazo::board::FirstLineGate;
+  {
+    FirstLineGate gate("r:1.00\ty:0.9");  // part of an old line, waiting at the open
+    EXPECT_EQ(gate.pass("8\tu:1.00\r"), "");
+    EXPECT_FALSE(gate.talked());
+    EXPECT_EQ(gate.pass("\nr:1.00\ty:0.99\tu:1.00\r\n"), "r:1.00\ty:0.99\tu:1.00\r\n");
+    EXPECT_TRUE(gate.talked());
+    EXPECT_EQ(gate.dropped(), 12u + 10u);
+  }
+  {
+    FirstLineGate gate;  // nothing waiting: the first line may still be cut by the open
+    EXPECT_EQ(gate.pass("0\tu:2.00\r\nr:"), "r:");
+    EXPECT_FALSE(gate.talked());
+    EXPECT_EQ(gate.pass("1.00\ty:1.00\tu:1.00\n"), "1.00\ty:1.00\tu:1.00\n");
+    EXPECT_TRUE(gate.talked());
+  }
+  {
+    FirstLineGate gate;  // a board that has just reset starts with its boot line
+    EXPECT_EQ(gate.pass("#bo"), "");
+    EXPECT_EQ(gate.pass("ot lazo v=0.4\r"), "#boot lazo v=0.4\r");
+    EXPECT_TRUE(gate.talked());
+  }
+  {
+    FirstLineGate gate("#ok pi k=2.4000 z=0.95944 aw=none\r\n");  // a whole old line
+    EXPECT_EQ(gate.dropped(), 35u);
+    EXPECT_FALSE(gate.talked());
+    EXPECT_EQ(gate.pass("\r\n"), "\r\n");  // an empty line says nothing
+    EXPECT_FALSE(gate.talked());
+    EXPECT_EQ(gate.pass("#bo"), "#bo");
+  }
+}
+
+// A scripted board behind a pty that held part of an old line when the link opened: the stale
+// bytes, and the rest of that line arriving after the open, are not "the board talked"; no byte
+// is written to the board before its first whole line (here its boot line, 300 ms later, as a
+// UNO's bootloader keeps it quiet after the open), and the state is read after it.
+TEST(BoardBenchLink, StaleBytesAtTheOpenAreNotTheBoardTalking) {
+  Pty pty;
+  pty.holdRawSlave();
+  pty.send("#ok pi k=2.4000 z=0.95944 aw=none\r\nr:1.00\ty:0.9");  // held by the adapter
+  SerialPort port(pty.slave, 9600);
+  lazo::board::BenchLink link(port, 2.0);
+  std::atomic<bool> done{false}, wroteEarly{false};
+  std::thread board([&] {
+    const std::string state =
+        "#fw lazo v=0.4 reset=external start=warm\r\n#pi k=1.5995 z=0.95943 aw=none\r\n"
+        "#loop ctl=pi lim=0..255\r\n#out mode=auto u=1.00\r\n"
+        "#ref src=switch now=square r=2.50\r\n#cnt n=2 drop=0 miss=0\r\n"
+        "#link tm=plain rx=0 bad=0\r\n#ee status=blank slot=-1 seq=0\r\n"
+        "#sf crc=26861 rec=55861\r\n";
+    const auto quiet = [&](int ms) {  // true when the host wrote nothing meanwhile
+      pollfd fd{pty.master, POLLIN, 0};
+      return ::poll(&fd, 1, ms) == 0;
+    };
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    pty.send("8\tu:1.00\r\n");  // the rest of the old line
+    if (!quiet(300)) wroteEarly = true;
+    pty.send("#boot lazo v=0.4 reset=external start=warm\r\n");
+    std::string in;
+    while (!done) {
+      if (quiet(20)) continue;
+      char buf[64];
+      const ssize_t n = ::read(pty.master, buf, sizeof buf);
+      if (n <= 0) break;
+      in.append(buf, size_t(n));
+      for (size_t end; (end = in.find('\n')) != std::string::npos; in.erase(0, end + 1)) {
+        if (in.substr(0, end) == "?") pty.send(state);
+      }
+    }
+  });
+  lazo::board::BoardState state;
+  const std::string why = messageOf([&] {
+    link.waitForBoard();
+    state = link.state();
+  });
+  done = true;
+  board.join();
+  EXPECT_EQ(why, "(no exception)");
+  EXPECT_FALSE(wroteEarly) << "a command was written before the board's first whole line";
+  EXPECT_EQ(state.at("fw", "reset"), "external");
+  EXPECT_EQ(link.droppedAtOpen(), 47u + 10u);
+  ASSERT_FALSE(link.log().empty());
+  EXPECT_EQ(link.log().front(), "0\t#boot lazo v=0.4 reset=external start=warm");
+  EXPECT_TRUE(link.samples().empty());
+  EXPECT_EQ(link.rejectedLines(), 0u);
+}
+
+// lazo monitor --commands on the same kind of port: the typed command waits for the board's
+// first whole line, and the stale bytes are neither telemetry nor malformed lines.
+TEST(BoardMonitor, SendsNoCommandBeforeTheFirstWholeLine) {
+  const fs::path dir = scratch("monitor_gate");
+  Pty pty;
+  pty.holdRawSlave();
+  pty.send("r:1.00\ty:0.9");
+  int commands[2];
+  ASSERT_EQ(::pipe(commands), 0);
+  ASSERT_EQ(::write(commands[1], "k 2.4 0.9594\n", 13), 13);
+  ::close(commands[1]);
+  std::atomic<bool> wroteEarly{false};
+  std::string received;
+  std::thread board([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    pty.send("8\tu:1.00\r\n");
+    pollfd fd{pty.master, POLLIN, 0};
+    if (::poll(&fd, 1, 300) != 0) wroteEarly = true;
+    pty.send("#boot lazo v=0.4 reset=external start=warm\r\nr:1.00\ty:1.00\tu:1.00\r\n");
+    for (int i = 0; i < 50 && received.find('\n') == std::string::npos; ++i) {
+      if (::poll(&fd, 1, 20) <= 0) continue;
+      char buf[64];
+      const ssize_t n = ::read(pty.master, buf, sizeof buf);
+      if (n > 0) received.append(buf, size_t(n));
+    }
+  });
+  lazo::board::MonitorConfig config;
+  config.port = pty.slave;
+  config.csv = (dir / "m.csv").string();
+  config.duration = 1.5;
+  config.commandFd = commands[0];
+  config.checked = false;
+  config.status = lazo::board::MonitorConfig::Status::kOff;
+  Recorder recorder(config.csv, lazo::board::rejectedPathFor(config.csv));
+  const auto result = lazo::board::runMonitor(config, recorder);
+  board.join();
+  ::close(commands[0]);
+  EXPECT_FALSE(wroteEarly) << "a command was written before the board's first whole line";
+  EXPECT_EQ(received, "k 2.4 0.9594\n");
+  EXPECT_EQ(result.droppedAtOpen, 12u + 10u);
+  EXPECT_EQ(recorder.telemetry().records.size(), 1u);
+  EXPECT_TRUE(recorder.telemetry().rejected.empty());
+  EXPECT_EQ(recorder.partialLines(), 0u);
 }
 
 // A board that answers with another firmware version's state is named, not waited for.

@@ -2,6 +2,7 @@
 // Helpers shared by the board tests: scratch folders, whole-file reads, a pseudo-terminal pair.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -41,10 +42,22 @@ struct Pty {
     slave = ptsname(master);
   }
   ~Pty() {
+    if (held >= 0) ::close(held);
     if (master >= 0) ::close(master);
   }
   Pty(const Pty&) = delete;
   Pty& operator=(const Pty&) = delete;
+  /// Opens the slave once in raw mode and holds it, so that bytes sent before the port under
+  /// test opens wait in the pty as they would in a USB adapter (not echoed, not edited).
+  void holdRawSlave() {
+    held = ::open(slave.c_str(), O_RDWR | O_NOCTTY);
+    ASSERT_GE(held, 0);
+    termios tio{};
+    ASSERT_EQ(::tcgetattr(held, &tio), 0);
+    ::cfmakeraw(&tio);
+    ASSERT_EQ(::tcsetattr(held, TCSANOW, &tio), 0);
+  }
+  int held = -1;
   void send(const std::string& bytes) {
     ASSERT_EQ(::write(master, bytes.data(), bytes.size()), ssize_t(bytes.size()));
   }
