@@ -43,6 +43,13 @@ struct TuneResult {
 std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardState& before,
                                       TuneResult& expected);
 
+/// What `lazo tune` without --save says, once it succeeded, about what undoes its settings (the
+/// firmware keeps the live settings in RAM over an external or watchdog reset, checked by a CRC;
+/// a power-on starts from the EEPROM's).
+inline constexpr const char* kUnsavedTuneNote =
+    "not saved: the board keeps these settings over a reset (as when a program opens its port) "
+    "but a power cycle starts it from the settings saved in its EEPROM; --save keeps them";
+
 /// Reads the state, sends the commands, reads the state again and checks it; saves on request.
 /// Throws std::runtime_error with one line when the board refuses, does not answer, or reports
 /// something other than what was sent.

@@ -113,6 +113,7 @@ void addTuneCommand(CLI::App& app) {
                                    {"save_reply", r.saveReply},
                                    {"note", r.note}};
     printReport(opts->json, report, text.str());
+    if (!request.save) std::fprintf(stderr, "lazo: note: %s\n", board::kUnsavedTuneNote);
   });
 }
 

@@ -474,6 +474,30 @@ TEST(BoardCommands, ADashboardOnATakenPortWritesNothing) {
 
 // Unplugged and plugged in again (two harness runs on the same link): with --reconnect the
 // monitor waits for the port, also before the first run, and loses no line.
+// lazo tune without --save says, once it succeeded, what undoes its settings (a power cycle);
+// with --save it does not.
+TEST(BoardCommands, TuneWithoutSaveSaysWhatUndoesIt) {
+  requireBuild();
+  const fs::path dir = scratch("tune_note");
+  const std::string link = (dir / "uno").string();
+  Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
+                 " --duration 60 --pace 20 --no-compare --no-plot --json --csv " +
+                 quote((dir / "hil.csv").string()));
+  hil.waitForStderr("pty: ");
+  const Result unsaved = runLazo("tune --port " + quote(link) + " --gain 2.4 --zero 0.9594");
+  const Result saved = runLazo("tune --port " + quote(link) + " --gain 2.2 --save");
+  hil.finish();
+  ASSERT_EQ(unsaved.status, 0) << unsaved.err;
+  EXPECT_EQ(unsaved.err,
+            "lazo: note: not saved: the board keeps these settings over a reset (as when a program "
+            "opens its port) but a power cycle starts it from the settings saved in its EEPROM; "
+            "--save keeps them\n");
+  EXPECT_NE(unsaved.out.find("PI K = 2.4000"), std::string::npos) << unsaved.out;
+  ASSERT_EQ(saved.status, 0) << saved.err;
+  EXPECT_EQ(saved.err, "");
+  EXPECT_NE(saved.out.find("saved: #ok save"), std::string::npos) << saved.out;
+}
+
 TEST(BoardCommands, MonitorReconnects) {
   requireBuild();
   const fs::path dir = scratch("reconnect");
