@@ -14,3 +14,9 @@ add_test(NAME arduino_sketch_hil
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/hil_sketch.cmake)
 set_tests_properties(arduino_sketch_hil PROPERTIES LABELS "arduino;hil" TIMEOUT 300
                      FIXTURES_REQUIRED arduino_sketch)
+# The README's arduino-builder block, run as it stands.
+add_test(NAME arduino_readme_commands
+         COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DBUILD=${PROJECT_BINARY_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/readme-commands
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.cmake)
+set_tests_properties(arduino_readme_commands PROPERTIES LABELS arduino TIMEOUT 600)
