@@ -17,6 +17,24 @@ void addPortOptions(CLI::App& c, std::string& port, std::vector<std::string>& gl
       ->capture_default_str();
 }
 
+namespace {
+extern "C" void onInterruptibleSignal(int) {}
+}  // namespace
+
+InterruptibleWaits::InterruptibleWaits() {
+  struct sigaction action {};
+  action.sa_handler = onInterruptibleSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR
+  sigaction(SIGINT, &action, &oldInt_);
+  sigaction(SIGTERM, &action, &oldTerm_);
+}
+
+InterruptibleWaits::~InterruptibleWaits() {
+  sigaction(SIGINT, &oldInt_, nullptr);
+  sigaction(SIGTERM, &oldTerm_, nullptr);
+}
+
 void addBaudOption(CLI::App& c, int& baud, const std::string& description) {
   const CLI::Validator rate(
       [](std::string& text) {

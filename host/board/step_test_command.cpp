@@ -1,5 +1,4 @@
 // `lazo step-test`: an open-loop step test on a running board and Chen's fit of its response.
-#include <signal.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -25,30 +24,6 @@ namespace lazo {
 namespace cli {
 
 namespace {
-
-extern "C" void onStepTestSignal(int) {}
-
-// Ctrl-C interrupts the port's wait instead of ending the process, so the board is put back in
-// its previous mode before the command ends (runStepTest restores it on any failure).
-class InterruptibleWaits {
- public:
-  InterruptibleWaits() {
-    struct sigaction action {};
-    action.sa_handler = onStepTestSignal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR
-    sigaction(SIGINT, &action, &oldInt_);
-    sigaction(SIGTERM, &action, &oldTerm_);
-  }
-  ~InterruptibleWaits() {
-    sigaction(SIGINT, &oldInt_, nullptr);
-    sigaction(SIGTERM, &oldTerm_, nullptr);
-  }
-
- private:
-  struct sigaction oldInt_ {
-  }, oldTerm_{};
-};
 
 void plotFit(const board::StepTestResult& r, const std::string& path, const std::string& port) {
   const auto& f = r.fit;
@@ -128,7 +103,7 @@ void addStepTestCommand(CLI::App& app) {
     board::SerialPort port(path, opts->baud);
     board::BenchLink link(port, opts->timeout);
     const board::StepTestResult r = [&] {
-      InterruptibleWaits waits;
+      board::InterruptibleWaits waits;
       return board::runStepTest(link, opts->request);
     }();
     nlohmann::json j = board::modelJson(r);

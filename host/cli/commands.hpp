@@ -20,6 +20,7 @@ void addCompareCommand(CLI::App& app);    // host/board/compare_command.cpp
 void addDashboardCommand(CLI::App& app);  // host/dashboard/dashboard_command.cpp
 void addTuneCommand(CLI::App& app);       // host/board/tune_command.cpp
 void addStepTestCommand(CLI::App& app);   // host/board/step_test_command.cpp
+void addDoctorCommand(CLI::App& app);     // host/board/doctor_command.cpp
 
 }  // namespace cli
 }  // namespace lazo

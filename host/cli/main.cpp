@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   lazo::cli::addDashboardCommand(app);
   lazo::cli::addTuneCommand(app);
   lazo::cli::addStepTestCommand(app);
+  lazo::cli::addDoctorCommand(app);
   // Every floating-point option refuses nan, inf, hex and garbage, also those without a range.
   lazo::cli::addFiniteChecks(app);
   try {

@@ -12,3 +12,6 @@ add_dependencies(board_command_test lazo firmware_avr)
 
 # `lazo tune`'s commands and checks for a request, without a board.
 lazo_test(board_tune_test tune_test.cpp LIBS lazo_board)
+
+# `lazo doctor`'s judgements on synthetic pulses (closed-form ladder responses).
+lazo_test(board_doctor_test doctor_test.cpp LIBS lazo_board)

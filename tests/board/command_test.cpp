@@ -167,7 +167,7 @@ PtyRun runOnPty(const fs::path& dir, const std::string& hilArgs, const std::stri
 
 TEST(BoardCommands, Help) {
   requireBuild();
-  for (const char* command : {"flash", "monitor", "compare"}) {
+  for (const char* command : {"flash", "monitor", "compare", "doctor"}) {
     const Result r = runLazo(std::string(command) + " --help");
     EXPECT_EQ(r.status, 0) << command;
     EXPECT_NE(r.out.find("--"), std::string::npos) << command;
@@ -496,6 +496,39 @@ TEST(BoardCommands, TuneWithoutSaveSaysWhatUndoesIt) {
   ASSERT_EQ(saved.status, 0) << saved.err;
   EXPECT_EQ(saved.err, "");
   EXPECT_NE(saved.out.find("saved: #ok save"), std::string::npos) << saved.out;
+}
+
+// lazo doctor on the simulated UNO with the lab's parts and 2 LSB of ADC noise: every finding
+// ok (Vcc only noted when the firmware does not report it), the board left as it was found,
+// the loop open at most 10 s; its run time printed.
+TEST(BoardCommands, DoctorAllWellOnTheSimulatedBoard) {
+  requireBuild();
+  const fs::path dir = scratch("doctor");
+  const std::string link = (dir / "uno").string();
+  Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
+                 " --duration 40 --pace 20 --adc-noise 2 --no-compare --no-plot --json --csv " +
+                 quote((dir / "hil.csv").string()));
+  hil.waitForStderr("pty: ");
+  const Result r = runLazo("doctor --port " + quote(link) + " --json");
+  hil.finish();
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const auto& f : j["findings"]) {
+    EXPECT_NE(f["level"], "problem") << f.dump();
+    if (f["step"] != "vcc") {
+      EXPECT_EQ(f["level"], "ok") << f.dump();
+    }
+  }
+  EXPECT_EQ(j["firmware"], "0.4");
+  EXPECT_LE(j["plant"]["open_loop_seconds"].get<double>(), 10.0);
+  EXPECT_NEAR(j["plant"]["ladder"]["K"].get<double>(), 1.0, 0.05);
+  EXPECT_EQ(j["restored"], nlohmann::json::array({"ref switch", "auto"}));
+  EXPECT_NE(r.err.find("1/5 firmware"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("5/5"), std::string::npos) << r.err;
+  std::printf(
+      "[ doctor ] all well on the lab's parts: %.1f s of the board's samples, %.2f s wall "
+      "at --pace 20\n",
+      j["board_seconds"].get<double>(), j["seconds"].get<double>());
 }
 
 TEST(BoardCommands, MonitorReconnects) {

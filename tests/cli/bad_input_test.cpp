@@ -184,6 +184,10 @@ std::vector<NumberOption> numberOptions() {
   }
   o.push_back({step, "--record", kPositive, {"--from", "1", "--to", "4"}});
   o.push_back({step, "--baud", kCount, {"--from", "1", "--to", "4"}});
+  const std::vector<std::string> doctor = {"doctor", "--port", "/nonexistent/tty"};
+  o.push_back({doctor, "--timeout", kPositive});
+  o.push_back({doctor, "--baud", kCount});
+  for (const char* opt : {"--r1", "--r2", "--c1", "--c2"}) o.push_back({doctor, opt, kPositive});
   return o;
 }
 
@@ -370,6 +374,7 @@ std::vector<Case> cases() {
   add({"tune", "--port", "/nonexistent/tty", "--settings", "log.csv"});  // not JSON
   add({"tune", "--port", "/nonexistent/tty", "--anti-windup", "sometimes"});
   add({"tune", "--port", "/nonexistent/tty", "--controller", "fuzzy"});
+  add({"doctor", "--port", "/nonexistent/tty"});  // no such port: exit 1, one line
   add({"step-test", "--port", "/nonexistent/tty", "--from", "1", "--to", "1.05"});
   add({"step-test", "--port", "/nonexistent/tty", "--from", "1", "--to", "4", "--settle", "10",
        "--max-hold", "5"});
@@ -396,6 +401,7 @@ std::vector<Case> cases() {
       {{"dashboard"}, "--pace"},
       {{"tune"}, "--gain"},
       {{"step-test", "--from", "1", "--to", "4"}, "--settle"},
+      {{"doctor"}, "--timeout"},
       {{"motor", "speed"}, "--h"},
       {{"motor", "log", "--out", "m.csv"}, "--dt"},
       {{"motor", "identify", "--log", "log.csv"}, "--km"},
