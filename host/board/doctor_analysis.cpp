@@ -287,6 +287,15 @@ PlantAnalysis analysePulse(const Pulse& p, const plant::RcLadder& parts) {
   a.zero = fitPulse(p, 2, true);
   const double best = std::min(a.two.rms, a.zero.rms);
   a.noiseLsb = best / kLsb;
+  if (best > kScatterLimit) {
+    // No response of a circuit leaves this much: the readings of an input left open.
+    a.findings.push_back(
+        {"plant", Level::kProblem,
+         format("A2 does not follow the output: its readings scatter %.2f V rms around the best "
+                "fit: A2 is floating: check the wire from the C2 node to A2",
+                best)});
+    return a;
+  }
   // One time constant explains the pulse as well as two (and a zero) do: within what the two
   // extra parameters of 90 samples win on noise alone.
   a.singleTimeConstant = a.one.rms <= 1.1 * best + 0.1 * kLsb;

@@ -18,6 +18,8 @@ constexpr double kGainLow = 0.8, kGainHigh = 1.2;  ///< the ladder's DC gain is 
 /// The unit step response after one sample above this share means a jump (a ladder's output on
 /// C2 starts with zero slope: the lab's parts give 0.6 %).
 constexpr double kJumpShare = 0.04;
+/// The residuals of the best fit above this (V rms, 20 ADC steps) are no circuit's answer.
+constexpr double kScatterLimit = 0.1;
 /// Time constants a ladder of 1 k..1 M and 1 uF..1000 uF can have, s.
 constexpr double kTauMin = 1e-3, kTauMax = 3e3;
 

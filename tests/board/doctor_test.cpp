@@ -137,6 +137,14 @@ TEST(Doctor, NamesEachMiswiring) {
   EXPECT_NE(text(firstOrder((lab.r1 + lab.r2) * lab.c2)).find("C1 is missing"), std::string::npos);
   EXPECT_NE(text(ladder(lab), 0.5).find("the DC gain is 0.50"), std::string::npos);
   EXPECT_NE(text(firstOrder(1, 0)).find("A2 does not follow the output"), std::string::npos);
+  // An open input that reads anything between 0 and 5 V.
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> anything(0, 5);
+  doctor::Pulse open = record(ladder(lab), 2.51, 3.51, 0, 1);
+  for (double& y : open.y) y = std::round(anything(gen) * 100) / 100;
+  const auto an = doctor::analysePulse(open, lab);
+  EXPECT_NE(plantFinding(an).text.find("A2 does not follow the output"), std::string::npos)
+      << plantFinding(an).text;
 }
 
 TEST(Doctor, VccNoiseAndSwitch) {
