@@ -145,6 +145,19 @@ TEST(Doctor, NamesEachMiswiring) {
   const auto an = doctor::analysePulse(open, lab);
   EXPECT_NE(plantFinding(an).text.find("A2 does not follow the output"), std::string::npos)
       << plantFinding(an).text;
+  // An open input whose sample-and-hold wanders: a random walk of 0.2 V a sample, in 0..5 V.
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    std::mt19937 walk(seed);
+    std::normal_distribution<double> step(0, 0.2);
+    double v = 2;
+    for (double& y : open.y) {
+      v = std::min(5.0, std::max(0.0, v + step(walk)));
+      y = std::round(v * 100) / 100;
+    }
+    const auto w = doctor::analysePulse(open, lab);
+    EXPECT_NE(plantFinding(w).text.find("A2 does not follow the output"), std::string::npos)
+        << seed << ": " << plantFinding(w).text;
+  }
 }
 
 TEST(Doctor, VccNoiseAndSwitch) {
