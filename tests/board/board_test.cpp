@@ -24,6 +24,7 @@
 #include "hal/host/uno_converters.hpp"
 #include "host/board/bench_link.hpp"
 #include "host/board/compare.hpp"
+#include "host/board/doctor.hpp"
 #include "host/board/flash.hpp"
 #include "host/board/monitor.hpp"
 #include "host/board/serial_port.hpp"
@@ -417,6 +418,45 @@ TEST(BoardMonitor, SendsNoCommandBeforeTheFirstWholeLine) {
   EXPECT_EQ(recorder.telemetry().records.size(), 1u);
   EXPECT_TRUE(recorder.telemetry().rejected.empty());
   EXPECT_EQ(recorder.partialLines(), 0u);
+}
+
+// lazo doctor's first step on boards that do not run the lazo firmware: one that says nothing,
+// one that prints other lines (another sketch), one with an older lazo: a finding each, with the
+// `lazo flash --port P` to run, and nothing else asked.
+TEST(BoardDoctor, ABoardWithoutTheLazoFirmwareGetsTheFlashCommand) {
+  const auto firstFinding = [](const std::string& lines) {
+    Pty pty;
+    SerialPort port(pty.slave, 9600);
+    lazo::board::BenchLink link(port, 0.5);
+    std::atomic<bool> done{false};
+    std::thread board([&] {
+      for (int i = 0; i < 150 && !done && !lines.empty(); ++i) {
+        pty.send(lines);
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
+    lazo::board::DoctorRequest request;
+    request.port = "/dev/ttyACM7";
+    const auto r = lazo::board::runDoctor(link, request);
+    done = true;
+    board.join();
+    EXPECT_FALSE(r.ok());
+    EXPECT_EQ(r.findings.size(), 1u);
+    return r.findings.empty() ? std::string() : r.findings.front().text;
+  };
+  const std::string silent = firstFinding("");
+  EXPECT_NE(silent.find("sent nothing within 2.5 s"), std::string::npos) << silent;
+  EXPECT_NE(silent.find("flash it: lazo flash --port /dev/ttyACM7"), std::string::npos) << silent;
+  const std::string other = firstFinding("Temperature: 21.5 C\r\n");
+  EXPECT_NE(other.find("not as the lazo firmware (it sent 'Temperature: 21.5 C'"),
+            std::string::npos)
+      << other;
+  EXPECT_NE(other.find("flash it: lazo flash --port /dev/ttyACM7"), std::string::npos) << other;
+  const std::string older = firstFinding("#boot lazo v=0.3 reset=power-on start=cold\r\n");
+  EXPECT_NE(older.find("runs lazo firmware v0.3, this lazo talks to v0.4: flash it: lazo flash "
+                       "--port /dev/ttyACM7"),
+            std::string::npos)
+      << older;
 }
 
 // A board that answers with another firmware version's state is named, not waited for.
