@@ -88,7 +88,8 @@ void recordReadingSwitch(BenchLink& link, size_t samples, std::vector<std::strin
   const size_t target = link.samples().size() + samples;
   const size_t second = size_t(std::lround(1 / kSamplePeriodS));
   while (link.samples().size() < target) {
-    reads.push_back(readSwitch(link));
+    // None in the last second: a late answer would keep the loop open past its end.
+    if (target - link.samples().size() > second) reads.push_back(readSwitch(link));
     const size_t now = link.samples().size();
     if (now < target) link.collect(std::min(second, target - now));
   }
@@ -112,10 +113,11 @@ doctor::Pulse pulseFrom(const std::vector<telemetry::Record>& s, size_t from) {
 }
 
 // The open loop: the present output held, a step of q.step, the switch read meanwhile, then
-// the reference source and the mode put back (`auto`, or the manual output it had). Returns the
+// the mode put back (`auto`, or the manual output it had) and the reference source. Returns the
 // samples recorded from the hold on.
 doctor::Pulse pulse(BenchLink& link, const DoctorRequest& q, const std::string& reference,
                     const std::string& back, DoctorResult& r) {
+  if (link.samples().empty()) link.collect(1);
   const double u0 = std::round(link.samples().back().u * 100) / 100;
   const double u1 = u0 + q.step <= 4.0 ? u0 + q.step : u0 - q.step;
   const size_t from = link.samples().size();
@@ -125,7 +127,7 @@ doctor::Pulse pulse(BenchLink& link, const DoctorRequest& q, const std::string& 
     link.command("u " + volts(u1));
     recordReadingSwitch(link, size_t(std::lround(q.record / kSamplePeriodS)), r.switchReads);
   } catch (...) {
-    for (const std::string& command : {reference, back}) {
+    for (const std::string& command : {back, reference}) {
       try {
         link.command(command);
       } catch (...) {
@@ -134,12 +136,13 @@ doctor::Pulse pulse(BenchLink& link, const DoctorRequest& q, const std::string& 
     }
     throw;
   }
-  for (const std::string& command : {reference, back}) {
-    link.command(command);
-    r.restored.push_back(command);
-  }
-  r.pulsed = true;
+  // The loop closed first (bumpless), then the reference source it had: the open loop ends
+  // with one answer.
+  link.command(back);
   r.pulseSeconds = double(link.samples().size() - from) * kSamplePeriodS;
+  link.command(reference);
+  r.restored = {back, reference};
+  r.pulsed = true;
   return pulseFrom(link.samples(), from);
 }
 
@@ -149,12 +152,39 @@ std::string referenceCommand(const BoardState& s) {
   return "ref " + (src == "fixed" ? s.at("ref", "r") : src);
 }
 
+// The first latched fault the board reported in the log from line `from` on ("rail", "still",
+// "stuck"), or "".
+std::string latchedFault(const std::vector<std::string>& log, size_t from) {
+  for (size_t i = from; i < log.size(); ++i) {
+    const std::string text = log[i].substr(log[i].find('\t') + 1);
+    if (text.rfind("#fault ", 0) != 0) continue;
+    const std::string f = telemetry::replyFields(text)["f"];
+    if (!f.empty() && f != "none") return f;
+  }
+  return "";
+}
+
 void checkPlant(BenchLink& link, const DoctorRequest& q, const BoardState& before,
                 DoctorResult& r) {
   const bool manual = before.at("out", "mode") == "manual";
   const std::string back = manual ? "u " + before.at("out", "u") : "auto";
   const doctor::Pulse p = pulse(link, q, referenceCommand(before), back, r);
   r.findings.push_back(doctor::switchFinding(r.switchReads));
+  // Since the port opened: a board with this wiring may latch before the pulse, in auto.
+  const std::string fault = latchedFault(link.log(), 0);
+  if (!fault.empty()) {
+    // The supervisor drove u to 0: the pulse shows nothing of the circuit. Put back as found.
+    r.fault = fault;
+    r.findings.push_back(
+        {"plant", Level::kProblem,
+         "A2 does not follow the output: the board latched a sensor fault (#fault f=" + fault +
+             ": y did not answer u as a ladder must) and drove u to 0: A2 is not on the "
+             "circuit, or the PWM does not reach it: check the wire from pin 6 to R1 and the "
+             "one from the C2 node to A2"});
+    link.command("clear");
+    r.restored.push_back("clear");
+    return;
+  }
   r.plant = doctor::analysePulse(p, q.parts);
   r.noiseA2 = r.plant.noiseLsb > 0 ? r.plant.noiseLsb : doctor::detrendedRmsLsb(p.y);
   r.findings.push_back(doctor::noiseFinding("A2", r.noiseA2));

@@ -30,6 +30,7 @@ struct DoctorResult {
   double noiseA2 = -1, noiseA1 = -1;  ///< ADC steps rms; -1: not measured
   std::vector<std::string> switchReads;
   bool pulsed = false;
+  std::string fault;  ///< a fault the board latched during the pulse ("rail", ...), "" none
   doctor::PlantAnalysis plant;
   double pulseSeconds = 0;            ///< board s with the loop open
   std::vector<std::string> restored;  ///< the commands that put the board back

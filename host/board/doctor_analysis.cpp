@@ -119,11 +119,14 @@ Finding vccFinding(const std::string& field) {
   if (end == field.c_str() || *end != '\0' || !std::isfinite(v)) {
     return {"vcc", Level::kProblem, "the board reports vcc=" + field + ", which is not a number"};
   }
-  if (v < kVccLow || v > kVccHigh) {
+  // The firmware reads the 1.1 V bandgap against Vcc: one code of it is Vcc^2 / (1.1 V 1024).
+  const double resolution = v * v / (1.1 * 1024);
+  if (v < kVccLow - resolution || v > kVccHigh + resolution) {
     return {"vcc", Level::kProblem,
-            format("Vcc %.2f V is outside USB's 4.75..5.25 V: try another USB port or cable, or "
-                   "a powered hub (every volt is read against Vcc, scaled by Vcc / 5)",
-                   v)};
+            format("Vcc %.2f V is outside USB's 4.75..5.25 V (measured to %.2f V): try another "
+                   "USB port or cable, or a powered hub (every volt is read against Vcc, scaled "
+                   "by Vcc / 5)",
+                   v, resolution)};
   }
   return {"vcc", Level::kOk, format("Vcc %.2f V (USB's 4.75..5.25 V)", v)};
 }
@@ -257,6 +260,38 @@ Finding ladderFinding(const PlantAnalysis& a) {
                  m.k, m.t1, m.t2, 100 * a.jump)};
 }
 
+// The findings that end the judgement before the ladder's: no step, no answer, scatter.
+bool notACircuit(const Pulse& p, size_t at, PlantAnalysis& a) {
+  if (at == 0) {
+    a.findings.push_back({"plant", Level::kProblem,
+                          format("the board did not take the step of u (u stayed %.2f V)",
+                                 p.u.empty() ? 0.0 : p.u.back())});
+    return true;
+  }
+  const double best = std::min(a.two.rms, a.zero.rms);
+  if (best > kScatterLimit) {
+    // No response of a circuit leaves this much: the readings of an input left open.
+    a.findings.push_back(
+        {"plant", Level::kProblem,
+         format("A2 does not follow the output: its readings scatter %.2f V rms around the best "
+                "fit: A2 is floating: check the wire from the C2 node to A2",
+                best)});
+    return true;
+  }
+  // A ladder's gain is 1; one near 0 (the best fit puts what A2 did into the free response of
+  // the state the pulse found, and none into u's step) is no answer to u.
+  if (a.two.k < kFollowGain) {
+    a.findings.push_back(
+        {"plant", Level::kProblem,
+         format("A2 does not follow the output: a %+.2f V step of u moves it by %.2f of the step "
+                "(it moved %+.2f V): A2 is not on the circuit, or the PWM does not reach it: "
+                "check the wire from pin 6 to R1 and the one from the C2 node to A2",
+                a.step, a.two.k, a.moved)});
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 PlantAnalysis analysePulse(const Pulse& p, const plant::RcLadder& parts) {
@@ -266,39 +301,24 @@ PlantAnalysis analysePulse(const Pulse& p, const plant::RcLadder& parts) {
   for (size_t k = 1; k < p.u.size() && at == 0; ++k) {
     if (std::fabs(p.u[k] - p.u[k - 1]) >= 0.3) at = k;
   }
-  if (at == 0) throw std::invalid_argument("doctor: the pulse has no step of u");
-  a.step = p.u.back() - p.u[at - 1];
-  // In the step's direction, means against noise: the last second against the half second
-  // before the step (y[at] is read before the step's output is written).
-  a.moved = (meanOf(p.y, p.y.size() > 10 ? p.y.size() - 10 : 0, p.y.size()) -
-             meanOf(p.y, at > 4 ? at - 4 : 0, at + 1)) *
-            (a.step < 0 ? -1 : 1);
-  if (!(a.moved >= std::max(0.1, 0.1 * std::fabs(a.step)))) {
-    a.findings.push_back(
-        {"plant", Level::kProblem,
-         format("A2 does not follow the output: it moved %+.2f V for a %+.2f V step of u: A2 is "
-                "not on the circuit, or the PWM does not reach it: check the wire from pin 6 to "
-                "R1 and the one from the C2 node to A2",
-                a.moved, a.step)});
-    return a;
+  if (at > 0) {
+    a.step = p.u.back() - p.u[at - 1];
+    // y's change over the pulse in the step's direction: the last second against the half
+    // second before the step (y[at] is read before the step's output is written).
+    a.moved = (meanOf(p.y, p.y.size() > 10 ? p.y.size() - 10 : 0, p.y.size()) -
+               meanOf(p.y, at > 4 ? at - 4 : 0, at + 1)) *
+              (a.step < 0 ? -1 : 1);
+    a.one = fitPulse(p, 1, false);
+    a.two = fitPulse(p, 2, false);
+    a.zero = fitPulse(p, 2, true);
+    a.noiseLsb = std::min(a.two.rms, a.zero.rms) / kLsb;
   }
-  a.one = fitPulse(p, 1, false);
-  a.two = fitPulse(p, 2, false);
-  a.zero = fitPulse(p, 2, true);
+  if (notACircuit(p, at, a)) return a;
   const double best = std::min(a.two.rms, a.zero.rms);
-  a.noiseLsb = best / kLsb;
-  if (best > kScatterLimit) {
-    // No response of a circuit leaves this much: the readings of an input left open.
-    a.findings.push_back(
-        {"plant", Level::kProblem,
-         format("A2 does not follow the output: its readings scatter %.2f V rms around the best "
-                "fit: A2 is floating: check the wire from the C2 node to A2",
-                best)});
-    return a;
-  }
-  // One time constant explains the pulse as well as two (and a zero) do: within what the two
-  // extra parameters of 90 samples win on noise alone.
-  a.singleTimeConstant = a.one.rms <= 1.1 * best + 0.1 * kLsb;
+  // One time constant explains the pulse as well as two (and a zero) do: within what three
+  // more parameters win on noise and on the telemetry's 10-mV steps alone (a first-order
+  // circuit: 20 % at most; the ladders of 1..25 k and 47..220 uF leave 2 to 8 times more).
+  a.singleTimeConstant = a.one.rms <= 1.25 * best + 0.25 * kLsb;
   a.jump = stepAfterOneSample(a.singleTimeConstant ? a.one : a.zero, p.ts);
   if (a.singleTimeConstant) {
     a.findings.push_back(

@@ -18,6 +18,8 @@ constexpr double kGainLow = 0.8, kGainHigh = 1.2;  ///< the ladder's DC gain is 
 /// The unit step response after one sample above this share means a jump (a ladder's output on
 /// C2 starts with zero slope: the lab's parts give 0.6 %).
 constexpr double kJumpShare = 0.04;
+/// A fitted gain below this: A2 does not follow u.
+constexpr double kFollowGain = 0.2;
 /// The residuals of the best fit above this (V rms, 20 ADC steps) are no circuit's answer.
 constexpr double kScatterLimit = 0.1;
 /// Time constants a ladder of 1 k..1 M and 1 uF..1000 uF can have, s.
@@ -73,7 +75,7 @@ double stepAfterOneSample(const ModelFit& fit, double ts);
 struct PlantAnalysis {
   double step = 0;          ///< V, u after the step minus before
   double moved = 0;         ///< V, the largest |y - y at the step| after it
-  ModelFit one, two, zero;  ///< the three fits
+  ModelFit one, two, zero;  ///< one time constant, two, two and a zero
   double jump = 0;          ///< the zero model's unit step response after one sample
   bool singleTimeConstant = false;
   double noiseLsb = 0;            ///< rms of the best fit's residuals, ADC steps

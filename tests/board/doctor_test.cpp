@@ -45,8 +45,8 @@ Circuit firstOrder(double tau, double gain = 1) {
 
 // The pulse as the doctor records it: u0 held from 3 s before the record begins (the plant not
 // at rest: before that it rested at 0 V), 20 samples, then u1 for 70; y read at each sample
-// before that sample's output, with Gaussian noise (LSB rms), rounded to ADC steps and to the
-// telemetry's 10 mV.
+// before that sample's output as the firmware reads it (the mean of 4 conversions, each with
+// Gaussian noise of noiseLsb rms, rounded to ADC steps), in the telemetry's 10 mV.
 doctor::Pulse record(const Circuit& c, double u0, double u1, double noiseLsb, unsigned seed,
                      double scale = 1, bool rounded = true) {
   std::mt19937 gen(seed);
@@ -55,8 +55,12 @@ doctor::Pulse record(const Circuit& c, double u0, double u1, double noiseLsb, un
   for (int k = 0; k < 90; ++k) {
     const double t = k * kTs, tStep = 20 * kTs;
     const double y = scale * (u0 * c.step(t + 3) + (u1 - u0) * c.step(t - tStep + 1e-12));
-    const double counts =
-        std::min(1023.0, std::max(0.0, std::round(y / doctor::kLsb + noise(gen))));
+    // The firmware's y: the rounded mean of 4 conversions, each with its noise.
+    double sum = 0;
+    for (int c = 0; c < 4; ++c) {
+      sum += std::min(1023.0, std::max(0.0, std::round(y / doctor::kLsb + noise(gen))));
+    }
+    const double counts = std::round(sum / 4);
     p.y.push_back(rounded ? std::round(counts * doctor::kLsb * 100) / 100 : y);
     p.u.push_back(k < 20 ? u0 : u1);
   }
@@ -74,8 +78,8 @@ const doctor::Finding& plantFinding(const doctor::PlantAnalysis& a) {
 // noise draws: gain within 0.05 of 1, the time constants those of the two poles of the
 // ladder's denominator within 15 % (the slow one) and 40 % (the fast one, seen through the slow
 // one's 5.8 s on the third ladder), for the telemetry's 10 mV and the noise (on exact samples
-// the search is within 1 %, below); the noise estimate within 0.8 LSB of what was added (plus the
-// telemetry's rounding).
+// the search is within 1 %, below); the noise estimate within 0.5 LSB of y's (half the
+// conversions' noise: the mean of 4; the telemetry's 10 mV add 0.6 LSB rms).
 TEST(Doctor, AllWellOnLadders) {
   const RcLadder ladders[] = {RcLadder{}, RcLadder{4700, 10000, 220e-6, 100e-6},
                               RcLadder{22000, 22000, 100e-6, 100e-6}};
@@ -93,7 +97,7 @@ TEST(Doctor, AllWellOnLadders) {
         EXPECT_NEAR(an.two.t1 / slow, 1, 0.15) << an.two.t1 << " vs " << slow;
         EXPECT_NEAR(an.two.t2 / fast, 1, 0.4) << an.two.t2 << " vs " << fast;
         EXPECT_FALSE(an.singleTimeConstant);
-        EXPECT_NEAR(an.noiseLsb, std::sqrt(noise * noise + 0.35), 0.8);
+        EXPECT_NEAR(an.noiseLsb, std::sqrt(noise * noise / 4 + 0.35), 0.5);
       }
     }
   }
@@ -164,8 +168,12 @@ TEST(Doctor, VccNoiseAndSwitch) {
   EXPECT_EQ(doctor::vccFinding("4.98").level, doctor::Level::kOk);
   EXPECT_EQ(doctor::vccFinding("4.75").level, doctor::Level::kOk);
   EXPECT_EQ(doctor::vccFinding("5.25").level, doctor::Level::kOk);
+  EXPECT_EQ(doctor::vccFinding("5.26").level, doctor::Level::kOk);  // one bandgap code: 0.025 V
+  EXPECT_EQ(doctor::vccFinding("4.74").level, doctor::Level::kOk);
   EXPECT_EQ(doctor::vccFinding("4.70").level, doctor::Level::kProblem);
-  EXPECT_NE(doctor::vccFinding("5.30").text.find("outside USB's 4.75..5.25 V"), std::string::npos);
+  EXPECT_EQ(doctor::vccFinding("5.29").level, doctor::Level::kProblem);
+  EXPECT_NE(doctor::vccFinding("5.30").text.find("outside USB's 4.75..5.25 V (measured to 0.02 V)"),
+            std::string::npos);
   EXPECT_EQ(doctor::vccFinding("").level, doctor::Level::kNote);
   EXPECT_NE(doctor::vccFinding("").text.find("too old"), std::string::npos);
   EXPECT_EQ(doctor::vccFinding("x").level, doctor::Level::kProblem);
