@@ -2,7 +2,9 @@
 // edges that findEdges gives over the whole run, with the time-optimal bound; commands are queued,
 // matched with their replies and refused when they cannot be sent; the CSV is t,r,y,u.
 #include <gtest/gtest.h>
+#include <poll.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +21,7 @@
 #include "host/sim/edge_report.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/telemetry/csv.hpp"
+#include "tests/board/board_test_support.hpp"
 
 namespace lazo {
 namespace {
@@ -427,6 +430,43 @@ TEST(DashboardSimLink, CommandsReachTheFirmwareAndTheEepromSurvivesARestart) {
   EXPECT_EQ(pi(j), "2.2001");
   EXPECT_EQ(j["board"]["ee"]["status"], "loaded");
   EXPECT_EQ(j["board"]["boot"]["start"], "cold");
+}
+
+// The port link on a pty that held part of an old line when it opened: the stale bytes and the
+// rest of their line are not telemetry, and a command the page sent meanwhile reaches the board
+// only after its first whole line (a UNO's bootloader keeps it quiet for a second).
+TEST(DashboardPortLink, NothingIsSentBeforeTheBoardsFirstWholeLine) {
+  lazo::board_test::Pty pty;
+  pty.holdRawSlave();
+  pty.send("r:1.00\ty:0.9");  // held by the adapter
+  dashboard::SessionConfig config;
+  config.csvPath = scratch("port_gate.csv");
+  dashboard::Session session(config);
+  std::atomic<bool> stop{false};
+  dashboard::PortLinkConfig link;
+  link.port = pty.slave;
+  std::thread linkThread([&] { dashboard::runPortLink(session, link, stop); });
+  for (int i = 0; i < 100 && session.connections() == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(session.submit("k 2.4 0.9594", "test").accepted);
+  pollfd fd{pty.master, POLLIN, 0};
+  pty.send("8\tu:1.00\r\n");  // the rest of the old line
+  const bool wroteEarly = ::poll(&fd, 1, 300) != 0;
+  pty.send("#boot lazo v=0.4 reset=external start=warm\r\nr:1.00\ty:1.00\tu:1.00\r\n");
+  std::string received;
+  for (int i = 0; i < 100 && received.find("k 2.4") == std::string::npos; ++i) {
+    if (::poll(&fd, 1, 20) <= 0) continue;
+    char buf[64];
+    const ssize_t n = ::read(pty.master, buf, sizeof buf);
+    if (n > 0) received.append(buf, size_t(n));
+  }
+  stop = true;
+  linkThread.join();
+  EXPECT_FALSE(wroteEarly) << "a command was written before the board's first whole line";
+  EXPECT_EQ(received.rfind("k 2.4 0.9594\n", 0), 0u) << received;
+  EXPECT_EQ(session.samples(), 1u);
+  EXPECT_EQ(state(session)["rejected"], 0) << state(session).dump().substr(0, 400);
 }
 
 TEST(DashboardListen, LoopbackOnly) {
