@@ -590,6 +590,18 @@ TEST(BoardCommands, DoctorAllWellOnLaddersAndSupplies) {
   }
 }
 
+// A board found in manual mode at 2 V on a fixed 2.5 V reference (sent by the harness before
+// the doctor asks) is left so: the open loop ends with `u 2.00`, then `ref 2.50`, and the state
+// read at the end matches the one found (else a "restore" finding).
+TEST(BoardCommands, DoctorLeavesAManualBoardAsItFoundIt) {
+  requireBuild();
+  const DoctorRun run = doctorOnSim("manual", "--send '1.8:u 2.00\\n' --send '1.9:ref 2.5\\n'");
+  EXPECT_EQ(run.status, 0) << run.report.dump(2) << run.err;
+  EXPECT_EQ(run.report["restored"], nlohmann::json::array({"u 2.00", "ref 2.50"}))
+      << run.report.dump(2);
+  EXPECT_TRUE(problems(run).empty()) << run.report.dump(2);
+}
+
 // Each miswiring of `lazo hil --wiring` named by the right finding, exit 1.
 TEST(BoardCommands, DoctorNamesEachWiringFault) {
   requireBuild();
