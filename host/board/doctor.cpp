@@ -169,7 +169,6 @@ void checkPlant(BenchLink& link, const DoctorRequest& q, const BoardState& befor
   const bool manual = before.at("out", "mode") == "manual";
   const std::string back = manual ? "u " + before.at("out", "u") : "auto";
   const doctor::Pulse p = pulse(link, q, referenceCommand(before), back, r);
-  r.findings.push_back(doctor::switchFinding(r.switchReads));
   // Since the port opened: a board with this wiring may latch before the pulse, in auto.
   const std::string fault = latchedFault(link.log(), 0);
   if (!fault.empty()) {
@@ -189,6 +188,18 @@ void checkPlant(BenchLink& link, const DoctorRequest& q, const BoardState& befor
   r.noiseA2 = r.plant.noiseLsb > 0 ? r.plant.noiseLsb : doctor::detrendedRmsLsb(p.y);
   r.findings.push_back(doctor::noiseFinding("A2", r.noiseA2));
   for (const auto& f : r.plant.findings) r.findings.push_back(f);
+}
+
+// The switch's reads during the pulse, with the states' before and after it when the switch is
+// the reference source (their now= is its level), judged before the circuit's findings.
+void addSwitchFinding(const BoardState& before, const BoardState& after, DoctorResult& r) {
+  if (before.at("ref", "src") == "switch") {
+    r.switchReads.insert(r.switchReads.begin(), before.at("ref", "now"));
+  }
+  if (after.at("ref", "src") == "switch") r.switchReads.push_back(after.at("ref", "now"));
+  auto at = r.findings.begin();
+  while (at != r.findings.end() && at->step != "noise-a2" && at->step != "plant") ++at;
+  r.findings.insert(at, doctor::switchFinding(r.switchReads));
 }
 
 void progress(const DoctorRequest& q, const std::string& line) {
@@ -240,6 +251,7 @@ DoctorResult runDoctor(BenchLink& link, const DoctorRequest& q) {
                                 before.at(field.first, field.second) + ")"});
     }
   }
+  addSwitchFinding(before, after, r);
   r.samples = link.samples().size();
   return r;
 }

@@ -179,10 +179,11 @@ Finding switchFinding(const std::vector<std::string>& reads) {
   if (reads.empty()) return {"switch", Level::kNote, "the switch on pin 7 was not read"};
   size_t changes = 0;
   for (size_t i = 1; i < reads.size(); ++i) changes += reads[i] != reads[i - 1];
-  const std::string span = std::to_string(reads.size()) + " reads a second apart";
+  const std::string span = std::to_string(reads.size()) + " reads about a second apart";
   if (changes > 0) {
     return {"switch", Level::kProblem,
-            "the switch on pin 7 changed " + std::to_string(changes) + " times in " + span +
+            "the switch on pin 7 changed " + std::to_string(changes) +
+                (changes == 1 ? " time in " : " times in ") + span +
                 " with nothing touched: it is floating: it needs a pull-down (or pull-up) "
                 "resistor, 10 k from pin 7 to GND"};
   }
