@@ -390,4 +390,50 @@ TEST(LazoCommandLine, HelpRangesAreTheRangesEnforced) {
   EXPECT_EQ(title.out.find("Traceback"), std::string::npos) << title.out;
 }
 
+// Work that a valid option would make unbounded is refused before it starts, with the limit
+// (design --ts 0.0001 and --settling 3600 ran out of 4 GB).
+TEST(LazoCommandLine, DesignWorkIsBoundedBeforeItStarts) {
+  for (const auto& [args, what] :
+       {std::make_pair("design --ts 0.0001", "3 x --settling / --ts: 150000 steps"),
+        std::make_pair("design --settling 3600", "3 x --settling / --ts: 108000 steps"),
+        std::make_pair("design --settling 0.1 --ts 0.0001 --experiment-duration 600",
+                       "--experiment-duration / --ts: 6e+06 steps")}) {
+    const Result r = runLazo(args);
+    EXPECT_EQ(r.status, 1) << args;
+    EXPECT_NE(r.out.find(what), std::string::npos) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find("allowed"), std::string::npos) << r.out;
+  }
+}
+
+// A plant file is capped like --num and --den (16 coefficients within 1e12): one of 2,000 took
+// 73-78 s in lazo model, one of 100,001 ran out of memory.
+TEST(LazoCommandLine, PlantFilesAreCappedLikeTheCommandLine) {
+  const std::string path = dir() + "big_plant.json";
+  {
+    std::ofstream out(path);
+    out << R"({"num": [1], "den": [1)";
+    for (int i = 1; i < 2000; ++i) out << ", 1";
+    out << "]}";
+  }
+  const Result r = runLazo("model --plant " + path);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("the model's den has 2000 coefficients, more than the 16 allowed"),
+            std::string::npos)
+      << r.out;
+  std::ofstream(path) << R"({"num": [1], "den": [1, 1e13]})";
+  EXPECT_NE(runLazo("model --plant " + path).out.find("outside -1e12..1e12"), std::string::npos);
+}
+
+// lazo model on extreme but valid plants: a plant scaled by 1e-300 is the same plant (s^2 + s + 1:
+// zeta = 1/2, a closed form; it printed inf), and an unstable 16-coefficient denominator's step
+// is shown over its growth, finite (it printed y = nan at 5e16 s).
+TEST(LazoCommandLine, ModelOfExtremeButValidPlants) {
+  const Result scaled = runLazo("model --num 1e-300 --den 1e-300,1e-300,1e-300");
+  EXPECT_NE(scaled.out.find("zeta = a1 / (2 sqrt(a2 a0)) = 0.5 (under-damped)"), std::string::npos)
+      << scaled.out;
+  const Result wide = runLazo("model --num 1 --den 1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1");
+  EXPECT_NE(wide.out.find("grows without bound"), std::string::npos) << wide.out;
+  EXPECT_EQ(wide.out.find("nan"), std::string::npos) << wide.out;
+}
+
 }  // namespace
