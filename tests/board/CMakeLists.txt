@@ -1,5 +1,7 @@
 # Board workflow tests: the serial port, the recorder, the replay and the commands, all
 # without hardware (a pty from the test or `lazo hil --pty` is the board, a script is avrdude).
+# Every test here also carries the label board (ctest -L board).
+set_property(DIRECTORY PROPERTY LABELS board)
 lazo_test(board_test board_test.cpp LIBS lazo_board)
 
 # The commands as a bench user runs them (needs the lazo binary and the firmware .hex).
@@ -10,3 +12,6 @@ add_dependencies(board_command_test lazo firmware_avr)
 
 # `lazo tune`'s commands and checks for a request, without a board.
 lazo_test(board_tune_test tune_test.cpp LIBS lazo_board)
+
+# `lazo doctor`'s judgements on synthetic pulses (closed-form ladder responses).
+lazo_test(board_doctor_test doctor_test.cpp LIBS lazo_board)
