@@ -4,8 +4,10 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 
+#include "firmware/core/board.hpp"
 #include "host/board/command_options.hpp"
 #include "host/board/compare.hpp"
 #include "host/board/monitor.hpp"
@@ -14,6 +16,7 @@
 #include "host/plot/plot.hpp"
 #include "host/sim/edge_report.hpp"
 #include "host/sim/telemetry_plot.hpp"
+#include "host/telemetry/telemetry_parser.hpp"
 
 namespace lazo {
 namespace cli {
@@ -99,6 +102,15 @@ void addMonitorCommand(CLI::App& app) {
     const std::string law = telemetry.lastSaid(
         controller.find("ctl=state-feedback") != std::string::npos ? "sf" : "pi");
     if (!law.empty()) controller += (controller.empty() ? "" : "; ") + law;
+    // The supply the board measured (vcc= on its #out line): the volts it prints are volts of a
+    // 5.00 V supply, ratiometric; a real volt is the printed one times Vcc / 5.
+    std::optional<double> vcc;
+    const std::string out = telemetry.lastSaid("out");
+    if (!out.empty()) {
+      const auto fields = telemetry::replyFields("#" + out);
+      const auto v = fields.find("vcc");
+      if (v != fields.end()) vcc = cli::parseNumber(v->second);
+    }
     const bool plotted = !opts->plot.empty() && !telemetry.records.empty();
     const std::string nothingParsed =
         "nothing parsed in " + std::to_string(result.bytes) +
@@ -132,6 +144,7 @@ void addMonitorCommand(CLI::App& app) {
                           {"replies", telemetry.replies.size()},
                           {"commands_sent", recorder.commandsSent()},
                           {"controller", controller},
+                          {"vcc", vcc ? nlohmann::json(*vcc) : nlohmann::json()},
                           {"timebase", board::timebaseName(timed.timebase)},
                           {"files",
                            {{"csv", recorder.wroteCsv() ? recorder.csvPath() : ""},
@@ -160,6 +173,16 @@ void addMonitorCommand(CLI::App& app) {
                 controller.empty() ? "the board did not say (no state line in the log: it sends "
                                      "its state at a start, and `?` asks for it)"
                                    : (controller + " (the board's last word on it)").c_str());
+    if (vcc) {
+      std::printf(
+          "supply: Vcc %.2f V as the board measured it; the volts it prints (the CSV, the "
+          "edges) are those of a 5.00 V supply (real volts: x %.3f)\n",
+          *vcc, *vcc / board::kSupplyVolts);
+    } else {
+      std::printf(
+          "supply: the board did not say its Vcc (older firmware, or no state line): "
+          "volts of a 5.00 V supply\n");
+    }
     std::printf("%s", sim::formatEdgeTable(edges, nullptr, "board").c_str());
     std::printf("wrote %s%s%s%s%s\n", recorder.csvPath().c_str(),
                 rejectedWritten.empty() ? "" : ", ", rejectedWritten.c_str(), plotted ? ", " : "",

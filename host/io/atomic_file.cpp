@@ -28,13 +28,6 @@ std::string baseOf(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-// ".png" of "out/hil.png"; "" when the name has no extension (or is hidden, ".x").
-std::string extensionOf(const std::string& base) {
-  const auto dot = base.find_last_of('.');
-  if (dot == std::string::npos || dot == 0 || base.size() - dot > 8) return "";
-  return base.substr(dot);
-}
-
 std::string kindOf(mode_t mode) {
   if (S_ISLNK(mode)) return "a symlink";
   if (S_ISDIR(mode)) return "a folder";

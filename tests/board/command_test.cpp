@@ -380,6 +380,9 @@ TEST(BoardCommands, CompareAPtyRunWithItsReplay) {
   EXPECT_EQ(run.monitor["timebase"], "samples");
   // The board's state at its start names the law it runs, in the report and the plot's title.
   EXPECT_EQ(run.monitor["controller"], "loop ctl=pi lim=0..255; pi k=1.5995 z=0.95943 aw=none");
+  // And the supply it measured: 5.00 V is bandgap code floor(1100 x 1023 / 5000) = 225 in simavr,
+  // 1.1 V x 1024 / 225 = 5.006 V, printed 5.01.
+  EXPECT_EQ(run.monitor["vcc"], 5.01);
   ASSERT_EQ(run.monitor["edges"].size(), run.hil["edges"].size());
   for (size_t i = 0; i < run.hil["edges"].size(); ++i) {
     const auto& m = run.monitor["edges"][i];
