@@ -45,7 +45,7 @@ void BoardOptions::apply(HilConfig& config, bool settingsGiven) const {
   std::ifstream in(eepromFile, std::ios::binary);
   std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
                              std::istreambuf_iterator<char>());
-  if (!S_ISREG(st.st_mode) || !in.good() && !in.eof()) {
+  if (!S_ISREG(st.st_mode) || (!in.good() && !in.eof())) {
     throw std::invalid_argument("--eeprom: cannot read " + eepromFile);
   }
   if (bytes.size() != board::kEepromBytes) {
