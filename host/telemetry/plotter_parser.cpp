@@ -95,15 +95,9 @@ std::vector<std::string> parsePlotterColumns(const std::string& text) {
 
 std::optional<std::map<std::string, double>> parsePlotterLine(
     const std::string& raw, const std::vector<std::string>& columns, std::string* why) {
-  std::string line = raw;
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  for (char c : line) {
-    if (c != '\t' &&
-        (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e)) {
-      fail(why, "non-printable byte in line");
-      return std::nullopt;
-    }
-  }
+  const std::optional<std::string> printable = printableLine(raw, why);
+  if (!printable) return std::nullopt;
+  const std::string& line = *printable;
   std::map<std::string, double> values;
   size_t bare = 0;
   for (const auto& token : tokens(line)) {

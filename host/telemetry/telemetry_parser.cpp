@@ -44,7 +44,7 @@ bool readVolts(const std::string& line, size_t& pos, char name, double& value, s
 
 }  // namespace
 
-std::optional<Record> parseLine(const std::string& raw, std::string* why, bool requireChecked) {
+std::optional<std::string> printableLine(const std::string& raw, std::string* why) {
   std::string line = raw;
   if (!line.empty() && line.back() == '\r') line.pop_back();
   for (char c : line) {
@@ -54,6 +54,13 @@ std::optional<Record> parseLine(const std::string& raw, std::string* why, bool r
       return std::nullopt;
     }
   }
+  return line;
+}
+
+std::optional<Record> parseLine(const std::string& raw, std::string* why, bool requireChecked) {
+  const std::optional<std::string> printable = printableLine(raw, why);
+  if (!printable) return std::nullopt;
+  const std::string& line = *printable;
   Record rec;
   size_t pos = 0;
   const char names[] = {'r', 'y', 'u'};

@@ -54,6 +54,10 @@ class SampleGrid {
 /// goes on from the retained sample number), or `#link tm=plain`.
 bool restartsNumbering(const std::string& reply);
 
+/// A received line without its terminator and a trailing '\r', if it holds only printable ASCII
+/// and tabs (what every line format lazo reads is made of); else nothing, and why says so.
+std::optional<std::string> printableLine(const std::string& raw, std::string* why = nullptr);
+
 /// Parses one telemetry line without its terminator (a trailing '\r' is accepted). On failure
 /// returns nothing and, if why is given, says what was wrong.
 /// requireChecked: a plain line is refused too (in checked mode a plain line is a checked one

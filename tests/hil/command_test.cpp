@@ -329,20 +329,6 @@ TEST_F(HilCommand, VersusAndTableRefuseWhatTheyCannotRun) {
 
 namespace {
 
-// `lazo ARGS` run in folder, stderr merged.
-Result runLazoIn(const std::string& folder, const std::string& args) {
-  const std::string cmd = "cd '" + folder + "' && '" + LAZO_BINARY + "' " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
-}
-
 // `--opt=` (an empty value) is a usage error naming the option: CLI11 alone took the next word
 // for its value (`lazo sim --csv= --no-plot` wrote a file named --no-plot and plotted anyway).
 TEST(LazoCommandLine, AnEmptyValueIsAUsageErrorAndWritesNothing) {
@@ -353,7 +339,7 @@ TEST(LazoCommandLine, AnEmptyValueIsAUsageErrorAndWritesNothing) {
        {std::make_pair("sim --csv= --no-plot", "--csv"),
         std::make_pair("hil --duration 1 --vcd= --no-plot", "--vcd"),
         std::make_pair("design --emit-header= --json", "--emit-header")}) {
-    const Result r = runLazoIn(folder, args);
+    const Result r = runLazo(args, true, folder);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
     EXPECT_NE(r.out.find(std::string(option) + " needs a value"), std::string::npos) << r.out;
   }

@@ -20,10 +20,12 @@ struct CommandResult {
   std::string out;  ///< stdout, and stderr after it when merged
 };
 
-/// `lazo ARGS` through the shell (ARGS quoted by the caller); stderr merged into out or dropped.
-inline CommandResult runLazo(const std::string& args, bool mergeStderr = true) {
-  const std::string cmd =
-      std::string("'") + LAZO_BINARY + "' " + args + (mergeStderr ? " 2>&1" : " 2>/dev/null");
+/// `lazo ARGS` through the shell (ARGS quoted by the caller); stderr merged into out or dropped;
+/// in folder when one is given.
+inline CommandResult runLazo(const std::string& args, bool mergeStderr = true,
+                             const std::string& folder = "") {
+  const std::string cmd = (folder.empty() ? std::string() : "cd '" + folder + "' && ") + "'" +
+                          LAZO_BINARY + "' " + args + (mergeStderr ? " 2>&1" : " 2>/dev/null");
   CommandResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
