@@ -266,6 +266,11 @@ void Application::onIdle() {
   sendReplies();
 }
 
+// A refusal's reason and command travel in one byte (formatReply's arg): the error (1..kNoData)
+// in the high nibble, below the 15 of kStateLine and kBootLine, the command in the low one.
+static_assert(uint8_t(CommandId::kCount) <= 16, "a command id fits the low nibble");
+static_assert(uint8_t(CommandError::kNoData) < 15, "an error fits the high nibble");
+
 void Application::refuse(CommandError error, CommandId id) {
   ++counters_.commandErrors;
   queueReply(Reply::kError, uint8_t((uint8_t(error) << 4) | uint8_t(id)));
@@ -346,10 +351,12 @@ void Application::execute(const Command& c) {
       next.telemetry = live().telemetry;
       reply = Reply::kDefaults;
       break;
-    default:  // kClear
+    case CommandId::kClear:
       supervisor_.clear();
       reply = Reply::kFault;
       break;
+    case CommandId::kCount:  // never parsed: every command above has its own case (-Wswitch)
+      return;
   }
   ++counters_.commands;
   if (reply == Reply::kCount) return;

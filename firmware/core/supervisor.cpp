@@ -52,7 +52,9 @@ bool Supervisor::check(uint16_t y, uint8_t u) {
   // named for the rail.
   const bool atRail = y <= kRailBand || y >= kTopCode - kRailBand;
   railCount_ = atRail && apart >= kRailOffset ? uint8_t(railCount_ + 1) : 0;
-  if (railCount_ >= kRailSamples) found = Fault::kRail;
+  // The stuck check also finds a shorted sensor while the input is only 0.5..1 V away: a code
+  // at a rail is named for the rail whichever check found it.
+  if (railCount_ >= kRailSamples || (found == Fault::kStuck && atRail)) found = Fault::kRail;
 
   fault_ = found;
   return found != Fault::kNone;

@@ -153,6 +153,17 @@ TEST(Supervisor, ShortedSensorUnderFullDriveIsARailFault) {
   EXPECT_EQ(s.fault(), Fault::kRail);
 }
 
+// A short while the loop holds a low output (u at 0.74 V: 152 codes from 0, within the stuck
+// check's 102 but not the rail check's 204): the stuck check finds it, and it is named for the
+// rail, as the docs say (it was reported as f=stuck).
+TEST(Supervisor, ShortedSensorUnderALowInputIsNamedARailFault) {
+  Supervisor s;
+  EXPECT_EQ(firstFault(
+                s, 20, [](int) { return 0; }, [](int) { return 37; }),
+            Supervisor::kStuckSamples);
+  EXPECT_EQ(s.fault(), Fault::kRail);
+}
+
 TEST(Supervisor, OpenSensorWithTheInputAtZeroIsARailFault) {
   Supervisor s;
   EXPECT_EQ(firstFault(
