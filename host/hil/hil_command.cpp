@@ -219,8 +219,9 @@ void addHilCommand(CLI::App& app) {
       ->check(cli::outputFile());
   c->add_flag("--no-compare", opts->noCompare, "Skip the host-native run of the same scenario");
   c->add_option("--silence-limit", opts->silence,
-                "Simulated seconds without a UART byte that count as a hung firmware")
-      ->transform(cli::number(0.01, 3600, "s"))
+                "Simulated seconds without a UART byte that count as a hung firmware (longer "
+                "than the lazo firmware's 0.1-s line period and a sketch's own)")
+      ->transform(cli::number(0.2, 3600, "s"))
       ->capture_default_str();
   std::string contenders;
   for (const auto& n : hil::contenderNames()) contenders += (contenders.empty() ? "" : ", ") + n;
@@ -345,6 +346,10 @@ void addHilCommand(CLI::App& app) {
           (what != "timer" && what != "adc")) {
         throw std::invalid_argument("--hang-at: '" + spec +
                                     "' is not T[:timer|adc] with T in 0..1e6 s");
+      }
+      if (t > scenario.duration) {
+        throw std::invalid_argument("--hang-at: '" + spec + "' lies after the run's end (" +
+                                    text::formatNumber(scenario.duration) + " s, --duration)");
       }
       config.events.push_back({hil::Event::Kind::kHang, t, what});
     }

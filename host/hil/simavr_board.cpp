@@ -552,9 +552,11 @@ HilResult Harness::run() {
       nextInputCycle_ = now + inputByteCycles();
     }
     if (config_.seconds == 0 && now - lastActivityCycle_ > silence) {
-      throw std::runtime_error(
-          "firmware printed nothing for " + std::to_string(config_.silenceLimit) +
-          " s (simulated) at t = " + std::to_string(started_ ? secondsAt(now) : 0.0) + " s");
+      throw std::runtime_error("firmware printed nothing for " +
+                               text::formatNumber(config_.silenceLimit) +
+                               " s (simulated, --silence-limit) at t = " +
+                               text::formatNumber(started_ ? secondsAt(now) : 0.0) +
+                               " s: it hangs, or prints less often");
     }
     if (endCycles ? started_ && now > result_.tick0Cycle + endCycles
                   : result_.outputSampleCycles.size() >= config_.samples &&

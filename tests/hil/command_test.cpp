@@ -422,4 +422,17 @@ TEST(LazoCommandLine, ModelOfExtremeButValidPlants) {
   EXPECT_EQ(wide.out.find("nan"), std::string::npos) << wide.out;
 }
 
+// A hang after the run's end is refused like --reset-at; a silence limit shorter than the
+// firmware's line period is outside --help's range (0.01 s always failed and blamed the firmware).
+TEST(LazoCommandLine, HilEventsAndLimitsWithinTheRun) {
+  const Result late = runLazo("hil --duration 5 --hang-at 10 --no-compare --no-plot");
+  EXPECT_EQ(late.status, 1);
+  EXPECT_NE(late.out.find("--hang-at: '10' lies after the run's end (5 s, --duration)"),
+            std::string::npos)
+      << late.out;
+  const Result silence = runLazo("hil --duration 1 --silence-limit 0.01 --no-compare --no-plot");
+  EXPECT_EQ(silence.status, 1);
+  EXPECT_NE(silence.out.find("'0.01' is outside 0.2..3600 s"), std::string::npos) << silence.out;
+}
+
 }  // namespace
