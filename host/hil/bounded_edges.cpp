@@ -1,4 +1,5 @@
 #include "host/hil/bounded_edges.hpp"
+#include "host/text/number_format.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -43,12 +44,6 @@ std::vector<BoundedEdge> boundedEdges(const std::vector<telemetry::Record>& samp
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 nlohmann::json optional(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
@@ -56,11 +51,12 @@ nlohmann::json optional(const std::optional<double>& v) {
 }  // namespace
 
 std::string settlingText(const BoundedEdge& e) {
-  return e.edge.metrics.settlingTime ? fmt("%.1f s", *e.edge.metrics.settlingTime) : "never";
+  return e.edge.metrics.settlingTime ? text::formatted("%.1f s", *e.edge.metrics.settlingTime)
+                                     : "never";
 }
 
 std::string ratioText(const BoundedEdge& e) {
-  return e.ratio ? fmt("%.2fx", *e.ratio) : "-";
+  return e.ratio ? text::formatted("%.2fx", *e.ratio) : "-";
 }
 
 nlohmann::json boundedEdgeJson(const BoundedEdge& e) {

@@ -1,4 +1,5 @@
 #include "host/hil/controller_table.hpp"
+#include "host/text/number_format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,16 +13,6 @@
 
 namespace lazo {
 namespace hil {
-
-namespace {
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-}  // namespace
 
 std::vector<std::string> contenderNames() {
   return {"pi", "pi-clamp-state", "pi-conditional", "state-feedback"};
@@ -89,24 +80,27 @@ std::string formatVersus(const std::vector<ContenderRun>& runs, bool withSeed) {
   for (size_t k = 0; k < runs[0].edges.size(); ++k) {
     const BoundedEdge& e = runs[0].edges[k];
     const std::string word = sim::overshootWord(e.edge);
-    out << "  " << sim::edgeHeading(e.edge) << fmt("  bound %.2f s\n", e.bound);
+    out << "  " << sim::edgeHeading(e.edge) << text::formatted("  bound %.2f s\n", e.bound);
     for (const auto& r : runs) {
       if (k >= r.edges.size()) continue;
       const BoundedEdge& o = r.edges[k];
-      row(r.contender.name, settlingText(o), ratioText(o), fmt("%.3f V", o.edge.metrics.finalValue),
-          word + fmt(" %.2f %%", o.edge.metrics.overshootPercent));
+      row(r.contender.name, settlingText(o), ratioText(o),
+          text::formatted("%.3f V", o.edge.metrics.finalValue),
+          word + text::formatted(" %.2f %%", o.edge.metrics.overshootPercent));
     }
     for (const auto& s :
          withSeed ? sim::seedFiguresFor(e.edge) : std::vector<sim::SeedEdgeFigures>()) {
       std::string os = word + " -";
       if (s.overshootPercent) {
-        os = word + fmt(" %.2f %%", *s.overshootPercent) +
-             fmt(" (%.4g %% of ", *s.overshootPercentOfTarget) + fmt("%.4g V)", e.edge.to);
+        os = word + text::formatted(" %.2f %%", *s.overshootPercent) +
+             text::formatted(" (%.4g %% of ", *s.overshootPercentOfTarget) +
+             text::formatted("%.4g V)", e.edge.to);
       }
-      const std::string settling =
-          s.settlingTime ? fmt("%.1f s", *s.settlingTime) : (s.neverSettles ? "never" : "-");
-      row(s.source, settling, s.settlingTime ? fmt("%.2fx", *s.settlingTime / e.bound) : "-",
-          s.finalValue ? fmt("%.3f V", *s.finalValue) : "-", os);
+      const std::string settling = s.settlingTime ? text::formatted("%.1f s", *s.settlingTime)
+                                                  : (s.neverSettles ? "never" : "-");
+      row(s.source, settling,
+          s.settlingTime ? text::formatted("%.2fx", *s.settlingTime / e.bound) : "-",
+          s.finalValue ? text::formatted("%.3f V", *s.finalValue) : "-", os);
     }
   }
   return out.str();
@@ -207,13 +201,14 @@ std::string formatTable(const std::vector<TableRow>& rows, const sim::Scenario& 
       << " Ohm, C1 " << base.plant.c1 << " F, C2 " << base.plant.c2
       << " F; worst corner: the largest ratio over "
       << "the 16 corners of +-" << options.tolerance * 100 << " % parts"
-      << (options.adcNoiseLsb > 0 ? fmt("; ADC noise %.3g LSB rms", options.adcNoiseLsb) : "")
+      << (options.adcNoiseLsb > 0 ? text::formatted("; ADC noise %.3g LSB rms", options.adcNoiseLsb)
+                                  : "")
       << "):\n";
   if (!rows.empty()) {
     const auto& n = rows[0];
     if (n.high.nominal && n.low.nominal) {
-      out << fmt("  bounds, nominal: high %.2f s,", n.high.nominal->bound)
-          << fmt(" low %.2f s\n", n.low.nominal->bound);
+      out << text::formatted("  bounds, nominal: high %.2f s,", n.high.nominal->bound)
+          << text::formatted(" low %.2f s\n", n.low.nominal->bound);
     }
   }
   char line[256];

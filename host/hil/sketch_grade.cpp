@@ -1,4 +1,5 @@
 #include "host/hil/sketch_grade.hpp"
+#include "host/text/number_format.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -13,12 +14,6 @@ namespace lazo {
 namespace hil {
 
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 std::vector<double> numbersIn(const std::string& list, const std::string& whole) {
   std::vector<double> out;
@@ -39,7 +34,7 @@ std::vector<double> numbersIn(const std::string& list, const std::string& whole)
 
 void requireVolts(double v, const std::string& whole) {
   if (!(v >= 0 && v <= 5)) {
-    throw std::invalid_argument("--reference: '" + whole + "': " + fmt("%g V", v) +
+    throw std::invalid_argument("--reference: '" + whole + "': " + text::formatted("%g V", v) +
                                 " lies outside the PWM's 0..5 V");
   }
 }
@@ -53,9 +48,9 @@ double ReferenceSpec::at(double t) const {
 
 std::string ReferenceSpec::describe() const {
   if (kind == Kind::kPrinted) return "the r the image prints";
-  if (kind == Kind::kFixed) return fmt("fixed %.3g V (--reference)", value);
-  return fmt("square wave %.3g V", high) + fmt(" for %.3g s, then ", half) + fmt("%.3g V", low) +
-         " (--reference)";
+  if (kind == Kind::kFixed) return text::formatted("fixed %.3g V (--reference)", value);
+  return text::formatted("square wave %.3g V", high) + text::formatted(" for %.3g s, then ", half) +
+         text::formatted("%.3g V", low) + " (--reference)";
 }
 
 ReferenceSpec parseReference(const std::string& text) {
@@ -81,7 +76,7 @@ ReferenceSpec parseReference(const std::string& text) {
   requireVolts(n[1], text);
   if (!(n[2] >= 0.1 && n[2] <= 3600)) {
     throw std::invalid_argument("--reference: '" + text + "': the half period " +
-                                fmt("%g s", n[2]) + " lies outside 0.1..3600 s");
+                                text::formatted("%g s", n[2]) + " lies outside 0.1..3600 s");
   }
   r.kind = ReferenceSpec::Kind::kSquare;
   r.low = n[0];
@@ -152,8 +147,8 @@ bool SketchGrade::pass() const {
 
 SketchGrade gradeEdges(const std::vector<BoundedEdge>& edges, const GradeSpecs& specs) {
   SketchGrade g;
-  g.verdicts = {{fmt("2 %% settling <= %g s", specs.settlingS)},
-                {fmt("overshoot < %g %% of the step", specs.overshootPercent)},
+  g.verdicts = {{text::formatted("2 %% settling <= %g s", specs.settlingS)},
+                {text::formatted("overshoot < %g %% of the step", specs.overshootPercent)},
                 {"final value within 2 % of r"}};
   for (const auto& e : edges) {
     EdgeGrade eg{e};

@@ -5,17 +5,12 @@
 
 #include "host/hil/sketch_grade.hpp"
 #include "host/sim/edge_report.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace hil {
 
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 std::string ramText(const SketchMeasures& m) {
   return m.ram ? std::to_string(*m.ram) + " B (.data + .bss)" : "unknown (a .hex: no sections)";
@@ -25,14 +20,14 @@ std::string callText(const CallStats& c) {
   if (c.calls == 0) return "never called";
   return std::to_string(c.calls) + " calls, " + std::to_string(c.minCycles) + ".." +
          std::to_string(c.maxCycles) + " cycles each, " +
-         fmt("%.3f ms in all", c.totalCycles / 16e3);
+         text::formatted("%.3f ms in all", c.totalCycles / 16e3);
 }
 
 std::string serialWriteText(const SketchMeasures& m) {
   if (!m.serialWriteNotMeasured.empty()) return "not measured (" + m.serialWriteNotMeasured + ")";
   const double share =
       m.simulatedSeconds > 0 ? m.serialWrite.totalCycles / kCpuHz / m.simulatedSeconds * 100 : 0.0;
-  return callText(m.serialWrite) + fmt(" (%.2f %% of the CPU: ", share) +
+  return callText(m.serialWrite) + text::formatted(" (%.2f %% of the CPU: ", share) +
          "with a full 64-byte buffer it waits there for room)";
 }
 
@@ -47,18 +42,21 @@ std::string measuresText(const GradedImage& image) {
       << " (potentiometer A1, switch pin 7)\n";
   const GridFit& s = m.sampling;
   out << "  sampling (" << m.outputPin << " conversion starts): " << s.instants << " instants ("
-      << m.conversions << " conversions); best-fit grid " << fmt("%.3f us", s.periodUs)
-      << fmt(", largest deviation %.3f us", s.fitDeviationUs)
-      << fmt("; against the nominal 100 ms: largest deviation %.3f us", s.nominalDeviationUs)
-      << fmt(", drift %+.4f s per minute\n", s.driftSecondsPerMinute);
+      << m.conversions << " conversions); best-fit grid " << text::formatted("%.3f us", s.periodUs)
+      << text::formatted(", largest deviation %.3f us", s.fitDeviationUs)
+      << text::formatted("; against the nominal 100 ms: largest deviation %.3f us",
+                         s.nominalDeviationUs)
+      << text::formatted(", drift %+.4f s per minute\n", s.driftSecondsPerMinute);
   const LatencyStats& l = m.latency;
   out << "  control latency (sampling instant to the next PWM write): " << l.measured << " of "
       << l.samples << " samples";
   if (l.measured)
-    out << fmt(", %.1f", l.minUs) << fmt("..%.1f us", l.maxUs) << fmt(", mean %.1f us", l.meanUs);
+    out << text::formatted(", %.1f", l.minUs) << text::formatted("..%.1f us", l.maxUs)
+        << text::formatted(", mean %.1f us", l.meanUs);
   out << "\n  serial: " << m.bytes << " bytes, " << m.lines << " lines (" << m.parsed << " parsed, "
       << m.rejected << " not parsed, " << m.replies << " '#' lines); "
-      << fmt("%.3f lines per sample\n", s.instants ? double(m.parsed) / double(s.instants) : 0.0);
+      << text::formatted("%.3f lines per sample\n",
+                         s.instants ? double(m.parsed) / double(s.instants) : 0.0);
   out << "  HardwareSerial::write: " << serialWriteText(m) << "\n";
   if (!m.profileSymbol.empty())
     out << "  " << m.profileSymbol << ": " << callText(m.profile) << "\n";
@@ -87,14 +85,16 @@ std::string edgeRow(const std::string& who, const EdgeGrade& g) {
 std::string seedRows(const sim::Edge& edge, double bound) {
   std::string out;
   for (const auto& f : sim::seedFiguresFor(edge)) {
-    const std::string settling =
-        f.settlingTime ? fmt("%.1f s", *f.settlingTime) : (f.neverSettles ? "never" : "-");
-    const std::string ratio = f.settlingTime ? fmt("%.2fx", *f.settlingTime / bound) : "-";
-    const std::string final = f.finalValue ? fmt("%.3f V", *f.finalValue) : "-";
+    const std::string settling = f.settlingTime ? text::formatted("%.1f s", *f.settlingTime)
+                                                : (f.neverSettles ? "never" : "-");
+    const std::string ratio =
+        f.settlingTime ? text::formatted("%.2fx", *f.settlingTime / bound) : "-";
+    const std::string final = f.finalValue ? text::formatted("%.3f V", *f.finalValue) : "-";
     std::string os = "-";
     if (f.overshootPercent) {
-      os = fmt("%.2f %%", *f.overshootPercent) + fmt(" (%.4g %% of ", *f.overshootPercentOfTarget) +
-           fmt("%.4g V)", edge.to);
+      os = text::formatted("%.2f %%", *f.overshootPercent) +
+           text::formatted(" (%.4g %% of ", *f.overshootPercentOfTarget) +
+           text::formatted("%.4g V)", edge.to);
     }
     char line[320];
     std::snprintf(line, sizeof line, "    %-35s settling %-6s %5s the limit   final %s  %s %s\n",
@@ -158,13 +158,13 @@ std::string formatGrades(const std::vector<GradedImage>& images, const GradeSpec
   std::ostringstream out;
   for (const auto& image : images) out << measuresText(image);
   if (images.empty()) return out.str();
-  out << "Edges graded against " << fmt("2 %% settling <= %g s", specs.settlingS)
-      << fmt(", overshoot < %g %% of the step", specs.overshootPercent)
+  out << "Edges graded against " << text::formatted("2 %% settling <= %g s", specs.settlingS)
+      << text::formatted(", overshoot < %g %% of the step", specs.overshootPercent)
       << ", final value within 2 % of r, and the time-optimal bound (settling / bound: x the "
          "limit); y is the plant's output at the image's sampling instants\n";
   for (size_t k = 0; k < images[0].grade.edges.size(); ++k) {
     const BoundedEdge& e = images[0].grade.edges[k].edge;
-    out << "  " << sim::edgeHeading(e.edge) << fmt("  bound %.2f s\n", e.bound);
+    out << "  " << sim::edgeHeading(e.edge) << text::formatted("  bound %.2f s\n", e.bound);
     for (const auto& image : images) {
       if (k < image.grade.edges.size()) out << edgeRow(image.name, image.grade.edges[k]);
     }

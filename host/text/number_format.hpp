@@ -1,5 +1,6 @@
 #pragma once
 /// Number formatting shared by the host libraries and commands.
+#include <cstdio>
 #include <sstream>
 #include <string>
 
@@ -13,6 +14,14 @@ inline std::string formatNumber(double v, int significantDigits = 6) {
   out.precision(significantDigits);
   out << v;
   return out.str();
+}
+
+/// v through a printf format with one double conversion ("%.2f s", "%+.1f %%"): a number with the
+/// decimals a table column wants, at most 127 characters.
+inline std::string formatted(const char* format, double v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
 }
 
 }  // namespace text
