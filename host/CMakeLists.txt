@@ -45,7 +45,8 @@ add_subdirectory(design)
 
 add_library(lazo_hil STATIC hil/simavr_board.cpp hil/uno_pins.cpp hil/elf_image.cpp hil/board_options.cpp hil/hil_timing.cpp hil/pty_bridge.cpp
             hil/bounded_edges.cpp hil/controller_table.cpp hil/sketch_grade.cpp
-            hil/sketch_report.cpp hil/sketch_run.cpp)
+            hil/sketch_report.cpp hil/sketch_run.cpp hil/spin_fast_forward.cpp
+            hil/phase_correct_timers.cpp)
 target_link_libraries(lazo_hil PUBLIC lazo_sim lazo_plant lazo_hal_host lazo_telemetry lazo_control
                       lazo_io PRIVATE lazo_paths PkgConfig::SIMAVR ${LIBELF})
 add_dependencies(lazo_hil firmware_avr)

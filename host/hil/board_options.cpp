@@ -23,6 +23,9 @@ void BoardOptions::add(CLI::App& c, bool withPty) {
                "With --pty: the board does not reset when a program opens its port (a UNO's DTR "
                "line resets it)");
   }
+  c.add_flag("--no-fast-forward", noFastForward,
+             "Execute every cycle: no skipping of the busy-wait passes that change nothing (the "
+             "same run to the cycle, slower; for checking that)");
   c.add_option("--eeprom", eepromFile,
                "The board's EEPROM, kept in this file across runs (1024 B; a new file is a "
                "blank board, all 0xFF); written back at the end of the run")
@@ -31,6 +34,7 @@ void BoardOptions::add(CLI::App& c, bool withPty) {
 
 void BoardOptions::apply(HilConfig& config, bool settingsGiven) const {
   config.bootloader = noBootloader ? "" : defaultBootloaderPath();
+  config.fastForward = !noFastForward;
   if (eepromFile.empty()) return;
   if (settingsGiven) {
     throw std::invalid_argument(

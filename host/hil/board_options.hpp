@@ -14,6 +14,7 @@ namespace hil {
 struct BoardOptions {
   bool noBootloader = false;
   bool noResetOnOpen = false;
+  bool noFastForward = false;
   std::string eepromFile;
   /// withPty: also --no-reset-on-open (the port's DTR reset exists with --pty only).
   void add(CLI::App& command, bool withPty = true);

@@ -89,6 +89,7 @@ sim::RunSummary sketchSummary(const hil::SketchRun& s, const sim::Scenario& scen
   run.telemetry = &s.shown;
   run.simulatedSeconds = s.run.simulatedSeconds();
   run.wallSeconds = s.run.wallSeconds;
+  run.fastForwarded = s.run.fastForwardedShare();
   run.controller = s.graded.foreign ? "unknown: a foreign image (no lazo descriptor), "
                                       "measured from the simulation and from what it prints"
                                     : "the image's, measured as a sketch's (--foreign)";
@@ -423,6 +424,7 @@ void addHilCommand(CLI::App& app) {
     run.telemetry = &hil.telemetry;
     run.simulatedSeconds = hil.simulatedSeconds();
     run.wallSeconds = hil.wallSeconds;
+    run.fastForwarded = hil.fastForwardedShare();
     const auto sampling = hil::periodStats(hil.outputSampleCycles, 100000.0);
     char buf[256];
     std::snprintf(buf, sizeof buf,

@@ -14,6 +14,8 @@
 #include "firmware/core/board.hpp"
 #include "hal/host/uno_converters.hpp"
 #include "host/hil/elf_image.hpp"
+#include "host/hil/phase_correct_timers.hpp"
+#include "host/hil/spin_fast_forward.hpp"
 #include "host/hil/uno_pins.hpp"
 #include "host/paths/install_paths.hpp"
 #include "host/plant/rc_ladder.hpp"
@@ -69,18 +71,24 @@ struct CallProfile {
   uint64_t start = 0;
   uint32_t returnAddress = UINT32_MAX;
   std::vector<uint64_t>* calls = nullptr;
+  uint64_t events = 0;  // entries and returns seen (a pass through either is not idle)
   void step(const avr_t* avr, uint64_t now) {
     if (!entry) return;
     if (avr->pc == entry && returnAddress == UINT32_MAX) {
+      ++events;
       start = now;
       const uint16_t sp = uint16_t(avr->data[kSpl] | (avr->data[kSph] << 8));
       returnAddress = 2u * ((uint32_t(avr->data[sp + 1]) << 8) | avr->data[sp + 2]);
     } else if (avr->pc == returnAddress) {
+      ++events;
       calls->push_back(now - start);
       returnAddress = UINT32_MAX;
     }
   }
 };
+
+// The longest batch of instructions simavr runs between two of the harness's checks: 4 us.
+constexpr avr_cycle_count_t kBatchCycles = 64;
 
 // Simulated seconds accepted anywhere (silence limit, event times): 1e6 s is 1.6e13 cycles.
 constexpr double kMaxSeconds = 1e6;
@@ -181,6 +189,21 @@ class Harness {
   uint16_t burstSum_ = 0;         // the A2 codes given in this burst
   uint8_t burstConversions_ = 0;  // and how many
   uint64_t lastActivityCycle_ = 0;
+  // What the harness saw the image do (pin edges, register writes, conversions, bytes): a
+  // busy-wait pass during which it changed is not idle (spin_fast_forward.hpp).
+  uint64_t hooks_ = 0;
+  SpinFastForward fastForward_;
+  PhaseCorrectTimers phaseCorrect_;
+  // The timers' count registers, read through onCountRead (a count changes with every timer
+  // clock: a pass that reads one is never idle); simavr's own read hooks, called from it.
+  struct CountRead {
+    uint16_t addr;
+    avr_io_read_t read;
+    void* param;
+  };
+  CountRead countReads_[3] = {
+      {0x46, nullptr, nullptr}, {0x84, nullptr, nullptr}, {0xb2, nullptr, nullptr}};
+  static uint8_t onCountRead(avr_t* avr, avr_io_addr_t addr, void* self);
   record::FirmwareImage image_;
   std::deque<char> input_;  // bytes waiting for the receive line
   uint64_t nextInputCycle_ = 0;
@@ -251,6 +274,14 @@ void Harness::load() {
 }
 
 void Harness::wire() {
+  phaseCorrect_.attach(avr_);
+  for (CountRead& c : countReads_) {  // TCNT0, TCNT1L, TCNT2: wrap simavr's hook
+    auto& io = avr_->io[AVR_DATA_TO_IO(c.addr)].r;
+    c.read = io.c;
+    c.param = io.param;
+    io.c = onCountRead;
+    io.param = this;
+  }
   avr_irq_t* pd6 = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ(pin_.port), pin_.bit);
   avr_irq_register_notify(pd6, onPin, this);
   // The writes that change the plant's input: its compare register, the timer's TCCRnA (the
@@ -297,7 +328,7 @@ void Harness::setSwitch(bool high) {
 
 void Harness::onPin(avr_irq_t*, uint32_t value, void* param) {
   auto* h = static_cast<Harness*>(param);
-  const bool high = value & 1;
+  const bool high = value & 1;      // the timer's doing, not a pass's: not in hooks_
   if (high == h->pinHigh_) return;  // a PORTD write re-drives the same level
   h->advancePlant();
   h->pwmDriven_ = true;
@@ -306,8 +337,18 @@ void Harness::onPin(avr_irq_t*, uint32_t value, void* param) {
   h->pinHigh_ = high;
 }
 
+uint8_t Harness::onCountRead(avr_t* avr, avr_io_addr_t addr, void* param) {
+  auto* h = static_cast<Harness*>(param);
+  ++h->hooks_;
+  for (const CountRead& c : h->countReads_) {
+    if (c.addr == addr && c.read) return c.read(avr, addr, c.param);
+  }
+  return avr->data[addr];
+}
+
 void Harness::onPwmWrite(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
   auto* h = static_cast<Harness*>(param);
+  ++h->hooks_;
   if (h->stores_[addr]) avr->data[addr] = v;
   auto& latency = h->result_.pwmWriteLatency;
   if (h->started_ && !latency.empty() && latency.back() < 0) {
@@ -317,6 +358,7 @@ void Harness::onPwmWrite(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param)
 
 void Harness::onDdrWrite(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
   auto* h = static_cast<Harness*>(param);
+  ++h->hooks_;
   if (h->stores_[addr]) avr->data[addr] = v;
   if (v & (1u << h->pin_.bit)) h->pwmDriven_ = true;
 }
@@ -332,6 +374,7 @@ void Harness::pollDuty() {
 
 void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
   auto* h = static_cast<Harness*>(param);
+  ++h->hooks_;
   union {
     avr_adc_mux_t mux;
     uint32_t v;
@@ -389,6 +432,7 @@ void Harness::onAdcTrigger(avr_irq_t*, uint32_t value, void* param) {
 
 void Harness::onUart(avr_irq_t*, uint32_t value, void* param) {
   auto* h = static_cast<Harness*>(param);
+  ++h->hooks_;
   h->lastActivityCycle_ = h->avr_->cycle;
   ++h->result_.uartBytes;
   if (!h->config_.bootloader.empty() && h->avr_->pc >= kBootloaderAddress) {
@@ -466,6 +510,11 @@ HilResult Harness::run() {
   const uint64_t endCycles = config_.seconds > 0 ? cyclesIn(config_.seconds) + tailCycles : 0;
   const uint64_t deadline = cyclesIn(config_.wiringDeadline);
   prepareProfiles();
+  // simavr runs instructions in batches of up to run_cycle_limit cycles (ending early at a cycle
+  // timer or a change of the I flag): the harness's checks come between batches. Batches of
+  // 4 us make a run several times faster and leave the hooks' timing (pins, conversions,
+  // bytes) exact; timing a function by its entry and return needs every instruction.
+  const avr_cycle_count_t batchCycles = profile_.entry || serialWrite_.entry ? 1 : kBatchCycles;
   std::vector<Event> events = config_.events;
   std::stable_sort(events.begin(), events.end(),
                    [](const Event& a, const Event& b) { return a.t < b.t; });
@@ -485,6 +534,7 @@ HilResult Harness::run() {
       break;
     }
     const bool inBootloader = bootloader && avr_->pc >= kBootloaderAddress;
+    avr_->run_cycle_limit = batchCycles;  // avr_reset() sets it back to 1
     const int state = avr_run(avr_);
     const uint64_t now = avr_->cycle;
     if (inBootloader) {
@@ -500,6 +550,7 @@ HilResult Harness::run() {
         lastActivityCycle_ = now;
       }
     }
+    phaseCorrect_.repair(avr_);
     if (state == cpu_Crashed) {
       char buf[96];
       std::snprintf(buf, sizeof buf, "firmware crashed at pc 0x%04x, t = %.6f s (cycle %llu)",
@@ -588,7 +639,29 @@ HilResult Harness::run() {
                                std::chrono::duration<double>(simSeconds / pace));
       std::this_thread::sleep_until(due);
     }
+    if (config_.fastForward &&
+        fastForward_.steady(avr_, hooks_ + profile_.events + serialWrite_.events)) {
+      // Every check above fires at the first instruction past its cycle: skip to before it.
+      uint64_t limit = std::min(nextInputCycle_, cap + bootCycles + 1);
+      if (config_.pollOpen) limit = std::min(limit, openCheck);
+      if (config_.pace > 0) limit = std::min(limit, paceCheck + 1);
+      if (config_.seconds == 0) limit = std::min(limit, lastActivityCycle_ + silence + 1);
+      if (deadline && (!started_ || !pwmDriven_)) {
+        limit = std::min(limit, deadline + bootCycles + 1);
+      }
+      if (started_) {
+        if (nextEvent < events.size()) {
+          limit = std::min(limit, result_.tick0Cycle + cyclesIn(events[nextEvent].t));
+        }
+        if (endCycles) limit = std::min(limit, result_.tick0Cycle + endCycles + 1);
+      }
+      if (!endCycles && result_.outputSampleCycles.size() >= config_.samples) {
+        limit = std::min(limit, result_.outputSampleCycles[config_.samples - 1] + tailCycles + 1);
+      }
+      fastForward_.skip(avr_, limit);
+    }
   }
+  result_.fastForwardedCycles = fastForward_.skippedCycles();
   advancePlant();
   result_.telemetry = telemetry::decode(result_.uart);
   result_.cycles = avr_->cycle;

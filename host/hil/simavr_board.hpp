@@ -88,6 +88,9 @@ struct HilConfig {
   /// > 0: simulated seconds per wall second (0: as fast as possible); the bootloader then runs
   /// at 1 (avrdude times its protocol in wall time).
   double pace = 0;
+  /// Skip the passes of a busy-wait that change nothing, up to the next event: the same run to
+  /// the cycle, faster (spin_fast_forward.hpp). false: every cycle executed (the reference).
+  bool fastForward = true;
   /// Called with each UART byte and its time (s); for the pty bridge.
   std::function<void(char, double)> onUartByte;
   /// Polled between instructions for bytes to put on the board's receive line now (the pty).
@@ -134,7 +137,8 @@ struct HilResult {
   uint32_t flashBytes = 0;           ///< the image's (one past its highest address)
   std::optional<uint32_t> ramBytes;  ///< static RAM, .data + .bss (.elf only)
   uint64_t tick0Cycle = 0;
-  uint64_t cycles = 0;  ///< simulated cycles run
+  uint64_t cycles = 0;               ///< simulated cycles run
+  uint64_t fastForwardedCycles = 0;  ///< of which skipped busy-wait passes (HilConfig::fastForward)
   uint64_t uartBytes = 0;
   uint64_t resets = 0;           ///< resets injected (events and port opens)
   uint64_t opens = 0;            ///< of which port opens
@@ -146,6 +150,9 @@ struct HilResult {
   double wallSeconds = 0;
   bool interrupted = false;  ///< ended by HilConfig::stop before its samples
   double simulatedSeconds() const { return double(cycles - tick0Cycle) / kCpuHz; }
+  double fastForwardedShare() const {
+    return cycles ? double(fastForwardedCycles) / double(cycles) : 0.0;
+  }
 };
 
 /// Runs the firmware. Throws std::runtime_error with a clear message for a missing or unreadable

@@ -97,6 +97,7 @@ nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges
       {"kind", run.kind},
       {"simulated_time", run.simulatedSeconds},
       {"wall_time", run.wallSeconds},
+      {"fast_forwarded", run.fastForwarded},
       {"lines", run.telemetry->records.size()},
       {"lines_malformed", run.telemetry->rejected.size()},
       {"lines_dropped", dropped},
@@ -171,9 +172,13 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
     std::cout << j.dump(2) << "\n";
     return;
   }
-  std::printf("%s run: %.1f s simulated in %.3f s wall (%.0fx real time)\n", run.kind.c_str(),
+  std::printf("%s run: %.1f s simulated in %.3f s wall (%.0fx real time", run.kind.c_str(),
               run.simulatedSeconds, run.wallSeconds,
               run.wallSeconds > 0 ? run.simulatedSeconds / run.wallSeconds : 0.0);
+  if (run.fastForwarded >= 0.005) {
+    std::printf("; %.0f %% of the cycles fast-forwarded, idle busy-waits", 100 * run.fastForwarded);
+  }
+  std::printf(")\n");
   if (!run.controller.empty()) {
     std::printf("controller: %s\n", run.controller.c_str());
   } else {

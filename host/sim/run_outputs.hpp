@@ -19,6 +19,9 @@ struct RunSummary {
   Scenario scenario;
   const telemetry::Telemetry* telemetry = nullptr;
   double simulatedSeconds = 0, wallSeconds = 0;
+  /// simavr: the share of the cycles skipped as idle busy-wait passes (host/hil/
+  /// spin_fast_forward.hpp); 0: none, or host-native.
+  double fastForwarded = 0;
   uint64_t linesDropped = 0, missedSamples = 0;
   /// Why linesDropped was not measured (plain telemetry carries no sample numbers); empty: it was.
   std::string droppedNotMeasured;

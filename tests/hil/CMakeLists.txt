@@ -72,8 +72,8 @@ add_dependencies(foreign_tests firmware_avr)
 gtest_discover_tests(foreign_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
 
 # Arduino sketches graded (the students' of tests/sketches, the library's SeedExperiment).
-add_executable(sketch_grade_tests sketch_grade_test.cpp)
-target_link_libraries(sketch_grade_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
+add_executable(sketch_grade_tests sketch_grade_test.cpp spin_fast_forward_test.cpp)
+target_link_libraries(sketch_grade_tests PRIVATE lazo_hil lazo_sim PkgConfig::SIMAVR GTest::gtest_main)
 target_compile_definitions(sketch_grade_tests PRIVATE
   LAZO_SKETCHES_DIR="${PROJECT_BINARY_DIR}/tests/sketches"
   LAZO_SEED_EXPERIMENT_HEX="${PROJECT_BINARY_DIR}/tests/arduino/SeedExperiment/build/SeedExperiment.ino.hex"
@@ -87,7 +87,12 @@ foreach(t Sketches.ADelay100LoopDriftsByItsLoopsOwnWork Sketches.AMillisSchedule
           Sketches.SeedExperimentGradesTheSameAsALazoImageAndAsAForeignOne
           SketchCommand.ExitZeroWhenEverySpecIsMetOneWhenOneIsNotTwoForUsage
           SketchCommand.VersusPutsTwoImagesSideBySide
-          SketchCommand.APtyRunsAForeignImageAndGradesIt)
+          SketchCommand.APtyRunsAForeignImageAndGradesIt
+          FastForward.AMillisScheduledSketchRunsTheSameToTheCycle
+          FastForward.ADelaySketchRunsTheSameToTheCycle
+          FastForward.TheSeedsSketchRunsTheSameToTheCycle
+          FastForward.TheLazoImageRunsTheSameToTheCycle
+          PhaseCorrectTimers.OverflowAtTheDatasheetsRate)
   add_test(NAME ${t} COMMAND sketch_grade_tests --gtest_filter=${t})
   set_tests_properties(${t} PROPERTIES LABELS "arduino;hil" TIMEOUT 600
                        FIXTURES_REQUIRED "arduino_sketch;sketch_delay_loop;sketch_millis_loop")
