@@ -4,6 +4,7 @@
 
 #include "host/board/serial_port.hpp"
 #include "host/cli/options.hpp"
+#include "host/io/stop_signal.hpp"
 
 namespace lazo {
 namespace board {
@@ -26,13 +27,15 @@ InterruptibleWaits::InterruptibleWaits() {
   action.sa_handler = onInterruptibleSignal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR
-  sigaction(SIGINT, &action, &oldInt_);
-  sigaction(SIGTERM, &action, &oldTerm_);
+  for (size_t i = 0; i < io::kStopSignals.size(); ++i) {
+    sigaction(io::kStopSignals[i], &action, &old_[i]);
+  }
 }
 
 InterruptibleWaits::~InterruptibleWaits() {
-  sigaction(SIGINT, &oldInt_, nullptr);
-  sigaction(SIGTERM, &oldTerm_, nullptr);
+  for (size_t i = 0; i < io::kStopSignals.size(); ++i) {
+    sigaction(io::kStopSignals[i], &old_[i], nullptr);
+  }
 }
 
 void addBaudOption(CLI::App& c, int& baud, const std::string& description) {

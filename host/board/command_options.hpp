@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "host/cli/cli_fwd.hpp"
+#include "host/io/stop_signal.hpp"
 
 namespace lazo {
 namespace board {
@@ -16,9 +17,9 @@ void addPortOptions(CLI::App& command, std::string& port, std::vector<std::strin
 /// --baud, one of the rates SerialPort opens at (its default: baud as given).
 void addBaudOption(CLI::App& command, int& baud, const std::string& description);
 
-/// While it lives, Ctrl-C (SIGINT, SIGTERM) interrupts the port's waits instead of ending the
-/// process (the bench link then throws "interrupted"), so that a command that opened the loop
-/// puts the board back before it ends.
+/// While it lives, Ctrl-C (SIGINT, SIGTERM, SIGHUP: io::kStopSignals) interrupts the port's waits
+/// instead of ending the process (the bench link then throws "interrupted"), so that a command that
+/// opened the loop puts the board back before it ends.
 class InterruptibleWaits {
  public:
   InterruptibleWaits();
@@ -27,8 +28,7 @@ class InterruptibleWaits {
   InterruptibleWaits& operator=(const InterruptibleWaits&) = delete;
 
  private:
-  struct sigaction oldInt_ {
-  }, oldTerm_{};
+  struct sigaction old_[io::kStopSignals.size()] = {};
 };
 
 }  // namespace board

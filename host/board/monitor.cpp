@@ -28,6 +28,13 @@ bool endsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
+// Where to keep a journal left behind: "run.csv.part" -> "run.recovered.csv".
+std::string recoveredName(const std::string& journal) {
+  std::string csv = journal.substr(0, journal.size() - std::string(".part").size());
+  if (endsWith(csv, ".csv")) csv.erase(csv.size() - 4);
+  return csv + ".recovered.csv";
+}
+
 // The journal is created, never truncated or followed: one left by a crashed run holds the only
 // copy of its lines, so it is refused rather than overwritten.
 std::FILE* createJournal(const std::string& path) {
@@ -35,8 +42,9 @@ std::FILE* createJournal(const std::string& path) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
   if (fd < 0 && errno == EEXIST) {
     throw std::runtime_error(path +
-                             " exists: a previous run's journal (the lines it recorded); move it "
-                             "away or delete it first");
+                             " is left from an interrupted run (the lines it recorded, "
+                             "CSV t,r,y,u,k): keep them with `mv " +
+                             path + " " + recoveredName(path) + "` or remove it, then run again");
   }
   if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   std::FILE* f = ::fdopen(fd, "w");
@@ -320,7 +328,7 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
         }
       }
       if (signals.raised()) {
-        result.ended = "interrupted";
+        result.ended = std::string("interrupted by ") + io::StopOnSignal::name();
         break;
       }
       if (durationOver()) {

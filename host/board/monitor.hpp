@@ -112,7 +112,7 @@ struct MonitorResult {
   double seconds = 0;  ///< host s from opening the port to the end
 };
 
-/// Runs until Ctrl-C (SIGINT or SIGTERM), the duration, the line count, or a vanished port
+/// Runs until Ctrl-C (SIGINT, SIGTERM or SIGHUP), the duration, the line count, or a vanished port
 /// (without reconnect); the recorder's files are complete when it returns, also when it throws.
 /// Throws std::runtime_error when the port cannot be opened at the start (without reconnect; a
 /// bad baud rate is std::invalid_argument), having discarded the recorder: no CSV is written.

@@ -161,7 +161,7 @@ void addDashboardCommand(CLI::App& app) {
     dashboard::Session session(config);
     dashboard::WebServer server(session, address);  // a port in use fails here, before the CSV
     session.writeCsv();             // fails now, not at the end, when the CSV cannot be written
-    io::StopOnSignal signals;       // Ctrl-C and SIGTERM end the dashboard
+    io::StopOnSignal signals;       // Ctrl-C, SIGTERM and SIGHUP end the dashboard
     std::signal(SIGPIPE, SIG_IGN);  // a page that went away is a failed write, not an end
     server.start();
     note("serving " + config.source + "; open " + server.url() +

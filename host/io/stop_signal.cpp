@@ -19,13 +19,13 @@ StopOnSignal::StopOnSignal() {
   action.sa_handler = onStop;
   sigemptyset(&action.sa_mask);
   action.sa_flags = 0;  // no SA_RESTART: a blocking poll() or read() returns EINTR at once
-  sigaction(SIGINT, &action, &previousInt_);
-  sigaction(SIGTERM, &action, &previousTerm_);
+  for (size_t i = 0; i < kStopSignals.size(); ++i)
+    sigaction(kStopSignals[i], &action, &previous_[i]);
 }
 
 StopOnSignal::~StopOnSignal() {
-  sigaction(SIGINT, &previousInt_, nullptr);
-  sigaction(SIGTERM, &previousTerm_, nullptr);
+  for (size_t i = 0; i < kStopSignals.size(); ++i)
+    sigaction(kStopSignals[i], &previous_[i], nullptr);
 }
 
 const volatile std::sig_atomic_t* StopOnSignal::flag() {
@@ -35,6 +35,7 @@ const volatile std::sig_atomic_t* StopOnSignal::flag() {
 const char* StopOnSignal::name() {
   if (gReceived == SIGINT) return "SIGINT";
   if (gReceived == SIGTERM) return "SIGTERM";
+  if (gReceived == SIGHUP) return "SIGHUP";
   return "";
 }
 

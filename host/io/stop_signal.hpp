@@ -1,10 +1,16 @@
 #pragma once
-/// SIGINT and SIGTERM turned into a flag while a run records: the run ends at its next check and
-/// writes what it has (marked partial) instead of dying with its outputs unwritten.
+/// SIGINT, SIGTERM and SIGHUP (a closed terminal or ssh session) turned into a flag while a run
+/// records: the run ends at its next check and writes what it has (marked partial), removing its
+/// links and temporaries, instead of dying with its outputs unwritten.
 #include <csignal>
+
+#include <array>
 
 namespace lazo {
 namespace io {
+
+/// The signals that end a run as Ctrl-C does (StopOnSignal, board::InterruptibleWaits).
+constexpr std::array<int, 3> kStopSignals = {SIGINT, SIGTERM, SIGHUP};
 
 class StopOnSignal {
  public:
@@ -17,12 +23,12 @@ class StopOnSignal {
   /// Non-zero once a signal arrived: the signal's number.
   static const volatile std::sig_atomic_t* flag();
   static int received() { return *flag(); }
-  /// "SIGINT", "SIGTERM" or "" when none arrived.
+  /// "SIGINT", "SIGTERM", "SIGHUP" or "" when none arrived.
   static const char* name();
   bool raised() const { return received() != 0; }
 
  private:
-  struct sigaction previousInt_, previousTerm_;
+  struct sigaction previous_[kStopSignals.size()];
 };
 
 }  // namespace io

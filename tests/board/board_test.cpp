@@ -204,7 +204,7 @@ TEST(BoardRecorder, DiscardLeavesNoFolderItCreatedAndKeepsEverythingElse) {
   std::ofstream(dir / "kept" / "run.csv.part") << "t,r,y,u\n0,1,1,1\n";
   EXPECT_NE(messageOf([&] {
               Recorder r((dir / "kept" / "run.csv").string(), (dir / "other" / "r.txt").string());
-            }).find("previous run's journal"),
+            }).find("run.csv.part is left from an interrupted run"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "other"));
   EXPECT_EQ(slurp(dir / "kept" / "run.csv.part"), "t,r,y,u\n0,1,1,1\n");

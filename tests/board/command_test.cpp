@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "host/telemetry/csv.hpp"
 
@@ -654,10 +655,11 @@ TEST(BoardCommands, MonitorReconnects) {
   EXPECT_NE(m.err.find("vanished"), std::string::npos) << m.err;
 }
 
-// Ctrl-C: the CSV is complete (every line the harness sent), the journal gone, metrics printed.
-TEST(BoardCommands, MonitorStopsCleanlyOnCtrlC) {
+// Ctrl-C, SIGTERM or a closed terminal (SIGHUP): the CSV is complete (every line the harness
+// sent), the journal and every temporary gone, metrics printed, exit 0.
+void monitorStopsCleanlyOn(int signal, const std::string& name) {
   requireBuild();
-  const fs::path dir = scratch("sigint");
+  const fs::path dir = scratch("signal_" + name);
   const std::string link = (dir / "uno").string();
   // --reconnect keeps the monitor waiting after the run, until the signal.
   Background monitor("monitor --reconnect --port " + quote(link) + " --csv " +
@@ -671,11 +673,25 @@ TEST(BoardCommands, MonitorStopsCleanlyOnCtrlC) {
   ASSERT_EQ(hil.status, 0) << hil.err;
   const size_t lines =
       nlohmann::json::parse(hil.out.substr(hil.out.find('{')))["lines"].get<size_t>();
-  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  ASSERT_EQ(::kill(pid, signal), 0);
   const Result m = monitor.finish();
   ASSERT_EQ(m.status, 0) << m.err;
-  EXPECT_NE(m.out.find("ended: interrupted"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("ended: interrupted by " + name), std::string::npos) << m.out;
   EXPECT_NE(m.out.find("Edges"), std::string::npos) << m.out;
   EXPECT_EQ(lazo::telemetry::readRecords((dir / "monitor.csv").string()).size(), lines);
-  EXPECT_FALSE(fs::exists(dir / "monitor.csv.part"));
+  // Only the outputs: no journal (.part), no private folder of a temporary.
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
+  std::sort(left.begin(), left.end());
+  const std::vector<std::string> outputs = {"hil.csv", "hil.txt", "monitor.csv",
+                                            "monitor.rejected.txt"};
+  EXPECT_EQ(left, outputs);
+}
+
+TEST(BoardCommands, MonitorStopsCleanlyOnCtrlC) {
+  monitorStopsCleanlyOn(SIGINT, "SIGINT");
+}
+
+TEST(BoardCommands, MonitorStopsCleanlyOnSighup) {
+  monitorStopsCleanlyOn(SIGHUP, "SIGHUP");
 }

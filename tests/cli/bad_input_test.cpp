@@ -243,7 +243,12 @@ std::vector<Case> cases() {
   add({"sim", "--no-plot", "--csv", "same.csv", "--lines", "same.csv"});
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "X.csv", "--rejected", "X.csv"});
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "run.csv"});  // a port that is not there
-  add({"monitor", "--port", "/nonexistent/tty", "--csv", "journal.csv"});  // journal.csv.part left
+  // journal.csv.part left by a killed run: named, with what to do.
+  all.push_back({{"monitor", "--port", "/nonexistent/tty", "--csv", "journal.csv"},
+                 1,
+                 "journal.csv.part is left from an interrupted run (the lines it recorded, CSV "
+                 "t,r,y,u,k): keep them with `mv journal.csv.part journal.recovered.csv` or "
+                 "remove it, then run again"});
   // A port that is not there: no folder of the outputs is left behind, created or not.
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "new/deeper/run.csv"});
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "dir/new/run.csv", "--rejected",
@@ -595,7 +600,7 @@ std::string caseName(const ::testing::TestParamInfo<Case>& info) {
 
 INSTANTIATE_TEST_SUITE_P(AllCommands, BadInput, ::testing::ValuesIn(cases()), caseName);
 
-// `lazo hil --pty ARGS... --pty-link tty.link` in a folder of its own, sent SIGTERM `settle`
+// `lazo hil --pty ARGS... --pty-link tty.link` in a folder of its own, sent `signal` `settle`
 // seconds after its pty link appeared (lazo installs its handlers before it makes the pty; a
 // fixed wall-clock delay can end before a slow start does, e.g. under the sanitizers).
 struct Terminated {
@@ -603,8 +608,8 @@ struct Terminated {
   int status = 0;
   std::string stderrText;
 };
-Terminated sigtermHilOnPty(const std::string& name, std::vector<std::string> args,
-                           useconds_t settle) {
+Terminated signalHilOnPty(const std::string& name, std::vector<std::string> args, useconds_t settle,
+                          int signal) {
   Terminated t;
   t.dir = fs::temp_directory_path() / ("lazo-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(t.dir);
@@ -636,7 +641,7 @@ Terminated sigtermHilOnPty(const std::string& name, std::vector<std::string> arg
   if (!fs::exists(fs::symlink_status(t.dir / "tty.link")))
     ADD_FAILURE() << "no pty link after 60 s";
   ::usleep(settle);
-  ::kill(pid, SIGTERM);
+  ::kill(pid, signal);
   char buf[4096];
   ssize_t n;
   while ((n = ::read(err[0], buf, sizeof buf)) > 0) t.stderrText.append(buf, size_t(n));
@@ -645,38 +650,47 @@ Terminated sigtermHilOnPty(const std::string& name, std::vector<std::string> arg
   return t;
 }
 
-// SIGTERM (or Ctrl-C) while `lazo hil --pty` waits for its first client: it stops waiting, says
-// so in one line, exits 1, and removes the pty link; no output file is written.
-TEST(Signals, SigtermWhileHilWaitsForAClientEndsIt) {
-  const Terminated t = sigtermHilOnPty(
-      "sigwait", {"--duration", "10", "--no-plot", "--csv", "run.csv", "--lines", "run.txt"},
-      200000);
+// SIGTERM (or Ctrl-C, or SIGHUP: the terminal closed) while `lazo hil --pty` waits for its first
+// client: it stops waiting, says so in one line, exits 1, and removes the pty link; no output
+// file is written.
+void expectWaitEndedBy(int signal, const std::string& name) {
+  const Terminated t = signalHilOnPty(
+      "sigwait" + name, {"--duration", "10", "--no-plot", "--csv", "run.csv", "--lines", "run.txt"},
+      200000, signal);
   const std::string& text = t.stderrText;
   ASSERT_TRUE(WIFEXITED(t.status))
       << "ended by a signal (the 60-s alarm: it kept waiting): " << text;
   EXPECT_EQ(WEXITSTATUS(t.status), 1) << text;
-  EXPECT_NE(text.find("interrupted by SIGTERM while waiting for a client"), std::string::npos)
+  EXPECT_NE(text.find("interrupted by " + name + " while waiting for a client"), std::string::npos)
       << text;
   EXPECT_FALSE(fs::exists(fs::symlink_status(t.dir / "tty.link"))) << "the pty link was left";
   EXPECT_FALSE(fs::exists(t.dir / "run.csv"));
   fs::remove_all(t.dir);
 }
 
-// SIGTERM during `lazo hil --pty`: what was recorded is written (marked partial), the pty link
+TEST(Signals, SigtermWhileHilWaitsForAClientEndsIt) {
+  expectWaitEndedBy(SIGTERM, "SIGTERM");
+}
+
+TEST(Signals, SighupWhileHilWaitsForAClientEndsIt) {
+  expectWaitEndedBy(SIGHUP, "SIGHUP");
+}
+
+// A signal during `lazo hil --pty`: what was recorded is written (marked partial), the pty link
 // is removed, one line on stderr, exit 1. The signal comes half a second into a run of a
 // simulated day paced at 100x (864 s of wall time), so it always lands inside the run; what the
 // test asserts does not depend on how much was recorded by then.
-TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
-  const Terminated t = sigtermHilOnPty("sigterm",
-                                       {"--no-wait", "--pace", "100", "--duration", "86400",
-                                        "--no-plot", "--csv", "run.csv", "--lines", "run.txt"},
-                                       500000);
+void expectRunEndedBy(int signal, const std::string& name) {
+  const Terminated t = signalHilOnPty("sigrun" + name,
+                                      {"--no-wait", "--pace", "100", "--duration", "86400",
+                                       "--no-plot", "--csv", "run.csv", "--lines", "run.txt"},
+                                      500000, signal);
   const std::string& text = t.stderrText;
   const fs::path& dir = t.dir;
   ASSERT_TRUE(WIFEXITED(t.status)) << "ended by a signal: " << text;
   EXPECT_EQ(WEXITSTATUS(t.status), 1) << text;
   EXPECT_EQ(text.find('\n'), text.size() - 1) << text;
-  EXPECT_NE(text.find("interrupted by SIGTERM"), std::string::npos) << text;
+  EXPECT_NE(text.find("interrupted by " + name), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "tty.link"))) << "the pty link was left";
   ASSERT_TRUE(fs::exists(dir / "run.csv"));
   std::ifstream csv(dir / "run.csv");
@@ -686,7 +700,7 @@ TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
   std::ifstream lines(dir / "run.txt");
   std::ostringstream all;
   all << lines.rdbuf();
-  EXPECT_NE(all.str().find("# partial: interrupted by SIGTERM"), std::string::npos);
+  EXPECT_NE(all.str().find("# partial: interrupted by " + name), std::string::npos);
   // Nothing else: no temporaries left behind.
   size_t files = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -695,6 +709,15 @@ TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
   }
   EXPECT_EQ(files, 2u);
   fs::remove_all(dir);
+}
+
+TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
+  expectRunEndedBy(SIGTERM, "SIGTERM");
+}
+
+// SIGHUP lost the whole recording and left the link (issue 27): now as SIGTERM.
+TEST(Signals, SighupDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
+  expectRunEndedBy(SIGHUP, "SIGHUP");
 }
 
 TEST(BadInputTable, HoldsAtLeast300Cases) {
