@@ -66,6 +66,8 @@ int main(int argc, char** argv) {
   lazo::cli::addDoctorCommand(app);
   // Every floating-point option refuses nan, inf, hex and garbage, also those without a range.
   lazo::cli::addFiniteChecks(app);
+  // After parsing, before the command's callback starts any work: no output replaces an input.
+  app.parse_complete_callback([&app] { lazo::cli::requireOutputsApartFromInputs(app); });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

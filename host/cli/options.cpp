@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -76,6 +77,35 @@ std::string normalised(const std::string& path) {
 
 // The name of number()'s validators, which addFiniteChecks() leaves alone.
 const char* const kNumberValidator = "lazo-number";
+// The names of inputFile()'s and outputFile()'s, by which requireOutputsApartFromInputs() finds
+// a command's files.
+const char* const kInputValidator = "lazo-input";
+const char* const kOutputValidator = "lazo-output";
+
+bool hasValidator(const CLI::Option& option, const char* name) {
+  try {
+    const_cast<CLI::Option&>(option).get_validator(name);
+    return true;
+  } catch (const CLI::OptionNotFound&) {
+    return false;
+  }
+}
+
+// The files an option names: the values given, else its default.
+std::vector<std::string> filesOf(const CLI::Option& option) {
+  if (option.count() > 0) return option.results();
+  const std::string fallback = option.get_default_str();
+  return fallback.empty() ? std::vector<std::string>{} : std::vector<std::string>{fallback};
+}
+
+// An option's name for a message: "--csv", or a positional's in capitals ("LOG").
+std::string displayName(const CLI::Option& option) {
+  if (!option.get_lnames().empty()) return "--" + option.get_lnames()[0];
+  if (!option.get_snames().empty()) return "-" + option.get_snames()[0];
+  std::string name = option.get_single_name();
+  for (char& c : name) c = char(std::toupper(static_cast<unsigned char>(c)));
+  return name;
+}
 
 }  // namespace
 
@@ -168,11 +198,12 @@ CLI::Validator finiteNumber() {
 
 CLI::Validator inputFile(uint64_t maxBytes) {
   return CLI::Validator([maxBytes](std::string& path) { return inputProblem(path, maxBytes); },
-                        "FILE");
+                        "FILE", kInputValidator);
 }
 
 CLI::Validator outputFile() {
-  return CLI::Validator([](std::string& path) { return io::outputProblem(path); }, "");
+  return CLI::Validator([](std::string& path) { return io::outputProblem(path); }, "",
+                        kOutputValidator);
 }
 
 CLI::Validator outputFolder() {
@@ -196,15 +227,46 @@ void requireWork(double steps, double limit, const std::string& what, const std:
                               (hint.empty() ? "" : " (" + hint + ")"));
 }
 
+bool sameFile(const std::string& a, const std::string& b) {
+  if (a.empty() || b.empty()) return false;
+  if (normalised(a) == normalised(b)) return true;
+  // Two names of one file: a hard link, or a symlink to the other.
+  struct stat sa, sb;
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev &&
+         sa.st_ino == sb.st_ino;
+}
+
 void requireDistinctOutputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
   for (size_t i = 0; i < outputs.size(); ++i) {
-    if (outputs[i].second.empty()) continue;
     for (size_t k = i + 1; k < outputs.size(); ++k) {
-      if (normalised(outputs[i].second) != normalised(outputs[k].second)) continue;
+      if (!sameFile(outputs[i].second, outputs[k].second)) continue;
       throw std::invalid_argument(outputs[i].first + " and " + outputs[k].first +
                                   " name the same file " + outputs[i].second);
     }
   }
+}
+
+void requireOutputsApartFromInputs(const CLI::App& command) {
+  std::vector<std::pair<std::string, std::string>> inputs, outputs;
+  for (const CLI::Option* option : command.get_options()) {
+    const bool input = hasValidator(*option, kInputValidator);
+    if (!input && !hasValidator(*option, kOutputValidator)) continue;
+    for (const std::string& file : filesOf(*option)) {
+      (input ? inputs : outputs).emplace_back(displayName(*option), file);
+    }
+  }
+  for (const auto& [output, outPath] : outputs) {
+    for (const auto& [input, inPath] : inputs) {
+      if (!sameFile(outPath, inPath)) continue;
+      // The path once when both were given as the same text, else each as given.
+      const std::string names =
+          outPath == inPath
+              ? output + " names the same file as " + input + " (" + inPath + ")"
+              : output + " " + outPath + " names the same file as " + input + " " + inPath;
+      throw std::invalid_argument(names + ": an output may not overwrite an input");
+    }
+  }
+  for (const CLI::App* sub : command.get_subcommands()) requireOutputsApartFromInputs(*sub);
 }
 
 void addFiniteChecks(CLI::App& app) {

@@ -8,6 +8,9 @@
 ///   cli::requireWork(duration / h, 1e8, "--duration / --h");        // in the callback
 ///   cli::requireDistinctOutputs({{"--csv", csv}, {"--rejected", rejected}});
 ///
+/// An option checked by outputFile() may not name the file of one checked by inputFile(): main()
+/// refuses that for every command (requireOutputsApartFromInputs).
+///
 /// Numbers are decimal ("0.5", "-2", "1e-3") with an optional SI suffix (p n u m k M G:
 /// "100u", "9.96k"); no blanks, no hex, no inf or nan. main() gives finiteChecks() to every
 /// floating-point option of every command, so an option without a range still refuses nan.
@@ -69,10 +72,21 @@ void requireOutputFile(const std::string& what, const std::string& path);
 /// steps exceeds limit (or is not finite), so a run cannot go on for hours or fill the memory.
 void requireWork(double steps, double limit, const std::string& what, const std::string& hint = "");
 
-/// Outputs that name the same file (ignoring empty ones; "x/../a", links resolved) would
-/// overwrite each other: throws std::invalid_argument naming both options. An input file among
-/// them is checked the same way, so that no output replaces it.
+/// Whether a and b name one file: the same path once normalised ("./a", "x/../a", links
+/// resolved), or, when both exist, the same file (st_dev, st_ino: a hard link). Empty: never.
+bool sameFile(const std::string& a, const std::string& b);
+
+/// Outputs that name the same file (ignoring empty ones; sameFile()) would overwrite each other:
+/// throws std::invalid_argument naming both options. An input file among them is checked the
+/// same way, so that no output replaces it.
 void requireDistinctOutputs(const std::vector<std::pair<std::string, std::string>>& outputs);
+
+/// The one check that no output of a command replaces one of its inputs: every option checked by
+/// outputFile() against every option checked by inputFile() (values given, else defaults), in
+/// command and the subcommands it ran. Throws std::invalid_argument "--csv names the same file as
+/// --settings (d.json): an output may not overwrite an input". main() runs it after parsing,
+/// before any command's callback.
+void requireOutputsApartFromInputs(const CLI::App& command);
 
 /// Adds finiteNumber() to every floating-point option of app and its subcommands.
 void addFiniteChecks(CLI::App& app);

@@ -265,6 +265,44 @@ std::vector<Case> cases() {
   add({"motor", "identify", "--log", "log.csv", "--csv", "log.csv"});
   add({"sim", "--no-plot", "--csv", "dir/../same.csv", "--lines", "same.csv"});
   add({"sim", "--no-plot", "--csv", "link.csv", "--lines", "target.txt"});
+  // An output that names one of the command's inputs (issue 27: each was overwritten, exit 0),
+  // as typed, under another spelling, through a symlink or a hard link (../hard.json is one of
+  // ../shared.json): one message, from one check, before any work.
+  const std::string overwrite = "an output may not overwrite an input";
+  const auto refuseOverwrite = [&all, &overwrite](std::vector<std::string> args,
+                                                  const std::string& names) {
+    all.push_back({std::move(args), 1, names + ": " + overwrite});
+  };
+  refuseOverwrite({"sim", "--no-plot", "--settings", "no_pi.json", "--csv", "no_pi.json"},
+                  "--csv names the same file as --settings (no_pi.json)");
+  refuseOverwrite({"sim", "--no-plot", "--settings", "no_pi.json", "--lines", "./no_pi.json"},
+                  "--lines ./no_pi.json names the same file as --settings no_pi.json");
+  refuseOverwrite({"sim", "--settings", "no_pi.json", "--plot", "dir/../no_pi.json"},
+                  "--plot dir/../no_pi.json names the same file as --settings no_pi.json");
+  refuseOverwrite({"sim", "--no-plot", "--plant", "plant.json", "--csv", "plant.json"},
+                  "--csv names the same file as --plant (plant.json)");
+  refuseOverwrite({"sim", "--no-plot", "--settings", "link.csv", "--csv", "target.txt"},
+                  "--csv target.txt names the same file as --settings link.csv");
+  refuseOverwrite({"sim", "--no-plot", "--settings", "../shared.json", "--csv", "../hard.json"},
+                  "--csv ../hard.json names the same file as --settings ../shared.json");
+  // A default output is an output too: sim writes out/sim.csv unless told otherwise.
+  refuseOverwrite({"sim", "--no-plot", "--settings", "out/sim.csv"},
+                  "--csv names the same file as --settings (out/sim.csv)");
+  refuseOverwrite(
+      {"hil", "--no-plot", "--firmware", "no_descriptor.hex", "--csv", "no_descriptor.hex"},
+      "--csv names the same file as --firmware (no_descriptor.hex)");
+  refuseOverwrite(
+      {"hil", "--no-plot", "--firmware", "no_descriptor.hex", "--vcd", "no_descriptor.hex"},
+      "--vcd names the same file as --firmware (no_descriptor.hex)");
+  refuseOverwrite({"design", "--plant", "plant.json", "--emit-header", "plant.json"},
+                  "--emit-header names the same file as --plant (plant.json)");
+  refuseOverwrite(
+      {"dashboard", "--sim", "--csv", "no_descriptor.hex", "--firmware", "no_descriptor.hex"},
+      "--csv names the same file as --firmware (no_descriptor.hex)");
+  refuseOverwrite({"compare", "log.csv", "--plot", "log.csv"},
+                  "--plot names the same file as LOG (log.csv)");
+  refuseOverwrite({"motor", "identify", "--log", "log.csv", "--plot", "./log.csv"},
+                  "--plot ./log.csv names the same file as --log log.csv");
   // A plot named as no image format: refused before any work (no CSV written beside it).
   add({"sim", "--csv", "a.csv", "--plot", "noext"});
   add({"sim", "--csv", "a.csv", "--plot", "plot.csv"});
@@ -474,6 +512,8 @@ void makeFixtures(const fs::path& dir) {
   write("target.txt", "the target of a planted link\n");
   fs::create_symlink("target.txt", dir / "link.csv");
   fs::create_directory(dir / "dir");
+  fs::create_directory(dir / "out");
+  write("out/sim.csv", "t,r,y,u\n0,1,0.98,1.23\n");  // where `lazo sim` writes by default
   write("journal.csv.part", "t,r,y,u\n0,1,1,1\n");
   write("bad_checksum.hex", ":040000000C94340019\n" + eof);
   write("truncated.hex", ":100000000C9434000C94\n" + eof);
@@ -559,6 +599,9 @@ class BadInput : public ::testing::TestWithParam<Case> {
     fs::resize_file(root_ / "big.csv", 65u << 20);
     std::ofstream(root_ / "big.hex") << ":";
     fs::resize_file(root_ / "big.hex", 2u << 20);
+    // One file under two names (a hard link), shared like ../big.*: a copy would be two files.
+    std::ofstream(root_ / "shared.json") << R"({"format": "lazo-settings", "version": 2})";
+    fs::create_hard_link(root_ / "shared.json", root_ / "hard.json");
     fixtures_ = snapshot(root_ / "template");
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
