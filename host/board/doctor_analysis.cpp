@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "host/text/decimal.hpp"
+
 namespace lazo {
 namespace board {
 namespace doctor {
@@ -114,11 +116,11 @@ Finding vccFinding(const std::string& field) {
             "Vcc not measured: the firmware is too old to report it (every volt lazo prints "
             "assumes 5.00 V)"};
   }
-  char* end = nullptr;
-  const double v = std::strtod(field.c_str(), &end);
-  if (end == field.c_str() || *end != '\0' || !std::isfinite(v)) {
+  const auto parsed = text::parseDecimal(field, false);  // the grammar of every number lazo reads
+  if (!parsed) {
     return {"vcc", Level::kProblem, "the board reports vcc=" + field + ", which is not a number"};
   }
+  const double v = *parsed;
   // The firmware reads the 1.1 V bandgap against Vcc: one code of it is Vcc^2 / (1.1 V 1024).
   const double resolution = v * v / (1.1 * 1024);
   if (v < kVccLow - resolution || v > kVccHigh + resolution) {

@@ -15,11 +15,18 @@
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
 #include "host/cli/report_output.hpp"
+#include "host/text/decimal.hpp"
 
 namespace lazo {
 namespace cli {
 
 namespace {
+
+// The Vcc the board reported, null when it said none or no number (its finding says which).
+nlohmann::json vccJson(const std::string& field) {
+  const auto v = text::parseDecimal(field, false);
+  return v ? nlohmann::json(*v) : nlohmann::json();
+}
 
 nlohmann::json fitJson(const board::doctor::ModelFit& f) {
   if (!f.valid) return nullptr;
@@ -53,7 +60,7 @@ nlohmann::json reportJson(const std::string& port, const board::DoctorResult& r,
           {"findings", findings},
           {"firmware", r.version.empty() ? nlohmann::json() : nlohmann::json(r.version)},
           {"reset", r.reset},
-          {"vcc", r.vcc.empty() ? nlohmann::json() : nlohmann::json(std::stod(r.vcc))},
+          {"vcc", vccJson(r.vcc)},
           {"noise_a2_lsb", orNull(r.noiseA2)},
           {"noise_a1_lsb", orNull(r.noiseA1)},
           {"switch", r.switchReads},

@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include "firmware/core/crc16.hpp"
 #include "host/record/record_json.hpp"
+#include "host/text/decimal.hpp"
 
 namespace lazo {
 namespace board {
@@ -34,6 +36,19 @@ int32_t scaled(double v, double scale, int32_t lo, int32_t hi, const std::string
 }
 
 }  // namespace
+
+double boardNumber(const BoardState& state, const std::string& tag, const std::string& key,
+                   bool integer) {
+  const std::string& text = state.at(tag, key);
+  const std::optional<double> v = text::parseDecimal(text, false);
+  const bool whole = v && *v >= 0 && *v <= 65535 && *v == std::floor(*v);
+  if (!v || (integer && !whole)) {
+    throw std::runtime_error("the board's #" + tag + " line says " + key + "=" + text + ", not " +
+                             (integer ? "a whole number in 0..65535" : "a number") +
+                             ": is it running the lazo firmware?");
+  }
+  return *v;
+}
 
 void reportedPi(int32_t gainTimes1e4, int32_t zeroTimes1e5, std::string& gain, std::string& zero) {
   int16_t g0 = 0, g1 = 0;
@@ -66,11 +81,15 @@ std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardSta
   }
   std::vector<std::string> out;
   // The PI: K and z0 go together; one given alone keeps the board's other.
+  // What the board said is checked before it is used or reported (a k=abc said "lazo: stod").
+  const double boardGain = boardNumber(before, "pi", "k");
+  const double boardZero = boardNumber(before, "pi", "z");
+  boardNumber(before, "sf", "crc", true);
   expected.gain = before.at("pi", "k");
   expected.zero = before.at("pi", "z");
   if (gain || zero) {
-    const double k = gain ? *gain : std::stod(before.at("pi", "k"));
-    const double z = zero ? *zero : std::stod(before.at("pi", "z"));
+    const double k = gain ? *gain : boardGain;
+    const double z = zero ? *zero : boardZero;
     const int32_t k4 = scaled(k, 1e4, 1, kMaxGainTimes1e4, "tune: the gain K");
     const int32_t z5 = scaled(z, 1e5, 0, 100000, "tune: the zero z0");
     if (k4 * int64_t(z5) / 100000 > kMaxGainTimes1e4) {

@@ -55,6 +55,13 @@ inline constexpr const char* kUnsavedTuneNote =
 /// something other than what was sent.
 TuneResult runTune(BenchLink& link, const TuneRequest& request);
 
+/// A number the board reported in its state (`#TAG KEY=VALUE`), or std::runtime_error naming
+/// the field and what it said ("the board's #pi line says k=abc, not a number"): its replies
+/// are checked where they are read, never left to std::stod (whose error says only "stod").
+/// integer: a whole number in 0..65535 (a CRC) is required.
+double boardNumber(const BoardState& state, const std::string& tag, const std::string& key,
+                   bool integer = false);
+
 /// The board's report of a PI with these command values: "K" to 4 decimals and "z0" to 5, as the
 /// firmware prints them (`#pi k=... z=...`).
 void reportedPi(int32_t gainTimes1e4, int32_t zeroTimes1e5, std::string& gain, std::string& zero);

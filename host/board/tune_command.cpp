@@ -101,17 +101,18 @@ void addTuneCommand(CLI::App& app) {
          << r.stateFeedbackCrc << ": as sent\n";
     if (!r.note.empty()) text << "note: " << r.note << "\n";
     if (request.save) text << "saved: " << r.saveReply << "\n";
-    const nlohmann::json report = {{"port", path},
-                                   {"steps", steps},
-                                   {"controller", r.controller},
-                                   {"gain", std::stod(r.gain)},
-                                   {"zero", std::stod(r.zero)},
-                                   {"anti_windup", r.antiWindup},
-                                   {"state_feedback_crc", std::stoi(r.stateFeedbackCrc)},
-                                   {"checked", true},
-                                   {"saved", request.save},
-                                   {"save_reply", r.saveReply},
-                                   {"note", r.note}};
+    const nlohmann::json report = {
+        {"port", path},
+        {"steps", steps},
+        {"controller", r.controller},
+        {"gain", board::boardNumber(r.after, "pi", "k")},
+        {"zero", board::boardNumber(r.after, "pi", "z")},
+        {"anti_windup", r.antiWindup},
+        {"state_feedback_crc", int(board::boardNumber(r.after, "sf", "crc", true))},
+        {"checked", true},
+        {"saved", request.save},
+        {"save_reply", r.saveReply},
+        {"note", r.note}};
     printReport(opts->json, report, text.str());
     if (!request.save) std::fprintf(stderr, "lazo: note: %s\n", board::kUnsavedTuneNote);
   });

@@ -243,20 +243,25 @@ TEST(BoardBenchLink, ChecksLinesByTheirSampleNumbers) {
   EXPECT_EQ(link.rejectedLines(), 1u);
 }
 
-// A tune cut off part way (here the board stops answering after the first command) says what the
-// board had taken, since it may now run a mix of the old and new settings.
-TEST(BoardBenchLink, ATuneCutOffSaysWhatTheBoardTook) {
+// The firmware's answer to `?` (its state lines), with the #pi line given.
+std::string boardState(const std::string& piLine) {
+  return "#fw lazo v=0.4 reset=power-on start=cold\r\n" + piLine +
+         "\r\n"
+         "#loop ctl=pi lim=0..255\r\n#out mode=auto u=1.00\r\n"
+         "#ref src=switch now=square r=2.50\r\n#cnt n=2 drop=0 miss=0\r\n"
+         "#link tm=plain rx=0 bad=0\r\n#ee status=blank slot=-1 seq=0\r\n"
+         "#sf crc=26861 rec=55861\r\n";
+}
+
+// A board on a pty that boots, answers `?` with state and a `k` command with ackK (none: no
+// answer), until the test ends; runTune's message is returned.
+std::string tuneAgainstFakeBoard(const std::string& state, const std::string& ackK,
+                                 const lazo::board::TuneRequest& request) {
   Pty pty;
   SerialPort port(pty.slave, 9600);
   lazo::board::BenchLink link(port, 0.5);
   std::atomic<bool> done{false};
   std::thread board([&] {
-    const std::string state =
-        "#fw lazo v=0.4 reset=power-on start=cold\r\n#pi k=1.5995 z=0.95943 aw=none\r\n"
-        "#loop ctl=pi lim=0..255\r\n#out mode=auto u=1.00\r\n"
-        "#ref src=switch now=square r=2.50\r\n#cnt n=2 drop=0 miss=0\r\n"
-        "#link tm=plain rx=0 bad=0\r\n#ee status=blank slot=-1 seq=0\r\n"
-        "#sf crc=26861 rec=55861\r\n";
     pty.send("#boot lazo v=0.4 reset=external start=warm\r\nr:1.00\ty:1.00\tu:1.00\r\n");
     std::string in;
     while (!done) {
@@ -269,20 +274,43 @@ TEST(BoardBenchLink, ATuneCutOffSaysWhatTheBoardTook) {
       for (size_t end; (end = in.find('\n')) != std::string::npos; in.erase(0, end + 1)) {
         const std::string line = in.substr(0, end);
         if (line == "?") pty.send(state);
-        if (line.rfind("k ", 0) == 0) pty.send("#ok pi k=2.4000 z=0.95944 aw=none\r\n");
+        if (line.rfind("k ", 0) == 0 && !ackK.empty()) pty.send(ackK);
       }
     }
   });
-  lazo::board::TuneRequest request;
-  request.gain = 2.4;
-  request.controller = lazo::core::ControllerKind::kStateFeedback;
   const std::string why = messageOf([&] { lazo::board::runTune(link, request); });
   done = true;
   board.join();
+  return why;
+}
+
+// A tune cut off part way (here the board stops answering after the first command) says what the
+// board had taken, since it may now run a mix of the old and new settings.
+TEST(BoardBenchLink, ATuneCutOffSaysWhatTheBoardTook) {
+  lazo::board::TuneRequest request;
+  request.gain = 2.4;
+  request.controller = lazo::core::ControllerKind::kStateFeedback;
+  const std::string why = tuneAgainstFakeBoard(boardState("#pi k=1.5995 z=0.95943 aw=none"),
+                                               "#ok pi k=2.4000 z=0.95944 aw=none\r\n", request);
   EXPECT_NE(why.find("the board had acknowledged 1 of 2 commands (k 2.4000 0.95943) and saved "
                      "nothing: it may run a mix of the old and new settings"),
             std::string::npos)
       << why;
+}
+
+// A board that answers k=abc (issue 27: "lazo: stod") or a CRC that is no number: the field and
+// what it said are named, before anything is sent.
+TEST(BoardBenchLink, ATuneAgainstABoardReportingGarbageNamesTheField) {
+  lazo::board::TuneRequest zeroOnly;
+  zeroOnly.zero = 0.9;  // K comes from the board's k=
+  std::string why = tuneAgainstFakeBoard(boardState("#pi k=abc z=0.95943 aw=none"), "", zeroOnly);
+  EXPECT_NE(why.find("the board's #pi line says k=abc, not a number"), std::string::npos) << why;
+  EXPECT_EQ(why.find("sto"), std::string::npos) << why;
+  EXPECT_EQ(why.find("acknowledged"), std::string::npos) << "nothing was to be sent: " << why;
+  lazo::board::TuneRequest policyOnly;
+  policyOnly.antiWindup = lazo::core::AntiWindup::kNone;  // K and z0 are reported as the board's
+  why = tuneAgainstFakeBoard(boardState("#pi k=1.5995 z=0x1p3 aw=none"), "", policyOnly);
+  EXPECT_NE(why.find("the board's #pi line says z=0x1p3, not a number"), std::string::npos) << why;
 }
 
 // The gate on its own: the stale bytes and the rest of the line they cut into are dropped; the

@@ -77,4 +77,32 @@ TEST(Tune, RefusesWhatTheBoardCannotHoldOrNothingAtAll) {
   EXPECT_EQ(lines.back(), "ctl pi");
 }
 
+// The board's state is checked where tune reads it: a field that is no number is named with what
+// the board said (a CRC must be a whole number of 16 bits).
+TEST(Tune, ABoardStateThatIsNoNumberIsNamed) {
+  board::TuneRequest q;
+  q.gain = 2.0;
+  board::TuneResult r;
+  const auto messageFor = [&](const std::string& tag, const std::string& key,
+                              const std::string& value) {
+    board::BoardState s = boardRunning("pi");
+    s.lines[tag][key] = value;
+    try {
+      board::tuneCommands(q, s, r);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(messageFor("pi", "z", "abc"),
+            "the board's #pi line says z=abc, not a number: is it running the lazo firmware?");
+  EXPECT_EQ(messageFor("pi", "k", ""),
+            "the board's #pi line says k=, not a number: is it running the lazo firmware?");
+  EXPECT_EQ(messageFor("sf", "crc", "65536"),
+            "the board's #sf line says crc=65536, not a whole number in 0..65535: is it running "
+            "the lazo firmware?");
+  EXPECT_NE(messageFor("sf", "crc", "1.5").find("crc=1.5, not a whole number"), std::string::npos);
+  EXPECT_EQ(messageFor("sf", "crc", "65535"), "no error");
+}
+
 }  // namespace
