@@ -1,6 +1,11 @@
 #!/usr/bin/env python3
 """Render a PNG from a JSON plot description written by lazo (host/plot/plot.hpp).
 
+usage: lazo_plot.py SPEC.json, or lazo_plot.py - (the spec on stdin)
+
+lazo hands the image over as a file descriptor ("output_fd": 3, "format": "png"), so the helper
+opens no file by name that another process could swap; "output": "x.png" names a file instead.
+
 {"output": "x.png", "title": "...", "width": 10, "height": 6, "sharex": true,
  "panels": [{"ylabel": "V", "xlabel": "t (s)", "xscale": "linear", "yscale": "linear",
              "series": [{"x": [...], "y": [...], "label": "y", "style": "-", "step": false}],
@@ -12,13 +17,13 @@
              "legend": true, "legend_loc": "best", "legend_outside": false, "aspect_equal": false}]}
 """
 import json
+import os
 import sys
 
 
 def main():
     if len(sys.argv) != 2 or sys.argv[1] in ("-h", "--help"):
         print(__doc__)
-        print("usage: lazo_plot.py SPEC.json")
         return 0 if len(sys.argv) == 2 else 2
     try:
         import matplotlib
@@ -27,8 +32,11 @@ def main():
     except ImportError:
         print("lazo_plot: matplotlib is missing (apt-get install python3-matplotlib)", file=sys.stderr)
         return 3
-    with open(sys.argv[1]) as f:
-        spec = json.load(f)
+    if sys.argv[1] == "-":
+        spec = json.load(sys.stdin)
+    else:
+        with open(sys.argv[1]) as f:
+            spec = json.load(f)
     panels = spec["panels"]
     fig, axes = plt.subplots(len(panels), 1, figsize=(spec.get("width", 10), spec.get("height", 3.2 * len(panels))),
                              sharex=spec.get("sharex", False), squeeze=False)
@@ -78,7 +86,11 @@ def main():
         fig.tight_layout(rect=(0, 0, 1, 1 - 0.25 / fig.get_figheight()))
     else:
         fig.tight_layout()
-    fig.savefig(spec["output"], dpi=spec.get("dpi", 110))
+    if "output_fd" in spec:
+        with os.fdopen(spec["output_fd"], "wb") as out:
+            fig.savefig(out, format=spec.get("format", "png"), dpi=spec.get("dpi", 110))
+    else:
+        fig.savefig(spec["output"], dpi=spec.get("dpi", 110))
     return 0
 
 

@@ -362,12 +362,12 @@ void addHilCommand(CLI::App& app) {
     if (opts->noWait && opts->waitClient > 0) {
       throw std::invalid_argument("hil: --no-wait and --wait-client exclude each other");
     }
-    // The trace is written by simavr into a secure temporary, renamed into place at the end.
+    // The trace is written by simavr into a secure temporary, renamed into place at the end;
+    // simavr opens it by name: one that leads through lazo's descriptor, not the output folder.
     std::unique_ptr<io::AtomicFile> vcd;
     if (!opts->vcd.empty()) {
       vcd = std::make_unique<io::AtomicFile>(opts->vcd);
-      vcd->close();
-      config.vcdPath = vcd->temporaryPath();
+      config.vcdPath = vcd->descriptorPath();
     }
     std::unique_ptr<hil::PtyBridge> bridge;
     if (opts->pty) {

@@ -49,6 +49,29 @@ std::string targetProblem(const std::string& path) {
   return path + " is " + kindOf(st.st_mode) + ": lazo replaces only regular files";
 }
 
+// Can a file be created in folder? Probed with a file that has no name (O_TMPFILE), so there is
+// nothing to swap or leave behind; a named one (mkstemp) where the file system has no O_TMPFILE.
+std::string probeProblem(const std::string& folder) {
+#ifdef O_TMPFILE
+  int fd = ::open(folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0600);
+  if (fd >= 0) {
+    ::close(fd);
+    return "";
+  }
+  if (errno != EOPNOTSUPP && errno != EISDIR && errno != EINVAL) {
+    return "cannot create files in " + folder + ": " + std::strerror(errno);
+  }
+#endif
+  std::string probe = folder + "/.lazo-probe-XXXXXX";
+  std::vector<char> name(probe.begin(), probe.end());
+  name.push_back('\0');
+  const int named = ::mkstemp(name.data());
+  if (named < 0) return "cannot create files in " + folder + ": " + std::strerror(errno);
+  ::close(named);
+  ::unlink(name.data());
+  return "";
+}
+
 // Can a file be created in folder (or, when it is missing, in the nearest folder above it)?
 std::string folderProblem(std::string folder) {
   struct stat st;
@@ -60,14 +83,7 @@ std::string folderProblem(std::string folder) {
     folder = up;
   }
   if (!S_ISDIR(st.st_mode)) return folder + " is not a folder";
-  std::string probe = folder + "/.lazo-probe-XXXXXX";
-  std::vector<char> name(probe.begin(), probe.end());
-  name.push_back('\0');
-  const int fd = ::mkstemp(name.data());
-  if (fd < 0) return "cannot create files in " + folder + ": " + std::strerror(errno);
-  ::close(fd);
-  ::unlink(name.data());
-  return "";
+  return probeProblem(folder);
 }
 
 mode_t fileMode() {
@@ -131,28 +147,59 @@ void removeEmptyFolders(const std::vector<std::string>& folders) {
   for (const auto& folder : folders) ::rmdir(folder.c_str());
 }
 
-AtomicFile::AtomicFile(const std::string& path) : path_(path) {
+namespace {
+
+// Swaps of the private folder's name between its mkdtemp and its open tolerated before giving up:
+// each costs another process a won race, so a thousand in a row mean somebody is at it.
+constexpr int kPrivateFolderAttempts = 1000;
+
+// A folder made by mkdtemp, opened: its descriptor, or -1 when the name no longer leads to it (a
+// link or another's folder was put in its place; ours, moved away, stays empty).
+int openPrivateFolder(const std::string& name) {
+  const int fd = ::open(name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return -1;
+  struct stat st;
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode) && st.st_uid == ::geteuid() &&
+      (st.st_mode & 07777) == 0700) {
+    return fd;
+  }
+  ::close(fd);
+  return -1;
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(const std::string& path) : path_(path), base_(baseOf(path)) {
   const std::string problem = outputProblem(path);
   if (!problem.empty()) throw std::runtime_error("cannot write " + path + ": " + problem);
   const std::string folder = folderOf(path);
   createFolders(folder);
   // The temporary lives in a folder of its own, made by mkdtemp (0700, beside the target, so that
-  // the rename stays on one file system): the plot helper and simavr, which reopen it by name,
-  // write there and nowhere else, whatever another user does to the output folder meanwhile (it
-  // can neither enter nor move a folder it may not write).
-  std::string pattern = folder + "/." + baseOf(path) + ".XXXXXX";
-  std::vector<char> name(pattern.begin(), pattern.end());
-  name.push_back('\0');
-  if (!::mkdtemp(name.data())) {
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  // the rename stays on one file system) and opened once: another user can neither enter it nor
+  // change what is in it, and a swap of its name is seen at the open (then another is made).
+  for (int attempt = 0; attempt < kPrivateFolderAttempts && folderFd_ < 0; ++attempt) {
+    std::string pattern = folder + "/." + base_ + ".XXXXXX";
+    std::vector<char> name(pattern.begin(), pattern.end());
+    name.push_back('\0');
+    if (!::mkdtemp(name.data())) {
+      throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    }
+    private_ = name.data();
+    folderFd_ = openPrivateFolder(private_);
   }
-  private_ = name.data();
-  temporary_ = private_ + "/" + baseOf(path);  // the target's name: tools pick formats by it
-  fd_ =
-      ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, fileMode());
+  if (folderFd_ < 0) {
+    throw std::runtime_error("cannot write " + path +
+                             ": the private folder of its temporary was "
+                             "replaced " +
+                             std::to_string(kPrivateFolderAttempts) +
+                             " times in a row (another process is changing " + folder + ")");
+  }
+  // Named as the target, for anyone who looks; the tools get the descriptor, not the name.
+  fd_ = ::openat(folderFd_, base_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
+                 fileMode());
   if (fd_ < 0) {
     const std::string why = std::strerror(errno);
-    ::rmdir(private_.c_str());
+    removePrivateFolder();
     throw std::runtime_error("cannot write " + path + ": " + why);
   }
   ::fchmod(fd_, fileMode());
@@ -160,8 +207,25 @@ AtomicFile::AtomicFile(const std::string& path) : path_(path) {
 
 AtomicFile::~AtomicFile() {
   if (fd_ >= 0) ::close(fd_);
-  if (!committed_ && !temporary_.empty()) ::unlink(temporary_.c_str());
-  if (!private_.empty()) ::rmdir(private_.c_str());
+  if (!committed_ && folderFd_ >= 0) ::unlinkat(folderFd_, base_.c_str(), 0);
+  removePrivateFolder();
+}
+
+void AtomicFile::removePrivateFolder() {
+  if (folderFd_ < 0) return;
+  // Only by a name that still leads to it: another process may have renamed it (it then stays,
+  // empty, where that process put it).
+  struct stat mine, named;
+  if (::fstat(folderFd_, &mine) == 0 && ::lstat(private_.c_str(), &named) == 0 &&
+      mine.st_dev == named.st_dev && mine.st_ino == named.st_ino) {
+    ::rmdir(private_.c_str());
+  }
+  ::close(folderFd_);
+  folderFd_ = -1;
+}
+
+std::string AtomicFile::descriptorPath() const {
+  return fd_ < 0 ? "" : "/dev/fd/" + std::to_string(fd_);
 }
 
 void AtomicFile::write(const std::string& bytes) {
@@ -192,9 +256,10 @@ void AtomicFile::commit() {
   // A file replaced keeps its mode (a 0600 output came back 0644).
   struct stat st;
   if (::lstat(path_.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
-    ::chmod(temporary_.c_str(), st.st_mode & 07777);
+    ::fchmodat(folderFd_, base_.c_str(), st.st_mode & 07777, 0);
   }
-  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
+  // From the private folder's descriptor: whatever happened to its name, this is our file.
+  if (::renameat(folderFd_, base_.c_str(), AT_FDCWD, path_.c_str()) != 0) {
     throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
   }
   committed_ = true;

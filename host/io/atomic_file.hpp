@@ -1,10 +1,13 @@
 #pragma once
 /// Every file lazo writes goes through here: a temporary created in a private folder (mkdtemp,
-/// 0700) in the target's own folder (O_EXCL | O_NOFOLLOW: a link planted under any name is never
-/// followed; the tools that reopen it by name write inside that folder only), written, then
-/// renamed over the target, keeping the mode of a file it replaces. The target is never a device, a
-/// directory or a symlink: those are refused, so a
-/// `--csv /dev/sda` or a link planted at `out.csv` is left alone. Missing folders are created.
+/// 0700) in the target's own folder, written through a descriptor, then renamed over the target
+/// from that folder's descriptor, keeping the mode of a file it replaces. Another process that
+/// can write the output folder may rename or swap any name there; none of that reaches the
+/// temporary: the folder is opened once (O_NOFOLLOW, checked as this user's, 0700) and every
+/// later step goes through its descriptor or the file's, and the tools that write the file
+/// themselves (the plot helper, simavr's VCD) get the descriptor, not a name. The target is never
+/// a device, a directory or a symlink: those are refused, so a `--csv /dev/sda` or a link planted
+/// at `out.csv` is left alone. Missing folders are created.
 #include <string>
 #include <vector>
 
@@ -30,8 +33,15 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   const std::string& path() const { return path_; }
-  /// The temporary: hand it to a tool that writes the file itself (simavr's VCD, the plotter).
-  const std::string& temporaryPath() const { return temporary_; }
+  /// The temporary's descriptor (open until close() or commit()): handed to a tool that writes
+  /// the file itself (the plot helper gets it as a descriptor of its own).
+  int descriptor() const { return fd_; }
+  /// A name for the temporary that reaches it through this process's descriptor ("/dev/fd/N"),
+  /// never through a folder: for a library in this process that opens its output by name
+  /// (simavr's VCD). Valid until close() or commit().
+  std::string descriptorPath() const;
+  /// The private folder's name, for tests: it may have been renamed by another process since.
+  const std::string& privateFolder() const { return private_; }
   /// Appends bytes; throws std::runtime_error on a write error.
   void write(const std::string& bytes);
   /// Closes the temporary (so another program can read it) without renaming it.
@@ -40,7 +50,10 @@ class AtomicFile {
   void commit();
 
  private:
-  std::string path_, temporary_, private_;
+  void removePrivateFolder();
+
+  std::string path_, base_, private_;
+  int folderFd_ = -1;  // the private folder: every step after its creation goes through it
   int fd_ = -1;
   bool committed_ = false;
 };

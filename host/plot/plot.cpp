@@ -1,8 +1,12 @@
 #include "host/plot/plot.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -25,10 +29,44 @@ nlohmann::json toJson(const Series& s) {
   return j;
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
+// The helper's descriptor for the image: it writes there, and opens no file by name, so nothing
+// another process does to the output folder can redirect it.
+constexpr int kOutputFd = 3;
+
+// Runs lazo_plot.py with the spec on its stdin and outputFd as its kOutputFd; its wait status
+// (-1 when it could not start). The descriptors are dup2'ed in the child alone, so no other
+// program lazo starts inherits them.
+int runHelper(const std::string& spec, int outputFd) {
+  int in[2];
+  if (::pipe2(in, O_CLOEXEC) != 0) return -1;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, in[0], 0);
+  posix_spawn_file_actions_adddup2(&actions, outputFd, kOutputFd);
+  std::string python = paths::pythonInterpreter(), script = paths::toolsDir() + "/lazo_plot.py",
+              fromStdin = "-";
+  char* argv[] = {python.data(), script.data(), fromStdin.data(), nullptr};
+  pid_t pid = -1;
+  const int spawned = ::posix_spawnp(&pid, python.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(in[0]);
+  if (spawned != 0) {
+    ::close(in[1]);
+    return -1;
+  }
+  // A helper that died early leaves the pipe unread: its exit status says why (SIGPIPE is
+  // ignored, so the write fails instead).
+  for (size_t done = 0; done < spec.size();) {
+    const ssize_t n = ::write(in[1], spec.data() + done, spec.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += size_t(n);
+  }
+  ::close(in[1]);
+  int status = -1;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return status;
 }
 
 }  // namespace
@@ -52,11 +90,9 @@ void requireImagePath(const std::string& option, const std::string& path) {
 
 void render(const Figure& figure, const std::string& path) {
   requireImagePath("", path);
-  // Drawn into a secure temporary (its name keeps the extension, which matplotlib picks the
-  // format from), then renamed: a failed plot leaves no half-written image.
+  // Drawn into a secure temporary, then renamed: a failed plot leaves no half-written image.
   io::AtomicFile png(path);
-  nlohmann::json spec = {{"output", png.temporaryPath()},
-                         {"title", figure.title},
+  nlohmann::json spec = {{"title", figure.title},
                          {"sharex", figure.sharex},
                          {"width", figure.width},
                          {"panels", nlohmann::json::array()}};
@@ -77,14 +113,9 @@ void render(const Figure& figure, const std::string& path) {
     jp.update(p.extra);
     spec["panels"].push_back(jp);
   }
-  // The spec is a temporary of its own, never committed: removed when render returns.
-  io::AtomicFile specFile(path + ".plot.json");
-  specFile.write(spec.dump());
-  specFile.close();
-  const std::string command = shellQuote(paths::pythonInterpreter()) + " " +
-                              shellQuote(paths::toolsDir() + "/lazo_plot.py") + " " +
-                              shellQuote(specFile.temporaryPath());
-  const int status = std::system(command.c_str());
+  spec["output_fd"] = kOutputFd;
+  spec["format"] = imageFormat(path);
+  const int status = runHelper(spec.dump(), png.descriptor());
   if (status != 0) {
     const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     throw std::runtime_error("plot: " + path + " was not written (lazo_plot.py exit " +

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -35,11 +36,11 @@ TEST(AtomicFile, TheTemporaryLivesInAPrivateFolderNamedAsTheTarget) {
   const fs::path target = dir / "plot.png";
   {
     AtomicFile f(target.string());
-    const fs::path tmp = f.temporaryPath();
-    EXPECT_EQ(tmp.filename(), "plot.png");  // the extension tools pick the format by
-    EXPECT_EQ(tmp.parent_path().parent_path(), dir);
+    const fs::path folder = f.privateFolder();
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(folder / "plot.png")));
+    EXPECT_EQ(folder.parent_path(), dir);
     struct stat st;
-    ASSERT_EQ(::lstat(tmp.parent_path().c_str(), &st), 0);
+    ASSERT_EQ(::lstat(folder.c_str(), &st), 0);
     EXPECT_TRUE(S_ISDIR(st.st_mode));
     EXPECT_EQ(st.st_mode & 0777, 0700u) << "another user could swap names in it";
     EXPECT_EQ(st.st_uid, ::getuid());
@@ -83,6 +84,46 @@ TEST(AtomicFile, ALinkPlantedAtTheTargetIsNotFollowed) {
   fs::create_symlink(victim, dir / "out.png");  // planted while the run goes on
   EXPECT_THROW(f.commit(), std::runtime_error);
   EXPECT_EQ(read(victim), "keep");
+}
+
+// The worst moment, made deterministic: once the temporary exists, another process renames the
+// private folder away and plants a link under its name to a folder of links to a victim. The
+// writes (a tool opening descriptorPath() by name, as simavr does) and the rename into place
+// still reach only the temporary: the victim is untouched, the target holds what was written.
+TEST(AtomicFile, ASwappedPrivateFolderRedirectsNothing) {
+  const fs::path dir = scratch("swap");
+  const fs::path trap = scratch("swap_trap");
+  const fs::path victim = trap / "victim.txt";
+  std::ofstream(victim) << "keep";
+  fs::create_directories(trap / "links");
+  fs::create_symlink(victim, trap / "links" / "trace.vcd");
+  const fs::path target = dir / "trace.vcd";
+  {
+    AtomicFile f(target.string());
+    const fs::path folder = f.privateFolder();
+    fs::rename(folder, dir / "moved");
+    fs::create_symlink(trap / "links", folder);
+    std::FILE* byName = std::fopen(f.descriptorPath().c_str(), "w");
+    ASSERT_NE(byName, nullptr) << f.descriptorPath();
+    std::fputs("$date trace $end\n", byName);
+    std::fclose(byName);
+    f.commit();
+  }
+  EXPECT_EQ(read(victim), "keep");
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(target)));
+  EXPECT_EQ(read(target), "$date trace $end\n");
+  EXPECT_TRUE(fs::is_empty(dir / "moved")) << "the temporary was moved into place from it";
+}
+
+// The descriptor's name lives as long as the descriptor.
+TEST(AtomicFile, DescriptorPathIsGoneAfterCommit) {
+  const fs::path dir = scratch("descriptor");
+  AtomicFile f((dir / "a.csv").string());
+  EXPECT_EQ(f.descriptorPath().rfind("/dev/fd/", 0), 0u);
+  f.write("x");
+  f.commit();
+  EXPECT_EQ(f.descriptorPath(), "");
+  EXPECT_EQ(read(dir / "a.csv"), "x");
 }
 
 }  // namespace
