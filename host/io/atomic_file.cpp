@@ -149,9 +149,10 @@ void removeEmptyFolders(const std::vector<std::string>& folders) {
 
 namespace {
 
-// Swaps of the private folder's name between its mkdtemp and its open tolerated before giving up:
-// each costs another process a won race, so a thousand in a row mean somebody is at it.
-constexpr int kPrivateFolderAttempts = 1000;
+// Swaps of the private folder's name between its mkdtemp and its open tolerated before giving up
+// (each costs another process a won race; the race test's thread wins about 19 in 20): ten
+// thousand in a row take ~0.2 s and mean somebody is at it, not chance.
+constexpr int kPrivateFolderAttempts = 10000;
 
 // A folder made by mkdtemp, opened: its descriptor, or -1 when the name no longer leads to it (a
 // link or another's folder was put in its place; ours, moved away, stays empty).
