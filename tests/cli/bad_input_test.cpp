@@ -243,7 +243,12 @@ std::vector<Case> cases() {
   add({"sim", "--no-plot", "--csv", "same.csv", "--lines", "same.csv"});
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "X.csv", "--rejected", "X.csv"});
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "run.csv"});  // a port that is not there
-  add({"monitor", "--port", "/nonexistent/tty", "--csv", "journal.csv"});  // journal.csv.part left
+  // journal.csv.part left by a killed run: named, with what to do.
+  all.push_back({{"monitor", "--port", "/nonexistent/tty", "--csv", "journal.csv"},
+                 1,
+                 "journal.csv.part is left from an interrupted run (the lines it recorded, CSV "
+                 "t,r,y,u,k): keep them with `mv journal.csv.part journal.recovered.csv` or "
+                 "remove it, then run again"});
   // A port that is not there: no folder of the outputs is left behind, created or not.
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "new/deeper/run.csv"});
   add({"monitor", "--port", "/nonexistent/tty", "--csv", "dir/new/run.csv", "--rejected",
@@ -260,6 +265,44 @@ std::vector<Case> cases() {
   add({"motor", "identify", "--log", "log.csv", "--csv", "log.csv"});
   add({"sim", "--no-plot", "--csv", "dir/../same.csv", "--lines", "same.csv"});
   add({"sim", "--no-plot", "--csv", "link.csv", "--lines", "target.txt"});
+  // An output that names one of the command's inputs (issue 27: each was overwritten, exit 0),
+  // as typed, under another spelling, through a symlink or a hard link (../hard.json is one of
+  // ../shared.json): one message, from one check, before any work.
+  const std::string overwrite = "an output may not overwrite an input";
+  const auto refuseOverwrite = [&all, &overwrite](std::vector<std::string> args,
+                                                  const std::string& names) {
+    all.push_back({std::move(args), 1, names + ": " + overwrite});
+  };
+  refuseOverwrite({"sim", "--no-plot", "--settings", "no_pi.json", "--csv", "no_pi.json"},
+                  "--csv names the same file as --settings (no_pi.json)");
+  refuseOverwrite({"sim", "--no-plot", "--settings", "no_pi.json", "--lines", "./no_pi.json"},
+                  "--lines ./no_pi.json names the same file as --settings no_pi.json");
+  refuseOverwrite({"sim", "--settings", "no_pi.json", "--plot", "dir/../no_pi.json"},
+                  "--plot dir/../no_pi.json names the same file as --settings no_pi.json");
+  refuseOverwrite({"sim", "--no-plot", "--plant", "plant.json", "--csv", "plant.json"},
+                  "--csv names the same file as --plant (plant.json)");
+  refuseOverwrite({"sim", "--no-plot", "--settings", "link.csv", "--csv", "target.txt"},
+                  "--csv target.txt names the same file as --settings link.csv");
+  refuseOverwrite({"sim", "--no-plot", "--settings", "../shared.json", "--csv", "../hard.json"},
+                  "--csv ../hard.json names the same file as --settings ../shared.json");
+  // A default output is an output too: sim writes out/sim.csv unless told otherwise.
+  refuseOverwrite({"sim", "--no-plot", "--settings", "out/sim.csv"},
+                  "--csv names the same file as --settings (out/sim.csv)");
+  refuseOverwrite(
+      {"hil", "--no-plot", "--firmware", "no_descriptor.hex", "--csv", "no_descriptor.hex"},
+      "--csv names the same file as --firmware (no_descriptor.hex)");
+  refuseOverwrite(
+      {"hil", "--no-plot", "--firmware", "no_descriptor.hex", "--vcd", "no_descriptor.hex"},
+      "--vcd names the same file as --firmware (no_descriptor.hex)");
+  refuseOverwrite({"design", "--plant", "plant.json", "--emit-header", "plant.json"},
+                  "--emit-header names the same file as --plant (plant.json)");
+  refuseOverwrite(
+      {"dashboard", "--sim", "--csv", "no_descriptor.hex", "--firmware", "no_descriptor.hex"},
+      "--csv names the same file as --firmware (no_descriptor.hex)");
+  refuseOverwrite({"compare", "log.csv", "--plot", "log.csv"},
+                  "--plot names the same file as LOG (log.csv)");
+  refuseOverwrite({"motor", "identify", "--log", "log.csv", "--plot", "./log.csv"},
+                  "--plot ./log.csv names the same file as --log log.csv");
   // A plot named as no image format: refused before any work (no CSV written beside it).
   add({"sim", "--csv", "a.csv", "--plot", "noext"});
   add({"sim", "--csv", "a.csv", "--plot", "plot.csv"});
@@ -469,6 +512,8 @@ void makeFixtures(const fs::path& dir) {
   write("target.txt", "the target of a planted link\n");
   fs::create_symlink("target.txt", dir / "link.csv");
   fs::create_directory(dir / "dir");
+  fs::create_directory(dir / "out");
+  write("out/sim.csv", "t,r,y,u\n0,1,0.98,1.23\n");  // where `lazo sim` writes by default
   write("journal.csv.part", "t,r,y,u\n0,1,1,1\n");
   write("bad_checksum.hex", ":040000000C94340019\n" + eof);
   write("truncated.hex", ":100000000C9434000C94\n" + eof);
@@ -554,6 +599,9 @@ class BadInput : public ::testing::TestWithParam<Case> {
     fs::resize_file(root_ / "big.csv", 65u << 20);
     std::ofstream(root_ / "big.hex") << ":";
     fs::resize_file(root_ / "big.hex", 2u << 20);
+    // One file under two names (a hard link), shared like ../big.*: a copy would be two files.
+    std::ofstream(root_ / "shared.json") << R"({"format": "lazo-settings", "version": 2})";
+    fs::create_hard_link(root_ / "shared.json", root_ / "hard.json");
     fixtures_ = snapshot(root_ / "template");
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
@@ -595,7 +643,7 @@ std::string caseName(const ::testing::TestParamInfo<Case>& info) {
 
 INSTANTIATE_TEST_SUITE_P(AllCommands, BadInput, ::testing::ValuesIn(cases()), caseName);
 
-// `lazo hil --pty ARGS... --pty-link tty.link` in a folder of its own, sent SIGTERM `settle`
+// `lazo hil --pty ARGS... --pty-link tty.link` in a folder of its own, sent `signal` `settle`
 // seconds after its pty link appeared (lazo installs its handlers before it makes the pty; a
 // fixed wall-clock delay can end before a slow start does, e.g. under the sanitizers).
 struct Terminated {
@@ -603,8 +651,8 @@ struct Terminated {
   int status = 0;
   std::string stderrText;
 };
-Terminated sigtermHilOnPty(const std::string& name, std::vector<std::string> args,
-                           useconds_t settle) {
+Terminated signalHilOnPty(const std::string& name, std::vector<std::string> args, useconds_t settle,
+                          int signal) {
   Terminated t;
   t.dir = fs::temp_directory_path() / ("lazo-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(t.dir);
@@ -636,7 +684,7 @@ Terminated sigtermHilOnPty(const std::string& name, std::vector<std::string> arg
   if (!fs::exists(fs::symlink_status(t.dir / "tty.link")))
     ADD_FAILURE() << "no pty link after 60 s";
   ::usleep(settle);
-  ::kill(pid, SIGTERM);
+  ::kill(pid, signal);
   char buf[4096];
   ssize_t n;
   while ((n = ::read(err[0], buf, sizeof buf)) > 0) t.stderrText.append(buf, size_t(n));
@@ -645,38 +693,47 @@ Terminated sigtermHilOnPty(const std::string& name, std::vector<std::string> arg
   return t;
 }
 
-// SIGTERM (or Ctrl-C) while `lazo hil --pty` waits for its first client: it stops waiting, says
-// so in one line, exits 1, and removes the pty link; no output file is written.
-TEST(Signals, SigtermWhileHilWaitsForAClientEndsIt) {
-  const Terminated t = sigtermHilOnPty(
-      "sigwait", {"--duration", "10", "--no-plot", "--csv", "run.csv", "--lines", "run.txt"},
-      200000);
+// SIGTERM (or Ctrl-C, or SIGHUP: the terminal closed) while `lazo hil --pty` waits for its first
+// client: it stops waiting, says so in one line, exits 1, and removes the pty link; no output
+// file is written.
+void expectWaitEndedBy(int signal, const std::string& name) {
+  const Terminated t = signalHilOnPty(
+      "sigwait" + name, {"--duration", "10", "--no-plot", "--csv", "run.csv", "--lines", "run.txt"},
+      200000, signal);
   const std::string& text = t.stderrText;
   ASSERT_TRUE(WIFEXITED(t.status))
       << "ended by a signal (the 60-s alarm: it kept waiting): " << text;
   EXPECT_EQ(WEXITSTATUS(t.status), 1) << text;
-  EXPECT_NE(text.find("interrupted by SIGTERM while waiting for a client"), std::string::npos)
+  EXPECT_NE(text.find("interrupted by " + name + " while waiting for a client"), std::string::npos)
       << text;
   EXPECT_FALSE(fs::exists(fs::symlink_status(t.dir / "tty.link"))) << "the pty link was left";
   EXPECT_FALSE(fs::exists(t.dir / "run.csv"));
   fs::remove_all(t.dir);
 }
 
-// SIGTERM during `lazo hil --pty`: what was recorded is written (marked partial), the pty link
+TEST(Signals, SigtermWhileHilWaitsForAClientEndsIt) {
+  expectWaitEndedBy(SIGTERM, "SIGTERM");
+}
+
+TEST(Signals, SighupWhileHilWaitsForAClientEndsIt) {
+  expectWaitEndedBy(SIGHUP, "SIGHUP");
+}
+
+// A signal during `lazo hil --pty`: what was recorded is written (marked partial), the pty link
 // is removed, one line on stderr, exit 1. The signal comes half a second into a run of a
 // simulated day paced at 100x (864 s of wall time), so it always lands inside the run; what the
 // test asserts does not depend on how much was recorded by then.
-TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
-  const Terminated t = sigtermHilOnPty("sigterm",
-                                       {"--no-wait", "--pace", "100", "--duration", "86400",
-                                        "--no-plot", "--csv", "run.csv", "--lines", "run.txt"},
-                                       500000);
+void expectRunEndedBy(int signal, const std::string& name) {
+  const Terminated t = signalHilOnPty("sigrun" + name,
+                                      {"--no-wait", "--pace", "100", "--duration", "86400",
+                                       "--no-plot", "--csv", "run.csv", "--lines", "run.txt"},
+                                      500000, signal);
   const std::string& text = t.stderrText;
   const fs::path& dir = t.dir;
   ASSERT_TRUE(WIFEXITED(t.status)) << "ended by a signal: " << text;
   EXPECT_EQ(WEXITSTATUS(t.status), 1) << text;
   EXPECT_EQ(text.find('\n'), text.size() - 1) << text;
-  EXPECT_NE(text.find("interrupted by SIGTERM"), std::string::npos) << text;
+  EXPECT_NE(text.find("interrupted by " + name), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "tty.link"))) << "the pty link was left";
   ASSERT_TRUE(fs::exists(dir / "run.csv"));
   std::ifstream csv(dir / "run.csv");
@@ -686,7 +743,7 @@ TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
   std::ifstream lines(dir / "run.txt");
   std::ostringstream all;
   all << lines.rdbuf();
-  EXPECT_NE(all.str().find("# partial: interrupted by SIGTERM"), std::string::npos);
+  EXPECT_NE(all.str().find("# partial: interrupted by " + name), std::string::npos);
   // Nothing else: no temporaries left behind.
   size_t files = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -695,6 +752,15 @@ TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
   }
   EXPECT_EQ(files, 2u);
   fs::remove_all(dir);
+}
+
+TEST(Signals, SigtermDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
+  expectRunEndedBy(SIGTERM, "SIGTERM");
+}
+
+// SIGHUP lost the whole recording and left the link (issue 27): now as SIGTERM.
+TEST(Signals, SighupDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
+  expectRunEndedBy(SIGHUP, "SIGHUP");
 }
 
 TEST(BadInputTable, HoldsAtLeast300Cases) {
