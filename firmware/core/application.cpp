@@ -95,11 +95,7 @@ void Application::begin(const Settings* imageDefaults) {
   }
   Settings saved;
   if (!store_.load(kept ? saved : live()) && !kept) loadImageDefaults(live());
-  // Plain after a warm start, so that a terminal or the Serial Plotter that opened the port (and
-  // so reset the board) sees r/y/u; a lazo tool asks for checked lines again.
-  if (kept) live().telemetry = TelemetryFormat::kPlain;
   warmStart_ = resetCause_ != hal::ResetCause::kPowerOn && restoreRetained();
-  applySettings();
   // A cold start of the PI begins as the seed's firmware does, u(-1) = e(-1) = 0; a warm one goes
   // on from the last output written before the reset. The state feedback's estimate always starts
   // from the measured output.
@@ -107,11 +103,17 @@ void Application::begin(const Settings* imageDefaults) {
   // The boot line goes out at once, before the first sample (100 ms away), so that it need not
   // fit a sample period's line budget beside a telemetry line; the rest of the state follows.
   // After a reset that may have cut a line short, a line end first: the boot line stays whole.
-  char line[kMaxReplyLine];
+  char line[kMaxReplyLine + 2];  // "#boot" is "#fw" and 2
   line[0] = '\r';
   line[1] = '\n';
+  // In the format the telemetry had before the reset: a reader that takes only checked lines
+  // counts the reset.
   if (resetCause_ != hal::ResetCause::kPowerOn) hal::uartTryWrite(line, 2);
   hal::uartTryWrite(line, formatReply(uint8_t(Reply::kBoot), kBootLine, line));
+  // Plain after a warm start, so that a terminal or the Serial Plotter that opened the port (and
+  // so reset the board) sees r/y/u; a lazo tool asks for checked lines again.
+  if (kept) live().telemetry = TelemetryFormat::kPlain;
+  applySettings();
   stateLines_ = kStateLines - 1;
 }
 
@@ -184,6 +186,8 @@ void Application::onSample(const hal::Sample& sample) {
   }
   sendTelemetry();
   replyWindow_ = true;
+  if (saveHold_ != 0) --saveHold_;
+  if (rxQuiet_ < kPartialLineSamples && ++rxQuiet_ == kPartialLineSamples) reader_.drop();
   saveRetained();
   hal::kickWatchdog();
 }
@@ -248,12 +252,22 @@ void Application::onIdle() {
   // for the wake-up after the sample, so that no background work runs into a sampling instant.
   char c;
   while (!hal::inGuardWindow() && hal::uartTryRead(c)) {
+    rxQuiet_ = 0;
     if (!reader_.feed(c)) continue;
+    if (reader_.length() == 0 && !reader_.tooLong()) continue;  // a terminal's Enter
     Command command;
     const CommandError error = reader_.tooLong()
                                    ? CommandError::kLong
                                    : parseCommand(reader_.line(), reader_.length(), command);
-    if (reader_.length() == 0 && !reader_.tooLong()) continue;  // a terminal's Enter
+    // No room for the answer (a sender that outruns the replies): dropped, counted, and said in
+    // one "#err busy N" line after the answers before it; the lines that come before that line
+    // is out are dropped too, so that it is said at once. One slot stays for the board's own
+    // lines (a save's end, a fault).
+    if (replyCount_ >= kReplySlots - 1 || busyDrops_ != 0) {
+      ++counters_.commandErrors;
+      ++busyDrops_;
+      continue;
+    }
     if (error == CommandError::kNone) {
       execute(command);
     } else {
@@ -277,17 +291,16 @@ void Application::refuse(CommandError error, CommandId id) {
 }
 
 void Application::execute(const Command& c) {
-  // Room for the reply first: a command whose acknowledgement cannot be sent is not run.
-  if (replyCount_ >= kReplySlots) {
-    ++counters_.commandErrors;
-    return;
-  }
+  // onIdle() made room for the reply: a command whose acknowledgement cannot be sent is not run.
   // Changes go to a copy, which replaces the settings only once everything checked.
   Settings next = live();
   ControllerRecord& record = next.controller;
   Reply reply = Reply::kPi;
   switch (c.id) {
     case CommandId::kState:
+      // A "?" whose answer has not begun yet would share it: refused, so each is answered once
+      // (one that comes later restarts the state from its first line).
+      if (stateLines_ == kStateLines) return refuse(CommandError::kBusy, c.id);
       stateLines_ = kStateLines;
       reply = Reply::kCount;  // no acknowledgement: the state is the answer
       break;
@@ -337,7 +350,8 @@ void Application::execute(const Command& c) {
       // Stored with plain telemetry whatever a lazo tool switched the board to: after a power
       // cycle the Serial Plotter sees r/y/u, not the checked lines' sample number.
       next.telemetry = TelemetryFormat::kPlain;
-      if (!store_.startSave(next)) return refuse(CommandError::kBusy, c.id);
+      if (saveHold_ != 0 || !store_.startSave(next)) return refuse(CommandError::kBusy, c.id);
+      saveHold_ = kSaveSpacingSamples;
       reply = Reply::kCount;  // acknowledged when its last byte is written (kSaved)
       break;
     case CommandId::kLoad:
@@ -387,17 +401,24 @@ void Application::sendReplies() {
   if (hal::uartTxSpace() == hal::kUartTxQueueBytes) replyWindow_ = false;
   if (!replyWindow_) return;
   while (!hal::inGuardWindow()) {
-    // Acknowledgements first, then the state lines, one at a time as room allows.
+    // In the order of the lines received: acknowledgements, then the count of the lines dropped
+    // after them (onIdle() takes no command until it is out), then the state lines, one at a
+    // time as room allows.
     const bool ack = replyCount_ > 0;
-    if (!ack && stateLines_ == 0) return;
+    const bool busy = !ack && busyDrops_ != 0;
+    if (!busy && !ack && stateLines_ == 0) return;
     char line[kMaxReplyLine];
     const uint8_t length = ack ? formatReply(replies_[replyHead_], replyArgs_[replyHead_], line)
+                           : busy
+                               ? formatReply(uint8_t(Reply::kBusy), 0, line)
                                : formatReply(uint8_t(kStateLines - stateLines_), kStateLine, line);
     if (lineBytes_ + length > kLineBudgetBytes || !hal::uartTryWrite(line, length)) return;
     lineBytes_ = uint8_t(lineBytes_ + length);
     if (ack) {
       replyHead_ = uint8_t(replyHead_ + 1) % kReplySlots;
       --replyCount_;
+    } else if (busy) {
+      busyDrops_ = 0;  // formatted and queued at once: no drop in between
     } else {
       --stateLines_;
     }
@@ -422,7 +443,8 @@ const char kReplyFormats[] LAZO_FLASH =
     "save slot=\x16 seq=\x17\0"
     "load slot=\x16 seq=\x17\0"
     "defaults\0"
-    "#err \x18 \x19";
+    "#err \x18 \x19\0"
+    "#err busy \x11";
 
 /// What the reply lines show, gathered when a line is formatted.
 struct Status {
@@ -442,7 +464,7 @@ struct Status {
   uint16_t fixed;  ///< cV
   uint8_t format;
   uint16_t tick;
-  uint16_t dropped;
+  uint16_t dropped;  ///< telemetry lines dropped; in the busy line, command lines dropped
   uint16_t missed;
   uint16_t rxErrors;
   uint16_t bad;
@@ -457,6 +479,7 @@ struct Status {
   uint16_t faultTick;
   uint8_t banner;   ///< 0: boot, 1: fw
   uint16_t supply;  ///< cV, AVcc as measured at start
+  bool checked;     ///< the line carries a check (no field: read at the line's end)
 };
 
 // How a field prints: its size in bytes (k1, k2, k4), and its decimals or, with kName, the index
@@ -539,7 +562,8 @@ uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
   s.fixed = centivoltsFromSignalQ1(live().fixedReferenceQ1);
   s.format = uint8_t(live().telemetry);
   s.tick = uint16_t(tick_);  // n modulo 65536
-  s.dropped = counters_.linesDropped;
+  // The field table is full (codes 1..31): the busy line's count borrows this number field.
+  s.dropped = reply == uint8_t(Reply::kBusy) ? busyDrops_ : counters_.linesDropped;
   s.missed = uint16_t(missedSamples());
   s.rxErrors = hal::uartRxErrors();
   s.bad = counters_.commandErrors;
@@ -554,6 +578,9 @@ uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
   s.faultTick = faultTick_;
   s.banner = arg != kBootLine;
   s.supply = uint16_t((hal::supplyMillivolts() + 5u) / 10u);
+  // Checked telemetry, checked replies: the same check, so that a reader that takes only checked
+  // lines is not fooled by noise that forms "#boot" or "#fault".
+  s.checked = live().telemetry == TelemetryFormat::kChecked;
 
   char* p = out;
   const char* text = nameAt(kReplyFormats, reply);
@@ -576,6 +603,7 @@ uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
       p = appendUnsigned(p, value, format & 0x0F);
     }
   }
+  if (s.checked) p = appendLineCheck(out, p);
   return uint8_t(appendLineEnd(p) - out);
 }
 

@@ -55,7 +55,7 @@ struct LoopCounters {
   uint16_t linesDropped = 0;   ///< telemetry lines dropped whole: the UART queue was full
   uint16_t commands = 0;       ///< command lines executed
   uint16_t commandErrors = 0;  ///< lines refused (unknown, syntax, range, too long, busy), and
-                               ///< commands dropped for want of room for their reply
+                               ///< lines dropped for want of room for their reply
 };
 
 /// Reply lines. The state is the lines kBoot..kFault; an acknowledgement is "#ok " and the line
@@ -75,6 +75,7 @@ enum class Reply : uint8_t {
   kLoaded,         ///< "#ok load slot=... seq=..."
   kDefaults,       ///< "#ok defaults"
   kError,          ///< "#err <reason> <command>"
+  kBusy,           ///< "#err busy N": N command lines dropped since the last such line
   kCount
 };
 
@@ -92,14 +93,23 @@ const TaskSpec ApplicationTasks<N>::kTable[1] LAZO_FLASH = {
 
 class Application {
  public:
-  /// Bytes a sample period may send: 84 bytes take 87.5 ms at 9600 baud (96 ms with simavr
-  /// 1.6's slower UART), so the queue is empty before the next sample's guard window.
-  static constexpr uint8_t kLineBudgetBytes = 84;
-  /// The longest reply line with its "\r\n", formatReply's buffer. Every reply line fits beside
-  /// the longest telemetry line in one period's budget, else in checked mode it would never be
-  /// sent: the widest are "#boot lazo v=0.4 reset=brown-out start=warm" and "#ok loop
-  /// ctl=state-feedback lim=255..255" (43 and 40 characters; tests/core/telemetry_test.cpp).
+  /// Bytes a sample period may send: 87 bytes take 90.5 ms at 9600 baud and 99.6 ms with simavr
+  /// 1.6's slower UART (1.144 ms a byte), where the last one enters the transmitter 97.3 ms
+  /// after the first: the queue is empty before the next sample's guard window (99 ms) and the
+  /// line is on the wire before the next telemetry line (0.7..1 ms after its sample).
+  static constexpr uint8_t kLineBudgetBytes = 87;
+  /// The longest reply line sent within the budget, with its check in checked mode and its
+  /// "\r\n", formatReply's buffer. Every reply line fits beside the longest telemetry line in one
+  /// period's budget, else in checked mode it would never be sent: the widest is "#fw lazo v=0.4
+  /// reset=brown-out start=warm" (41 characters, 7 more for "\tc:XXXX";
+  /// tests/core/telemetry_test.cpp). The boot line, 2 longer, goes out before the first sample.
   static constexpr uint8_t kMaxReplyLine = kLineBudgetBytes - kTelemetryLineMax;
+  /// Samples without a received byte after which a line left unended is dropped (1 s): a
+  /// fragment would otherwise turn the next command into "#err syntax".
+  static constexpr uint8_t kPartialLineSamples = 1000 / board::kSamplePeriodMs;
+  /// Samples after a save before the next is taken: one a second at most (EEPROM wear), counted
+  /// down at each sample, so 1.0..1.1 s.
+  static constexpr uint8_t kSaveSpacingSamples = 1000 / board::kSamplePeriodMs + 1;
 
   /// Boot: reads the reset cause and the settings, queues the boot lines. Call after hal::init(),
   /// with the defaults of the image's descriptor, which `defaults` restores. imageDefaults is
@@ -194,6 +204,9 @@ class Application {
   uint8_t replyHead_ = 0;
   uint8_t replyCount_ = 0;
   uint8_t stateLines_ = 0;  ///< state lines still to send
+  uint16_t busyDrops_ = 0;  ///< lines dropped since the last "#err busy N"
+  uint8_t saveHold_ = 0;    ///< samples until the next save is taken
+  uint8_t rxQuiet_ = 0;     ///< samples since the last received byte, up to kPartialLineSamples
 };
 
 }  // namespace core

@@ -19,7 +19,7 @@
 ///   clear                 clears a latched fault
 /// Numbers are decimal, optionally signed, with a point and at most the stated digits after it.
 /// Words are separated by one space; a line ends with "\n", "\r" or "\r\n" (empty lines are
-/// ignored).
+/// ignored); a line left unended for a second is dropped (Application::kPartialLineSamples).
 #include <stdint.h>
 
 #include "names.hpp"
@@ -51,7 +51,8 @@ enum class CommandError : uint8_t {
   kSyntax,   ///< wrong arguments, or bytes that are not text
   kRange,    ///< a value outside what the controller can hold
   kLong,     ///< longer than kMaxCommandLine
-  kBusy,     ///< a save is still being written
+  kBusy,     ///< a save is still being written or was started less than a second ago, the
+             ///< state feedback runs (sf); "#err busy N": N lines dropped for want of room
   kNoData,   ///< load: no valid settings in EEPROM
 };
 
@@ -73,6 +74,9 @@ class LineReader {
  public:
   /// Feeds one byte; true when it ended a line (then line(), length(), tooLong()).
   bool feed(char c);
+  /// Forgets the line being received (a fragment the sender never ended): the next byte starts
+  /// a new line.
+  void drop() { pending_ = 0; }
   const char* line() const { return buffer_; }
   uint8_t length() const { return length_; }
   bool tooLong() const { return tooLong_; }

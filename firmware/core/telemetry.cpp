@@ -97,12 +97,16 @@ uint8_t formatCheckedTelemetryLine(char* out, uint16_t rCentivolts, uint16_t yCe
   *p++ = 'n';
   *p++ = ':';
   p = appendUnsigned(p, sequence);
-  const uint16_t crc = crc16(out, size_t(p - out));
-  *p++ = '\t';
-  *p++ = 'c';
-  *p++ = ':';
-  p = appendLineEnd(appendHex16(p, crc));
+  p = appendLineEnd(appendLineCheck(out, p));
   return static_cast<uint8_t>(p - out);
+}
+
+char* appendLineCheck(const char* line, char* end) {
+  const uint16_t crc = crc16(line, size_t(end - line));
+  *end++ = '\t';
+  *end++ = 'c';
+  *end++ = ':';
+  return appendHex16(end, crc);
 }
 
 }  // namespace core
