@@ -1,6 +1,7 @@
 #include "host/board/bench_link.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -36,6 +37,11 @@ const std::string kFirmwareVersion =
     std::to_string(core::kFirmwareVersionMajor) + "." + std::to_string(core::kFirmwareVersionMinor);
 
 const char* const kStateTags[] = {"fw", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf"};
+
+bool allDigits(const std::string& s) {
+  return !s.empty() &&
+         std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+}
 
 }  // namespace
 
@@ -79,8 +85,16 @@ std::string explainRefusal(const std::string& reply) {
     return "longer than the " + std::to_string(core::kMaxCommandLine) + " bytes a command may have";
   }
   if (error == "busy") {
-    return command == "sf" ? "the state feedback runs: change its constants under the PI (ctl pi)"
-                           : "a save is still being written: send it again in a moment";
+    if (allDigits(command)) {
+      return "the board dropped " + command +
+             " command line(s): no room for their answers (send each only after the answer to "
+             "the one before)";
+    }
+    if (command == "sf")
+      return "the state feedback runs: change its constants under the PI (ctl pi)";
+    if (command == "?") return "the answer to the last '?' has not begun: ask once it has arrived";
+    return "a save is still being written, or the last one was less than a second ago (one a "
+           "second at most, for the EEPROM's sake): send it again in a moment";
   }
   if (error == "nodata") return "no valid settings saved in the EEPROM (save first)";
   return "";
@@ -153,6 +167,13 @@ std::vector<std::string> BenchLink::pump(int timeoutMs) {
     if (!text.empty() && text.back() == '\r') text.pop_back();
     log_.push_back(std::to_string(samples_.size()) + "\t" + text);
     if (!text.empty() && text[0] == '#') {
+      // In checked mode a reply carries a check: taken without it, refused when it fails.
+      const auto verified = telemetry::verifyReply(text);
+      if (!verified) {
+        ++rejected_;
+        continue;
+      }
+      text = verified->text;
       // A cold reset or `tm plain` starts the board's line numbers afresh.
       if (telemetry::restartsNumbering(text)) grid_.restart();
       if (text.rfind("#boot ", 0) == 0) bootVersion_ = telemetry::replyFields(text)["v"];
@@ -204,8 +225,13 @@ void BenchLink::drain(double s) {
 std::string BenchLink::command(const std::string& line) {
   send(line);
   const auto start = Clock::now();
+  uint64_t dropped = 0;  // "#err busy N": lines the board had no room for, ours perhaps
   while (since(start) < timeout_) {
     for (const auto& reply : pump(20)) {
+      if (reply.rfind("#err busy ", 0) == 0) {
+        const std::string n = reply.substr(10);
+        if (allDigits(n) && n.size() <= 5) dropped += std::stoull(n);
+      }
       if (!replyAnswers(line, reply)) continue;  // the state's lines, a late answer
       if (reply.rfind("#ok", 0) == 0) return reply;
       if (reply.rfind("#err", 0) == 0) {
@@ -214,6 +240,12 @@ std::string BenchLink::command(const std::string& line) {
                                  (why.empty() ? "" : " (" + why + ")"));
       }
     }
+  }
+  if (dropped > 0) {
+    throw std::runtime_error("no answer to '" + line + "' from " + port_.path() + " within " +
+                             seconds(timeout_) + ": the board dropped " + std::to_string(dropped) +
+                             " command line(s) meanwhile for want of room (is another program "
+                             "sending to it?)");
   }
   throw std::runtime_error("no answer to '" + line + "' from " + port_.path() + " within " +
                            seconds(timeout_) + " (is the board running the lazo firmware?)");

@@ -172,10 +172,10 @@ void Recorder::add(telemetry::LineAssembler::Line line, bool complete) {
   if (complete) {
     if (line.text.empty() || line.text == "\r") return;  // carries nothing (after a reset)
     const size_t replies = telemetry_.replies.size();
-    telemetry_.add(line);
+    telemetry_.add(line, &why);
     if (telemetry_.replies.size() > replies) {
       // The board's replies (boot line, acknowledgements, state): kept, beside the telemetry.
-      rejectLine("# reply " + seconds(line.t) + "\t" + escaped(line.text));
+      rejectLine("# reply " + seconds(line.t) + "\t" + escaped(telemetry_.replies.back().text));
       return;
     }
     if (telemetry_.records.size() > before) {
@@ -185,7 +185,6 @@ void Recorder::add(telemetry::LineAssembler::Line line, bool complete) {
       std::fflush(journal_);
       return;
     }
-    telemetry::parseLine(line.text, &why);
   } else {
     // Never parsed: "u:1.3" cut from "u:1.37" would pass for a number.
     ++partialLines_;
@@ -284,6 +283,10 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
   // resets when its port opens and comes back plain unless it saved checked lines).
   size_t recordsAtOpen = 0, repliesSeen = 0;
   bool formatDecided = !config.checked, switchedToChecked = false;
+  // Checked lines only while the board sends them: plain lines and unchecked replies then are
+  // rejected and counted, so that noise forming "#boot" or "#fault" counts no reset or fault.
+  recorder.trackFormat();
+  uint64_t formatLosses = 0;
   const auto sendLine = [&](const std::string& line) {
     std::string why;
     if (!port->write(line + "\n", 500, &why)) {
@@ -372,6 +375,13 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
             formatDecided = false;
             recordsAtOpen = records.size();
           }
+        }
+        // Plain lines for a second where checked ones were due, without a checked boot line
+        // (a power cycle's is plain): decided again too.
+        if (recorder.telemetry().formatLosses != formatLosses) {
+          formatLosses = recorder.telemetry().formatLosses;
+          formatDecided = !config.checked;
+          recordsAtOpen = records.size();
         }
         if (!formatDecided && records.size() > recordsAtOpen) {
           formatDecided = true;

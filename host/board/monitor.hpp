@@ -51,6 +51,9 @@ class Recorder {
   void discard();
 
   const telemetry::Telemetry& telemetry() const { return telemetry_; }
+  /// The telemetry's checked mode follows the board's own checked lines (Telemetry::trackFormat):
+  /// then plain lines and replies without a check are rejected while the board sends checked ones.
+  void trackFormat() { telemetry_.trackFormat = true; }
   uint64_t linesReceived() const {
     return telemetry_.records.size() + telemetry_.rejected.size() + partialLines_;
   }

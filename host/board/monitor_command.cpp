@@ -142,6 +142,7 @@ void addMonitorCommand(CLI::App& app) {
                           {"lines_cut_off", recorder.partialLines()},
                           {"lines_dropped", linesDropped},
                           {"replies", telemetry.replies.size()},
+                          {"replies_rejected", telemetry.rejectedReplies},
                           {"commands_sent", recorder.commandsSent()},
                           {"controller", controller},
                           {"vcc", vcc ? nlohmann::json(*vcc) : nlohmann::json()},
@@ -161,10 +162,16 @@ void addMonitorCommand(CLI::App& app) {
         recorder.partialLines() > 0
             ? ", " + std::to_string(recorder.partialLines()) + " cut off by the end"
             : "";
-    std::printf("monitor: %s, %zu lines (%zu malformed%s, %s), %llu bytes in %.1f s; ended: %s\n",
+    // Of the malformed lines, the replies refused (a check that failed, or none in checked mode).
+    const std::string badReplies =
+        telemetry.rejectedReplies > 0
+            ? " of which " + std::to_string(telemetry.rejectedReplies) + " replies"
+            : "";
+    std::printf("monitor: %s, %zu lines (%zu malformed%s%s, %s), %llu bytes in %.1f s; ended: %s\n",
                 result.port.c_str(), telemetry.records.size(), telemetry.rejected.size(),
-                partial.c_str(), dropped.c_str(), static_cast<unsigned long long>(result.bytes),
-                result.seconds, result.ended.c_str());
+                badReplies.c_str(), partial.c_str(), dropped.c_str(),
+                static_cast<unsigned long long>(result.bytes), result.seconds,
+                result.ended.c_str());
     if (telemetry.records.empty()) {
       if (!rejectedWritten.empty()) std::printf("wrote %s\n", rejectedWritten.c_str());
       throw std::runtime_error(nothingParsed);

@@ -144,7 +144,7 @@ void Session::addLine(const telemetry::LineAssembler::Line& line) {
     }
     addRecord(r);
   } else if (telemetry_.replies.size() > replies) {
-    addReply(line);
+    addReply(telemetry_.replies.back());  // without its check
   } else {
     publish("reject", {{"t", line.t}, {"text", line.text}, {"count", telemetry_.rejected.size()}});
   }

@@ -42,7 +42,33 @@ bool readVolts(const std::string& line, size_t& pos, char name, double& value, s
   return true;
 }
 
+// The check of a checked line at crcAt: "\tc:" and four upper-case hex digits, the line's end,
+// equal to the CRC-16 of the bytes before it (firmware/core/telemetry.hpp, appendLineCheck).
+bool checkMatches(const std::string& line, size_t crcAt, std::string* why) {
+  if (line.compare(crcAt, 3, "\tc:") != 0 || line.size() != crcAt + 3 + 4) {
+    return fail(why, "no check ('\\tc:' and four hex digits) at the line's end");
+  }
+  unsigned crc = 0;
+  for (size_t i = crcAt + 3; i < line.size(); ++i) {
+    const char c = line[i];
+    const int digit = isDigit(c) ? c - '0' : (c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1);
+    if (digit < 0) return fail(why, "field 'c' is not four upper-case hexadecimal digits");
+    crc = crc * 16 + unsigned(digit);
+  }
+  if (core::crc16(line.data(), crcAt) != crc)
+    return fail(why, "CRC does not match: a corrupted line");
+  return true;
+}
+
 }  // namespace
+
+std::optional<VerifiedReply> verifyReply(const std::string& line, std::string* why) {
+  const size_t tab = line.find('\t');
+  if (tab == std::string::npos) return VerifiedReply{line, false};
+  // A reply holds no tab but its check's.
+  if (!checkMatches(line, tab, why)) return std::nullopt;
+  return VerifiedReply{line.substr(0, tab), true};
+}
 
 std::optional<std::string> printableLine(const std::string& raw, std::string* why) {
   std::string line = raw;
@@ -93,25 +119,11 @@ std::optional<Record> parseLine(const std::string& raw, std::string* why, bool r
     return std::nullopt;
   }
   const long n = std::stol(line.substr(start, pos - start));
-  const size_t crcAt = pos;
   if (n > 65535 || line.compare(pos, 3, "\tc:") != 0 || line.size() != pos + 7) {
     fail(why, "checked line without 'n' and 'c' fields in order");
     return std::nullopt;
   }
-  unsigned crc = 0;
-  for (size_t i = pos + 3; i < line.size(); ++i) {
-    const char c = line[i];
-    const int digit = isDigit(c) ? c - '0' : (c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1);
-    if (digit < 0) {
-      fail(why, "field 'c' is not four upper-case hexadecimal digits");
-      return std::nullopt;
-    }
-    crc = crc * 16 + unsigned(digit);
-  }
-  if (core::crc16(line.data(), crcAt) != crc) {
-    fail(why, "CRC does not match: a corrupted line");
-    return std::nullopt;
-  }
+  if (!checkMatches(line, pos, why)) return std::nullopt;
   rec.sequence = int(n);
   return rec;
 }
@@ -192,15 +204,44 @@ bool restartsNumbering(const std::string& reply) {
          (tm != fields.end() && tm->second == "plain");
 }
 
-void Telemetry::add(const LineAssembler::Line& line) {
+void Telemetry::add(const LineAssembler::Line& line, std::string* why) {
   // An empty line carries nothing (the board sends one after a reset, to end a line it cut).
   if (line.text.empty() || line.text == "\r") return;
   if (!line.text.empty() && line.text[0] == '#') {
-    if (restartsNumbering(line.text)) grid.restart();
-    replies.push_back(line);
+    std::optional<VerifiedReply> reply = verifyReply(line.text, why);
+    if (reply && checkedOnly && !reply->checked) {
+      if (why) *why = "a reply without a check in checked mode";
+      reply.reset();
+    }
+    if (!reply) {
+      ++rejectedReplies;
+      rejected.push_back(line);
+      return;
+    }
+    if (trackFormat && reply->checked) {
+      const auto fields = replyFields(reply->text);
+      const auto tag = fields.find("tag"), tm = fields.find("tm");
+      checkedOnly = (tag == fields.end() || tag->second != "boot") &&
+                    (tm == fields.end() || tm->second != "plain");
+      plainRun_ = 0;
+    }
+    if (restartsNumbering(reply->text)) grid.restart();
+    replies.push_back({reply->text, line.t});
     return;
   }
-  if (auto rec = parseLine(line.text, nullptr, checkedOnly)) {
+  auto rec = parseLine(line.text, why, checkedOnly);
+  if (trackFormat && checkedOnly) {
+    // Plain lines, one after another, where checked ones were due: the board restarted plain
+    // (a power cycle, whose plain boot line was rejected) or was switched by another program.
+    plainRun_ = !rec && parseLine(line.text) ? plainRun_ + 1 : 0;
+    if (plainRun_ == kPlainRunLimit) {
+      checkedOnly = false;
+      plainRun_ = 0;
+      ++formatLosses;
+    }
+  }
+  if (trackFormat && rec && rec->sequence >= 0) checkedOnly = true;
+  if (rec) {
     rec->t = line.t;
     rec->sample = grid.place(rec->sequence);
     if (rec->sequence >= 0) {

@@ -4,7 +4,8 @@
 ///   telemetry  "r:1.00\ty:0.98\tu:1.23" (volts), or checked:
 ///              "r:1.00\ty:0.98\tu:1.23\tn:123\tc:4F2A" with the sample number modulo 65536 and
 ///              a CRC-16/CCITT-FALSE of the bytes before "\tc:" (firmware/core/telemetry.hpp)
-///   reply      "#..." (boot line, command acknowledgements, state; firmware/core/application.hpp)
+///   reply      "#..." (boot line, command acknowledgements, state; firmware/core/application.hpp),
+///              in checked mode with the same check as a checked line: "#ok pi k=...\tc:1A2B"
 ///   empty      skipped (the board ends a line a reset cut short with one)
 ///   malformed  anything else, kept for the reject log
 /// The parser is strict: each value is a decimal with one or two integer digits and exactly two
@@ -65,6 +66,17 @@ std::optional<std::string> printableLine(const std::string& raw, std::string* wh
 std::optional<Record> parseLine(const std::string& line, std::string* why = nullptr,
                                 bool requireChecked = false);
 
+/// A reply line without its check, and whether it had one.
+struct VerifiedReply {
+  std::string text;
+  bool checked = false;
+};
+/// A reply line as received (without its terminator): one that ends in a checked line's check
+/// ("\tc:" and the CRC-16 of the bytes before it in four upper-case hex digits) comes back
+/// without it, checked; one without a check as it is; one whose check does not match (or that
+/// holds any other tab), nothing, and why says so.
+std::optional<VerifiedReply> verifyReply(const std::string& line, std::string* why = nullptr);
+
 /// A reply line's "key=value" words, e.g. "#pi k=1.5996 z=0.95940 aw=none" -> {k: 1.5996, ...};
 /// "tag" holds the first word without '#' ("pi"), "ok" is "1" after "#ok ".
 std::map<std::string, std::string> replyFields(const std::string& line);
@@ -94,9 +106,19 @@ struct Telemetry {
   std::vector<Record> records;
   std::vector<LineAssembler::Line> replies;   ///< lines that start with '#'
   std::vector<LineAssembler::Line> rejected;  ///< malformed telemetry lines
-  /// The board sends checked lines ("tm checked"): every line without a valid sequence number
-  /// and CRC is rejected, so no corrupted line is taken.
+  /// The board sends checked lines ("tm checked"): every telemetry line without a valid sequence
+  /// number and CRC, and every reply without a valid check, is rejected, so no corrupted line
+  /// is taken and noise that forms "#boot" or "#fault" is not counted as a reset or a fault.
   bool checkedOnly = false;
+  /// checkedOnly follows the board's own checked lines: on at a checked telemetry line or reply,
+  /// off at a checked "#boot" line or "... tm=plain" (the board restarts plain, or was switched
+  /// back), and off after kPlainRunLimit plain telemetry lines in a row (a power cycle restarts
+  /// it plain with a plain boot line, rejected: formatLosses counts these).
+  bool trackFormat = false;
+  static constexpr uint64_t kPlainRunLimit = 10;  ///< 1 s of the board's lines
+  uint64_t formatLosses = 0;
+  /// Replies rejected (in rejected too): a check that does not match, or none in checked mode.
+  uint64_t rejectedReplies = 0;
   uint64_t bytes = 0;
   uint64_t checkedLines = 0;  ///< records that carried a sequence number and a valid CRC
   SampleGrid grid;            ///< places the records (Record::sample)
@@ -119,13 +141,17 @@ struct Telemetry {
   /// lim=0..255") and acknowledgements ("#ok loop ..."): "loop ctl=pi lim=0..255", or "" when it
   /// said nothing of it.
   std::string lastSaid(const std::string& tag) const;
-  /// A terminated line: parsed into records, kept as a reply, or kept in rejected.
-  void add(const LineAssembler::Line& line);
+  /// A terminated line: parsed into records, kept as a reply (without its check), or kept in
+  /// rejected (then why, if given, says why).
+  void add(const LineAssembler::Line& line, std::string* why = nullptr);
   /// What was left unterminated when the stream ended: rejected without parsing, since a line
   /// cut inside its last number ("u:1.3" of "u:1.37") would parse.
   void addUnterminated(const LineAssembler::Line& line) { rejected.push_back(line); }
   /// The first reply whose text starts with prefix ("#boot"), or nothing.
   std::optional<LineAssembler::Line> firstReply(const std::string& prefix) const;
+
+ private:
+  uint64_t plainRun_ = 0;  // plain telemetry lines rejected in a row while checkedOnly
 };
 
 /// A byte stream with the time of each byte, decoded into Telemetry by the one decoder.
