@@ -210,12 +210,13 @@ std::string widest(const std::string& line) {
 
 // Every reply line, each number at its widest and each name at its longest (the state
 // feedback, manual mode, the switch on the square wave, checked telemetry, a corrupt EEPROM),
-// fits a sample period's line budget beside the longest checked telemetry line: else, in checked
-// mode, it would never be sent and would block the replies behind it. Reference: the budget of
-// 84 bytes (application.hpp) less the 38 that kTelemetryLineMax allows for
-// "r:5.00\ty:5.00\tu:5.00\tn:65535\tc:FFFF\r\n".
+// fits a sample period's line budget beside the longest checked telemetry line, with its check
+// ("\tc:XXXX", 7 bytes, as in checked mode): else, in checked mode, it would never be sent and
+// would block the replies behind it. Reference: the budget of 87 bytes (application.hpp) less
+// the 37 of "r:5.00\ty:5.00\tu:5.00\tn:65535\tc:FFFF\r\n"; the boot line, sent before the first
+// sample, may be 2 longer.
 TEST(Application, EveryReplyLineFitsBesideTheLongestTelemetryLine) {
-  ASSERT_LE(std::string("r:5.00\ty:5.00\tu:5.00\tn:65535\tc:FFFF\r\n").size(),
+  ASSERT_EQ(std::string("r:5.00\ty:5.00\tu:5.00\tn:65535\tc:FFFF\r\n").size(),
             size_t(core::kTelemetryLineMax));
   core::Settings image = core::defaultSettings();
   image.controller.kind = core::ControllerKind::kStateFeedback;
@@ -235,11 +236,13 @@ TEST(Application, EveryReplyLineFitsBesideTheLongestTelemetryLine) {
   host.board.send(4.15, "?\n");
   host.steps(60);
   const auto t = host.board.finishTelemetry();
-  const size_t budget = core::Application::kMaxReplyLine - 2;  // without its "\r\n"
+  // Without its "\r\n", with its check.
+  const size_t budget = core::Application::kMaxReplyLine - 2 - core::kLineCheckBytes;
   std::set<std::string> seen;
   for (const auto& r : t.replies) {
     const std::string w = widest(r.text);
-    EXPECT_LE(w.size(), budget) << r.text << " at its widest: " << w;
+    EXPECT_LE(w.size(), budget + (r.text.rfind("#boot ", 0) == 0 ? 2 : 0))
+        << r.text << " at its widest: " << w;
     seen.insert(telemetry::replyFields(r.text).at("tag"));
   }
   for (const char* tag : {"boot", "fw", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf",
@@ -252,7 +255,9 @@ TEST(Application, EveryReplyLineFitsBesideTheLongestTelemetryLine) {
 }
 
 // In checked mode the whole state, asked for under the state feedback in manual mode, arrives
-// within a second (ten lines, one or two a period beside the telemetry lines), none dropped.
+// in the ten periods after the one it was asked in: ten lines, each with its check, one a period
+// beside the checked telemetry line (two checked state lines never fit one period's budget
+// together), none dropped.
 TEST(Application, TheStateArrivesInCheckedMode) {
   core::Settings image = core::defaultSettings();
   image.controller.kind = core::ControllerKind::kStateFeedback;
@@ -264,7 +269,7 @@ TEST(Application, TheStateArrivesInCheckedMode) {
   const auto t = host.board.finishTelemetry();
   std::set<std::string> state;
   for (const auto& r : t.replies) {
-    if (r.t > 3.05 && r.t < 4.05) state.insert(telemetry::replyFields(r.text).at("tag"));
+    if (r.t > 3.05 && r.t < 4.15) state.insert(telemetry::replyFields(r.text).at("tag"));
   }
   EXPECT_EQ(state, (std::set<std::string>{"fw", "pi", "loop", "out", "ref", "cnt", "link", "ee",
                                           "sf", "fault"}));
@@ -287,4 +292,126 @@ TEST(Application, ASaveIsAcknowledgedWithinHalfASecond) {
   ASSERT_GT(at, 1.03) << "no #ok save";
   EXPECT_LT(at - 1.03, 0.5);
   std::printf("[ host ] save acknowledged %.3f s after the command\n", at - 1.03);
+}
+
+namespace {
+
+// The lines the board sent, as they came (checks included), with their times.
+std::vector<telemetry::LineAssembler::Line> rawLines(const hal::host::Board& board) {
+  telemetry::LineAssembler assembler;
+  std::vector<telemetry::LineAssembler::Line> lines;
+  for (const auto& b : board.transmitted()) {
+    if (auto l = assembler.feed(b.byte, b.t)) {
+      if (!l->text.empty() && l->text.back() == '\r') l->text.pop_back();
+      if (!l->text.empty()) lines.push_back(*l);
+    }
+  }
+  return lines;
+}
+
+std::vector<std::string> repliesFrom(const telemetry::Telemetry& t, double from, double to) {
+  std::vector<std::string> out;
+  for (const auto& r : t.replies) {
+    if (r.t > from && r.t < to) out.push_back(r.text);
+  }
+  return out;
+}
+
+}  // namespace
+
+// A line the sender never ended is dropped after a second without a byte (10 samples), so the
+// next command is read alone: "k 1" then "?" 1.2 s later is the state; 0.5 s later the two are
+// one line, "k 1?", refused as a k without its z0. Reference: the 1-s rule, the periods 0.1 s.
+TEST(Application, ALineLeftUnendedIsDroppedAfterASecond) {
+  test::HostApp host;
+  host.board.send(1.02, "k 1");
+  host.board.send(1.52, "?\n");
+  host.board.send(3.02, "k 1");
+  host.board.send(4.22, "?\n");
+  host.steps(55);
+  const auto t = host.board.finishTelemetry();
+  const auto joined = repliesFrom(t, 1.52, 2.5);
+  ASSERT_FALSE(joined.empty());
+  EXPECT_EQ(joined.front(), "#err syntax k");
+  const auto alone = repliesFrom(t, 4.22, 5.5);
+  ASSERT_FALSE(alone.empty());
+  EXPECT_EQ(alone.front().rfind("#fw lazo v=", 0), 0u) << alone.front();
+  for (const auto& r : alone) EXPECT_EQ(r.rfind("#err", 0), std::string::npos) << r;
+}
+
+// At most one save a second (EEPROM wear: each is a write of a slot). Ten saves 0.3 s apart
+// from 1.03 s, then one at 5.03 s; the rule (the next save taken 1.0..1.1 s after the last)
+// takes the first on that grid at least a second after the last taken: 1.03, 2.23, 3.43, and
+// 5.03; the other seven are refused busy. Each acknowledged within the half second a save takes.
+TEST(Application, SavesAreTakenAtMostOneASecond) {
+  test::HostApp host;
+  for (int i = 0; i < 10; ++i) host.board.send(1.03 + 0.3 * i, "save\n");
+  host.board.send(5.03, "save\n");
+  host.steps(60);
+  const auto t = host.board.finishTelemetry();
+  std::vector<double> saved, refused;
+  for (const auto& r : t.replies) {
+    if (r.text.rfind("#ok save", 0) == 0) saved.push_back(r.t);
+    if (r.text == "#err busy save") refused.push_back(r.t);
+  }
+  const std::vector<double> expected = {1.03, 2.23, 3.43, 5.03};
+  ASSERT_EQ(saved.size(), expected.size());
+  for (size_t i = 0; i < saved.size(); ++i) {
+    EXPECT_GT(saved[i], expected[i]) << i;
+    EXPECT_LT(saved[i] - expected[i], 0.5) << i;
+  }
+  EXPECT_EQ(refused.size(), 7u);
+  std::printf("[ host ] 11 saves, 10 of them 0.3 s apart: %zu taken, %zu refused busy\n",
+              saved.size(), refused.size());
+}
+
+// In checked mode every reply carries the check of a checked telemetry line, "\tc:" and the
+// CRC-16/CCITT-FALSE of the bytes before it (crc16's check value is tested above); in plain mode
+// none does. A reset of a board in checked mode sends its boot line checked (the board then
+// restarts plain, and so does the state that follows it), so that a reader that takes only
+// checked lines counts the reset.
+TEST(Application, InCheckedModeEveryReplyCarriesTheCheck) {
+  test::HostApp host;
+  host.board.send(0.55, "aw none\n");
+  host.board.send(1.05, "tm checked\n");
+  host.board.send(1.55, "k 2.4 0.9\n");
+  host.board.send(2.05, "?\n");
+  host.board.send(3.55, "bogus\n");
+  host.steps(40);
+  host.reset(hal::ResetCause::kExternal);
+  host.steps(20);
+  const auto lines = rawLines(host.board);
+  size_t checked = 0, plain = 0, boots = 0;
+  bool afterSwitch = false, afterReset = false;
+  for (const auto& l : lines) {
+    afterSwitch = afterSwitch || l.text.find("\tn:") != std::string::npos ||
+                  l.text.rfind("#ok link tm=checked", 0) == 0;
+    if (l.text[0] != '#') continue;
+    const size_t tab = l.text.find('\t');
+    const bool hasCheck = tab != std::string::npos;
+    if (hasCheck) {
+      ASSERT_EQ(l.text.size(), tab + 7) << l.text;
+      char crc[8];
+      std::snprintf(crc, sizeof crc, "\tc:%04X", core::crc16(l.text.data(), tab));
+      EXPECT_EQ(l.text.substr(tab), crc) << l.text;
+    }
+    if (l.text.rfind("#boot ", 0) == 0) {
+      ++boots;
+      // The first boot line plain (a power-on), the one after the reset checked.
+      EXPECT_EQ(hasCheck, boots == 2) << l.text;
+      afterReset = boots == 2;
+      continue;
+    }
+    // Checked from the switch on, plain again after the reset.
+    EXPECT_EQ(hasCheck, afterSwitch && !afterReset) << l.text;
+    (hasCheck ? checked : plain) += 1;
+  }
+  EXPECT_EQ(boots, 2u);
+  EXPECT_GE(checked, 12u);  // "k", the ten state lines, "#err unknown"
+  EXPECT_GE(plain, 2u);     // "aw", the state after the reset
+  // The parser takes them back without their checks.
+  const auto t = host.board.finishTelemetry();
+  EXPECT_EQ(t.rejected.size(), 0u);
+  EXPECT_EQ(t.rejectedReplies, 0u);
+  for (const auto& r : t.replies) EXPECT_EQ(r.text.find('\t'), std::string::npos) << r.text;
 }

@@ -32,6 +32,7 @@
 #include "host/sim/edge_report.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
+#include "tests/support/answer_count.hpp"
 #include "tests/support/background_lazo.hpp"
 #include "tests/support/wait_for_line.hpp"
 
@@ -442,6 +443,66 @@ TEST_F(BenchLink, AMinuteOfGarbageAtFullRateChangesNothing) {
       "%.3f us\n",
       flood.size(), lineEnds, double(flood.size()) * 18311 / 16e6, a.size(), errors,
       lines["link"]["bad"].c_str(), stats.periods, stats.maxDeviationUs);
+}
+
+// A sender that outruns the replies: 1,200 valid commands back to back at simavr's 9600 baud
+// (one byte every 18,311 cycles), every command of the language, none waiting for its answer.
+// The board has room for only a few answers a period (its line budget), so most are dropped;
+// each must be answered or counted in an "#err busy N" line. Reference: the 1,200 lines sent,
+// exactly (the answer to "?" counted by its first line, "#fw"). The receive line loses no byte
+// (rx=0), bad= counts the drops and the refusals, and the telemetry goes on on its grid.
+TEST_F(BenchLink, AFloodOfCommandsIsEachAnsweredOrCountedAsDropped) {
+  const std::vector<std::string> language = {"?",
+                                             "k 1.5995 0.95943",
+                                             "aw none",
+                                             "ref square",
+                                             "ctl pi",
+                                             "tm checked",
+                                             "u 2.50",
+                                             "auto",
+                                             "clear",
+                                             "sf 13 9160",
+                                             "tm plain",
+                                             "save",
+                                             "load",
+                                             "defaults",
+                                             "ref 2.5",
+                                             "ref switch",
+                                             "aw conditional"};
+  const size_t commands = 1200;
+  std::string flood;
+  for (size_t i = 0; i < commands; ++i) flood += language[i % language.size()] + "\n";
+  const double byteSeconds = 18311 / 16e6;
+  const double floodEnd = 1.0 + double(flood.size()) * byteSeconds;
+  const double stateAt = floodEnd + 3.0;
+  const auto r = run(scenario(stateAt + 1.5, {{1.0, flood}, {stateAt, "?\n"}}));
+  const auto c = test::countAnswers(r.telemetry.replies, 0, stateAt);
+  const size_t answers = c.answers, dropped = c.dropped, busyLines = c.busyLines,
+               refusals = c.refusals;
+  std::map<std::string, Fields> state;
+  for (const auto& f : repliesAfter(r.telemetry, stateAt)) state[f.at("tag")] = f;
+  EXPECT_EQ(answers + dropped, commands)
+      << answers << " answered, " << dropped << " counted as dropped in " << busyLines << " lines";
+  EXPECT_GT(dropped, 0u) << "the flood outran nothing: not a flood";
+  EXPECT_EQ(state["link"]["rx"], "0") << "a byte lost on reception";
+  EXPECT_EQ(state["link"]["bad"], std::to_string(dropped + refusals));
+  EXPECT_EQ(state["cnt"]["drop"], "0");
+  EXPECT_EQ(state["cnt"]["miss"], "0");
+  EXPECT_EQ(r.telemetry.rejected.size(), 0u);
+  // On the grid to the cycle: every sampling period exactly 1,600,000 cycles.
+  const auto& cycles = r.outputSampleCycles;
+  for (size_t k = 1; k < cycles.size(); ++k) {
+    ASSERT_EQ(cycles[k] - cycles[k - 1], 1600000u) << "period " << k;
+  }
+  const auto stats = hil::periodStats(cycles, 100000.0);
+  std::printf(
+      "[ bench-link ] command flood: %zu commands (%zu bytes) in %.2f s simulated at 9600 baud: "
+      "%zu answered (%zu of them refusals), %zu dropped and counted in %zu #err busy lines; "
+      "answers + drops = %zu; rx=%s bad=%s; sampling %zu periods, largest deviation from the "
+      "100 ms grid %.3f us\n",
+      commands, flood.size(), floodEnd - 1.0, answers, refusals, dropped, busyLines,
+      answers + dropped, state["link"]["rx"].c_str(), state["link"]["bad"].c_str(), stats.periods,
+      stats.maxDeviationUs);
 }
 
 // ---- through the pty: `lazo hil --pty` and the host commands --------------------------------

@@ -13,6 +13,7 @@
 
 #include "host/hil/simavr_board.hpp"
 #include "host/sim/host_run.hpp"
+#include "tests/support/answer_count.hpp"
 
 namespace {
 
@@ -77,19 +78,24 @@ TEST_F(ReplyBudget, StateRequestsLeaveTheTelemetryUntouched) {
   EXPECT_TRUE(b.telemetry.rejected.empty());
   expectSameLines(a.telemetry, b.telemetry);
   // Every request answered with the whole state (a burst's later `?` restarts the state before
-  // its last line: one whole state a burst), after the boot state; the counters report no
-  // dropped line, no missed sample and no refused command.
+  // its last line: one whole state a burst), after the boot state. Each `?` of the 63 sent is
+  // answered once: by a state ("#fw" first), or, when the answer to the one before has not
+  // begun yet (it would share it), refused busy, which the counter bad= counts; the counters
+  // report no dropped line and no missed sample.
   EXPECT_EQ(countReplies(b.telemetry, "#sf "), requests + 1) << "whole states sent";
-  size_t counterLines = 0, linkLines = 0;
+  EXPECT_EQ(countReplies(b.telemetry, "#fw ") + countReplies(b.telemetry, "#err busy ?"),
+            45u + 2 * 9u);  // bursts of three at k = 0, 5, .. 40
+  size_t counterLines = 0, linkLines = 0, refusedSoFar = 0;
   for (const auto& line : b.telemetry.replies) {
     const auto fields = telemetry::replyFields(line.text);
+    refusedSoFar += line.text == "#err busy ?";
     if (line.text.compare(0, 5, "#cnt ") == 0) {
       ++counterLines;
       EXPECT_EQ(fields.at("drop"), "0") << line.text;
       EXPECT_EQ(fields.at("miss"), "0") << line.text;
     } else if (line.text.compare(0, 6, "#link ") == 0) {
       ++linkLines;
-      EXPECT_EQ(fields.at("bad"), "0") << line.text;
+      EXPECT_EQ(fields.at("bad"), std::to_string(refusedSoFar)) << line.text;
     }
   }
   EXPECT_GE(counterLines, requests);
@@ -154,8 +160,9 @@ TEST_F(ReplyBudget, CommandsOneAfterAnotherAreAllAnsweredAndNoLineIsLost) {
 
 TEST_F(ReplyBudget, BackToBackFloodDropsCommandsNeverTelemetry) {
   // Commands that keep the reference and the plain format, back to back at the full 9600 baud:
-  // more than the four reply slots hold, so some are dropped (and counted as refused), by design;
-  // the telemetry loses nothing and no line leaves later than in the same run without commands.
+  // more than the reply slots hold, so some are dropped, by design, each counted in an "#err busy
+  // N" line; the telemetry loses nothing and no line leaves later than in the same run without
+  // commands.
   const char* const flood[] = {
       "?", "k 1.5996 0.9594", "aw none",    "?",    "ref switch", "auto", "k 1.5996 0.9594",
       "?", "aw none",         "ref switch", "auto", "?"};
@@ -171,13 +178,12 @@ TEST_F(ReplyBudget, BackToBackFloodDropsCommandsNeverTelemetry) {
   EXPECT_EQ(lastCounter(hil.telemetry, "drop"), 0u);
   EXPECT_EQ(lastCounter(hil.telemetry, "miss"), 0u);
   EXPECT_EQ(lastCounter(hil.telemetry, "rx"), 0u);  // no received byte lost
-  // Every command ran (acknowledged) or was counted as refused: the flood overran the slots.
-  const size_t ok = countReplies(hil.telemetry, "#ok ");
-  const size_t refused = lastCounter(hil.telemetry, "bad");
-  EXPECT_GT(ok, 0u);
-  EXPECT_GT(refused, 0u);
-  EXPECT_LE(ok + refused, 4 * sizeof flood / sizeof *flood);
-  EXPECT_EQ(countReplies(hil.telemetry, "#err"), 0u);  // dropped for want of room, silently
+  // Every command answered or counted as dropped: the flood overran the slots.
+  const auto c = test::countAnswers(hil.telemetry.replies);
+  EXPECT_GT(c.answers, 0u);
+  EXPECT_GT(c.dropped, 0u);
+  EXPECT_EQ(c.answers + c.dropped, 4 * sizeof flood / sizeof *flood);
+  EXPECT_EQ(lastCounter(hil.telemetry, "bad"), c.dropped + c.refusals);
   // Each acknowledged command restarts the PI bumplessly from the output in use (its state
   // rounded to a whole count), so the values drift from the quiet run's; the instants may not.
   expectSameLines(hil::runHil(hil::hilConfigFor(quiet)).telemetry, hil.telemetry, false);

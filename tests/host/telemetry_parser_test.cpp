@@ -304,3 +304,94 @@ TEST(Csv, ABoardLogKeepsEachLinesSampleAndReadsItBack) {
 }
 
 }  // namespace
+
+namespace {
+
+// A reply with the check a board in checked mode gives it: "\tc:" and the CRC-16/CCITT-FALSE of
+// the text, upper-case hex (computed here from the definition, not by the firmware's formatter).
+std::string checkedReply(const std::string& text) {
+  unsigned crc = 0xFFFF;
+  for (unsigned char c : text) {
+    crc ^= unsigned(c) << 8;
+    for (int bit = 0; bit < 8; ++bit) crc = (crc & 0x8000) ? ((crc << 1) ^ 0x1021) : (crc << 1);
+    crc &= 0xFFFF;
+  }
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "\tc:%04X", crc);
+  return text + buf;
+}
+
+std::string unended(const std::string& line) {
+  return line.substr(0, line.size() - 2);  // without "\r\n"
+}
+
+Telemetry tracked(const std::vector<std::string>& lines) {
+  Telemetry t;
+  t.trackFormat = true;
+  for (const auto& l : lines) t.add({l, 0});
+  return t;
+}
+
+}  // namespace
+
+TEST(TelemetryParser, ARepliesCheckIsVerifiedAndRemoved) {
+  const auto ok = verifyReply(checkedReply("#ok pi k=2.4000 z=0.90000 aw=none"));
+  ASSERT_TRUE(ok);
+  EXPECT_TRUE(ok->checked);
+  EXPECT_EQ(ok->text, "#ok pi k=2.4000 z=0.90000 aw=none");
+  const auto plain = verifyReply("#ok pi k=2.4000 z=0.90000 aw=none");
+  ASSERT_TRUE(plain);
+  EXPECT_FALSE(plain->checked);
+  std::string why;
+  std::string bad = checkedReply("#fault f=rail n=12");
+  bad[9] = 's';  // "f=sail": the check no longer matches
+  EXPECT_FALSE(verifyReply(bad, &why));
+  EXPECT_NE(why.find("CRC"), std::string::npos) << why;
+  EXPECT_FALSE(verifyReply("#fault f=rail n=12\tc:12G4", &why));
+  EXPECT_FALSE(verifyReply("#fault f=rail\tn=12", &why));
+  // Without checked mode a plain reply is taken, a failed check is not.
+  Telemetry t;
+  t.add({checkedReply("#ok link tm=checked rx=0 bad=0"), 0});
+  t.add({"#fault f=none n=0", 0});
+  t.add({bad, 0});
+  ASSERT_EQ(t.replies.size(), 2u);
+  EXPECT_EQ(t.replies[0].text, "#ok link tm=checked rx=0 bad=0");
+  EXPECT_EQ(t.rejectedReplies, 1u);
+}
+
+// While the board sends checked lines, noise that forms a reply is not taken for one: a forged
+// "#boot" is no reset, a forged "#fault" no fault, and a plain telemetry line no sample. The
+// board's own checked boot line is taken (it restarts plain: plain lines are taken again).
+TEST(TelemetryParser, ForgedLinesAreRejectedWhileTheBoardSendsCheckedLines) {
+  const Telemetry t = tracked({
+      "r:1.00\ty:1.00\tu:1.00",  // plain: taken
+      checkedReply("#ok link tm=checked rx=0 bad=0"), unended(checkedLine(100, 100, 100, 10)),
+      "#boot lazo v=0.4 reset=external start=warm",  // forged
+      "#fault f=rail n=12",                          // forged
+      "#fault f=rail n=12\tc:0000",                  // forged, a check that fails
+      "r:1.00\ty:1.00\tu:5.00",                      // forged
+      unended(checkedLine(100, 100, 100, 11)),
+      checkedReply("#boot lazo v=0.4 reset=external start=warm"),
+      "r:1.00\ty:1.00\tu:1.00",  // the board, plain after its reset
+  });
+  ASSERT_EQ(t.replies.size(), 2u);
+  EXPECT_EQ(t.replies[0].text, "#ok link tm=checked rx=0 bad=0");
+  EXPECT_EQ(t.replies[1].text, "#boot lazo v=0.4 reset=external start=warm");
+  EXPECT_EQ(t.rejectedReplies, 3u);
+  EXPECT_EQ(t.rejected.size(), 4u);
+  EXPECT_EQ(t.records.size(), 4u);
+  EXPECT_FALSE(t.checkedOnly);
+}
+
+// A power cycle restarts the board plain with a plain boot line, which checked mode rejects:
+// after a second of plain lines (kPlainRunLimit) the reader takes plain lines again and counts
+// the loss of the checked format, so that a tool switches the board back.
+TEST(TelemetryParser, ASecondOfPlainLinesEndsCheckedMode) {
+  std::vector<std::string> lines = {unended(checkedLine(100, 100, 100, 7))};
+  for (int i = 0; i < 12; ++i) lines.push_back("r:1.00\ty:1.00\tu:1.00");
+  const Telemetry t = tracked(lines);
+  EXPECT_EQ(t.formatLosses, 1u);
+  EXPECT_EQ(t.rejected.size(), Telemetry::kPlainRunLimit);
+  EXPECT_EQ(t.records.size(), 1 + 12 - Telemetry::kPlainRunLimit);
+  EXPECT_FALSE(t.checkedOnly);
+}
