@@ -572,8 +572,13 @@ uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
   s.sequence = store_.sequence();
   s.reason = uint8_t((arg >> 4) - 1);
   s.command = uint8_t(arg & 0x0F);
-  s.stateFeedbackCrc = crc16(&record.stateFeedback, sizeof record.stateFeedback);
-  s.recordCrc = crc16(&record, sizeof record);
+  // Only for the line that prints them: the two CRCs cost about 6,800 cycles, and a reply is
+  // formatted between received bytes, within the 1 ms of background work before a sampling
+  // instant (hal::waitForWork), interrupts included.
+  if (reply == uint8_t(Reply::kStateFeedback)) {
+    s.stateFeedbackCrc = crc16(&record.stateFeedback, sizeof record.stateFeedback);
+    s.recordCrc = crc16(&record, sizeof record);
+  }
   s.fault = uint8_t(supervisor_.fault());
   s.faultTick = faultTick_;
   s.banner = arg != kBootLine;

@@ -17,8 +17,17 @@ char* appendUnsigned(char* p, uint32_t value, uint8_t decimals) {
   char digits[10];
   uint8_t n = 0;
   do {
-    digits[n++] = char('0' + value % 10);
-    value /= 10;
+    // In 16 bits once the value fits: libgcc's 32-bit division takes about 650 cycles a digit,
+    // the 16-bit one about 200, and a reply line is formatted within the 1 ms of background
+    // work before a sampling instant.
+    if (value <= 0xFFFF) {
+      const uint16_t v = uint16_t(value);
+      digits[n++] = char('0' + v % 10);
+      value = uint16_t(v / 10);
+    } else {
+      digits[n++] = char('0' + value % 10);
+      value /= 10;
+    }
   } while (value != 0 || n <= decimals);
   while (n > 0) {
     if (n == decimals) *p++ = '.';

@@ -347,6 +347,7 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
           everOpened = true;
           recordsAtOpen = recorder.telemetry().records.size();
           formatDecided = !config.checked;
+          recorder.reopened();
         } catch (const std::exception&) {
           std::this_thread::sleep_for(std::chrono::milliseconds(50));
           continue;

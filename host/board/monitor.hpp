@@ -54,6 +54,9 @@ class Recorder {
   /// The telemetry's checked mode follows the board's own checked lines (Telemetry::trackFormat):
   /// then plain lines and replies without a check are rejected while the board sends checked ones.
   void trackFormat() { telemetry_.trackFormat = true; }
+  /// A port opened again: the board behind it (reset by the open, or another one) says its
+  /// format anew, so checked mode starts off.
+  void reopened() { telemetry_.checkedOnly = false; }
   uint64_t linesReceived() const {
     return telemetry_.records.size() + telemetry_.rejected.size() + partialLines_;
   }

@@ -311,7 +311,10 @@ TEST(BoardCommands, MonitorKeepsEveryLineThroughGarbageAndReset) {
   EXPECT_GE(lines, 36u);
   EXPECT_GE(malformed, 2u);  // the garbage split line 10, the noise glued to a line
   EXPECT_EQ(run.monitor["lines"], lines);
-  EXPECT_EQ(run.monitor["lines_malformed"], malformed);
+  // A line the end of the run cuts is malformed for the harness, cut off for the monitor.
+  EXPECT_EQ(
+      run.monitor["lines_malformed"].get<size_t>() + run.monitor["lines_cut_off"].get<size_t>(),
+      malformed);
   EXPECT_NE(run.monitor["ended"].get<std::string>().find("port closed"), std::string::npos);
   const auto harness = lazo::telemetry::readRecords((dir / "hil.csv").string());
   const auto logged = lazo::telemetry::readRecords((dir / "monitor.csv").string());
