@@ -165,7 +165,7 @@ void addHilCommand(CLI::App& app) {
     bool table = false;
     bool foreign = false, grade = false;
     hil::SketchOptions sketch;
-    std::string columns, reference;
+    std::string columns, names, reference;
     double tolerancePercent = 20;
   };
   auto opts = std::make_shared<Options>();
@@ -206,6 +206,9 @@ void addHilCommand(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--columns", opts->columns,
                 "Foreign image: the names of bare numbers in its lines, in order (default r,y,u)");
+  c->add_option("--names", opts->names,
+                "Foreign image: which printed name is lazo's r, y or u, e.g. r=Setpoint,y=Input,"
+                "u=Output (the Arduino PID library's); default: r, y, u as printed");
   c->add_option("--reference", opts->reference,
                 "Foreign image: the reference to grade against when it prints no r: "
                 "square:LOW,HIGH,HALF (V, V, s: HIGH first, e.g. the seed's square:1,3.5,6) or "
@@ -301,6 +304,7 @@ void addHilCommand(CLI::App& app) {
           opts->reference.empty() ? hil::ReferenceSpec() : hil::parseReference(opts->reference);
       if (!opts->columns.empty())
         opts->sketch.columns = telemetry::parsePlotterColumns(opts->columns);
+      if (!opts->names.empty()) opts->sketch.names = telemetry::parsePlotterNames(opts->names);
       hil::outputChannel(opts->sketch.outputPin);
     }
     if (opts->table) {

@@ -119,7 +119,8 @@ std::vector<telemetry::Record> sketchSamples(const HilResult& run,
   }
   if (printed && !r) {
     throw std::invalid_argument(
-        "the image prints no r (no line with r:VALUE, nor bare columns named r by --columns): "
+        "the image prints no r (no line with r:VALUE, nor bare columns named r by --columns, nor a "
+        "name given as r by --names): "
         "give the reference it runs with --reference square:LOW,HIGH,HALF or fixed:V");
   }
   const auto& at = run.outputSampleCycles;

@@ -26,6 +26,7 @@ SketchRun gradeSketch(HilConfig config, HilResult run, const SketchOptions& opti
   SketchRun s;
   s.run = std::move(run);
   s.lines = telemetry::decodePlotter(s.run.uart, options.columns);
+  telemetry::applyPlotterNames(s.lines, options.names);
   s.samples = sketchSamples(s.run, s.lines, options.reference, config.supplyVolts);
   s.graded.name = imageName(config.firmware);
   s.graded.foreign = foreign;

@@ -2,6 +2,7 @@
 /// One image run on the simulated bench as a sketch: wired by pins (no descriptor needed), run
 /// for the scenario's duration, its printed lines read in the Serial Plotter's forms, measured
 /// and graded (sketch_grade.hpp). `lazo hil` on a foreign image, `--foreign`, `--versus IMAGE`.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,8 @@ struct SketchOptions {
   int pwmPin = 6;
   std::string outputPin = "A2";
   std::vector<std::string> columns = telemetry::defaultPlotterColumns();
+  /// lazo's r, y, u under the names the image prints (--names r=Setpoint,...); empty: as printed.
+  std::map<std::string, std::string> names;
   ReferenceSpec reference;
   GradeSpecs specs;
   std::string profileSymbol;

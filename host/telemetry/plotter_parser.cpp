@@ -93,6 +93,43 @@ std::vector<std::string> parsePlotterColumns(const std::string& text) {
   }
 }
 
+std::map<std::string, std::string> parsePlotterNames(const std::string& text) {
+  std::map<std::string, std::string> names;
+  std::set<std::string> printed;
+  size_t start = 0;
+  for (;;) {
+    const auto comma = text.find(',', start);
+    const std::string pair =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto eq = pair.find('=');
+    const std::string ours = pair.substr(0, eq);
+    const std::string theirs = eq == std::string::npos ? "" : pair.substr(eq + 1);
+    if (eq == std::string::npos || theirs.empty() ||
+        theirs.find_first_of(":=, \t") != std::string::npos) {
+      throw std::invalid_argument("--names: '" + pair + "' in '" + text +
+                                  "' is not NAME=PRINTED (e.g. r=Setpoint,y=Input,u=Output)");
+    }
+    if (ours != "r" && ours != "y" && ours != "u") {
+      throw std::invalid_argument("--names: '" + ours + "' in '" + text +
+                                  "' is none of lazo's names r, y, u");
+    }
+    if (!names.emplace(ours, theirs).second || !printed.insert(theirs).second) {
+      throw std::invalid_argument("--names: '" + pair + "' repeats a name in '" + text + "'");
+    }
+    if (comma == std::string::npos) return names;
+    start = comma + 1;
+  }
+}
+
+void applyPlotterNames(PlotterTelemetry& lines, const std::map<std::string, std::string>& names) {
+  for (auto& record : lines.records) {
+    for (const auto& [ours, theirs] : names) {
+      const auto v = record.values.find(theirs);
+      if (v != record.values.end()) record.values[ours] = v->second;
+    }
+  }
+}
+
 std::optional<std::map<std::string, double>> parsePlotterLine(
     const std::string& raw, const std::vector<std::string>& columns, std::string* why) {
   const std::optional<std::string> printable = printableLine(raw, why);

@@ -49,6 +49,12 @@ struct PlotterTelemetry {
   bool has(const std::string& name) const;
 };
 
+/// "r=Setpoint,u=Output": which printed name stands for lazo's r, y or u (a sketch that prints
+/// the Arduino PID library's names); throws std::invalid_argument naming what is wrong.
+std::map<std::string, std::string> parsePlotterNames(const std::string& text);
+/// Each record's value of a printed name also under lazo's name (`names` from parsePlotterNames).
+void applyPlotterNames(PlotterTelemetry& lines, const std::map<std::string, std::string>& names);
+
 /// A byte stream decoded line by line (LineAssembler splits it, as for lazo's telemetry).
 PlotterTelemetry decodePlotter(const std::vector<UartByte>& bytes,
                                const std::vector<std::string>& columns);

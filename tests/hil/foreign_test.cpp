@@ -226,6 +226,31 @@ TEST(PlotterLines, TheSerialPlottersForms) {
   EXPECT_THROW(telemetry::parsePlotterColumns("r,y,r"), std::invalid_argument);
 }
 
+// The Arduino PID library's names: Setpoint is r, Input y, Output u (--names).
+TEST(PlotterLines, PrintedNamesStandForLazosNames) {
+  std::vector<telemetry::UartByte> bytes;
+  double t = 0;
+  for (char ch : std::string("Setpoint:2.50 Input:2.41 Output:3.10\nSetpoint:1.00\n"))
+    bytes.push_back({t += 0.01, ch});
+  auto p = telemetry::decodePlotter(bytes, telemetry::defaultPlotterColumns());
+  telemetry::applyPlotterNames(p, telemetry::parsePlotterNames("r=Setpoint,y=Input,u=Output"));
+  ASSERT_EQ(p.records.size(), 2u);
+  EXPECT_DOUBLE_EQ(*p.records[0].get("r"), 2.5);
+  EXPECT_DOUBLE_EQ(*p.records[0].get("y"), 2.41);
+  EXPECT_DOUBLE_EQ(*p.records[0].get("u"), 3.1);
+  EXPECT_DOUBLE_EQ(*p.records[1].get("r"), 1.0);
+  EXPECT_FALSE(p.records[1].get("y"));
+  for (const char* bad : {"q=Setpoint", "r=", "r", "r=Set point", "r=A,r=B", "r=A,y=A"}) {
+    EXPECT_THROW(telemetry::parsePlotterNames(bad), std::invalid_argument) << bad;
+  }
+  try {
+    telemetry::parsePlotterNames("r=Setpoint,x=Input");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "--names: 'x' in 'r=Setpoint,x=Input' is none of lazo's names r, y, u");
+  }
+}
+
 TEST(PlotterLines, RejectedLinesAreCountedAndKept) {
   std::vector<telemetry::UartByte> bytes;
   double t = 0;
