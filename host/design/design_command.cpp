@@ -439,6 +439,11 @@ void runDesign(const DesignArgs& a) {
     }
   }
 
+  // The loop as the firmware closes it: with its actuation delay, at the +-20 % corners.
+  const auto margins =
+      control::designMargins(plant.ladder, lti::toStateSpace(plant.tf), a.ts,
+                             control::piController(d.constants.g0, d.constants.zero));
+
   const bool q15 = core::fitsGainQ15(d.constants.g0) && core::fitsGainQ15(d.constants.g1);
   const int16_t e0 = q15 ? core::voltsPerVoltToGainQ15(d.constants.g0) : 0;
   const int16_t e1 = q15 ? core::voltsPerVoltToGainQ15(d.constants.g1) : 0;
@@ -489,6 +494,7 @@ void runDesign(const DesignArgs& a) {
       j["record_problem"] = recordProblem;
     }
     if (experiment) j["experiment"] = experimentJson(*experiment, specs);
+    if (margins) j["loop_margins"] = design::toJson(*margins, a.ts, bool(plant.ladder));
     if (compare) {
       j["seed"] = {{"published",
                     {{"gain", seed.gain},
@@ -565,6 +571,7 @@ void runDesign(const DesignArgs& a) {
     if (o.gain && !(d.continuous.meetsAll() && d.discrete.meetsAll())) {
       std::cout << "Note: the given gain does not meet every spec (see FAILS above)\n";
     }
+    if (margins) std::cout << "\n" << design::loopMarginsText(*margins, a.ts, bool(plant.ladder));
     if (experiment) printExperiment(*experiment, specs, a.experimentDuration);
     if (compare) printSeedComparison(d, seedCont, seedDisc, seedCzZero, seedKCont, seedKDisc);
     if (mc) {

@@ -1,8 +1,10 @@
 #include "host/design/report.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "firmware/core/board.hpp"
 #include "host/text/number_format.hpp"
 
 namespace lazo {
@@ -174,6 +176,72 @@ nlohmann::json toJson(const MonteCarloResult& r) {
             {"c1", r.slowest.c1},
             {"c2", r.slowest.c2},
             {"settling_time_discrete", finiteOrNull(r.slowestSettling)}}}};
+}
+
+namespace {
+
+std::string marginCell(const std::optional<double>& v, double scale, const char* unit, int digits) {
+  return v ? fmt(*v * scale, digits) + " " + unit : std::string("inf");
+}
+
+nlohmann::json marginsJson(const control::LoopMargins& m) {
+  auto opt = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json();
+  };
+  return {{"phase_margin_deg", opt(m.phaseMarginDeg)}, {"gain_margin_db", opt(m.gainMarginDb)},
+          {"delay_margin_s", opt(m.delayMarginS)},     {"gain_crossover_rad_s", m.gainCrossover},
+          {"phase_crossover_rad_s", m.phaseCrossover}, {"peak_sensitivity", m.peakSensitivity},
+          {"noise_gain_y_to_u", m.noiseGain},          {"stable", m.stable}};
+}
+
+}  // namespace
+
+std::string loopMarginsText(const control::RobustMargins& m, double ts, bool corners) {
+  const std::string worstName =
+      corners ? "worst of the 16 +-20 % corners" : "(no corners: a model)";
+  std::string out = "Margins of the sampled loop (ZOH, Ts = " + fmt(ts) + " s, the " +
+                    fmt(board::kActuationDelayUs * 1e-3, 4) +
+                    "-ms actuation delay; broken at the plant input):\n";
+  auto row = [&](const std::string& name, const std::string& a, const std::string& b) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "  %-34s %-18s %s\n", name.c_str(), a.c_str(), b.c_str());
+    out += buf;
+  };
+  row("", "nominal", corners ? worstName : "");
+  row("phase margin", marginCell(m.nominal.phaseMarginDeg, 1, "deg", 3),
+      corners ? marginCell(m.worst.phaseMarginDeg, 1, "deg", 3) : "");
+  row("gain margin", marginCell(m.nominal.gainMarginDb, 1, "dB", 3),
+      corners ? marginCell(m.worst.gainMarginDb, 1, "dB", 3) : "");
+  row("delay margin", marginCell(m.nominal.delayMarginS, 1e3, "ms", 4),
+      corners ? marginCell(m.worst.delayMarginS, 1e3, "ms", 4) : "");
+  row("peak sensitivity |1/(1+L)|", fmt(m.nominal.peakSensitivity, 3),
+      corners ? fmt(m.worst.peakSensitivity, 3) : "");
+  row("noise gain y -> u at Nyquist", fmt(m.nominal.noiseGain, 3) + " V/V", "");
+  const auto shortfalls = control::marginShortfalls(corners ? m.worst : m.nominal, ts);
+  if (shortfalls.empty()) {
+    out += "  above the floor (45 deg, 6 dB, 2 samples of delay)" +
+           std::string(corners ? " at every corner\n" : "\n");
+  } else {
+    out += "  BELOW the floor of 45 deg, 6 dB, 2 samples of delay" +
+           std::string(corners ? " (at a corner)" : "") + ":";
+    for (size_t i = 0; i < shortfalls.size(); ++i) out += (i ? "; " : " ") + shortfalls[i];
+    out += "\n";
+  }
+  return out;
+}
+
+nlohmann::json toJson(const control::RobustMargins& m, double ts, bool corners) {
+  nlohmann::json j = {{"actuation_delay_s", board::kActuationDelayUs * 1e-6},
+                      {"nominal", marginsJson(m.nominal)},
+                      {"shortfalls", control::marginShortfalls(corners ? m.worst : m.nominal, ts)}};
+  if (corners) {
+    j["worst_corner"] = marginsJson(m.worst);
+    j["worst_corner"]["tolerance_percent"] = 20;
+    j["worst_corner"]["corner_of"] = {{"phase_margin", m.worstPhaseCorner},
+                                      {"gain_margin", m.worstGainCorner},
+                                      {"delay_margin", m.worstDelayCorner}};
+  }
+  return j;
 }
 
 }  // namespace design

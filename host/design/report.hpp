@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "host/control/loop_margins.hpp"
 #include "host/design/monte_carlo.hpp"
 #include "host/design/pi_design.hpp"
 
@@ -27,6 +28,10 @@ nlohmann::json toJson(const std::vector<Interval>& v);
 nlohmann::json toJson(const Specs& s);
 nlohmann::json toJson(const MonteCarloResult& r);
 nlohmann::json polesJson(const lti::TransferFunction& g);
+/// The sampled loop's margins (nominal, worst corner, shortfalls), text and JSON; `corners`:
+/// whether the worst is over the +-20 % corners (a ladder) or the nominal model's.
+std::string loopMarginsText(const control::RobustMargins& m, double ts, bool corners);
+nlohmann::json toJson(const control::RobustMargins& m, double ts, bool corners);
 /// null for a non-finite value.
 nlohmann::json finiteOrNull(double v);
 

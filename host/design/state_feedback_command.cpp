@@ -411,6 +411,9 @@ void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& 
     }
   }
   const control::NoiseGains noise = control::noiseGains(d);
+  // The loop as the firmware closes it: with its actuation delay, at the +-20 % corners.
+  const auto margins =
+      control::designMargins(plant.ladder, model, d.ts, control::stateFeedbackController(d));
   const auto disturbance = control::disturbanceStep(d, model, 2.0, 0.05);
   const auto disturbanceLarge = control::disturbanceStep(d, model, 2.0, 0.2);
   const auto summary = control::summarise(clean);
@@ -489,6 +492,7 @@ void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& 
     j["poles"] = {{"controller", polesJson(d.controllerPoles, d.ts)},
                   {"observer", polesJson(d.observerPoles, d.ts)}};
     j["noise_gains"] = {{"output_per_noise", noise.output}, {"input_per_noise", noise.input}};
+    if (margins) j["loop_margins"] = design::toJson(*margins, d.ts, true);
     const auto distJson = [](const control::DisturbanceResponse& r, double step) {
       return nlohmann::json{{"step_v", step},
                             {"reference_v", 2.0},
@@ -583,6 +587,7 @@ void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& 
         << after(disturbance.withinOneCount) << "; 0.2 V -> peak "
         << fmt(disturbanceLarge.peakError / kLsbVolts, 3) << " counts, back within 1 count "
         << after(disturbanceLarge.withinOneCount) << "\n";
+    if (margins) std::cout << design::loopMarginsText(*margins, d.ts, true);
     std::cout << "Predicted square wave (" << fmt(noiseFree.high) << " V first, "
               << fmt(noiseFree.low)
               << " V, 12-s period, 36 s; UNO converters: ADC read at its code's mid-point, "

@@ -38,6 +38,29 @@ TEST(ControlCommand, TimeOptimalReferenceNumbers) {
   EXPECT_NE(text.out.find("3.43 s"), std::string::npos) << text.out;
 }
 
+// Both controllers' margins in `lazo design`'s JSON and text; the figures themselves are checked
+// against independent computations in tests/control/loop_margins_test.cpp.
+TEST(ControlCommand, DesignPrintsTheSampledLoopsMargins) {
+  const auto sf = lazoJson("design --controller state-feedback");
+  const auto& m = sf["loop_margins"];
+  EXPECT_NEAR(m["nominal"]["phase_margin_deg"].get<double>(), 81.5, 0.06);
+  EXPECT_NEAR(m["worst_corner"]["delay_margin_s"].get<double>(), 0.145, 0.0006);
+  EXPECT_NEAR(m["actuation_delay_s"].get<double>(), 0.001032, 1e-9);
+  ASSERT_EQ(m["shortfalls"].size(), 1u);
+  EXPECT_EQ(m["shortfalls"][0], "delay margin 145 ms < 2 samples (200 ms)");
+  const Result text = runLazo("design --controller state-feedback");
+  EXPECT_NE(text.out.find("BELOW the floor of 45 deg, 6 dB, 2 samples of delay (at a corner): "
+                          "delay margin 145 ms"),
+            std::string::npos)
+      << text.out;
+  const auto pi = lazoJson("design");
+  EXPECT_GT(pi["loop_margins"]["worst_corner"]["phase_margin_deg"].get<double>(), 45);
+  EXPECT_TRUE(pi["loop_margins"]["shortfalls"].empty());
+  // A PI gain far above the design's: the floor is named.
+  const auto hot = lazoJson("design --gain 12");
+  EXPECT_FALSE(hot["loop_margins"]["shortfalls"].empty());
+}
+
 TEST(ControlCommand, StateFeedbackRecord) {
   const auto j = lazoJson("design --controller state-feedback");
   EXPECT_EQ(j["controller"], "state-feedback");
