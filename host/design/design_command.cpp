@@ -254,7 +254,9 @@ EdgeVerdict verdict(const sim::Edge& e, const design::Specs& specs) {
 void printExperiment(const sim::Prediction& p, const design::Specs& specs, double duration) {
   std::cout << "\nPredicted on the lab's experiment (the firmware's square wave 3.5 V / 1 V, 12 s "
                "period, "
-            << fmt(duration) << " s, u limited, the core's difference equation; settling "
+            << fmt(duration)
+            << " s, u limited, the core's own law in its fixed point (host-native); "
+               "settling "
             << "within 2 % of the new reference, overshoot in % of the step):\n";
   bool all = true;
   for (const auto& e : p.edges) {

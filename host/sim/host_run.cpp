@@ -9,6 +9,10 @@
 namespace lazo {
 namespace sim {
 
+namespace {
+constexpr double kQ1Volts = core::kFullScaleVolts / (2.0 * core::kAdcMaxCounts);  // Q1 of a count
+}  // namespace
+
 RunResult runHostNative(const Scenario& scenario) {
   scenario.validate();
   hal::host::BoardConfig config;
@@ -39,6 +43,8 @@ RunResult runHostNative(const Scenario& scenario) {
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   size_t nextReset = 0;
   uint32_t sampled = 0;
+  std::vector<telemetry::Record> recorded;
+  recorded.reserve(samples);
   // What the applications a reset ended had counted, added to the last one's.
   uint64_t droppedBefore = 0, missedBefore = 0;
   while (sampled < samples) {
@@ -51,7 +57,11 @@ RunResult runHostNative(const Scenario& scenario) {
     }
     hal::Sample sample;
     if (hal::waitForWork(sample)) {
+      const double y = board.plantOutput();  // at the instant, before the new duty
       app->onSample(sample);
+      const core::LoopSnapshot& at = app->snapshot();
+      recorded.push_back({sampled * board::kSamplePeriodS, at.referenceQ1 * kQ1Volts, y,
+                          at.pwmCounts * core::kFullScaleVolts / core::kPwmMaxCounts, -1});
       ++sampled;
     } else {
       app->onIdle();
@@ -69,6 +79,7 @@ RunResult runHostNative(const Scenario& scenario) {
   result.finalOutput = board.plantOutput();
   result.finalSettings = app->settings();
   result.eeprom = board.eeprom();
+  result.samples = std::move(recorded);
   hal::host::attach(nullptr);
   return result;
 }

@@ -2,6 +2,7 @@
 /// Host-native run: the control core with hal/host against the simulated plant, on the same
 /// scenario as a simavr run (image record, saved settings, bytes sent, resets).
 #include <cstdint>
+#include <vector>
 
 #include "firmware/core/application.hpp"
 #include "host/sim/scenario.hpp"
@@ -18,8 +19,11 @@ struct RunResult {
   uint32_t missedSamples = 0;
   uint32_t watchdogTimeouts = 0;
   double simulatedSeconds = 0;
-  double finalOutput = 0;              ///< plant output (V) at the end
-  core::Settings finalSettings{};      ///< what the board ran at the end
+  double finalOutput = 0;          ///< plant output (V) at the end
+  core::Settings finalSettings{};  ///< what the board ran at the end
+  /// At each sampling instant k Ts: the core's reference, the plant's output (exact, at the
+  /// instant), the PWM it then applied (V of the 5 V scale); the samples a reset interrupted too.
+  std::vector<telemetry::Record> samples;
   std::array<uint8_t, 1024> eeprom{};  ///< its EEPROM at the end
 };
 

@@ -3,6 +3,7 @@
 #include "firmware/core/reference.hpp"
 #include "host/plant/rc_ladder.hpp"
 #include "host/sim/core_law.hpp"
+#include "host/sim/host_run.hpp"
 
 namespace lazo {
 namespace sim {
@@ -10,6 +11,14 @@ namespace sim {
 Prediction predictExperiment(const Scenario& scenario, double edgeThreshold,
                              const lti::StateSpace* model) {
   scenario.validate();
+  if (!model) {
+    // A ladder: the host-native run, the core's own law in its own fixed point with the UNO's
+    // converters, which the firmware in simavr follows within an ADC count.
+    Prediction p;
+    p.samples = runHostNative(scenario).samples;
+    p.edges = findEdges(p.samples, edgeThreshold);
+    return p;
+  }
   const core::Settings& settings = scenario.settings();
   plant::PlantSimulator plant(model ? *model : scenario.plant.model());
   if (!model) plant.setState(Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial));

@@ -18,8 +18,10 @@ struct Prediction {
   std::vector<Edge> edges;                 ///< findEdges of the samples
 };
 
-/// Runs scenario.settings() on the scenario's plant, or on `plant` when given (any SISO model,
-/// from rest); sends and resets are not modelled. Throws std::invalid_argument for an invalid
+/// Runs scenario.settings() on the scenario's plant, as the host-native run does (the core's own
+/// law in its fixed point: the firmware within an ADC count), or on `plant` when given (any SISO
+/// model, from rest; the core's difference equation in double arithmetic, sends and resets not
+/// modelled). Throws std::invalid_argument for an invalid
 /// scenario.
 Prediction predictExperiment(const Scenario& scenario, double edgeThreshold = 0.2,
                              const lti::StateSpace* plant = nullptr);

@@ -1,12 +1,15 @@
-// `lazo design`'s square-wave prediction (host/sim/prediction: the core's difference equation in
-// double on the exact plant, no converters) against the real .hex in simavr, edge by edge: the
-// seed's controller. Tolerance: 0.1 s (one sample) on settling, 0.5 % of the step on overshoot.
+// `lazo design`'s square-wave prediction (host/sim/prediction: the host-native run, the core's
+// own law in its fixed point with the UNO's converters) against the real .hex in simavr: edge
+// by edge for the seed's controller (tolerance 0.1 s, one sample, on settling; 0.5 % of the step
+// on overshoot), and sample by sample within one ADC count for both laws, both anti-windup
+// extremes and three ladders.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 
 #include "host/hil/bounded_edges.hpp"
+#include "host/record/record_json.hpp"
 #include "host/sim/prediction.hpp"
 
 namespace {
@@ -39,14 +42,55 @@ TEST(HilPrediction, SeedControllerAsPredicted) {
       ASSERT_TRUE(a.settlingTime);
       EXPECT_NEAR(*a.settlingTime, 4.1, 0.1001);
     } else {
-      // The low edge never settles within its 6 s; the dip of 6.13 % of 1 V (Fig. 11: 6.18 %)
-      // is 2.45 % of the 2.5 V step.
+      // The low edge never settles within its 6 s; Fig. 11's dip (Simulink, no converters) is
+      // 6.18 % of 1 V, 2.47 % of the 2.5 V step; the firmware's, with the ADC's and the PWM's
+      // steps, 2.24-2.28 %: within 0.3 % of the step.
       EXPECT_FALSE(a.settlingTime);
       if (k > 1) {
-        EXPECT_NEAR(a.overshootPercent, 6.13 / 2.5, 0.1);
+        EXPECT_NEAR(a.overshootPercent, 6.18 / 2.5, 0.3);
       }
     }
   }
+}
+
+// The plant's output at every sampling instant, predicted and in simavr: within one ADC count
+// (5 V / 1024). The prediction's y is the exact plant output at k Ts; simavr's the plant's at the
+// start of each A2 burst.
+void expectWithinOneCount(const sim::Scenario& s, const std::string& what) {
+  const sim::Prediction p = sim::predictExperiment(s);
+  const hil::HilResult run = hil::runHil(hil::hilConfigFor(s));
+  ASSERT_GE(run.outputVolts.size(), p.samples.size()) << what;
+  double worst = 0;
+  for (size_t k = 0; k < p.samples.size(); ++k) {
+    worst = std::max(worst, std::fabs(p.samples[k].y - run.outputVolts[k]));
+    ASSERT_LE(std::fabs(p.samples[k].y - run.outputVolts[k]), 5.0 / 1024) << what << ", k " << k;
+  }
+  std::printf("[ prediction ] %s: %zu samples, largest difference from simavr %.2f mV\n",
+              what.c_str(), p.samples.size(), worst * 1e3);
+}
+
+TEST(HilPrediction, WithinOneAdcCountOfTheFirmwareAtEverySample) {
+  ASSERT_TRUE(std::ifstream(hil::defaultFirmwarePath()).good()) << "the AVR build is missing";
+  sim::Scenario s;  // the seed's experiment, the image's PI
+  expectWithinOneCount(s, "the image's PI");
+  // Issue 25: `lazo design --settling 6 --overshoot 2 --anti-windup conditional`, whose
+  // double-arithmetic prediction saturated at 5.0012 V and said 4.7 s where the firmware took 4.2.
+  // The other settings saved in the board's EEPROM at start, as `lazo hil --gain ...` does.
+  core::Settings saved = s.image;
+  saved.controller = record::piRecord(1.50827, 0.959367, core::AntiWindup::kConditional);
+  s.saved = saved;
+  expectWithinOneCount(s, "PI K 1.50827, conditional anti-windup");
+  saved.controller = record::piRecord(2.2, 0.95, core::AntiWindup::kClampState);
+  s.saved = saved;
+  s.plant = plant::RcLadder{22e3, 10e3, 47e-6, 100e-6};
+  expectWithinOneCount(s, "PI K 2.2 clamp-state on R1 22k C1 47u R2 10k C2 100u");
+  sim::ControllerOptions sf;
+  sf.controllerText = "state-feedback";
+  sim::Scenario f;
+  f.saved = sf.resolve(f.image);
+  expectWithinOneCount(f, "the image's state feedback");
+  f.plant = plant::RcLadder{4.7e3, 4.7e3, 220e-6, 220e-6};
+  expectWithinOneCount(f, "the state feedback on R1 = R2 4.7k, C1 = C2 220u");
 }
 
 }  // namespace
