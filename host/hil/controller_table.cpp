@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -142,14 +143,14 @@ double maxOvershoot(const SteadyEdges& s) {
 
 }  // namespace
 
-std::vector<TableRow> controllerTable(const std::vector<Contender>& contenders,
-                                      const sim::Scenario& base, const std::string& firmware,
-                                      const TableOptions& options) {
-  sim::Scenario scenario = base;
-  scenario.duration = options.duration;
-  scenario.adcNoiseLsb = options.adcNoiseLsb;
-  const auto corners = control::toleranceCorners(base.plant, options.tolerance);
-  control::BoundTable nominalBounds(base.plant.model());
+namespace {
+
+// The table for one noise sequence.
+std::vector<TableRow> tableForSeed(const std::vector<Contender>& contenders,
+                                   const sim::Scenario& scenario, const std::string& firmware,
+                                   const TableOptions& options) {
+  const auto corners = control::toleranceCorners(scenario.plant, options.tolerance);
+  control::BoundTable nominalBounds(scenario.plant.model());
   std::vector<control::BoundTable> cornerBounds;
   for (const auto& c : corners) cornerBounds.emplace_back(c.model());
   std::vector<TableRow> rows;
@@ -175,11 +176,84 @@ std::vector<TableRow> controllerTable(const std::vector<Contender>& contenders,
   return rows;
 }
 
+double ratioOf(const std::optional<BoundedEdge>& e) {
+  return e && e->ratio ? *e->ratio : std::nan("");
+}
+
+// One seed's edge into the table's: the worst of each, and the seed's ratios.
+void merge(TableEdge& into, const TableEdge& seed, bool first) {
+  into.nominalRatios.push_back(ratioOf(seed.nominal));
+  into.worstRatios.push_back(ratioOf(seed.worst));
+  into.cornersNeverSettling = std::max(into.cornersNeverSettling, seed.cornersNeverSettling);
+  const auto larger = [](const std::optional<BoundedEdge>& a, const std::optional<BoundedEdge>& b) {
+    if (!a) return false;
+    if (!b) return true;
+    if (!a->ratio || !b->ratio) return !a->ratio && b->ratio;
+    return *a->ratio > *b->ratio;
+  };
+  if (first || larger(seed.nominal, into.nominal)) into.nominal = seed.nominal;
+  if (first || larger(seed.worst, into.worst)) {
+    into.worst = seed.worst;
+    into.worstCorner = seed.worstCorner;
+  }
+}
+
+}  // namespace
+
+double medianRatio(std::vector<double> ratios) {
+  if (ratios.empty()) return std::nan("");
+  for (double& r : ratios) {
+    if (std::isnan(r)) r = std::numeric_limits<double>::infinity();
+  }
+  std::sort(ratios.begin(), ratios.end());
+  const size_t n = ratios.size();
+  const double m = n % 2 ? ratios[n / 2] : 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]);
+  return std::isinf(m) ? std::nan("") : m;
+}
+
+std::vector<TableRow> controllerTable(const std::vector<Contender>& contenders,
+                                      const sim::Scenario& base, const std::string& firmware,
+                                      const TableOptions& options) {
+  if (options.seeds < 1 || (options.seeds > 1 && !(options.adcNoiseLsb > 0))) {
+    throw std::invalid_argument(
+        "--seeds: more than one noise sequence needs noise (--adc-noise): without it every run "
+        "is the same");
+  }
+  sim::Scenario scenario = base;
+  scenario.duration = options.duration;
+  scenario.adcNoiseLsb = options.adcNoiseLsb;
+  std::vector<TableRow> rows;
+  for (int k = 0; k < options.seeds; ++k) {
+    scenario.noiseSeed = base.noiseSeed + uint64_t(k);
+    const auto seedRows = tableForSeed(contenders, scenario, firmware, options);
+    if (rows.empty()) rows = seedRows;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const bool first = k == 0;
+      if (first) rows[i].high = rows[i].low = TableEdge();
+      merge(rows[i].high, seedRows[i].high, first);
+      merge(rows[i].low, seedRows[i].low, first);
+      rows[i].maxOvershootPercent =
+          std::max(rows[i].maxOvershootPercent, seedRows[i].maxOvershootPercent);
+    }
+  }
+  return rows;
+}
+
 namespace {
 
 std::string cell(const std::optional<BoundedEdge>& e) {
   if (!e) return "-";
   return settlingText(*e) + (e->ratio ? " (" + ratioText(*e) + ")" : "");
+}
+
+std::string medianText(const std::vector<double>& ratios) {
+  if (ratios.size() < 2) return "";
+  const double m = medianRatio(ratios);
+  return std::isnan(m) ? " [median never]" : text::formatted(" [median %.2fx]", m);
+}
+
+std::string nominalCell(const TableEdge& t) {
+  return cell(t.nominal) + medianText(t.nominalRatios);
 }
 
 std::string worstCell(const TableEdge& t) {
@@ -188,7 +262,7 @@ std::string worstCell(const TableEdge& t) {
   if (t.cornersNeverSettling > 0) {
     s = "never (" + std::to_string(t.cornersNeverSettling) + " corners)";
   }
-  return s;
+  return s + medianText(t.worstRatios);
 }
 
 }  // namespace
@@ -203,6 +277,9 @@ std::string formatTable(const std::vector<TableRow>& rows, const sim::Scenario& 
       << "the 16 corners of +-" << options.tolerance * 100 << " % parts"
       << (options.adcNoiseLsb > 0 ? text::formatted("; ADC noise %.3g LSB rms", options.adcNoiseLsb)
                                   : "")
+      << (options.seeds > 1 ? "; the worst of " + std::to_string(options.seeds) +
+                                  " noise sequences, their median in brackets"
+                            : std::string())
       << "):\n";
   if (!rows.empty()) {
     const auto& n = rows[0];
@@ -212,15 +289,15 @@ std::string formatTable(const std::vector<TableRow>& rows, const sim::Scenario& 
     }
   }
   char line[256];
-  std::snprintf(line, sizeof line, "  %-16s %-18s %-18s %-22s %-22s %s\n", "controller",
-                "high, nominal", "low, nominal", "high, worst corner", "low, worst corner",
-                "max overshoot");
+  const char* format = options.seeds > 1 ? "  %-16s %-32s %-32s %-36s %-36s %s\n"
+                                         : "  %-16s %-18s %-18s %-22s %-22s %s\n";
+  std::snprintf(line, sizeof line, format, "controller", "high, nominal", "low, nominal",
+                "high, worst corner", "low, worst corner", "max overshoot");
   out << line;
   for (const auto& r : rows) {
-    std::snprintf(line, sizeof line, "  %-16s %-18s %-18s %-22s %-22s %.2f %%\n",
-                  r.contender.name.c_str(), cell(r.high.nominal).c_str(),
-                  cell(r.low.nominal).c_str(), worstCell(r.high).c_str(), worstCell(r.low).c_str(),
-                  r.maxOvershootPercent);
+    std::snprintf(line, sizeof line, format, r.contender.name.c_str(), nominalCell(r.high).c_str(),
+                  nominalCell(r.low).c_str(), worstCell(r.high).c_str(), worstCell(r.low).c_str(),
+                  text::formatted("%.2f %%", r.maxOvershootPercent).c_str());
     out << line;
   }
   for (const auto& r : rows) {
@@ -230,6 +307,12 @@ std::string formatTable(const std::vector<TableRow>& rows, const sim::Scenario& 
   return out.str();
 }
 
+namespace {
+nlohmann::json ratioJson(double r) {
+  return std::isnan(r) ? nlohmann::json() : nlohmann::json(r);
+}
+}  // namespace
+
 nlohmann::json tableJson(const std::vector<TableRow>& rows, const sim::Scenario& base,
                          const TableOptions& options) {
   const auto corners = control::toleranceCorners(base.plant, options.tolerance);
@@ -237,7 +320,9 @@ nlohmann::json tableJson(const std::vector<TableRow>& rows, const sim::Scenario&
     nlohmann::json j = {
         {"nominal", t.nominal ? boundedEdgeJson(*t.nominal) : nlohmann::json(nullptr)},
         {"worst_corner", t.worst ? boundedEdgeJson(*t.worst) : nlohmann::json(nullptr)},
-        {"corners_never_settling", t.cornersNeverSettling}};
+        {"corners_never_settling", t.cornersNeverSettling},
+        {"median_nominal_ratio", ratioJson(medianRatio(t.nominalRatios))},
+        {"median_worst_corner_ratio", ratioJson(medianRatio(t.worstRatios))}};
     if (t.worstCorner >= 0) {
       const auto& c = corners[size_t(t.worstCorner)];
       j["worst_corner_plant"] = {{"r1", c.r1}, {"r2", c.r2}, {"c1", c.c1}, {"c2", c.c2}};
@@ -256,6 +341,7 @@ nlohmann::json tableJson(const std::vector<TableRow>& rows, const sim::Scenario&
           {"tolerance_relative", options.tolerance},
           {"duration", options.duration},
           {"adc_noise_lsb", options.adcNoiseLsb},
+          {"noise_seeds", options.seeds},
           {"plant",
            {{"r1", base.plant.r1},
             {"r2", base.plant.r2},

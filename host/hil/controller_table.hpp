@@ -48,7 +48,9 @@ struct TableEdge {
   std::optional<BoundedEdge> nominal;
   std::optional<BoundedEdge> worst;  ///< the largest ratio (a corner that never settles first)
   int worstCorner = -1;              ///< index in toleranceCorners
-  int cornersNeverSettling = 0;
+  int cornersNeverSettling = 0;      ///< the most of any noise seed
+  /// Per noise seed: the nominal plant's ratio and the worst corner's (NaN: never settles).
+  std::vector<double> nominalRatios, worstRatios;
 };
 struct TableRow {
   Contender contender;
@@ -59,7 +61,12 @@ struct TableOptions {
   double tolerance = 0.2;  ///< +-, of every part: 16 corners
   double duration = 24;    ///< s: edges at 6, 12, 18 s; the steady ones at 12 s (high), 18 s (low)
   double adcNoiseLsb = 0;
+  /// Noise sequences each plant runs with (the scenario's seed, +1, ...): each figure is the
+  /// worst over them, with the median beside. 1 without noise.
+  int seeds = 1;
 };
+/// The median of the values, NaN (never settling) counted as the largest; NaN for none.
+double medianRatio(std::vector<double> ratios);
 /// Runs every contender on the scenario's plant and its corners (the scenario's other settings
 /// kept; duration from options).
 std::vector<TableRow> controllerTable(const std::vector<Contender>& contenders,

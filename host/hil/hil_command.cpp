@@ -167,6 +167,7 @@ void addHilCommand(CLI::App& app) {
     hil::SketchOptions sketch;
     std::string columns, names, reference;
     double tolerancePercent = 20;
+    int seeds = 1;
   };
   auto opts = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand(
@@ -241,6 +242,11 @@ void addHilCommand(CLI::App& app) {
       "Print the table of controllers (" + contenders +
           ") against the time-optimal bound per edge, nominal plant and worst corner of "
           "--tolerance, each run in simavr (24 s per plant); writes no files");
+  c->add_option("--seeds", opts->seeds,
+                "With --table and --adc-noise: noise sequences per plant (from --noise-seed on); "
+                "each figure the worst of them, their median beside")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   c->add_option("--tolerance", opts->tolerancePercent,
                 "With --table: +- percent of every part, 16 corners")
       ->transform(cli::number(0, 90, "%"))
@@ -315,6 +321,7 @@ void addHilCommand(CLI::App& app) {
       hil::TableOptions o;
       o.tolerance = opts->tolerancePercent / 100;
       o.adcNoiseLsb = scenario.adcNoiseLsb;
+      o.seeds = opts->seeds;
       const auto table = hil::controllerTable(rows, scenario, firmware, o);
       if (opts->outputs.json) {
         std::cout << hil::tableJson(table, scenario, o).dump(2) << "\n";

@@ -14,6 +14,7 @@
 #include "host/control/state_feedback.hpp"
 #include "host/control/state_feedback_design.hpp"
 #include "host/hil/bounded_edges.hpp"
+#include "host/hil/controller_table.hpp"
 #include "host/record/record_json.hpp"
 #include "tests/support/state_feedback_model.hpp"
 
@@ -117,10 +118,11 @@ TEST_F(HilStateFeedback, ASwitchInMidEdgeLeavesNoOffset) {
 
 // The 16 corners of +-20 % parts with the nominal design (the image's constants): every edge
 // within 1.10x of that corner's bound, overshoot < 2 % of the step; returns the worst ratio.
-double expectEveryCornerWithinTenPercent(double noiseLsb) {
+double expectEveryCornerWithinTenPercent(double noiseLsb, uint64_t seed = 1) {
   double worst = 0;
   for (const auto& corner : control::toleranceCorners(plant::RcLadder(), 0.2)) {
-    const hil::HilResult r = hil::runHil(hil::hilConfigFor(stateFeedbackOn(corner, noiseLsb)));
+    const hil::HilResult r =
+        hil::runHil(hil::hilConfigFor(stateFeedbackOn(corner, noiseLsb, seed)));
     control::BoundTable bounds(corner.model());
     const std::vector<hil::BoundedEdge> edges = hil::boundedEdges(hil::samplesOf(r), bounds);
     EXPECT_EQ(edges.size(), 4u);
@@ -146,16 +148,57 @@ TEST_F(HilStateFeedback, EveryCornerWithinTenPercentOfItsOwnBound) {
                  int(std::lround(expectEveryCornerWithinTenPercent(0) * 1000)));
 }
 
-// The same with 2 LSB rms of noise on A2 (`--adc-noise 2`): the firmware averages a burst of four
-// conversions a sample (board::kOutputConversions), which halves it. With one conversion a
-// sample the worst corner's low edge took 1.17x its bound.
-TEST_F(HilStateFeedback, EveryCornerWithinTenPercentWithTwoLsbOfNoise) {
-  const double worst = expectEveryCornerWithinTenPercent(2.0);
-  RecordProperty("worst_ratio_permille", int(std::lround(worst * 1000)));
+// The same with 2 LSB rms of noise on A2 (`--adc-noise 2`) over ten noise sequences: the
+// firmware averages a burst of four conversions a sample (board::kOutputConversions), which
+// halves it. With one conversion a sample the worst corner's low edge took 1.17x its bound.
+TEST_F(HilStateFeedback, EveryCornerWithinTenPercentWithTwoLsbOfNoiseOverTenSeeds) {
+  std::vector<double> worst;
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    worst.push_back(expectEveryCornerWithinTenPercent(2.0, seed));
+  }
+  std::sort(worst.begin(), worst.end());
+  RecordProperty("worst_ratio_permille", int(std::lround(worst.back() * 1000)));
   std::printf(
-      "[ state feedback ] 16 corners of +-20 %% parts, 2 LSB rms ADC noise: worst edge "
-      "%.3fx its bound\n",
-      worst);
+      "[ state feedback ] 16 corners of +-20 %% parts, 2 LSB rms ADC noise, 10 noise sequences: "
+      "worst edge %.3fx its bound (median of the sequences' worst %.3fx)\n",
+      worst.back(), 0.5 * (worst[4] + worst[5]));
+}
+
+// `lazo hil --table --adc-noise 2 --seeds 3`: each figure the worst of the three sequences, the
+// median beside; against three tables of one sequence each.
+TEST_F(HilStateFeedback, TheTablesNoisyFiguresAreTheWorstOfTheirSeeds) {
+  const sim::Scenario base;
+  const std::vector<hil::Contender> sf = {hil::contenderNamed("state-feedback", base.settings())};
+  hil::TableOptions o;
+  o.adcNoiseLsb = 2;
+  o.seeds = 3;
+  const auto merged = hil::controllerTable(sf, base, hil::defaultFirmwarePath(), o);
+  ASSERT_EQ(merged.size(), 1u);
+  o.seeds = 1;
+  std::vector<double> low;
+  for (uint64_t k = 0; k < 3; ++k) {
+    sim::Scenario s = base;
+    s.noiseSeed = base.noiseSeed + k;
+    const auto one = hil::controllerTable(sf, s, hil::defaultFirmwarePath(), o);
+    ASSERT_TRUE(one[0].low.worst && one[0].low.worst->ratio);
+    low.push_back(*one[0].low.worst->ratio);
+  }
+  const auto& m = merged[0].low;
+  ASSERT_TRUE(m.worst && m.worst->ratio);
+  EXPECT_DOUBLE_EQ(*m.worst->ratio, *std::max_element(low.begin(), low.end()));
+  ASSERT_EQ(m.worstRatios.size(), 3u);
+  std::sort(low.begin(), low.end());
+  EXPECT_DOUBLE_EQ(hil::medianRatio(m.worstRatios), low[1]);
+  // The median of an even count, and never settling counted as the largest.
+  EXPECT_DOUBLE_EQ(hil::medianRatio({1.2, 1.0, 1.1, 1.3}), 1.15);
+  EXPECT_TRUE(std::isnan(hil::medianRatio({1.0, std::nan(""), std::nan("")})));
+  EXPECT_THROW(hil::controllerTable(sf, base, hil::defaultFirmwarePath(),
+                                    [] {
+                                      hil::TableOptions t;
+                                      t.seeds = 2;  // no noise
+                                      return t;
+                                    }()),
+               std::invalid_argument);
 }
 
 TEST_F(HilStateFeedback, TwoLsbOfAdcNoiseStillWithinTenPercent) {
