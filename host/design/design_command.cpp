@@ -14,6 +14,7 @@
 #include "host/cli/options.hpp"
 #include "host/design/controller_header.hpp"
 #include "host/design/design_plots.hpp"
+#include "host/design/experiment_search.hpp"
 #include "host/design/monte_carlo.hpp"
 #include "host/design/parallel.hpp"
 #include "host/design/plant_options.hpp"
@@ -408,6 +409,7 @@ void runDesign(const DesignArgs& a) {
   // actuator limits and the anti-windup policy.
   std::optional<core::Settings> record;
   std::optional<sim::Prediction> experiment;
+  std::optional<design::PiSearch> search;  // the best PI on that experiment
   // Why the firmware cannot run this design, when it cannot (the JSON says so in place of the
   // record, and a settings reader repeats it).
   std::string recordProblem;
@@ -438,6 +440,9 @@ void runDesign(const DesignArgs& a) {
       if (plant.ladder) scenario.plant = *plant.ladder;
       const lti::StateSpace model = lti::toStateSpace(plant.tf);
       experiment = sim::predictExperiment(scenario, 0.2, plant.ladder ? nullptr : &model);
+      if (plant.ladder) {
+        search = design::searchPiForExperiment(scenario, specs.settlingTime, specs.overshoot);
+      }
     }
   }
 
@@ -496,6 +501,23 @@ void runDesign(const DesignArgs& a) {
       j["record_problem"] = recordProblem;
     }
     if (experiment) j["experiment"] = experimentJson(*experiment, specs);
+    if (search) {
+      const auto& b = search->best;
+      j["experiment_search"] = {
+          {"evaluated", search->evaluated},
+          {"best",
+           {{"gain", b.gain},
+            {"zero", b.zero},
+            {"anti_windup", design::antiWindupName(b.policy)},
+            {"meets_specs", b.score.meets},
+            {"edges_missing", b.score.missing},
+            {"worst_settling_s", std::isinf(b.score.worstSettling)
+                                     ? nlohmann::json()
+                                     : nlohmann::json(b.score.worstSettling)},
+            {"worst_overshoot_percent", b.score.worstOvershootPercent}}},
+          {"bounds_s", {{"rising", search->riseBound}, {"falling", search->fallBound}}},
+          {"limits", search->limits}};
+    }
     if (margins) j["loop_margins"] = design::toJson(*margins, a.ts, bool(plant.ladder));
     if (compare) {
       j["seed"] = {{"published",
@@ -575,6 +597,7 @@ void runDesign(const DesignArgs& a) {
     }
     if (margins) std::cout << "\n" << design::loopMarginsText(*margins, a.ts, bool(plant.ladder));
     if (experiment) printExperiment(*experiment, specs, a.experimentDuration);
+    if (search) std::cout << design::piSearchText(*search, specs.settlingTime, specs.overshoot);
     if (compare) printSeedComparison(d, seedCont, seedDisc, seedCzZero, seedKCont, seedKDisc);
     if (mc) {
       const double n = static_cast<double>(mc->samples);

@@ -4,7 +4,7 @@ lazo_test(design_test design_test.cpp header_test.cpp LIBS lazo_design lazo_core
 # The commands as a user runs them (needs the lazo binary).
 lazo_test(design_command_test command_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(design_command_test PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")
-add_dependencies(design_command_test lazo)
+add_dependencies(design_command_test lazo firmware_avr)
 
 # A header written by `lazo design --emit-header` must compile in place of the firmware's default
 # constants, with the host compiler and with avr-gcc (the firmware's own flags and core).

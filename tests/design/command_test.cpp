@@ -211,4 +211,35 @@ TEST(DesignPlots, ModelAndDesignWritePngs) {
   }
 }
 
+// The PI searched on the lab's experiment, then run on the real .hex in simavr with the K, z0
+// and anti-windup found: every edge after the start within the specs (2 % settling <= 5 s,
+// overshoot < 5 %), as predicted; and on a ladder whose falling edge's bound (5.17 s) exceeds
+// the settling spec, the reason.
+TEST(DesignCommand, SearchesThePiOnTheExperimentTheFirmwareAgrees) {
+  const auto j = lazoJson("design");
+  const auto& best = j["experiment_search"]["best"];
+  ASSERT_TRUE(best["meets_specs"].get<bool>()) << best.dump();
+  char args[160];
+  std::snprintf(args, sizeof args,
+                "hil --no-plot --no-compare --gain %.6f --zero %.6f --anti-windup %s",
+                best["gain"].get<double>(), best["zero"].get<double>(),
+                best["anti_windup"].get<std::string>().c_str());
+  const auto run = lazoJson(args);
+  int graded = 0;
+  for (const auto& e : run["edges"]) {
+    if (e["start"].get<bool>()) continue;
+    ASSERT_FALSE(e["settling_time"].is_null()) << e.dump();
+    EXPECT_LE(e["settling_time"].get<double>(), 5.0 + 0.1) << e.dump();  // one sample
+    EXPECT_LT(e["overshoot_percent"].get<double>(), 5.0) << e.dump();
+    ++graded;
+  }
+  EXPECT_EQ(graded, 7);
+  const auto slow = lazoJson("design --r1 22e3 --c1 47e-6 --r2 10e3 --c2 100e-6");
+  EXPECT_FALSE(slow["experiment_search"]["best"]["meets_specs"].get<bool>());
+  ASSERT_EQ(slow["experiment_search"]["limits"].size(), 1u);
+  EXPECT_EQ(slow["experiment_search"]["limits"][0],
+            "no controller settles the falling edge within 5 s: its time-optimal bound under "
+            "0..5 V is 5.17 s");
+}
+
 }  // namespace
