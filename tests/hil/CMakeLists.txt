@@ -94,6 +94,9 @@ foreach(t Sketches.ADelay100LoopDriftsByItsLoopsOwnWork Sketches.AMillisSchedule
           FastForward.TheLazoImageRunsTheSameToTheCycle
           PhaseCorrectTimers.OverflowAtTheDatasheetsRate)
   add_test(NAME ${t} COMMAND sketch_grade_tests --gtest_filter=${t})
+  # A filter that selects nothing (a renamed test, a stale binary) passes in GoogleTest: ask
+  # for the one test passed.
   set_tests_properties(${t} PROPERTIES LABELS "arduino;hil" TIMEOUT 600
-                       FIXTURES_REQUIRED "arduino_sketch;sketch_delay_loop;sketch_millis_loop")
+                       FIXTURES_REQUIRED "arduino_sketch;sketch_delay_loop;sketch_millis_loop"
+                       PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test\\.")
 endforeach()
