@@ -178,6 +178,7 @@ std::vector<std::string> BenchLink::pump(int timeoutMs) {
       if (telemetry::restartsNumbering(text)) grid_.restart();
       if (text.rfind("#boot ", 0) == 0) bootVersion_ = telemetry::replyFields(text)["v"];
       replies.push_back(text);
+      replies_.push_back({text, double(samples_.size()) * kSamplePeriodS});
     } else if (auto record = telemetry::parseLine(text, nullptr, grid_.checked())) {
       // In checked mode a plain-looking line is a checked one cut short: refused above.
       record->sample = grid_.place(record->sequence);

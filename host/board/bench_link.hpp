@@ -71,6 +71,8 @@ class BenchLink {
   uint64_t lostSamples() const { return grid_.lost(); }
   /// Telemetry lines that did not parse (garbled, or cut short), dropped.
   uint64_t rejectedLines() const { return rejected_; }
+  /// Every reply that passed its check, without it; t = the sample index x 100 ms, as samples().
+  const std::vector<telemetry::LineAssembler::Line>& replies() const { return replies_; }
   /// Every line received, replies included, as "<sample index>\t<text>".
   const std::vector<std::string>& log() const { return log_; }
   /// Bytes dropped as stale at the open (FirstLineGate::dropped).
@@ -92,6 +94,7 @@ class BenchLink {
   telemetry::SampleGrid grid_;  // places the lines on the board's sample grid
   uint64_t rejected_ = 0;
   std::vector<std::string> log_;
+  std::vector<telemetry::LineAssembler::Line> replies_;
 };
 
 /// Checked telemetry while it lives (sample numbers and a CRC per line, so that the samples a

@@ -191,10 +191,12 @@ Comparison compareRecords(const std::vector<telemetry::Record>& log, const Compa
   c.measuredEdges = sim::findEdges(c.measured, config.edgeThreshold);
   c.simulatedEdges = sim::findEdges(c.simulated, config.edgeThreshold);
   const std::string controller = record::describe(c.scenario.settings().controller);
-  if (!config.controllerGiven) {
+  if (!config.controllerNote.empty()) {
+    c.notes.push_back(config.controllerNote);
+  } else if (!config.controllerGiven) {
     c.notes.push_back("the controller simulated is the image's, " + controller +
-                      ": a log does not say which the board ran (give --settings or --gain and "
-                      "--zero if it ran another)");
+                      ": the log does not say which the board ran (give --settings or --gain "
+                      "and --zero if it ran another)");
   }
   // The simulation starts the firmware cold (its PI from u = 0) on a plant at rest at the first
   // y. A board that started there too gives the same first lines: within 0.1 V (five PWM steps)

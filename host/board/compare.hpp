@@ -51,6 +51,8 @@ struct CompareConfig {
   double edgeThreshold = 0.2;  ///< V
   /// The controller was given (--settings, --gain, ...), not assumed to be the image's.
   bool controllerGiven = false;
+  /// Given by the log itself (its header names what the board ran): the note that says so.
+  std::string controllerNote;
 };
 
 struct Comparison {

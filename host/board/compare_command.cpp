@@ -9,6 +9,7 @@
 
 #include "host/board/command_options.hpp"
 #include "host/board/compare.hpp"
+#include "host/board/recorded_controller.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
 #include "host/hil/simavr_board.hpp"
@@ -88,12 +89,19 @@ void addCompareCommand(CLI::App& app) {
         record::requireDescriptor(record::readFirmwareImage(config.firmware)).defaults;
     config.base.saved = opts->controller.resolve(config.base.image);
     config.controllerGiven = config.base.saved.has_value();
+    const telemetry::Table table = telemetry::readCsv(opts->log);
+    if (!config.controllerGiven) {
+      // A board's recording names the controller it ran.
+      config.base.saved = board::recordedSettings(table.comments, opts->log, config.base.image,
+                                                  config.controllerNote);
+      config.controllerGiven = config.base.saved.has_value();
+    }
     config.timebase = board::timebaseFromName(opts->timebase);
     config.initialGiven = v1->count() > 0 || v2->count() > 0;
     if (config.initialGiven && v1->count() == 0) config.base.v1Initial = config.base.v2Initial;
     if (config.initialGiven && v2->count() == 0) config.base.v2Initial = config.base.v1Initial;
     config.base.plant.validate();
-    const auto log = telemetry::readRecords(opts->log);
+    const auto log = telemetry::recordsFromTable(table, opts->log);
     if (!log.empty()) {
       // The simulation replays the whole log: at most a day of it.
       cli::requireWork((log.back().t - log.front().t) / 0.1, sim::kMaxDurationS / 0.1,

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "host/board/recorded_controller.hpp"
 #include "host/board/serial_port.hpp"
 #include "host/cli/options.hpp"
 #include "host/io/atomic_file.hpp"
@@ -240,7 +241,9 @@ void Recorder::finish() {
   std::fclose(journal_);
   journal_ = nullptr;
   if (!telemetry_.records.empty()) {
-    telemetry::writeCsv(csvPath_, telemetry::recordsToTable(telemetry_.records, true), kCsvDigits);
+    telemetry::Table table = telemetry::recordsToTable(telemetry_.records, true);
+    table.comments = controllerComments(recordedControllers(telemetry_.replies));
+    telemetry::writeCsv(csvPath_, table, kCsvDigits);
   }
   ::unlink(journalPath_.c_str());
   if (!telemetry_.rejected.empty() || partialLines_ > 0 || !telemetry_.replies.empty() ||
@@ -291,6 +294,11 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
   // resets when its port opens and comes back plain unless it saved checked lines).
   size_t recordsAtOpen = 0, repliesSeen = 0;
   bool formatDecided = !config.checked, switchedToChecked = false;
+  // The board's state ("?"), asked on the first line of each opening and after each reset, so
+  // that the recording names the controller it ran (a board that was running when the port
+  // opened prints it no more; recorded_controller.hpp).
+  size_t recordsAtState = 0;
+  bool stateAsked = false;
   // Checked lines only while the board sends them: plain lines and unchecked replies then are
   // rejected and counted, so that noise forming "#boot" or "#fault" counts no reset or fault.
   recorder.trackFormat();
@@ -353,8 +361,9 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
           if (everOpened) ++result.reconnects;
           status.note((everOpened ? "reopened " : "opened ") + result.port);
           everOpened = true;
-          recordsAtOpen = recorder.telemetry().records.size();
+          recordsAtOpen = recordsAtState = recorder.telemetry().records.size();
           formatDecided = !config.checked;
+          stateAsked = false;
           recorder.reopened();
         } catch (const std::exception&) {
           std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -380,7 +389,15 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
         // A reset brings the board back in its saved format: decided again after its boot line.
         const auto& replies = recorder.telemetry().replies;
         for (; repliesSeen < replies.size(); ++repliesSeen) {
-          if (config.checked && replies[repliesSeen].text.compare(0, 5, "#boot") == 0) {
+          if (replies[repliesSeen].text.compare(0, 5, "#boot") != 0) continue;
+          // Asked at the first record after the boot line, which may have come in this chunk.
+          const double bootT = replies[repliesSeen].t;
+          stateAsked = false;
+          recordsAtState =
+              size_t(std::partition_point(records.begin(), records.end(),
+                                          [&](const telemetry::Record& r) { return r.t < bootT; }) -
+                     records.begin());
+          if (config.checked) {
             formatDecided = false;
             recordsAtOpen = records.size();
           }
@@ -395,6 +412,10 @@ MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
         if (!formatDecided && records.size() > recordsAtOpen) {
           formatDecided = true;
           if (records.back().sequence < 0 && sendLine("tm checked")) switchedToChecked = true;
+        }
+        if (!stateAsked && records.size() > recordsAtState) {
+          stateAsked = true;  // once: a port that refused it would refuse it again
+          sendLine("?");
         }
         status.show(seconds(now - firstByte), recorder);
       } else if (state == SerialPort::Status::kVanished) {

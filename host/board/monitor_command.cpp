@@ -11,6 +11,7 @@
 #include "host/board/command_options.hpp"
 #include "host/board/compare.hpp"
 #include "host/board/monitor.hpp"
+#include "host/board/recorded_controller.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
 #include "host/plot/plot.hpp"
@@ -131,26 +132,28 @@ void addMonitorCommand(CLI::App& app) {
     if (opts->json) {
       const nlohmann::json linesDropped =
           gapsNote.empty() ? nlohmann::json(telemetry.sequenceGaps()) : nlohmann::json();
-      nlohmann::json j = {{"port", result.port},
-                          {"ended", result.ended},
-                          {"duration", result.seconds},
-                          {"bytes", result.bytes},
-                          {"bytes_dropped_at_open", result.droppedAtOpen},
-                          {"reconnects", result.reconnects},
-                          {"lines", telemetry.records.size()},
-                          {"lines_malformed", telemetry.rejected.size()},
-                          {"lines_cut_off", recorder.partialLines()},
-                          {"lines_dropped", linesDropped},
-                          {"replies", telemetry.replies.size()},
-                          {"replies_rejected", telemetry.rejectedReplies},
-                          {"commands_sent", recorder.commandsSent()},
-                          {"controller", controller},
-                          {"vcc", vcc ? nlohmann::json(*vcc) : nlohmann::json()},
-                          {"timebase", board::timebaseName(timed.timebase)},
-                          {"files",
-                           {{"csv", recorder.wroteCsv() ? recorder.csvPath() : ""},
-                            {"rejected", rejectedWritten},
-                            {"plot", plotted ? opts->plot : ""}}}};
+      nlohmann::json j = {
+          {"port", result.port},
+          {"ended", result.ended},
+          {"duration", result.seconds},
+          {"bytes", result.bytes},
+          {"bytes_dropped_at_open", result.droppedAtOpen},
+          {"reconnects", result.reconnects},
+          {"lines", telemetry.records.size()},
+          {"lines_malformed", telemetry.rejected.size()},
+          {"lines_cut_off", recorder.partialLines()},
+          {"lines_dropped", linesDropped},
+          {"replies", telemetry.replies.size()},
+          {"replies_rejected", telemetry.rejectedReplies},
+          {"commands_sent", recorder.commandsSent()},
+          {"controller", controller},
+          {"controllers", board::controllersToJson(board::recordedControllers(telemetry.replies))},
+          {"vcc", vcc ? nlohmann::json(*vcc) : nlohmann::json()},
+          {"timebase", board::timebaseName(timed.timebase)},
+          {"files",
+           {{"csv", recorder.wroteCsv() ? recorder.csvPath() : ""},
+            {"rejected", rejectedWritten},
+            {"plot", plotted ? opts->plot : ""}}}};
       if (!gapsNote.empty()) j["lines_dropped_not_measured"] = gapsNote;
       j["edges"] = nlohmann::json::array();
       for (const auto& e : edges) j["edges"].push_back(sim::edgeToJson(e));

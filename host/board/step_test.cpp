@@ -90,6 +90,7 @@ StepTestResult runStepTest(BenchLink& link, const StepTestRequest& q) {
   }
   r.restoreReply = link.command(r.restoreCommand);
   checked.restore();
+  r.controllers = recordedControllers(link.replies());
   if (const uint64_t lost = link.lostSamples() - lostBefore) {
     throw std::runtime_error("step-test: " + std::to_string(lost) +
                              " telemetry lines of the test were lost or corrupted on the serial "
@@ -126,6 +127,7 @@ nlohmann::json modelJson(const StepTestResult& r) {
           {"step", stepJson},
           {"previous_mode", r.previousMode},
           {"telemetry", r.telemetryFormat},
+          {"controllers", controllersToJson(r.controllers)},
           {"restored", {{"sent", r.restoreCommand}, {"reply", r.restoreReply}}}};
 }
 

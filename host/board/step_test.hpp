@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "host/board/bench_link.hpp"
+#include "host/board/recorded_controller.hpp"
 #include "host/identify/chen.hpp"
 #include "host/identify/open_loop.hpp"
 
@@ -32,6 +33,8 @@ struct StepTestResult {
   /// no line was lost; the board's own format is restored at the end).
   std::string telemetryFormat;
   std::vector<double> t, u, y;  ///< the log fitted (t: the board's samples)
+  /// What the board ran (its state read at the start, and after a reset the state it printed).
+  std::vector<RecordedController> controllers;
   identify::OpenLoopCheck openLoop;
   identify::ChenFit fit;
 };
@@ -46,7 +49,8 @@ StepTestResult runStepTest(BenchLink& link, const StepTestRequest& request);
 void checkStepTestRequest(const StepTestRequest& request);
 
 /// The model as `lazo design --plant` reads it: {"format": "lazo-plant", "model": {"num",
-/// "den", "K", "T1", "T2", "T3", "poles", "zero"}, "chen": {...}, "step": {...}}.
+/// "den", "K", "T1", "T2", "T3", "poles", "zero"}, "chen": {...}, "step": {...}, "controllers":
+/// [...]} (controllersToJson).
 nlohmann::json modelJson(const StepTestResult& r);
 
 }  // namespace board

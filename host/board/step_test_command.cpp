@@ -117,6 +117,7 @@ void addStepTestCommand(CLI::App& app) {
         table.columns[2].push_back(r.y[i]);
         table.columns[3].push_back(fitted ? r.fit.model[i - r.fit.step.onset] : r.fit.step.y0);
       }
+      table.comments = board::controllerComments(r.controllers);
       telemetry::writeCsv(opts->csv, table, 10);
       j["csv"] = opts->csv;
     }

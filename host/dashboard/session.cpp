@@ -10,6 +10,7 @@
 #include "firmware/core/board.hpp"
 #include "firmware/core/command.hpp"
 #include "host/board/bench_link.hpp"
+#include "host/board/recorded_controller.hpp"
 #include "host/control/time_optimal.hpp"
 #include "host/telemetry/csv.hpp"
 
@@ -305,6 +306,8 @@ void Session::addReply(const telemetry::LineAssembler::Line& line) {
   publish("reply", reply);
 
   const std::string tag = fields.count("tag") ? fields.at("tag") : "";
+  // After a reset the state is asked again at the next line (recorded_controller.hpp).
+  if (tag == "boot") stateAsked_ = false;
   if (isBoardTag(tag)) {
     nlohmann::json values = f;
     values.erase("tag");
@@ -479,6 +482,7 @@ std::string Session::snapshot(uint64_t& cursor) const {
       {"edges", edges_},
       {"commands", commands},
       {"board", board_},
+      {"controllers", board::controllersToJson(board::recordedControllers(telemetry_.replies))},
       {"status_marks", statusMarks_},
       {"replies",
        nlohmann::json(std::vector<nlohmann::json>(recentReplies_.begin(), recentReplies_.end()))},
@@ -528,9 +532,11 @@ void Session::housekeeping() {
 
 void Session::writeCsv() {
   std::vector<telemetry::Record> records;
+  std::vector<std::string> comments;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     records = telemetry_.records;
+    comments = board::controllerComments(board::recordedControllers(telemetry_.replies));
     csvRows_ = records.size();
     csvWritten_ = std::chrono::steady_clock::now();
   }
@@ -538,7 +544,9 @@ void Session::writeCsv() {
   std::error_code ignored;
   if (!parent.empty()) std::filesystem::create_directories(parent, ignored);
   // A board's log also places each line on its sample grid (k): its t is the host's clock.
-  telemetry::writeCsv(config_.csvPath, telemetry::recordsToTable(records, config_.pace == 0), 10);
+  telemetry::Table table = telemetry::recordsToTable(records, config_.pace == 0);
+  table.comments = comments;  // the controller the board ran, for `lazo compare`
+  telemetry::writeCsv(config_.csvPath, table, 10);
 }
 
 void Session::finish() {

@@ -169,7 +169,9 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
     if (other) j["compared_with"] = summaryJson(*other, otherEdges);
     if (!run.partial.empty()) j["partial"] = run.partial;
     j["files"] = {{"csv", csv}, {"telemetry_text", lines}, {"plot", noPlot ? "" : plot}};
-    std::cout << j.dump(2) << "\n";
+    // A reply line that noise corrupted (board_lines) may hold bytes that are no UTF-8: each
+    // is written as U+FFFD rather than failing the whole report.
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return;
   }
   std::printf("%s run: %.1f s simulated in %.3f s wall (%.0fx real time", run.kind.c_str(),

@@ -94,7 +94,12 @@ Table parseCsv(const std::string& text, const std::string& path) {
   size_t lineNumber = 0;
   while (std::getline(in, line)) {
     ++lineNumber;
-    if (line.empty() || line == "\r" || line[0] == '#') continue;
+    if (line.empty() || line == "\r") continue;
+    if (line[0] == '#') {
+      if (line.back() == '\r') line.pop_back();
+      table.comments.push_back(line.substr(line.compare(0, 2, "# ") == 0 ? 2 : 1));
+      continue;
+    }
     const auto cells = splitCells(line);
     if (table.names.empty()) {
       std::set<std::string> seen;  // a wide header is checked in n log n, not n^2
@@ -160,6 +165,12 @@ void writeCsv(const std::string& path, const Table& table, int digits) {
   }
   std::ostringstream out;
   out << std::setprecision(digits);
+  for (const auto& comment : table.comments) {
+    if (comment.find_first_of("\r\n") != std::string::npos) {
+      throw std::invalid_argument("CSV " + path + ": a comment of more than one line");
+    }
+    out << "# " << comment << "\n";
+  }
   for (size_t i = 0; i < table.names.size(); ++i) out << (i ? "," : "") << table.names[i];
   out << "\n";
   for (size_t row = 0; row < table.rows(); ++row) {

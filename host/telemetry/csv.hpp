@@ -15,6 +15,9 @@ struct Table {
   std::vector<std::vector<double>> columns;  ///< columns[i] holds names[i]
   /// The file's line (from 1) of each row, when the table was read from text; else empty.
   std::vector<size_t> lines = {};
+  /// Comment lines ("# TEXT"; TEXT here): written before the header, read from anywhere. A
+  /// recording of a board keeps the controller it ran there (host/board/recorded_controller).
+  std::vector<std::string> comments = {};
   /// Where row k (from 0) stands, for messages: "PATH:LINE" when the line is known, else
   /// "PATH, data row k + 1".
   std::string where(const std::string& path, size_t row) const;

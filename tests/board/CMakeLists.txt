@@ -15,3 +15,6 @@ lazo_test(board_tune_test tune_test.cpp LIBS lazo_board)
 
 # `lazo doctor`'s judgements on synthetic pulses (closed-form ladder responses).
 lazo_test(board_doctor_test doctor_test.cpp LIBS lazo_board)
+
+# The controller a recording names (its header comments) and what compare simulates from them.
+lazo_test(board_recorded_controller_test recorded_controller_test.cpp LIBS lazo_board)

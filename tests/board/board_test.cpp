@@ -422,7 +422,8 @@ TEST(BoardMonitor, SendsNoCommandBeforeTheFirstWholeLine) {
     pollfd fd{pty.master, POLLIN, 0};
     if (::poll(&fd, 1, 300) != 0) wroteEarly = true;
     pty.send("#boot lazo v=0.4 reset=external start=warm\r\nr:1.00\ty:1.00\tu:1.00\r\n");
-    for (int i = 0; i < 50 && received.find('\n') == std::string::npos; ++i) {
+    // The typed command, and the monitor's own "?" (the board's state, for the recording).
+    for (int i = 0; i < 50 && std::count(received.begin(), received.end(), '\n') < 2; ++i) {
       if (::poll(&fd, 1, 20) <= 0) continue;
       char buf[64];
       const ssize_t n = ::read(pty.master, buf, sizeof buf);
@@ -441,7 +442,7 @@ TEST(BoardMonitor, SendsNoCommandBeforeTheFirstWholeLine) {
   board.join();
   ::close(commands[0]);
   EXPECT_FALSE(wroteEarly) << "a command was written before the board's first whole line";
-  EXPECT_EQ(received, "k 2.4 0.9594\n");
+  EXPECT_TRUE(received == "k 2.4 0.9594\n?\n" || received == "?\nk 2.4 0.9594\n") << received;
   EXPECT_EQ(result.droppedAtOpen, 12u + 10u);
   EXPECT_EQ(recorder.telemetry().records.size(), 1u);
   EXPECT_TRUE(recorder.telemetry().rejected.empty());

@@ -300,17 +300,20 @@ TEST(BoardCommands, MonitorAndCompareBadInput) {
 }
 
 // Garbage and a reset injected through the pty side: the monitor's CSV holds exactly the lines
-// the harness parsed, value for value, and its reject file exactly the malformed ones.
+// the harness parsed, value for value, and its reject file exactly the malformed ones. (The
+// garbage comes after the state the monitor asks for at its start, whose ten lines go out in
+// the first second: a reply it splits is rejected by the monitor, in checked mode, and taken
+// by the harness.)
 TEST(BoardCommands, MonitorKeepsEveryLineThroughGarbageAndReset) {
   requireBuild();
   const fs::path dir = scratch("monitor");
   const PtyRun run = runOnPty(dir,
-                              "--duration 4 --pace 10 --inject-garbage '1.05:\\x01gar\\xffbage\\n' "
+                              "--duration 4 --pace 10 --inject-garbage '1.55:\\x01gar\\xffbage\\n' "
                               "--inject-garbage '2.55:noise' --reset-at 3.03",
                               "");
   const size_t lines = run.hil["lines"], malformed = run.hil["lines_malformed"];
   EXPECT_GE(lines, 36u);
-  EXPECT_GE(malformed, 2u);  // the garbage split line 10, the noise glued to a line
+  EXPECT_GE(malformed, 2u);  // the garbage split line 15, the noise glued to a line
   EXPECT_EQ(run.monitor["lines"], lines);
   // A line the end of the run cuts is malformed for the harness, cut off for the monitor.
   EXPECT_EQ(
@@ -455,6 +458,47 @@ TEST(BoardCommands, CompareSaysWhenALogBeginsMidRun) {
   EXPECT_NEAR(late["matched_from"].get<double>() - late["edges"][0]["measured"]["t"].get<double>(),
               4.9, 1e-6);
   EXPECT_LT(late["lines_matched"].get<int>(), 170);
+}
+
+// A recording knows its controller: the board runs the state feedback (tuned by a first client,
+// so the monitor, the second, sees no boot state and must ask `?`); the monitor writes the law
+// into the CSV's header, and `lazo compare` without controller flags simulates it: within the
+// noise. Reference: the same compare with the PI named (what compare did before) is far off.
+TEST(BoardCommands, CompareTakesTheControllerFromTheRecording) {
+  requireBuild();
+  const fs::path dir = scratch("recorded_sf");
+  const std::string link = (dir / "uno").string();
+  Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
+                 " --duration 45 --pace 20 --no-compare --no-plot --json --csv " +
+                 quote((dir / "hil.csv").string()));
+  hil.waitForStderr("pty: ");
+  const Result tune = runLazo("tune --port " + quote(link) + " --controller state-feedback");
+  ASSERT_EQ(tune.status, 0) << tune.err;
+  const fs::path csv = dir / "monitor.csv";
+  const Result m = runLazo("monitor --port " + quote(link) + " --csv " + quote(csv.string()) +
+                           " --json --no-status --duration 60");
+  hil.finish();
+  ASSERT_EQ(m.status, 0) << m.err;
+  const auto j = nlohmann::json::parse(m.out);
+  ASSERT_GE(j["controllers"].size(), 1u) << m.out;
+  EXPECT_EQ(j["controllers"][0]["law"], "state-feedback");
+  EXPECT_EQ(j["controllers"][0]["gain"], 1.5995);  // the image's PI, under the state feedback
+  const std::string text = slurp(csv);
+  EXPECT_EQ(text.rfind("# controller t=", 0), 0u) << text.substr(0, 200);
+  EXPECT_NE(text.find(" ctl=state-feedback k=1.5995 z=0.95943 aw=none sf_crc="), std::string::npos);
+
+  const auto compare = [&](const std::string& extra) {
+    const Result c = runLazo("compare " + quote(csv.string()) + " --json --no-plot" + extra);
+    EXPECT_EQ(c.status, 0) << c.err;
+    return nlohmann::json::parse(c.out);
+  };
+  const auto recorded = compare("");
+  EXPECT_GT(recorded["lines_matched"].get<int>(), 100);
+  EXPECT_LT(recorded["rms_output_difference"].get<double>(), 0.02) << recorded.dump(1);
+  ASSERT_GE(recorded["notes"].size(), 1u);
+  EXPECT_NE(recorded["notes"].dump().find("the one the board said it ran"), std::string::npos);
+  const auto pi = compare(" --controller pi");
+  EXPECT_GT(pi["rms_output_difference"].get<double>(), 0.1) << pi.dump(1);
 }
 
 // A dashboard that cannot listen (the port is taken) fails before it writes its CSV.

@@ -96,10 +96,13 @@ function run(argv) {
   return execFileSync(lazo, argv, { encoding: "utf8", stdio: ["ignore", "pipe", "pipe"] });
 }
 
+// A CSV's "# ..." lines (a board's recording names the controller it ran there), header, rows.
 function readCsv(file) {
-  const lines = fs.readFileSync(file, "utf8").trim().split("\n");
+  const all = fs.readFileSync(file, "utf8").trim().split("\n");
+  const comments = all.filter((l) => l.startsWith("#"));
+  const lines = all.filter((l) => !l.startsWith("#"));
   const header = lines.shift();
-  return { header, rows: lines.map((l) => l.split(",").map(Number)) };
+  return { comments, header, rows: lines.map((l) => l.split(",").map(Number)) };
 }
 
 // ---- the browser ----------------------------------------------------------------------------
@@ -343,6 +346,10 @@ async function simTest() {
     // Telemetry: the dashboard's record of the first run against the predictions.
     const dashCsv = readCsv(csv);
     check(dashCsv.header === "t,r,y,u", "the CSV is t,r,y,u", dashCsv.header);
+    check(dashCsv.comments.length > 0 &&
+            /^# controller t=[0-9.]+ ctl=pi k=1\.5995 z=0\.95943 aw=none sf_crc=\d+$/.test(
+              dashCsv.comments[0]),
+          "the CSV names the controller the board ran", dashCsv.comments.join(" | "));
     const times = dashCsv.rows.map((r) => r[0]);
     check(times.every((t, i) => i === 0 || t > times[i - 1]), "its time increases over both runs");
     // The second run starts one sample after the first one's last byte (links.cpp).

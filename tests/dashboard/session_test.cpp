@@ -152,6 +152,27 @@ TEST(DashboardSession, SwitchesAPlainBoardToCheckedLinesAndBack) {
   EXPECT_FALSE(session.restorePlain());
 }
 
+// The recording knows its controller: the state is asked again after a reset (a power cycle may
+// come back with the EEPROM's settings), and the CSV's header names what the board ran.
+TEST(DashboardSession, AsksTheStateAfterAResetAndWritesTheControllerIntoTheCsv) {
+  SessionAtRest rest("controller.csv");
+  dashboard::Session& session = rest.session;
+  EXPECT_EQ(session.takeBytes(), "?\n");  // at the connection's first line, answered
+  for (const char* line :
+       {"#boot lazo v=0.4 reset=power-on start=cold", "#pi k=2.2000 z=0.95000 aw=none",
+        "#loop ctl=state-feedback lim=0..255", "#sf crc=26861 rec=1"}) {
+    feedLine(session, line, 0.3);
+  }
+  feedLine(session, "r:1.00\ty:1.00\tu:1.00", 0.4);
+  EXPECT_EQ(session.takeBytes(), "?\n");
+  session.writeCsv();
+  const telemetry::Table t = telemetry::readCsv(rest.session.config().csvPath);
+  ASSERT_EQ(t.comments.size(), 1u);
+  EXPECT_EQ(t.comments[0],
+            "controller t=0.300 ctl=state-feedback k=2.2000 z=0.95000 aw=none sf_crc=26861");
+  EXPECT_EQ(state(session)["controllers"][0]["law"], "state-feedback");
+}
+
 TEST(DashboardSession, CommandsAreMatchedWithTheirReplies) {
   dashboard::SessionConfig config;
   config.csvPath = scratch("commands.csv");

@@ -817,7 +817,7 @@ TEST_F(BenchLink, MonitorRecordsEverythingWhileCommandsAreSent) {
   ASSERT_FALSE(j.is_discarded()) << m.out;
   EXPECT_EQ(j["lines"], 100) << "every telemetry line of the 10-s run";
   EXPECT_EQ(j["lines_malformed"], 0);
-  EXPECT_EQ(j["commands_sent"], 3 + 1);  // and the monitor's own "tm checked"
+  EXPECT_EQ(j["commands_sent"], 3 + 2);  // and the monitor's own "tm checked" and "?"
   EXPECT_EQ(j["lines_dropped"], 0) << "measured from the checked lines' sample numbers";
   EXPECT_GE(j["replies"].get<int>(), 2 + 7);  // boot state, #ok, #err, the state asked for
   std::ifstream in(dir / "monitor.rejected.txt");
@@ -830,7 +830,8 @@ TEST_F(BenchLink, MonitorRecordsEverythingWhileCommandsAreSent) {
   // The CSV holds the telemetry only, the same values as the simulator's own record.
   std::ifstream a(dir / "monitor.csv"), b(dir / "hil.csv");
   std::string la, lb;
-  std::getline(a, la);
+  while (std::getline(a, la) && la.rfind("#", 0) == 0) {
+  }  // the controller the board ran, then the header
   std::getline(b, lb);
   size_t n = 0;
   while (std::getline(b, lb)) {
