@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "firmware/core/command.hpp"
 #include "firmware/core/crc16.hpp"
 #include "host/record/record_json.hpp"
 #include "host/text/decimal.hpp"
@@ -21,8 +22,6 @@ std::string decimals(uint32_t value, int places) {
   std::snprintf(buf, sizeof buf, "%u.%0*u", value / scale, places, value % scale);
   return buf;
 }
-
-constexpr int32_t kMaxGainTimes1e4 = 40117;  // the firmware's K < 1023/255 V/V
 
 int32_t scaled(double v, double scale, int32_t lo, int32_t hi, const std::string& what) {
   const double s = std::round(v * scale);
@@ -68,10 +67,13 @@ std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardSta
   std::optional<double> gain = request.gain, zero = request.zero;
   std::optional<core::AntiWindup> policy = request.antiWindup;
   std::optional<core::ControllerKind> kind = request.controller;
+  // A record sends only the law it names: a state feedback's record carries the image's PI as
+  // well, which would overwrite the one the board holds (a student's saved PI).
+  const bool filePi = file && file->controller.kind == core::ControllerKind::kPi;
   if (file) {
-    if (!gain) gain = record::gainOf(file->controller);
-    if (!zero) zero = record::zeroOf(file->controller);
-    if (!policy) policy = file->controller.antiWindup;
+    if (filePi && !gain) gain = record::gainOf(file->controller);
+    if (filePi && !zero) zero = record::zeroOf(file->controller);
+    if (filePi && !policy) policy = file->controller.antiWindup;
     if (!kind) kind = file->controller.kind;
   }
   if (!gain && !zero && !policy && !kind) {
@@ -90,9 +92,9 @@ std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardSta
   if (gain || zero) {
     const double k = gain ? *gain : boardGain;
     const double z = zero ? *zero : boardZero;
-    const int32_t k4 = scaled(k, 1e4, 1, kMaxGainTimes1e4, "tune: the gain K");
+    const int32_t k4 = scaled(k, 1e4, 1, core::kMaxGainTimes1e4, "tune: the gain K");
     const int32_t z5 = scaled(z, 1e5, 0, 100000, "tune: the zero z0");
-    if (k4 * int64_t(z5) / 100000 > kMaxGainTimes1e4) {
+    if (k4 * int64_t(z5) / 100000 > core::kMaxGainTimes1e4) {
       throw std::invalid_argument(
           "tune: K z0 is above 4.01 V/V (what the board's fixed point "
           "holds)");
@@ -129,6 +131,14 @@ std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardSta
     out.push_back("ctl state-feedback");
   } else if (kind && wantSf != boardSf) {
     out.push_back("ctl " + expected.controller);
+  }
+  if (file && !filePi && !gain && !zero && !policy) {
+    expected.left = "the board's PI (K = " + expected.gain + ", z0 = " + expected.zero +
+                    ", anti-windup " + expected.antiWindup + "): " + request.settingsFile +
+                    " names the state feedback";
+  } else if (filePi && !wantSf) {
+    expected.left = "the board's state-feedback constants (CRC " + expected.stateFeedbackCrc +
+                    "): " + request.settingsFile + " names the PI";
   }
   return out;
 }

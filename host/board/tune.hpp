@@ -35,6 +35,9 @@ struct TuneResult {
   /// The PI of the settings file as the board holds it differs by a Q15 count from the file's
   /// (the `k` command carries 4 + 5 decimals): said here, empty otherwise.
   std::string note;
+  /// What a settings file left as the board had it, because the record names the other law
+  /// ("the board's PI (K = 2.2000, ...): sf.json names the state feedback"); else empty.
+  std::string left;
 };
 
 /// The commands for request over the board's state `before` (the `k` line's K keeps 4

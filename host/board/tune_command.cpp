@@ -100,6 +100,7 @@ void addTuneCommand(CLI::App& app) {
          << ", anti-windup " << r.antiWindup << ", state-feedback constants CRC "
          << r.stateFeedbackCrc << ": as sent\n";
     if (!r.note.empty()) text << "note: " << r.note << "\n";
+    if (!r.left.empty()) text << "left as it was: " << r.left << "\n";
     if (request.save) text << "saved: " << r.saveReply << "\n";
     const nlohmann::json report = {
         {"port", path},
@@ -112,7 +113,8 @@ void addTuneCommand(CLI::App& app) {
         {"checked", true},
         {"saved", request.save},
         {"save_reply", r.saveReply},
-        {"note", r.note}};
+        {"note", r.note},
+        {"left", r.left}};
     printReport(opts->json, report, text.str());
     if (!request.save) std::fprintf(stderr, "lazo: note: %s\n", board::kUnsavedTuneNote);
   });

@@ -42,7 +42,9 @@ TEST(Tune, AGainAloneKeepsTheBoardsZero) {
 }
 
 TEST(Tune, StateFeedbackConstantsGoInWhileThePiRuns) {
-  // A record with the state feedback: its 14 constants are sent under the PI, then the law.
+  // A record with the state feedback: its 14 constants are sent under the PI, then the law;
+  // the record's PI (the image's K 1.5995, 0.95943) is not sent: the board's own stays, and the
+  // result says so.
   core::Settings s = core::defaultSettings();
   s.controller.kind = core::ControllerKind::kStateFeedback;
   const auto path = std::filesystem::path(::testing::TempDir()) / "lazo_tune_sf.json";
@@ -50,15 +52,38 @@ TEST(Tune, StateFeedbackConstantsGoInWhileThePiRuns) {
   board::TuneRequest q;
   q.settingsFile = path.string();
   board::TuneResult r;
-  const auto lines = board::tuneCommands(q, boardRunning("state-feedback"), r);
-  // k, aw, ctl pi, sf 0..13, ctl state-feedback
-  ASSERT_EQ(lines.size(), 1u + 1 + 1 + 14 + 1);
-  EXPECT_EQ(lines[1], "aw none");
-  EXPECT_EQ(lines[2], "ctl pi");
-  EXPECT_EQ(lines[3].rfind("sf 0 ", 0), 0u);
-  EXPECT_EQ(lines[16].rfind("sf 13 ", 0), 0u);
+  board::BoardState student = boardRunning("state-feedback");
+  student.lines["pi"]["k"] = "2.2000";
+  student.lines["pi"]["z"] = "0.95000";
+  const auto lines = board::tuneCommands(q, student, r);
+  // ctl pi, sf 0..13, ctl state-feedback
+  ASSERT_EQ(lines.size(), 1u + 14 + 1);
+  EXPECT_EQ(lines[0], "ctl pi");
+  EXPECT_EQ(lines[1].rfind("sf 0 ", 0), 0u);
+  EXPECT_EQ(lines[14].rfind("sf 13 ", 0), 0u);
   EXPECT_EQ(lines.back(), "ctl state-feedback");
+  for (const auto& line : lines) EXPECT_NE(line.rfind("k ", 0), 0u) << line;
   EXPECT_EQ(r.controller, "state-feedback");
+  EXPECT_EQ(r.gain, "2.2000");
+  EXPECT_EQ(r.zero, "0.95000");
+  EXPECT_EQ(r.left, "the board's PI (K = 2.2000, z0 = 0.95000, anti-windup none): " +
+                        path.string() + " names the state feedback");
+  std::filesystem::remove(path);
+}
+
+TEST(Tune, APiRecordLeavesTheStateFeedbackConstants) {
+  const auto path = std::filesystem::path(::testing::TempDir()) / "lazo_tune_pi.json";
+  std::ofstream(path) << record::toJson(core::defaultSettings()).dump();
+  board::TuneRequest q;
+  q.settingsFile = path.string();
+  board::TuneResult r;
+  const auto lines = board::tuneCommands(q, boardRunning("pi"), r);
+  // The image's PI, K 1.5995 z0 0.95943 as the record's Q15 13065, -12535 give them.
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0].rfind("k 1.599", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1], "aw none");
+  EXPECT_EQ(r.left,
+            "the board's state-feedback constants (CRC 26861): " + path.string() + " names the PI");
   std::filesystem::remove(path);
 }
 
