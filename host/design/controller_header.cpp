@@ -62,14 +62,8 @@ static std::string stateFeedbackLines(const core::ControllerRecord& r, core::Con
 }
 
 HeaderConstants headerConstants(const Design& design) {
-  const double ts = design.cz.ts;
-  const double firmwareTs = board::kSamplePeriodS;
-  if (std::fabs(ts - firmwareTs) > 1e-12) {
-    throw std::invalid_argument(
-        "--emit-header: the firmware samples every " + std::to_string(board::kSamplePeriodMs) +
-        " ms (board::kSamplePeriodMs), but this design is for Ts = " + g5(ts) +
-        " s; redesign with --ts " + g5(firmwareTs));
-  }
+  const std::string why = record::whyFirmwareCannotSample(design.cz.ts);
+  if (!why.empty()) throw std::invalid_argument("--emit-header: " + why);
   HeaderConstants h;
   h.gain = asWritten(design.constants.g0);
   h.zero = asWritten(design.constants.zero);

@@ -409,9 +409,8 @@ void runDesign(const DesignArgs& a) {
   // Why the firmware cannot run this design, when it cannot (the JSON says so in place of the
   // record, and a settings reader repeats it).
   std::string recordProblem;
-  if (std::fabs(a.ts - board::kSamplePeriodS) >= 1e-12) {
-    recordProblem =
-        "Ts = " + fmt(a.ts) + " s is not the firmware's " + fmt(board::kSamplePeriodS) + " s";
+  if (!record::whyFirmwareCannotSample(a.ts).empty()) {
+    recordProblem = record::whyFirmwareCannotSample(a.ts);
   } else if (!core::fitsGainQ15(d.constants.g0) || d.constants.g0 <= 0) {
     recordProblem = "K = " + fmt(d.constants.g0) +
                     " does not fit the firmware's gains (0 < K and |K| < 4.01 V/V, GainQ15)";

@@ -437,6 +437,8 @@ void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& 
   std::string recordError;  // a design the firmware's formats cannot hold has no record
   try {
     settings.controller.stateFeedback = record::toFixedPoint(values);
+    // Made for --ts: the firmware runs it only at its own period (the PI's check, the same words).
+    recordError = record::whyFirmwareCannotRun(settings.controller, d.ts);
   } catch (const std::invalid_argument& e) {
     recordError = e.what();
   }

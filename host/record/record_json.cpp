@@ -218,13 +218,8 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
                                 " controller's constants, \"" + constants + "\", are missing");
   }
   if (j.contains("ts")) {
-    const double ts = number(j, "ts", "settings: ");
-    if (std::fabs(ts * 1000 - board::kSamplePeriodMs) > 1e-6) {
-      throw std::invalid_argument("settings: ts = " + fixed(ts, 4) +
-                                  " s, but the firmware samples "
-                                  "every " +
-                                  fixed(board::kSamplePeriodS, 1) + " s");
-    }
+    const std::string why = whyFirmwareCannotSample(number(j, "ts", "settings: "));
+    if (!why.empty()) throw std::invalid_argument("settings: " + why);
   }
   if (j.contains("anti_windup")) {
     c.antiWindup = antiWindupFromName(j["anti_windup"].get<std::string>());
@@ -332,6 +327,8 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
     s.telemetry = core::TelemetryFormat(
         indexOf(core::kTelemetryFormatNames, j["telemetry"].get<std::string>(), "telemetry"));
   }
+  const std::string why = whyFirmwareCannotRun(s.controller, board::kSamplePeriodS);
+  if (!why.empty()) throw std::invalid_argument("settings: " + why);
   if (core::checkSettings(s) != core::RecordProblem::kOk) {
     throw std::invalid_argument("settings: not a record the firmware can run");
   }
@@ -421,6 +418,39 @@ std::string telemetryFormatName(core::TelemetryFormat f) {
 }
 std::string controllerKindName(core::ControllerKind k) {
   return nameOf(core::kControllerKindNames, uint8_t(k));
+}
+
+std::string whyFirmwareCannotSample(double ts) {
+  if (std::fabs(ts * 1000 - board::kSamplePeriodMs) <= 1e-6) return "";
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "Ts = %g s is not the firmware's %g s (it samples every %u ms): redesign with "
+                "--ts %g",
+                ts, board::kSamplePeriodS, unsigned(board::kSamplePeriodMs), board::kSamplePeriodS);
+  return buf;
+}
+
+std::string whyFirmwareCannotRun(const core::ControllerRecord& r, double ts) {
+  const std::string sampling = whyFirmwareCannotSample(ts);
+  if (!sampling.empty()) return sampling;
+  switch (core::checkRecord(r)) {
+    case core::RecordProblem::kOk:
+      return "";
+    case core::RecordProblem::kFormat:
+      return "the record's format " + std::to_string(r.format) + " is not the firmware's " +
+             std::to_string(core::kRecordFormat);
+    case core::RecordProblem::kKind:
+      return "the controller kind " + std::to_string(unsigned(r.kind)) + " is unknown";
+    case core::RecordProblem::kAntiWindup:
+      return "the anti-windup policy " + std::to_string(unsigned(r.antiWindup)) + " is unknown";
+    case core::RecordProblem::kSamplePeriod:
+      return whyFirmwareCannotSample(r.samplePeriodMs / 1000.0);
+    case core::RecordProblem::kLimits:
+      return "the output limits (PWM " + std::to_string(r.pwmMin) + ".." +
+             std::to_string(r.pwmMax) + ") leave no PWM count between them";
+    default:
+      return "the PI's K and z0 are outside the firmware's 0 < K < 4.01 V/V, 0 <= z0 <= 1";
+  }
 }
 
 }  // namespace record

@@ -33,6 +33,14 @@ double zeroOf(const core::ControllerRecord& r);
 core::ControllerRecord piRecord(double gain, double zero,
                                 core::AntiWindup policy = core::AntiWindup::kNone);
 
+/// The one check of what the firmware can run, for every controller kind, used by `lazo design`
+/// (the PI and the state feedback), the header writers and the settings reader: a record made
+/// for the sample period ts (s). "" when it can run it, else why, one message for each refusal
+/// ("Ts = 0.2 s is not the firmware's 0.1 s (it samples every 100 ms): redesign with --ts 0.1").
+std::string whyFirmwareCannotRun(const core::ControllerRecord& r, double ts);
+/// Its first check alone, for a design that has no record yet.
+std::string whyFirmwareCannotSample(double ts);
+
 nlohmann::json toJson(const core::Settings& s);
 /// Settings from JSON over base; throws std::invalid_argument naming the member that is wrong.
 core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& base);

@@ -763,6 +763,25 @@ TEST(Signals, SighupDuringHilKeepsWhatWasRecordedAndRemovesThePtyLink) {
   expectRunEndedBy(SIGHUP, "SIGHUP");
 }
 
+// One check of what the firmware can run: a state feedback made for another sample period is
+// refused with the PI's words (it was written, and the 100 ms firmware ran 0.2-s constants).
+TEST(OneValidator, AnotherSamplePeriodIsRefusedAlikeForEveryLaw) {
+  const fs::path dir = fs::temp_directory_path() / ("lazo-validator-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string expected =
+      "lazo: --emit-header: Ts = 0.2 s is not the firmware's 0.1 s (it samples every 100 ms): "
+      "redesign with --ts 0.1\n";
+  const Outcome pi = runLazo({"design", "--ts", "0.2", "--emit-header", "f.hpp"}, dir);
+  const Outcome sf = runLazo(
+      {"design", "--controller", "state-feedback", "--ts", "0.2", "--emit-header", "f.hpp"}, dir);
+  EXPECT_EQ(pi.exitCode, 1);
+  EXPECT_EQ(pi.stderrText, expected);
+  EXPECT_EQ(sf.exitCode, 1);
+  EXPECT_EQ(sf.stderrText, expected);
+  EXPECT_FALSE(fs::exists(dir / "f.hpp"));
+  fs::remove_all(dir);
+}
+
 TEST(BadInputTable, HoldsAtLeast300Cases) {
   EXPECT_GE(cases().size(), 300u);
 }
