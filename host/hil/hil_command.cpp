@@ -246,7 +246,8 @@ void addHilCommand(CLI::App& app) {
               "Expose the simulated UNO's UART as a pseudo-terminal, both ways (telemetry out, "
               "commands in), paced to wall time; the run starts when the first client opens the "
               "pty (see --no-wait), so `lazo monitor|tune|step-test --port` may start before or "
-              "after it")
+              "after it; its outputs default to out/pty.csv, .txt and .png (the main job's "
+              "out/hil.* stay as they are)")
       ->excludes(versusOption)
       ->excludes(tableOption);
   tableOption->excludes(versusOption);
@@ -269,9 +270,16 @@ void addHilCommand(CLI::App& app) {
   c->add_option("--hang-at", opts->hangs,
                 "T[:timer|adc]: stop the firmware's progress at T s from outside (Timer1's or the "
                 "ADC's interrupt off; default timer) until the watchdog resets it (repeatable)");
-  c->callback([opts, settlingOption, overshootOption] {
+  c->callback([opts, c, settlingOption, overshootOption] {
     // From the start of the work: a signal at any point ends the run with what it has.
     io::StopOnSignal stop;
+    if (opts->pty) {
+      // A bench session beside the main job writes its own files, never the job's plot.
+      const sim::RunOutputs pty{"out/pty"};
+      if (c->count("--csv") == 0) opts->outputs.csv = pty.csv;
+      if (c->count("--lines") == 0) opts->outputs.lines = pty.lines;
+      if (c->count("--plot") == 0) opts->outputs.plot = pty.plot;
+    }
     opts->outputs.validate();
     cli::requireDistinctOutputs({{"--csv", opts->outputs.csv},
                                  {"--lines", opts->outputs.lines},

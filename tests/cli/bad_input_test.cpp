@@ -782,6 +782,26 @@ TEST(OneValidator, AnotherSamplePeriodIsRefusedAlikeForEveryLaw) {
   fs::remove_all(dir);
 }
 
+// `lazo hil --pty` beside the main job: its own default outputs, out/pty.*; out/hil.* untouched.
+TEST(DefaultOutputs, HilOnAPtyLeavesTheMainJobsFiles) {
+  const fs::path dir = fs::temp_directory_path() / ("lazo-pty-out-" + std::to_string(::getpid()));
+  fs::create_directories(dir / "out");
+  for (const char* f : {"out/hil.csv", "out/hil.txt", "out/hil.png"}) {
+    std::ofstream(dir / f) << "the main job's\n";
+  }
+  const auto before = snapshot(dir);
+  const Outcome r = runLazo({"hil", "--pty", "--no-wait", "--pty-link", "tty.link", "--duration",
+                             "2", "--pace", "100", "--no-compare"},
+                            dir);
+  EXPECT_EQ(r.exitCode, 0) << r.stderrText;
+  auto after = snapshot(dir);
+  for (const char* f : {"out/pty.csv", "out/pty.txt", "out/pty.png"}) {
+    EXPECT_EQ(after.erase(f), 1u) << f << " not written";
+  }
+  EXPECT_EQ(after, before);
+  fs::remove_all(dir);
+}
+
 TEST(BadInputTable, HoldsAtLeast300Cases) {
   EXPECT_GE(cases().size(), 300u);
 }
