@@ -17,6 +17,7 @@ add_custom_command(
           ${PROJECT_SOURCE_DIR}/hal/avr/reset_cause.hpp
           ${PROJECT_SOURCE_DIR}/hal/arduino/hal_arduino.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/library.properties.in ${CMAKE_CURRENT_SOURCE_DIR}/src/lazo.h
+          ${PROJECT_SOURCE_DIR}/LICENSE
   COMMENT "Arduino library: build/arduino/lazo/, build/arduino/lazo.zip"
   VERBATIM)
 add_custom_target(arduino-library ALL DEPENDS ${PROJECT_BINARY_DIR}/arduino/lazo.zip)

@@ -11,6 +11,7 @@
 #   lazo/src/hal/avr/reset_cause.hpp        hal/avr/reset_cause.hpp, shared with the bare-metal HAL
 #   lazo/src/hal/arduino/hal_arduino.cpp    hal/arduino/hal_arduino.cpp
 #   lazo/examples/                          arduino/examples/*
+#   lazo/LICENSE                            LICENSE
 # The IDE puts lazo/src on the include path (a 1.5-format library: library.properties and src/),
 # so the core's "firmware/core/..." and "hal/hal.hpp" includes resolve as in the repository, and it
 # compiles every .cpp under src/, subfolders included.
@@ -51,6 +52,7 @@ file(COPY ${SOURCE_DIR}/hal/hal.hpp ${SOURCE_DIR}/hal/avr/hal_platform.hpp
 file(COPY ${SOURCE_DIR}/hal/avr/reset_cause.hpp DESTINATION ${lib}/src/hal/avr)
 file(COPY ${SOURCE_DIR}/hal/arduino/hal_arduino.cpp DESTINATION ${lib}/src/hal/arduino)
 file(COPY ${SOURCE_DIR}/arduino/examples DESTINATION ${lib})
+file(COPY ${SOURCE_DIR}/LICENSE DESTINATION ${lib})
 
 # One top folder, lazo/, as the IDE's Add .ZIP Library expects; fixed file times.
 execute_process(COMMAND ${CMAKE_COMMAND} -E tar cf lazo.zip --format=zip --mtime=1980-01-02 lazo
