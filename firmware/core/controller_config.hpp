@@ -20,7 +20,8 @@ constexpr double kZero = 0.9594;  ///< z0
 constexpr AntiWindup kAntiWindup = AntiWindup::kNone;
 constexpr ControllerKind kKind = ControllerKind::kPi;
 /// `lazo design --controller state-feedback` on the seed's plant (R1 9.96 k, C1 94.5 uF, R2 9.86 k,
-/// C2 94.7 uF), its default weights; tests/record checks that the design still gives these.
+/// C2 94.7 uF), its default weights; tests/core/state_feedback_test.cpp checks that the design
+/// still gives these.
 constexpr StateFeedbackConstants kStateFeedback = {
     {-3072, 1501, 1498, -1582}, {3141, 168}, {3282, 32754}, 197, {-8599, 846, -1024}, 5683, 4580};
 }  // namespace controller_constants

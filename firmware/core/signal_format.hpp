@@ -10,7 +10,7 @@
 ///   SignalQ1    int16_t   reference, error: half ADC counts                  -2046..2046
 ///                         (the reference's 2.4 mV step is half the ADC's)
 ///   GainQ15     int16_t   PWM counts per ADC count, times 2^15               -32768..32767
-///                         (K = 1.5996 V/V is 13066)
+///                         (K = 1.5996 V/V is 13065)
 ///   StateQ16    int32_t   PI state: PWM counts times 2^16 = GainQ15 x        bounded, see
 ///                         SignalQ1, so the PWM count is its high word        DifferenceEquation
 ///   PwmCounts   uint8_t   actuator command; 1 = 5 V / 255                    0..255

@@ -56,7 +56,7 @@ struct ControllerOutput {
 };
 /// A discrete control law: given the reference and the sampled output at sample k, u(k). Stateful
 /// (it is called once per sample, in order). lazo's laws are the firmware core's, in double
-/// arithmetic (host/design/core_laws.hpp).
+/// arithmetic (host/sim/core_law.hpp).
 using DiscreteLaw = std::function<ControllerOutput(double reference, double output)>;
 
 struct HybridOptions {

@@ -4,10 +4,10 @@
 /// sends), a one-line description for every report, and the EEPROM bytes of a saved record.
 ///
 /// JSON form (format "lazo-settings", version = core::kRecordFormat):
-///   {"format": "lazo-settings", "version": 1, "controller": "pi", "ts": 0.1,
+///   {"format": "lazo-settings", "version": 2, "controller": "pi", "ts": 0.1,
 ///    "anti_windup": "none", "u_min": 0.0, "u_max": 5.0,
 ///    "pi": {"gain": 1.5996, "zero": 0.9594, "g0": 1.5996, "g1": -1.53465,
-///           "g0_q15": 13066, "g1_q15": -12536},
+///           "g0_q15": 13065, "g1_q15": -12535},
 ///    "reference": "switch", "fixed_reference": 2.5, "telemetry": "plain"}
 /// Reading needs "controller" and that law's constants ("pi" or "state_feedback"); the PI's are
 /// "gain" and "zero" (or "g0" and "g1"), and "g0_q15"/"g1_q15", when present, must be what they
@@ -66,7 +66,7 @@ struct StateFeedbackValues {
 core::StateFeedbackConstants toFixedPoint(const StateFeedbackValues& v);
 StateFeedbackValues fromFixedPoint(const core::StateFeedbackConstants& c);
 
-/// "PI K = 1.5996, z0 = 0.95940 (Q15 13066, -12536), anti-windup none"
+/// "PI K = 1.5995, z0 = 0.95943 (Q15 13065, -12535), anti-windup none" (the image's K 1.5996)
 std::string describe(const core::ControllerRecord& r);
 /// True for the seed's controller: the PI K = 1.5996, z0 = 0.9594, u(k-1) stored unclamped
 /// (001, eq. 36 and Listing 1), 0..5 V.
