@@ -17,6 +17,7 @@
 #include "tests/support/wait_for_line.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include "host/board/bench_link.hpp"
+#include "host/board/serial_port.hpp"
 #include "host/telemetry/csv.hpp"
 
 #ifndef LAZO_BINARY
@@ -300,17 +303,20 @@ TEST(BoardCommands, MonitorAndCompareBadInput) {
 }
 
 // Garbage and a reset injected through the pty side: the monitor's CSV holds exactly the lines
-// the harness parsed, value for value, and its reject file exactly the malformed ones.
+// the harness parsed, value for value, and its reject file exactly the malformed ones. (The
+// garbage comes after the state the monitor asks for at its start, whose ten lines go out in
+// the first second: a reply it splits is rejected by the monitor, in checked mode, and taken
+// by the harness.)
 TEST(BoardCommands, MonitorKeepsEveryLineThroughGarbageAndReset) {
   requireBuild();
   const fs::path dir = scratch("monitor");
   const PtyRun run = runOnPty(dir,
-                              "--duration 4 --pace 10 --inject-garbage '1.05:\\x01gar\\xffbage\\n' "
+                              "--duration 4 --pace 10 --inject-garbage '1.55:\\x01gar\\xffbage\\n' "
                               "--inject-garbage '2.55:noise' --reset-at 3.03",
                               "");
   const size_t lines = run.hil["lines"], malformed = run.hil["lines_malformed"];
   EXPECT_GE(lines, 36u);
-  EXPECT_GE(malformed, 2u);  // the garbage split line 10, the noise glued to a line
+  EXPECT_GE(malformed, 2u);  // the garbage split line 15, the noise glued to a line
   EXPECT_EQ(run.monitor["lines"], lines);
   // A line the end of the run cuts is malformed for the harness, cut off for the monitor.
   EXPECT_EQ(
@@ -457,6 +463,47 @@ TEST(BoardCommands, CompareSaysWhenALogBeginsMidRun) {
   EXPECT_LT(late["lines_matched"].get<int>(), 170);
 }
 
+// A recording knows its controller: the board runs the state feedback (tuned by a first client,
+// so the monitor, the second, sees no boot state and must ask `?`); the monitor writes the law
+// into the CSV's header, and `lazo compare` without controller flags simulates it: within the
+// noise. Reference: the same compare with the PI named (what compare did before) is far off.
+TEST(BoardCommands, CompareTakesTheControllerFromTheRecording) {
+  requireBuild();
+  const fs::path dir = scratch("recorded_sf");
+  const std::string link = (dir / "uno").string();
+  Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
+                 " --duration 45 --pace 20 --no-compare --no-plot --json --csv " +
+                 quote((dir / "hil.csv").string()));
+  hil.waitForStderr("pty: ");
+  const Result tune = runLazo("tune --port " + quote(link) + " --controller state-feedback");
+  ASSERT_EQ(tune.status, 0) << tune.err;
+  const fs::path csv = dir / "monitor.csv";
+  const Result m = runLazo("monitor --port " + quote(link) + " --csv " + quote(csv.string()) +
+                           " --json --no-status --duration 60");
+  hil.finish();
+  ASSERT_EQ(m.status, 0) << m.err;
+  const auto j = nlohmann::json::parse(m.out);
+  ASSERT_GE(j["controllers"].size(), 1u) << m.out;
+  EXPECT_EQ(j["controllers"][0]["law"], "state-feedback");
+  EXPECT_EQ(j["controllers"][0]["gain"], 1.5995);  // the image's PI, under the state feedback
+  const std::string text = slurp(csv);
+  EXPECT_EQ(text.rfind("# controller t=", 0), 0u) << text.substr(0, 200);
+  EXPECT_NE(text.find(" ctl=state-feedback k=1.5995 z=0.95943 aw=none sf_crc="), std::string::npos);
+
+  const auto compare = [&](const std::string& extra) {
+    const Result c = runLazo("compare " + quote(csv.string()) + " --json --no-plot" + extra);
+    EXPECT_EQ(c.status, 0) << c.err;
+    return nlohmann::json::parse(c.out);
+  };
+  const auto recorded = compare("");
+  EXPECT_GT(recorded["lines_matched"].get<int>(), 100);
+  EXPECT_LT(recorded["rms_output_difference"].get<double>(), 0.02) << recorded.dump(1);
+  ASSERT_GE(recorded["notes"].size(), 1u);
+  EXPECT_NE(recorded["notes"].dump().find("the one the board said it ran"), std::string::npos);
+  const auto pi = compare(" --controller pi");
+  EXPECT_GT(pi["rms_output_difference"].get<double>(), 0.1) << pi.dump(1);
+}
+
 // A dashboard that cannot listen (the port is taken) fails before it writes its CSV.
 TEST(BoardCommands, ADashboardOnATakenPortWritesNothing) {
   requireBuild();
@@ -503,6 +550,54 @@ TEST(BoardCommands, TuneWithoutSaveSaysWhatUndoesIt) {
   ASSERT_EQ(saved.status, 0) << saved.err;
   EXPECT_EQ(saved.err, "");
   EXPECT_NE(saved.out.find("saved: #ok save"), std::string::npos) << saved.out;
+}
+
+// A state-feedback record sends the state feedback alone: a student's saved PI (K 2.2) stays,
+// live and saved, and tune says what it left. Read back with `?` after `load` (the EEPROM's).
+TEST(BoardCommands, TuneWithAStateFeedbackRecordLeavesTheSavedPi) {
+  requireBuild();
+  const fs::path dir = scratch("tune_sf");
+  const fs::path sf = dir / "sf.json";
+  const Result design = runLazo("design --controller state-feedback --json");
+  ASSERT_EQ(design.status, 0) << design.err;
+  std::ofstream(sf) << design.out;
+  const std::string link = (dir / "uno").string();
+  Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
+                     " --duration 300 --pace 20 --no-compare --no-plot --json --csv " +
+                     quote((dir / "hil.csv").string()),
+                 true);
+  const int hilPid = std::stoi(hil.readLine());
+  hil.waitForStderr("pty: ");
+  const Result pi = runLazo("tune --port " + quote(link) + " --gain 2.2 --zero 0.95 --save");
+  ASSERT_EQ(pi.status, 0) << pi.err;
+  const Result tuned =
+      runLazo("tune --port " + quote(link) + " --settings " + quote(sf.string()) + " --save");
+  ASSERT_EQ(tuned.status, 0) << tuned.err;
+  EXPECT_NE(tuned.out.find("anti-windup none): " + sf.string() + " names the state feedback"),
+            std::string::npos)
+      << tuned.out;
+  EXPECT_EQ(tuned.out.find("> k "), std::string::npos) << tuned.out;
+  lazo::board::BoardState saved;
+  {
+    lazo::board::SerialPort port(link, 9600);
+    lazo::board::BenchLink bench(port, 5);
+    bench.waitForBoard();
+    bench.command("load");
+    saved = bench.state();
+  }
+  ::kill(hilPid, SIGTERM);  // the run need not go on
+  hil.finish();
+  // K 2.2 z0 0.95 as the board holds them: g0 = round(2.2 x 255 x 32768 / 1023) = 17970,
+  // g1 = -round(0.95 g0); reported K = g0 x 1023 / (255 x 32768), z0 = -g1 / g0.
+  const double g0 = std::round(2.2 * 255 * 32768 / 1023), g1 = -std::round(0.95 * g0);
+  char k[16], z[16];
+  std::snprintf(k, sizeof k, "%.4f", g0 * 1023 / (255 * 32768.0));
+  std::snprintf(z, sizeof z, "%.5f", -g1 / g0);
+  EXPECT_EQ(saved.at("pi", "k"), k);
+  EXPECT_EQ(saved.at("pi", "z"), z);
+  EXPECT_NE(tuned.out.find(std::string("the board's PI (K = ") + k + ", z0 = " + z),
+            std::string::npos);
+  EXPECT_EQ(saved.at("loop", "ctl"), "state-feedback");
 }
 
 // lazo doctor on the simulated UNO with the lab's parts and 2 LSB of ADC noise: every finding
