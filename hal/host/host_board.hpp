@@ -21,7 +21,8 @@ namespace hal {
 namespace host {
 
 struct BoardConfig {
-  lti::StateSpace plant = plant::RcLadder().model();
+  /// The circuit over the run (disturbances start new segments; a model converts).
+  plant::PlantSchedule plant = plant::RcLadder().model();
   Eigen::VectorXd initialState;                 ///< empty: at rest
   std::function<double(double)> potentiometer;  ///< volts on A1 at time t (s); empty: 0 V
   std::function<bool(double)> switchHigh;       ///< pin 7 at time t (s); empty: LOW

@@ -11,6 +11,7 @@
 #include "host/board/serial_port.hpp"
 #include "host/hil/simavr_board.hpp"
 #include "host/hil/sketch_run.hpp"
+#include "host/sim/disturbance_options.hpp"
 
 namespace lazo {
 namespace dashboard {
@@ -57,6 +58,9 @@ void runSimLink(Session& session, const SimLinkConfig& config, const std::atomic
     std::snprintf(what, sizeof what, "simulated UNO (%s in simavr, %gx real time), run %d",
                   std::filesystem::path(firmware).filename().c_str(), config.pace, run);
     session.connected(what);
+    for (const auto& d : config.scenario.disturbances.events) {
+      session.markDisturbance(offset + d.t, sim::plotLabel(d));
+    }
     try {
       const hil::HilResult result = hil::runHil(hc);
       eeprom = result.eeprom;

@@ -260,6 +260,10 @@ std::string Session::edgeDisturbance(const sim::Edge& edge) const {
     }
   }
   if (!during.empty()) return during + " during the edge: not the controller's own";
+  for (const auto& m : disturbanceMarks_) {
+    const double t = m["t"].get<double>();
+    if (t > t1 && t <= t2) return m["label"].get<std::string>() + " during the edge";
+  }
   // Ended by a command: a measurement only when the output had held the band for a second.
   const auto& settling = edge.metrics.settlingTime;
   if (!ended.empty() && !(settling && t2 - t1 - *settling >= 1.0)) {
@@ -410,6 +414,15 @@ void Session::sendNextLocked() {
   publishCommand(c);
 }
 
+void Session::markDisturbance(double t, const std::string& label) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const nlohmann::json mark = {{"t", t}, {"label", label}};
+  disturbanceMarks_.push_back(mark);
+  if (disturbanceMarks_.size() > kMaxStatusMarks)
+    disturbanceMarks_.erase(disturbanceMarks_.begin());
+  publish("disturbance", mark);
+}
+
 void Session::markStatus(const std::string& state, double t) {
   statusMarks_.push_back({{"t", t}, {"state", state}});
   if (statusMarks_.size() > kMaxStatusMarks) statusMarks_.erase(statusMarks_.begin());
@@ -480,6 +493,7 @@ std::string Session::snapshot(uint64_t& cursor) const {
       {"commands", commands},
       {"board", board_},
       {"status_marks", statusMarks_},
+      {"disturbance_marks", disturbanceMarks_},
       {"replies",
        nlohmann::json(std::vector<nlohmann::json>(recentReplies_.begin(), recentReplies_.end()))},
       {"status", {{"state", statusState_}, {"text", statusText_}, {"connections", connections_}}}};

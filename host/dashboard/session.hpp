@@ -89,6 +89,9 @@ class Session {
   void disconnected(const std::string& why, bool waiting = false);
   /// One byte from the board at session time t.
   void feed(char byte, double t);
+  /// A disturbance of the simulated plant (a load, an input offset, a part change) at session
+  /// time t: marked on the page, and an edge it falls in is not scored against the bound.
+  void markDisturbance(double t, const std::string& label);
   /// The next byte to send to the board, if any (the simulator takes one at a time).
   bool nextByte(char& c);
   /// Every byte waiting for the board (a port writes them at once).
@@ -181,7 +184,8 @@ class Session {
   std::deque<uint64_t> pending_;          ///< ids waiting for a reply (one at most), oldest first
   std::deque<uint64_t> queued_;           ///< ids accepted, not yet sent
   std::vector<size_t> connectionStarts_;  ///< index in telemetry_.records of each run's first
-  std::vector<nlohmann::json> statusMarks_;  ///< {t, state} of every connect and loss
+  std::vector<nlohmann::json> statusMarks_;       ///< {t, state} of every connect and loss
+  std::vector<nlohmann::json> disturbanceMarks_;  ///< {t, label} of each disturbance
 
   // The controller as the board last described it.
   nlohmann::json board_ = nlohmann::json::object();

@@ -21,6 +21,7 @@
 #include "host/design/state_feedback_command.hpp"
 #include "host/lti/conversions.hpp"
 #include "host/record/record_json.hpp"
+#include "host/sim/disturbance_options.hpp"
 #include "host/sim/prediction.hpp"
 
 namespace lazo {
@@ -52,10 +53,17 @@ struct DesignArgs {
   CLI::Option *umaxOpt = nullptr, *gainOpt = nullptr, *zeroOpt = nullptr, *tolOpt = nullptr;
   std::string controller = "pi";
   design::StateFeedbackArgs stateFeedback;
+  sim::DisturbanceOptions disturbanceOptions;
+  plant::Disturbances disturbances;  ///< resolved in the callback, applied to the prediction
 };
 
 // --controller state-feedback: the PI-only options make no sense there.
 void runStateFeedback(const DesignArgs& a) {
+  if (!a.disturbances.empty()) {
+    throw std::invalid_argument(
+        "--load, --input-offset and --part apply to --controller pi's prediction (the state "
+        "feedback's is run by `lazo sim|hil --controller state-feedback`)");
+  }
   for (auto* o : {a.gainOpt, a.zeroOpt, a.umaxOpt}) {
     if (o->count()) {
       throw std::invalid_argument(o->get_name() + " applies to --controller pi");
@@ -251,11 +259,13 @@ EdgeVerdict verdict(const sim::Edge& e, const design::Specs& specs) {
   return v;
 }
 
-void printExperiment(const sim::Prediction& p, const design::Specs& specs, double duration) {
+void printExperiment(const sim::Prediction& p, const design::Specs& specs, double duration,
+                     const plant::Disturbances& disturbances) {
   std::cout << "\nPredicted on the lab's experiment (the firmware's square wave 3.5 V / 1 V, 12 s "
                "period, "
             << fmt(duration) << " s, u limited, the core's difference equation; settling "
             << "within 2 % of the new reference, overshoot in % of the step):\n";
+  if (!disturbances.empty()) std::cout << "  disturbances: " << sim::describe(disturbances) << "\n";
   bool all = true;
   for (const auto& e : p.edges) {
     if (e.isStart) continue;
@@ -274,7 +284,8 @@ void printExperiment(const sim::Prediction& p, const design::Specs& specs, doubl
                       "step response from rest does not show the saturation.\n");
 }
 
-nlohmann::json experimentJson(const sim::Prediction& p, const design::Specs& specs) {
+nlohmann::json experimentJson(const sim::Prediction& p, const design::Specs& specs,
+                              const plant::Disturbances& disturbances) {
   nlohmann::json edges = nlohmann::json::array();
   bool all = true;
   for (const auto& e : p.edges) {
@@ -292,6 +303,7 @@ nlohmann::json experimentJson(const sim::Prediction& p, const design::Specs& spe
                      {"meets_overshoot", v.overshootOk}});
   }
   return {{"experiment", "square wave 3.5 V / 1 V, 12 s period"},
+          {"disturbances", sim::toJson(disturbances)},
           {"edges", edges},
           {"meets_specs", all}};
 }
@@ -433,6 +445,7 @@ void runDesign(const DesignArgs& a) {
       sim::Scenario scenario;
       scenario.image = s;
       scenario.duration = a.experimentDuration;
+      scenario.disturbances = a.disturbances;
       if (plant.ladder) scenario.plant = *plant.ladder;
       const lti::StateSpace model = lti::toStateSpace(plant.tf);
       experiment = sim::predictExperiment(scenario, 0.2, plant.ladder ? nullptr : &model);
@@ -488,7 +501,7 @@ void runDesign(const DesignArgs& a) {
     } else {
       j["record_problem"] = recordProblem;
     }
-    if (experiment) j["experiment"] = experimentJson(*experiment, specs);
+    if (experiment) j["experiment"] = experimentJson(*experiment, specs, a.disturbances);
     if (compare) {
       j["seed"] = {{"published",
                     {{"gain", seed.gain},
@@ -565,7 +578,7 @@ void runDesign(const DesignArgs& a) {
     if (o.gain && !(d.continuous.meetsAll() && d.discrete.meetsAll())) {
       std::cout << "Note: the given gain does not meet every spec (see FAILS above)\n";
     }
-    if (experiment) printExperiment(*experiment, specs, a.experimentDuration);
+    if (experiment) printExperiment(*experiment, specs, a.experimentDuration, a.disturbances);
     if (compare) printSeedComparison(d, seedCont, seedDisc, seedCzZero, seedKCont, seedKDisc);
     if (mc) {
       const double n = static_cast<double>(mc->samples);
@@ -726,7 +739,9 @@ void addDesignCommand(CLI::App& app) {
       ->check(CLI::IsMember({"pi", "state-feedback"}))
       ->capture_default_str();
   design::addStateFeedbackOptions(*cmd, a->stateFeedback);
+  a->disturbanceOptions.add(*cmd);  // on the predicted experiment
   cmd->callback([a] {
+    a->disturbances = a->disturbanceOptions.resolve(a->experimentDuration);
     // Bounded before any work: the step is evaluated at every sample over at least three settling
     // times for each candidate (12,000 samples take about 40 s and 400 MB), the experiment once
     // per candidate over its duration.

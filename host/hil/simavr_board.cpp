@@ -723,7 +723,7 @@ HilConfig hilConfigFor(const sim::Scenario& scenario, const std::string& firmwar
   scenario.validate();
   HilConfig config;
   config.firmware = firmware.empty() ? defaultFirmwarePath() : firmware;
-  config.plant = scenario.circuit();
+  config.plant = scenario.circuitSchedule();
   config.supplyVolts = scenario.supplyVolts;
   config.initialState = Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial);
   config.potentiometer = [p = scenario.potentiometer](double t) { return p.at(t); };

@@ -59,8 +59,8 @@ struct HilConfig {
   std::function<bool()> pollOpen;
   /// AVcc in V (4.5..5.5): the PWM's high level, and the reference of the ADC and the bandgap.
   double supplyVolts = 5.0;
-  lti::StateSpace plant;
-  Eigen::VectorXd initialState;                 ///< empty: at rest
+  plant::PlantSchedule plant;    ///< the circuit over the run (disturbances: new segments)
+  Eigen::VectorXd initialState;  ///< empty: at rest
   std::function<double(double)> potentiometer;  ///< V on A1 at t (s); empty: 0 V
   std::function<bool(double)> switchHigh;       ///< pin 7 at t; empty: LOW
   /// A2 as the ADC sees it: given the plant output (V) and t, the volts converted (noise,

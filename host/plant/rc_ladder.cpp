@@ -1,5 +1,6 @@
 #include "host/plant/rc_ladder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -58,18 +59,42 @@ Eigen::Vector3d RcLadder::denominator() const {
   return {r1 * r2 * c1 * c2, r1 * c1 + r1 * c2 + r2 * c2, 1.0};
 }
 
-PlantSimulator::PlantSimulator(const lti::StateSpace& model)
-    : propagator_(model),
-      x_(Eigen::VectorXd::Zero(model.states())),
-      u_(Eigen::VectorXd::Zero(model.inputs())) {}
+PlantSimulator::PlantSimulator(const PlantSchedule& schedule) : segments_(schedule.segments) {
+  if (segments_.empty() || segments_.front().from != 0) {
+    throw std::invalid_argument("plant: a schedule starts with a segment at t = 0");
+  }
+  for (size_t i = 0; i < segments_.size(); ++i) {
+    const auto& m = segments_[i].model;
+    if (i > 0 && (!(segments_[i].from >= segments_[i - 1].from) ||
+                  m.states() != segments_[0].model.states() || m.inputs() != 1)) {
+      throw std::invalid_argument("plant: schedule segments out of order or of another size");
+    }
+    propagators_.emplace_back(m);
+  }
+  x_ = Eigen::VectorXd::Zero(segments_.front().model.states());
+  u_ = Eigen::VectorXd::Zero(segments_.front().model.inputs());
+}
 
 void PlantSimulator::advance(double dt, double u) {
-  u_(0) = u;
-  propagator_.advance(x_, u_, dt);
+  // Up to each change within the step, then on in the next segment: exact, as the ZOH is.
+  while (dt > 0) {
+    while (segment_ + 1 < segments_.size() && segments_[segment_ + 1].from <= t_) ++segment_;
+    const bool last = segment_ + 1 >= segments_.size();
+    const double step = last ? dt : std::min(dt, segments_[segment_ + 1].from - t_);
+    u_(0) = u + segments_[segment_].inputOffset;
+    propagators_[segment_].advance(x_, u_, step);
+    dt -= step;
+    t_ += step;
+    // On the change exactly (the sum of steps rounds): the next step is the new segment's.
+    if (!last && t_ >= segments_[segment_ + 1].from - 1e-12) t_ = segments_[segment_ + 1].from;
+  }
+  while (segment_ + 1 < segments_.size() && segments_[segment_ + 1].from <= t_) ++segment_;
+  u_(0) = u + segments_[segment_].inputOffset;
 }
 
 double PlantSimulator::output() const {
-  return (propagator_.system().c * x_ + propagator_.system().d * u_)(0);
+  const auto& m = segments_[segment_].model;
+  return (m.c * x_ + m.d * u_)(0);
 }
 
 void PlantSimulator::setState(const Eigen::VectorXd& x) {

@@ -3,6 +3,7 @@
 ///   C1 dv1/dt = (u - v1)/R1 - (v1 - v2)/R2,   C2 dv2/dt = (v1 - v2)/R2,   y = v2
 ///   H(s) = 1 / (R1 R2 C1 C2 s^2 + (R1 C1 + R1 C2 + R2 C2) s + 1)
 #include <Eigen/Dense>
+#include <vector>
 
 #include "host/lti/state_space.hpp"
 
@@ -34,18 +35,42 @@ inline bool operator==(const RcLadder& a, const RcLadder& b) {
 /// is then a model state, not necessarily the circuit's. Throws std::invalid_argument otherwise.
 RcLadder ladderWithDenominator(double a, double b, double r1 = 10e3);
 
-/// The plant integrated exactly for piecewise-constant inputs (no fixed-step integration).
+/// The plant from time `from` (s) on: its model and a voltage added to its input (an offset
+/// after the PWM). A disturbance (plant/disturbances.hpp) starts a new segment.
+struct PlantSegment {
+  double from = 0;
+  lti::StateSpace model;
+  double inputOffset = 0;  ///< V
+};
+
+/// The plant over a run: segments in time order, the first from 0. One model, unchanged:
+/// converts from it.
+struct PlantSchedule {
+  std::vector<PlantSegment> segments;
+  PlantSchedule() = default;
+  PlantSchedule(const lti::StateSpace& model) : segments{{0.0, model, 0.0}} {}  // NOLINT
+  /// The model in force at the start.
+  const lti::StateSpace& initial() const { return segments.front().model; }
+};
+
+/// The plant integrated exactly for piecewise-constant inputs (no fixed-step integration). It
+/// keeps its own clock (the sum of the steps, from 0) and switches to the schedule's next segment
+/// exactly at its time, within a step; the state (the capacitor voltages) carries over.
 class PlantSimulator {
  public:
-  explicit PlantSimulator(const lti::StateSpace& model);
+  explicit PlantSimulator(const PlantSchedule& schedule);
   /// Holds input u (V) for dt (s).
   void advance(double dt, double u);
   double output() const;
   const Eigen::VectorXd& state() const { return x_; }
   void setState(const Eigen::VectorXd& x);
+  double time() const { return t_; }
 
  private:
-  lti::ZohPropagator propagator_;
+  std::vector<PlantSegment> segments_;
+  std::vector<lti::ZohPropagator> propagators_;  // one for each segment
+  size_t segment_ = 0;
+  double t_ = 0;
   Eigen::VectorXd x_;
   Eigen::VectorXd u_;
 };

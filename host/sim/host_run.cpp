@@ -12,7 +12,7 @@ namespace sim {
 RunResult runHostNative(const Scenario& scenario) {
   scenario.validate();
   hal::host::BoardConfig config;
-  config.plant = scenario.circuit();
+  config.plant = scenario.circuitSchedule();
   config.supplyVolts = scenario.supplyVolts;
   config.initialState = Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial);
   config.potentiometer = [p = scenario.potentiometer](double t) { return p.at(t); };

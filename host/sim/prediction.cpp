@@ -11,7 +11,8 @@ Prediction predictExperiment(const Scenario& scenario, double edgeThreshold,
                              const lti::StateSpace* model) {
   scenario.validate();
   const core::Settings& settings = scenario.settings();
-  plant::PlantSimulator plant(model ? *model : scenario.plant.model());
+  plant::PlantSimulator plant(model ? scenario.disturbances.schedule(*model)
+                                    : scenario.disturbances.schedule(scenario.plant));
   if (!model) plant.setState(Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial));
   const lti::DiscreteLaw law = recordLaw(settings.controller);
   const double ts = board::kSamplePeriodS;

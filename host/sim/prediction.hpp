@@ -18,9 +18,9 @@ struct Prediction {
   std::vector<Edge> edges;                 ///< findEdges of the samples
 };
 
-/// Runs scenario.settings() on the scenario's plant, or on `plant` when given (any SISO model,
-/// from rest); sends and resets are not modelled. Throws std::invalid_argument for an invalid
-/// scenario.
+/// Runs scenario.settings() on the scenario's plant with its disturbances, or on `plant` when
+/// given (any SISO model, from rest; input offsets only); sends and resets are not modelled. Throws
+/// std::invalid_argument for an invalid scenario.
 Prediction predictExperiment(const Scenario& scenario, double edgeThreshold = 0.2,
                              const lti::StateSpace* plant = nullptr);
 

@@ -113,6 +113,7 @@ nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges
         {"c1", run.scenario.plant.c1},
         {"c2", run.scenario.plant.c2}}}};
   if (!run.scenario.plantSource.empty()) j["plant"]["source"] = run.scenario.plantSource;
+  j["disturbances"] = toJson(run.scenario.disturbances);
   if (!run.droppedNotMeasured.empty()) j["lines_dropped_not_measured"] = run.droppedNotMeasured;
   j["loop_changes"] = nlohmann::json::array();
   for (const auto& c : run.telemetry->loopChanges()) {
@@ -195,6 +196,9 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
   }
   if (!run.scenario.plantSource.empty()) {
     std::printf("plant: %s\n", run.scenario.plantSource.c_str());
+  }
+  if (!run.scenario.disturbances.empty()) {
+    std::printf("disturbances: %s\n", describe(run.scenario.disturbances).c_str());
   }
   const std::string dropped = run.droppedNotMeasured.empty()
                                   ? std::to_string(run.linesDropped) + " dropped"

@@ -87,22 +87,26 @@ const std::vector<std::string>& wiringNames() {
   return kNames;
 }
 
-lti::StateSpace Scenario::circuit() const {
-  lti::StateSpace s = plant.model();
-  const double r1 = plant.r1, r2 = plant.r2, c1 = plant.c1, c2 = plant.c2;
+namespace {
+
+// The ladder as wired, with a load from the output node to ground (0: none).
+lti::StateSpace wiredCircuit(Wiring wiring, const plant::RcLadder& l, double load) {
+  lti::StateSpace s = plant::loadedModel(l, load);
+  const double r1 = l.r1, r2 = l.r2, c1 = l.c1, c2 = l.c2;
+  const double toLoad = load > 0 ? 1 / load : 0;  // S
   switch (wiring) {
     case Wiring::kA2OnC1:
       s.c << 1, 0;
       break;
     case Wiring::kC2Missing:
-      // C1 through R1 alone: R2 leads to the ADC's input only, which draws no current, so A2 is
-      // C1's voltage; v2 is left as a state of no consequence.
-      s.a << -1 / (r1 * c1), 0, 0, 0;
-      s.c << 1, 0;
+      // C1 through R1 alone: R2 leads to the ADC's input only (no current) and the load, so A2
+      // is C1's voltage divided by R2 and the load; v2 is left as a state of no consequence.
+      s.a << -1 / (r1 * c1) - (load > 0 ? 1 / ((r2 + load) * c1) : 0), 0, 0, 0;
+      s.c << (load > 0 ? load / (r2 + load) : 1), 0;
       break;
     case Wiring::kC1Missing:
       // R1 and R2 in series into C2; v1 is left as a state of no consequence.
-      s.a << 0, 0, 0, -1 / ((r1 + r2) * c2);
+      s.a << 0, 0, 0, -1 / ((r1 + r2) * c2) - toLoad / c2;
       s.b << 0, 1 / ((r1 + r2) * c2);
       break;
     case Wiring::kPwmUnconnected:
@@ -112,6 +116,19 @@ lti::StateSpace Scenario::circuit() const {
       break;
   }
   return s;
+}
+
+}  // namespace
+
+lti::StateSpace Scenario::circuit() const {
+  const plant::LadderCondition c = disturbances.at(0, plant);
+  return wiredCircuit(wiring, c.ladder, c.loadOhm);
+}
+
+plant::PlantSchedule Scenario::circuitSchedule() const {
+  return disturbances.schedule(plant, [w = wiring](const plant::LadderCondition& c) {
+    return wiredCircuit(w, c.ladder, c.loadOhm);
+  });
 }
 
 std::function<bool(double)> Scenario::switchLevel() const {
@@ -138,6 +155,7 @@ void Scenario::validate() const {
   }
   if (samples() < 1) throw std::invalid_argument("duration must cover at least one 100-ms sample");
   plant.validate();
+  checkDisturbances(disturbances, duration);
   if (!(supplyVolts >= 4.5 && supplyVolts <= 5.5)) {
     throw std::invalid_argument("the supply (--vcc) must lie in 4.5..5.5 V");
   }
@@ -375,6 +393,7 @@ void ScenarioOptions::add(CLI::App& c) {
        "--wiring", wiringText,
        "Simulate a wiring mistake: " + text::joined(wiringNames(), ", ") + " (default correct)")
       ->check(CLI::IsMember(wiringNames()));
+  disturbances.add(c);
   c.add_option("--a2-fault", faultTexts,
                "T:open|short|stuck[:DURATION]: the sensor on A2 fails at T s (open: reads full "
                "scale, short: 0 V, stuck: the last value held), for DURATION s or to the end "
@@ -428,6 +447,7 @@ Scenario ScenarioOptions::resolve(const core::Settings& image) const {
                                   text::formatNumber(s.duration) + " s, --duration)");
     }
   }
+  s.disturbances = disturbances.resolve(s.duration);
   std::stable_sort(s.sensorFaults.begin(), s.sensorFaults.end(),
                    [](const SensorFault& a, const SensorFault& b) { return a.t < b.t; });
   std::stable_sort(s.sends.begin(), s.sends.end(),

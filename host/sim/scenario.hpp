@@ -12,7 +12,9 @@
 #include "firmware/core/controller_record.hpp"
 #include "host/cli/cli_fwd.hpp"
 #include "host/cli/options.hpp"
+#include "host/plant/disturbances.hpp"
 #include "host/plant/rc_ladder.hpp"
+#include "host/sim/disturbance_options.hpp"
 
 namespace lazo {
 namespace sim {
@@ -83,12 +85,16 @@ struct Scenario {
   double adcNoiseLsb = 0;                 ///< rms Gaussian noise on A2, in ADC steps (5 V / 1024)
   uint64_t noiseSeed = 1;                 ///< of that noise: the same sequence in every run
   std::vector<SensorFault> sensorFaults;  ///< in time order
+  plant::Disturbances disturbances;       ///< loads, input offsets, part changes during the run
 
   /// What the board runs at start: the saved settings, else the image's.
   const core::Settings& settings() const { return saved ? *saved : image; }
   uint32_t samples() const;  ///< 100-ms samples in the run
-  /// The circuit as wired: the ladder's model, x = [v1, v2], y what A2 is connected to.
+  /// The circuit as wired at the start: the ladder's model, x = [v1, v2], y what A2 is
+  /// connected to.
   lti::StateSpace circuit() const;
+  /// The circuit as wired, with the disturbances: what both boards integrate.
+  plant::PlantSchedule circuitSchedule() const;
   /// Pin 7's level at t: the switch profile, or what a floating pin picks up.
   std::function<bool(double)> switchLevel() const;
   /// Throws std::invalid_argument naming what is out of range.
@@ -129,6 +135,7 @@ struct ScenarioOptions {
   std::vector<std::string> faultTexts;
   std::string wiringText;
   LadderOptions ladder;
+  DisturbanceOptions disturbances;
   void add(CLI::App& command);
   /// Parses the texts and validates, over the image's record; throws std::invalid_argument.
   Scenario resolve(const core::Settings& image = core::defaultSettings()) const;

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "host/plot/plot.hpp"
+#include "host/sim/disturbance_options.hpp"
 #include "host/sim/edge_report.hpp"
 
 namespace lazo {
@@ -34,10 +35,44 @@ bool varies(const plot::Series& s) {
   return false;
 }
 
+// The switch and potentiometer inputs over [t0, t1], in a third panel when they vary.
+void addInputsPanel(const Scenario& scenario, double t0, double t1,
+                    std::vector<plot::Panel>& panels) {
+  plot::Panel in = plot::makePanel("V", "", "inputs");
+  plot::Series pot = staircase(scenario.potentiometer, t0, t1, 1.0);
+  pot.label = "potentiometer (A1)";
+  pot.color = "tab:purple";
+  plot::Series sw = staircase(scenario.switchHigh, t0, t1, 5.0);
+  sw.label = "switch (pin 7; 5 V: HIGH)";
+  sw.color = "tab:brown";
+  sw.style = "-.";
+  if (varies(pot)) in.series.push_back(pot);
+  if (varies(sw)) in.series.push_back(sw);
+  if (!in.series.empty()) {
+    in.extra["ylim"] = {-0.2, 5.2};
+    panels.push_back(in);
+  }
+}
+
+// Disturbances (loads, offsets, part changes): a labelled dash-dot line in every panel.
+void markDisturbances(const plant::Disturbances& d, std::vector<plot::Panel>& panels) {
+  static const char* kColors[] = {"tab:red", "tab:orange", "tab:olive", "tab:cyan"};
+  size_t k = 0;
+  for (const auto& e : d.events) {
+    const char* color = kColors[k++ % 4];
+    for (auto& p : panels) {
+      p.vlines.push_back({{"x", e.t},
+                          {"label", &p == &panels.front() ? plotLabel(e) : ""},
+                          {"style", "-."},
+                          {"color", color}});
+    }
+  }
+}
+
 }  // namespace
 
-void plotTelemetry(const std::vector<TelemetryTrace>& traces, const std::string& path,
-                   const std::string& title, const TelemetryPlotOptions& options) {
+plot::Figure telemetryFigure(const std::vector<TelemetryTrace>& traces, const std::string& title,
+                             const TelemetryPlotOptions& options) {
   plot::Figure fig;
   fig.title = title;
   plot::Panel ry, u;
@@ -88,21 +123,8 @@ void plotTelemetry(const std::vector<TelemetryTrace>& traces, const std::string&
 
   std::vector<plot::Panel> panels{ry, u};
   if (options.scenario && !traces.empty() && !traces.front().records.empty()) {
-    const double t0 = traces.front().records.front().t, t1 = traces.front().records.back().t;
-    plot::Panel in = plot::makePanel("V", "", "inputs");
-    plot::Series pot = staircase(options.scenario->potentiometer, t0, t1, 1.0);
-    pot.label = "potentiometer (A1)";
-    pot.color = "tab:purple";
-    plot::Series sw = staircase(options.scenario->switchHigh, t0, t1, 5.0);
-    sw.label = "switch (pin 7; 5 V: HIGH)";
-    sw.color = "tab:brown";
-    sw.style = "-.";
-    if (varies(pot)) in.series.push_back(pot);
-    if (varies(sw)) in.series.push_back(sw);
-    if (!in.series.empty()) {
-      in.extra["ylim"] = {-0.2, 5.2};
-      panels.push_back(in);
-    }
+    const auto& records = traces.front().records;
+    addInputsPanel(*options.scenario, records.front().t, records.back().t, panels);
   }
   // Edges of the first trace, marked in every panel (labelled once).
   if (!traces.empty()) {
@@ -118,13 +140,19 @@ void plotTelemetry(const std::vector<TelemetryTrace>& traces, const std::string&
       first = false;
     }
   }
+  if (options.scenario) markDisturbances(options.scenario->disturbances, panels);
   panels.back().xlabel = "t (s)";
   // Legends beside the panels: the traces fill the whole time axis.
   for (auto& p : panels) p.extra["legend_outside"] = true;
   fig.panels = panels;
   fig.width = 12.5;
   fig.height = 3.25 * double(panels.size());
-  plot::render(fig, path);
+  return fig;
+}
+
+void plotTelemetry(const std::vector<TelemetryTrace>& traces, const std::string& path,
+                   const std::string& title, const TelemetryPlotOptions& options) {
+  plot::render(telemetryFigure(traces, title, options), path);
 }
 
 }  // namespace sim

@@ -385,6 +385,30 @@ std::vector<Case> cases() {
   add({"sim", "--no-plot", "--switch", "middle"});
   add({"sim", "--no-plot", "--anti-windup", "sometimes"});
   add({"sim", "--no-plot", "--controller", "fuzzy"});
+  // Disturbances (--load, --input-offset, --part): syntax, ranges, parts and times, in every
+  // simulation that takes them.
+  all.push_back({{"sim", "--no-plot", "--load", "100k"}, 1, "--load: '100k' is not R@T"});
+  all.push_back({{"sim", "--no-plot", "--load", "100k@5@6"}, 1, "is not R@T"});
+  all.push_back({{"sim", "--no-plot", "--load", "0@5"}, 1, "outside 1..1e+08 Ohm"});
+  all.push_back({{"sim", "--no-plot", "--load", "100k@-1"}, 1, "outside 0..86400 s"});
+  all.push_back({{"sim", "--no-plot", "--load", "100k@60", "--duration", "10"},
+                 1,
+                 "--load: '100k@60' lies after the run's end (10 s"});
+  all.push_back({{"sim", "--no-plot", "--input-offset", "9@1"}, 1, "outside -5..5 V"});
+  all.push_back({{"sim", "--no-plot", "--input-offset", "0.2@x"}, 1, "is not V@T"});
+  all.push_back({{"sim", "--no-plot", "--part", "R3=10k@5"},
+                 1,
+                 "'R3' in 'R3=10k@5' is not a part of the ladder (R1, C1, R2, C2)"});
+  all.push_back({{"sim", "--no-plot", "--part", "R1:10k@5"}, 1, "is not NAME=VALUE@T"});
+  all.push_back({{"hil", "--no-plot", "--part", "C1=0@5"}, 1, "outside 1e-12..10 F"});
+  all.push_back({{"hil", "--no-plot", "--load", "47k@100"}, 1, "lies after the run's end"});
+  all.push_back({{"design", "--load", "100k@100"}, 1, "lies after the run's end (48 s"});
+  all.push_back({{"design", "--controller", "state-feedback", "--input-offset", "0.2@5"},
+                 1,
+                 "apply to --controller pi's prediction"});
+  all.push_back(
+      {{"dashboard", "--port", "/nonexistent/tty", "--load", "100k@5"}, 1, "--load is for --sim"});
+  all.push_back({{"sim", "--no-plot", "--load"}, 2, "--load"});
   add({"hil", "--no-plot", "--inject-garbage", "100:x", "--duration", "10"});
   add({"hil", "--no-plot", "--inject-garbage", "x"});
   add({"model", "--tend", "0"});

@@ -95,6 +95,32 @@ TEST_F(Hil, SameTelemetryAsHostNativeLineByLine) {
   RecordProperty("worst_u_difference_mV", int(std::lround(worstU * 1000)));
 }
 
+TEST_F(Hil, DisturbancesMatchHostNativeLineByLine) {
+  // A load, an input offset and a part change, each between sampling instants, applied by the
+  // one plant both boards integrate: the telemetry agrees as without them (one ADC count, one
+  // PWM count), and the disturbances did move the loop.
+  using Kind = plant::Disturbance::Kind;
+  sim::Scenario s;
+  s.disturbances.events = {{Kind::kLoad, 8.05, 470e3},
+                           {Kind::kInputOffset, 20.033, 0.3},
+                           {Kind::kPart, 30.071, 47e-6, plant::LadderPart::kC2}};
+  const auto hil = run(s);
+  const auto host = sim::runHostNative(s);
+  const auto plain = sim::runHostNative(sim::Scenario());
+  const auto& a = hil.telemetry.records;
+  const auto& b = host.telemetry.records;
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(b.size(), plain.telemetry.records.size());
+  double moved = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_DOUBLE_EQ(a[k].r, b[k].r) << k;
+    EXPECT_LE(std::fabs(a[k].y - b[k].y), 0.0101) << "line " << k;
+    EXPECT_LE(std::fabs(a[k].u - b[k].u), 0.0201) << "line " << k;
+    moved = std::max(moved, std::fabs(b[k].u - plain.telemetry.records[k].u));
+  }
+  EXPECT_GT(moved, 0.25);  // the offset alone moves u by 0.3 V at rest
+}
+
 TEST_F(Hil, SamplingInstantsLieOnTheHundredMillisecondGrid) {
   sim::Scenario s;
   s.duration = 100.1;  // 1001 samples, 1000 periods

@@ -1,4 +1,5 @@
 lazo_test(host_sim_tests closed_loop_test.cpp telemetry_parser_test.cpp scenario_test.cpp
+          disturbance_test.cpp
           LIBS lazo_sim)
 
 # `lazo sim` and `lazo hil` on bad input: a non-zero exit AND the message that names the problem.
