@@ -56,7 +56,7 @@ void addInputsPanel(const Scenario& scenario, double t0, double t1,
 
 // Disturbances (loads, offsets, part changes): a labelled dash-dot line in every panel.
 void markDisturbances(const plant::Disturbances& d, std::vector<plot::Panel>& panels) {
-  static const char* kColors[] = {"tab:red", "tab:orange", "tab:olive", "tab:cyan"};
+  static const char* kColors[] = {"tab:red", "tab:pink", "tab:olive", "tab:cyan"};
   size_t k = 0;
   for (const auto& e : d.events) {
     const char* color = kColors[k++ % 4];

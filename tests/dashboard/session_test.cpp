@@ -111,6 +111,41 @@ TEST(DashboardSession, EdgesAreThoseOfTheWholeRunWithTheirBound) {
   EXPECT_NEAR(edges[2]["ratio"].get<double>(), 4.10 / 2.69, 1e-3);
 }
 
+TEST(DashboardSession, ADisturbanceIsMarkedAndItsEdgeNotScored) {
+  // The simulated plant's load at 20 s (`lazo dashboard --sim --load 100k@20`): on the page as a
+  // marker, and the edge it falls in (18..24 s) carries why it is no measurement of the
+  // controller; the edges before and after it are scored.
+  sim::Scenario scenario;
+  scenario.duration = 36;
+  scenario.disturbances.events = {{plant::Disturbance::Kind::kLoad, 20, 470e3}};
+  const auto run = sim::runHostNative(scenario);
+  dashboard::SessionConfig config;
+  config.csvPath = scratch("disturbed.csv");
+  config.plant = scenario.plant;
+  dashboard::Session session(config);
+  session.connected("test");
+  session.markDisturbance(20, "470 kOhm load at 20 s");
+  for (const auto& r : run.telemetry.records) feedLine(session, telemetryLine(r), r.t);
+  session.disconnected("the run ended");
+  const auto j = state(session);
+  ASSERT_EQ(j["disturbance_marks"].size(), 1u);
+  EXPECT_EQ(j["disturbance_marks"][0]["t"].get<double>(), 20.0);
+  EXPECT_EQ(j["disturbance_marks"][0]["label"], "470 kOhm load at 20 s");
+  int disturbed = 0;
+  for (const auto& e : j["edges"]) {
+    const double t = e["t"].get<double>();
+    if (t > 17 && t < 19) {
+      ASSERT_TRUE(e["disturbed"].is_string());
+      EXPECT_EQ(e["disturbed"], "470 kOhm load at 20 s during the edge");
+      EXPECT_TRUE(e["ratio"].is_null());
+      ++disturbed;
+    } else if (t > 1) {
+      EXPECT_TRUE(e["disturbed"].is_null()) << t;
+    }
+  }
+  EXPECT_EQ(disturbed, 1);
+}
+
 TEST(DashboardSession, WithoutThePlantNoBound) {
   dashboard::SessionConfig config;
   config.csvPath = scratch("noplant.csv");

@@ -98,6 +98,36 @@ TEST(DesignCommand, SeedNumbersSideBySide) {
   EXPECT_NE(text.out.find("Seed 001 side by side"), std::string::npos);
 }
 
+TEST(DesignCommand, ThePredictionTakesDisturbancesAndNamesThem) {
+  // A 47 kOhm load from 20 s on the predicted square wave: named in the JSON and the text; the
+  // edges before it as without it, the one it falls in (18..24 s, at 1 V) moved.
+  const auto plain = lazoJson("design");
+  const auto j = lazoJson("design --load 47k@20");
+  const auto& d = j["experiment"]["disturbances"];
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0]["kind"], "load");
+  EXPECT_EQ(d[0]["t"].get<double>(), 20.0);
+  EXPECT_EQ(d[0]["value"].get<double>(), 47e3);
+  const auto& a = plain["experiment"]["edges"];
+  const auto& b = j["experiment"]["edges"];
+  ASSERT_EQ(a.size(), b.size());
+  int disturbedEdges = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    const double t = a[k]["t"].get<double>();
+    const double moved =
+        std::fabs(a[k]["final_value"].get<double>() - b[k]["final_value"].get<double>());
+    if (t < 17.95) EXPECT_EQ(moved, 0.0) << t;
+    if (std::fabs(t - 18) < 0.05) {
+      EXPECT_GT(moved, 1e-3) << t;
+      ++disturbedEdges;
+    }
+  }
+  EXPECT_EQ(disturbedEdges, 1);
+  const Result text = runLazo("design --load 47k@20");
+  EXPECT_EQ(text.status, 0);
+  EXPECT_NE(text.out.find("disturbances: 47 kOhm load across C2 at 20 s"), std::string::npos);
+}
+
 TEST(DesignCommand, UnmeetableAndBadInput) {
   expectLazoFailure("design --settling 1", "cannot all be met");
   expectLazoFailure("design --umax 1.2", "peak control");

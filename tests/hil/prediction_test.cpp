@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "host/hil/bounded_edges.hpp"
+#include "host/lti/conversions.hpp"
 #include "host/sim/prediction.hpp"
 
 namespace {
@@ -46,6 +47,42 @@ TEST(HilPrediction, SeedControllerAsPredicted) {
         EXPECT_NEAR(a.overshootPercent, 6.13 / 2.5, 0.1);
       }
     }
+  }
+}
+
+TEST(HilPrediction, ALoadIsPredictedAsTheLoadedLadderAndAsSimavrRunsIt) {
+  // A 100 kOhm load from the start: the prediction on the scenario's load equals the prediction on
+  // the loaded ladder built apart, from its nodal transfer function (1e-9 V at every sample).
+  const double rl = 100e3;
+  sim::Scenario s;
+  s.disturbances.events = {{plant::Disturbance::Kind::kLoad, 0, rl}};
+  const plant::RcLadder& l = s.plant;
+  const double d0 = l.r1 + l.r2 + rl;
+  const lti::StateSpace loaded = lti::toStateSpace(lti::TransferFunction::fromCoefficients(
+      {rl / d0},
+      {l.r1 * l.r2 * l.c1 * l.c2 * rl / d0,
+       (l.r1 * l.c1 * rl + l.r1 * l.c2 * rl + l.r2 * l.c2 * rl + l.r1 * l.r2 * l.c1) / d0, 1.0}));
+  const sim::Prediction p = sim::predictExperiment(s);
+  const sim::Prediction q = sim::predictExperiment(sim::Scenario(), 0.2, &loaded);
+  ASSERT_EQ(p.samples.size(), q.samples.size());
+  for (size_t k = 0; k < p.samples.size(); ++k) {
+    ASSERT_NEAR(p.samples[k].y, q.samples[k].y, 1e-9) << k;
+    ASSERT_NEAR(p.samples[k].u, q.samples[k].u, 1e-9) << k;
+  }
+  // And as the real .hex meets it in simavr, a 470 kOhm load switched in at 8.05 s (the 100 kOhm
+  // latches the firmware's stuck check, which the prediction does not model): the edges'
+  // settling within a sample, their overshoot within 0.5 % of the step, as without a load.
+  ASSERT_TRUE(std::ifstream(hil::defaultFirmwarePath()).good()) << "the AVR build is missing";
+  s.disturbances.events = {{plant::Disturbance::Kind::kLoad, 8.05, 470e3}};
+  const sim::Prediction d = sim::predictExperiment(s);
+  const auto measured = sim::findEdges(hil::samplesOf(hil::runHil(hil::hilConfigFor(s))));
+  ASSERT_EQ(measured.size(), d.edges.size());
+  for (size_t k = 1; k < d.edges.size(); ++k) {
+    const auto& a = d.edges[k].metrics;
+    const auto& b = measured[k].metrics;
+    ASSERT_EQ(bool(a.settlingTime), bool(b.settlingTime)) << d.edges[k].t;
+    if (a.settlingTime) EXPECT_NEAR(*a.settlingTime, *b.settlingTime, 0.1001) << d.edges[k].t;
+    EXPECT_NEAR(a.overshootPercent, b.overshootPercent, 0.5) << d.edges[k].t;
   }
 }
 
