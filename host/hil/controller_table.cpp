@@ -10,6 +10,7 @@
 
 #include "host/control/state_feedback_design.hpp"
 #include "host/record/record_json.hpp"
+#include "host/sim/disturbance_options.hpp"
 
 namespace lazo {
 namespace hil {
@@ -204,6 +205,9 @@ std::string formatTable(const std::vector<TableRow>& rows, const sim::Scenario& 
       << (options.adcNoiseLsb > 0 ? text::formatted("; ADC noise %.3g LSB rms", options.adcNoiseLsb)
                                   : "")
       << "):\n";
+  if (!base.disturbances.empty()) {
+    out << "  disturbances: " << sim::describe(base.disturbances) << "\n";
+  }
   if (!rows.empty()) {
     const auto& n = rows[0];
     if (n.high.nominal && n.low.nominal) {
@@ -261,6 +265,7 @@ nlohmann::json tableJson(const std::vector<TableRow>& rows, const sim::Scenario&
             {"r2", base.plant.r2},
             {"c1", base.plant.c1},
             {"c2", base.plant.c2}}},
+          {"disturbances", sim::toJson(base.disturbances)},
           {"controllers", j}};
 }
 

@@ -120,11 +120,6 @@ lti::StateSpace wiredCircuit(Wiring wiring, const plant::RcLadder& l, double loa
 
 }  // namespace
 
-lti::StateSpace Scenario::circuit() const {
-  const plant::LadderCondition c = disturbances.at(0, plant);
-  return wiredCircuit(wiring, c.ladder, c.loadOhm);
-}
-
 plant::PlantSchedule Scenario::circuitSchedule() const {
   return disturbances.schedule(plant, [w = wiring](const plant::LadderCondition& c) {
     return wiredCircuit(w, c.ladder, c.loadOhm);

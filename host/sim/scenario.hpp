@@ -90,10 +90,8 @@ struct Scenario {
   /// What the board runs at start: the saved settings, else the image's.
   const core::Settings& settings() const { return saved ? *saved : image; }
   uint32_t samples() const;  ///< 100-ms samples in the run
-  /// The circuit as wired at the start: the ladder's model, x = [v1, v2], y what A2 is
-  /// connected to.
-  lti::StateSpace circuit() const;
-  /// The circuit as wired, with the disturbances: what both boards integrate.
+  /// The circuit as wired over the run, with the disturbances (what both boards integrate): the
+  /// ladder's model, x = [v1, v2], y what A2 is connected to.
   plant::PlantSchedule circuitSchedule() const;
   /// Pin 7's level at t: the switch profile, or what a floating pin picks up.
   std::function<bool(double)> switchLevel() const;

@@ -153,6 +153,31 @@ TEST(Disturbances, AModelTakesInputOffsetsOnly) {
   EXPECT_THROW(events({{Kind::kLoad, 2, 1e3}}).schedule(m), std::invalid_argument);
 }
 
+TEST(Disturbances, ALoadOnAMiswiredLadderIsThatCircuitsLoad) {
+  // One capacitor missing leaves one time constant: C1 missing, R1 + R2 and the load into C2,
+  // tau = C2 ((R1 + R2) || RL); C2 missing, C1 charged through R1 and drained through R2 + RL,
+  // tau = C1 (R1 || (R2 + RL)), A2 on the divider. Both: DC gain RL / (R1 + R2 + RL).
+  const double rl = 47e3, r12 = kLab.r1 + kLab.r2;
+  const struct {
+    sim::Wiring wiring;
+    double tau;
+  } cases[] = {
+      {sim::Wiring::kC1Missing, kLab.c2 * r12 * rl / (r12 + rl)},
+      {sim::Wiring::kC2Missing, kLab.c1 * kLab.r1 * (kLab.r2 + rl) / (kLab.r1 + kLab.r2 + rl)},
+  };
+  for (const auto& c : cases) {
+    sim::Scenario s;
+    s.wiring = c.wiring;
+    s.disturbances = events({{Kind::kLoad, 0, rl}});
+    plant::PlantSimulator sim(s.circuitSchedule());
+    const double gain = rl / (r12 + rl);
+    for (int k = 1; k <= 100; ++k) {
+      sim.advance(0.05, 1.0);
+      ASSERT_NEAR(sim.output(), gain * (1 - std::exp(-0.05 * k / c.tau)), 1e-10) << k;
+    }
+  }
+}
+
 TEST(DisturbanceOptions, TheSyntaxParsesWithSiSuffixes) {
   const Disturbance l = sim::parseDisturbance("--load", "100k@20");
   EXPECT_EQ(l.kind, Kind::kLoad);
