@@ -16,7 +16,7 @@ constexpr double kQ1Volts = core::kFullScaleVolts / (2.0 * core::kAdcMaxCounts);
 RunResult runHostNative(const Scenario& scenario) {
   scenario.validate();
   hal::host::BoardConfig config;
-  config.plant = scenario.circuit();
+  config.plant = scenario.circuitSchedule();
   config.supplyVolts = scenario.supplyVolts;
   config.initialState = Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial);
   config.potentiometer = [p = scenario.potentiometer](double t) { return p.at(t); };

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "host/hil/bounded_edges.hpp"
+#include "host/lti/conversions.hpp"
 #include "host/record/record_json.hpp"
 #include "host/sim/prediction.hpp"
 
@@ -91,6 +92,49 @@ TEST(HilPrediction, WithinOneAdcCountOfTheFirmwareAtEverySample) {
   expectWithinOneCount(f, "the image's state feedback");
   f.plant = plant::RcLadder{4.7e3, 4.7e3, 220e-6, 220e-6};
   expectWithinOneCount(f, "the state feedback on R1 = R2 4.7k, C1 = C2 220u");
+}
+
+TEST(HilPrediction, ALoadIsPredictedAsTheLoadedLadderAndAsSimavrRunsIt) {
+  // A 470 kOhm load from the start (a 100 kOhm one latches the firmware's stuck check, which the
+  // host-native prediction runs and a model's does not): the prediction on the scenario's load
+  // against the prediction on the loaded ladder built apart, from its nodal transfer function,
+  // whose law runs in double arithmetic: within two ADC counts of y and two PWM counts of u.
+  const double rl = 470e3;
+  sim::Scenario s;
+  s.disturbances.events = {{plant::Disturbance::Kind::kLoad, 0, rl}};
+  const plant::RcLadder& l = s.plant;
+  const double d0 = l.r1 + l.r2 + rl;
+  const lti::StateSpace loaded = lti::toStateSpace(lti::TransferFunction::fromCoefficients(
+      {rl / d0},
+      {l.r1 * l.r2 * l.c1 * l.c2 * rl / d0,
+       (l.r1 * l.c1 * rl + l.r1 * l.c2 * rl + l.r2 * l.c2 * rl + l.r1 * l.r2 * l.c1) / d0, 1.0}));
+  const sim::Prediction p = sim::predictExperiment(s);
+  const sim::Prediction q = sim::predictExperiment(sim::Scenario(), 0.2, &loaded);
+  ASSERT_EQ(p.samples.size(), q.samples.size());
+  double worstY = 0, worstU = 0;
+  for (size_t k = 0; k < p.samples.size(); ++k) {
+    worstY = std::max(worstY, std::fabs(p.samples[k].y - q.samples[k].y));
+    worstU = std::max(worstU, std::fabs(p.samples[k].u - q.samples[k].u));
+  }
+  std::printf("[ prediction ] 470 kOhm load: fixed point against double, y %.2f mV, u %.2f mV\n",
+              worstY * 1e3, worstU * 1e3);
+  EXPECT_LE(worstY, 2 * 5.0 / 1024);
+  EXPECT_LE(worstU, 2 * 5.0 / 255);
+  // And as the real .hex meets it in simavr, a 470 kOhm load switched in at 8.05 s (the 100 kOhm
+  // latches the firmware's stuck check, which the prediction does not model): the edges'
+  // settling within a sample, their overshoot within 0.5 % of the step, as without a load.
+  ASSERT_TRUE(std::ifstream(hil::defaultFirmwarePath()).good()) << "the AVR build is missing";
+  s.disturbances.events = {{plant::Disturbance::Kind::kLoad, 8.05, 470e3}};
+  const sim::Prediction d = sim::predictExperiment(s);
+  const auto measured = sim::findEdges(hil::samplesOf(hil::runHil(hil::hilConfigFor(s))));
+  ASSERT_EQ(measured.size(), d.edges.size());
+  for (size_t k = 1; k < d.edges.size(); ++k) {
+    const auto& a = d.edges[k].metrics;
+    const auto& b = measured[k].metrics;
+    ASSERT_EQ(bool(a.settlingTime), bool(b.settlingTime)) << d.edges[k].t;
+    if (a.settlingTime) EXPECT_NEAR(*a.settlingTime, *b.settlingTime, 0.1001) << d.edges[k].t;
+    EXPECT_NEAR(a.overshootPercent, b.overshootPercent, 0.5) << d.edges[k].t;
+  }
 }
 
 }  // namespace
