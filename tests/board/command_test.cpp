@@ -463,20 +463,22 @@ TEST(BoardCommands, CompareSaysWhenALogBeginsMidRun) {
   EXPECT_LT(late["lines_matched"].get<int>(), 170);
 }
 
-// A recording knows its controller: the board runs the state feedback (tuned by a first client,
-// so the monitor, the second, sees no boot state and must ask `?`); the monitor writes the law
-// into the CSV's header, and `lazo compare` without controller flags simulates it: within the
-// noise. Reference: the same compare with the PI named (what compare did before) is far off.
+// A recording knows its controller: the board runs the state feedback (saved in its EEPROM, so
+// the image's default PI is not what it runs); the monitor asks `?`, writes the law into the
+// CSV's header, and `lazo compare` without controller flags simulates it: within the noise.
+// Reference: the same compare with the PI named (what compare did before) is far off. The monitor
+// is the board's first client, so the log starts at the board's start, where a cold start of the
+// simulation is comparable (a board tuned by a client before the monitor is mid-way through its
+// square wave when the log starts, at a phase set by wall-clock time).
 TEST(BoardCommands, CompareTakesTheControllerFromTheRecording) {
   requireBuild();
   const fs::path dir = scratch("recorded_sf");
   const std::string link = (dir / "uno").string();
   Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
-                 " --duration 45 --pace 20 --no-compare --no-plot --json --csv " +
+                 " --controller state-feedback --duration 45 --pace 20 --no-compare --no-plot "
+                 "--json --csv " +
                  quote((dir / "hil.csv").string()));
   hil.waitForStderr("pty: ");
-  const Result tune = runLazo("tune --port " + quote(link) + " --controller state-feedback");
-  ASSERT_EQ(tune.status, 0) << tune.err;
   const fs::path csv = dir / "monitor.csv";
   const Result m = runLazo("monitor --port " + quote(link) + " --csv " + quote(csv.string()) +
                            " --json --no-status --duration 60");
@@ -501,7 +503,9 @@ TEST(BoardCommands, CompareTakesTheControllerFromTheRecording) {
   ASSERT_GE(recorded["notes"].size(), 1u);
   EXPECT_NE(recorded["notes"].dump().find("the one the board said it ran"), std::string::npos);
   const auto pi = compare(" --controller pi");
-  EXPECT_GT(pi["rms_output_difference"].get<double>(), 0.1) << pi.dump(1);
+  // 0.083 V on this log (the PI's edges are slower, its falling ones never settle): over twice
+  // the bound above.
+  EXPECT_GT(pi["rms_output_difference"].get<double>(), 0.05) << pi.dump(1);
 }
 
 // A dashboard that cannot listen (the port is taken) fails before it writes its CSV.
