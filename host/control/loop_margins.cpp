@@ -10,6 +10,7 @@
 
 #include "firmware/core/board.hpp"
 #include "host/control/state_feedback_design.hpp"
+#include "host/lti/frequency_response.hpp"
 
 namespace lazo {
 namespace control {
@@ -84,23 +85,6 @@ bool closedLoopStable(const SampledPlant& p, const DiscreteController& k) {
   return true;
 }
 
-// Bisection of f's sign change on [lo, hi].
-template <class F>
-double bisect(F f, double lo, double hi) {
-  double flo = f(lo);
-  for (int i = 0; i < 80 && hi - lo > 1e-12 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    const double fm = f(mid);
-    if ((fm < 0) == (flo < 0)) {
-      lo = mid;
-      flo = fm;
-    } else {
-      hi = mid;
-    }
-  }
-  return 0.5 * (lo + hi);
-}
-
 // arg L in (-360, 0]: the phase of a loop that lags.
 double lagDeg(Complex l) {
   double deg = std::arg(l) * 180.0 / kPi;
@@ -158,7 +142,8 @@ LoopMargins loopMargins(const lti::StateSpace& plant, double ts, double delay,
   for (int i = 1; i < points; ++i) {
     const double a = std::abs(l[i - 1]) - 1, b = std::abs(l[i]) - 1;
     if ((a < 0) != (b < 0)) {  // a gain crossover
-      const double wc = bisect([&](double x) { return std::abs(loop(x)) - 1; }, w[i - 1], w[i]);
+      const double wc =
+          lti::bisectSignChange([&](double x) { return std::abs(loop(x)) - 1; }, w[i - 1], w[i]);
       const double pm = 180.0 + lagDeg(loop(wc));
       const double dm = pm * kPi / 180.0 / wc;
       if (!m.phaseMarginDeg || pm < *m.phaseMarginDeg) {
@@ -169,7 +154,8 @@ LoopMargins loopMargins(const lti::StateSpace& plant, double ts, double delay,
     }
     const double ia = l[i - 1].imag(), ib = l[i].imag();
     if ((ia < 0) != (ib < 0) && (l[i - 1].real() < 0 || l[i].real() < 0)) {  // phase -180
-      const double wp = bisect([&](double x) { return loop(x).imag(); }, w[i - 1], w[i]);
+      const double wp =
+          lti::bisectSignChange([&](double x) { return loop(x).imag(); }, w[i - 1], w[i]);
       const Complex at = loop(wp);
       if (at.real() >= 0) continue;
       const double gm = -20.0 * std::log10(std::abs(at));

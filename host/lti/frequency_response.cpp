@@ -21,8 +21,17 @@ std::vector<double> logspace(double lo, double hi, int n) {
   return w;
 }
 
-// Bisection on a sign change of f over [lo, hi]: robust and, at 60 halvings, exact to rounding.
-double bisect(const std::function<double(double)>& f, double lo, double hi) {
+double wrapPhaseMargin(double phaseRad) {
+  // 180 + arg L, folded into (-180, 180].
+  double pm = 180.0 + phaseRad * 180.0 / kPi;
+  while (pm > 180) pm -= 360;
+  while (pm <= -180) pm += 360;
+  return pm;
+}
+
+}  // namespace
+
+double bisectSignChange(const std::function<double(double)>& f, double lo, double hi) {
   double flo = f(lo);
   for (int i = 0; i < 200 && hi - lo > 1e-13 * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
@@ -37,16 +46,6 @@ double bisect(const std::function<double(double)>& f, double lo, double hi) {
   }
   return 0.5 * (lo + hi);
 }
-
-double wrapPhaseMargin(double phaseRad) {
-  // 180 + arg L, folded into (-180, 180].
-  double pm = 180.0 + phaseRad * 180.0 / kPi;
-  while (pm > 180) pm -= 360;
-  while (pm <= -180) pm += 360;
-  return pm;
-}
-
-}  // namespace
 
 std::vector<double> frequencyGrid(const TransferFunction& g, int points) {
   double lo = std::numeric_limits<double>::infinity(), hi = 0;
@@ -133,12 +132,12 @@ Margins margins(const TransferFunction& loop) {
   for (size_t i = 0; i + 1 < w.size(); ++i) {
     const double a = std::log(std::abs(v[i])), b = std::log(std::abs(v[i + 1]));
     if (std::isfinite(a) && std::isfinite(b) && (a > 0) != (b > 0)) {
-      m.gainCrossovers.push_back(bisect(logMag, w[i], w[i + 1]));
+      m.gainCrossovers.push_back(bisectSignChange(logMag, w[i], w[i + 1]));
     }
     const double ia = v[i].imag(), ib = v[i + 1].imag();
     if (std::isfinite(ia) && std::isfinite(ib) && ia != 0 && (ia > 0) != (ib > 0) &&
         !(loop.isDiscrete() && i + 2 == w.size())) {
-      const double x = bisect(imag, w[i], w[i + 1]);
+      const double x = bisectSignChange(imag, w[i], w[i + 1]);
       const std::complex<double> at = loop.frequencyResponse(x);
       // A sign change of Im L through a pole on the axis is no crossover: Im must really vanish.
       if (at.real() < 0 && std::fabs(at.imag()) <= 1e-6 * std::abs(at)) {

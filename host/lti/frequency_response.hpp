@@ -1,6 +1,7 @@
 #pragma once
 /// Frequency response of a loop: Bode data, gain and phase margins with their crossover
 /// frequencies (continuous L(jw), discrete L(e^{jw ts}) up to Nyquist pi/ts).
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -42,6 +43,10 @@ struct Margins {
 /// bracketed on a dense grid (frequencyGrid with 5000 points) and refined by bisection to
 /// 1e-12 relative; a discrete loop real and negative at Nyquist has a phase crossover there.
 Margins margins(const TransferFunction& loop);
+
+/// The root of f's sign change within [lo, hi] (f(lo) and f(hi) of opposite signs), by bisection
+/// to 1e-13 relative.
+double bisectSignChange(const std::function<double(double)>& f, double lo, double hi);
 
 /// True if every closed-loop pole of g / (1 + g) lies strictly inside the stability region.
 bool closedLoopStable(const TransferFunction& loop);
