@@ -97,6 +97,7 @@ foreach(t Sketches.ADelay100LoopDriftsByItsLoopsOwnWork Sketches.AMillisSchedule
   # A filter that selects nothing (a renamed test, a stale binary) passes in GoogleTest: ask
   # for the one test passed.
   set_tests_properties(${t} PROPERTIES LABELS "arduino;hil" TIMEOUT 600
-                       FIXTURES_REQUIRED "arduino_sketch;sketch_delay_loop;sketch_millis_loop"
+                       FIXTURES_REQUIRED
+                       "arduino_sketch;sketch_seed_listing1;sketch_delay_loop;sketch_millis_loop"
                        PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test\\.")
 endforeach()
