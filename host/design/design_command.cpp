@@ -243,23 +243,6 @@ void printSeedComparison(const design::Design& d, const design::LoopMetrics& sc,
          "seed's Sisotool pick;\n    --gain 1.5996 designs with the seed's gain.\n";
 }
 
-// An edge of the square wave against the specs: settling within the band of the new reference,
-// overshoot beyond it in percent of the step (MATLAB's stepinfo).
-struct EdgeVerdict {
-  double overshootPercent = 0;
-  bool settles = false, settlingOk = false, overshootOk = false;
-};
-
-EdgeVerdict verdict(const sim::Edge& e, const design::Specs& specs) {
-  EdgeVerdict v;
-  const double step = std::fabs(e.to - e.from);
-  v.overshootPercent = step > 0 ? 100 * e.metrics.overshoot / step : 0;
-  v.settles = bool(e.metrics.settlingTime);
-  v.settlingOk = v.settles && *e.metrics.settlingTime <= specs.settlingTime;
-  v.overshootOk = v.overshootPercent < 100 * specs.overshoot;
-  return v;
-}
-
 void printExperiment(const sim::Prediction& p, const design::Specs& specs, double duration,
                      const plant::Disturbances& disturbances) {
   std::cout << "\nPredicted on the lab's experiment (the firmware's square wave 3.5 V / 1 V, 12 s "
@@ -272,7 +255,7 @@ void printExperiment(const sim::Prediction& p, const design::Specs& specs, doubl
   bool all = true;
   for (const auto& e : p.edges) {
     if (e.isStart) continue;
-    const EdgeVerdict v = verdict(e, specs);
+    const design::EdgeVerdict v = design::verdict(e, specs.settlingTime, specs.overshoot);
     all = all && v.settlingOk && v.overshootOk;
     std::cout << "  t = " << std::setw(5) << fmt(e.t, 4) << " s  " << fmt(e.from, 3) << " -> "
               << fmt(e.to, 3) << " V: settling "
@@ -293,7 +276,7 @@ nlohmann::json experimentJson(const sim::Prediction& p, const design::Specs& spe
   bool all = true;
   for (const auto& e : p.edges) {
     if (e.isStart) continue;
-    const EdgeVerdict v = verdict(e, specs);
+    const design::EdgeVerdict v = design::verdict(e, specs.settlingTime, specs.overshoot);
     all = all && v.settlingOk && v.overshootOk;
     edges.push_back({{"t", e.t},
                      {"from", e.from},

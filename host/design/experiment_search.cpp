@@ -37,6 +37,16 @@ const char* antiWindupName(core::AntiWindup p) {  // the firmware's own words (n
   return core::nameAt(core::kAntiWindupNames, uint8_t(p));
 }
 
+EdgeVerdict verdict(const sim::Edge& e, double settlingSpec, double overshootSpec) {
+  EdgeVerdict v;
+  const double step = std::fabs(e.to - e.from);
+  v.overshootPercent = step > 0 ? 100 * e.metrics.overshoot / step : 0;
+  v.settles = bool(e.metrics.settlingTime);
+  v.settlingOk = v.settles && *e.metrics.settlingTime <= settlingSpec;
+  v.overshootOk = v.overshootPercent < 100 * overshootSpec;
+  return v;
+}
+
 ExperimentScore scoreOnExperiment(const sim::Scenario& scenario,
                                   const core::ControllerRecord& controller, double settlingSpec,
                                   double overshootSpec) {
@@ -48,14 +58,13 @@ ExperimentScore scoreOnExperiment(const sim::Scenario& scenario,
   score.meets = true;
   for (const auto& e : p.edges) {
     if (e.isStart) continue;
-    const double step = std::fabs(e.to - e.from);
-    const double overshoot = step > 0 ? 100 * e.metrics.overshoot / step : 0;
-    const double settling = e.metrics.settlingTime ? *e.metrics.settlingTime : kNever;
-    const bool ok = settling <= settlingSpec && overshoot < 100 * overshootSpec;
+    const EdgeVerdict v = verdict(e, settlingSpec, overshootSpec);
+    const bool ok = v.settlingOk && v.overshootOk;
     score.meets = score.meets && ok;
     score.missing += ok ? 0 : 1;
-    score.worstSettling = std::max(score.worstSettling, settling);
-    score.worstOvershootPercent = std::max(score.worstOvershootPercent, overshoot);
+    score.worstSettling =
+        std::max(score.worstSettling, v.settles ? *e.metrics.settlingTime : kNever);
+    score.worstOvershootPercent = std::max(score.worstOvershootPercent, v.overshootPercent);
   }
   return score;
 }

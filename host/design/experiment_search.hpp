@@ -8,10 +8,19 @@
 #include <vector>
 
 #include "firmware/core/controller_record.hpp"
+#include "host/sim/edge_report.hpp"
 #include "host/sim/scenario.hpp"
 
 namespace lazo {
 namespace design {
+
+/// An edge of the square wave against the specs: settling within the band of the new reference,
+/// overshoot beyond it in percent of the step (MATLAB's stepinfo); overshootSpec a fraction.
+struct EdgeVerdict {
+  double overshootPercent = 0;
+  bool settles = false, settlingOk = false, overshootOk = false;
+};
+EdgeVerdict verdict(const sim::Edge& e, double settlingSpec, double overshootSpec);
 
 struct ExperimentScore {
   bool meets = false;        ///< every edge after the start within both specs
