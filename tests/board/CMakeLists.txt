@@ -4,8 +4,9 @@
 set_property(DIRECTORY PROPERTY LABELS board)
 lazo_test(board_test board_test.cpp LIBS lazo_board)
 
-# The commands as a bench user runs them (needs the lazo binary and the firmware .hex).
-lazo_test(board_command_test command_test.cpp LIBS nlohmann_json::nlohmann_json lazo_telemetry
+# flash, monitor, compare, tune and doctor as a bench user runs them, on one pty harness
+# (board_test_support.hpp; needs the lazo binary and the firmware .hex).
+lazo_test(board_command_test board_commands_test.cpp LIBS nlohmann_json::nlohmann_json lazo_telemetry
           lazo_board)
 target_compile_definitions(board_command_test PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>"
                                                       LAZO_FIRMWARE_HEX="${LAZO_FIRMWARE_HEX}")

@@ -32,7 +32,7 @@ DifferenceEquation<CountsArithmetic, 2> seedPi(AntiWindup mode) {
 // Random errors the loop can see (reference levels minus ADC readings, in SignalQ1), in runs of one
 // square-wave period from rest: open loop, a rounding difference is never corrected, so longer
 // runs compare the gains' rounding, not the arithmetic. Closed-loop runs of the seed scenarios are
-// in tests/host/closed_loop_test.cpp.
+// in tests/sim/host_run_test.cpp.
 void expectWithinOnePwmCount(AntiWindup mode, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> adc(0, 1023);

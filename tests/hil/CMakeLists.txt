@@ -11,7 +11,7 @@ add_dependencies(hil_controller_tests firmware_avr)
 gtest_discover_tests(hil_controller_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
 
 # The commands as a user runs them with a designed controller (needs the lazo binary).
-add_executable(hil_command_tests command_test.cpp)
+add_executable(hil_command_tests hil_command_test.cpp)
 target_link_libraries(hil_command_tests PRIVATE lazo_telemetry nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 target_compile_definitions(hil_command_tests PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")

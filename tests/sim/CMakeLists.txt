@@ -1,6 +1,5 @@
-lazo_test(host_sim_tests closed_loop_test.cpp telemetry_parser_test.cpp scenario_test.cpp
-          disturbance_test.cpp
-          LIBS lazo_sim)
+# The host-native run, its scenarios and disturbances (host/sim, host/plant/disturbances).
+lazo_test(host_sim_tests host_run_test.cpp scenario_test.cpp disturbance_test.cpp LIBS lazo_sim)
 
 # `lazo sim` and `lazo hil` on bad input: a non-zero exit AND the message that names the problem.
 function(lazo_run_bad_input name regex)
