@@ -40,4 +40,5 @@ find_program(CLANG_FORMAT clang-format REQUIRED)
 add_test(NAME clang_format
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${CLANG_FORMAT}
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_format.cmake)
+add_subdirectory(tools)
 add_subdirectory(fuzz)

@@ -37,8 +37,9 @@ constexpr uint8_t kPwmPin = 6;
 constexpr uint8_t kSwitchPin = 7;
 /// PWM: Timer0 fast PWM, prescaler 64, 256 steps: 976.5625 Hz; commands 0..255.
 constexpr uint8_t kPwmMaxCounts = 255;
+constexpr uint16_t kPwmSteps = kPwmMaxCounts + 1;  ///< Timer0 counts 0..255: a period is 256 ticks
 constexpr uint32_t kPwmPrescaler = 64;
-constexpr uint32_t kPwmPeriodCycles = kPwmPrescaler * 256;
+constexpr uint32_t kPwmPeriodCycles = kPwmPrescaler * kPwmSteps;
 constexpr double kPwmHz = double(kCpuHz) / kPwmPeriodCycles;
 
 /// AVCC = AREF = the PWM's high level: the loop is ratiometric. Nominal: USB gives 4.75..5.25 V,
@@ -69,8 +70,9 @@ constexpr uint32_t kActuationDelayUs = kPotentiometerDelayUs + kAdcConversionUs 
 /// the reset at the end.
 constexpr uint16_t kWatchdogTimeoutMs = 500;
 
-/// EEPROM of the ATmega328P.
+/// EEPROM and flash of the ATmega328P.
 constexpr uint16_t kEepromBytes = 1024;
+constexpr uint32_t kFlashBytes = 32768;
 
 }  // namespace board
 }  // namespace lazo

@@ -12,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "firmware/core/board.hpp"
 #include "firmware/core/reference.hpp"
 #include "firmware/core/telemetry.hpp"
 #include "host/hil/simavr_board.hpp"
@@ -26,10 +27,10 @@ constexpr double kSamplePeriod = board::kSamplePeriodS;  // the control and prin
 
 // The firmware's own arithmetic (core) decides what each count prints as, so the replay cannot
 // drift from it.
-const std::array<uint16_t, 1024>& printedCentivolts() {
-  static const std::array<uint16_t, 1024> table = [] {
-    std::array<uint16_t, 1024> t{};
-    for (uint16_t n = 0; n < 1024; ++n) {
+const std::array<uint16_t, kAdcSteps>& printedCentivolts() {
+  static const std::array<uint16_t, kAdcSteps> table = [] {
+    std::array<uint16_t, kAdcSteps> t{};
+    for (uint16_t n = 0; n < kAdcSteps; ++n) {
       t[n] = core::centivoltsFromSignalQ1(core::potentiometerReferenceQ1(n));
     }
     return t;
@@ -51,7 +52,7 @@ uint16_t potentiometerCountsFor(double r) {
   // counts printing as 3.50 would be half an ADC count low.
   int best = 0;
   double bestError = 1e9;
-  for (int n = 0; n < 1024; ++n) {
+  for (int n = 0; n < kAdcSteps; ++n) {
     const double volts = core::potentiometerReferenceQ1(uint16_t(n)) /
                          double(1 << core::kSignalFractionBits) * core::kFullScaleVolts /
                          core::kAdcMaxCounts;
@@ -64,11 +65,11 @@ uint16_t potentiometerCountsFor(double r) {
 }
 
 double printedReferenceFor(uint16_t counts) {
-  return printedCentivolts()[std::min<uint16_t>(counts, 1023)] / 100.0;
+  return printedCentivolts()[std::min<uint16_t>(counts, kAdcMaxCounts)] / 100.0;
 }
 
 double potentiometerVoltsFor(uint16_t counts) {
-  return (std::min<uint16_t>(counts, 1023) + 0.5) * 5.0 / 1024.0;
+  return (std::min<uint16_t>(counts, kAdcMaxCounts) + 0.5) * kSupplyVolts / kAdcSteps;
 }
 
 sim::Scenario replayScenario(const std::vector<telemetry::Record>& log, const sim::Scenario& base,

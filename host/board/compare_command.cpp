@@ -7,6 +7,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "firmware/core/board.hpp"
 #include "host/board/command_options.hpp"
 #include "host/board/compare.hpp"
 #include "host/board/recorded_controller.hpp"
@@ -104,7 +105,8 @@ void addCompareCommand(CLI::App& app) {
     const auto log = telemetry::recordsFromTable(table, opts->log);
     if (!log.empty()) {
       // The simulation replays the whole log: at most a day of it.
-      cli::requireWork((log.back().t - log.front().t) / 0.1, sim::kMaxDurationS / 0.1,
+      cli::requireWork((log.back().t - log.front().t) / board::kSamplePeriodS,
+                       sim::kMaxDurationS / board::kSamplePeriodS,
                        opts->log + ": its time span in 0.1-s samples", "at most 86400 s");
     }
     const board::Comparison result = board::compareRecords(log, config);

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "firmware/core/board.hpp"
 #include "host/text/decimal.hpp"
 
 namespace lazo {
@@ -122,7 +123,7 @@ Finding vccFinding(const std::string& field) {
   }
   const double v = *parsed;
   // The firmware reads the 1.1 V bandgap against Vcc: one code of it is Vcc^2 / (1.1 V 1024).
-  const double resolution = v * v / (1.1 * 1024);
+  const double resolution = v * v / (kBandgapMillivolts / 1000.0 * kAdcSteps);
   if (v < kVccLow - resolution || v > kVccHigh + resolution) {
     return {"vcc", Level::kProblem,
             format("Vcc %.2f V is outside USB's 4.75..5.25 V (measured to %.2f V): try another "
@@ -152,7 +153,7 @@ double detrendedRmsLsb(const std::vector<double>& v) {
 }
 
 double potNoiseLsb(const std::vector<double>& r) {
-  return detrendedRmsLsb(r) * kLsb / (2.5 / 1023);
+  return detrendedRmsLsb(r) * kLsb / (2.5 / kAdcMaxCounts);
 }
 
 Finding noiseFinding(const std::string& pin, double rmsLsb) {

@@ -5,13 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/board.hpp"
 #include "host/plant/rc_ladder.hpp"
 
 namespace lazo {
 namespace board {
 namespace doctor {
 
-constexpr double kLsb = 5.0 / 1024;                ///< V, one step of the UNO's ADC
+constexpr double kLsb = kSupplyVolts / kAdcSteps;  ///< V, one step of the UNO's ADC
 constexpr double kNoiseLimitLsb = 3;               ///< rms above it is flagged
 constexpr double kVccLow = 4.75, kVccHigh = 5.25;  ///< V, USB's range
 constexpr double kGainLow = 0.8, kGainHigh = 1.2;  ///< the ladder's DC gain is 1
@@ -55,7 +56,7 @@ Finding switchFinding(const std::vector<std::string>& reads);
 /// sample's y is NaN.
 struct Pulse {
   std::vector<double> u, y;
-  double ts = 0.1;
+  double ts = kSamplePeriodS;
 };
 
 /// One model fitted to a pulse: y = K (T3 s + 1) / ((T1 s + 1)(T2 s + 1)) u plus the free

@@ -51,7 +51,7 @@ void addMonitorCommand(CLI::App& app) {
       ->check(cli::integer(1, 1000000000));
   c->add_flag("--reconnect", opts->config.reconnect,
               "When the port vanishes (unplugged), wait for it and go on instead of stopping");
-  c->add_option("--plot", opts->plot, "Also write a PNG in the seed's layout (Fig. 12)")
+  c->add_option("--plot", opts->plot, "Also write a PNG in the lab's layout (Fig. 12)")
       ->check(cli::outputFile());
   c->add_option("--title", opts->title, "Plot title")->check(cli::plotTitle());
   c->add_flag("--status", opts->status, "Show the live status line even when stderr is no tty");

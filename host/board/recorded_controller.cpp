@@ -10,6 +10,7 @@
 #include "firmware/core/crc16.hpp"
 #include "host/record/record_json.hpp"
 #include "host/text/decimal.hpp"
+#include "host/text/join.hpp"
 
 namespace lazo {
 namespace board {
@@ -94,9 +95,11 @@ std::vector<RecordedController> controllersFromComments(const std::vector<std::s
     }
     const std::string where = path + ": '#" + comment + "'";
     c.t = numberOf(t, "time t", where);
-    if (c.law != "pi" && c.law != "state-feedback") {
-      throw std::invalid_argument(where + ": the law ctl='" + c.law +
-                                  "' is not pi or state-feedback");
+    try {
+      record::controllerKindFromName(c.law);
+    } catch (const std::invalid_argument&) {
+      throw std::invalid_argument(where + ": the law ctl='" + c.law + "' is not " +
+                                  text::joined(record::controllerKindNames(), " or "));
     }
     out.push_back(c);
   }
@@ -131,8 +134,7 @@ core::Settings settingsOf(const RecordedController& c, const core::Settings& ima
   }
   core::piFromCommand(int32_t(k4), int32_t(z5), s.controller.piG0Q15, s.controller.piG1Q15);
   s.controller.antiWindup = record::antiWindupFromName(c.policy);
-  s.controller.kind =
-      c.law == "pi" ? core::ControllerKind::kPi : core::ControllerKind::kStateFeedback;
+  s.controller.kind = record::controllerKindFromName(c.law);
   if (s.controller.kind == core::ControllerKind::kStateFeedback) {
     const auto& sf = image.controller.stateFeedback;
     const std::string imageCrc = std::to_string(core::crc16(&sf, sizeof sf));

@@ -62,7 +62,8 @@ std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardSta
   if (!request.settingsFile.empty()) {
     file = record::readSettingsFile(request.settingsFile, core::defaultSettings());
   }
-  const bool boardSf = before.at("loop", "ctl") == "state-feedback";
+  const bool boardSf =
+      before.at("loop", "ctl") == record::controllerKindName(core::ControllerKind::kStateFeedback);
   // What to set: the file's record, the flags over it.
   std::optional<double> gain = request.gain, zero = request.zero;
   std::optional<core::AntiWindup> policy = request.antiWindup;
@@ -118,7 +119,8 @@ std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardSta
   if (policy) out.push_back("aw " + expected.antiWindup);
   // The state feedback's constants change only while the PI runs.
   const bool wantSf = kind ? *kind == core::ControllerKind::kStateFeedback : boardSf;
-  expected.controller = wantSf ? "state-feedback" : "pi";
+  expected.controller = record::controllerKindName(wantSf ? core::ControllerKind::kStateFeedback
+                                                          : core::ControllerKind::kPi);
   expected.stateFeedbackCrc = before.at("sf", "crc");
   if (file && wantSf) {
     if (boardSf) out.push_back("ctl pi");

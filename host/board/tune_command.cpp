@@ -15,6 +15,7 @@
 #include "host/cli/options.hpp"
 #include "host/cli/report_output.hpp"
 #include "host/record/record_json.hpp"
+#include "host/text/join.hpp"
 
 namespace lazo {
 namespace cli {
@@ -48,8 +49,9 @@ void addTuneCommand(CLI::App& app) {
           ->transform(cli::number(0, 1));
   c->add_option("--anti-windup", opts->antiWindup, "none, clamp-state or conditional")
       ->check(CLI::IsMember(record::antiWindupNames()));
-  c->add_option("--controller", opts->controller, "The law that runs: pi or state-feedback")
-      ->check(CLI::IsMember({"pi", "state-feedback"}));
+  c->add_option("--controller", opts->controller,
+                "The law that runs: " + text::joined(record::controllerKindNames(), " or "))
+      ->check(CLI::IsMember(record::controllerKindNames()));
   c->add_option("--settings", opts->request.settingsFile,
                 "Settings JSON: the output of `lazo design --json` (its record) or a record; "
                 "flags given beside it override it")
@@ -66,8 +68,7 @@ void addTuneCommand(CLI::App& app) {
     if (!opts->antiWindup.empty())
       request.antiWindup = record::antiWindupFromName(opts->antiWindup);
     if (!opts->controller.empty()) {
-      request.controller = opts->controller == "pi" ? core::ControllerKind::kPi
-                                                    : core::ControllerKind::kStateFeedback;
+      request.controller = record::controllerKindFromName(opts->controller);
     }
     // Refused before the port opens (that resets a UNO): nothing to send, a settings file that
     // does not read.

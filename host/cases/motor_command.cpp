@@ -656,15 +656,14 @@ void runAngle(AngleArgs a) {
 }  // namespace
 
 void addMotorCommand(CLI::App& app) {
-  CLI::App* motor =
-      app.add_subcommand("motor",
-                         "DC motor case study (seed 000, items 4-6): speed PI against a load ramp, "
-                         "identification from step logs, discrete PID angle control");
+  CLI::App* motor = app.add_subcommand("motor",
+                                       "DC motor case study: speed PI against a load ramp, "
+                                       "identification from step logs, discrete PID angle control");
   motor->require_subcommand(1);
 
   auto sp = std::make_shared<SpeedArgs>();
   CLI::App* s = motor->add_subcommand(
-      "speed", "item 4: largest load torque at which the PI holds the speed reference (Euler)");
+      "speed", "largest load torque at which the PI holds the speed reference (Euler)");
   addMotorOptions(s, sp->motor);
   s->add_option("--kp", sp->o.kp, "PI proportional gain (V s/rad)")
       ->transform(cli::number(0, 1e6, "V s/rad"))
@@ -681,10 +680,10 @@ void addMotorCommand(CLI::App& app) {
   s->add_option("--h", sp->o.h, "Euler step (s)")
       ->transform(cli::number(1e-12, 1, "s"))
       ->capture_default_str();
-  s->add_option("--duration", sp->o.duration, "seed's run length (s)")
+  s->add_option("--duration", sp->o.duration, "the lab's run length (s)")
       ->transform(cli::number(1e-9, 1e4, "s"))
       ->capture_default_str();
-  s->add_option("--ramp-step", sp->o.rampPerStep, "seed's run: TL increment per step (N m)")
+  s->add_option("--ramp-step", sp->o.rampPerStep, "the lab's run: TL increment per step (N m)")
       ->transform(cli::number(0, 1e3, "N m"))
       ->capture_default_str();
   s->add_option("--band", sp->o.band, "'holds the reference': |w - wref| <= band wref")
@@ -696,10 +695,10 @@ void addMotorCommand(CLI::App& app) {
   s->add_option("--search-ramp-step", sp->searchRamp,
                 "search run: TL increment per step (N m); default reaches 1.25 stall torque")
       ->transform(cli::number(0, 1e3, "N m"));
-  s->add_flag("--no-search", sp->noSearch, "run the seed's scenario only");
+  s->add_flag("--no-search", sp->noSearch, "run the lab's scenario only");
   s->add_option(
        "--csv", sp->csv,
-       "write t, w, tl, va, ia (decimated) of the search run (of the seed's run with --no-search)")
+       "write t, w, tl, va, ia (decimated) of the search run (of the lab's run with --no-search)")
       ->check(cli::outputFile());
   s->add_option("--plot", sp->png, "plot speed, load and Va")->check(cli::outputFile());
   s->add_flag("--json", sp->json, "print the report as JSON");
@@ -708,8 +707,8 @@ void addMotorCommand(CLI::App& app) {
   auto lg = std::make_shared<LogArgs>();
   CLI::App* l = motor->add_subcommand(
       "log",
-      "write a synthetic motor step log (item 5's spreadsheet is not included); default "
-      "motor: the seed's identified one");
+      "write a synthetic motor step log (the lab's measured one is not included); default "
+      "motor: the one identified in the lab");
   addMotorOptions(l, lg->motor);
   l->add_option("--out", lg->out, "CSV file to write")->check(cli::outputFile())->required();
   l->add_option("--va", lg->o.va, "Va step (V)")
@@ -733,15 +732,16 @@ void addMotorCommand(CLI::App& app) {
   l->add_option("--noise", lg->o.noise, "noise on ia and w, relative to their peaks")
       ->transform(cli::number(0, 10))
       ->capture_default_str();
-  l->add_option("--seed", lg->o.seed, "noise generator seed")
+  l->add_option("--noise-seed", lg->o.seed, "noise generator seed")
       ->check(cli::integer(0, 4294967295))
       ->capture_default_str();
+  cli::addRenamed(*l, "--seed", "--noise-seed", "the noise generator's seed, as in sim");
   l->add_flag("--json", lg->json, "print the report as JSON");
   l->callback([lg] { runLog(*lg); });
 
   auto id = std::make_shared<IdentifyArgs>();
   CLI::App* i = motor->add_subcommand(
-      "identify", "item 5: Chen on w/Va and ia/Va of a step log, then Ra, La, J, B, Ki, Km");
+      "identify", "Chen on w/Va and ia/Va of a step log, then Ra, La, J, B, Ki, Km");
   i->add_option("--log", id->log, "CSV log (as `lazo motor log` writes)")
       ->check(cli::inputFile())
       ->required();
@@ -767,10 +767,10 @@ void addMotorCommand(CLI::App& app) {
   });
 
   auto an = std::make_shared<AngleArgs>();
-  CLI::App* a = motor->add_subcommand(
-      "angle",
-      "item 6: discrete PID (the seed's A1, B1, C1) of the angle with a load pulse; "
-      "default motor: the seed's identified one");
+  CLI::App* a =
+      motor->add_subcommand("angle",
+                            "discrete PID (the lab's A1, B1, C1) of the angle with a load pulse; "
+                            "default motor: the one identified in the lab");
   addMotorOptions(a, an->motor);
   a->add_option("--gains", an->gains, "suggested (0.1, 0.01, 5), final (2000, 5000, 10) or both")
       ->check(CLI::IsMember({"suggested", "final", "both"}))
@@ -804,7 +804,7 @@ void addMotorCommand(CLI::App& app) {
       ->check(CLI::IsMember({"exact", "euler"}))
       ->capture_default_str();
   a->add_option("--anti-windup", an->antiWindup,
-                "clamp-state: u(k-1) stored after the clamp (the seed's script); none: before it")
+                "clamp-state: u(k-1) stored after the clamp (the lab's script); none: before it")
       ->check(CLI::IsMember({"clamp-state", "none"}))
       ->capture_default_str();
   a->add_option("--euler-step", an->o.eulerStep, "Euler step inside each Ts (s)")

@@ -275,9 +275,9 @@ void addRlcCommand(CLI::App& app) {
   auto args = std::make_shared<RlcArgs>();
   CLI::App* c = app.add_subcommand(
       "rlc",
-      "Series RLC in state space (seed 000, item 1): A, B, C, poles, the seed's Euler step "
-      "rule, +-12 V square input, Euler against the exact solution; --step-log writes item "
-      "2's (absent) data as a synthetic log");
+      "Series RLC in state space (the course's first exercise): A, B, C, poles, an Euler step "
+      "rule, +-12 V square input, Euler against the exact solution; --step-log writes a "
+      "synthetic step log in place of the lab's measured one (not included)");
   const auto ohm = cli::number(1e-3, 1e9, "Ohm");
   const auto henry = cli::number(1e-9, 1e3, "H");
   const auto farad = cli::number(1e-12, 10, "F");
@@ -294,7 +294,7 @@ void addRlcCommand(CLI::App& app) {
   c->add_option("--duration", args->duration, "simulated time (s)")
       ->transform(seconds)
       ->capture_default_str();
-  c->add_option("--h", args->h, "Euler step (s); default: the seed's rule 2 pi/(100 wd)")
+  c->add_option("--h", args->h, "Euler step (s); default: the lab's rule 2 pi/(100 wd)")
       ->transform(cli::number(1e-12, 1, "s"));
   c->add_option("--csv", args->csv, "write t, ve, Euler i, vc, vr and the exact ones")
       ->check(cli::outputFile());
@@ -305,7 +305,7 @@ void addRlcCommand(CLI::App& app) {
                 "also write a synthetic item-2 step log (t, ve, vc, i, vr) to this file")
       ->check(cli::outputFile());
   c->add_option("--log-r", args->logRlc.r,
-                "R of the logged circuit (Ohm; default: the seed's "
+                "R of the logged circuit (Ohm; default: the lab's "
                 "identified, overdamped circuit)")
       ->transform(ohm)
       ->capture_default_str();
@@ -333,9 +333,10 @@ void addRlcCommand(CLI::App& app) {
   c->add_option("--noise-i", args->logOptions.noiseCurrent, "current noise, standard deviation (A)")
       ->transform(cli::number(0, 1e3, "A"))
       ->capture_default_str();
-  c->add_option("--seed", args->logOptions.seed, "noise generator seed")
+  c->add_option("--noise-seed", args->logOptions.seed, "noise generator seed")
       ->check(cli::integer(0, 4294967295))
       ->capture_default_str();
+  cli::addRenamed(*c, "--seed", "--noise-seed", "the noise generator's seed, as in sim");
   c->callback([args] { run(*args); });
 }
 

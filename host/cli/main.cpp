@@ -46,8 +46,9 @@ int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
   if (refuseEmptyValues(argc, argv)) return 2;
   CLI::App app{
-      "lazo: PI and state-feedback control of the seed's RC plant on an Arduino UNO, in "
+      "lazo: PI and state-feedback control of an RC ladder driven by an Arduino UNO, in "
       "simulation and on the bench"};
+  lazo::cli::useWrappedHelp(app);  // before the subcommands, which take the app's formatter
   app.require_subcommand(1);
   app.set_version_flag("--version", "lazo 0.1");
   lazo::cli::addSimCommand(app);

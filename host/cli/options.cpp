@@ -294,6 +294,83 @@ int exitCodeOf(const CLI::ParseError& error) {
   return 2;
 }
 
+std::string wrapped(const std::string& text, size_t width, size_t indent, size_t start) {
+  std::string out;
+  size_t column = start;
+  bool lineEmpty = true;
+  size_t i = 0;
+  while (i <= text.size()) {
+    const size_t end = std::min(text.find_first_of(" \n", i), text.size());
+    const std::string word = text.substr(i, end - i);
+    if (!word.empty()) {
+      if (!lineEmpty && column + 1 + word.size() > width) {
+        out += "\n" + std::string(indent, ' ');
+        column = indent;
+        lineEmpty = true;
+      }
+      if (!lineEmpty) out += ' ', ++column;
+      out += word;
+      column += word.size();
+      lineEmpty = false;
+    }
+    if (end < text.size() && text[end] == '\n') {
+      out += "\n" + std::string(end + 1 < text.size() ? indent : 0, ' ');
+      column = indent;
+      lineEmpty = true;
+    }
+    i = end + 1;
+  }
+  return out;
+}
+
+namespace {
+
+// CLI11 2.1's formatter writes each description on one line, however long.
+class WrappedFormatter : public CLI::Formatter {
+ public:
+  std::string make_option(const CLI::Option* opt, bool positional) const override {
+    return entry(make_option_name(opt, positional) + make_option_opts(opt), make_option_desc(opt));
+  }
+  std::string make_subcommand(const CLI::App* sub) const override {
+    return entry(sub->get_display_name(true), sub->get_description());
+  }
+  std::string make_description(const CLI::App* app) const override {
+    return wrapped(CLI::Formatter::make_description(app), kHelpColumns);
+  }
+  std::string make_footer(const CLI::App* app) const override {
+    return wrapped(CLI::Formatter::make_footer(app), kHelpColumns);
+  }
+
+ private:
+  // "  NAME OPTS" in the first column, the description from column get_column_width() on.
+  std::string entry(const std::string& name, const std::string& description) const {
+    const size_t column = get_column_width();
+    std::string out = "  " + wrapped(name, kHelpColumns, 6, 2);
+    if (description.empty()) return out + "\n";
+    const size_t nl = out.rfind('\n');
+    const size_t last = nl == std::string::npos ? out.size() : out.size() - nl - 1;
+    out += last >= column ? "\n" + std::string(column, ' ') : std::string(column - last, ' ');
+    return out + wrapped(description, kHelpColumns, column, column) + "\n";
+  }
+};
+
+}  // namespace
+
+void useWrappedHelp(CLI::App& app) {
+  app.formatter(std::make_shared<WrappedFormatter>());
+}
+
+void addRenamed(CLI::App& command, const std::string& old, const std::string& now,
+                const std::string& why, bool flag) {
+  const std::string message = old + " is now " + now + ": " + why;
+  CLI::Option* o =
+      flag ? command.add_flag_function(old,
+                                       [message](int64_t) { throw CLI::ArgumentMismatch(message); })
+           : command.add_option_function<std::string>(
+                 old, [message](const std::string&) { throw CLI::ArgumentMismatch(message); });
+  o->group("");
+}
+
 std::string oneLine(const std::string& message) {
   std::string out;
   for (char c : message) {

@@ -95,6 +95,20 @@ void addFiniteChecks(CLI::App& app);
 /// range, a missing file), 2 for a usage error (an unknown option, a missing argument).
 int exitCodeOf(const CLI::ParseError& error);
 
+/// --help wrapped at kHelpColumns (words moved to the next line, the option's column kept) for
+/// app and every subcommand added after this call.
+constexpr size_t kHelpColumns = 100;
+void useWrappedHelp(CLI::App& app);
+/// text wrapped at width columns, its first line starting at column start and the others at
+/// indent (spaces between words become one; the text's own newlines are kept).
+std::string wrapped(const std::string& text, size_t width, size_t indent = 0, size_t start = 0);
+
+/// An option's old spelling, hidden from --help: given, it is refused as a usage error (exit 2)
+/// naming the new one, "--umax is now --peak-control: ..." (why says what the new one is).
+/// flag: the old spelling took no value.
+void addRenamed(CLI::App& command, const std::string& old, const std::string& now,
+                const std::string& why, bool flag = false);
+
 /// message on one line (newlines become "; "), for stderr.
 std::string oneLine(const std::string& message);
 

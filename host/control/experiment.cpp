@@ -17,7 +17,7 @@ namespace control {
 
 namespace {
 
-constexpr double kLsb = hal::host::kSupplyVolts / 1024.0;  // V per ADC count
+constexpr double kLsb = hal::host::kSupplyVolts / board::kAdcSteps;  // V per ADC count
 constexpr double kBand = 0.02;
 
 // Box-Muller on mt19937_64, whose sequence the standard fixes: the same noise on every library.
@@ -45,14 +45,16 @@ class Gaussian {
 
 double pwmVolts(double u, PwmModel model) {
   if (model == PwmModel::kIdeal) return u;
-  const double clamped = std::min(5.0, std::max(0.0, u));
+  const double clamped = std::min(board::kSupplyVolts, std::max(0.0, u));
   if (model == PwmModel::kSeed) {
-    return hal::host::pwmMeanVolts(static_cast<uint8_t>(static_cast<int>(clamped * 255 / 5)));
+    return hal::host::pwmMeanVolts(static_cast<uint8_t>(
+        static_cast<int>(clamped * board::kPwmMaxCounts / board::kSupplyVolts)));
   }
-  const int guess = static_cast<int>(std::lround(clamped * 256 / 5 - 1));
+  const int guess =
+      static_cast<int>(std::lround(clamped * board::kPwmSteps / board::kSupplyVolts - 1));
   double best = 0, bestError = std::fabs(clamped);
-  for (int n : {0, 255, guess - 1, guess, guess + 1}) {
-    if (n < 0 || n > 255) continue;
+  for (int n : {0, int(board::kPwmMaxCounts), guess - 1, guess, guess + 1}) {
+    if (n < 0 || n > board::kPwmMaxCounts) continue;
     const double v = hal::host::pwmMeanVolts(static_cast<uint8_t>(n));
     if (std::fabs(v - clamped) < bestError) best = v, bestError = std::fabs(v - clamped);
   }

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "firmware/core/board.hpp"
 #include "firmware/core/difference_equation.hpp"
 #include "host/control/state_feedback.hpp"
 #include "host/control/time_optimal.hpp"
@@ -25,9 +26,9 @@ enum class PwmModel {
 
 struct ExperimentOptions {
   double duration = 36;  ///< s, at least three periods so that the edges after the first are steady
-  double ts = 0.1;       ///< s, sample period
-  double high = 3.5;     ///< V, the square wave starts here (firmware: 3.5 V first, for 6 s)
-  double low = 1.0;      ///< V
+  double ts = board::kSamplePeriodS;  ///< s, sample period
+  double high = 3.5;          ///< V, the square wave starts here (firmware: 3.5 V first, for 6 s)
+  double low = 1.0;           ///< V
   double halfPeriod = 6;      ///< s
   double uMin = 0, uMax = 5;  ///< V, actuator limits
   /// s from the sampling instant to the new PWM duty (the UNO's mean, board::kActuationDelayUs:

@@ -17,6 +17,9 @@ namespace control {
 
 namespace {
 
+// The loop is sampled on a log grid from this many decades below Nyquist up to it.
+constexpr double kDecades = 5;
+
 using Complex = std::complex<double>;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -130,7 +133,7 @@ LoopMargins loopMargins(const lti::StateSpace& plant, double ts, double delay,
   std::vector<double> w(points);
   std::vector<Complex> l(points);
   for (int i = 0; i < points; ++i) {
-    w[i] = nyquist * std::pow(10.0, -5.0 * double(points - 1 - i) / double(points - 1));
+    w[i] = nyquist * std::pow(10.0, -kDecades * double(points - 1 - i) / double(points - 1));
     l[i] = loop(w[i]);
   }
   LoopMargins m;

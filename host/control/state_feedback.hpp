@@ -17,6 +17,7 @@
 ///   update phase  (after the PWM write) correction, prediction, P(k+1).
 #include <Eigen/Dense>
 
+#include "firmware/core/board.hpp"
 #include "host/lti/state_space.hpp"
 
 namespace lazo {
@@ -33,16 +34,16 @@ struct StateFeedbackWeights {
 };
 
 struct StateFeedbackOptions {
-  double ts = 0.1;  ///< s, sample period
-  double uMin = 0;  ///< V, input limits the law clamps to
+  double ts = board::kSamplePeriodS;  ///< s, sample period
+  double uMin = 0;                    ///< V, input limits the law clamps to
   double uMax = 5;
 };
 
 /// Everything the law needs and what it was made for.
 struct StateFeedbackDesign {
-  lti::StateSpace plant;      ///< the continuous model the design was made for (SISO, order n)
-  double ts = 0.1;            ///< s
-  double uMin = 0, uMax = 5;  ///< V
+  lti::StateSpace plant;  ///< the continuous model the design was made for (SISO, order n)
+  double ts = board::kSamplePeriodS;  ///< s
+  double uMin = 0, uMax = 5;          ///< V
   StateFeedbackWeights weights;
 
   Eigen::MatrixXd a;      ///< discrete plant, n x n (ZOH at ts), V/V

@@ -8,12 +8,14 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "firmware/core/board.hpp"
+
 namespace lazo {
 namespace control {
 
 namespace {
 
-constexpr double kLsbVolts = 5.0 / 1024.0;
+constexpr double kLsbVolts = board::kSupplyVolts / board::kAdcSteps;
 constexpr int kParameters = 5;
 using Theta = std::array<double, kParameters>;  // log10 of q1, q2, w1, w2, wd
 

@@ -6,17 +6,18 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "firmware/core/board.hpp"
 #include "host/lti/state_space.hpp"
 
 namespace lazo {
 namespace control {
 
 struct TimeOptimalOptions {
-  double uMin = 0;          ///< V, lower input limit (UNO PWM: 0 V)
-  double uMax = 5;          ///< V, upper input limit (UNO PWM: 5 V)
-  double ts = 0.1;          ///< s, hold period of the input (firmware sample period), > 0
-  double checkStep = 0.01;  ///< s, the band is checked every checkStep from T on, > 0
-  double band = 0.02;       ///< fraction: |y - y1| <= band |y1| from T on, in (0, 1)
+  double uMin = 0;                    ///< V, lower input limit (UNO PWM: 0 V)
+  double uMax = 5;                    ///< V, upper input limit (UNO PWM: 5 V)
+  double ts = board::kSamplePeriodS;  ///< s, hold period of the input (firmware sample period), > 0
+  double checkStep = 0.01;            ///< s, the band is checked every checkStep from T on, > 0
+  double band = 0.02;                 ///< fraction: |y - y1| <= band |y1| from T on, in (0, 1)
   /// s; the inputs are free over [0, horizon), then the input is the equilibrium input of y1 and
   /// the state must be the equilibrium state of y1 at the horizon (the output is y1 exactly
   /// forever after). 0: automatic, at least 6 s and at least the settling time found + 2 s

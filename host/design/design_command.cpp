@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "firmware/core/board.hpp"
 #include "firmware/core/signal_format.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
@@ -39,7 +40,7 @@ struct DesignArgs {
   double umax = 0, step = 1, bandPercent = 2;
   std::string basis = "final";
   bool allowError = false;
-  double ts = 0.1;
+  double ts = board::kSamplePeriodS;
   std::string method = "zoh", antiWindup = "none", choose = "centre-overdamped";
   double uMin = 0, uMax = 5;
   double gain = 0, zero = 0;
@@ -90,7 +91,7 @@ void runStateFeedback(const DesignArgs& a) {
 
 // The seed's published values (001: eq. 5-7, sections V-A, V-B, Apendice B).
 struct SeedDesign {
-  double gain = 1.5996, zero = 0.4060, zeroZ = 0.9594;
+  double gain = record::kSeedGain, zero = 0.4060, zeroZ = record::kSeedZero;
   // As printed in the seed, for the table.
   const char *tGain = "1.5996", *tZero = "0.4060", *tZeroZ = "0.9594", *tPm = "77.2",
              *tSettlingC = "4.64", *tOvershootC = "0", *tPeakC = "1.6906", *tSettlingD = "4.40",
@@ -154,7 +155,8 @@ void printMetrics(const design::Design& d) {
   line("overshoot, stepinfo (peak - yf)/|yf - yi|",
        fmt(c.overshootPercentStepinfo, 4) + " %" + tick(c, Spec::kOvershoot),
        fmt(z.overshootPercentStepinfo, 4) + " %" + tick(z, Spec::kOvershoot));
-  line("undershoot", fmt(c.step.undershoot, 3), fmt(z.step.undershoot, 3));
+  line("initial dip below the start (stepinfo's undershoot)", fmt(c.step.undershoot, 3),
+       fmt(z.step.undershoot, 3));
   line("rise time 10-90 %", fmtOr(c.step.riseTime, "-", 4) + " s",
        fmtOr(z.step.riseTime, "-", 4) + " s");
   line("peak / peak time", fmt(c.step.peak, 5) + " / " + fmt(c.step.peakTime, 3) + " s",
@@ -365,7 +367,7 @@ void runDesign(const DesignArgs& a) {
   // discretisation (ZOH).
   const design::Specs seedSpecs;
   const bool compare =
-      plant.seedNominal && std::fabs(a.ts - 0.1) < 1e-12 &&
+      plant.seedNominal && std::fabs(a.ts - board::kSamplePeriodS) < 1e-12 &&
       ev.method == lti::Discretization::kZoh && specs.settlingTime == seedSpecs.settlingTime &&
       specs.overshoot == seedSpecs.overshoot && specs.phaseMargin == seedSpecs.phaseMargin &&
       specs.gainMarginDb == seedSpecs.gainMarginDb && !specs.peakControl &&
@@ -421,8 +423,8 @@ void runDesign(const DesignArgs& a) {
   } else {
     core::Settings s = core::defaultSettings();
     s.controller = record::piRecord(d.constants.g0, d.constants.zero, o.evaluation.antiWindup);
-    s.controller.pwmMin = uint8_t(std::lround(a.uMin * core::kPwmMaxCounts / 5.0));
-    s.controller.pwmMax = uint8_t(std::lround(a.uMax * core::kPwmMaxCounts / 5.0));
+    s.controller.pwmMin = uint8_t(std::lround(a.uMin * core::kPwmMaxCounts / board::kSupplyVolts));
+    s.controller.pwmMax = uint8_t(std::lround(a.uMax * core::kPwmMaxCounts / board::kSupplyVolts));
     if (s.controller.pwmMin >= s.controller.pwmMax) {
       recordProblem = "the output limits " + fmt(a.uMin) + ".." + fmt(a.uMax) +
                       " V leave no PWM count between them";
@@ -655,8 +657,8 @@ void addDesignCommand(CLI::App& app) {
   auto a = std::make_shared<DesignArgs>();
   CLI::App* cmd = app.add_subcommand(
       "design",
-      "Controller design for the plant: the PI from specs by cancelling the slow plant pole (the "
-      "seed's method: gain range, chosen gain, C(s), C(z), margins) or, with --controller "
+      "Controller design for the plant: the PI from specs by cancelling the slow plant pole ("
+      "the lab's method: gain range, chosen gain, C(s), C(z), margins) or, with --controller "
       "state-feedback, a Kalman filter and LQR at the 0..5 V limit; predicted square-wave edges "
       "and the controller record (--json, --emit-header)");
   design::addPlantOptions(*cmd, a->plant);
@@ -676,7 +678,7 @@ void addDesignCommand(CLI::App& app) {
       ->capture_default_str();
   a->umaxOpt =
       cmd->add_option(
-             "--umax", a->umax,
+             "--peak-control", a->umax,
              "spec: the peak control of the step must be <= this, V (the actuator limits are "
              "--umin/--ulimit)")
           ->transform(cli::number(0.001, 1000, "V"));
@@ -687,18 +689,18 @@ void addDesignCommand(CLI::App& app) {
       ->transform(cli::number(0.01, 50, "%"))
       ->capture_default_str();
   cmd->add_option("--band-basis", a->basis,
-                  "band on the final value (final, the seed) or on |yf - yi| (span, MATLAB)")
+                  "band on the final value (final, as the lab) or on |yf - yi| (span, MATLAB)")
       ->check(CLI::IsMember({"final", "span"}))
       ->capture_default_str();
   cmd->add_flag("--allow-error", a->allowError, "drop the zero steady-state error spec");
   cmd->add_option("--ts", a->ts, "controller sampling period, s (firmware: 0.1)")
       ->transform(cli::number(1e-4, 10, "s"))
       ->capture_default_str();
-  cmd->add_option("--method", a->method, "discretisation of C(s): zoh (seed), tustin, matched")
+  cmd->add_option("--method", a->method, "discretisation of C(s): zoh (the lab's), tustin, matched")
       ->check(CLI::IsMember({"zoh", "tustin", "matched"}))
       ->capture_default_str();
   cmd->add_option("--anti-windup", a->antiWindup,
-                  "the PI's anti-windup policy: none (the seed's firmware: u(k-1) stored before "
+                  "the PI's anti-windup policy: none (the lab's firmware: u(k-1) stored before "
                   "clamping), clamp-state, conditional")
       ->check(CLI::IsMember(record::antiWindupNames()))
       ->capture_default_str();
@@ -716,10 +718,9 @@ void addDesignCommand(CLI::App& app) {
   a->gainOpt = cmd->add_option("--gain", a->gain, "use this K (V/V) instead of choosing one")
                    ->transform(cli::number(1e-6, 1e4, "V/V"));
   a->zeroOpt =
-      cmd->add_option(
-             "--zero", a->zero,
-             "use this continuous zero a (rad/s, C(s) = K (s + a)/s) instead of the slow pole "
-             "(not the discrete z0 of sim, hil and tune --zero: the design prints C(z)'s)")
+      cmd->add_option("--continuous-zero", a->zero,
+                      "use this zero a of C(s) = K (s + a)/s, rad/s, instead of the slow pole (the "
+                      "design prints the z0 of C(z) that sim, hil and tune take as --zero)")
           ->transform(cli::number(1e-6, 1e6, "rad/s"));
   cmd->add_option("--experiment-duration", a->experimentDuration,
                   "length of the predicted square-wave experiment, s")
@@ -734,11 +735,11 @@ void addDesignCommand(CLI::App& app) {
   cmd->add_option("--samples", a->samples, "Monte Carlo plants")
       ->check(cli::integer(1, 100000))
       ->capture_default_str();
-  cmd->add_option("--seed", a->seed, "Monte Carlo random seed")
+  cmd->add_option("--random-seed", a->seed, "Monte Carlo random seed")
       ->check(cli::integer(0, int64_t(1) << 53))
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "Monte Carlo threads (0: every core)")
-      ->check(cli::integer(0, 256))
+      ->check(cli::integer(0, board::kPwmSteps))
       ->capture_default_str();
   cmd->add_option("--distribution", a->distribution, "uniform or normal (tolerance = 3 sigma)")
       ->check(CLI::IsMember({"uniform", "normal"}))
@@ -748,11 +749,16 @@ void addDesignCommand(CLI::App& app) {
       ->check(cli::outputFolder());
   cmd->add_flag("--json", a->json, "JSON on stdout instead of text");
   cmd->add_option("--controller", a->controller,
-                  "pi (the seed's design, default) or state-feedback (Kalman filter + LQR at the "
+                  "pi (the lab's design, default) or state-feedback (Kalman filter + LQR at the "
                   "input limit; --tolerance then gives the corners of the parts' box)")
-      ->check(CLI::IsMember({"pi", "state-feedback"}))
+      ->check(CLI::IsMember(record::controllerKindNames()))
       ->capture_default_str();
   design::addStateFeedbackOptions(*cmd, a->stateFeedback);
+  cli::addRenamed(*cmd, "--umax", "--peak-control",
+                  "the spec on the step's peak control (the input's upper limit is --ulimit)");
+  cli::addRenamed(*cmd, "--zero", "--continuous-zero",
+                  "the zero of C(s) in rad/s (--zero is z0 of C(z), in sim, hil and tune)");
+  cli::addRenamed(*cmd, "--seed", "--random-seed", "the Monte Carlo's random seed");
   a->disturbanceOptions.add(*cmd);  // on the predicted experiment
   cmd->callback([a] {
     a->disturbances = a->disturbanceOptions.resolve(a->experimentDuration);
@@ -764,13 +770,15 @@ void addDesignCommand(CLI::App& app) {
     cli::requireWork(a->experimentDuration / a->ts, kMaxExperimentSamples,
                      "--experiment-duration / --ts",
                      "a shorter --experiment-duration or a longer --ts");
-    if (a->controller == "state-feedback") {
-      runStateFeedback(*a);
-    } else if (a->controller == "pi") {
-      runDesign(*a);
-    } else {
-      throw std::invalid_argument("--controller must be pi or state-feedback, got '" +
-                                  a->controller + "'");
+    // One case per kind of the table (firmware/core/controller_kinds.hpp): -Wswitch names a new
+    // one.
+    switch (record::controllerKindFromName(a->controller)) {
+      case core::ControllerKind::kStateFeedback:
+        runStateFeedback(*a);
+        break;
+      case core::ControllerKind::kPi:
+        runDesign(*a);
+        break;
     }
   });
 }

@@ -258,12 +258,14 @@ void runModel(const ModelArgs& args) {
                 << fmt(1 - step.finalValue) << "\n"
                 << "  rise time 10-90 % "
                 << (step.riseTime ? fmt(*step.riseTime) + " s" : "not reached") << "\n"
-                << "  2 % settling " << design::fmtOr(step.settlingTime, "not within the window")
-                << " s (band on the final value, seed), "
-                << design::fmtOr(stepSpan.settlingTime, "not within the window")
-                << " s (band on |yf - yi|, MATLAB)\n"
+                << "  2 % settling "
+                << (step.settlingTime ? fmt(*step.settlingTime) + " s" : std::string("never"))
+                << " (band on the final value, as the lab), "
+                << (stepSpan.settlingTime ? fmt(*stepSpan.settlingTime) + " s"
+                                          : std::string("never"))
+                << " (band on |yf - yi|, MATLAB)\n"
                 << "  overshoot " << fmt(step.overshootPercentStepinfo)
-                << " % (stepinfo, of |yf - yi|), undershoot " << fmt(step.undershoot) << ", peak "
+                << " % (stepinfo, of |yf - yi|), initial dip " << fmt(step.undershoot) << ", peak "
                 << fmt(step.peak) << " at " << fmt(step.peakTime) << " s\n";
     }
     if (gz) {
@@ -318,7 +320,7 @@ void addModelCommand(CLI::App& app) {
       ->check(cli::outputFolder());
   cmd->add_flag("--json", args->json, "JSON on stdout instead of text");
   cmd->add_flag("--time-optimal", args->timeOptimal,
-                "instead: the time-optimal 2 % settling bound of the seed's edges (or --edge) "
+                "instead: the time-optimal 2 % settling bound of the lab's edges (or --edge) "
                 "under the input limits, input held for --ts (default 0.1 s)");
   cmd->add_option("--edge", args->edges,
                   "with --time-optimal: an edge FROM:TO in volts (repeatable; default 1:3.5, "
@@ -326,9 +328,10 @@ void addModelCommand(CLI::App& app) {
   cmd->add_option("--umin", args->uMin, "with --time-optimal: lower input limit, V")
       ->transform(cli::number(-100, 100, "V"))
       ->capture_default_str();
-  cmd->add_option("--umax", args->uMax, "with --time-optimal: upper input limit, V")
+  cmd->add_option("--ulimit", args->uMax, "with --time-optimal: upper input limit, V")
       ->transform(cli::number(-100, 100, "V"))
       ->capture_default_str();
+  cli::addRenamed(*cmd, "--umax", "--ulimit", "the input's upper limit, as in design");
   cmd->callback([args] {
     if (!args->timeOptimal && (!args->edges.empty())) {
       throw std::invalid_argument("--edge needs --time-optimal");

@@ -339,13 +339,14 @@ double slowPole(const lti::TransferFunction& plant) {
   const auto& slow = info.front();
   if (std::abs(slow.pole) == 0) {
     throw std::invalid_argument(
-        "design: the plant has a pole at the origin; the PI would cancel nothing (give --zero)");
+        "design: the plant has a pole at the origin; the PI would cancel nothing (give "
+        "--continuous-zero)");
   }
   if (std::fabs(slow.pole.imag()) > 1e-9 * std::abs(slow.pole)) {
-    throw std::invalid_argument("design: the slowest plant pole is complex (" +
-                                fmt(slow.pole.real()) + (slow.pole.imag() < 0 ? " - j" : " + j") +
-                                fmt(std::fabs(slow.pole.imag())) +
-                                "); the seed's method cancels a real pole (give --zero)");
+    throw std::invalid_argument(
+        "design: the slowest plant pole is complex (" + fmt(slow.pole.real()) +
+        (slow.pole.imag() < 0 ? " - j" : " + j") + fmt(std::fabs(slow.pole.imag())) +
+        "); the seed's method cancels a real pole (give --continuous-zero)");
   }
   if (!(slow.pole.real() < 0)) {
     throw std::invalid_argument("design: the slowest plant pole is unstable (" +

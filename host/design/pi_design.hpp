@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/board.hpp"
 #include "firmware/core/controller_kinds.hpp"
 #include "host/design/specs.hpp"
 #include "host/lti/discretize.hpp"
@@ -46,7 +47,7 @@ enum class Domain {
 const char* toString(Domain d);
 
 struct EvaluationOptions {
-  double ts = 0.1;  ///< controller sample period, s (the firmware's 100 ms)
+  double ts = board::kSamplePeriodS;  ///< controller sample period, s (the firmware's 100 ms)
   lti::Discretization method = lti::Discretization::kZoh;
   double uMin = 0;  ///< actuator limits in the discrete domain, V (UNO PWM: 0..5 V)
   double uMax = 5;

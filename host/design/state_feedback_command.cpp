@@ -29,7 +29,7 @@ using control::ExperimentResult;
 using control::LawRanges;
 using control::StateFeedbackDesign;
 
-constexpr double kLsbVolts = 5.0 / 1024.0;
+constexpr double kLsbVolts = board::kSupplyVolts / board::kAdcSteps;
 
 nlohmann::json matrixJson(const Eigen::MatrixXd& m) {
   nlohmann::json rows = nlohmann::json::array();
@@ -435,8 +435,10 @@ void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& 
   values.gy = d.gy;
   core::Settings settings = core::defaultSettings();
   settings.controller.kind = core::ControllerKind::kStateFeedback;
-  settings.controller.pwmMin = uint8_t(std::lround(d.uMin * core::kPwmMaxCounts / 5.0));
-  settings.controller.pwmMax = uint8_t(std::lround(d.uMax * core::kPwmMaxCounts / 5.0));
+  settings.controller.pwmMin =
+      uint8_t(std::lround(d.uMin * core::kPwmMaxCounts / board::kSupplyVolts));
+  settings.controller.pwmMax =
+      uint8_t(std::lround(d.uMax * core::kPwmMaxCounts / board::kSupplyVolts));
   std::string recordError;  // a design the firmware's formats cannot hold has no record
   try {
     settings.controller.stateFeedback = record::toFixedPoint(values);
@@ -453,7 +455,7 @@ void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& 
 
   if (s.json) {
     nlohmann::json j;
-    j["controller"] = "state-feedback";
+    j["controller"] = record::controllerKindName(core::ControllerKind::kStateFeedback);
     j["record"] = recordError.empty() ? record::toJson(settings) : nlohmann::json(nullptr);
     if (!recordError.empty()) j["record_error"] = recordError;
     j["plant"] = {{"description", plant.description},
@@ -645,7 +647,7 @@ void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& 
               << r(ranges.innovation) << "\n";
   }
   if (!s.plots.empty()) {
-    control::PiLaw pi(1.5996, 0.9594, s.uMin, s.uMax);
+    control::PiLaw pi(record::kSeedGain, record::kSeedZero, s.uMin, s.uMax);
     control::ExperimentOptions po = noiseFree;
     po.pwm = control::PwmModel::kSeed;
     po.adcMidpoint = false;  // the PI firmware compares codes with the reference in counts

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "firmware/core/board.hpp"
 #include "host/cli/cli_fwd.hpp"
 #include "host/design/plant_options.hpp"
 
@@ -29,7 +30,7 @@ struct StateFeedbackArgs {
 /// The options `lazo design` shares between its controllers.
 struct SharedDesignArgs {
   const PlantOptions* plant = nullptr;
-  double ts = 0.1, uMin = 0, uMax = 5;
+  double ts = board::kSamplePeriodS, uMin = 0, uMax = board::kSupplyVolts;
   std::optional<double> tolerancePercent;  ///< --tolerance, when given
   uint64_t seed = 1;
   bool json = false;

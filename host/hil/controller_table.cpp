@@ -12,39 +12,54 @@
 #include "host/control/state_feedback_design.hpp"
 #include "host/record/record_json.hpp"
 #include "host/sim/disturbance_options.hpp"
+#include "host/text/join.hpp"
 
 namespace lazo {
 namespace hil {
 
+// Each kind of the table (firmware/core/controller_kinds.hpp) once; the PI once per anti-windup
+// policy ("pi" the seed's, "pi-clamp-state", "pi-conditional").
 std::vector<std::string> contenderNames() {
-  return {"pi", "pi-clamp-state", "pi-conditional", "state-feedback"};
+  std::vector<std::string> names;
+  for (const auto& kind : record::controllerKindNames()) {
+    names.push_back(kind);
+    if (record::controllerKindFromName(kind) != core::ControllerKind::kPi) continue;
+    for (const auto& policy : record::antiWindupNames()) {
+      if (record::antiWindupFromName(policy) != core::AntiWindup::kNone) {
+        names.push_back(kind + "-" + policy);
+      }
+    }
+  }
+  return names;
 }
 
 std::string contenderName(const core::Settings& s) {
-  if (s.controller.kind == core::ControllerKind::kStateFeedback) return "state-feedback";
-  if (s.controller.antiWindup == core::AntiWindup::kNone) return "pi";
-  return "pi-" + record::antiWindupName(s.controller.antiWindup);
+  const std::string kind = record::controllerKindName(s.controller.kind);
+  if (s.controller.kind != core::ControllerKind::kPi ||
+      s.controller.antiWindup == core::AntiWindup::kNone) {
+    return kind;
+  }
+  return kind + "-" + record::antiWindupName(s.controller.antiWindup);
 }
 
 Contender contenderNamed(const std::string& name, const core::Settings& image) {
-  Contender c{name, image};
-  if (name == "state-feedback") {
-    c.settings.controller.kind = core::ControllerKind::kStateFeedback;
+  for (const auto& n : contenderNames()) {
+    if (n != name) continue;
+    Contender c{name, image};
+    const size_t dash = name.find('-');
+    const bool piVariant =
+        name.compare(0, dash, record::controllerKindName(core::ControllerKind::kPi)) == 0 &&
+        dash != std::string::npos;
+    c.settings.controller.kind =
+        record::controllerKindFromName(piVariant ? name.substr(0, dash) : name);
+    if (c.settings.controller.kind == core::ControllerKind::kPi) {
+      c.settings.controller.antiWindup =
+          piVariant ? record::antiWindupFromName(name.substr(dash + 1)) : core::AntiWindup::kNone;
+    }
     return c;
   }
-  c.settings.controller.kind = core::ControllerKind::kPi;
-  if (name == "pi") {
-    c.settings.controller.antiWindup = core::AntiWindup::kNone;
-  } else if (name == "pi-clamp-state") {
-    c.settings.controller.antiWindup = core::AntiWindup::kClampState;
-  } else if (name == "pi-conditional") {
-    c.settings.controller.antiWindup = core::AntiWindup::kConditional;
-  } else {
-    std::string names;
-    for (const auto& n : contenderNames()) names += (names.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown controller '" + name + "' (one of " + names + ")");
-  }
-  return c;
+  throw std::invalid_argument("unknown controller '" + name + "' (one of " +
+                              text::joined(contenderNames(), ", ") + ")");
 }
 
 ContenderRun runContender(const Contender& c, sim::Scenario scenario, const std::string& firmware,
@@ -217,7 +232,8 @@ std::vector<TableRow> controllerTable(const std::vector<Contender>& contenders,
                                       const TableOptions& options) {
   if (options.seeds < 1 || (options.seeds > 1 && !(options.adcNoiseLsb > 0))) {
     throw std::invalid_argument(
-        "--seeds: more than one noise sequence needs noise (--adc-noise): without it every run "
+        "--noise-seeds: more than one noise sequence needs noise (--adc-noise): without it every "
+        "run "
         "is the same");
   }
   sim::Scenario scenario = base;

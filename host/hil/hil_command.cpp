@@ -172,8 +172,8 @@ void addHilCommand(CLI::App& app) {
   auto opts = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand(
       "hil",
-      "Run the real firmware (.hex) in simavr against the simulated RC plant: the seed's "
-      "square-wave experiment by default, compared with the host-native run and the seed");
+      "Run the real firmware (.hex) in simavr against the simulated RC plant: the lab's "
+      "square-wave experiment by default, compared with the host-native run and the lab's figures");
   opts->scenario.add(*c);
   opts->board.add(*c);
   opts->outputs.add(*c);
@@ -190,12 +190,12 @@ void addHilCommand(CLI::App& app) {
               "Grade a lazo image's edges too (foreign images always are): --settling, "
               "--overshoot, the time-optimal bound, PASS/FAIL per spec; exit 1 when one fails");
   CLI::Option* settlingOption = c->add_option("--settling", opts->sketch.specs.settlingS,
-                                              "Grade: the 2 % settling spec, s (the seed's: 5 s)")
+                                              "Grade: the 2 % settling spec, s (the lab's: 5 s)")
                                     ->transform(cli::number(0.1, 3600, "s"))
                                     ->capture_default_str();
   CLI::Option* overshootOption =
       c->add_option("--overshoot", opts->sketch.specs.overshootPercent,
-                    "Grade: the overshoot spec, % of the step (the seed's: 5 %)")
+                    "Grade: the overshoot spec, % of the step (the lab's: 5 %)")
           ->transform(cli::number(0, 100, "%"))
           ->capture_default_str();
   c->add_option("--pwm-pin", opts->sketch.pwmPin,
@@ -212,10 +212,12 @@ void addHilCommand(CLI::App& app) {
                 "u=Output (the Arduino PID library's); default: r, y, u as printed");
   c->add_option("--reference", opts->reference,
                 "Foreign image: the reference to grade against when it prints no r: "
-                "square:LOW,HIGH,HALF (V, V, s: HIGH first, e.g. the seed's square:1,3.5,6) or "
+                "square:LOW,HIGH,HALF (V, V, s: HIGH first, e.g. the lab's square:1,3.5,6) or "
                 "fixed:V (default: the r it prints)");
-  c->add_flag("--seed-rows", opts->sketch.seedRows,
-              "Foreign image: set the seed's published figures (Fig. 11 Simulink, Fig. 12 bench) "
+  cli::addRenamed(*c, "--seed-rows", "--published-rows",
+                  "the lab report's published figures under the edges", true);
+  c->add_flag("--published-rows", opts->sketch.seedRows,
+              "Foreign image: set the lab's published figures (Fig. 11 Simulink, Fig. 12 bench) "
               "under the edges of its square wave (1 V <-> 3.5 V, 6 s)");
   c->add_option("--profile", opts->sketch.profileSymbol,
                 "Foreign image (.elf): cycles per call of this function (a symbol's name or "
@@ -242,7 +244,8 @@ void addHilCommand(CLI::App& app) {
       "Print the table of controllers (" + contenders +
           ") against the time-optimal bound per edge, nominal plant and worst corner of "
           "--tolerance, each run in simavr (24 s per plant); writes no files");
-  c->add_option("--seeds", opts->seeds,
+  cli::addRenamed(*c, "--seeds", "--noise-seeds", "noise sequences per plant with --table");
+  c->add_option("--noise-seeds", opts->seeds,
                 "With --table and --adc-noise: noise sequences per plant (from --noise-seed on); "
                 "each figure the worst of them, their median beside")
       ->check(CLI::Range(1, 100))
@@ -444,7 +447,7 @@ void addHilCommand(CLI::App& app) {
     run.simulatedSeconds = hil.simulatedSeconds();
     run.wallSeconds = hil.wallSeconds;
     run.fastForwarded = hil.fastForwardedShare();
-    const auto sampling = hil::periodStats(hil.outputSampleCycles, 100000.0);
+    const auto sampling = hil::periodStats(hil.outputSampleCycles, board::kSamplePeriodUs);
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "firmware: %s\nsampling (A2 conversion starts): %zu periods, %.3f..%.3f us, "

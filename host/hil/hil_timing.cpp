@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/core/board.hpp"
+
 namespace lazo {
 namespace hil {
 
@@ -99,7 +101,7 @@ BoardEvents boardEvents(const telemetry::Telemetry& telemetry) {
   const auto& r = telemetry.records;
   for (size_t i = 1; i < r.size(); ++i) {
     // A line arrives every 100 ms (within a few ms of UART and reply jitter).
-    const double slots = std::round((r[i].t - r[i - 1].t) / 0.1);
+    const double slots = std::round((r[i].t - r[i - 1].t) / board::kSamplePeriodS);
     if (slots > 1) e.linesMissing += uint64_t(slots) - 1;
   }
   e.sequenceGaps = telemetry.sequenceGaps();

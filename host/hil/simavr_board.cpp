@@ -41,6 +41,9 @@ namespace hil {
 
 namespace {
 
+// A run stops at its length plus this much simulated time, even if the image never prints.
+constexpr double kCapMarginS = 5;
+
 constexpr uint8_t kPotentiometerChannel = board::kPotentiometerAdcChannel;
 constexpr uint16_t kMcusr = 0x54;  // data-space address of MCUSR
 constexpr uint8_t kPorf = 1 << 0;
@@ -505,8 +508,9 @@ HilResult Harness::run() {
   const auto wallStart = std::chrono::steady_clock::now();
   const uint64_t silence = cyclesIn(config_.silenceLimit);
   const uint64_t tailCycles = uint64_t(0.06 * kCpuHz);  // the last line takes ~26 ms to send
-  const double runSeconds = config_.seconds > 0 ? config_.seconds : config_.samples * 0.1;
-  const uint64_t cap = uint64_t((runSeconds + 5.0) * kCpuHz);
+  const double runSeconds =
+      config_.seconds > 0 ? config_.seconds : config_.samples * board::kSamplePeriodS;
+  const uint64_t cap = uint64_t((runSeconds + kCapMarginS) * kCpuHz);
   const uint64_t endCycles = config_.seconds > 0 ? cyclesIn(config_.seconds) + tailCycles : 0;
   const uint64_t deadline = cyclesIn(config_.wiringDeadline);
   prepareProfiles();
@@ -617,7 +621,7 @@ HilResult Harness::run() {
     if (now > cap + bootCycles) {
       if (endCycles) {
         throw std::runtime_error("the image took no sample in " +
-                                 text::formatNumber(runSeconds + 5.0) + " s (simulated)");
+                                 text::formatNumber(runSeconds + kCapMarginS) + " s (simulated)");
       }
       throw std::runtime_error("firmware took " +
                                std::to_string(result_.outputSampleCycles.size()) + " samples of " +

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/board.hpp"
 #include "host/lti/state_space.hpp"
 #include "host/sim/scenario.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
@@ -58,7 +59,7 @@ struct HilConfig {
   /// port since the last call, which resets it as a UNO's DTR line does. Empty: never.
   std::function<bool()> pollOpen;
   /// AVcc in V (4.5..5.5): the PWM's high level, and the reference of the ADC and the bandgap.
-  double supplyVolts = 5.0;
+  double supplyVolts = board::kSupplyVolts;
   plant::PlantSchedule plant;    ///< the circuit over the run (disturbances: new segments)
   Eigen::VectorXd initialState;  ///< empty: at rest
   std::function<double(double)> potentiometer;  ///< V on A1 at t (s); empty: 0 V

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "firmware/core/board.hpp"
 #include "host/sim/edge_report.hpp"
 
 namespace lazo {
@@ -91,7 +92,7 @@ SketchMeasures measureSketch(const HilResult& run, const telemetry::PlotterTelem
   m.outputPin = "A" + std::to_string(config.outputChannel);
   m.pwmPin = config.pwmPin;
   m.conversions = run.outputConversions.size();
-  m.sampling = fitGrid(run.outputSampleCycles, 100000.0);
+  m.sampling = fitGrid(run.outputSampleCycles, board::kSamplePeriodUs);
   m.latency = latencyStats(run.pwmWriteLatency);
   m.bytes = lines.bytes;
   m.lines = lines.lines;

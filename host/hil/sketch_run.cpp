@@ -1,5 +1,6 @@
 #include "host/hil/sketch_run.hpp"
 
+#include "firmware/core/board.hpp"
 #include "host/hil/uno_pins.hpp"
 
 namespace lazo {
@@ -14,7 +15,7 @@ HilConfig sketchConfig(HilConfig config, const SketchOptions& options) {
   pwmPin(options.pwmPin);  // refuses a pin that is not the UNO's PWM before the run
   config.pwmPin = options.pwmPin;
   config.outputChannel = outputChannel(options.outputPin);
-  config.seconds = double(config.samples) * 0.1;
+  config.seconds = double(config.samples) * board::kSamplePeriodS;
   config.wiringDeadline = options.wiringDeadline;
   config.profileSerialWrite = true;
   config.profileSymbol = options.profileSymbol;

@@ -23,7 +23,7 @@ struct SketchOptions {
   std::string profileSymbol;
   /// Seconds within which the image must convert the output pin and drive the PWM pin.
   double wiringDeadline = 3;
-  /// The seed's published figures under the edges of its square wave (asked: --seed-rows).
+  /// The seed's published figures under the edges of its square wave (asked: --published-rows).
   bool seedRows = false;
 };
 

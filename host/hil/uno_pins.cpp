@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "firmware/core/board.hpp"
+
 namespace lazo {
 namespace hil {
 
@@ -70,7 +72,7 @@ double registerDuty(const PwmPin& pin, const uint8_t* data) {
   const unsigned ocr = data[pin.ocrAddr];
   // Fast PWM: WGM1:0 = 3 (Timers 0 and 2), WGM12 with WGM10 (Timer 1, 8 bit); else phase correct.
   const bool fast = pin.timer == 1 ? (tccrB & (1 << 3)) && (tccrA & 1) : (tccrA & 3) == 3;
-  return fast ? (ocr + 1) / 256.0 : ocr / 255.0;
+  return fast ? (ocr + 1) / double(board::kPwmSteps) : ocr / double(board::kPwmMaxCounts);
 }
 
 }  // namespace hil

@@ -385,7 +385,8 @@ void addIdentifyCommand(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "identify",
       "Chen's three-point identification of K (T3 s + 1)/((T1 s + 1)(T2 s + 1)) from a step log "
-      "(seed 000, items 2, 3, 5). The seed's measured data files are not included: make logs "
+      "(the course's RLC and motor exercises). The lab's measured files are not included: make "
+      "logs "
       "with `lazo rlc --step-log`, `lazo motor log` or --write-ladder-log.");
   c->add_option("--log", args->log,
                 "CSV step log with a header row (e.g. t,u,y or lazo's t,r,y,u)");
@@ -422,8 +423,8 @@ void addIdentifyCommand(CLI::App& app) {
       ->transform(cli::number(0, 1000, "%"))
       ->capture_default_str();
   c->add_flag("--rlc", args->rlc,
-              "series RLC, output vC: estimate C, R, L (item 2) and check the "
-              "next step's current (item 3); needs --current-column");
+              "series RLC, output vC: estimate C, R, L and check the "
+              "next step's current against C dvC/dt; needs --current-column");
   c->add_option("--current-column", args->current, "current column for --rlc (A)");
   c->add_flag("--compare-ladder", args->ladder,
               "print the true RC-ladder H(s) (seed 001 values or --r1 ...) next to the fit");
@@ -456,7 +457,7 @@ void addIdentifyCommand(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--csv", args->csv, "write t,u,y,model of the fitted step")
       ->check(cli::outputFile());
-  c->add_option("--plot", args->png, "plot the fit (and item 3's check with --rlc)")
+  c->add_option("--plot", args->png, "plot the fit (and the current check with --rlc)")
       ->check(cli::outputFile());
   c->add_flag("--json", args->json, "print the report as JSON");
   c->callback([args] { run(*args); });

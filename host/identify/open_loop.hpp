@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/board.hpp"
 #include "host/identify/chen.hpp"
 
 namespace lazo {
@@ -15,7 +16,7 @@ namespace identify {
 struct OpenLoopOptions {
   /// Largest |u - level| that still counts as constant, in the input's units. Default: one UNO
   /// PWM count, 5/255 V (lazo's u column is the PWM command in volts).
-  double inputTolerance = 5.0 / 255.0;
+  double inputTolerance = board::kSupplyVolts / board::kPwmMaxCounts;
   /// The output is at rest before the step when its drift over the samples before it (mean of
   /// their later half minus mean of their earlier half) is at most this share of the response
   /// |yFinal - y0|.

@@ -8,12 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/board.hpp"
 #include "firmware/core/image_descriptor.hpp"
 
 namespace lazo {
 namespace record {
 
-constexpr uint32_t kFlashBytes = 32 * 1024;
+constexpr uint32_t kFlashBytes = board::kFlashBytes;
 
 struct FirmwareImage {
   std::string path;

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "firmware/core/board.hpp"
 #include "firmware/core/crc16.hpp"
 #include "firmware/core/names.hpp"
 #include "host/io/json_file.hpp"
@@ -23,13 +24,16 @@ std::vector<std::string> namesOf(core::NameTable t) {
 
 namespace {
 
+constexpr double kPwmVolts = board::kSupplyVolts / board::kPwmMaxCounts;  // V per PWM count
+
 std::string nameOf(core::NameTable t, uint8_t i) {
   return i < t.count ? core::nameAt(t, i) : "?" + std::to_string(i);
 }
 
 uint8_t indexOf(core::NameTable t, const std::string& name, const std::string& what) {
-  const int8_t i = core::findName(t, name.data(), uint8_t(std::min<size_t>(name.size(), 255)));
-  if (i < 0 || name.size() > 255) {
+  const int8_t i =
+      core::findName(t, name.data(), uint8_t(std::min<size_t>(name.size(), UINT8_MAX)));
+  if (i < 0 || name.size() > UINT8_MAX) {
     std::string options;
     for (const auto& n : namesOf(t)) options += (options.empty() ? "" : ", ") + n;
     throw std::invalid_argument(what + " must be one of " + options + ", got '" + name + "'");
@@ -79,7 +83,7 @@ int16_t quantise(double value, int fraction, const std::string& name) {
 }
 
 // Kr per SignalQ1 of reference (1024/2046 LSB), gy per half LSB of output.
-constexpr double kReferenceLsbPerQ1 = 1024.0 / 2046.0;
+constexpr double kReferenceLsbPerQ1 = double(board::kAdcSteps) / (2 * board::kAdcMaxCounts);
 
 }  // namespace
 
@@ -377,21 +381,21 @@ std::string describe(const core::ControllerRecord& r) {
   o << "PI K = " << fixed(gainOf(r), 4) << ", z0 = " << fixed(zeroOf(r), 5) << " (Q15 " << r.piG0Q15
     << ", " << r.piG1Q15 << "), anti-windup " << antiWindupName(r.antiWindup);
   if (r.pwmMin != 0 || r.pwmMax != core::kPwmMaxCounts) {
-    o << ", u in " << fixed(r.pwmMin * 5.0 / 255, 2) << ".." << fixed(r.pwmMax * 5.0 / 255, 2)
+    o << ", u in " << fixed(r.pwmMin * kPwmVolts, 2) << ".." << fixed(r.pwmMax * kPwmVolts, 2)
       << " V";
   }
   return o.str();
 }
 
 bool isSeedController(const core::ControllerRecord& r) {
-  const core::ControllerRecord seed = piRecord(1.5996, 0.9594, core::AntiWindup::kNone);
+  const core::ControllerRecord seed = piRecord(kSeedGain, kSeedZero, core::AntiWindup::kNone);
   return r.kind == core::ControllerKind::kPi && r.antiWindup == core::AntiWindup::kNone &&
          r.piG0Q15 == seed.piG0Q15 && r.piG1Q15 == seed.piG1Q15 && r.pwmMin == 0 &&
          r.pwmMax == core::kPwmMaxCounts;
 }
 
-std::array<uint8_t, 1024> eepromWith(const core::Settings& s) {
-  std::array<uint8_t, 1024> e;
+std::array<uint8_t, board::kEepromBytes> eepromWith(const core::Settings& s) {
+  std::array<uint8_t, board::kEepromBytes> e;
   e.fill(0xFF);
   core::EepromSlot slot;
   slot.sequence = 1;
@@ -418,6 +422,12 @@ std::string telemetryFormatName(core::TelemetryFormat f) {
 }
 std::string controllerKindName(core::ControllerKind k) {
   return nameOf(core::kControllerKindNames, uint8_t(k));
+}
+core::ControllerKind controllerKindFromName(const std::string& name) {
+  return core::ControllerKind(indexOf(core::kControllerKindNames, name, "controller"));
+}
+std::vector<std::string> controllerKindNames() {
+  return namesOf(core::kControllerKindNames);
 }
 
 std::string whyFirmwareCannotSample(double ts) {

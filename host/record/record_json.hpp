@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/board.hpp"
 #include "firmware/core/controller_record.hpp"
 #include "firmware/core/names.hpp"
 #include "firmware/core/settings_store.hpp"
@@ -68,12 +69,16 @@ StateFeedbackValues fromFixedPoint(const core::StateFeedbackConstants& c);
 
 /// "PI K = 1.5995, z0 = 0.95943 (Q15 13065, -12535), anti-windup none" (the image's K 1.5996)
 std::string describe(const core::ControllerRecord& r);
+/// The lab's PI (001, eq. 36): K and z0 of C(z) = K (z - z0)/(z - 1). Not controller_config.hpp's
+/// kGain/kZero, which a designed header replaces.
+constexpr double kSeedGain = 1.5996;
+constexpr double kSeedZero = 0.9594;
 /// True for the seed's controller: the PI K = 1.5996, z0 = 0.9594, u(k-1) stored unclamped
 /// (001, eq. 36 and Listing 1), 0..5 V.
 bool isSeedController(const core::ControllerRecord& r);
 
 /// The EEPROM of a board that saved s once (slot 0, sequence 1); the rest erased.
-std::array<uint8_t, 1024> eepromWith(const core::Settings& s);
+std::array<uint8_t, board::kEepromBytes> eepromWith(const core::Settings& s);
 
 /// A table's names in its enum's order (firmware/core/names.hpp).
 std::vector<std::string> namesOf(core::NameTable table);
@@ -84,6 +89,10 @@ std::vector<std::string> antiWindupNames();
 std::string referenceSourceName(core::ReferenceSource s);
 std::string telemetryFormatName(core::TelemetryFormat f);
 std::string controllerKindName(core::ControllerKind k);
+/// The controller kinds' names (firmware/core/controller_kinds.hpp, names.hpp): every option
+/// list, JSON field and help line that names a kind takes them from here.
+core::ControllerKind controllerKindFromName(const std::string& name);  ///< throws invalid_argument
+std::vector<std::string> controllerKindNames();
 
 }  // namespace record
 }  // namespace lazo

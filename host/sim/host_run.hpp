@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "firmware/core/application.hpp"
+#include "firmware/core/board.hpp"
 #include "host/sim/scenario.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
 
@@ -24,7 +25,7 @@ struct RunResult {
   /// At each sampling instant k Ts: the core's reference, the plant's output (exact, at the
   /// instant), the PWM it then applied (V of the 5 V scale); the samples a reset interrupted too.
   std::vector<telemetry::Record> samples;
-  std::array<uint8_t, 1024> eeprom{};  ///< its EEPROM at the end
+  std::array<uint8_t, board::kEepromBytes> eeprom{};  ///< its EEPROM at the end
 };
 
 /// Throws std::invalid_argument for an invalid scenario.

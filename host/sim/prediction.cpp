@@ -1,6 +1,8 @@
 #include "host/sim/prediction.hpp"
 
+#include "firmware/core/board.hpp"
 #include "firmware/core/reference.hpp"
+#include "hal/host/uno_converters.hpp"
 #include "host/plant/rc_ladder.hpp"
 #include "host/sim/core_law.hpp"
 #include "host/sim/host_run.hpp"
@@ -43,8 +45,7 @@ Prediction predictExperiment(const Scenario& scenario, double edgeThreshold,
     if (source == core::ReferenceSource::kPotentiometer) {
       // The firmware maps the A1 counts (converted after the A2 burst) onto 1..3.5 V.
       const double volts = scenario.potentiometer.at(t + board::kPotentiometerDelayUs * 1e-6);
-      const double counts = std::min(1023.0, std::max(0.0, std::floor(volts * 1024 / 5)));
-      r = core::potentiometerReferenceQ1(uint16_t(counts)) * q1Volts;
+      r = core::potentiometerReferenceQ1(hal::host::adcCode(volts)) * q1Volts;
     } else if (source == core::ReferenceSource::kFixed) {
       r = settings.fixedReferenceQ1 * q1Volts;
     } else {

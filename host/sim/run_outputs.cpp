@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "firmware/core/board.hpp"
 #include "host/cli/options.hpp"
 #include "host/plot/plot.hpp"
 #include "host/record/record_json.hpp"
@@ -26,7 +27,7 @@ namespace {
 uint64_t slotsWithoutALine(const std::vector<telemetry::Record>& r) {
   uint64_t missing = 0;
   for (size_t i = 1; i < r.size(); ++i) {
-    const double slots = std::round((r[i].t - r[i - 1].t) / 0.1);
+    const double slots = std::round((r[i].t - r[i - 1].t) / board::kSamplePeriodS);
     if (slots > 1) missing += uint64_t(slots) - 1;
   }
   return missing;

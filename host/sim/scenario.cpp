@@ -274,9 +274,9 @@ void ControllerOptions::add(CLI::App& c) {
                "tuned and saved on the board")
       ->check(cli::inputFile(cli::kMaxSettingsBytes));
   c.add_option("--controller", controllerText,
-               "The law that runs: pi (the seed's) or state-feedback (the image's constants, or "
-               "those of --settings)")
-      ->check(CLI::IsMember({"pi", "state-feedback"}));
+               "The law that runs: " + text::joined(record::controllerKindNames(), " or ") +
+                   " (the image's constants, or those of --settings)")
+      ->check(CLI::IsMember(record::controllerKindNames()));
   std::string policies;
   for (const auto& n : record::antiWindupNames()) policies += (policies.empty() ? "" : ", ") + n;
   c.add_option("--anti-windup", antiWindupText, "The PI's anti-windup policy: " + policies)
@@ -295,9 +295,7 @@ std::optional<core::Settings> ControllerOptions::resolve(const core::Settings& i
     saved = true;
   }
   if (!controllerText.empty()) {
-    settings.controller.kind = controllerText == "state-feedback"
-                                   ? core::ControllerKind::kStateFeedback
-                                   : core::ControllerKind::kPi;
+    settings.controller.kind = record::controllerKindFromName(controllerText);
     saved = true;
   }
   if (!antiWindupText.empty()) {

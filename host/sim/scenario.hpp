@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "firmware/core/board.hpp"
 #include "firmware/core/controller_record.hpp"
 #include "host/cli/cli_fwd.hpp"
 #include "host/cli/options.hpp"
@@ -77,10 +78,10 @@ struct Scenario {
   core::Settings image = core::defaultSettings();
   /// Settings in the board's EEPROM at start, as if tuned and saved; empty: a blank EEPROM.
   std::optional<core::Settings> saved;
-  std::vector<TimedBytes> sends;    ///< in time order
-  std::vector<double> resets;       ///< s: external resets (the reset pin), in time order
-  std::vector<double> powerCycles;  ///< s: power off and on (RAM lost), in time order
-  double supplyVolts = 5.0;         ///< AVcc: the PWM's high level, the ADC's reference
+  std::vector<TimedBytes> sends;             ///< in time order
+  std::vector<double> resets;                ///< s: external resets (the reset pin), in time order
+  std::vector<double> powerCycles;           ///< s: power off and on (RAM lost), in time order
+  double supplyVolts = board::kSupplyVolts;  ///< AVcc: the PWM's high level, the ADC's reference
   Wiring wiring = Wiring::kCorrect;
   double adcNoiseLsb = 0;                 ///< rms Gaussian noise on A2, in ADC steps (5 V / 1024)
   uint64_t noiseSeed = 1;                 ///< of that noise: the same sequence in every run

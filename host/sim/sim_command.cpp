@@ -19,7 +19,7 @@ void addSimCommand(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "sim",
       "Run the control core against the simulated RC plant on the host (no simavr): the "
-      "seed's square-wave experiment by default");
+      "lab's square-wave experiment by default");
   opts->scenario.add(*c);
   opts->outputs.add(*c);
   c->callback([opts] {

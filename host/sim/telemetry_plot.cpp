@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "firmware/core/board.hpp"
 #include "host/plot/plot.hpp"
 #include "host/sim/disturbance_options.hpp"
 #include "host/sim/edge_report.hpp"
@@ -42,7 +43,7 @@ void addInputsPanel(const Scenario& scenario, double t0, double t1,
   plot::Series pot = staircase(scenario.potentiometer, t0, t1, 1.0);
   pot.label = "potentiometer (A1)";
   pot.color = "tab:purple";
-  plot::Series sw = staircase(scenario.switchHigh, t0, t1, 5.0);
+  plot::Series sw = staircase(scenario.switchHigh, t0, t1, board::kSupplyVolts);
   sw.label = "switch (pin 7; 5 V: HIGH)";
   sw.color = "tab:brown";
   sw.style = "-.";

@@ -111,9 +111,9 @@ std::vector<NumberOption> numberOptions() {
   // model and design
   for (const char* opt : {"--r1", "--c1", "--tend", "--ts"})
     o.push_back({{"model"}, opt, kPositive});
-  for (const char* opt : {"--umin", "--umax"}) o.push_back({{"model"}, opt, kSigned});
-  for (const char* opt : {"--r2", "--c2", "--settling", "--umax", "--step", "--band", "--ts",
-                          "--gain", "--zero", "--experiment-duration"}) {
+  for (const char* opt : {"--umin", "--ulimit"}) o.push_back({{"model"}, opt, kSigned});
+  for (const char* opt : {"--r2", "--c2", "--settling", "--peak-control", "--step", "--band",
+                          "--ts", "--gain", "--continuous-zero", "--experiment-duration"}) {
     o.push_back({{"design"}, opt, kPositive});
   }
   for (const char* opt : {"--overshoot", "--pm", "--gm"}) {
@@ -135,7 +135,7 @@ std::vector<NumberOption> numberOptions() {
   }
   o.push_back({{"rlc"}, "--amplitude", kSigned});
   o.push_back({{"rlc"}, "--noise-v", kNonNegative});
-  o.push_back({{"rlc"}, "--seed", kAnyInteger});
+  o.push_back({{"rlc"}, "--noise-seed", kAnyInteger});
   for (const char* opt : {"--ra", "--la", "--j", "--h", "--duration", "--vmax", "--band"}) {
     o.push_back({{"motor", "speed"}, opt, kPositive});
   }
@@ -493,6 +493,17 @@ std::vector<Case> cases() {
   add({"identify"}, 2);                                   // --log is required
   add({"identify", "--log", "log.csv", "--rlc"}, 2);      // --rlc needs --current-column
   add({"dashboard", "--sim", "--port", "/dev/null"}, 2);  // excluded together
+  // Renamed options (issue 26): the old spelling is a usage error naming the new one, never a
+  // silent change of meaning.
+  all.push_back({{"design", "--umax", "1.2"}, 2, "--umax is now --peak-control"});
+  all.push_back({{"design", "--zero", "20"}, 2, "--zero is now --continuous-zero"});
+  all.push_back({{"design", "--seed", "1"}, 2, "--seed is now --random-seed"});
+  all.push_back({{"model", "--umax", "5"}, 2, "--umax is now --ulimit"});
+  all.push_back({{"rlc", "--seed", "1"}, 2, "--seed is now --noise-seed"});
+  all.push_back(
+      {{"motor", "log", "--out", "m.csv", "--seed", "1"}, 2, "--seed is now --noise-seed"});
+  all.push_back({{"hil", "--seeds", "3"}, 2, "--seeds is now --noise-seeds"});
+  all.push_back({{"hil", "--seed-rows"}, 2, "--seed-rows is now --published-rows"});
   return all;
 }
 

@@ -130,7 +130,7 @@ TEST(DesignCommand, ThePredictionTakesDisturbancesAndNamesThem) {
 
 TEST(DesignCommand, UnmeetableAndBadInput) {
   expectLazoFailure("design --settling 1", "cannot all be met");
-  expectLazoFailure("design --umax 1.2", "peak control");
+  expectLazoFailure("design --peak-control 1.2", "peak control");
   expectLazoFailure("design --ts 0", "--ts: '0' is outside 0.0001..10 s");
   expectLazoFailure("design --ts -0.1", "--ts: '-0.1' is outside");
   expectLazoFailure("design --num 1 --den 1,0.2,1", "complex");

@@ -164,8 +164,8 @@ TEST_F(HilStateFeedback, EveryCornerWithinTenPercentWithTwoLsbOfNoiseOverTenSeed
       worst.back(), 0.5 * (worst[4] + worst[5]));
 }
 
-// `lazo hil --table --adc-noise 2 --seeds 3`: each figure the worst of the three sequences, the
-// median beside; against three tables of one sequence each.
+// `lazo hil --table --adc-noise 2 --noise-seeds 3`: each figure the worst of the three sequences,
+// the median beside; against three tables of one sequence each.
 TEST_F(HilStateFeedback, TheTablesNoisyFiguresAreTheWorstOfTheirSeeds) {
   const sim::Scenario base;
   const std::vector<hil::Contender> sf = {hil::contenderNamed("state-feedback", base.settings())};
