@@ -486,12 +486,13 @@ struct Status {
 // of its name table (low nibble).
 enum Format : uint8_t { k1 = 0x10, k2 = 0x20, k4 = 0x40, kName = 0x80 };
 const NameTable kTables[] LAZO_FLASH = {
-    {kResetCauseWords, 5},      {kStartWords, 2},
-    {kAntiWindupWords, 3},      {kControllerKindWords, 2},
-    {kLoopModeWords, 2},        {kReferenceSourceWords, 4},
-    {kTelemetryFormatWords, 2}, {kEepromWords, 4},
-    {kErrorWords, 6},           {kCommandWords, uint8_t(CommandId::kCount)},
-    {kFaultWords, 4},           {kSlotWords, 3},
+    // The record's tables as names.hpp counts them: one count per table.
+    kResetCauseNames,      {kStartWords, 2},
+    kAntiWindupNames,      kControllerKindNames,
+    kLoopModeNames,        kReferenceSourceNames,
+    kTelemetryFormatNames, {kEepromWords, 4},
+    {kErrorWords, 6},      {kCommandWords, uint8_t(CommandId::kCount)},
+    {kFaultWords, 4},      {kSlotWords, 3},
     {kBannerWords, 2},
 };
 struct FieldSpec {

@@ -46,6 +46,8 @@ constexpr double kPwmHz = double(kCpuHz) / kPwmPeriodCycles;
 /// and every volt the firmware prints is a volt of a 5.00 V supply (scale by Vcc / 5).
 constexpr uint16_t kSupplyMillivolts = 5000;
 constexpr double kSupplyVolts = kSupplyMillivolts / 1000.0;
+/// One ADC step at the nominal supply, V (4.88 mV): code = floor(V / kAdcStepVolts).
+constexpr double kAdcStepVolts = kSupplyVolts / kAdcSteps;
 
 /// The supply is measured at start by converting the internal 1.1 V bandgap (ADC mux 14)
 /// against AVcc: Vcc = 1.1 V x 1024 / code. The bandgap is 1.0..1.2 V from part to part (the

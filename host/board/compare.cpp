@@ -69,7 +69,7 @@ double printedReferenceFor(uint16_t counts) {
 }
 
 double potentiometerVoltsFor(uint16_t counts) {
-  return (std::min<uint16_t>(counts, kAdcMaxCounts) + 0.5) * kSupplyVolts / kAdcSteps;
+  return (std::min<uint16_t>(counts, kAdcMaxCounts) + 0.5) * kAdcStepVolts;
 }
 
 sim::Scenario replayScenario(const std::vector<telemetry::Record>& log, const sim::Scenario& base,

@@ -12,7 +12,7 @@ namespace lazo {
 namespace board {
 namespace doctor {
 
-constexpr double kLsb = kSupplyVolts / kAdcSteps;  ///< V, one step of the UNO's ADC
+constexpr double kLsb = kAdcStepVolts;             ///< V, one step of the UNO's ADC
 constexpr double kNoiseLimitLsb = 3;               ///< rms above it is flagged
 constexpr double kVccLow = 4.75, kVccHigh = 5.25;  ///< V, USB's range
 constexpr double kGainLow = 0.8, kGainHigh = 1.2;  ///< the ladder's DC gain is 1

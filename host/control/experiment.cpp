@@ -17,7 +17,7 @@ namespace control {
 
 namespace {
 
-constexpr double kLsb = hal::host::kSupplyVolts / board::kAdcSteps;  // V per ADC count
+constexpr double kLsb = board::kAdcStepVolts;  // V per ADC count
 constexpr double kBand = 0.02;
 
 // Box-Muller on mt19937_64, whose sequence the standard fixes: the same noise on every library.

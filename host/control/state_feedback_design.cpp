@@ -15,7 +15,7 @@ namespace control {
 
 namespace {
 
-constexpr double kLsbVolts = board::kSupplyVolts / board::kAdcSteps;
+constexpr double kLsbVolts = board::kAdcStepVolts;
 constexpr int kParameters = 5;
 using Theta = std::array<double, kParameters>;  // log10 of q1, q2, w1, w2, wd
 

@@ -29,7 +29,7 @@ using control::ExperimentResult;
 using control::LawRanges;
 using control::StateFeedbackDesign;
 
-constexpr double kLsbVolts = board::kSupplyVolts / board::kAdcSteps;
+constexpr double kLsbVolts = board::kAdcStepVolts;
 
 nlohmann::json matrixJson(const Eigen::MatrixXd& m) {
   nlohmann::json rows = nlohmann::json::array();

@@ -36,7 +36,7 @@ std::vector<BoundedEdge> boundedEdges(const std::vector<telemetry::Record>& samp
     double sum = 0;
     for (size_t i = begin; i <= e.last; ++i) sum += samples[i].y;
     const double mean = sum / double(e.last + 1 - begin);
-    b.steadyErrorCounts = (e.to - mean) * board::kAdcSteps / board::kSupplyVolts;
+    b.steadyErrorCounts = (e.to - mean) / board::kAdcStepVolts;
     result.push_back(b);
   }
   return result;
