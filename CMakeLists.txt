@@ -32,6 +32,10 @@ ExternalProject_Add(firmware_avr
              -DCMAKE_BUILD_TYPE=MinSizeRel
              -DLAZO_CONTROLLER_HEADER=${LAZO_CONTROLLER_HEADER}
              -DAVRDUDE_PORT=${AVRDUDE_PORT}
+             # ccache (or tools/time-compile.sh) for the AVR tree too
+             -DCMAKE_C_COMPILER_LAUNCHER=${CMAKE_C_COMPILER_LAUNCHER}
+             -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+             -DCMAKE_CXX_LINKER_LAUNCHER=${CMAKE_CXX_LINKER_LAUNCHER}
   BUILD_ALWAYS ON
   INSTALL_COMMAND ""
   USES_TERMINAL_BUILD ON)
