@@ -39,3 +39,22 @@ add_test(NAME clang_format
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${CLANG_FORMAT}
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_format.cmake)
 add_subdirectory(fuzz)
+
+# No function in host/ over 80 lines but those in tests/support/long_functions.txt, each at most
+# as long as its ceiling there (a ratchet); prints the longest ten.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME function_lengths
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/function_lengths.py
+                 --root ${PROJECT_SOURCE_DIR}
+                 --check ${PROJECT_SOURCE_DIR}/tests/support/long_functions.txt)
+# The same check on a planted tree: a function of 81 lines not listed and one grown past its
+# ceiling are refused, both named (the tool exits 1 exactly when it prints a problem), the one of
+# 80 lines is not.
+set(planted ${PROJECT_SOURCE_DIR}/tests/support/planted_long_functions)
+add_test(NAME function_lengths_refuses_planted_long_functions
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/function_lengths.py
+                 --root ${planted} --check ${planted}/long_functions.txt)
+set_tests_properties(function_lengths_refuses_planted_long_functions PROPERTIES
+  PASS_REGULAR_EXPRESSION
+    "grown is 83 lines, longer than its ceiling of 82.*plantedLong is 81 lines, over the limit of 80.*2 problem"
+  FAIL_REGULAR_EXPRESSION "atTheLimit is")
