@@ -155,7 +155,8 @@ AnglePidResult simulateAnglePid(const DcMotor& motor, const AnglePidOptions& o) 
 
 namespace {
 
-AnglePidResult runAngle(const DcMotor& motor, const AnglePidOptions& o) {
+/// The loop, sample by sample: the PID, then the plant over Ts (exact, or Euler sub-steps).
+AnglePidResult simulateAngleLoop(const DcMotor& motor, const AnglePidOptions& o) {
   requirePositive("angle PID: Ts", o.ts);
   requirePositive("angle PID: duration", o.duration);
   requirePositive("angle PID: vmax", o.vmax);
@@ -217,8 +218,12 @@ AnglePidResult runAngle(const DcMotor& motor, const AnglePidOptions& o) {
       x = xs;
     }
   }
+  return r;
+}
+
+/// The run's figures: the step before the load, the deviation under it, the recovery, the tail.
+void angleMetrics(const AnglePidOptions& o, AnglePidResult& r) {
   const std::size_t n = r.t.size();
-  if (r.diverged || n < 2) return r;
 
   std::vector<double> tPre, thPre;
   for (std::size_t k = 0; k < n && r.t[k] < o.loadStart; ++k) {
@@ -263,6 +268,11 @@ AnglePidResult runAngle(const DcMotor& motor, const AnglePidOptions& o) {
     }
   }
   r.tailPeakToPeak = hi - lo;
+}
+
+AnglePidResult runAngle(const DcMotor& motor, const AnglePidOptions& o) {
+  AnglePidResult r = simulateAngleLoop(motor, o);
+  if (!r.diverged && r.t.size() >= 2) angleMetrics(o, r);
   return r;
 }
 
@@ -310,6 +320,99 @@ telemetry::Table motorStepLog(const DcMotor& motor, const MotorLogOptions& o) {
   return table;
 }
 
+namespace {
+
+/// A load step during the Va step (first), from the log's load column if it has one.
+std::optional<identify::StepSegment> loadStepDuring(const telemetry::Table& log,
+                                                    const MotorColumns& c,
+                                                    const identify::StepSegment& first,
+                                                    const std::vector<double>& t,
+                                                    const std::vector<double>& w) {
+  if (c.tl.empty() || !log.has(c.tl)) return std::nullopt;
+  const auto& tl = log.column(c.tl);
+  const auto [lo, hi] = std::minmax_element(tl.begin(), tl.end());
+  if (!(*hi - *lo > 0)) return std::nullopt;
+  for (const auto& s : identify::findSteps(t, tl, w)) {
+    if (s.onset > first.onset && s.onset < first.end) return s;
+  }
+  return std::nullopt;
+}
+
+/// The current's segment: the speed's, from the current's own rest before the step.
+identify::StepSegment currentSegment(const identify::StepSegment& first,
+                                     const std::vector<double>& ia) {
+  identify::StepSegment currentStep = first;
+  const std::size_t from = first.onset >= 10 ? first.onset - 10 : 0;
+  double sum = 0;
+  for (std::size_t k = from; k < first.onset; ++k) sum += ia[k];
+  currentStep.y0 = first.onset > from ? sum / double(first.onset - from) : ia[first.onset];
+  return identify::truncateSegment(currentStep, first.end, ia);
+}
+
+/// Ra, La, Ki and J, B, Km up to the scale D0 from the two fits, checked to be physical.
+struct ScaledMotor {
+  double la, ra, ki, jn, bn, kmn;  ///< jn, bn, kmn: J, B, Km over D0
+};
+
+ScaledMotor scaledMotor(const identify::ChenFit& speed, const identify::ChenFit& current) {
+  const double kw = speed.k, kc = current.k;
+  const double t1 = current.estimate.tau1, t2 = current.estimate.tau2;
+  const double t3 = current.estimate.tau3;
+  ScaledMotor m;
+  m.la = t1 * t2 / (kc * t3);
+  m.jn = kc * t3;
+  m.bn = kc;
+  m.ra = (t1 + t2 - m.la * m.bn) / m.jn;
+  m.kmn = kw;
+  m.ki = (1 - m.ra * m.bn) / m.kmn;
+  const struct {
+    const char* name;
+    double v;
+  } checks[] = {{"La", m.la}, {"J/D0", m.jn},   {"B/D0", m.bn},
+                {"Ra", m.ra}, {"Km/D0", m.kmn}, {"Ki", m.ki}};
+  for (const auto& ch : checks) {
+    if (!(ch.v > 0) || !std::isfinite(ch.v)) {
+      throw std::invalid_argument(
+          std::string("motor identification: the fits give a non-physical ") + ch.name + " = " +
+          formatNumber(ch.v) + " (is ia the armature current and w the speed of a DC motor?)");
+    }
+  }
+  return m;
+}
+
+/// The scale D0 = Ra B + Km Ki into r (d0, scaleSource, loadGain): from --km, else from the load
+/// step, else assuming Km = Ki; then J, B and Km.
+void scaleMotor(const ScaledMotor& sm, std::optional<double> km,
+                const std::optional<identify::StepSegment>& loadStep, MotorIdentification& r) {
+  DcMotor& m = r.motor;
+  if (loadStep) {
+    r.loadGain = (loadStep->yFinal - loadStep->y0) / loadStep->amplitude;
+  }
+  if (km) {
+    requirePositive("motor identification: Km", *km);
+    r.d0 = *km / sm.kmn;
+    r.scaleSource = "Km given (" + formatNumber(*km) + " N m/A)";
+  } else if (loadStep) {
+    r.d0 = -m.ra / *r.loadGain;
+    r.scaleSource = "load step of " + formatNumber(loadStep->amplitude) +
+                    " N m at t = " + formatNumber(loadStep->t0) + " s (dw/dTL = -Ra/D0)";
+    if (!(r.d0 > 0)) {
+      throw std::invalid_argument(
+          "motor identification: the load step does not slow the motor "
+          "(dw/dTL = " +
+          formatNumber(*r.loadGain) + ")");
+    }
+  } else {
+    r.d0 = m.ki / sm.kmn;
+    r.scaleSource = "assumed Km = Ki (SI units, ideal motor): no load step in the log, no --km";
+  }
+  m.j = sm.jn * r.d0;
+  m.b = sm.bn * r.d0;
+  m.km = sm.kmn * r.d0;
+}
+
+}  // namespace
+
 MotorIdentification identifyMotor(const telemetry::Table& log, const MotorColumns& c,
                                   std::optional<double> km, const identify::ChenOptions& chen) {
   const identify::StepLog speedLog =
@@ -321,19 +424,7 @@ MotorIdentification identifyMotor(const telemetry::Table& log, const MotorColumn
 
   // A load step during the Va step ends the segment Chen may use, and (by linearity, from the
   // steady state it starts in) fixes the torque scale D0 that Va alone cannot.
-  std::optional<identify::StepSegment> loadStep;
-  if (!c.tl.empty() && log.has(c.tl)) {
-    const auto& tl = log.column(c.tl);
-    const auto [lo, hi] = std::minmax_element(tl.begin(), tl.end());
-    if (*hi - *lo > 0) {
-      for (const auto& s : identify::findSteps(t, tl, w)) {
-        if (s.onset > first.onset && s.onset < first.end) {
-          loadStep = s;
-          break;
-        }
-      }
-    }
-  }
+  const std::optional<identify::StepSegment> loadStep = loadStepDuring(log, c, first, t, w);
   if (loadStep) first = identify::truncateSegment(first, loadStep->onset, w);
 
   // Which of the two fits failed, and what else than the motor can spoil both.
@@ -351,15 +442,7 @@ MotorIdentification identifyMotor(const telemetry::Table& log, const MotorColumn
   };
   MotorIdentification r;
   r.speed = fit(w, first, "the speed's fit (w/Va)");
-  identify::StepSegment currentStep = first;
-  currentStep.y0 = 0;
-  {
-    const std::size_t from = first.onset >= 10 ? first.onset - 10 : 0;
-    double sum = 0;
-    for (std::size_t k = from; k < first.onset; ++k) sum += ia[k];
-    currentStep.y0 = first.onset > from ? sum / double(first.onset - from) : ia[first.onset];
-  }
-  currentStep = identify::truncateSegment(currentStep, first.end, ia);
+  const identify::StepSegment currentStep = currentSegment(first, ia);
   r.current = fit(ia, currentStep, "the current's fit (ia/Va)");
 
   double peak = 0;
@@ -368,51 +451,11 @@ MotorIdentification identifyMotor(const telemetry::Table& log, const MotorColumn
   }
   r.raFromPeak = std::abs(first.amplitude) / peak;
 
-  const double kw = r.speed.k, kc = r.current.k;
-  const double t1 = r.current.estimate.tau1, t2 = r.current.estimate.tau2;
-  const double t3 = r.current.estimate.tau3;
-  DcMotor& m = r.motor;
-  m.la = t1 * t2 / (kc * t3);
-  const double jn = kc * t3, bn = kc;
-  m.ra = (t1 + t2 - m.la * bn) / jn;
-  const double kmn = kw;
-  m.ki = (1 - m.ra * bn) / kmn;
-  const struct {
-    const char* name;
-    double v;
-  } checks[] = {{"La", m.la}, {"J/D0", jn},   {"B/D0", bn},
-                {"Ra", m.ra}, {"Km/D0", kmn}, {"Ki", m.ki}};
-  for (const auto& ch : checks) {
-    if (!(ch.v > 0) || !std::isfinite(ch.v)) {
-      throw std::invalid_argument(
-          std::string("motor identification: the fits give a non-physical ") + ch.name + " = " +
-          formatNumber(ch.v) + " (is ia the armature current and w the speed of a DC motor?)");
-    }
-  }
-  if (loadStep) {
-    r.loadGain = (loadStep->yFinal - loadStep->y0) / loadStep->amplitude;
-  }
-  if (km) {
-    requirePositive("motor identification: Km", *km);
-    r.d0 = *km / kmn;
-    r.scaleSource = "Km given (" + formatNumber(*km) + " N m/A)";
-  } else if (loadStep) {
-    r.d0 = -m.ra / *r.loadGain;
-    r.scaleSource = "load step of " + formatNumber(loadStep->amplitude) +
-                    " N m at t = " + formatNumber(loadStep->t0) + " s (dw/dTL = -Ra/D0)";
-    if (!(r.d0 > 0)) {
-      throw std::invalid_argument(
-          "motor identification: the load step does not slow the motor "
-          "(dw/dTL = " +
-          formatNumber(*r.loadGain) + ")");
-    }
-  } else {
-    r.d0 = m.ki / kmn;
-    r.scaleSource = "assumed Km = Ki (SI units, ideal motor): no load step in the log, no --km";
-  }
-  m.j = jn * r.d0;
-  m.b = bn * r.d0;
-  m.km = kmn * r.d0;
+  const ScaledMotor sm = scaledMotor(r.speed, r.current);
+  r.motor.la = sm.la;
+  r.motor.ra = sm.ra;
+  r.motor.ki = sm.ki;
+  scaleMotor(sm, km, loadStep, r);
   return r;
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -143,7 +144,35 @@ struct SpeedArgs {
   bool json = false;
 };
 
-void runSpeed(SpeedArgs a) {
+/// Progress of a long run on stderr: on a terminal one line rewritten; in a log a line each tenth.
+std::function<void(double)> progressLine(const char* what) {
+  const bool tty = ::isatty(STDERR_FILENO);
+  return [what, tty, last = -1](double f) mutable {
+    const int pct = static_cast<int>(f * 100);
+    if (pct / 10 != last / 10 || pct == 100) {
+      if (tty) {
+        std::cerr << "\rlazo motor: " << what << " " << pct << " %" << std::flush;
+        if (pct == 100) std::cerr << "\n";
+      } else {
+        std::cerr << "lazo motor: " << what << " " << pct << " %\n";
+      }
+      last = pct;
+    }
+  };
+}
+
+/// The seed's run and the search's (unless --no-search), with the model's bounds.
+struct SpeedResult {
+  double stall = 0, bound = 0;  ///< N m: stall torque, steady-state bound at wref
+  cases::EulerStepCheck plantCheck;
+  cases::SpeedRampResult seed;
+  std::optional<cases::SpeedRampOptions> searchOptions;
+  cases::SpeedRampResult search;
+  /// The run --csv writes: the search's, else the seed's.
+  const cases::SpeedRampResult& shown() const { return searchOptions ? search : seed; }
+};
+
+SpeedResult simulateSpeed(const SpeedArgs& a) {
   cli::requireWork(a.o.duration / a.o.h, kMaxEulerSteps, "--duration / --h");
   if (!a.noSearch)
     cli::requireWork(a.searchDuration / a.o.h, kMaxEulerSteps, "--search-duration / --h");
@@ -151,40 +180,28 @@ void runSpeed(SpeedArgs a) {
   plot::requireImagePath("--plot", a.png);
   const cases::DcMotor& m = a.motor;
   m.validate();
-  const double stall = m.stallTorque(a.o.vmax);
-  const double bound = m.maxLoadAtSpeed(a.o.vmax, a.o.wref);
-  const cases::EulerStepCheck plantCheck = cases::checkEulerStep(m.model().a, a.o.h);
-  std::ostringstream t;
-  t << "lazo motor speed: item 4, PI speed control of the DC motor against a load-torque ramp\n"
-    << "  motor: " << motorText(m) << "\n"
-    << "  (the seed does not list the motor it used; the default is the classic course motor)\n"
-    << "  plant poles: " << polesText(m.model().a) << " 1/s; Euler bound h < "
-    << formatNumber(plantCheck.bound, 4) << " s; h = " << formatNumber(a.o.h) << " s\n"
-    << "  PI: Kp = " << formatNumber(a.o.kp) << ", Ki = " << formatNumber(a.o.ki)
-    << ", Kd = 0, as the seed's velocity form at Ts = h (A1 = Kp + Ki h/2, B1 = -Kp + Ki h/2), "
-       "|Va| <= "
-    << formatNumber(a.o.vmax) << " V, reference " << formatNumber(a.o.wref) << " rad/s\n";
-  if (!plantCheck.stable) std::cerr << "lazo motor: " << plantCheck.warning << "\n";
-
-  const bool tty = ::isatty(STDERR_FILENO);
-  auto progress = [tty](const char* what) {
-    return [what, tty, last = -1](double f) mutable {
-      const int pct = static_cast<int>(f * 100);
-      if (pct / 10 != last / 10 || pct == 100) {
-        // On a terminal one line rewritten; in a log a line each tenth.
-        if (tty) {
-          std::cerr << "\rlazo motor: " << what << " " << pct << " %" << std::flush;
-          if (pct == 100) std::cerr << "\n";
-        } else {
-          std::cerr << "lazo motor: " << what << " " << pct << " %\n";
-        }
-        last = pct;
-      }
-    };
-  };
+  SpeedResult r;
+  r.stall = m.stallTorque(a.o.vmax);
+  r.bound = m.maxLoadAtSpeed(a.o.vmax, a.o.wref);
+  r.plantCheck = cases::checkEulerStep(m.model().a, a.o.h);
+  if (!r.plantCheck.stable) std::cerr << "lazo motor: " << r.plantCheck.warning << "\n";
   cases::SpeedRampOptions seedRun = a.o;
-  seedRun.progress = progress("seed's run");
-  const cases::SpeedRampResult seed = cases::simulateSpeedRamp(m, seedRun);
+  seedRun.progress = progressLine("seed's run");
+  r.seed = cases::simulateSpeedRamp(m, seedRun);
+  if (!a.noSearch) {
+    cases::SpeedRampOptions s = a.o;
+    s.duration = a.searchDuration;
+    const double steps = std::floor(s.duration / s.h);
+    s.rampPerStep = a.searchRamp > 0 ? a.searchRamp : 1.25 * r.stall / steps;
+    s.progress = progressLine("search run");
+    r.search = cases::simulateSpeedRamp(m, s);
+    r.searchOptions = s;
+  }
+  return r;
+}
+
+void printSpeedRuns(std::ostream& t, const SpeedArgs& a, const SpeedResult& r) {
+  const cases::SpeedRampResult& seed = r.seed;
   t << "  closed-loop Euler bound (unsaturated PI loop) h < "
     << formatNumber(seed.closedLoopEulerBound, 4) << " s\n";
   t << "Seed's scenario: TL += " << formatNumber(a.o.rampPerStep) << " N m every step for "
@@ -201,45 +218,18 @@ void runSpeed(SpeedArgs a) {
       << (a.noSearch ? "" : "; the search below loads the motor until it loses the reference")
       << ")\n";
   }
-  json report = {{"motor", motorJson(m)},
-                 {"pi", {{"kp", a.o.kp}, {"ki", a.o.ki}, {"vmax", a.o.vmax}, {"wref", a.o.wref}}},
-                 {"h", a.o.h},
-                 {"plant_poles_euler_bound", plantCheck.bound},
-                 {"closed_loop_euler_bound", seed.closedLoopEulerBound},
-                 {"stall_torque", stall},
-                 {"steady_state_bound", bound},
-                 {"seed_run",
-                  {{"duration", a.o.duration},
-                   {"ramp_per_step", a.o.rampPerStep},
-                   {"final_torque", seed.finalTorque},
-                   {"final_speed", seed.finalSpeed},
-                   {"reach_time", seed.reachTime ? json(*seed.reachTime) : json(nullptr)},
-                   {"held", seed.reachedBand && !seed.lossTime}}},
-                 {"seed", {{"max_torque", 2.2e-5}}}};
-  const cases::SpeedRampResult* shown = &seed;
-  cases::SpeedRampResult search;
-  if (!a.noSearch) {
-    cases::SpeedRampOptions s = a.o;
-    s.duration = a.searchDuration;
-    const double steps = std::floor(s.duration / s.h);
-    s.rampPerStep = a.searchRamp > 0 ? a.searchRamp : 1.25 * stall / steps;
-    s.progress = progress("search run");
-    search = cases::simulateSpeedRamp(m, s);
-    shown = &search;
+  if (r.searchOptions) {
+    const cases::SpeedRampOptions& s = *r.searchOptions;
+    const cases::SpeedRampResult& search = r.search;
     t << "Search: TL ramped by " << formatNumber(s.rampPerStep, 4) << " N m per step ("
       << formatNumber(s.rampPerStep / s.h, 4) << " N m/s) to "
       << formatNumber(search.finalTorque, 4) << " N m over " << formatNumber(s.duration) << " s ("
       << search.steps << " Euler steps)\n";
-    json sj = {{"duration", s.duration},
-               {"ramp_per_step", s.rampPerStep},
-               {"final_torque", search.finalTorque}};
     if (search.lossTorque) {
       t << "  the speed leaves the " << formatNumber(100 * s.band) << " % band of "
         << formatNumber(a.o.wref) << " rad/s at t = " << formatNumber(*search.lossTime, 5)
         << " s, TL = " << formatNumber(*search.lossTorque, 5)
         << " N m: the largest load torque held\n";
-      sj["loss_time"] = *search.lossTime;
-      sj["max_torque_held"] = *search.lossTorque;
     } else {
       t << "  the speed held the reference to the end (TL = " << formatNumber(search.finalTorque, 4)
         << " N m)\n";
@@ -248,60 +238,119 @@ void runSpeed(SpeedArgs a) {
       t << "  the speed crosses zero (the seed's criterion) at t = "
         << formatNumber(*search.zeroTime, 5) << " s, TL = " << formatNumber(*search.zeroTorque, 5)
         << " N m\n";
-      sj["zero_time"] = *search.zeroTime;
-      sj["zero_torque"] = *search.zeroTorque;
     }
-    report["search"] = sj;
   }
+}
+
+std::string speedText(const SpeedArgs& a, const SpeedResult& r) {
+  const cases::DcMotor& m = a.motor;
+  std::ostringstream t;
+  t << "lazo motor speed: item 4, PI speed control of the DC motor against a load-torque ramp\n"
+    << "  motor: " << motorText(m) << "\n"
+    << "  (the seed does not list the motor it used; the default is the classic course motor)\n"
+    << "  plant poles: " << polesText(m.model().a) << " 1/s; Euler bound h < "
+    << formatNumber(r.plantCheck.bound, 4) << " s; h = " << formatNumber(a.o.h) << " s\n"
+    << "  PI: Kp = " << formatNumber(a.o.kp) << ", Ki = " << formatNumber(a.o.ki)
+    << ", Kd = 0, as the seed's velocity form at Ts = h (A1 = Kp + Ki h/2, B1 = -Kp + Ki h/2), "
+       "|Va| <= "
+    << formatNumber(a.o.vmax) << " V, reference " << formatNumber(a.o.wref) << " rad/s\n";
+  printSpeedRuns(t, a, r);
   t << "Bounds from the model: steady state at " << formatNumber(a.o.vmax) << " V and "
-    << formatNumber(a.o.wref) << " rad/s, Km (Vmax - Ki w)/Ra - B w = " << formatNumber(bound, 5)
-    << " N m; stall torque Km Vmax/Ra = " << formatNumber(stall, 5) << " N m\n"
+    << formatNumber(a.o.wref) << " rad/s, Km (Vmax - Ki w)/Ra - B w = " << formatNumber(r.bound, 5)
+    << " N m; stall torque Km Vmax/Ra = " << formatNumber(r.stall, 5) << " N m\n"
     << "Seed: TL,max ~ 2.2e-5 N m. It does not follow from its own description: its ramp (1e-12 N "
        "m "
        "per 1e-7 s step for 25 ms) reaches only "
     << formatNumber(2.5e-7, 3)
     << " N m, and its motor parameters are not given. With this motor the model "
        "holds the speed up to about the steady-state bound above.\n";
+  return t.str();
+}
 
+json speedJson(const SpeedArgs& a, const SpeedResult& r) {
+  const cases::SpeedRampResult& seed = r.seed;
+  json report = {{"motor", motorJson(a.motor)},
+                 {"pi", {{"kp", a.o.kp}, {"ki", a.o.ki}, {"vmax", a.o.vmax}, {"wref", a.o.wref}}},
+                 {"h", a.o.h},
+                 {"plant_poles_euler_bound", r.plantCheck.bound},
+                 {"closed_loop_euler_bound", seed.closedLoopEulerBound},
+                 {"stall_torque", r.stall},
+                 {"steady_state_bound", r.bound},
+                 {"seed_run",
+                  {{"duration", a.o.duration},
+                   {"ramp_per_step", a.o.rampPerStep},
+                   {"final_torque", seed.finalTorque},
+                   {"final_speed", seed.finalSpeed},
+                   {"reach_time", seed.reachTime ? json(*seed.reachTime) : json(nullptr)},
+                   {"held", seed.reachedBand && !seed.lossTime}}},
+                 {"seed", {{"max_torque", 2.2e-5}}}};
+  if (r.searchOptions) {
+    const cases::SpeedRampResult& search = r.search;
+    json sj = {{"duration", r.searchOptions->duration},
+               {"ramp_per_step", r.searchOptions->rampPerStep},
+               {"final_torque", search.finalTorque}};
+    if (search.lossTorque) {
+      sj["loss_time"] = *search.lossTime;
+      sj["max_torque_held"] = *search.lossTorque;
+    }
+    if (search.zeroTorque) {
+      sj["zero_time"] = *search.zeroTime;
+      sj["zero_torque"] = *search.zeroTorque;
+    }
+    report["search"] = sj;
+  }
+  return report;
+}
+
+/// The plot of the search's and the seed's runs; notes gets a line per trace that leaves its view.
+plot::Figure speedFigure(const SpeedArgs& a, const SpeedResult& result, std::string& notes) {
+  plot::Figure fig;
+  fig.title = "DC motor speed PI (seed 000, item 4)";
+  fig.sharex = false;
+  auto panels = [&](const cases::SpeedRampResult& r, const std::string& name, bool withBound) {
+    plot::Panel pw = plot::makePanel("w (rad/s)", "", name + ": speed w");
+    pw.series.push_back({r.t, r.w, "w", "-", false, "tab:blue"});
+    // Past the stall torque the frictionless motor runs backwards ever faster; keep the view on
+    // the reference and say where w leaves it.
+    notes += keepInView(pw, -0.5 * a.o.wref, 1.5 * a.o.wref, "rad/s");
+    pw.hlines.push_back({{"y", a.o.wref}, {"label", "reference"}, {"style", ":"}});
+    if (r.lossTime)
+      pw.vlines.push_back({{"x", *r.lossTime}, {"label", "reference lost"}, {"style", "--"}});
+    plot::Panel pt = plot::makePanel("TL (N m)", "", name + ": load torque TL");
+    pt.series.push_back({r.t, r.tl, "TL", "-", false, "tab:purple"});
+    if (withBound)
+      pt.hlines.push_back({{"y", result.bound}, {"label", "steady-state bound"}, {"style", "--"}});
+    plot::Panel pv = plot::makePanel("Va (V)", "t (s)", name + ": armature voltage Va");
+    pv.series.push_back({r.t, r.va, "Va", "-", false, "tab:green"});
+    fig.panels.push_back(pw);
+    fig.panels.push_back(pt);
+    fig.panels.push_back(pv);
+  };
+  if (!a.noSearch) panels(result.search, "search ramp", true);
+  panels(result.seed, "seed's ramp (" + formatNumber(a.o.duration * 1e3) + " ms)", false);
+  fig.height = 3.0 * double(fig.panels.size());
+  return fig;
+}
+
+void runSpeed(const SpeedArgs& a) {
+  const SpeedResult r = simulateSpeed(a);
+  std::string text = speedText(a, r);
+  json report = speedJson(a, r);
   if (!a.csv.empty()) {
+    const cases::SpeedRampResult& shown = r.shown();
     telemetry::Table tab{{"t", "w", "tl", "va", "ia"},
-                         {shown->t, shown->w, shown->tl, shown->va, shown->ia}};
+                         {shown.t, shown.w, shown.tl, shown.va, shown.ia}};
     telemetry::writeCsv(a.csv, tab, 10);
-    t << "wrote " << a.csv << "\n";
+    text += "wrote " + a.csv + "\n";
     report["csv"] = a.csv;
   }
   if (!a.png.empty()) {
-    plot::Figure fig;
-    fig.title = "DC motor speed PI (seed 000, item 4)";
-    fig.sharex = false;
     std::string notes;
-    auto panels = [&](const cases::SpeedRampResult& r, const std::string& name, bool withBound) {
-      plot::Panel pw = plot::makePanel("w (rad/s)", "", name + ": speed w");
-      pw.series.push_back({r.t, r.w, "w", "-", false, "tab:blue"});
-      // Past the stall torque the frictionless motor runs backwards ever faster; keep the view on
-      // the reference and say where w leaves it.
-      notes += keepInView(pw, -0.5 * a.o.wref, 1.5 * a.o.wref, "rad/s");
-      pw.hlines.push_back({{"y", a.o.wref}, {"label", "reference"}, {"style", ":"}});
-      if (r.lossTime)
-        pw.vlines.push_back({{"x", *r.lossTime}, {"label", "reference lost"}, {"style", "--"}});
-      plot::Panel pt = plot::makePanel("TL (N m)", "", name + ": load torque TL");
-      pt.series.push_back({r.t, r.tl, "TL", "-", false, "tab:purple"});
-      if (withBound)
-        pt.hlines.push_back({{"y", bound}, {"label", "steady-state bound"}, {"style", "--"}});
-      plot::Panel pv = plot::makePanel("Va (V)", "t (s)", name + ": armature voltage Va");
-      pv.series.push_back({r.t, r.va, "Va", "-", false, "tab:green"});
-      fig.panels.push_back(pw);
-      fig.panels.push_back(pt);
-      fig.panels.push_back(pv);
-    };
-    if (!a.noSearch) panels(search, "search ramp", true);
-    panels(seed, "seed's ramp (" + formatNumber(a.o.duration * 1e3) + " ms)", false);
-    fig.height = 3.0 * double(fig.panels.size());
-    plot::render(fig, a.png);
-    t << notes << "wrote " << a.png << "\n";
+    plot::render(speedFigure(a, r, notes), a.png);
+    text += notes + "wrote " + a.png + "\n";
     report["png"] = a.png;
   }
-  printReport(a.json, report, t.str());
+  printReport(a.json, report, text);
 }
 
 // ---- log (item 5's missing data) ------------------------------------------------------------
@@ -349,25 +398,30 @@ struct IdentifyArgs {
   bool tlGiven = false;  ///< --tl-column given: the log must have it
 };
 
-void runIdentify(const IdentifyArgs& a) {
-  if (a.log.empty()) throw std::invalid_argument("motor identify: --log FILE is required");
-  cli::requireDistinctOutputs({{"--log", a.log}, {"--csv", a.csv}, {"--plot", a.png}});
-  plot::requireImagePath("--plot", a.png);
-  const telemetry::Table table = telemetry::readCsv(a.log);
-  // The default "tl" may be absent (a log without a load step); a column asked for may not.
-  if (a.tlGiven && !a.columns.tl.empty() && !table.has(a.columns.tl)) {
-    throw std::invalid_argument("--tl-column: " + a.log + " has no column '" + a.columns.tl + "'");
-  }
-  const cases::MotorIdentification r = cases::identifyMotor(table, a.columns, a.km, a.chen);
+std::string fitLine(const identify::ChenFit& f) {
+  const auto& e = f.estimate;
+  return "K = " + formatNumber(f.k, 5) + ", T1 = " + formatNumber(e.tau1, 5) +
+         " s, T2 = " + formatNumber(e.tau2, 5) + " s, T3 = " + formatNumber(e.tau3, 5) +
+         " s (t1 = " + formatNumber(e.t1, 4) + " s, b = " + formatNumber(e.b, 3) + ", alphas " +
+         formatNumber(e.alpha1, 4) + ", " + formatNumber(e.alpha2, 4) + "; RMS " +
+         formatNumber(100 * f.rmsRelative, 3) + " % of the response)";
+}
+
+/// One row of the parameters' table: lazo's value on this log beside the seed's on its data.
+struct ParameterRow {
+  const char* name;
+  double lazo, seedValue;
+  const char* unit;
+};
+
+std::vector<ParameterRow> parameterRows(const cases::MotorIdentification& r) {
   const cases::DcMotor seed = cases::DcMotor::seedIdentified();
-  auto fitLine = [](const identify::ChenFit& f) {
-    const auto& e = f.estimate;
-    return "K = " + formatNumber(f.k, 5) + ", T1 = " + formatNumber(e.tau1, 5) +
-           " s, T2 = " + formatNumber(e.tau2, 5) + " s, T3 = " + formatNumber(e.tau3, 5) +
-           " s (t1 = " + formatNumber(e.t1, 4) + " s, b = " + formatNumber(e.b, 3) + ", alphas " +
-           formatNumber(e.alpha1, 4) + ", " + formatNumber(e.alpha2, 4) + "; RMS " +
-           formatNumber(100 * f.rmsRelative, 3) + " % of the response)";
-  };
+  return {{"Ra", r.motor.ra, seed.ra, "Ohm"},     {"La", r.motor.la, seed.la, "H"},
+          {"J", r.motor.j, seed.j, "kg m^2"},     {"B", r.motor.b, seed.b, "N m s"},
+          {"Ki", r.motor.ki, seed.ki, "V s/rad"}, {"Km", r.motor.km, seed.km, "N m/A"}};
+}
+
+std::string identifyText(const IdentifyArgs& a, const cases::MotorIdentification& r) {
   std::ostringstream t;
   t << "lazo motor identify: item 5, Chen's three-point method on " << a.log << "\n"
     << "  w/Va:  " << fitLine(r.speed) << "\n"
@@ -380,20 +434,11 @@ void runIdentify(const IdentifyArgs& a) {
     << formatNumber(r.current.estimate.tau1 + r.current.estimate.tau2, 5) << " s + 1\n"
     << "Physical parameters (from ia/Va's fit and w/Va's gain; scale D0 = Ra B + Km Ki = "
     << formatNumber(r.d0, 5) << " from the " << r.scaleSource << "):\n";
-  const struct {
-    const char* name;
-    double lazo, seedValue;
-    const char* unit;
-  } rows[] = {{"Ra", r.motor.ra, seed.ra, "Ohm"},     {"La", r.motor.la, seed.la, "H"},
-              {"J", r.motor.j, seed.j, "kg m^2"},     {"B", r.motor.b, seed.b, "N m s"},
-              {"Ki", r.motor.ki, seed.ki, "V s/rad"}, {"Km", r.motor.km, seed.km, "N m/A"}};
   t << "  " << std::left << std::setw(4) << "" << std::setw(14) << "lazo" << std::setw(12) << "seed"
     << "unit\n";
-  json params = json::object();
-  for (const auto& row : rows) {
+  for (const auto& row : parameterRows(r)) {
     t << "  " << std::setw(4) << row.name << std::setw(14) << formatNumber(row.lazo, 5)
       << std::setw(12) << formatNumber(row.seedValue, 5) << row.unit << "\n";
-    params[row.name] = {{"lazo", row.lazo}, {"seed", row.seedValue}};
   }
   t << std::right
     << "  the seed's own Ra = Va / ia(peak) on this log: " << formatNumber(r.raFromPeak, 5)
@@ -404,25 +449,45 @@ void runIdentify(const IdentifyArgs& a) {
        "N m/A should be equal in SI units for an ideal motor, and its eq. (20) writes w/Va with "
        "numerator Km Ki where the model gives Km. Va alone fixes J, B and Km only up to D0; lazo "
        "takes D0 from a load step in the log, from --km, or assumes Km = Ki.\n";
-  json report = {{"log", a.log},
-                 {"speed_fit",
-                  {{"K", r.speed.k},
-                   {"T1", r.speed.estimate.tau1},
-                   {"T2", r.speed.estimate.tau2},
-                   {"T3", r.speed.estimate.tau3},
-                   {"t1", r.speed.estimate.t1},
-                   {"rms_relative", r.speed.rmsRelative}}},
-                 {"current_fit",
-                  {{"K", r.current.k},
-                   {"T1", r.current.estimate.tau1},
-                   {"T2", r.current.estimate.tau2},
-                   {"T3", r.current.estimate.tau3},
-                   {"t1", r.current.estimate.t1},
-                   {"rms_relative", r.current.rmsRelative}}},
-                 {"parameters", params},
-                 {"D0", r.d0},
-                 {"scale_source", r.scaleSource},
-                 {"ra_from_peak", r.raFromPeak}};
+  return t.str();
+}
+
+json fitJson(const identify::ChenFit& f) {
+  return {{"K", f.k},
+          {"T1", f.estimate.tau1},
+          {"T2", f.estimate.tau2},
+          {"T3", f.estimate.tau3},
+          {"t1", f.estimate.t1},
+          {"rms_relative", f.rmsRelative}};
+}
+
+json identifyJson(const IdentifyArgs& a, const cases::MotorIdentification& r) {
+  json params = json::object();
+  for (const auto& row : parameterRows(r)) {
+    params[row.name] = {{"lazo", row.lazo}, {"seed", row.seedValue}};
+  }
+  return {{"log", a.log},
+          {"speed_fit", fitJson(r.speed)},
+          {"current_fit", fitJson(r.current)},
+          {"parameters", params},
+          {"D0", r.d0},
+          {"scale_source", r.scaleSource},
+          {"ra_from_peak", r.raFromPeak}};
+}
+
+void runIdentify(const IdentifyArgs& a) {
+  if (a.log.empty()) throw std::invalid_argument("motor identify: --log FILE is required");
+  cli::requireDistinctOutputs({{"--log", a.log}, {"--csv", a.csv}, {"--plot", a.png}});
+  plot::requireImagePath("--plot", a.png);
+  const telemetry::Table table = telemetry::readCsv(a.log);
+  // The default "tl" may be absent (a log without a load step); a column asked for may not.
+  if (a.tlGiven && !a.columns.tl.empty() && !table.has(a.columns.tl)) {
+    throw std::invalid_argument("--tl-column: " + a.log + " has no column '" + a.columns.tl + "'");
+  }
+  const cases::MotorIdentification r = cases::identifyMotor(table, a.columns, a.km, a.chen);
+  std::string text = identifyText(a, r);
+  json report = identifyJson(a, r);
+  // The log over the speed's step, beside the two models.
   const std::vector<double>& tt = table.column(a.columns.time);
   const std::vector<double>& w = table.column(a.columns.w);
   const std::vector<double>& ia = table.column(a.columns.ia);
@@ -436,7 +501,7 @@ void runIdentify(const IdentifyArgs& a) {
     telemetry::Table tab{{"t", "w", "w_model", "ia", "ia_model"},
                          {ts, ws, r.speed.model, is, r.current.model}};
     telemetry::writeCsv(a.csv, tab, 10);
-    t << "wrote " << a.csv << "\n";
+    text += "wrote " + a.csv + "\n";
     report["csv"] = a.csv;
   }
   if (!a.png.empty()) {
@@ -450,10 +515,10 @@ void runIdentify(const IdentifyArgs& a) {
     pi.series.push_back({ts, r.current.model, "Chen model", "--", false, "tab:red"});
     fig.panels = {pw, pi};
     plot::render(fig, a.png);
-    t << "wrote " << a.png << "\n";
+    text += "wrote " + a.png + "\n";
     report["png"] = a.png;
   }
-  printReport(a.json, report, t.str());
+  printReport(a.json, report, text);
 }
 
 // ---- angle (item 6) -------------------------------------------------------------------------
@@ -469,59 +534,68 @@ struct AngleArgs {
   bool json = false;
 };
 
-void runAngle(AngleArgs a) {
+/// One gain set of the angle runs and its run.
+struct AngleRun {
+  std::string name;
+  double kp, ki, kd;
+  cases::AnglePidResult result;
+};
+
+/// The options the runs share (engine and anti-windup from their names), checked.
+cases::AnglePidOptions angleOptions(const AngleArgs& a) {
   cli::requireWork(a.o.duration / a.o.ts, kMaxEulerSteps, "--duration / --ts");
   if (a.engine == "euler") {
     cli::requireWork(a.o.duration / a.o.eulerStep, kMaxEulerSteps, "--duration / --euler-step");
   }
   cli::requireDistinctOutputs({{"--csv", a.csv}, {"--plot", a.png}});
   plot::requireImagePath("--plot", a.png);
+  cases::AnglePidOptions o = a.o;
+  o.engine = a.engine == "euler" ? cases::Engine::kEuler : cases::Engine::kExact;
+  o.antiWindup = record::antiWindupFromName(a.antiWindup);
+  return o;
+}
+
+/// The gain sets --gains (or --kp, --ki-pid, --kd) names, without their runs.
+std::vector<AngleRun> gainSets(const AngleArgs& a) {
+  std::vector<AngleRun> sets;
+  if (a.kp || a.ki || a.kd) {
+    sets.push_back({"custom", a.kp.value_or(0), a.ki.value_or(0), a.kd.value_or(0), {}});
+  } else {
+    if (a.gains == "suggested" || a.gains == "both")
+      sets.push_back({"suggested", 0.1, 0.01, 5, {}});
+    if (a.gains == "final" || a.gains == "both") sets.push_back({"final", 2000, 5000, 10, {}});
+  }
+  return sets;
+}
+
+void printAngleSetup(std::ostream& t, const AngleArgs& a, const cases::AnglePidOptions& o) {
   const cases::DcMotor& m = a.motor;
   const lti::StateSpace sys = m.model();
   const Eigen::Vector3d den = m.denominator();
-  a.o.engine = a.engine == "euler" ? cases::Engine::kEuler : cases::Engine::kExact;
-  a.o.antiWindup = record::antiWindupFromName(a.antiWindup);
-  struct Set {
-    std::string name;
-    double kp, ki, kd;
-  };
-  std::vector<Set> sets;
-  if (a.kp || a.ki || a.kd) {
-    sets.push_back({"custom", a.kp.value_or(0), a.ki.value_or(0), a.kd.value_or(0)});
-  } else {
-    if (a.gains == "suggested" || a.gains == "both") sets.push_back({"suggested", 0.1, 0.01, 5});
-    if (a.gains == "final" || a.gains == "both") sets.push_back({"final", 2000, 5000, 10});
-  }
-  const double euBound = cases::eulerStabilityBound(sys.a);
-  std::ostringstream t;
   t << "lazo motor angle: item 6, discrete PID of the motor angle, reference "
-    << formatNumber(a.o.ref) << " rad, Ts = " << formatNumber(a.o.ts)
-    << " s, |u| <= " << formatNumber(a.o.vmax) << " V, load " << formatNumber(a.o.loadTorque)
-    << " N m from " << formatNumber(a.o.loadStart) << " to " << formatNumber(a.o.loadEnd) << " s, "
-    << formatNumber(a.o.duration) << " s\n"
+    << formatNumber(o.ref) << " rad, Ts = " << formatNumber(o.ts)
+    << " s, |u| <= " << formatNumber(o.vmax) << " V, load " << formatNumber(o.loadTorque)
+    << " N m from " << formatNumber(o.loadStart) << " to " << formatNumber(o.loadEnd) << " s, "
+    << formatNumber(o.duration) << " s\n"
     << "  motor: " << motorText(m) << "\n"
     << "  D(s)/D0 = " << formatNumber(den(0) / den(2), 4) << " s^2 + "
     << formatNumber(den(1) / den(2), 4) << " s + 1; poles " << polesText(sys.a)
-    << " 1/s; Euler bound h < " << formatNumber(euBound, 4) << " s\n"
+    << " 1/s; Euler bound h < " << formatNumber(cases::eulerStabilityBound(sys.a), 4) << " s\n"
     << "  plant engine: "
-    << (a.o.engine == cases::Engine::kExact
+    << (o.engine == cases::Engine::kExact
             ? std::string("exact ZOH over each Ts (load edges at their own instants)")
-            : "Euler, step " + formatNumber(a.o.eulerStep) + " s")
+            : "Euler, step " + formatNumber(o.eulerStep) + " s")
     << "; controller: the core's DifferenceEquation with the seed's A1, B1, C1, u(k-1) stored "
-    << (a.o.antiWindup == core::AntiWindup::kNone ? "before the clamp"
-                                                  : "after the clamp (as the seed's script)")
+    << (o.antiWindup == core::AntiWindup::kNone ? "before the clamp"
+                                                : "after the clamp (as the seed's script)")
     << "\n";
-  if (a.o.antiWindup != core::AntiWindup::kNone) {
+  if (o.antiWindup != core::AntiWindup::kNone) {
     t << "  note: with u(k-1) stored after the clamp, the first samples' derivative kick (+C1, "
          "then "
          "-2 C1 on e(0) = ref) is clipped on the way up and not on the way down: u(k-1) starts "
          "near "
          "-12 V, and weak P and I terms (the suggested gains) cannot undo that, so the angle runs "
          "the wrong way first (compare --anti-windup none)\n";
-  }
-  if (a.o.engine == cases::Engine::kEuler) {
-    const auto c = cases::checkEulerStep(sys.a, a.o.ts / std::ceil(a.o.ts / a.o.eulerStep - 1e-9));
-    if (!c.stable) std::cerr << "lazo motor: " << c.warning << "\n";
   }
   t << "  where the seed differs: it quotes G(s) = K/(0.01432 s^2 + 0.346 s + 1) with poles -17.9 "
        "and -4.0 (that polynomial's roots are -3.36 and -20.8, and its parameters give the D(s) "
@@ -532,120 +606,174 @@ void runAngle(AngleArgs a) {
        "modmotor_ang drives the speed with Ki Va (the model: Km Va) and the load as -TL/J (the "
        "model: -(Ra TL + La dTL/dt)/(J La)), which makes the load's static effect La/Ra = 1/"
     << formatNumber(m.ra / m.la, 4) << " of the model's; lazo integrates the physical model.\n";
+}
+
+/// One run's lines of the report.
+void printAngleRun(std::ostream& t, const AngleRun& s, const cases::AnglePidOptions& o) {
+  const cases::AnglePidResult& r = s.result;
+  t << s.name << " gains Kp = " << formatNumber(s.kp) << ", Ki = " << formatNumber(s.ki)
+    << ", Kd = " << formatNumber(s.kd) << ": A1 = " << formatNumber(r.coefficients.a1)
+    << ", B1 = " << formatNumber(r.coefficients.b1) << ", C1 = " << formatNumber(r.coefficients.c1)
+    << "\n";
+  if (r.diverged) {
+    t << "  the simulation diverged at t = " << formatNumber(*r.divergedAt) << " s\n";
+    return;
+  }
+  if (r.beforeLoad) {
+    const auto& bm = *r.beforeLoad;
+    // The metrics of the step alone: from 0 to the load's start.
+    const std::string before = "before the load at " + formatNumber(o.loadStart) + " s";
+    t << "  " << before << ": theta error " << formatNumber(r.errorAtLoad, 4)
+      << " rad; rise (10-90 %) "
+      << (bm.riseTime ? formatNumber(*bm.riseTime, 4) + " s" : std::string("not by then"))
+      << "; settling (" << formatNumber(100 * o.band) << " % of the reference) "
+      << (bm.settlingTime ? formatNumber(*bm.settlingTime, 4) + " s" : std::string("not by then"))
+      << "; overshoot " << formatNumber(bm.overshootPercent, 4) << " %\n";
+  }
+  if (r.loadEffectMax) {
+    t << "  load effect (theta minus the same run without the load): largest "
+      << formatNumber(*r.loadEffectMax, 4) << " rad at t = " << formatNumber(*r.loadEffectTime, 4)
+      << " s, at the end " << formatNumber(*r.loadEffectFinal, 3) << " rad\n";
+  }
+  t << "  from the load on: largest |theta - ref| " << formatNumber(r.maxDeviationLoad, 4)
+    << " rad at t = " << formatNumber(r.maxDeviationTime, 4) << " s; back within the band "
+    << (r.recoveryTime ? formatNumber(*r.recoveryTime, 4) + " s after the load ends"
+                       : std::string("never"))
+    << "; final error " << formatNumber(r.finalError, 4) << " rad; last second peak-to-peak "
+    << formatNumber(r.tailPeakToPeak, 4) << " rad; u saturated "
+    << formatNumber(100 * r.saturatedFraction, 3) << " % of the samples\n";
+}
+
+json angleRunJson(const AngleRun& s) {
+  const cases::AnglePidResult& r = s.result;
+  json rj = {{"name", s.name},
+             {"kp", s.kp},
+             {"ki", s.ki},
+             {"kd", s.kd},
+             {"A1", r.coefficients.a1},
+             {"B1", r.coefficients.b1},
+             {"C1", r.coefficients.c1},
+             {"diverged", r.diverged}};
+  if (r.diverged) {
+    rj["diverged_at"] = *r.divergedAt;
+    return rj;
+  }
+  if (r.beforeLoad) {
+    const auto& bm = *r.beforeLoad;
+    rj["rise_time"] = bm.riseTime ? json(*bm.riseTime) : json(nullptr);
+    rj["settling_time"] = bm.settlingTime ? json(*bm.settlingTime) : json(nullptr);
+    rj["overshoot_percent"] = bm.overshootPercent;
+  }
+  if (r.loadEffectMax) {
+    rj["load_effect_max"] = *r.loadEffectMax;
+    rj["load_effect_time"] = *r.loadEffectTime;
+    rj["load_effect_final"] = *r.loadEffectFinal;
+  }
+  rj["error_at_load"] = r.errorAtLoad;
+  rj["max_deviation_load"] = r.maxDeviationLoad;
+  rj["recovery_time"] = r.recoveryTime ? json(*r.recoveryTime) : json(nullptr);
+  rj["final_error"] = r.finalError;
+  rj["tail_peak_to_peak"] = r.tailPeakToPeak;
+  rj["saturated_fraction"] = r.saturatedFraction;
+  return rj;
+}
+
+json angleJson(const AngleArgs& a, const std::vector<AngleRun>& runs) {
   json report = {
-      {"motor", motorJson(m)},
+      {"motor", motorJson(a.motor)},
       {"ts", a.o.ts},
       {"ref", a.o.ref},
       {"vmax", a.o.vmax},
       {"load", {{"torque", a.o.loadTorque}, {"start", a.o.loadStart}, {"end", a.o.loadEnd}}},
-      {"euler_bound", euBound},
+      {"euler_bound", cases::eulerStabilityBound(a.motor.model().a)},
       {"engine", a.engine},
       {"runs", json::array()}};
-  plot::Figure fig;
-  fig.title = "DC motor angle PID (seed 000, item 6)";
-  plot::Panel pth = plot::makePanel("theta (rad)", "", ""),
-              ptl = plot::makePanel("TL (N m)", "", ""), pu = plot::makePanel("u (V)", "t (s)", "");
-  pth.hlines.push_back({{"y", a.o.ref}, {"label", "reference"}, {"style", ":"}});
+  for (const AngleRun& s : runs) report["runs"].push_back(angleRunJson(s));
+  return report;
+}
+
+/// --csv: t, tl (of the first run), then theta and u of each run on the first run's grid.
+telemetry::Table angleTable(const std::vector<AngleRun>& runs) {
   telemetry::Table tab{{"t"}, {}};
-  const char* colors[] = {"tab:blue", "tab:red", "tab:green"};
-  std::size_t idx = 0;
-  for (const auto& s : sets) {
-    cases::AnglePidOptions o = a.o;
-    o.kp = s.kp;
-    o.ki = s.ki;
-    o.kd = s.kd;
-    const cases::AnglePidResult r = cases::simulateAnglePid(m, o);
-    t << s.name << " gains Kp = " << formatNumber(s.kp) << ", Ki = " << formatNumber(s.ki)
-      << ", Kd = " << formatNumber(s.kd) << ": A1 = " << formatNumber(r.coefficients.a1)
-      << ", B1 = " << formatNumber(r.coefficients.b1)
-      << ", C1 = " << formatNumber(r.coefficients.c1) << "\n";
-    json rj = {{"name", s.name},
-               {"kp", s.kp},
-               {"ki", s.ki},
-               {"kd", s.kd},
-               {"A1", r.coefficients.a1},
-               {"B1", r.coefficients.b1},
-               {"C1", r.coefficients.c1},
-               {"diverged", r.diverged}};
-    if (r.diverged) {
-      t << "  the simulation diverged at t = " << formatNumber(*r.divergedAt) << " s\n";
-      rj["diverged_at"] = *r.divergedAt;
-    } else {
-      if (r.beforeLoad) {
-        const auto& bm = *r.beforeLoad;
-        // The metrics of the step alone: from 0 to the load's start.
-        const std::string before = "before the load at " + formatNumber(a.o.loadStart) + " s";
-        t << "  " << before << ": theta error " << formatNumber(r.errorAtLoad, 4)
-          << " rad; rise (10-90 %) "
-          << (bm.riseTime ? formatNumber(*bm.riseTime, 4) + " s" : std::string("not by then"))
-          << "; settling (" << formatNumber(100 * a.o.band) << " % of the reference) "
-          << (bm.settlingTime ? formatNumber(*bm.settlingTime, 4) + " s"
-                              : std::string("not by then"))
-          << "; overshoot " << formatNumber(bm.overshootPercent, 4) << " %\n";
-        rj["rise_time"] = bm.riseTime ? json(*bm.riseTime) : json(nullptr);
-        rj["settling_time"] = bm.settlingTime ? json(*bm.settlingTime) : json(nullptr);
-        rj["overshoot_percent"] = bm.overshootPercent;
-      }
-      if (r.loadEffectMax) {
-        t << "  load effect (theta minus the same run without the load): largest "
-          << formatNumber(*r.loadEffectMax, 4)
-          << " rad at t = " << formatNumber(*r.loadEffectTime, 4) << " s, at the end "
-          << formatNumber(*r.loadEffectFinal, 3) << " rad\n";
-        rj["load_effect_max"] = *r.loadEffectMax;
-        rj["load_effect_time"] = *r.loadEffectTime;
-        rj["load_effect_final"] = *r.loadEffectFinal;
-      }
-      t << "  from the load on: largest |theta - ref| " << formatNumber(r.maxDeviationLoad, 4)
-        << " rad at t = " << formatNumber(r.maxDeviationTime, 4) << " s; back within the band "
-        << (r.recoveryTime ? formatNumber(*r.recoveryTime, 4) + " s after the load ends"
-                           : std::string("never"))
-        << "; final error " << formatNumber(r.finalError, 4) << " rad; last second peak-to-peak "
-        << formatNumber(r.tailPeakToPeak, 4) << " rad; u saturated "
-        << formatNumber(100 * r.saturatedFraction, 3) << " % of the samples\n";
-      rj["error_at_load"] = r.errorAtLoad;
-      rj["max_deviation_load"] = r.maxDeviationLoad;
-      rj["recovery_time"] = r.recoveryTime ? json(*r.recoveryTime) : json(nullptr);
-      rj["final_error"] = r.finalError;
-      rj["tail_peak_to_peak"] = r.tailPeakToPeak;
-      rj["saturated_fraction"] = r.saturatedFraction;
-    }
-    report["runs"].push_back(rj);
-    const std::string c = colors[idx++ % 3];
-    pth.series.push_back({r.t, r.theta, s.name, "-", false, c});
-    pu.series.push_back({r.t, r.u, s.name, "-", true, c});
-    if (idx == 1) ptl.series.push_back({r.t, r.tl, "TL", "-", true, "tab:purple"});
+  for (std::size_t idx = 0; idx < runs.size(); ++idx) {
+    const cases::AnglePidResult& r = runs[idx].result;
     if (tab.columns.empty() || tab.columns[0].empty()) {
       tab.columns = {r.t};
       tab.names = {"t"};
     }
     if (r.t.size() == tab.columns[0].size()) {
-      if (idx == 1) {
+      if (idx == 0) {
         tab.names.push_back("tl");
         tab.columns.push_back(r.tl);
       }
-      tab.names.push_back("theta_" + s.name);
+      tab.names.push_back("theta_" + runs[idx].name);
       tab.columns.push_back(r.theta);
-      tab.names.push_back("u_" + s.name);
+      tab.names.push_back("u_" + runs[idx].name);
       tab.columns.push_back(r.u);
     }
+  }
+  return tab;
+}
+
+/// The plot of theta, TL and u; notes gets a line per trace that leaves theta's view.
+plot::Figure angleFigure(const AngleArgs& a, const std::vector<AngleRun>& runs,
+                         std::string& notes) {
+  plot::Figure fig;
+  fig.title = "DC motor angle PID (seed 000, item 6)";
+  plot::Panel pth = plot::makePanel("theta (rad)", "", ""),
+              ptl = plot::makePanel("TL (N m)", "", ""), pu = plot::makePanel("u (V)", "t (s)", "");
+  pth.hlines.push_back({{"y", a.o.ref}, {"label", "reference"}, {"style", ":"}});
+  const char* colors[] = {"tab:blue", "tab:red", "tab:green"};
+  for (std::size_t idx = 0; idx < runs.size(); ++idx) {
+    const cases::AnglePidResult& r = runs[idx].result;
+    const std::string c = colors[idx % 3];
+    pth.series.push_back({r.t, r.theta, runs[idx].name, "-", false, c});
+    pu.series.push_back({r.t, r.u, runs[idx].name, "-", true, c});
+    if (idx == 0) ptl.series.push_back({r.t, r.tl, "TL", "-", true, "tab:purple"});
+  }
+  // A run that goes the wrong way (the suggested gains reach -10.9 rad) must not set the view.
+  const auto [lo, hi] = robustView(pth.series, a.o.ref);
+  notes += keepInView(pth, lo, hi, "rad");
+  // Drawn last is on top: the final gains' u chatters across the whole +-12 V and would hide
+  // the others' u, so the runs are drawn in reverse there.
+  std::reverse(pu.series.begin(), pu.series.end());
+  fig.panels = {pth, ptl, pu};
+  return fig;
+}
+
+void runAngle(const AngleArgs& a) {
+  const cases::AnglePidOptions options = angleOptions(a);
+  std::vector<AngleRun> runs = gainSets(a);
+  std::ostringstream t;
+  printAngleSetup(t, a, options);
+  if (options.engine == cases::Engine::kEuler) {
+    const lti::StateSpace sys = a.motor.model();
+    const auto c =
+        cases::checkEulerStep(sys.a, options.ts / std::ceil(options.ts / options.eulerStep - 1e-9));
+    if (!c.stable) std::cerr << "lazo motor: " << c.warning << "\n";
+  }
+  for (AngleRun& s : runs) {
+    cases::AnglePidOptions o = options;
+    o.kp = s.kp;
+    o.ki = s.ki;
+    o.kd = s.kd;
+    s.result = cases::simulateAnglePid(a.motor, o);
+    printAngleRun(t, s, options);
   }
   if (!(a.kp || a.ki || a.kd)) {
     t << "  seed: the suggested gains were 'very slow'; the final ones regulate 1 rad with a "
          "small +-0.02 rad oscillation (the seed's figures; its data are not included)\n";
   }
+  json report = angleJson(a, runs);
   if (!a.csv.empty()) {
-    telemetry::writeCsv(a.csv, tab, 10);
+    telemetry::writeCsv(a.csv, angleTable(runs), 10);
     t << "wrote " << a.csv << "\n";
     report["csv"] = a.csv;
   }
   if (!a.png.empty()) {
-    // A run that goes the wrong way (the suggested gains reach -10.9 rad) must not set the view.
-    const auto [lo, hi] = robustView(pth.series, a.o.ref);
-    t << keepInView(pth, lo, hi, "rad");
-    // Drawn last is on top: the final gains' u chatters across the whole +-12 V and would hide
-    // the others' u, so the runs are drawn in reverse there.
-    std::reverse(pu.series.begin(), pu.series.end());
-    fig.panels = {pth, ptl, pu};
+    std::string notes;
+    const plot::Figure fig = angleFigure(a, runs, notes);
+    t << notes;
     plot::render(fig, a.png);
     t << "wrote " << a.png << "\n";
     report["png"] = a.png;
@@ -653,15 +781,7 @@ void runAngle(AngleArgs a) {
   printReport(a.json, report, t.str());
 }
 
-}  // namespace
-
-void addMotorCommand(CLI::App& app) {
-  CLI::App* motor =
-      app.add_subcommand("motor",
-                         "DC motor case study (seed 000, items 4-6): speed PI against a load ramp, "
-                         "identification from step logs, discrete PID angle control");
-  motor->require_subcommand(1);
-
+void addSpeedCommand(CLI::App* motor) {
   auto sp = std::make_shared<SpeedArgs>();
   CLI::App* s = motor->add_subcommand(
       "speed", "item 4: largest load torque at which the PI holds the speed reference (Euler)");
@@ -704,7 +824,9 @@ void addMotorCommand(CLI::App& app) {
   s->add_option("--plot", sp->png, "plot speed, load and Va")->check(cli::outputFile());
   s->add_flag("--json", sp->json, "print the report as JSON");
   s->callback([sp] { runSpeed(*sp); });
+}
 
+void addLogCommand(CLI::App* motor) {
   auto lg = std::make_shared<LogArgs>();
   CLI::App* l = motor->add_subcommand(
       "log",
@@ -738,7 +860,9 @@ void addMotorCommand(CLI::App& app) {
       ->capture_default_str();
   l->add_flag("--json", lg->json, "print the report as JSON");
   l->callback([lg] { runLog(*lg); });
+}
 
+void addMotorIdentifyCommand(CLI::App* motor) {
   auto id = std::make_shared<IdentifyArgs>();
   CLI::App* i = motor->add_subcommand(
       "identify", "item 5: Chen on w/Va and ia/Va of a step log, then Ra, La, J, B, Ki, Km");
@@ -765,7 +889,9 @@ void addMotorCommand(CLI::App& app) {
     id->tlGiven = tl->count() > 0;
     runIdentify(*id);
   });
+}
 
+void addAngleCommand(CLI::App* motor) {
   auto an = std::make_shared<AngleArgs>();
   CLI::App* a = motor->add_subcommand(
       "angle",
@@ -815,6 +941,21 @@ void addMotorCommand(CLI::App& app) {
   a->add_option("--plot", an->png, "plot theta, TL and u")->check(cli::outputFile());
   a->add_flag("--json", an->json, "print the report as JSON");
   a->callback([an] { runAngle(*an); });
+}
+
+}  // namespace
+
+void addMotorCommand(CLI::App& app) {
+  CLI::App* motor =
+      app.add_subcommand("motor",
+                         "DC motor case study (seed 000, items 4-6): speed PI against a load ramp, "
+                         "identification from step logs, discrete PID angle control");
+  motor->require_subcommand(1);
+
+  addSpeedCommand(motor);
+  addLogCommand(motor);
+  addMotorIdentifyCommand(motor);
+  addAngleCommand(motor);
 }
 
 }  // namespace cli

@@ -65,11 +65,13 @@ struct RlcArgs {
 
 constexpr double kMaxSteps = 2e6;
 
-void run(const RlcArgs& a) {
-  const lti::StateSpace sys = a.rlc.model();
-  const auto p = cases::poles(sys.a);
-  const cases::StepRule rule = cases::seedStepRule(sys.a);
-  const double h = a.h > 0 ? a.h : rule.h;
+/// The step of the Euler run: the given --h, else the seed's rule's.
+double eulerStep(const RlcArgs& a, const cases::StepRule& rule) {
+  return a.h > 0 ? a.h : rule.h;
+}
+
+/// The checks before any work.
+void checkRlcArgs(const RlcArgs& a, double h) {
   // Every Euler step and its exact counterpart are kept: bounded memory and time.
   cli::requireWork(a.duration / h, kMaxSteps, "--duration / --h",
                    "a larger --h or a shorter --duration");
@@ -85,81 +87,105 @@ void run(const RlcArgs& a) {
       throw std::invalid_argument("--log-dt must be below --log-duration");
     }
   }
-  const cases::EulerStepCheck check = cases::checkEulerStep(sys.a, h);
-  // The seed's figures only beside the seed's circuit (and its step rule for h).
-  const bool seedCircuit = a.rlc == cases::SeriesRlc();
-  const double wn = 1 / std::sqrt(a.rlc.l * a.rlc.c);
-  const double zeta = a.rlc.r / 2 * std::sqrt(a.rlc.c / a.rlc.l);
+}
 
+const char* const kOutputNames[] = {"vR", "vC", "i"};
+
+/// The circuit's model, its step rule and the Euler run against the exact solution.
+struct RlcResult {
+  lti::StateSpace sys;
+  std::vector<std::complex<double>> p;  ///< poles
+  cases::StepRule rule;
+  double h = 0;
+  cases::EulerStepCheck check;
+  bool seedCircuit = false;  ///< the seed's figures only beside the seed's circuit
+  double wn = 0, zeta = 0;
+  cases::Trajectory euler, exact;
+  /// Per output (kOutputNames): largest |Euler - exact|, against the exact response to the
+  /// input Euler saw (the integration error alone), and the exact response's peak.
+  double maxErr[3] = {0, 0, 0}, maxErrIntegration[3] = {0, 0, 0}, peak[3] = {0, 0, 0};
+  bool finite = true;
+};
+
+RlcResult simulateRlc(const RlcArgs& a) {
+  RlcResult r;
+  r.sys = a.rlc.model();
+  r.p = cases::poles(r.sys.a);
+  r.rule = cases::seedStepRule(r.sys.a);
+  r.h = eulerStep(a, r.rule);
+  checkRlcArgs(a, r.h);
+  r.check = cases::checkEulerStep(r.sys.a, r.h);
+  r.seedCircuit = a.rlc == cases::SeriesRlc();
+  r.wn = 1 / std::sqrt(a.rlc.l * a.rlc.c);
+  r.zeta = a.rlc.r / 2 * std::sqrt(a.rlc.c / a.rlc.l);
   const cases::PiecewiseInput input =
       cases::alternatingSteps(a.amplitude, 0, a.halfPeriod, a.duration);
-  const cases::Trajectory euler = cases::simulateEuler(sys, input, h, a.duration);
-  const cases::Trajectory exact = cases::simulateExact(sys, input, euler.t);
+  r.euler = cases::simulateEuler(r.sys, input, r.h, a.duration);
+  r.exact = cases::simulateExact(r.sys, input, r.euler.t);
   // The same input as Euler saw (sampled on its grid and held) integrated exactly: the difference
   // to Euler is the integration error alone.
-  cases::PiecewiseInput sampled{euler.t, euler.u};
-  const cases::Trajectory exactSampled = cases::simulateExact(sys, sampled, euler.t);
-  const char* names[] = {"vR", "vC", "i"};
-  double maxErr[3] = {0, 0, 0}, peak[3] = {0, 0, 0}, maxErrIntegration[3] = {0, 0, 0};
-  bool finite = true;
-  for (std::size_t k = 0; k < euler.t.size(); ++k) {
+  cases::PiecewiseInput sampled{r.euler.t, r.euler.u};
+  const cases::Trajectory exactSampled = cases::simulateExact(r.sys, sampled, r.euler.t);
+  for (std::size_t k = 0; k < r.euler.t.size(); ++k) {
     for (int o = 0; o < 3; ++o) {
-      const double e = std::abs(euler.y[k](o) - exact.y[k](o));
-      if (!std::isfinite(e)) finite = false;
-      maxErr[o] = std::max(maxErr[o], e);
-      maxErrIntegration[o] =
-          std::max(maxErrIntegration[o], std::abs(euler.y[k](o) - exactSampled.y[k](o)));
-      peak[o] = std::max(peak[o], std::abs(exact.y[k](o)));
+      const double e = std::abs(r.euler.y[k](o) - r.exact.y[k](o));
+      if (!std::isfinite(e)) r.finite = false;
+      r.maxErr[o] = std::max(r.maxErr[o], e);
+      r.maxErrIntegration[o] =
+          std::max(r.maxErrIntegration[o], std::abs(r.euler.y[k](o) - exactSampled.y[k](o)));
+      r.peak[o] = std::max(r.peak[o], std::abs(r.exact.y[k](o)));
     }
   }
+  return r;
+}
 
-  std::ostringstream t;
-  t << "lazo rlc: series RLC" << (seedCircuit ? " (seed 000, item 1)" : "")
+/// The circuit, its matrices and poles, the step rule and Euler's stability bound.
+void printModel(std::ostream& t, const RlcArgs& a, const RlcResult& r) {
+  const auto& p = r.p;
+  t << "lazo rlc: series RLC" << (r.seedCircuit ? " (seed 000, item 1)" : "")
     << ", R = " << formatNumber(a.rlc.r) << " Ohm, L = " << formatNumber(a.rlc.l * 1e3)
     << " mH, C = " << formatNumber(a.rlc.c * 1e6) << " uF\n"
     << "  x = [i, vC], u = ve, dx/dt = A x + B u; outputs y = [vR, vC, i] = Cy x (the seed's C = "
        "[R 0] "
        "is the vR row)\n"
     << "  A =\n"
-    << matrixText(sys.a, "    ") << "  B =\n"
-    << matrixText(sys.b, "    ") << "  Cy =\n"
-    << matrixText(sys.c, "    ") << "  det(sI - A) = s^2 + " << formatNumber(a.rlc.r / a.rlc.l)
-    << " s + " << formatNumber(1 / (a.rlc.l * a.rlc.c)) << ";  wn = " << formatNumber(wn)
-    << " rad/s, zeta = " << formatNumber(zeta, 4) << "\n"
+    << matrixText(r.sys.a, "    ") << "  B =\n"
+    << matrixText(r.sys.b, "    ") << "  Cy =\n"
+    << matrixText(r.sys.c, "    ") << "  det(sI - A) = s^2 + " << formatNumber(a.rlc.r / a.rlc.l)
+    << " s + " << formatNumber(1 / (a.rlc.l * a.rlc.c)) << ";  wn = " << formatNumber(r.wn)
+    << " rad/s, zeta = " << formatNumber(r.zeta, 4) << "\n"
     << "  poles: "
     << (p[0] == std::conj(p[1]) && p[0].imag() != 0
             ? formatNumber(p[0].real()) + " +- j" + formatNumber(std::abs(p[0].imag()))
             : complexText(p[0]) + ", " + complexText(p[1]))
-    << " 1/s" << (seedCircuit ? "   (seed: -220 +- j927,74)" : "") << "\n";
+    << " 1/s" << (r.seedCircuit ? "   (seed: -220 +- j927,74)" : "") << "\n";
   t << "  step rule h = 2 pi / (100 "
-    << (rule.complex ? "wd" : "|p|max (real poles: lazo's extension)") << "), "
-    << (rule.complex ? "wd" : "|p|") << " = " << formatNumber(rule.omega)
-    << " rad/s: h = " << formatNumber(rule.h * 1e6, 4) << " us"
-    << (seedCircuit ? "   (seed: 67,7 us)" : "") << "\n"
-    << "  Euler stability bound (|1 + h p| < 1): h < " << formatNumber(check.bound * 1e6, 4)
-    << " us; " << (a.h > 0 ? "given" : "using") << " h = " << formatNumber(h * 1e6, 4)
-    << " us: " << (check.stable ? "stable" : "UNSTABLE") << "\n";
-  if (!check.stable) std::cerr << "lazo rlc: " << check.warning << "\n";
+    << (r.rule.complex ? "wd" : "|p|max (real poles: lazo's extension)") << "), "
+    << (r.rule.complex ? "wd" : "|p|") << " = " << formatNumber(r.rule.omega)
+    << " rad/s: h = " << formatNumber(r.rule.h * 1e6, 4) << " us"
+    << (r.seedCircuit ? "   (seed: 67,7 us)" : "") << "\n"
+    << "  Euler stability bound (|1 + h p| < 1): h < " << formatNumber(r.check.bound * 1e6, 4)
+    << " us; " << (a.h > 0 ? "given" : "using") << " h = " << formatNumber(r.h * 1e6, 4)
+    << " us: " << (r.check.stable ? "stable" : "UNSTABLE") << "\n";
+}
+
+/// Euler against the exact solution, per output, and why Euler errs the way it does.
+void printErrors(std::ostream& t, const RlcArgs& a, const RlcResult& r) {
   t << "  simulation: ve = +-" << formatNumber(a.amplitude) << " V changing sign every "
     << formatNumber(a.halfPeriod * 1e3) << " ms, " << formatNumber(a.duration * 1e3)
-    << " ms from rest, " << euler.t.size()
+    << " ms from rest, " << r.euler.t.size()
     << " Euler steps against the exact solution at the same instants:\n";
-  json outputs = json::object();
   for (int o = 0; o < 3; ++o) {
-    t << "    " << std::left << std::setw(3) << names[o] << std::right << ": peak |exact| "
-      << formatNumber(peak[o], 5) << (o == 2 ? " A" : " V") << ", max |Euler - exact| "
-      << formatNumber(maxErr[o], 4) << " ("
-      << formatNumber(peak[o] > 0 ? 100 * maxErr[o] / peak[o] : 0, 3)
-      << " % of the peak); integration alone " << formatNumber(maxErrIntegration[o], 4) << " ("
-      << formatNumber(peak[o] > 0 ? 100 * maxErrIntegration[o] / peak[o] : 0, 3) << " %)\n";
-    outputs[names[o]] = {{"peak_exact", peak[o]},
-                         {"max_error", maxErr[o]},
-                         {"max_error_relative", peak[o] > 0 ? maxErr[o] / peak[o] : 0},
-                         {"max_error_integration", maxErrIntegration[o]}};
+    t << "    " << std::left << std::setw(3) << kOutputNames[o] << std::right << ": peak |exact| "
+      << formatNumber(r.peak[o], 5) << (o == 2 ? " A" : " V") << ", max |Euler - exact| "
+      << formatNumber(r.maxErr[o], 4) << " ("
+      << formatNumber(r.peak[o] > 0 ? 100 * r.maxErr[o] / r.peak[o] : 0, 3)
+      << " % of the peak); integration alone " << formatNumber(r.maxErrIntegration[o], 4) << " ("
+      << formatNumber(r.peak[o] > 0 ? 100 * r.maxErrIntegration[o] / r.peak[o] : 0, 3) << " %)\n";
   }
   // The mode Euler gets most wrong: the pair of complex poles, or the fastest real pole.
-  const std::complex<double> mode = std::abs(p[0]) >= std::abs(p[1]) ? p[0] : p[1];
-  const double eulerFactor = std::abs(1.0 + h * mode), exactFactor = std::exp(h * mode.real());
+  const std::complex<double> mode = std::abs(r.p[0]) >= std::abs(r.p[1]) ? r.p[0] : r.p[1];
+  const double eulerFactor = std::abs(1.0 + r.h * mode), exactFactor = std::exp(r.h * mode.real());
   t << "  'integration alone' compares with the exact response to the input Euler saw (sampled on "
        "its grid: a sign change between grid points acts up to one step late). Per step Euler "
        "multiplies the mode of p = "
@@ -170,101 +196,135 @@ void run(const RlcArgs& a) {
         : eulerFactor > exactFactor ? "damps that mode less than the circuit does"
                                     : "damps that mode more than the circuit does")
     << ".\n";
+}
 
-  json report = {
+json rlcJson(const RlcArgs& a, const RlcResult& r) {
+  json outputs = json::object();
+  for (int o = 0; o < 3; ++o) {
+    outputs[kOutputNames[o]] = {{"peak_exact", r.peak[o]},
+                                {"max_error", r.maxErr[o]},
+                                {"max_error_relative", r.peak[o] > 0 ? r.maxErr[o] / r.peak[o] : 0},
+                                {"max_error_integration", r.maxErrIntegration[o]}};
+  }
+  const auto& p = r.p;
+  return {
       {"R", a.rlc.r},
       {"L", a.rlc.l},
       {"C", a.rlc.c},
-      {"A", matrixJson(sys.a)},
-      {"B", matrixJson(sys.b)},
-      {"C_outputs", matrixJson(sys.c)},
+      {"A", matrixJson(r.sys.a)},
+      {"B", matrixJson(r.sys.b)},
+      {"C_outputs", matrixJson(r.sys.c)},
       {"output_names", {"vR", "vC", "i"}},
       {"poles", json::array({{{"re", p[0].real()}, {"im", p[0].imag()}},
                              {{"re", p[1].real()}, {"im", p[1].imag()}}})},
-      {"wn", wn},
-      {"zeta", zeta},
-      {"step_rule", {{"h", rule.h}, {"omega", rule.omega}, {"complex", rule.complex}}},
+      {"wn", r.wn},
+      {"zeta", r.zeta},
+      {"step_rule", {{"h", r.rule.h}, {"omega", r.rule.omega}, {"complex", r.rule.complex}}},
       {"euler",
-       {{"h", h},
-        {"bound", check.bound},
-        {"stable", check.stable},
-        {"warning", check.warning},
-        {"steps", euler.t.size()},
-        {"finite", finite}}},
+       {{"h", r.h},
+        {"bound", r.check.bound},
+        {"stable", r.check.stable},
+        {"warning", r.check.warning},
+        {"steps", r.euler.t.size()},
+        {"finite", r.finite}}},
       {"outputs", outputs},
-      {"seed", seedCircuit ? json{{"poles", "-220 +- j927.74"}, {"h", 67.7e-6}} : json(nullptr)}};
+      {"seed", r.seedCircuit ? json{{"poles", "-220 +- j927.74"}, {"h", 67.7e-6}} : json(nullptr)}};
+}
 
-  if (!a.csv.empty()) {
-    telemetry::Table tab{{"t", "ve", "i", "vc", "vr", "i_exact", "vc_exact", "vr_exact"},
-                         std::vector<std::vector<double>>(8)};
+/// --csv: Euler's and the exact solution's outputs at each step.
+telemetry::Table rlcTable(const RlcResult& r) {
+  telemetry::Table tab{{"t", "ve", "i", "vc", "vr", "i_exact", "vc_exact", "vr_exact"},
+                       std::vector<std::vector<double>>(8)};
+  const cases::Trajectory &euler = r.euler, &exact = r.exact;
+  for (std::size_t k = 0; k < euler.t.size(); ++k) {
+    const double row[] = {euler.t[k],    euler.u[k](0), euler.y[k](2), euler.y[k](1),
+                          euler.y[k](0), exact.y[k](2), exact.y[k](1), exact.y[k](0)};
+    for (int c = 0; c < 8; ++c) tab.columns[c].push_back(row[c]);
+  }
+  return tab;
+}
+
+plot::Figure rlcFigure(const RlcArgs& a, const RlcResult& r) {
+  const cases::Trajectory &euler = r.euler, &exact = r.exact;
+  plot::Figure fig;
+  fig.title = "Series RLC" + std::string(r.seedCircuit ? " (seed 000, item 1)" : "") +
+              ": R = " + formatNumber(a.rlc.r) + " Ohm, L = " + formatNumber(a.rlc.l * 1e3) +
+              " mH, C = " + formatNumber(a.rlc.c * 1e6) +
+              " uF; Euler h = " + formatNumber(r.h * 1e6, 4) + " us vs exact";
+  std::vector<double> tms;
+  for (double x : euler.t) tms.push_back(1e3 * x);
+  auto series = [&](const cases::Trajectory& tr, int o, bool input) {
+    std::vector<double> v;
+    for (std::size_t k = 0; k < tr.t.size(); ++k) v.push_back(input ? tr.u[k](0) : tr.y[k](o));
+    return v;
+  };
+  plot::Panel pin = plot::makePanel("ve (V)", "", "");
+  pin.series.push_back({tms, series(euler, 0, true), "ve", "-", true, "black"});
+  fig.panels.push_back(pin);
+  const char* units[] = {"vR (V)", "vC (V)", "i (A)"};
+  for (int o : {2, 1, 0}) {
+    plot::Panel pp = plot::makePanel(units[o], "", "");
+    pp.series.push_back({tms, series(exact, o, false), "exact", "-", false, "tab:blue"});
+    pp.series.push_back({tms, series(euler, o, false), "Euler", "--", false, "tab:red"});
+    fig.panels.push_back(pp);
+  }
+  plot::Panel pe = plot::makePanel("Euler - exact (rel. to peak)", "t (ms)", "");
+  // vR = R i has the same relative error as i: one curve for both.
+  for (int o : {2, 1}) {
+    std::vector<double> e;
     for (std::size_t k = 0; k < euler.t.size(); ++k) {
-      const double row[] = {euler.t[k],    euler.u[k](0), euler.y[k](2), euler.y[k](1),
-                            euler.y[k](0), exact.y[k](2), exact.y[k](1), exact.y[k](0)};
-      for (int c = 0; c < 8; ++c) tab.columns[c].push_back(row[c]);
+      e.push_back(r.peak[o] > 0 ? (euler.y[k](o) - exact.y[k](o)) / r.peak[o] : 0);
     }
-    telemetry::writeCsv(a.csv, tab, 10);
+    pe.series.push_back(
+        {tms, e, o == 2 ? "i and vR (= R i)" : "vC", o == 2 ? "-" : "--", false, ""});
+  }
+  fig.panels.push_back(pe);
+  fig.height = 12;
+  return fig;
+}
+
+/// The lines after --step-log wrote its log, and how to identify it.
+void printStepLog(std::ostream& t, const RlcArgs& a, double zeta) {
+  t << "wrote " << a.stepLog
+    << ": synthetic item-2 step log (t, ve, vc, i, vr) of R = " << formatNumber(a.logRlc.r)
+    << " Ohm, L = " << formatNumber(a.logRlc.l * 1e3)
+    << " mH, C = " << formatNumber(a.logRlc.c * 1e6) << " uF (zeta = " << formatNumber(zeta, 4)
+    << "); the seed's measured data are not included.\n";
+  if (zeta > 1) {
+    t << "  identify it with: lazo identify --log " << a.stepLog
+      << " --input-column ve --output-column vc --rlc --current-column i\n";
+  } else {
+    t << "  this circuit is not overdamped (zeta <= 1): Chen's method (lazo identify) fits "
+         "only two real poles and refuses its log; --log-r above "
+      << formatNumber(2 * std::sqrt(a.logRlc.l / a.logRlc.c), 4)
+      << " Ohm (2 sqrt(L/C)) makes it overdamped\n";
+  }
+}
+
+void run(const RlcArgs& a) {
+  const RlcResult r = simulateRlc(a);
+  std::ostringstream t;
+  printModel(t, a, r);
+  if (!r.check.stable) std::cerr << "lazo rlc: " << r.check.warning << "\n";
+  printErrors(t, a, r);
+  json report = rlcJson(a, r);
+  if (!a.csv.empty()) {
+    telemetry::writeCsv(a.csv, rlcTable(r), 10);
     report["csv"] = a.csv;
   }
   if (!a.png.empty()) {
-    plot::Figure fig;
-    fig.title = "Series RLC" + std::string(seedCircuit ? " (seed 000, item 1)" : "") +
-                ": R = " + formatNumber(a.rlc.r) + " Ohm, L = " + formatNumber(a.rlc.l * 1e3) +
-                " mH, C = " + formatNumber(a.rlc.c * 1e6) +
-                " uF; Euler h = " + formatNumber(h * 1e6, 4) + " us vs exact";
-    std::vector<double> tms;
-    for (double x : euler.t) tms.push_back(1e3 * x);
-    auto series = [&](const cases::Trajectory& tr, int o, bool input) {
-      std::vector<double> v;
-      for (std::size_t k = 0; k < tr.t.size(); ++k) v.push_back(input ? tr.u[k](0) : tr.y[k](o));
-      return v;
-    };
-    plot::Panel pin = plot::makePanel("ve (V)", "", "");
-    pin.series.push_back({tms, series(euler, 0, true), "ve", "-", true, "black"});
-    fig.panels.push_back(pin);
-    const char* units[] = {"vR (V)", "vC (V)", "i (A)"};
-    for (int o : {2, 1, 0}) {
-      plot::Panel pp = plot::makePanel(units[o], "", "");
-      pp.series.push_back({tms, series(exact, o, false), "exact", "-", false, "tab:blue"});
-      pp.series.push_back({tms, series(euler, o, false), "Euler", "--", false, "tab:red"});
-      fig.panels.push_back(pp);
-    }
-    plot::Panel pe = plot::makePanel("Euler - exact (rel. to peak)", "t (ms)", "");
-    // vR = R i has the same relative error as i: one curve for both.
-    for (int o : {2, 1}) {
-      std::vector<double> e;
-      for (std::size_t k = 0; k < euler.t.size(); ++k) {
-        e.push_back(peak[o] > 0 ? (euler.y[k](o) - exact.y[k](o)) / peak[o] : 0);
-      }
-      pe.series.push_back(
-          {tms, e, o == 2 ? "i and vR (= R i)" : "vC", o == 2 ? "-" : "--", false, ""});
-    }
-    fig.panels.push_back(pe);
-    fig.height = 12;
-    plot::render(fig, a.png);
+    plot::render(rlcFigure(a, r), a.png);
     report["png"] = a.png;
   }
   if (!a.stepLog.empty()) {
     telemetry::writeCsv(a.stepLog, cases::rlcStepLog(a.logRlc, a.logOptions), 10);
-    const double lzeta = a.logRlc.r / 2 * std::sqrt(a.logRlc.c / a.logRlc.l);
-    t << "wrote " << a.stepLog
-      << ": synthetic item-2 step log (t, ve, vc, i, vr) of R = " << formatNumber(a.logRlc.r)
-      << " Ohm, L = " << formatNumber(a.logRlc.l * 1e3)
-      << " mH, C = " << formatNumber(a.logRlc.c * 1e6) << " uF (zeta = " << formatNumber(lzeta, 4)
-      << "); the seed's measured data are not included.\n";
-    if (lzeta > 1) {
-      t << "  identify it with: lazo identify --log " << a.stepLog
-        << " --input-column ve --output-column vc --rlc --current-column i\n";
-    } else {
-      t << "  this circuit is not overdamped (zeta <= 1): Chen's method (lazo identify) fits "
-           "only two real poles and refuses its log; --log-r above "
-        << formatNumber(2 * std::sqrt(a.logRlc.l / a.logRlc.c), 4)
-        << " Ohm (2 sqrt(L/C)) makes it overdamped\n";
-    }
+    const double zeta = a.logRlc.r / 2 * std::sqrt(a.logRlc.c / a.logRlc.l);
+    printStepLog(t, a, zeta);
     report["step_log"] = {{"path", a.stepLog},
                           {"R", a.logRlc.r},
                           {"L", a.logRlc.l},
                           {"C", a.logRlc.c},
-                          {"zeta", lzeta}};
+                          {"zeta", zeta}};
   }
   printReport(a.json, report, t.str(), {a.csv, a.png});
 }

@@ -92,6 +92,37 @@ size_t settledFrom(const std::vector<double>& y, size_t begin, size_t end, doubl
   return from;
 }
 
+/// The metrics of the edge e of the square wave (perHalf samples each), from the run's samples.
+EdgeMetrics edgeMetrics(const ExperimentResult& res, const ExperimentOptions& o, long e,
+                        long perHalf, long samples, double initialOutput) {
+  const int sub = o.denseSubsteps;
+  const double h = o.ts / sub;
+  const size_t begin = static_cast<size_t>(e * perHalf);
+  const size_t end = static_cast<size_t>(std::min(samples, (e + 1) * perHalf));
+  EdgeMetrics m;
+  m.time = res.t[begin];
+  m.to = res.r[begin];
+  m.from = e == 0 ? initialOutput : res.r[begin - 1];
+  m.finalValue = res.y[end - 1];
+  const size_t s = settledFrom(res.y, begin, end, m.to);
+  if (s < end) m.settling = (s - begin) * o.ts;
+  const size_t ds = settledFrom(res.yDense, begin * sub, end * sub, m.to);
+  if (ds < end * sub) m.settlingDense = (ds - begin * sub) * h;
+  const double direction = m.to > m.from ? 1 : -1;
+  double peak = 0;
+  for (size_t i = begin * sub; i < end * sub; ++i) {
+    peak = std::max(peak, direction * (res.yDense[i] - m.to));
+  }
+  m.overshootPercent = m.to != m.from ? 100 * peak / std::fabs(m.to - m.from) : 0;
+  const size_t lastSecond = static_cast<size_t>(std::lround(1.0 / o.ts));
+  const size_t from = end - std::min(end - begin, std::max<size_t>(1, lastSecond));
+  double sum = 0;
+  for (size_t i = from; i < end; ++i) sum += res.y[i];
+  m.steadyError = m.to - sum / static_cast<double>(end - from);
+  m.steadyErrorCounts = m.steadyError / kLsb;
+  return m;
+}
+
 ExperimentResult run(SampledController& law, const lti::StateSpace& plantModel,
                      const ExperimentOptions& o, const std::function<void()>& afterStart,
                      const std::function<void(double)>& afterSample) {
@@ -155,30 +186,7 @@ ExperimentResult run(SampledController& law, const lti::StateSpace& plantModel,
   }
 
   for (long e = 0; e * perHalf < samples; ++e) {
-    const size_t begin = static_cast<size_t>(e * perHalf);
-    const size_t end = static_cast<size_t>(std::min(samples, (e + 1) * perHalf));
-    EdgeMetrics m;
-    m.time = res.t[begin];
-    m.to = res.r[begin];
-    m.from = e == 0 ? initialOutput : res.r[begin - 1];
-    m.finalValue = res.y[end - 1];
-    const size_t s = settledFrom(res.y, begin, end, m.to);
-    if (s < end) m.settling = (s - begin) * o.ts;
-    const size_t ds = settledFrom(res.yDense, begin * sub, end * sub, m.to);
-    if (ds < end * sub) m.settlingDense = (ds - begin * sub) * h;
-    const double direction = m.to > m.from ? 1 : -1;
-    double peak = 0;
-    for (size_t i = begin * sub; i < end * sub; ++i) {
-      peak = std::max(peak, direction * (res.yDense[i] - m.to));
-    }
-    m.overshootPercent = m.to != m.from ? 100 * peak / std::fabs(m.to - m.from) : 0;
-    const size_t lastSecond = static_cast<size_t>(std::lround(1.0 / o.ts));
-    const size_t from = end - std::min(end - begin, std::max<size_t>(1, lastSecond));
-    double sum = 0;
-    for (size_t i = from; i < end; ++i) sum += res.y[i];
-    m.steadyError = m.to - sum / static_cast<double>(end - from);
-    m.steadyErrorCounts = m.steadyError / kLsb;
-    res.edges.push_back(m);
+    res.edges.push_back(edgeMetrics(res, o, e, perHalf, samples, initialOutput));
   }
   return res;
 }

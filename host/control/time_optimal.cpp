@@ -28,7 +28,7 @@ constexpr double kMaxEntries = 1e6;
 // a horizon twice as long: TimeOptimal.HorizonDoesNotBind).
 constexpr double kTerminalMargin = 2.0;
 
-void requirePositive(double v, const char* what) {
+void requirePositiveOption(double v, const char* what) {
   if (!(v > 0) || !std::isfinite(v)) {
     throw std::invalid_argument(std::string("time-optimal bound: ") + what +
                                 " must be positive and finite, got " + std::to_string(v));
@@ -226,10 +226,12 @@ void equilibrium(const lti::StateSpace& plant, double y, Eigen::VectorXd& x, dou
   x = xUnit * u;
 }
 
-TimeOptimalResult minimumSettlingTime(const lti::StateSpace& plant, double y0, double y1,
-                                      const TimeOptimalOptions& o) {
-  requirePositive(o.ts, "the hold period ts");
-  requirePositive(o.checkStep, "the check step");
+namespace {
+
+/// The options and the edge, checked before any work.
+void validate(const TimeOptimalOptions& o, double y0, double y1) {
+  requirePositiveOption(o.ts, "the hold period ts");
+  requirePositiveOption(o.checkStep, "the check step");
   if (!(o.band > 0 && o.band < 1)) {
     throw std::invalid_argument("time-optimal bound: the band must be in (0, 1)");
   }
@@ -244,6 +246,29 @@ TimeOptimalResult minimumSettlingTime(const lti::StateSpace& plant, double y0, d
         "time-optimal bound: the target must be finite and non-zero "
         "(the band is relative to it)");
   }
+}
+
+/// The first check instant from which the band can hold to the horizon (the LP feasible with
+/// the band from there on), by bisection; lp.checks() when only the horizon itself.
+int firstSettledCheck(BandLp& lp) {
+  if (lp.feasible(0)) return 0;
+  int lo = 0, hi = lp.checks();
+  while (hi - lo > 1) {
+    const int mid = lo + (hi - lo) / 2;
+    if (lp.feasible(mid)) {
+      hi = mid;
+    } else {
+      lo = mid;
+    }
+  }
+  return hi;
+}
+
+}  // namespace
+
+TimeOptimalResult minimumSettlingTime(const lti::StateSpace& plant, double y0, double y1,
+                                      const TimeOptimalOptions& o) {
+  validate(o, y0, y1);
   TimeOptimalResult res;
   equilibrium(plant, y0, res.x0, res.u0);
   equilibrium(plant, y1, res.x1, res.u1);
@@ -287,20 +312,7 @@ TimeOptimalResult minimumSettlingTime(const lti::StateSpace& plant, double y0, d
       throw std::runtime_error("time-optimal bound: the target cannot be reached at rest within " +
                                text::formatNumber(horizon) + " s under the input limits");
     }
-    int hi = lp.checks();
-    if (lp.feasible(0)) {
-      hi = 0;
-    } else {
-      int lo = 0;
-      while (hi - lo > 1) {
-        const int mid = lo + (hi - lo) / 2;
-        if (lp.feasible(mid)) {
-          hi = mid;
-        } else {
-          lo = mid;
-        }
-      }
-    }
+    const int hi = firstSettledCheck(lp);
     const double t = hi < lp.checks() ? r.checkTimes[hi] : horizon;
     if (t > horizon - kTerminalMargin && grow(t + kTerminalMargin)) continue;
     lp.feasible(hi);  // leave the solution of T in the LP

@@ -139,6 +139,174 @@ void runTimeOptimal(const ModelArgs& args, const design::PlantChoice& p) {
   }
 }
 
+/// The plant's figures `lazo model` reports: computed first, then printed as text or JSON.
+struct ModelResult {
+  lti::Discretization method;
+  std::vector<lti::PoleInfo> poles;
+  double dc = 0;
+  std::optional<double> zeta2, wn2;  ///< second-order damping from the coefficients
+  double tEnd = 0;                   ///< the step's window
+  lti::TimeResponse r;
+  analysis::StepMetrics step, stepSpan;  ///< 2 % band on the final value, on |yf - yi|
+  std::optional<lti::TransferFunction> gz;
+  bool stable = false;
+};
+
+ModelResult analyseModel(const ModelArgs& args, const lti::TransferFunction& g) {
+  ModelResult m;
+  const bool discretise = args.tsOption && args.tsOption->count() > 0;
+  if (discretise && (!(args.ts > 0) || !std::isfinite(args.ts))) {
+    throw std::invalid_argument("--ts: the sampling period must be positive, got " + fmt(args.ts));
+  }
+  m.method = parseMethod(args.method);
+  m.poles = lti::damp(g);
+  m.dc = g.dcGain();
+  // Second-order damping from the coefficients, as the seed computes it for real poles.
+  if (g.order() == 2 && g.den(2) / g.den(0) > 0) {
+    m.wn2 = std::sqrt(g.den(2) / g.den(0));
+    // a1 / (2 sqrt(a2 a0)) with the product formed of ratios: a0 a2 of a plant scaled by 1e-300
+    // underflows to 0 (zeta = inf); divided through by a2 it is a1/a2 / (2 sqrt(a0/a2)).
+    m.zeta2 = g.den(1) / g.den(0) / (2 * *m.wn2);
+  }
+  // The window: ten of the slowest time constant; for an unstable plant ten of its fastest
+  // growth (e^10), since a pole next to the imaginary axis has a time constant of 1e16 s and the
+  // response overflowed long before (y = nan).
+  double slowest = 0, growth = 0;
+  for (const auto& pi : m.poles) {
+    slowest = std::max(slowest, std::isfinite(pi.timeConstant) ? pi.timeConstant : 0);
+    growth = std::max(growth, pi.pole.real());
+  }
+  const double window = growth > 0 ? 10 / growth : (slowest > 0 ? 10 * slowest : 20);
+  m.tEnd = args.tEnd > 0 ? args.tEnd : window;
+  if (!(m.tEnd > 0) || !std::isfinite(m.tEnd)) {
+    throw std::invalid_argument("--tend must be positive");
+  }
+  m.r = lti::stepResponse(g, m.tEnd, m.tEnd / 10000);
+  const double target = std::isfinite(m.dc) && m.dc != 0 ? m.dc : 1.0;
+  analysis::StepMetricsOptions o;
+  o.interpolate = true;
+  o.basis = analysis::SettlingBand::kFinalValue;
+  m.step = analysis::stepMetrics(m.r.t, m.r.output(), 0, 0, target, o);
+  o.basis = analysis::SettlingBand::kSpan;
+  m.stepSpan = analysis::stepMetrics(m.r.t, m.r.output(), 0, 0, target, o);
+  if (discretise) m.gz = lti::c2d(g, args.ts, m.method);
+  m.stable = lti::isStable(g);
+  return m;
+}
+
+nlohmann::json modelJson(const design::PlantChoice& p, const ModelResult& m) {
+  const lti::TransferFunction& g = p.tf;
+  nlohmann::json j;
+  j["plant"] = {{"description", p.description}, {"tf", design::toJson(g)}};
+  if (p.ladder) {
+    j["plant"]["rc_ladder"] = {
+        {"r1", p.ladder->r1}, {"r2", p.ladder->r2}, {"c1", p.ladder->c1}, {"c2", p.ladder->c2}};
+  }
+  j["poles"] = design::polesJson(g);
+  nlohmann::json zeros = nlohmann::json::array();
+  const Eigen::VectorXcd z = g.zeros();
+  for (Eigen::Index i = 0; i < z.size(); ++i)
+    zeros.push_back({{"re", z(i).real()}, {"im", z(i).imag()}});
+  j["zeros"] = zeros;
+  j["dc_gain"] = design::finiteOrNull(m.dc);
+  j["dc_gain_infinite"] = std::isinf(m.dc);
+  j["stable"] = m.stable;
+  j["second_order"] =
+      m.zeta2 ? nlohmann::json{{"damping_ratio", *m.zeta2}, {"natural_frequency", *m.wn2}}
+              : nlohmann::json(nullptr);
+  // An unstable plant's step has no final value: no settling, overshoot or error to report.
+  j["open_loop_step"] =
+      m.stable ? nlohmann::json{{"t_end", m.tEnd},
+                                {"final_value_band", design::toJson(m.step)},
+                                {"span_band", design::toJson(m.stepSpan)},
+                                {"steady_state_error_unit_reference", 1 - m.r.output().back()}}
+               : nlohmann::json{{"t_end", m.tEnd},
+                                {"diverges", true},
+                                {"value_at_end", design::finiteOrNull(m.r.output().back())}};
+  if (m.gz) {
+    j["discrete"] = {{"method", lti::toString(m.method)},
+                     {"tf", design::toJson(*m.gz)},
+                     {"poles", design::polesJson(*m.gz)}};
+  }
+  if (p.seedNominal) {
+    const SeedModel s;
+    j["seed"] = {{"s2_coefficient", s.s2},
+                 {"s_coefficient", s.s1},
+                 {"poles", {s.slow, s.fast}},
+                 {"damping_ratio", s.zeta}};
+  }
+  return j;
+}
+
+/// The TF, its poles and zeros, the second-order damping and the DC gain.
+void printPlant(std::ostream& out, const design::PlantChoice& p, const ModelResult& m) {
+  const lti::TransferFunction& g = p.tf;
+  out << "Plant: " << p.description << "\n"
+      << "  G(s) = " << g.toString(6) << "\n"
+      << "  monic: " << g.monic().toString(6) << "\n"
+      << "Poles (slowest first):\n";
+  for (const auto& pi : m.poles) {
+    out << "  " << design::fmtComplex(pi.pole, 6) << "   wn " << fmt(pi.naturalFrequency)
+        << " rad/s, zeta " << fmt(pi.damping) << ", tau " << fmt(pi.timeConstant) << " s\n";
+  }
+  const Eigen::VectorXcd z = g.zeros();
+  out << "Zeros: ";
+  if (z.size() == 0) out << "none";
+  for (Eigen::Index i = 0; i < z.size(); ++i) out << (i ? ", " : "") << design::fmtComplex(z(i), 6);
+  out << "\n";
+  if (m.zeta2) {
+    out << "Second order: zeta = a1 / (2 sqrt(a2 a0)) = " << fmt(*m.zeta2)
+        << (*m.zeta2 > 1    ? " (over-damped)"
+            : *m.zeta2 == 1 ? " (critical)"
+                            : " (under-damped)")
+        << ", wn = " << fmt(*m.wn2) << " rad/s\n";
+  }
+  out << "DC gain: " << fmt(m.dc) << (m.stable ? "" : "   (the plant is not stable)") << "\n";
+}
+
+/// The open-loop step's metrics, the discretised model and the seed's figures beside lazo's.
+void printStep(std::ostream& out, const ModelArgs& args, const design::PlantChoice& p,
+               const ModelResult& m) {
+  const analysis::StepMetrics& step = m.step;
+  out << "Open-loop step (unit input, " << fmt(m.tEnd, 3) << " s):\n";
+  if (!m.stable) {
+    out << "  the plant is not stable: its step response grows without bound (y = "
+        << fmt(m.r.output().back()) << " at " << fmt(m.tEnd, 3)
+        << " s), so it has no final value, settling or overshoot\n";
+  } else {
+    out << "  final value " << fmt(step.finalValue) << ", error to a unit reference "
+        << fmt(1 - step.finalValue) << "\n"
+        << "  rise time 10-90 % " << (step.riseTime ? fmt(*step.riseTime) + " s" : "not reached")
+        << "\n"
+        << "  2 % settling " << design::fmtOr(step.settlingTime, "not within the window")
+        << " s (band on the final value, seed), "
+        << design::fmtOr(m.stepSpan.settlingTime, "not within the window")
+        << " s (band on |yf - yi|, MATLAB)\n"
+        << "  overshoot " << fmt(step.overshootPercentStepinfo)
+        << " % (stepinfo, of |yf - yi|), undershoot " << fmt(step.undershoot) << ", peak "
+        << fmt(step.peak) << " at " << fmt(step.peakTime) << " s\n";
+  }
+  if (m.gz) {
+    out << "Discretised (" << lti::toString(m.method) << ", Ts = " << fmt(args.ts)
+        << " s): G(z) = " << m.gz->toString(6) << "\n";
+    for (const auto& pi : lti::damp(*m.gz)) {
+      out << "  pole " << design::fmtComplex(pi.pole, 6) << " (s = -" << fmt(1 / pi.timeConstant)
+          << ")\n";
+    }
+  }
+  if (p.seedNominal) {
+    const Eigen::VectorXd d = p.tf.den;
+    out << "\nSeed 001 side by side       seed      lazo\n"
+        << "  s^2 coefficient         0.8789    " << fmt(d(0), 6) << "\n"
+        << "  s coefficient           2.8162    " << fmt(d(1), 6)
+        << "   (the seed's 2.8162 does not follow from its own R, C)\n"
+        << "  slow pole               -0.4067   " << fmt(m.poles[0].pole.real(), 6) << "\n"
+        << "  fast pole               -2.7975   " << fmt(m.poles[1].pole.real(), 6)
+        << "   (the seed's poles come from its rounded coefficients)\n"
+        << "  damping ratio           1.5020    " << fmt(*m.zeta2, 5) << "\n";
+  }
+}
+
 void runModel(const ModelArgs& args) {
   const design::PlantChoice p = design::resolvePlant(args.plant);
   if (args.timeOptimal) {
@@ -146,151 +314,18 @@ void runModel(const ModelArgs& args) {
     return;
   }
   const lti::TransferFunction& g = p.tf;
-  const bool discretise = args.tsOption && args.tsOption->count() > 0;
-  if (discretise && (!(args.ts > 0) || !std::isfinite(args.ts))) {
-    throw std::invalid_argument("--ts: the sampling period must be positive, got " + fmt(args.ts));
-  }
-  const auto method = parseMethod(args.method);
-  const auto poles = lti::damp(g);
-  const double dc = g.dcGain();
-  // Second-order damping from the coefficients, as the seed computes it for real poles.
-  std::optional<double> zeta2, wn2;
-  if (g.order() == 2 && g.den(2) / g.den(0) > 0) {
-    wn2 = std::sqrt(g.den(2) / g.den(0));
-    // a1 / (2 sqrt(a2 a0)) with the product formed of ratios: a0 a2 of a plant scaled by 1e-300
-    // underflows to 0 (zeta = inf); divided through by a2 it is a1/a2 / (2 sqrt(a0/a2)).
-    zeta2 = g.den(1) / g.den(0) / (2 * *wn2);
-  }
-  // The window: ten of the slowest time constant; for an unstable plant ten of its fastest
-  // growth (e^10), since a pole next to the imaginary axis has a time constant of 1e16 s and the
-  // response overflowed long before (y = nan).
-  double slowest = 0, growth = 0;
-  for (const auto& pi : poles) {
-    slowest = std::max(slowest, std::isfinite(pi.timeConstant) ? pi.timeConstant : 0);
-    growth = std::max(growth, pi.pole.real());
-  }
-  const double window = growth > 0 ? 10 / growth : (slowest > 0 ? 10 * slowest : 20);
-  const double tEnd = args.tEnd > 0 ? args.tEnd : window;
-  if (!(tEnd > 0) || !std::isfinite(tEnd)) throw std::invalid_argument("--tend must be positive");
-  const lti::TimeResponse r = lti::stepResponse(g, tEnd, tEnd / 10000);
-  const double target = std::isfinite(dc) && dc != 0 ? dc : 1.0;
-  analysis::StepMetricsOptions o;
-  o.interpolate = true;
-  o.basis = analysis::SettlingBand::kFinalValue;
-  const auto step = analysis::stepMetrics(r.t, r.output(), 0, 0, target, o);
-  o.basis = analysis::SettlingBand::kSpan;
-  const auto stepSpan = analysis::stepMetrics(r.t, r.output(), 0, 0, target, o);
-  std::optional<lti::TransferFunction> gz;
-  if (discretise) gz = lti::c2d(g, args.ts, method);
-  const bool stable = lti::isStable(g);
-
+  const ModelResult m = analyseModel(args, g);
   if (args.json) {
-    nlohmann::json j;
-    j["plant"] = {{"description", p.description}, {"tf", design::toJson(g)}};
-    if (p.ladder) {
-      j["plant"]["rc_ladder"] = {
-          {"r1", p.ladder->r1}, {"r2", p.ladder->r2}, {"c1", p.ladder->c1}, {"c2", p.ladder->c2}};
-    }
-    j["poles"] = design::polesJson(g);
-    nlohmann::json zeros = nlohmann::json::array();
-    const Eigen::VectorXcd z = g.zeros();
-    for (Eigen::Index i = 0; i < z.size(); ++i)
-      zeros.push_back({{"re", z(i).real()}, {"im", z(i).imag()}});
-    j["zeros"] = zeros;
-    j["dc_gain"] = design::finiteOrNull(dc);
-    j["dc_gain_infinite"] = std::isinf(dc);
-    j["stable"] = stable;
-    j["second_order"] = zeta2
-                            ? nlohmann::json{{"damping_ratio", *zeta2}, {"natural_frequency", *wn2}}
-                            : nlohmann::json(nullptr);
-    // An unstable plant's step has no final value: no settling, overshoot or error to report.
-    j["open_loop_step"] =
-        stable ? nlohmann::json{{"t_end", tEnd},
-                                {"final_value_band", design::toJson(step)},
-                                {"span_band", design::toJson(stepSpan)},
-                                {"steady_state_error_unit_reference", 1 - r.output().back()}}
-               : nlohmann::json{{"t_end", tEnd},
-                                {"diverges", true},
-                                {"value_at_end", design::finiteOrNull(r.output().back())}};
-    if (gz) {
-      j["discrete"] = {{"method", lti::toString(method)},
-                       {"tf", design::toJson(*gz)},
-                       {"poles", design::polesJson(*gz)}};
-    }
-    if (p.seedNominal) {
-      const SeedModel s;
-      j["seed"] = {{"s2_coefficient", s.s2},
-                   {"s_coefficient", s.s1},
-                   {"poles", {s.slow, s.fast}},
-                   {"damping_ratio", s.zeta}};
-    }
-    std::cout << j.dump(2) << "\n";
+    std::cout << modelJson(p, m).dump(2) << "\n";
   } else {
-    std::cout << "Plant: " << p.description << "\n"
-              << "  G(s) = " << g.toString(6) << "\n"
-              << "  monic: " << g.monic().toString(6) << "\n"
-              << "Poles (slowest first):\n";
-    for (const auto& pi : poles) {
-      std::cout << "  " << design::fmtComplex(pi.pole, 6) << "   wn " << fmt(pi.naturalFrequency)
-                << " rad/s, zeta " << fmt(pi.damping) << ", tau " << fmt(pi.timeConstant) << " s\n";
-    }
-    const Eigen::VectorXcd z = g.zeros();
-    std::cout << "Zeros: ";
-    if (z.size() == 0) std::cout << "none";
-    for (Eigen::Index i = 0; i < z.size(); ++i)
-      std::cout << (i ? ", " : "") << design::fmtComplex(z(i), 6);
-    std::cout << "\n";
-    if (zeta2) {
-      std::cout << "Second order: zeta = a1 / (2 sqrt(a2 a0)) = " << fmt(*zeta2)
-                << (*zeta2 > 1    ? " (over-damped)"
-                    : *zeta2 == 1 ? " (critical)"
-                                  : " (under-damped)")
-                << ", wn = " << fmt(*wn2) << " rad/s\n";
-    }
-    std::cout << "DC gain: " << fmt(dc) << (stable ? "" : "   (the plant is not stable)") << "\n"
-              << "Open-loop step (unit input, " << fmt(tEnd, 3) << " s):\n";
-    if (!stable) {
-      std::cout << "  the plant is not stable: its step response grows without bound (y = "
-                << fmt(r.output().back()) << " at " << fmt(tEnd, 3)
-                << " s), so it has no final value, settling or overshoot\n";
-    } else {
-      std::cout << "  final value " << fmt(step.finalValue) << ", error to a unit reference "
-                << fmt(1 - step.finalValue) << "\n"
-                << "  rise time 10-90 % "
-                << (step.riseTime ? fmt(*step.riseTime) + " s" : "not reached") << "\n"
-                << "  2 % settling " << design::fmtOr(step.settlingTime, "not within the window")
-                << " s (band on the final value, seed), "
-                << design::fmtOr(stepSpan.settlingTime, "not within the window")
-                << " s (band on |yf - yi|, MATLAB)\n"
-                << "  overshoot " << fmt(step.overshootPercentStepinfo)
-                << " % (stepinfo, of |yf - yi|), undershoot " << fmt(step.undershoot) << ", peak "
-                << fmt(step.peak) << " at " << fmt(step.peakTime) << " s\n";
-    }
-    if (gz) {
-      std::cout << "Discretised (" << lti::toString(method) << ", Ts = " << fmt(args.ts)
-                << " s): G(z) = " << gz->toString(6) << "\n";
-      for (const auto& pi : lti::damp(*gz)) {
-        std::cout << "  pole " << design::fmtComplex(pi.pole, 6) << " (s = -"
-                  << fmt(1 / pi.timeConstant) << ")\n";
-      }
-    }
-    if (p.seedNominal) {
-      const Eigen::VectorXd d = g.den;
-      std::cout << "\nSeed 001 side by side       seed      lazo\n"
-                << "  s^2 coefficient         0.8789    " << fmt(d(0), 6) << "\n"
-                << "  s coefficient           2.8162    " << fmt(d(1), 6)
-                << "   (the seed's 2.8162 does not follow from its own R, C)\n"
-                << "  slow pole               -0.4067   " << fmt(poles[0].pole.real(), 6) << "\n"
-                << "  fast pole               -2.7975   " << fmt(poles[1].pole.real(), 6)
-                << "   (the seed's poles come from its rounded coefficients)\n"
-                << "  damping ratio           1.5020    " << fmt(*zeta2, 5) << "\n";
-    }
+    printPlant(std::cout, p, m);
+    printStep(std::cout, args, p, m);
   }
   if (!args.plots.empty()) {
     design::PlotLabels labels;
     labels.seed = p.seedNominal;
     labels.subtitle = p.description;
-    design::plotOpenLoopStep(g, tEnd, args.plots + "/open_loop_step.png", labels);
+    design::plotOpenLoopStep(g, m.tEnd, args.plots + "/open_loop_step.png", labels);
     design::plotBode(g, labels.title("Open-loop Bode of the plant P", 5),
                      args.plots + "/open_loop_bode.png", nullptr, "P");
     if (!args.json)

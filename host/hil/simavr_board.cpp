@@ -147,6 +147,15 @@ class Harness {
   void pollDuty();
   void prepareProfiles();
   void checkWiring(uint64_t applicationCycles) const;
+  struct RunState;
+  void applyEvent(const Event& ev, uint64_t now);
+  void feedInput(uint64_t now);
+  void checkSilence(const RunState& r, uint64_t now) const;
+  void checkTimeLeft(const RunState& r, uint64_t now) const;
+  bool finished(const RunState& r, uint64_t now) const;
+  void keepPace(RunState& r, uint64_t now, bool inBootloader);
+  uint64_t fastForwardLimit(const RunState& r) const;
+  HilResult finish(const RunState& r);
   void setSwitch(bool high);
 
   static void onPin(avr_irq_t*, uint32_t value, void* self);
@@ -501,31 +510,168 @@ void Harness::checkWiring(uint64_t applicationCycles) const {
   }
 }
 
+/// What Harness::run() keeps between batches: its limits (cycles) and where it stands.
+struct Harness::RunState {
+  std::chrono::steady_clock::time_point wallStart;
+  uint64_t silence = 0;     ///< the silence allowed before the run counts as hung
+  uint64_t tailCycles = 0;  ///< after the last sample: its line takes ~26 ms to send
+  double runSeconds = 0;
+  uint64_t cap = 0;           ///< no run goes past this (plus the bootloader's time)
+  uint64_t endCycles = 0;     ///< a run of config.seconds: its end after the first tick
+  uint64_t deadline = 0;      ///< the wiring check's
+  std::vector<Event> events;  ///< by time
+  size_t nextEvent = 0;
+  uint64_t paceCheck = 0;
+  uint64_t openCheck = 0;
+  uint64_t bootCycles = 0;  ///< spent in the bootloader: not the application's silence or time
+  uint64_t lastCycle = 0;
+  double paceNow = 0;  ///< the pace in force, from paceOrigin* on
+  uint64_t paceOriginCycle = 0;
+  std::chrono::steady_clock::time_point paceOriginWall;
+};
+
+void Harness::applyEvent(const Event& ev, uint64_t now) {
+  if (ev.kind == Event::Kind::kReset) {
+    resetPin();
+  } else if (ev.kind == Event::Kind::kPowerCycle) {
+    powerCycle();
+  } else if (ev.kind == Event::Kind::kHang) {
+    // From outside, as a wild pointer or a lost interrupt would: the image has no hook.
+    if (ev.bytes == "adc") {
+      avr_->data[kAdcsra] &= uint8_t(~kAdie);
+    } else {
+      avr_->data[kTimsk1] = 0;
+    }
+    ++result_.hangs;
+  } else if (ev.kind == Event::Kind::kSend) {
+    input_.insert(input_.end(), ev.bytes.begin(), ev.bytes.end());
+  } else {
+    for (char c : ev.bytes) receiveByte(c, secondsAt(now));
+  }
+  lastActivityCycle_ = now;
+}
+
+void Harness::feedInput(uint64_t now) {
+  // The receive line: one byte per byte time of simavr's UART (its 9600 baud), so the board
+  // sees what a full-rate sender gives it and simavr's 64-byte FIFO never overflows.
+  if (now < nextInputCycle_) return;
+  char c;
+  if (config_.pollInput && input_.size() < 64 && config_.pollInput(c)) input_.push_back(c);
+  if (!input_.empty()) {
+    avr_raise_irq(uartInput_, uint8_t(input_.front()));
+    input_.pop_front();
+  }
+  // Nothing sent: look again one byte time later (a read() of the pty per poll; polling 16
+  // times a byte slowed a paced run down on a busy host).
+  nextInputCycle_ = now + inputByteCycles();
+}
+
+/// Throws when the firmware went silent (in a run of samples, not of seconds).
+void Harness::checkSilence(const RunState& r, uint64_t now) const {
+  if (config_.seconds == 0 && now - lastActivityCycle_ > r.silence) {
+    throw std::runtime_error(
+        "firmware printed nothing for " + text::formatNumber(config_.silenceLimit) +
+        " s (simulated, --silence-limit) at t = " +
+        text::formatNumber(started_ ? secondsAt(now) : 0.0) + " s: it hangs, or prints less often");
+  }
+}
+
+/// Throws when the run went past its cap without its samples.
+void Harness::checkTimeLeft(const RunState& r, uint64_t now) const {
+  if (now <= r.cap + r.bootCycles) return;
+  if (r.endCycles) {
+    throw std::runtime_error("the image took no sample in " +
+                             text::formatNumber(r.runSeconds + 5.0) + " s (simulated)");
+  }
+  throw std::runtime_error("firmware took " + std::to_string(result_.outputSampleCycles.size()) +
+                           " samples of " + std::to_string(config_.samples) +
+                           " in the time allowed");
+}
+
+bool Harness::finished(const RunState& r, uint64_t now) const {
+  return r.endCycles ? started_ && now > result_.tick0Cycle + r.endCycles
+                     : result_.outputSampleCycles.size() >= config_.samples &&
+                           now > result_.outputSampleCycles[config_.samples - 1] + r.tailCycles;
+}
+
+void Harness::keepPace(RunState& r, uint64_t now, bool inBootloader) {
+  if (!(config_.pace > 0 && now > r.paceCheck)) return;
+  r.paceCheck = now + uint64_t(kCpuHz / 1000);  // keep pace at 1-ms resolution
+  // The bootloader runs at wall-clock pace whatever the run's: avrdude times its protocol
+  // in wall time (it waits ~0.3 s after opening the port before its first sync).
+  const double pace = inBootloader ? 1.0 : config_.pace;
+  if (pace != r.paceNow) {
+    r.paceNow = pace;
+    r.paceOriginCycle = now;
+    r.paceOriginWall = std::chrono::steady_clock::now();
+  }
+  const double simSeconds = double(now - r.paceOriginCycle) / kCpuHz;
+  const auto due =
+      r.paceOriginWall + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(simSeconds / pace));
+  std::this_thread::sleep_until(due);
+}
+
+/// How far an idle busy-wait may be skipped: every check of run() fires at the first
+/// instruction past its cycle, so to before the first of them.
+uint64_t Harness::fastForwardLimit(const RunState& r) const {
+  uint64_t limit = std::min(nextInputCycle_, r.cap + r.bootCycles + 1);
+  if (config_.pollOpen) limit = std::min(limit, r.openCheck);
+  if (config_.pace > 0) limit = std::min(limit, r.paceCheck + 1);
+  if (config_.seconds == 0) limit = std::min(limit, lastActivityCycle_ + r.silence + 1);
+  if (r.deadline && (!started_ || !pwmDriven_)) {
+    limit = std::min(limit, r.deadline + r.bootCycles + 1);
+  }
+  if (started_) {
+    if (r.nextEvent < r.events.size()) {
+      limit = std::min(limit, result_.tick0Cycle + cyclesIn(r.events[r.nextEvent].t));
+    }
+    if (r.endCycles) limit = std::min(limit, result_.tick0Cycle + r.endCycles + 1);
+  }
+  if (!r.endCycles && result_.outputSampleCycles.size() >= config_.samples) {
+    limit = std::min(limit, result_.outputSampleCycles[config_.samples - 1] + r.tailCycles + 1);
+  }
+  return limit;
+}
+
+HilResult Harness::finish(const RunState& r) {
+  result_.fastForwardedCycles = fastForward_.skippedCycles();
+  advancePlant();
+  result_.telemetry = telemetry::decode(result_.uart);
+  result_.cycles = avr_->cycle;
+  result_.bootloaderSeconds = double(r.bootCycles) / kCpuHz;
+  result_.eeprom.assign(board::kEepromBytes, 0xFF);
+  avr_eeprom_desc_t e;
+  e.ee = result_.eeprom.data();
+  e.offset = 0;
+  e.size = board::kEepromBytes;
+  avr_ioctl(avr_, AVR_IOCTL_EEPROM_GET, &e);
+  result_.wallSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - r.wallStart).count();
+  return std::move(result_);
+}
+
 HilResult Harness::run() {
-  const auto wallStart = std::chrono::steady_clock::now();
-  const uint64_t silence = cyclesIn(config_.silenceLimit);
-  const uint64_t tailCycles = uint64_t(0.06 * kCpuHz);  // the last line takes ~26 ms to send
-  const double runSeconds = config_.seconds > 0 ? config_.seconds : config_.samples * 0.1;
-  const uint64_t cap = uint64_t((runSeconds + 5.0) * kCpuHz);
-  const uint64_t endCycles = config_.seconds > 0 ? cyclesIn(config_.seconds) + tailCycles : 0;
-  const uint64_t deadline = cyclesIn(config_.wiringDeadline);
+  RunState r;
+  r.wallStart = std::chrono::steady_clock::now();
+  r.silence = cyclesIn(config_.silenceLimit);
+  r.tailCycles = uint64_t(0.06 * kCpuHz);
+  r.runSeconds = config_.seconds > 0 ? config_.seconds : config_.samples * 0.1;
+  r.cap = uint64_t((r.runSeconds + 5.0) * kCpuHz);
+  r.endCycles = config_.seconds > 0 ? cyclesIn(config_.seconds) + r.tailCycles : 0;
+  r.deadline = cyclesIn(config_.wiringDeadline);
   prepareProfiles();
   // simavr runs instructions in batches of up to run_cycle_limit cycles (ending early at a cycle
   // timer or a change of the I flag): the harness's checks come between batches. Batches of
   // 4 us make a run several times faster and leave the hooks' timing (pins, conversions,
   // bytes) exact; timing a function by its entry and return needs every instruction.
   const avr_cycle_count_t batchCycles = profile_.entry || serialWrite_.entry ? 1 : kBatchCycles;
-  std::vector<Event> events = config_.events;
-  std::stable_sort(events.begin(), events.end(),
+  r.events = config_.events;
+  std::stable_sort(r.events.begin(), r.events.end(),
                    [](const Event& a, const Event& b) { return a.t < b.t; });
-  size_t nextEvent = 0;
-  uint64_t paceCheck = 0;
-  uint64_t openCheck = 0;
-  uint64_t bootCycles = 0;  // spent in the bootloader: not the application's silence or time
-  uint64_t lastCycle = avr_->cycle;
-  double paceNow = config_.pace;  // the pace in force, from paceOrigin* on
-  uint64_t paceOriginCycle = 0;
-  auto paceOriginWall = wallStart;
+  r.lastCycle = avr_->cycle;
+  r.paceNow = config_.pace;
+  r.paceOriginWall = r.wallStart;
   const bool bootloader = !config_.bootloader.empty();
 
   for (;;) {
@@ -538,12 +684,12 @@ HilResult Harness::run() {
     const int state = avr_run(avr_);
     const uint64_t now = avr_->cycle;
     if (inBootloader) {
-      bootCycles += now - lastCycle;
+      r.bootCycles += now - r.lastCycle;
       lastActivityCycle_ = now;
     }
-    lastCycle = now;
-    if (config_.pollOpen && now >= openCheck) {
-      openCheck = now + uint64_t(kCpuHz / 1000);
+    r.lastCycle = now;
+    if (config_.pollOpen && now >= r.openCheck) {
+      r.openCheck = now + uint64_t(kCpuHz / 1000);
       if (config_.pollOpen()) {
         resetPin();
         ++result_.opens;
@@ -564,117 +710,24 @@ HilResult Harness::run() {
     profile_.step(avr_, now);
     serialWrite_.step(avr_, now);
     if (!pin_.simulatedEdges) pollDuty();
-    if (deadline && (!started_ || !pwmDriven_) && now - bootCycles > deadline) {
-      checkWiring(now - bootCycles);
+    if (r.deadline && (!started_ || !pwmDriven_) && now - r.bootCycles > r.deadline) {
+      checkWiring(now - r.bootCycles);
     }
-    if (started_ && nextEvent < events.size() &&
-        now >= result_.tick0Cycle + cyclesIn(events[nextEvent].t)) {
-      const Event& ev = events[nextEvent++];
-      if (ev.kind == Event::Kind::kReset) {
-        resetPin();
-      } else if (ev.kind == Event::Kind::kPowerCycle) {
-        powerCycle();
-      } else if (ev.kind == Event::Kind::kHang) {
-        // From outside, as a wild pointer or a lost interrupt would: the image has no hook.
-        if (ev.bytes == "adc") {
-          avr_->data[kAdcsra] &= uint8_t(~kAdie);
-        } else {
-          avr_->data[kTimsk1] = 0;
-        }
-        ++result_.hangs;
-      } else if (ev.kind == Event::Kind::kSend) {
-        input_.insert(input_.end(), ev.bytes.begin(), ev.bytes.end());
-      } else {
-        for (char c : ev.bytes) receiveByte(c, secondsAt(now));
-      }
-      lastActivityCycle_ = now;
+    if (started_ && r.nextEvent < r.events.size() &&
+        now >= result_.tick0Cycle + cyclesIn(r.events[r.nextEvent].t)) {
+      applyEvent(r.events[r.nextEvent++], now);
     }
-    // The receive line: one byte per byte time of simavr's UART (its 9600 baud), so the board
-    // sees what a full-rate sender gives it and simavr's 64-byte FIFO never overflows.
-    if (now >= nextInputCycle_) {
-      char c;
-      if (config_.pollInput && input_.size() < 64 && config_.pollInput(c)) input_.push_back(c);
-      if (!input_.empty()) {
-        avr_raise_irq(uartInput_, uint8_t(input_.front()));
-        input_.pop_front();
-      }
-      // Nothing sent: look again one byte time later (a read() of the pty per poll; polling 16
-      // times a byte slowed a paced run down on a busy host).
-      nextInputCycle_ = now + inputByteCycles();
-    }
-    if (config_.seconds == 0 && now - lastActivityCycle_ > silence) {
-      throw std::runtime_error("firmware printed nothing for " +
-                               text::formatNumber(config_.silenceLimit) +
-                               " s (simulated, --silence-limit) at t = " +
-                               text::formatNumber(started_ ? secondsAt(now) : 0.0) +
-                               " s: it hangs, or prints less often");
-    }
-    if (endCycles ? started_ && now > result_.tick0Cycle + endCycles
-                  : result_.outputSampleCycles.size() >= config_.samples &&
-                        now > result_.outputSampleCycles[config_.samples - 1] + tailCycles) {
-      break;
-    }
-    if (now > cap + bootCycles) {
-      if (endCycles) {
-        throw std::runtime_error("the image took no sample in " +
-                                 text::formatNumber(runSeconds + 5.0) + " s (simulated)");
-      }
-      throw std::runtime_error("firmware took " +
-                               std::to_string(result_.outputSampleCycles.size()) + " samples of " +
-                               std::to_string(config_.samples) + " in the time allowed");
-    }
-    if (config_.pace > 0 && now > paceCheck) {
-      paceCheck = now + uint64_t(kCpuHz / 1000);  // keep pace at 1-ms resolution
-      // The bootloader runs at wall-clock pace whatever the run's: avrdude times its protocol
-      // in wall time (it waits ~0.3 s after opening the port before its first sync).
-      const double pace = inBootloader ? 1.0 : config_.pace;
-      if (pace != paceNow) {
-        paceNow = pace;
-        paceOriginCycle = now;
-        paceOriginWall = std::chrono::steady_clock::now();
-      }
-      const double simSeconds = double(now - paceOriginCycle) / kCpuHz;
-      const auto due =
-          paceOriginWall + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                               std::chrono::duration<double>(simSeconds / pace));
-      std::this_thread::sleep_until(due);
-    }
+    feedInput(now);
+    checkSilence(r, now);
+    if (finished(r, now)) break;
+    checkTimeLeft(r, now);
+    keepPace(r, now, inBootloader);
     if (config_.fastForward &&
         fastForward_.steady(avr_, hooks_ + profile_.events + serialWrite_.events)) {
-      // Every check above fires at the first instruction past its cycle: skip to before it.
-      uint64_t limit = std::min(nextInputCycle_, cap + bootCycles + 1);
-      if (config_.pollOpen) limit = std::min(limit, openCheck);
-      if (config_.pace > 0) limit = std::min(limit, paceCheck + 1);
-      if (config_.seconds == 0) limit = std::min(limit, lastActivityCycle_ + silence + 1);
-      if (deadline && (!started_ || !pwmDriven_)) {
-        limit = std::min(limit, deadline + bootCycles + 1);
-      }
-      if (started_) {
-        if (nextEvent < events.size()) {
-          limit = std::min(limit, result_.tick0Cycle + cyclesIn(events[nextEvent].t));
-        }
-        if (endCycles) limit = std::min(limit, result_.tick0Cycle + endCycles + 1);
-      }
-      if (!endCycles && result_.outputSampleCycles.size() >= config_.samples) {
-        limit = std::min(limit, result_.outputSampleCycles[config_.samples - 1] + tailCycles + 1);
-      }
-      fastForward_.skip(avr_, limit);
+      fastForward_.skip(avr_, fastForwardLimit(r));
     }
   }
-  result_.fastForwardedCycles = fastForward_.skippedCycles();
-  advancePlant();
-  result_.telemetry = telemetry::decode(result_.uart);
-  result_.cycles = avr_->cycle;
-  result_.bootloaderSeconds = double(bootCycles) / kCpuHz;
-  result_.eeprom.assign(board::kEepromBytes, 0xFF);
-  avr_eeprom_desc_t e;
-  e.ee = result_.eeprom.data();
-  e.offset = 0;
-  e.size = board::kEepromBytes;
-  avr_ioctl(avr_, AVR_IOCTL_EEPROM_GET, &e);
-  result_.wallSeconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
-  return std::move(result_);
+  return finish(r);
 }
 
 }  // namespace

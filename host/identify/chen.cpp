@@ -157,8 +157,51 @@ StepSegment truncateSegment(const StepSegment& step, std::size_t end,
   return s;
 }
 
-ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y, const StepSegment& step,
-                const ChenOptions& options) {
+namespace {
+
+/// A step's samples as Chen's method reads them: time from the step, the smoothed output, and
+/// the estimate and RMS error at a t1.
+struct ChenSegment {
+  const std::vector<double>& y;
+  const StepSegment& step;
+  double gain = 0, span = 0;  ///< K, K A
+  std::vector<double> tau;    ///< s from the step
+  std::vector<double> ys;     ///< the output, smoothed
+  std::size_t len() const { return tau.size(); }
+
+  /// ys at x s from the step, interpolated linearly.
+  double yAt(double x) const {
+    auto it = std::upper_bound(tau.begin(), tau.end(), x);
+    if (it == tau.begin()) return ys.front();
+    if (it == tau.end()) return ys.back();
+    const std::size_t k = static_cast<std::size_t>(it - tau.begin());
+    const double w = (x - tau[k - 1]) / (tau[k] - tau[k - 1]);
+    return ys[k - 1] + w * (ys[k] - ys[k - 1]);
+  }
+  ChenEstimate estimateAt(double t1, double& y1, double& y2, double& y3) const {
+    y1 = yAt(t1);
+    y2 = yAt(2 * t1);
+    y3 = yAt(3 * t1);
+    return chenFromPoints(t1, (y1 - step.y0) / span - 1, (y2 - step.y0) / span - 1,
+                          (y3 - step.y0) / span - 1);
+  }
+  /// The model's RMS error against every stride-th sample of the (unsmoothed) output.
+  double rmsOf(const ChenEstimate& e, std::size_t stride) const {
+    double sum = 0;
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < len(); k += stride) {
+      const double m =
+          step.y0 + chenModelStep(gain, e.tau1, e.tau2, e.tau3, step.amplitude, tau[k]);
+      const double d = y[step.onset + k] - m;
+      sum += d * d;
+      ++count;
+    }
+    return std::sqrt(sum / static_cast<double>(count));
+  }
+};
+
+ChenSegment chenSegment(const std::vector<double>& t, const std::vector<double>& y,
+                        const StepSegment& step, std::size_t smoothing) {
   if (step.end > t.size() || step.end > y.size() || step.onset >= step.end) {
     throw std::invalid_argument("Chen: the step segment lies outside the log");
   }
@@ -168,126 +211,110 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y, cons
         "Chen: too few samples after the step at t = " + formatNumber(step.t0) + " (" +
         std::to_string(len) + "; at least " + std::to_string(kMinSamples) + " are needed)");
   }
-  ChenFit fit;
-  fit.step = step;
-  fit.k = step.gain();
-  const double span = fit.k * step.amplitude;
-  if (!(std::abs(span) > 0) || !std::isfinite(span)) {
+  ChenSegment seg{y, step, step.gain(), 0, std::vector<double>(len), std::vector<double>(len)};
+  seg.span = seg.gain * step.amplitude;
+  if (!(std::abs(seg.span) > 0) || !std::isfinite(seg.span)) {
     throw std::invalid_argument("Chen: the output does not respond to the step at t = " +
                                 formatNumber(step.t0) + " (final value equals the initial one)");
   }
-  std::vector<double> tau(len), ys(len);
-  const std::size_t half = options.smoothing / 2;
+  const std::size_t half = smoothing / 2;
   for (std::size_t k = 0; k < len; ++k) {
-    tau[k] = t[step.onset + k] - step.t0;
+    seg.tau[k] = t[step.onset + k] - step.t0;
     const std::size_t a = k >= half ? k - half : 0;
     const std::size_t b = std::min(len, k + half + 1);
-    ys[k] = mean(y, step.onset + a, step.onset + b);
+    seg.ys[k] = mean(y, step.onset + a, step.onset + b);
   }
-  auto yAt = [&](double x) {
-    auto it = std::upper_bound(tau.begin(), tau.end(), x);
-    if (it == tau.begin()) return ys.front();
-    if (it == tau.end()) return ys.back();
-    const std::size_t k = static_cast<std::size_t>(it - tau.begin());
-    const double w = (x - tau[k - 1]) / (tau[k] - tau[k - 1]);
-    return ys[k - 1] + w * (ys[k] - ys[k - 1]);
-  };
-  auto estimateAt = [&](double t1, double& y1, double& y2, double& y3) {
-    y1 = yAt(t1);
-    y2 = yAt(2 * t1);
-    y3 = yAt(3 * t1);
-    return chenFromPoints(t1, (y1 - step.y0) / span - 1, (y2 - step.y0) / span - 1,
-                          (y3 - step.y0) / span - 1);
-  };
+  return seg;
+}
+
+/// The estimate at the given t1, into fit.
+void fitAtGivenT1(const ChenSegment& seg, double t1, ChenFit& fit) {
+  if (3 * t1 > seg.tau.back()) {
+    throw std::invalid_argument("Chen: 3 t1 = " + formatNumber(3 * t1) +
+                                " s lies beyond the step's segment (" +
+                                formatNumber(seg.tau.back()) + " s)");
+  }
+  fit.estimate = seg.estimateAt(t1, fit.y1, fit.y2, fit.y3);
+  if (!fit.estimate.valid) {
+    throw std::invalid_argument("Chen: t1 = " + formatNumber(t1) +
+                                " s gives no valid estimate: " + fit.estimate.reason);
+  }
+  fit.candidatesValid = 1;
+}
+
+/// The valid estimate of the smallest RMS error among log-spaced t1 from 2 samples to a third
+/// of the segment, into fit; returns the rejected t1's reasons, for the messages.
+std::string searchT1(const ChenSegment& seg, const ChenOptions& options, ChenFit& fit) {
+  const std::size_t len = seg.len();
+  std::vector<double> dts(len - 1);
+  for (std::size_t k = 1; k < len; ++k) dts[k - 1] = seg.tau[k] - seg.tau[k - 1];
+  std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
+  const double tMin = 2 * dts[dts.size() / 2];
+  const double tMax = seg.tau.back() / 3;
+  if (!(tMax > tMin)) {
+    throw std::invalid_argument("Chen: the step's segment is too short for three points");
+  }
   // The search scores candidates on at most ~4000 samples to stay fast on long logs; the
   // winner's RMS is then computed on all of them.
-  auto rmsOf = [&](const ChenEstimate& e, std::size_t stride) {
-    double sum = 0;
-    std::size_t count = 0;
-    for (std::size_t k = 0; k < len; k += stride) {
-      const double m =
-          step.y0 + chenModelStep(fit.k, e.tau1, e.tau2, e.tau3, step.amplitude, tau[k]);
-      const double d = y[step.onset + k] - m;
-      sum += d * d;
-      ++count;
+  const std::size_t stride = std::max<std::size_t>(1, len / 4000);
+  const std::size_t count = std::max<std::size_t>(2, options.candidates);
+  double best = std::numeric_limits<double>::infinity();
+  std::map<std::string, std::size_t> failures;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double t1 = tMin * std::pow(tMax / tMin, double(i) / double(count - 1));
+    double y1, y2, y3;
+    const ChenEstimate e = seg.estimateAt(t1, y1, y2, y3);
+    if (!e.valid) {
+      const std::string key = e.reason.rfind("b =", 0) == 0 ? "b <= 0 (complex or repeated poles)"
+                              : e.reason.rfind("alpha", 0) == 0 ? "an alpha outside (0, 1)"
+                                                                : e.reason;
+      ++failures[key];
+      continue;
     }
-    return std::sqrt(sum / static_cast<double>(count));
-  };
+    ++fit.candidatesValid;
+    const double rms = seg.rmsOf(e, stride);
+    if (rms < best) {
+      best = rms;
+      fit.estimate = e;
+      fit.y1 = y1;
+      fit.y2 = y2;
+      fit.y3 = y3;
+    }
+  }
+  std::string failureSummary;
+  for (const auto& [reason, n] : failures) {
+    failureSummary += (failureSummary.empty() ? "" : "; ") + reason + " at " + std::to_string(n);
+  }
+  if (fit.candidatesValid == 0) {
+    throw std::invalid_argument(
+        "Chen: no t1 among " + std::to_string(count) + " tried (" + formatNumber(tMin) + " to " +
+        formatNumber(tMax) + " s) gives a valid estimate: " + failureSummary +
+        ". Chen's method needs an overdamped response (two real distinct poles); an "
+        "oscillating step response has complex poles");
+  }
+  fit.automatic = true;
+  return failureSummary;
+}
 
+}  // namespace
+
+ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y, const StepSegment& step,
+                const ChenOptions& options) {
+  const ChenSegment seg = chenSegment(t, y, step, options.smoothing);
+  ChenFit fit;
+  fit.step = step;
+  fit.k = seg.gain;
   std::string failureSummary;  // of the automatic search's rejected t1, for the messages
   if (options.t1) {
-    if (3 * *options.t1 > tau.back()) {
-      throw std::invalid_argument("Chen: 3 t1 = " + formatNumber(3 * *options.t1) +
-                                  " s lies beyond the step's segment (" + formatNumber(tau.back()) +
-                                  " s)");
-    }
-    fit.estimate = estimateAt(*options.t1, fit.y1, fit.y2, fit.y3);
-    if (!fit.estimate.valid) {
-      throw std::invalid_argument("Chen: t1 = " + formatNumber(*options.t1) +
-                                  " s gives no valid estimate: " + fit.estimate.reason);
-    }
-    fit.candidatesValid = 1;
+    fitAtGivenT1(seg, *options.t1, fit);
   } else {
-    std::vector<double> dts(len - 1);
-    for (std::size_t k = 1; k < len; ++k) dts[k - 1] = tau[k] - tau[k - 1];
-    std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
-    const double tMin = 2 * dts[dts.size() / 2];
-    const double tMax = tau.back() / 3;
-    if (!(tMax > tMin)) {
-      throw std::invalid_argument("Chen: the step's segment is too short for three points");
-    }
-    const std::size_t stride = std::max<std::size_t>(1, len / 4000);
-    const std::size_t count = std::max<std::size_t>(2, options.candidates);
-    struct Candidate {
-      ChenEstimate e;
-      double y1, y2, y3, rms;
-    };
-    std::vector<Candidate> valid;
-    std::map<std::string, std::size_t> failures;
-    for (std::size_t i = 0; i < count; ++i) {
-      const double t1 = tMin * std::pow(tMax / tMin, double(i) / double(count - 1));
-      Candidate c;
-      c.e = estimateAt(t1, c.y1, c.y2, c.y3);
-      if (!c.e.valid) {
-        const std::string key = c.e.reason.rfind("b =", 0) == 0
-                                    ? "b <= 0 (complex or repeated poles)"
-                                : c.e.reason.rfind("alpha", 0) == 0 ? "an alpha outside (0, 1)"
-                                                                    : c.e.reason;
-        ++failures[key];
-        continue;
-      }
-      c.rms = rmsOf(c.e, stride);
-      valid.push_back(c);
-    }
-    fit.candidatesValid = valid.size();
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& c : valid) {
-      if (c.rms < best) {
-        best = c.rms;
-        fit.estimate = c.e;
-        fit.y1 = c.y1;
-        fit.y2 = c.y2;
-        fit.y3 = c.y3;
-      }
-    }
-    for (const auto& [reason, n] : failures) {
-      failureSummary += (failureSummary.empty() ? "" : "; ") + reason + " at " + std::to_string(n);
-    }
-    if (fit.candidatesValid == 0) {
-      const std::string& why = failureSummary;
-      throw std::invalid_argument(
-          "Chen: no t1 among " + std::to_string(count) + " tried (" + formatNumber(tMin) + " to " +
-          formatNumber(tMax) + " s) gives a valid estimate: " + why +
-          ". Chen's method needs an overdamped response (two real distinct poles); an "
-          "oscillating step response has complex poles");
-    }
-    fit.automatic = true;
+    failureSummary = searchT1(seg, options, fit);
   }
-  fit.rms = rmsOf(fit.estimate, 1);
+  fit.rms = seg.rmsOf(fit.estimate, 1);
   // Relative to the largest excursion, not to |K A|: a response with a slow zero (ia/Va) peaks
   // far above its final value, and its fit should be judged on that scale.
-  double excursion = std::abs(span);
-  for (std::size_t k = 0; k < len; ++k) excursion = std::max(excursion, std::abs(ys[k] - step.y0));
+  double excursion = std::abs(seg.span);
+  for (double v : seg.ys) excursion = std::max(excursion, std::abs(v - step.y0));
   fit.rmsRelative = fit.rms / excursion;
   if (fit.rmsRelative > options.maxRmsRelative) {
     throw std::invalid_argument(
@@ -299,10 +326,10 @@ ChenFit fitChen(const std::vector<double>& t, const std::vector<double>& y, cons
         " %): the step is not that of two real poles (b > 0 and the alpha checks hold only at "
         "isolated t1, as for an oscillating, underdamped response)");
   }
-  fit.model.resize(len);
-  for (std::size_t k = 0; k < len; ++k) {
+  fit.model.resize(seg.len());
+  for (std::size_t k = 0; k < seg.len(); ++k) {
     fit.model[k] = step.y0 + chenModelStep(fit.k, fit.estimate.tau1, fit.estimate.tau2,
-                                           fit.estimate.tau3, step.amplitude, tau[k]);
+                                           fit.estimate.tau3, step.amplitude, seg.tau[k]);
   }
   return fit;
 }

@@ -192,6 +192,91 @@ nlohmann::json toJson(const core::Settings& s) {
           {"telemetry", telemetryFormatName(s.telemetry)}};
 }
 
+namespace {
+
+/// The "pi" object's gain and zero into c's PI gains; g0, g1 and their Q15 values, when given,
+/// must be what gain and zero give.
+void readPi(const nlohmann::json& pi, core::ControllerRecord& c) {
+  if (!pi.is_object()) throw std::invalid_argument("settings: pi is not an object");
+  double gain, zero;
+  if (pi.contains("gain") || pi.contains("zero")) {
+    gain = number(pi, "gain", "settings: pi.");
+    zero = number(pi, "zero", "settings: pi.");
+  } else {
+    gain = number(pi, "g0", "settings: pi.");
+    zero = -number(pi, "g1", "settings: pi.") / gain;
+  }
+  const core::ControllerRecord pr = piRecord(gain, zero, c.antiWindup);
+  // g0, g1 and their Q15 values beside gain and zero are the same PI written out: each must be
+  // what gain and zero give (g0 and g1 within half a Q15 step, as toJson() rounds them).
+  const double halfStep = core::gainQ15ToVoltsPerVolt(1) / 2 + 1e-12;
+  for (const auto& [key, value] : {std::pair<const char*, int16_t>{"g0", pr.piG0Q15},
+                                   std::pair<const char*, int16_t>{"g1", pr.piG1Q15}}) {
+    if (!pi.contains(key)) continue;
+    const double given = number(pi, key, "settings: pi.");
+    const double expected = core::gainQ15ToVoltsPerVolt(value);
+    if (std::fabs(given - expected) > halfStep) {
+      throw std::invalid_argument(std::string("settings: pi.") + key + " = " + pi[key].dump() +
+                                  " is not what gain and zero give (" + fixed(expected, 6) + ")");
+    }
+  }
+  for (const auto& [key, value] : {std::pair<const char*, int16_t>{"g0_q15", pr.piG0Q15},
+                                   std::pair<const char*, int16_t>{"g1_q15", pr.piG1Q15}}) {
+    if (pi.contains(key) && integer(pi, key, "settings: pi.", -32768, 32767) != value) {
+      throw std::invalid_argument(std::string("settings: pi.") + key + " = " + pi[key].dump() +
+                                  " is not what gain and zero give (" + std::to_string(value) +
+                                  ")");
+    }
+  }
+  c.piG0Q15 = pr.piG0Q15;
+  c.piG1Q15 = pr.piG1Q15;
+}
+
+/// The "state_feedback" object's values into c's fixed-point constants; the constants and their
+/// CRC, when given, must be what the values give.
+void readStateFeedback(const nlohmann::json& sf, core::ControllerRecord& c) {
+  if (!sf.is_object()) throw std::invalid_argument("settings: state_feedback is not an object");
+  StateFeedbackValues v;
+  readArray(sf, "a_minus_i", v.aMinusI);
+  readArray(sf, "b", v.b);
+  readArray(sf, "m", v.m);
+  readArray(sf, "p_row", v.p);
+  v.kr = number(sf, "kr", "settings: state_feedback.");
+  v.gy = number(sf, "gy", "settings: state_feedback.");
+  c.stateFeedback = toFixedPoint(v);
+  // The fixed-point constants and their CRC beside the values are the same record written
+  // out: each must be what the values give.
+  const auto* q = reinterpret_cast<const int16_t*>(&c.stateFeedback);
+  constexpr size_t kConstants = sizeof c.stateFeedback / 2;
+  if (sf.contains("fixed_point")) {
+    const auto& fp = sf["fixed_point"];
+    if (!fp.is_array() || fp.size() != kConstants) {
+      throw std::invalid_argument("settings: state_feedback.fixed_point must have " +
+                                  std::to_string(kConstants) + " integers");
+    }
+    for (size_t i = 0; i < kConstants; ++i) {
+      const nlohmann::json cell = {{"fixed_point", fp[i]}};
+      const int64_t given =
+          integer(cell, "fixed_point", "settings: state_feedback.", -32768, 32767);
+      if (given != q[i]) {
+        throw std::invalid_argument("settings: state_feedback.fixed_point[" + std::to_string(i) +
+                                    "] = " + std::to_string(given) +
+                                    " is not what the values give (" + std::to_string(q[i]) + ")");
+      }
+    }
+  }
+  if (sf.contains("crc")) {
+    const uint16_t crc = core::crc16(&c.stateFeedback, sizeof c.stateFeedback);
+    if (integer(sf, "crc", "settings: state_feedback.", 0, 65535) != crc) {
+      throw std::invalid_argument("settings: state_feedback.crc = " + sf["crc"].dump() +
+                                  " is not the CRC of its constants (" + std::to_string(crc) +
+                                  "): the file was changed by hand, or is damaged");
+    }
+  }
+}
+
+}  // namespace
+
 core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& base) {
   if (!j.is_object()) throw std::invalid_argument("settings: not a JSON object");
   if (!j.contains("format") || j["format"] != "lazo-settings") {
@@ -234,84 +319,8 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
     (std::strcmp(key, "u_min") == 0 ? c.pwmMin : c.pwmMax) = counts;
   }
   if (c.pwmMin >= c.pwmMax) throw std::invalid_argument("settings: u_min must be below u_max");
-  if (j.contains("pi")) {
-    const auto& pi = j["pi"];
-    if (!pi.is_object()) throw std::invalid_argument("settings: pi is not an object");
-    double gain, zero;
-    if (pi.contains("gain") || pi.contains("zero")) {
-      gain = number(pi, "gain", "settings: pi.");
-      zero = number(pi, "zero", "settings: pi.");
-    } else {
-      gain = number(pi, "g0", "settings: pi.");
-      zero = -number(pi, "g1", "settings: pi.") / gain;
-    }
-    const core::ControllerRecord pr = piRecord(gain, zero, c.antiWindup);
-    // g0, g1 and their Q15 values beside gain and zero are the same PI written out: each must be
-    // what gain and zero give (g0 and g1 within half a Q15 step, as toJson() rounds them).
-    const double halfStep = core::gainQ15ToVoltsPerVolt(1) / 2 + 1e-12;
-    for (const auto& [key, value] : {std::pair<const char*, int16_t>{"g0", pr.piG0Q15},
-                                     std::pair<const char*, int16_t>{"g1", pr.piG1Q15}}) {
-      if (!pi.contains(key)) continue;
-      const double given = number(pi, key, "settings: pi.");
-      const double expected = core::gainQ15ToVoltsPerVolt(value);
-      if (std::fabs(given - expected) > halfStep) {
-        throw std::invalid_argument(std::string("settings: pi.") + key + " = " + pi[key].dump() +
-                                    " is not what gain and zero give (" + fixed(expected, 6) + ")");
-      }
-    }
-    for (const auto& [key, value] : {std::pair<const char*, int16_t>{"g0_q15", pr.piG0Q15},
-                                     std::pair<const char*, int16_t>{"g1_q15", pr.piG1Q15}}) {
-      if (pi.contains(key) && integer(pi, key, "settings: pi.", -32768, 32767) != value) {
-        throw std::invalid_argument(std::string("settings: pi.") + key + " = " + pi[key].dump() +
-                                    " is not what gain and zero give (" + std::to_string(value) +
-                                    ")");
-      }
-    }
-    c.piG0Q15 = pr.piG0Q15;
-    c.piG1Q15 = pr.piG1Q15;
-  }
-  if (j.contains("state_feedback")) {
-    const auto& sf = j["state_feedback"];
-    if (!sf.is_object()) throw std::invalid_argument("settings: state_feedback is not an object");
-    StateFeedbackValues v;
-    readArray(sf, "a_minus_i", v.aMinusI);
-    readArray(sf, "b", v.b);
-    readArray(sf, "m", v.m);
-    readArray(sf, "p_row", v.p);
-    v.kr = number(sf, "kr", "settings: state_feedback.");
-    v.gy = number(sf, "gy", "settings: state_feedback.");
-    c.stateFeedback = toFixedPoint(v);
-    // The fixed-point constants and their CRC beside the values are the same record written
-    // out: each must be what the values give.
-    const auto* q = reinterpret_cast<const int16_t*>(&c.stateFeedback);
-    constexpr size_t kConstants = sizeof c.stateFeedback / 2;
-    if (sf.contains("fixed_point")) {
-      const auto& fp = sf["fixed_point"];
-      if (!fp.is_array() || fp.size() != kConstants) {
-        throw std::invalid_argument("settings: state_feedback.fixed_point must have " +
-                                    std::to_string(kConstants) + " integers");
-      }
-      for (size_t i = 0; i < kConstants; ++i) {
-        const nlohmann::json cell = {{"fixed_point", fp[i]}};
-        const int64_t given =
-            integer(cell, "fixed_point", "settings: state_feedback.", -32768, 32767);
-        if (given != q[i]) {
-          throw std::invalid_argument("settings: state_feedback.fixed_point[" + std::to_string(i) +
-                                      "] = " + std::to_string(given) +
-                                      " is not what the values give (" + std::to_string(q[i]) +
-                                      ")");
-        }
-      }
-    }
-    if (sf.contains("crc")) {
-      const uint16_t crc = core::crc16(&c.stateFeedback, sizeof c.stateFeedback);
-      if (integer(sf, "crc", "settings: state_feedback.", 0, 65535) != crc) {
-        throw std::invalid_argument("settings: state_feedback.crc = " + sf["crc"].dump() +
-                                    " is not the CRC of its constants (" + std::to_string(crc) +
-                                    "): the file was changed by hand, or is damaged");
-      }
-    }
-  }
+  if (j.contains("pi")) readPi(j["pi"], c);
+  if (j.contains("state_feedback")) readStateFeedback(j["state_feedback"], c);
   if (j.contains("reference")) {
     s.reference = core::ReferenceSource(
         indexOf(core::kReferenceSourceNames, j["reference"].get<std::string>(), "reference"));

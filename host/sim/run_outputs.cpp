@@ -134,11 +134,12 @@ bool isSeedRun(const Scenario& s) {
          s.plant == plant::RcLadder();
 }
 
-void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
+namespace {
+
+/// The telemetry lines as the firmware printed them; the malformed and the partial last line as
+/// comments.
+std::string telemetryText(const RunSummary& run) {
   const auto& records = run.telemetry->records;
-  // Commands through the pty (`lazo tune`, a terminal) may have changed the law: then the report
-  // names the changes, and the seed's figures are not this run's to compare with.
-  const auto changes = run.telemetry->loopChanges();
   std::ostringstream text;
   for (const auto& rec : records) {
     char buf[64];
@@ -147,34 +148,14 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
   }
   for (const auto& bad : run.telemetry->rejected) text << "# malformed: " << bad.text << "\n";
   if (!run.partial.empty()) text << "# partial: " << run.partial << "\n";
-  telemetry::writeFileAtomically(lines, text.str());
-  telemetry::writeCsv(csv, telemetry::recordsToTable(records));
-  if (!noPlot) {
-    std::vector<TelemetryTrace> traces{{records, run.kind}};
-    if (other) traces.push_back({other->telemetry->records, other->kind});
-    TelemetryPlotOptions options;
-    options.edgeThreshold = edgeThreshold;
-    options.scenario = &run.scenario;  // switch and potentiometer, drawn when they vary
-    plotTelemetry(traces, plot,
-                  title.empty() ? "lazo " + run.kind + ": " +
-                                      record::describe(run.scenario.settings().controller) +
-                                      (changes.empty() ? "" : " at start, then changed")
-                                : title,
-                  options);
-  }
-  const auto edges = findEdges(records, edgeThreshold);
-  std::vector<Edge> otherEdges;
-  if (other) otherEdges = findEdges(other->telemetry->records, edgeThreshold);
-  if (json) {
-    nlohmann::json j = summaryJson(run, edges);
-    if (other) j["compared_with"] = summaryJson(*other, otherEdges);
-    if (!run.partial.empty()) j["partial"] = run.partial;
-    j["files"] = {{"csv", csv}, {"telemetry_text", lines}, {"plot", noPlot ? "" : plot}};
-    // A reply line that noise corrupted (board_lines) may hold bytes that are no UTF-8: each
-    // is written as U+FFFD rather than failing the whole report.
-    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-    return;
-  }
+  return text.str();
+}
+
+/// The text report's head: the run's speed, the controller and its changes, the plant, the
+/// disturbances and the telemetry's counts.
+void printRunHead(const RunSummary& run,
+                  const std::vector<telemetry::LineAssembler::Line>& changes) {
+  const auto& records = run.telemetry->records;
   std::printf("%s run: %.1f s simulated in %.3f s wall (%.0fx real time", run.kind.c_str(),
               run.simulatedSeconds, run.wallSeconds,
               run.wallSeconds > 0 ? run.simulatedSeconds / run.wallSeconds : 0.0);
@@ -208,6 +189,44 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
   std::printf("telemetry: %zu lines, %zu malformed, %s, %llu samples missed\n", records.size(),
               run.telemetry->rejected.size(), dropped.c_str(),
               static_cast<unsigned long long>(run.missedSamples));
+}
+
+}  // namespace
+
+void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
+  const auto& records = run.telemetry->records;
+  // Commands through the pty (`lazo tune`, a terminal) may have changed the law: then the report
+  // names the changes, and the seed's figures are not this run's to compare with.
+  const auto changes = run.telemetry->loopChanges();
+  telemetry::writeFileAtomically(lines, telemetryText(run));
+  telemetry::writeCsv(csv, telemetry::recordsToTable(records));
+  if (!noPlot) {
+    std::vector<TelemetryTrace> traces{{records, run.kind}};
+    if (other) traces.push_back({other->telemetry->records, other->kind});
+    TelemetryPlotOptions options;
+    options.edgeThreshold = edgeThreshold;
+    options.scenario = &run.scenario;  // switch and potentiometer, drawn when they vary
+    plotTelemetry(traces, plot,
+                  title.empty() ? "lazo " + run.kind + ": " +
+                                      record::describe(run.scenario.settings().controller) +
+                                      (changes.empty() ? "" : " at start, then changed")
+                                : title,
+                  options);
+  }
+  const auto edges = findEdges(records, edgeThreshold);
+  std::vector<Edge> otherEdges;
+  if (other) otherEdges = findEdges(other->telemetry->records, edgeThreshold);
+  if (json) {
+    nlohmann::json j = summaryJson(run, edges);
+    if (other) j["compared_with"] = summaryJson(*other, otherEdges);
+    if (!run.partial.empty()) j["partial"] = run.partial;
+    j["files"] = {{"csv", csv}, {"telemetry_text", lines}, {"plot", noPlot ? "" : plot}};
+    // A reply line that noise corrupted (board_lines) may hold bytes that are no UTF-8: each
+    // is written as U+FFFD rather than failing the whole report.
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    return;
+  }
+  printRunHead(run, changes);
   if (!run.extraText.empty()) std::printf("%s", run.extraText.c_str());
   if (!run.partial.empty()) std::printf("partial: %s\n", run.partial.c_str());
   if (!run.edgesInExtraText) {
