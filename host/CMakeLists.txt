@@ -1,6 +1,15 @@
 # Host libraries, one per folder, and the `lazo` command.
+
+# Unity builds: a library's files compiled a few at a time as one translation unit, so that the
+# headers they share (CLI11, nlohmann json, Eigen: seconds each per file) are compiled once per
+# batch (docs/build.md: the cold build of `lazo` from 523 to 268 CPU s). Names in the anonymous
+# namespaces of one library's files must differ; a file whose names collide with another's is
+# compiled alone (SKIP_UNITY_BUILD_INCLUSION in its folder).
+option(LAZO_UNITY_BUILD "Compile the host libraries as unity builds (docs/build.md)" ON)
+set(CMAKE_UNITY_BUILD ${LAZO_UNITY_BUILD})
 add_library(lazo_lti STATIC lti/state_space.cpp lti/polynomial.cpp lti/transfer_function.cpp
-            lti/conversions.cpp lti/discretize.cpp lti/frequency_response.cpp lti/root_locus.cpp
+            lti/conversions.cpp lti/discretize.cpp lti/eigenvalues.cpp lti/frequency_response.cpp
+            lti/root_locus.cpp
             lti/simulation.cpp)
 target_include_directories(lazo_lti PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lazo_lti PUBLIC Eigen3::Eigen)

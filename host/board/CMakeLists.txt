@@ -11,3 +11,5 @@ target_link_libraries(lazo_board PUBLIC lazo_sim lazo_hil lazo_telemetry lazo_id
                       lazo_options CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(lazo_board PRIVATE LAZO_BUILD_DIR="${PROJECT_BINARY_DIR}")
+# Its volts() is doctor.cpp's: compiled alone in the unity build (host/CMakeLists.txt).
+set_source_files_properties(step_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

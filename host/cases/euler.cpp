@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "host/lti/eigenvalues.hpp"
+
 namespace lazo {
 namespace cases {
 
@@ -13,7 +15,7 @@ std::vector<std::complex<double>> poles(const Eigen::MatrixXd& a) {
   if (a.rows() != a.cols() || a.rows() == 0) {
     throw std::invalid_argument("poles: A must be square and non-empty");
   }
-  const Eigen::VectorXcd ev = a.eigenvalues();
+  const Eigen::VectorXcd ev = lti::eigenvalues(a);
   std::vector<std::complex<double>> p(ev.data(), ev.data() + ev.size());
   std::sort(p.begin(), p.end(), [](auto x, auto y) {
     return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag();

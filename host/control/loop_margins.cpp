@@ -10,6 +10,7 @@
 
 #include "firmware/core/board.hpp"
 #include "host/control/state_feedback_design.hpp"
+#include "host/lti/eigenvalues.hpp"
 #include "host/lti/frequency_response.hpp"
 
 namespace lazo {
@@ -78,7 +79,7 @@ bool closedLoopStable(const SampledPlant& p, const DiscreteController& k) {
     a.block(n + 1, 0, m, n) = k.b * p.c;
     a.bottomRightCorner(m, m) = k.a;
   }
-  const Eigen::VectorXcd poles = a.eigenvalues();
+  const Eigen::VectorXcd poles = lti::eigenvalues(a);
   for (Eigen::Index i = 0; i < poles.size(); ++i) {
     if (std::abs(poles(i)) >= 1.0) return false;
   }

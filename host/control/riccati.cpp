@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "host/lti/eigenvalues.hpp"
+
 namespace lazo {
 namespace control {
 
@@ -92,7 +94,7 @@ LqrSolution dlqr(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Eigen
   l.dare = solveDare(a, b, q, r);
   const Eigen::MatrixXd& x = l.dare.x;
   l.k = (r + b.transpose() * x * b).ldlt().solve(b.transpose() * x * a);
-  l.closedLoopPoles = (a - b * l.k).eigenvalues();
+  l.closedLoopPoles = lti::eigenvalues(a - b * l.k);
   if (!(l.closedLoopPoles.cwiseAbs().maxCoeff() < 1)) {
     throw std::runtime_error("dlqr: the closed loop is not stable");
   }
@@ -110,7 +112,7 @@ KalmanSolution steadyStateKalman(const Eigen::MatrixXd& a, const Eigen::MatrixXd
   const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(a.rows(), a.rows());
   k.pFiltered = (identity - k.m * c) * k.p;
   k.pFiltered = 0.5 * (k.pFiltered + k.pFiltered.transpose());
-  k.observerPoles = (a * (identity - k.m * c)).eigenvalues();
+  k.observerPoles = lti::eigenvalues(a * (identity - k.m * c));
   if (!(k.observerPoles.cwiseAbs().maxCoeff() < 1)) {
     throw std::runtime_error("Kalman: the estimator is not stable");
   }

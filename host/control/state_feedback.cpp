@@ -6,6 +6,7 @@
 #include <string>
 
 #include "host/control/riccati.hpp"
+#include "host/lti/eigenvalues.hpp"
 
 namespace lazo {
 namespace control {
@@ -128,7 +129,7 @@ NoiseGains noiseGains(const StateFeedbackDesign& d) {
   Eigen::VectorXd g(n + na);
   g.head(n) = d.b * un;
   g.tail(na) = d.aa * d.m + d.ba * un;
-  if (!(f.eigenvalues().cwiseAbs().maxCoeff() < 1)) {
+  if (!(lti::eigenvalues(f).cwiseAbs().maxCoeff() < 1)) {
     throw std::runtime_error("noise gains: the loop is not stable");
   }
   // Smith's doubling: P = sum F^k G G' F'^k, each step squaring the power of F.

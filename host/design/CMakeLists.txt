@@ -8,3 +8,7 @@ target_include_directories(lazo_design PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lazo_design PUBLIC lazo_options lazo_control lazo_lti lazo_analysis lazo_plant lazo_plot
                       lazo_sim lazo_record nlohmann_json::nlohmann_json CLI11::CLI11
                       Threads::Threads)
+# Their fmt() (and design_plots.cpp's kPi) are report.hpp's (and specs.cpp's): compiled alone in
+# the unity build (host/CMakeLists.txt).
+set_source_files_properties(design_plots.cpp pi_design.cpp PROPERTIES
+                            SKIP_UNITY_BUILD_INCLUSION ON)

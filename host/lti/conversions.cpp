@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "host/lti/eigenvalues.hpp"
 #include "host/lti/polynomial.hpp"
 
 namespace lazo {
@@ -32,11 +33,12 @@ StateSpace canonical(const TransferFunction& g) {
 
 Eigen::VectorXd characteristic(const Eigen::MatrixXd& a) {
   if (a.rows() == 0) return Eigen::VectorXd::Ones(1);
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(a, false);
-  if (solver.info() != Eigen::Success) {
+  bool converged = false;
+  const Eigen::VectorXcd roots = eigenvalues(a, &converged);
+  if (!converged) {
     throw std::runtime_error("state space: the eigenvalue computation did not converge");
   }
-  return polyFromRoots(solver.eigenvalues());
+  return polyFromRoots(roots);
 }
 
 TransferFunction fromMatrices(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,

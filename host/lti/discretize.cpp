@@ -15,8 +15,6 @@ namespace lti {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 TransferFunction tustin(const TransferFunction& g, double ts, double prewarp) {
   double c = 2.0 / ts;
   if (prewarp > 0) {

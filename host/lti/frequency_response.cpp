@@ -12,8 +12,6 @@ namespace lti {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 std::vector<double> logspace(double lo, double hi, int n) {
   std::vector<double> w(static_cast<size_t>(n));
   const double a = std::log10(lo), b = std::log10(hi);

@@ -9,6 +9,8 @@
 namespace lazo {
 namespace lti {
 
+constexpr double kPi = 3.14159265358979323846;
+
 struct TransferFunction {
   Eigen::VectorXd num;  ///< numerator, descending powers
   Eigen::VectorXd den;  ///< denominator, descending powers, leading coefficient non-zero

@@ -14,7 +14,7 @@ bool isSeparator(char c) {
   return c == '\t' || c == ' ' || c == ',';
 }
 
-bool fail(std::string* why, const std::string& message) {
+bool refuse(std::string* why, const std::string& message) {
   if (why) *why = message;
   return false;
 }
@@ -48,18 +48,18 @@ bool addToken(const std::string& token, const std::vector<std::string>& columns,
   const auto colon = token.find(':');
   double value = 0;
   if (colon == std::string::npos) {
-    if (!readNumber(token, value)) return fail(why, "'" + token + "' is not a number");
+    if (!readNumber(token, value)) return refuse(why, "'" + token + "' is not a number");
     if (bare >= columns.size()) {
-      return fail(why, "more bare numbers than the " + std::to_string(columns.size()) +
-                           " named columns (--columns)");
+      return refuse(why, "more bare numbers than the " + std::to_string(columns.size()) +
+                             " named columns (--columns)");
     }
     values[columns[bare++]] = value;
     return true;
   }
   const std::string name = token.substr(0, colon), number = token.substr(colon + 1);
-  if (name.empty()) return fail(why, "a value without a name before ':' in '" + token + "'");
+  if (name.empty()) return refuse(why, "a value without a name before ':' in '" + token + "'");
   if (!readNumber(number, value)) {
-    return fail(why, "the value of '" + name + "' is not a number: '" + number + "'");
+    return refuse(why, "the value of '" + name + "' is not a number: '" + number + "'");
   }
   values[name] = value;
   return true;
@@ -141,7 +141,7 @@ std::optional<std::map<std::string, double>> parsePlotterLine(
     if (!addToken(token, columns, bare, values, why)) return std::nullopt;
   }
   if (values.empty()) {
-    fail(why, "no value in the line");
+    refuse(why, "no value in the line");
     return std::nullopt;
   }
   return values;
