@@ -8,8 +8,9 @@ target_link_libraries(lazo_lti PUBLIC Eigen3::Eigen)
 add_library(lazo_plant STATIC plant/rc_ladder.cpp plant/plant_file.cpp plant/disturbances.cpp)
 target_link_libraries(lazo_plant PUBLIC lazo_lti PRIVATE lazo_io nlohmann_json::nlohmann_json)
 
-add_library(lazo_analysis STATIC analysis/step_metrics.cpp)
+add_library(lazo_analysis STATIC analysis/step_metrics.cpp analysis/edges.cpp)
 target_include_directories(lazo_analysis PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lazo_analysis PUBLIC lazo_telemetry)
 
 # Every output file is written through lazo_io (a secure temporary renamed into place).
 add_library(lazo_io STATIC io/atomic_file.cpp io/stop_signal.cpp io/json_file.cpp)

@@ -32,6 +32,7 @@ add_subdirectory(record)
 add_subdirectory(io)
 add_subdirectory(browser)
 add_subdirectory(dashboard)
+add_subdirectory(analysis)
 add_subdirectory(cli)
 
 find_program(CLANG_FORMAT clang-format REQUIRED)

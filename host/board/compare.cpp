@@ -295,8 +295,8 @@ std::string formatComparison(const Comparison& c, const std::string& logName) {
       << fmt("%.2f", c.scenario.v2Initial) << " V; "
       << record::describe(c.scenario.settings().controller) << ")\n";
   for (const auto& note : c.notes) out << "note: " << note << "\n";
-  out << sim::formatEdgeTable(c.measuredEdges, &c.simulatedEdges, "measured",
-                              "simulated (" + c.simulation + ")");
+  out << sim::formatEdgeTable(c.measuredEdges, sim::Basis::kTelemetry, &c.simulatedEdges,
+                              "measured", "simulated (" + c.simulation + ")");
   out << "output y, measured - simulated, line by line: rms " << fmt("%.4f", c.rmsOutputDifference)
       << " V, largest " << fmt("%.4f", c.maxOutputDifference) << " V over " << c.matchedLines
       << " lines"

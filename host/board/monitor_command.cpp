@@ -193,7 +193,8 @@ void addMonitorCommand(CLI::App& app) {
           "supply: the board did not say its Vcc (older firmware, or no state line): "
           "volts of a 5.00 V supply\n");
     }
-    std::printf("%s", sim::formatEdgeTable(edges, nullptr, "board").c_str());
+    std::printf("%s",
+                sim::formatEdgeTable(edges, sim::Basis::kTelemetry, nullptr, "board").c_str());
     std::printf("wrote %s%s%s%s%s\n", recorder.csvPath().c_str(),
                 rejectedWritten.empty() ? "" : ", ", rejectedWritten.c_str(), plotted ? ", " : "",
                 plotted ? opts->plot.c_str() : "");

@@ -10,6 +10,7 @@
 
 #include "firmware/core/board.hpp"
 #include "hal/host/uno_converters.hpp"
+#include "host/analysis/edges.hpp"
 #include "host/plant/rc_ladder.hpp"
 
 namespace lazo {
@@ -18,7 +19,6 @@ namespace control {
 namespace {
 
 constexpr double kLsb = hal::host::kSupplyVolts / 1024.0;  // V per ADC count
-constexpr double kBand = 0.02;
 
 // Box-Muller on mt19937_64, whose sequence the standard fixes: the same noise on every library.
 class Gaussian {
@@ -82,16 +82,6 @@ void validate(const ExperimentOptions& o) {
   }
 }
 
-// Settling index: the first index in [begin, end) after which every sample is in the band;
-// end when the last sample is outside.
-size_t settledFrom(const std::vector<double>& y, size_t begin, size_t end, double target) {
-  size_t from = begin;
-  for (size_t i = begin; i < end; ++i) {
-    if (std::fabs(y[i] - target) > kBand * std::fabs(target)) from = i + 1;
-  }
-  return from;
-}
-
 ExperimentResult run(SampledController& law, const lti::StateSpace& plantModel,
                      const ExperimentOptions& o, const std::function<void()>& afterStart,
                      const std::function<void(double)>& afterSample) {
@@ -123,7 +113,6 @@ ExperimentResult run(SampledController& law, const lti::StateSpace& plantModel,
   double uPrev = 0;
   law.initialise(measure(plant.output()), uPrev);
   if (afterStart) afterStart();
-  const double initialOutput = plant.output();
   for (long k = 0; k < samples; ++k) {
     const double t = k * o.ts;
     const double r = (k / perHalf) % 2 == 0 ? o.high : o.low;
@@ -154,26 +143,30 @@ ExperimentResult run(SampledController& law, const lti::StateSpace& plantModel,
     uPrev = u;
   }
 
-  for (long e = 0; e * perHalf < samples; ++e) {
-    const size_t begin = static_cast<size_t>(e * perHalf);
-    const size_t end = static_cast<size_t>(std::min(samples, (e + 1) * perHalf));
+  // The edges by the one engine (host/analysis/edges.hpp) on the true output at the samples,
+  // and its settling on the dense record too (the bound's finer grid).
+  std::vector<telemetry::Record> samplesRecord, denseRecord;
+  for (size_t i = 0; i < res.t.size(); ++i) samplesRecord.push_back({res.t[i], res.r[i], res.y[i]});
+  for (size_t i = 0; i < res.tDense.size(); ++i) {
+    denseRecord.push_back({res.tDense[i], res.r[i / size_t(sub)], res.yDense[i]});
+  }
+  const double threshold = 0.5 * std::fabs(o.high - o.low);
+  const auto dense = analysis::findEdges(denseRecord, threshold);
+  const size_t lastSecond = static_cast<size_t>(std::lround(1.0 / o.ts));
+  for (const analysis::Edge& e : analysis::findEdges(samplesRecord, threshold)) {
     EdgeMetrics m;
-    m.time = res.t[begin];
-    m.to = res.r[begin];
-    m.from = e == 0 ? initialOutput : res.r[begin - 1];
-    m.finalValue = res.y[end - 1];
-    const size_t s = settledFrom(res.y, begin, end, m.to);
-    if (s < end) m.settling = (s - begin) * o.ts;
-    const size_t ds = settledFrom(res.yDense, begin * sub, end * sub, m.to);
-    if (ds < end * sub) m.settlingDense = (ds - begin * sub) * h;
-    const double direction = m.to > m.from ? 1 : -1;
-    double peak = 0;
-    for (size_t i = begin * sub; i < end * sub; ++i) {
-      peak = std::max(peak, direction * (res.yDense[i] - m.to));
+    m.start = e.isStart;
+    m.time = e.t;
+    m.from = e.from;
+    m.to = e.to;
+    m.finalValue = e.metrics.finalValue;
+    m.settling = e.metrics.settlingTime;
+    m.overshootPercent = e.metrics.overshootPercent;
+    for (const analysis::Edge& d : dense) {
+      if (d.first == e.first * size_t(sub)) m.settlingDense = d.metrics.settlingTime;
     }
-    m.overshootPercent = m.to != m.from ? 100 * peak / std::fabs(m.to - m.from) : 0;
-    const size_t lastSecond = static_cast<size_t>(std::lround(1.0 / o.ts));
-    const size_t from = end - std::min(end - begin, std::max<size_t>(1, lastSecond));
+    const size_t end = e.last + 1;
+    const size_t from = end - std::min(end - e.first, std::max<size_t>(1, lastSecond));
     double sum = 0;
     for (size_t i = from; i < end; ++i) sum += res.y[i];
     m.steadyError = m.to - sum / static_cast<double>(end - from);
@@ -268,7 +261,7 @@ ExperimentSummary summarise(const ExperimentResult& result) {
   };
   for (size_t i = 0; i < result.edges.size(); ++i) {
     const EdgeMetrics& e = result.edges[i];
-    if (i > 0) {
+    if (!e.start) {
       auto& slot = e.to > e.from ? s.high : s.low;
       if (slower(e, slot)) slot = e;
     }

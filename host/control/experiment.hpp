@@ -66,16 +66,18 @@ struct LawRanges {
   ValueRange pTerm, uRequested, innovation;
 };
 
+/// An edge of the experiment: the one engine's figures (host/analysis/edges.hpp) on the true
+/// output at the samples, and what the design needs beside (the dense settling, steady error,
+/// bound).
 struct EdgeMetrics {
-  double time = 0;        ///< s, the sample of the edge
-  double from = 0;        ///< V, the reference before (first edge: the initial output)
-  double to = 0;          ///< V, the reference after
-  double finalValue = 0;  ///< V, true output at the last sample before the next edge
-  /// s from the edge to the first sample after which every sample until the next edge is within
-  /// 2 % of the new reference (true output at the sample instants); empty: never.
-  std::optional<double> settling;
+  bool start = false;              ///< the run's first reference, from the initial output
+  double time = 0;                 ///< s, the sample of the edge
+  double from = 0;                 ///< V, the reference before (first edge: the initial output)
+  double to = 0;                   ///< V, the reference after
+  double finalValue = 0;           ///< V, true output at the last sample before the next edge
+  std::optional<double> settling;  ///< the engine's settling; empty: never
   std::optional<double> settlingDense;  ///< the same on the dense grid (denseSubsteps)
-  double overshootPercent = 0;   ///< beyond the target in the step's direction, % of |to - from|
+  double overshootPercent = 0;          ///< the engine's: at the samples, % of |to - from|
   double steadyError = 0;        ///< V, to - mean true output over the last second of the edge
   double steadyErrorCounts = 0;  ///< the same in ADC counts (1024 / 5 per V)
   std::optional<double> bound;   ///< s, time-optimal bound of this edge (attachBounds)

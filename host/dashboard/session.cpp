@@ -170,16 +170,11 @@ void Session::addRecord(telemetry::Record record) {
                      {"n", telemetry_.records.size()},
                      {"gap", resumed}});
   if (i > 0 && std::fabs(run_[i].r - run_[i - 1].r) >= config_.edgeThreshold) {
-    // The edge that began at edgeStart_ is complete. Its metrics depend on its own records and
-    // the one before it only, so a slice gives what findEdges over the whole run gives.
-    const size_t first = edgeStart_;
-    const size_t from = first > 0 ? first - 1 : 0;
-    const std::vector<telemetry::Record> slice(run_.begin() + long(from), run_.begin() + long(i));
-    for (sim::Edge e : sim::findEdges(slice, config_.edgeThreshold)) {
-      if (e.first != first - from) continue;
-      e.first += from;
-      e.last += from;
-      edgeToReport_ = e;
+    // The edge that began at edgeStart_ is complete: the engine's over the run up to the first
+    // record of the next one, so that it is not taken for the run's last.
+    const std::vector<telemetry::Record> upTo(run_.begin(), run_.begin() + long(i) + 1);
+    for (const sim::Edge& e : sim::findEdges(upTo, config_.edgeThreshold)) {
+      if (e.first == edgeStart_) edgeToReport_ = e;
     }
     edgeStart_ = i;
   }
@@ -210,14 +205,8 @@ void Session::endRun() {
     edgeToReport_.reset();
   }
   if (!run_.empty() && edgeStart_ < run_.size()) {
-    const size_t first = edgeStart_;
-    const size_t from = first > 0 ? first - 1 : 0;
-    const std::vector<telemetry::Record> slice(run_.begin() + long(from), run_.end());
-    for (sim::Edge e : sim::findEdges(slice, config_.edgeThreshold)) {
-      if (e.first != first - from) continue;
-      e.first += from;
-      e.last += from;
-      reportEdge(e, false);
+    for (const sim::Edge& e : sim::findEdges(run_, config_.edgeThreshold)) {
+      if (e.first == edgeStart_) reportEdge(e, false);
     }
   }
   run_.clear();
@@ -265,16 +254,9 @@ std::string Session::edgeDisturbance(const sim::Edge& edge) const {
     const double t = m["t"].get<double>();
     if (t > t1 && t <= t2) return m["label"].get<std::string>() + " during the edge";
   }
-  // Ended by a command: a measurement only when the output had held the band for a second.
-  const auto& settling = edge.metrics.settlingTime;
-  if (!ended.empty() && !(settling && t2 - t1 - *settling >= 1.0)) {
+  // Ended by a command: a measurement only when the output had held the band (the engine's rule).
+  if (!ended.empty() && !analysis::heldBand(edge, t2)) {
     return "ended by " + ended + " before it held the band for 1 s";
-  }
-  // The bound is for a start at rest at the old reference.
-  if (std::fabs(edge.metrics.initial - edge.from) > 0.1 * std::fabs(edge.to - edge.from)) {
-    std::snprintf(buf, sizeof buf, "not from rest: y %.2f V at the edge, r was %.2f V",
-                  edge.metrics.initial, edge.from);
-    return buf;
   }
   return "";
 }
@@ -292,7 +274,7 @@ void Session::reportEdge(const sim::Edge& edge, bool complete) {
   j["ratio"] = nullptr;
   const std::string disturbed = edgeDisturbance(edge);
   j["disturbed"] = disturbed.empty() ? nlohmann::json(nullptr) : nlohmann::json(disturbed);
-  if (disturbed.empty() && edge.metrics.settlingTime && b["bound"].is_number() &&
+  if (disturbed.empty() && edge.measured() && edge.metrics.settlingTime && b["bound"].is_number() &&
       b["bound"].get<double>() > 0) {
     j["ratio"] = *edge.metrics.settlingTime / b["bound"].get<double>();
   }

@@ -23,6 +23,12 @@ std::vector<telemetry::Record> samplesOf(const HilResult& run) {
   return samples;
 }
 
+bool linesMatchSamples(const HilResult& run) {
+  const size_t lines = run.telemetry.records.size();
+  return run.resets == 0 && run.powerCycles == 0 && run.hangs == 0 &&
+         run.outputVolts.size() >= lines && run.outputVolts.size() <= lines + 1;
+}
+
 std::vector<BoundedEdge> boundedEdges(const std::vector<telemetry::Record>& samples,
                                       control::BoundTable& bounds) {
   std::vector<BoundedEdge> result;
@@ -51,8 +57,7 @@ nlohmann::json optional(const std::optional<double>& v) {
 }  // namespace
 
 std::string settlingText(const BoundedEdge& e) {
-  return e.edge.metrics.settlingTime ? text::formatted("%.1f s", *e.edge.metrics.settlingTime)
-                                     : "never";
+  return analysis::settlingText(e.edge.metrics.settlingTime);
 }
 
 std::string ratioText(const BoundedEdge& e) {
@@ -64,6 +69,7 @@ nlohmann::json boundedEdgeJson(const BoundedEdge& e) {
           {"from", e.edge.from},
           {"to", e.edge.to},
           {"start", e.edge.isStart},
+          {"measured", e.edge.measured()},
           {"settling_time", optional(e.edge.metrics.settlingTime)},
           {"overshoot_percent", e.edge.metrics.overshootPercent},
           {"final_value", e.edge.metrics.finalValue},
@@ -72,11 +78,11 @@ nlohmann::json boundedEdgeJson(const BoundedEdge& e) {
           {"ratio", optional(e.ratio)}};
 }
 
-const char* const kBoundedEdgeBasis =
-    "settling: 2 % band of the new reference, at the 0.1-s samples of the plant output; "
-    "overshoot: beyond the reference in the step's direction, % of the step; bound: the "
-    "time-optimal 2 % settling of the edge from rest under 0..5 V (lazo model --time-optimal); "
-    "x the limit: settling / bound; final: the output at the last sample before the next edge";
+std::string boundedEdgeBasis() {
+  return analysis::definitionText(analysis::Basis::kPlantSamples) +
+         "; bound: the time-optimal 2 % settling of the edge from rest under 0..5 V (lazo model "
+         "--time-optimal); x the limit: settling / bound";
+}
 
 SteadyEdges steadyEdges(const std::vector<BoundedEdge>& edges) {
   SteadyEdges s;

@@ -19,6 +19,9 @@ namespace hil {
 /// output at that sample's A2 conversion start. Throws std::runtime_error when the run has fewer
 /// samples than lines.
 std::vector<telemetry::Record> samplesOf(const HilResult& run);
+/// Line k is sample k: no reset, power cycle or hang injected, and a line for every sample (the
+/// last one's may still be in the UART).
+bool linesMatchSamples(const HilResult& run);
 
 struct BoundedEdge {
   sim::Edge edge;                ///< findEdges of the samples (2 % band of the new reference)
@@ -35,8 +38,9 @@ std::vector<BoundedEdge> boundedEdges(const std::vector<telemetry::Record>& samp
 std::string settlingText(const BoundedEdge& e);
 std::string ratioText(const BoundedEdge& e);
 nlohmann::json boundedEdgeJson(const BoundedEdge& e);
-/// How the edge tables measure, clauses separated by "; ".
-extern const char* const kBoundedEdgeBasis;
+/// How the edge tables measure (the engine's definition on the plant's samples, and the bound),
+/// clauses separated by "; ".
+std::string boundedEdgeBasis();
 
 /// The last edge of each direction (the steady square wave), if any.
 struct SteadyEdges {

@@ -60,8 +60,8 @@ std::string formatVersus(const std::vector<ContenderRun>& runs, bool withSeed) {
   for (const auto& r : runs) {
     out << r.contender.name << ": " << record::describe(r.contender.settings.controller) << "\n";
   }
-  // The basis a clause a line: kBoundedEdgeBasis is one string for the JSON.
-  std::string basis = kBoundedEdgeBasis;
+  // The basis a clause a line: boundedEdgeBasis() is one string for the JSON.
+  std::string basis = boundedEdgeBasis();
   if (withSeed)
     basis += "; the seed's rows: its published figures, its own % of the reference in brackets";
   out << "Edges in simavr, side by side, where\n";
@@ -86,9 +86,12 @@ std::string formatVersus(const std::vector<ContenderRun>& runs, bool withSeed) {
     for (const auto& r : runs) {
       if (k >= r.edges.size()) continue;
       const BoundedEdge& o = r.edges[k];
-      row(r.contender.name, settlingText(o), ratioText(o),
-          text::formatted("%.3f V", o.edge.metrics.finalValue),
-          word + text::formatted(" %.2f %%", o.edge.metrics.overshootPercent));
+      if (!o.edge.measured()) {
+        out << "    " << r.contender.name << ": " << analysis::unmeasuredText(o.edge) << "\n";
+        continue;
+      }
+      const analysis::EdgeCells c = analysis::edgeCells(o.edge);
+      row(r.contender.name, c.settling, ratioText(o), c.finalValue, c.overshoot);
     }
     for (const auto& s :
          withSeed ? sim::seedFiguresFor(e.edge) : std::vector<sim::SeedEdgeFigures>()) {
@@ -118,7 +121,7 @@ nlohmann::json versusJson(const std::vector<ContenderRun>& runs) {
                  {"settings", record::toJson(r.contender.settings)},
                  {"edges", edges}});
   }
-  return {{"basis", kBoundedEdgeBasis}, {"runs", j}};
+  return {{"basis", boundedEdgeBasis()}, {"runs", j}};
 }
 
 namespace {
@@ -272,7 +275,7 @@ std::string formatTable(const std::vector<TableRow>& rows, const sim::Scenario& 
                         const TableOptions& options) {
   std::ostringstream out;
   out << "Controllers on the real .hex in simavr, steady square wave 1 V <-> 3.5 V ("
-      << kBoundedEdgeBasis << ";\n  nominal: R1 " << base.plant.r1 << " Ohm, R2 " << base.plant.r2
+      << boundedEdgeBasis() << ";\n  nominal: R1 " << base.plant.r1 << " Ohm, R2 " << base.plant.r2
       << " Ohm, C1 " << base.plant.c1 << " F, C2 " << base.plant.c2
       << " F; worst corner: the largest ratio over "
       << "the 16 corners of +-" << options.tolerance * 100 << " % parts"
@@ -341,7 +344,7 @@ nlohmann::json tableJson(const std::vector<TableRow>& rows, const sim::Scenario&
                  {"low", edge(r.low)},
                  {"max_overshoot_percent", r.maxOvershootPercent}});
   }
-  return {{"basis", kBoundedEdgeBasis},
+  return {{"basis", boundedEdgeBasis()},
           {"tolerance_relative", options.tolerance},
           {"duration", options.duration},
           {"adc_noise_lsb", options.adcNoiseLsb},

@@ -444,6 +444,12 @@ void addHilCommand(CLI::App& app) {
     run.simulatedSeconds = hil.simulatedSeconds();
     run.wallSeconds = hil.wallSeconds;
     run.fastForwarded = hil.fastForwardedShare();
+    // The edges on the plant's samples when the lines map one to one onto them.
+    std::vector<telemetry::Record> samples;
+    if (hil::linesMatchSamples(hil)) {
+      samples = hil::samplesOf(hil);
+      run.samples = &samples;
+    }
     const auto sampling = hil::periodStats(hil.outputSampleCycles, 100000.0);
     char buf[256];
     std::snprintf(buf, sizeof buf,
@@ -545,6 +551,12 @@ void addHilCommand(CLI::App& app) {
       other.kind = "simavr " + versus.name;
       other.scenario.saved = versus.settings;
       other.telemetry = &runs[1].run.telemetry;
+      std::vector<telemetry::Record> otherSamples;
+      other.samples = nullptr;
+      if (hil::linesMatchSamples(runs[1].run)) {
+        otherSamples = hil::samplesOf(runs[1].run);
+        other.samples = &otherSamples;
+      }
       const hil::BoardEvents otherBoard = hil::boardEvents(runs[1].run.telemetry);
       other.missedSamples = otherBoard.linesMissing;
       other.linesDropped = otherBoard.sequenceGaps;

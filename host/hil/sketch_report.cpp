@@ -73,11 +73,12 @@ std::string edgeRow(const std::string& who, const EdgeGrade& g) {
     if (!g.finalOk) failed += " final";
     verdict = failed.empty() ? "PASS" : "FAIL:" + failed;
   }
-  char line[320];
-  std::snprintf(
-      line, sizeof line, "    %-35s settling %-6s %5s the limit   final %.3f V  %s %.2f %%  %s\n",
-      who.c_str(), settlingText(e).c_str(), ratioText(e).c_str(), e.edge.metrics.finalValue,
-      sim::overshootWord(e.edge), e.edge.metrics.overshootPercent, verdict.c_str());
+  if (!e.edge.measured()) verdict = "not graded: " + analysis::unmeasuredText(e.edge);
+  const analysis::EdgeCells c = analysis::edgeCells(e.edge);
+  char line[400];
+  std::snprintf(line, sizeof line, "    %-35s settling %-6s %5s the limit   final %s  %s  %s\n",
+                who.c_str(), c.settling.c_str(), ratioText(e).c_str(), c.finalValue.c_str(),
+                c.overshoot.c_str(), verdict.c_str());
   return line;
 }
 

@@ -25,12 +25,5 @@ lti::DiscreteLaw piLaw(double g0, double g1, double uMin, double uMax, core::Ant
   };
 }
 
-lti::DiscreteLaw recordLaw(const core::ControllerRecord& record) {
-  return piLaw(core::gainQ15ToVoltsPerVolt(record.piG0Q15),
-               core::gainQ15ToVoltsPerVolt(record.piG1Q15),
-               record.pwmMin * core::kFullScaleVolts / core::kPwmMaxCounts,
-               record.pwmMax * core::kFullScaleVolts / core::kPwmMaxCounts, record.antiWindup);
-}
-
 }  // namespace sim
 }  // namespace lazo

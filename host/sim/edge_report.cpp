@@ -8,48 +8,6 @@
 namespace lazo {
 namespace sim {
 
-std::vector<Edge> findEdges(const std::vector<telemetry::Record>& records, double threshold) {
-  std::vector<Edge> edges;
-  if (records.empty()) return edges;
-  std::vector<size_t> starts{0};
-  for (size_t i = 1; i < records.size(); ++i) {
-    if (std::fabs(records[i].r - records[i - 1].r) >= threshold) starts.push_back(i);
-  }
-  for (size_t k = 0; k < starts.size(); ++k) {
-    Edge e;
-    e.first = starts[k];
-    e.last = (k + 1 < starts.size() ? starts[k + 1] : records.size()) - 1;
-    e.t = records[e.first].t;
-    e.tLast = records[e.last].t;
-    e.isStart = k == 0;
-    e.to = records[e.first].r;
-    e.from = e.isStart ? records[0].y : records[e.first - 1].r;
-    const double initial = e.isStart ? records[0].y : records[e.first - 1].y;
-    // No step to measure: the run begins on (or near) its reference.
-    if (e.isStart ? std::fabs(e.to - initial) < threshold : e.to == initial) continue;
-    e.cutShort = e.last + 1 == records.size() && e.tLast - e.t < kMeasuredEdgeS;
-    std::vector<double> t, y;
-    for (size_t i = e.first; i <= e.last; ++i) {
-      t.push_back(records[i].t);
-      y.push_back(records[i].y);
-      if (i > e.first && !e.interrupted && records[i].t - records[i - 1].t > kGapS) {
-        e.interrupted = true;
-        e.gapFrom = records[i - 1].t;
-        e.gapLength = records[i].t - records[i - 1].t;
-      }
-    }
-    analysis::StepMetricsOptions options;
-    options.stepFrom = e.from;
-    e.metrics = analysis::stepMetrics(t, y, e.t, initial, e.to, options);
-    edges.push_back(e);
-  }
-  return edges;
-}
-
-const char* overshootWord(const Edge& edge) {
-  return edge.to < edge.from ? "undershoot" : "overshoot";
-}
-
 namespace {
 
 std::string fmt(const char* format, double v) {
@@ -59,12 +17,6 @@ std::string fmt(const char* format, double v) {
 }
 
 }  // namespace
-
-std::string edgeHeading(const Edge& e) {
-  return fmt("t = %6.2f s  ", e.t) +
-         (e.isStart ? fmt("start y %.2f -> r", e.from) : fmt("r %.2f ->", e.from)) +
-         fmt(" %.2f V", e.to);
-}
 
 std::vector<SeedEdgeFigures> seedFiguresFor(const Edge& edge) {
   if (edge.isStart || !edge.measured() || edge.tLast - edge.t < 5.5) return {};
@@ -102,6 +54,10 @@ nlohmann::json edgeToJson(const Edge& e, bool withSeed) {
       {"cut_short", e.cutShort},
       {"interrupted", e.interrupted},
       {"samples", e.last - e.first + 1},
+      {"from_rest", e.fromRest},
+      {"measured", e.measured()},
+      {"not_measured",
+       e.measured() ? nlohmann::json(nullptr) : nlohmann::json(analysis::unmeasuredText(e))},
       {"final_value", e.metrics.finalValue},
       {"settling_time", optional(e.metrics.settlingTime)},
       {"settling_band", "2 % of the reference"},
@@ -109,6 +65,10 @@ nlohmann::json edgeToJson(const Edge& e, bool withSeed) {
       {"overshoot", e.metrics.overshoot},
       {"overshoot_percent", e.metrics.overshootPercent},
       {"overshoot_basis", "beyond the reference in the step's direction, % of |to - from|"}};
+  // The figures as every report prints them, for the dashboard's page.
+  const analysis::EdgeCells cells = analysis::edgeCells(e);
+  j["text"] = {
+      {"settling", cells.settling}, {"final", cells.finalValue}, {"overshoot", cells.overshoot}};
   nlohmann::json seed = nlohmann::json::array();
   for (const auto& s : withSeed ? seedFiguresFor(e) : std::vector<SeedEdgeFigures>()) {
     seed.push_back({{"source", s.source},
@@ -124,10 +84,6 @@ nlohmann::json edgeToJson(const Edge& e, bool withSeed) {
 
 namespace {
 
-std::string settling(const analysis::StepMetrics& m) {
-  return m.settlingTime ? fmt("%.2f s", *m.settlingTime) : "never";
-}
-
 void row(std::ostringstream& out, const std::string& who, const std::string& fin,
          const std::string& settle, const std::string& os) {
   char buf[200];
@@ -138,31 +94,27 @@ void row(std::ostringstream& out, const std::string& who, const std::string& fin
 
 }  // namespace
 
-std::string formatEdgeTable(const std::vector<Edge>& edges, const std::vector<Edge>* other,
-                            const std::string& name, const std::string& otherName, bool withSeed) {
+std::string formatEdgeTable(const std::vector<Edge>& edges, Basis basis,
+                            const std::vector<Edge>* other, const std::string& name,
+                            const std::string& otherName, bool withSeed) {
   std::ostringstream out;
-  out << "Edges (final value: last sample before the next edge; settling: 2 % band around the "
-         "reference;\n"
-         "  overshoot, undershoot on a falling edge: beyond the reference in the step's direction, "
-         "% of the step;\n"
+  out << "Edges (" << analysis::basisText(basis)
+      << "; final value: last sample before the next edge;\n"
+         "  settling: 2 % band around the new reference; overshoot, undershoot on a falling "
+         "edge:\n"
+         "  beyond the reference in the step's direction, % of the step;\n"
          "  the seed's figures converted to that basis, its own % of the reference in brackets):\n";
   for (size_t k = 0; k < edges.size(); ++k) {
     const Edge& e = edges[k];
     const std::string word = overshootWord(e);
     out << "  " << edgeHeading(e) << fmt(" (step %+.2f V)\n", e.to - e.from);
     const auto measured = [&out](const std::string& who, const Edge& m) {
-      if (m.cutShort) {
-        out << "    " << who << ": cut short by the end of the records after "
-            << fmt("%.1f s\n", m.tLast - m.t);
+      if (!m.measured()) {
+        out << "    " << who << ": " << analysis::unmeasuredText(m) << "\n";
         return;
       }
-      if (m.interrupted) {
-        out << "    " << who << ": interrupted, no records for " << fmt("%.1f s", m.gapLength)
-            << " from t = " << fmt("%.2f s", m.gapFrom) << " (the port gone, a restart?)\n";
-        return;
-      }
-      row(out, who, fmt("%.4f V", m.metrics.finalValue), settling(m.metrics),
-          std::string(overshootWord(m)) + fmt(" %.2f %%", m.metrics.overshootPercent));
+      const analysis::EdgeCells c = analysis::edgeCells(m);
+      row(out, who, c.finalValue, c.settling, c.overshoot);
     };
     measured(name, e);
     if (other && k < other->size()) measured(otherName, (*other)[k]);
@@ -170,9 +122,9 @@ std::string formatEdgeTable(const std::vector<Edge>& edges, const std::vector<Ed
       std::string os = word + " -";
       if (s.overshootPercent) {
         os = word + fmt(" %.2f %%", *s.overshootPercent) +
-             fmt(" (seed: %.4g %% of ", *s.overshootPercentOfTarget) + fmt("%.4g V)", e.to);
+             fmt(" (seed: %.4g %% of ", *s.overshootPercentOfTarget) + fmt("%.3g V)", e.to);
       }
-      row(out, s.source, s.finalValue ? fmt("%.4f V", *s.finalValue) : "-",
+      row(out, s.source, s.finalValue ? fmt("%.3f V", *s.finalValue) : "-",
           s.neverSettles ? "never (6 s)" : (s.settlingTime ? fmt("%.1f s", *s.settlingTime) : "-"),
           os);
     }

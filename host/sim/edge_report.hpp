@@ -6,48 +6,20 @@
 #include <string>
 #include <vector>
 
-#include "host/analysis/step_metrics.hpp"
+#include "host/analysis/edges.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
 
 namespace lazo {
 namespace sim {
 
-struct Edge {
-  size_t first = 0, last = 0;  ///< records [first, last] belong to this edge
-  double t = 0;                ///< time of the first record with the new reference, s
-  double tLast = 0;            ///< time of its last record, s
-  double from = 0, to = 0;     ///< reference before and after, V
-  bool isStart = false;        ///< the run's first reference, from the plant's initial output
-  /// The last edge, ended by the end of the records within kMeasuredEdgeS: its figures are
-  /// those of a fragment, and reports say so instead of giving them.
-  bool cutShort = false;
-  /// Records stopped for more than kGapS inside the edge (the port gone, the board restarted):
-  /// from gapFrom, for gapLength s. Reports give no figures for such an edge either.
-  bool interrupted = false;
-  double gapFrom = 0, gapLength = 0;
-  /// Its figures mean something: neither cut short nor interrupted.
-  bool measured() const { return !cutShort && !interrupted; }
-  analysis::StepMetrics metrics;
-};
-
-/// An edge shorter than this at the end of the records is cut short (s).
-constexpr double kMeasuredEdgeS = 1.0;
-/// A pause in the records longer than this interrupts an edge (s; the board prints every 0.1 s).
-constexpr double kGapS = 1.0;
-
-/// Splits at every change of the reference by at least threshold volts; each edge ends where the
-/// next begins. The start is an edge only when the first reference is threshold away from the
-/// first output (a log that begins at rest on its reference has no step there). Band: 2 % of the
-/// new reference (the seed's convention for these edges). Overshoot: beyond the new reference in
-/// the step's direction, in % of the reference step |to - from| (metrics.overshootPercent); on a
-/// falling edge that is the dip below the new, lower reference, which the text calls undershoot.
-std::vector<Edge> findEdges(const std::vector<telemetry::Record>& records, double threshold = 0.2);
-
-/// "overshoot" on a rising edge, "undershoot" on a falling one (the same quantity: beyond the
-/// reference in the step's direction).
-const char* overshootWord(const Edge& edge);
-/// "t =   6.00 s  r 3.50 -> 1.00 V", or at the start "t =   0.00 s  start y 0.00 -> r 3.50 V".
-std::string edgeHeading(const Edge& edge);
+// The edges are the one engine's (host/analysis/edges.hpp); this file renders them.
+using analysis::Basis;
+using analysis::Edge;
+using analysis::edgeHeading;
+using analysis::findEdges;
+using analysis::kGapS;
+using analysis::kMeasuredEdgeS;
+using analysis::overshootWord;
 
 /// A seed figure for one kind of edge; empty fields: the seed gives none.
 struct SeedEdgeFigures {
@@ -69,8 +41,9 @@ std::vector<SeedEdgeFigures> seedFiguresFor(const Edge& edge);
 /// withSeed: add the seed's figures (only for a run of the seed's controller on its plant).
 nlohmann::json edgeToJson(const Edge& edge, bool withSeed = false);
 /// A table of edges, each next to, when given, a second run's edge (`otherName`, e.g.
-/// "host-native"), matched by order, and the seed's figures when withSeed.
-std::string formatEdgeTable(const std::vector<Edge>& edges,
+/// "host-native"), matched by order, and the seed's figures when withSeed; its heading names
+/// the basis of y once.
+std::string formatEdgeTable(const std::vector<Edge>& edges, Basis basis,
                             const std::vector<Edge>* other = nullptr,
                             const std::string& name = "lazo", const std::string& otherName = "",
                             bool withSeed = false);

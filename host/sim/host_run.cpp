@@ -13,12 +13,13 @@ namespace {
 constexpr double kQ1Volts = core::kFullScaleVolts / (2.0 * core::kAdcMaxCounts);  // Q1 of a count
 }  // namespace
 
-RunResult runHostNative(const Scenario& scenario) {
+RunResult runHostNative(const Scenario& scenario, const lti::StateSpace* plant) {
   scenario.validate();
   hal::host::BoardConfig config;
-  config.plant = scenario.circuitSchedule();
+  config.plant = plant ? scenario.disturbances.schedule(*plant) : scenario.circuitSchedule();
   config.supplyVolts = scenario.supplyVolts;
-  config.initialState = Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial);
+  // Any other plant starts at rest (an empty state).
+  if (!plant) config.initialState = Eigen::Vector2d(scenario.v1Initial, scenario.v2Initial);
   config.potentiometer = [p = scenario.potentiometer](double t) { return p.at(t); };
   config.switchHigh = scenario.switchLevel();
   config.sensor = sensorModel(scenario);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "firmware/core/application.hpp"
+#include "host/lti/state_space.hpp"
 #include "host/sim/scenario.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
 
@@ -27,8 +28,10 @@ struct RunResult {
   std::array<uint8_t, 1024> eeprom{};  ///< its EEPROM at the end
 };
 
-/// Throws std::invalid_argument for an invalid scenario.
-RunResult runHostNative(const Scenario& scenario);
+/// Throws std::invalid_argument for an invalid scenario. `plant`, when given, replaces the
+/// scenario's ladder (any SISO model, from rest, the scenario's input offsets only): lazo design's
+/// prediction for a plant that is no ladder, with the same core, converters and UART.
+RunResult runHostNative(const Scenario& scenario, const lti::StateSpace* plant = nullptr);
 
 }  // namespace sim
 }  // namespace lazo

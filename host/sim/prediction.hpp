@@ -1,9 +1,7 @@
 #pragma once
-/// The lab's experiment predicted the way `lazo design` does it: the firmware core's law in
-/// double arithmetic (core_law.hpp) on the plant integrated exactly, the reference the firmware
-/// makes (square wave, potentiometer, fixed), the output limits and the anti-windup policy of
-/// the record, each output applied board::kActuationDelayUs after its sample as on the UNO. No
-/// converter quantisation: the firmware's runs (host-native, simavr) differ from it by that only.
+/// The lab's experiment predicted the way `lazo design` does it: the host-native run
+/// (host_run.hpp), the firmware core in its own fixed point with the UNO's converters and UART,
+/// on the scenario's ladder or any SISO model; the edges by the one engine on its samples.
 #include <vector>
 
 #include "host/sim/edge_report.hpp"
@@ -18,11 +16,9 @@ struct Prediction {
   std::vector<Edge> edges;                 ///< findEdges of the samples
 };
 
-/// Runs scenario.settings() on the scenario's plant with its disturbances, as the host-native run
-/// does (the core's own law in its fixed point: the firmware within an ADC count), or on `plant`
-/// when given (any SISO model, from rest, input offsets only; the core's difference equation in
-/// double arithmetic; sends and resets not modelled). Throws std::invalid_argument for an invalid
-/// scenario.
+/// Runs scenario.settings() on the scenario's plant with its disturbances (runHostNative), or on
+/// `plant` when given (any SISO model, from rest, input offsets only). Throws
+/// std::invalid_argument for an invalid scenario.
 Prediction predictExperiment(const Scenario& scenario, double edgeThreshold = 0.2,
                              const lti::StateSpace* plant = nullptr);
 

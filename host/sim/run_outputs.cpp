@@ -40,6 +40,7 @@ RunSummary hostNativeSummary(const Scenario& scenario, const RunResult& result,
   summary.kind = "host-native";
   summary.scenario = scenario;
   summary.telemetry = &result.telemetry;
+  summary.samples = &result.samples;
   summary.simulatedSeconds = result.simulatedSeconds;
   summary.wallSeconds = wallSeconds;
   summary.linesDropped = result.linesDropped;
@@ -89,7 +90,8 @@ bool showsSeedFigures(const RunSummary& run) {
   return isSeedRun(run.scenario) && run.telemetry->loopChanges().empty();
 }
 
-nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges) {
+nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges, Basis basis,
+                           double edgeThreshold) {
   // null, with the reason beside, where plain telemetry gave nothing to count from.
   const nlohmann::json dropped =
       run.droppedNotMeasured.empty() ? nlohmann::json(run.linesDropped) : nlohmann::json();
@@ -119,9 +121,17 @@ nlohmann::json summaryJson(const RunSummary& run, const std::vector<Edge>& edges
   for (const auto& c : run.telemetry->loopChanges()) {
     j["loop_changes"].push_back({{"t", c.t}, {"reply", c.text}});
   }
+  j["edge_basis"] = analysis::definitionText(basis);
   j["edges"] = nlohmann::json::array();
   const bool seed = showsSeedFigures(run);
   for (const auto& e : edges) j["edges"].push_back(edgeToJson(e, seed));
+  if (basis == Basis::kPlantSamples) {
+    // The same engine on the lines, for a comparison with a bench log or the dashboard's page.
+    j["telemetry_edges"] = nlohmann::json::array();
+    for (const auto& e : findEdges(run.telemetry->records, edgeThreshold)) {
+      j["telemetry_edges"].push_back(edgeToJson(e, seed));
+    }
+  }
   j.update(run.extra);
   return j;
 }
@@ -162,12 +172,17 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
                                 : title,
                   options);
   }
-  const auto edges = findEdges(records, edgeThreshold);
+  // Both runs on one basis: the plant's samples when both have them, else the lines.
+  const bool onSamples = run.samples && (!other || other->samples);
+  const Basis basis = onSamples ? Basis::kPlantSamples : Basis::kTelemetry;
+  const auto edges = findEdges(onSamples ? *run.samples : records, edgeThreshold);
   std::vector<Edge> otherEdges;
-  if (other) otherEdges = findEdges(other->telemetry->records, edgeThreshold);
+  if (other) {
+    otherEdges = findEdges(onSamples ? *other->samples : other->telemetry->records, edgeThreshold);
+  }
   if (json) {
-    nlohmann::json j = summaryJson(run, edges);
-    if (other) j["compared_with"] = summaryJson(*other, otherEdges);
+    nlohmann::json j = summaryJson(run, edges, basis, edgeThreshold);
+    if (other) j["compared_with"] = summaryJson(*other, otherEdges, basis, edgeThreshold);
     if (!run.partial.empty()) j["partial"] = run.partial;
     j["files"] = {{"csv", csv}, {"telemetry_text", lines}, {"plot", noPlot ? "" : plot}};
     // A reply line that noise corrupted (board_lines) may hold bytes that are no UTF-8: each
@@ -211,9 +226,10 @@ void RunOutputs::write(const RunSummary& run, const RunSummary* other) const {
   if (!run.extraText.empty()) std::printf("%s", run.extraText.c_str());
   if (!run.partial.empty()) std::printf("partial: %s\n", run.partial.c_str());
   if (!run.edgesInExtraText) {
-    std::printf("%s", formatEdgeTable(edges, other ? &otherEdges : nullptr, "lazo " + run.kind,
-                                      other ? "lazo " + other->kind : "", showsSeedFigures(run))
-                          .c_str());
+    std::printf("%s",
+                formatEdgeTable(edges, basis, other ? &otherEdges : nullptr, "lazo " + run.kind,
+                                other ? "lazo " + other->kind : "", showsSeedFigures(run))
+                    .c_str());
   }
   std::printf("wrote %s, %s%s%s\n", csv.c_str(), lines.c_str(), noPlot ? "" : ", ",
               noPlot ? "" : plot.c_str());

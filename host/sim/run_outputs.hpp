@@ -18,6 +18,9 @@ struct RunSummary {
   std::string kind;  ///< "host-native" or "simavr"
   Scenario scenario;
   const telemetry::Telemetry* telemetry = nullptr;
+  /// The plant's output at each sampling instant (host-native; simavr when its lines map one to
+  /// one onto its samples): the edges are measured on these; null: on the telemetry lines.
+  const std::vector<telemetry::Record>* samples = nullptr;
   double simulatedSeconds = 0, wallSeconds = 0;
   /// simavr: the share of the cycles skipped as idle busy-wait passes (host/hil/
   /// spin_fast_forward.hpp); 0: none, or host-native.

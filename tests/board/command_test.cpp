@@ -393,12 +393,14 @@ TEST(BoardCommands, CompareAPtyRunWithItsReplay) {
   // And the supply it measured: 5.00 V is bandgap code floor(1100 x 1023 / 5000) = 225 in simavr,
   // 1.1 V x 1024 / 225 = 5.006 V, printed 5.01.
   EXPECT_EQ(run.monitor["vcc"], 5.01);
-  ASSERT_EQ(run.monitor["edges"].size(), run.hil["edges"].size());
-  for (size_t i = 0; i < run.hil["edges"].size(); ++i) {
+  // hil's own edges are on the plant's samples; the engine on its lines is the monitor's basis.
+  const auto& hilEdges = run.hil["telemetry_edges"];
+  ASSERT_EQ(run.monitor["edges"].size(), hilEdges.size());
+  for (size_t i = 0; i < hilEdges.size(); ++i) {
     const auto& m = run.monitor["edges"][i];
-    const auto& h = run.hil["edges"][i];
+    const auto& h = hilEdges[i];
     EXPECT_NEAR(m["t"].get<double>() - run.monitor["edges"][0]["t"].get<double>(),
-                h["t"].get<double>() - run.hil["edges"][0]["t"].get<double>(), 1e-3)
+                h["t"].get<double>() - hilEdges[0]["t"].get<double>(), 1e-3)
         << i;
     ASSERT_EQ(m["settling_time"].is_null(), h["settling_time"].is_null()) << i;
     if (!h["settling_time"].is_null()) {

@@ -279,7 +279,9 @@ async function simTest() {
 
     // Edges: the page's (first run) against `lazo hil`'s.
     const page1 = shown.filter((e) => e.connection === 1);
-    const hilEdges = hilJson.edges;
+    // The engine on hil's telemetry lines: the page's basis (hil's own table is on the plant's
+    // samples).
+    const hilEdges = hilJson.telemetry_edges;
     check(page1.length === hilEdges.length && page1.length >= 5,
           "the page shows as many edges as lazo hil finds", `${page1.length} and ${hilEdges.length}`);
     let worst = { t: 0, final: 0, settling: 0, overshoot: 0, bound: 0 };
@@ -293,7 +295,7 @@ async function simTest() {
           .edges[0].bound_s;
       }
       const dt = Math.abs(Number(p.t) - h.t);
-      const dFinal = Math.abs(Number(p.final) - h.final_value);
+      const dFinal = Math.abs(parseFloat(p.final) - h.final_value);
       const bothUnsettled = p.settling === "never" && h.settling_time === null;
       // The edge the gain change fell into is the commands', not the controller's: not scored.
       const next = i + 1 < hilEdges.length ? hilEdges[i + 1].t : Infinity;
@@ -309,22 +311,22 @@ async function simTest() {
       const notAtRest = i > 0 &&
         Math.abs(hilEdges[i - 1].final_value - h.from) > 0.1 * Math.abs(h.to - h.from);
       const disturbed = commanded || notAtRest;
-      const dSettling = bothUnsettled ? 0 : Math.abs(Number(p.settling) - h.settling_time);
+      const dSettling = bothUnsettled ? 0 : Math.abs(parseFloat(p.settling) - h.settling_time);
       const overshoot = Number(p.overshoot.split(" ")[1]);
       const dOvershoot = Math.abs(overshoot - h.overshoot_percent);
       const dBound = Math.abs(Number(p.bound) - bounds[key]);
       const ratio = h.settling_time === null ? null : h.settling_time / bounds[key];
-      const ratioOk = ratio === null || disturbed
+      const ratioOk = ratio === null || disturbed || !h.measured
           ? p.ratio === "–" : Math.abs(Number(p.ratio.replace("×", "")) - ratio) <= 0.006;
       // Resolution: the 0.01 V of the telemetry and one 0.1-s sample; the page prints two decimals.
       // t: the page prints two decimals; an edge's first line may also arrive up to 40 ms late
       // behind an acknowledgement (see the telemetry check below).
       const ok = dt <= 0.045 && dFinal <= 0.0101 && (bothUnsettled ||
-        (h.settling_time !== null && dSettling <= 0.1)) &&
+        (h.settling_time !== null && dSettling <= 0.1 + 1e-9)) &&
         dOvershoot <= 100 * 0.0101 / Math.abs(h.to - h.from) && dBound <= 0.006 && ratioOk &&
         p.edge.includes(`${h.from.toFixed(2)} → ${h.to.toFixed(2)}`) &&
         p.overshoot.startsWith(h.direction === "falling" ? "undershoot" : "overshoot") &&
-        p.cut === (i === hilEdges.length - 1 || disturbed) &&
+        p.cut === (!h.measured || disturbed) &&
         commanded === p.title.includes(`'k ${gain} ${zero}'`) &&
         notAtRest === (!commanded && p.title.includes("not from rest"));
       agree = agree && ok;

@@ -347,8 +347,10 @@ TEST(DashboardSession, EdgesWithACommandInsideOrNotFromRestAreNotScored) {
             std::string::npos)
       << edges[0].dump();
   EXPECT_TRUE(edges[0]["ratio"].is_null());
-  EXPECT_NE(edges[1]["disturbed"].get<std::string>().find("not from rest: y 1.40 V at the edge, r "
-                                                          "was 3.50 V"),
+  // Not from rest is the engine's verdict (host/analysis/edges.hpp), as in every report.
+  EXPECT_FALSE(edges[1]["measured"].get<bool>());
+  EXPECT_NE(edges[1]["not_measured"].get<std::string>().find("not from rest: y 1.40 V at the edge, "
+                                                             "r was 3.50 V"),
             std::string::npos)
       << edges[1].dump();
   EXPECT_TRUE(edges[1]["ratio"].is_null());

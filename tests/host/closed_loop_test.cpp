@@ -194,8 +194,8 @@ TEST(EdgeReport, TheStartAndACutShortEnd) {
   ASSERT_EQ(midRun.size(), 1u);
   EXPECT_FALSE(midRun[0].isStart);
   EXPECT_TRUE(midRun[0].cutShort);
-  const std::string table = sim::formatEdgeTable(midRun, nullptr, "board");
-  EXPECT_NE(table.find("board: cut short by the end of the records after 0.4 s"), std::string::npos)
+  const std::string table = sim::formatEdgeTable(midRun, sim::Basis::kTelemetry, nullptr, "board");
+  EXPECT_NE(table.find("board: cut short by the end of the records after 0.5 s"), std::string::npos)
       << table;
   EXPECT_EQ(table.find("final"), table.find("final value: last sample")) << table;
 
@@ -208,7 +208,8 @@ TEST(EdgeReport, TheStartAndACutShortEnd) {
   EXPECT_TRUE(gapped[1].interrupted);
   EXPECT_NEAR(gapped[1].gapFrom, 7.9, 1e-9);
   EXPECT_NEAR(gapped[1].gapLength, 3.1, 1e-9);
-  const std::string gappedTable = sim::formatEdgeTable(gapped, nullptr, "board");
+  const std::string gappedTable =
+      sim::formatEdgeTable(gapped, sim::Basis::kTelemetry, nullptr, "board");
   EXPECT_NE(gappedTable.find("board: interrupted, no records for 3.1 s from t = 7.90 s"),
             std::string::npos)
       << gappedTable;

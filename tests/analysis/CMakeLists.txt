@@ -1,0 +1,3 @@
+# The one edge engine: its figures against closed-form steps, and every report that prints edges
+# fed the same samples (sim, hil, hil --versus, monitor, compare, the dashboard's session).
+lazo_test(analysis_tests edges_test.cpp LIBS lazo_dashboard)
