@@ -15,8 +15,8 @@ namespace hal {
 constexpr uint8_t kUartTxQueueBytes = 64;  ///< a telemetry line and a reply line
 constexpr uint8_t kUartRxQueueBytes = 16;  ///< drained by the loop between samples
 /// RAM that survives a warm reset: the loop's state (10 B, rewritten every sample) from 0, the
-/// live settings with their check (44 B, rewritten when they change) from kRetainedSettingsAt.
-constexpr uint8_t kRetainedBytes = 60;
+/// live settings with their check (46 B, rewritten when they change) from kRetainedSettingsAt.
+constexpr uint8_t kRetainedBytes = 62;
 constexpr uint8_t kRetainedSettingsAt = 16;
 
 /// One sampling instant: the plant output (A2) converted at the tick, then the potentiometer (A1).

@@ -148,6 +148,9 @@ void Application::applySettings() {
                 int16_t(c.pwmMax - c.pwmMin));
   sf_.configure(&c.stateFeedback, c.pwmMin, c.pwmMax);
   piSteps_ = piInCharge();
+  // The square wave's place at the last sample (the next advances it): a division here, between
+  // samples, and none in the sample.
+  squarePhase_ = uint16_t(tick_ % (2u * live().squareHalfPeriodSamples));
   const uint16_t check = liveCheck();
   liveCheckBytes()[0] = uint8_t(check);
   liveCheckBytes()[1] = uint8_t(check >> 8);
@@ -155,7 +158,10 @@ void Application::applySettings() {
 }
 
 void Application::onSample(const hal::Sample& sample) {
-  tick_ = sample.tick + tickOffset_;
+  const uint32_t tick = sample.tick + tickOffset_;
+  squarePhase_ =
+      advanceSquarePhase(squarePhase_, uint16_t(tick - tick_), live().squareHalfPeriodSamples);
+  tick_ = tick;
   // What the transmitter still holds counts against this period's line budget.
   lineBytes_ = uint8_t(hal::kUartTxQueueBytes - hal::uartTxSpace());
   const uint8_t due = scheduler_.due(sample.tick);
@@ -199,7 +205,7 @@ int16_t Application::reference(uint16_t potentiometerCounts) const {
     case ReferenceSource::kFixed:
       return live().fixedReferenceQ1;
     default:
-      return squareWaveQ1(tick_);
+      return squareLevelQ1(squarePhase_, live().squareHalfPeriodSamples);
   }
 }
 
@@ -333,6 +339,10 @@ void Application::execute(const Command& c) {
       }
       reply = Reply::kReference;
       break;
+    case CommandId::kHalfPeriod:
+      next.squareHalfPeriodSamples = uint16_t(c.a);
+      reply = Reply::kSquare;
+      break;
     case CommandId::kTelemetry:
       next.telemetry = TelemetryFormat(c.a);
       reply = Reply::kLink;
@@ -430,11 +440,12 @@ namespace {
 // Reply lines as text with field codes (bytes 1..31, an index into kFields + 1), in Reply order;
 // the state lines open with '#' when sent as the state, acknowledgements with "#ok ".
 const char kReplyFormats[] LAZO_FLASH =
-    "#\x1e lazo v=\x01 reset=\x02 start=\x03\0"
+    "#\x1e lazo v=0.5 reset=\x02 start=\x03\0"
     "pi k=\x04 z=\x05 aw=\x06\0"
     "loop ctl=\x07 lim=\x0a..\x0b\0"
     "out mode=\x08 u=\x09 vcc=\x1f\0"
     "ref src=\x0c now=\x0d r=\x0e\0"
+    "sq half=\x01\0"
     "#cnt n=\x10 drop=\x11 miss=\x12\0"
     "link tm=\x0f rx=\x13 bad=\x14\0"
     "#ee status=\x15 slot=\x16 seq=\x17\0"
@@ -448,7 +459,7 @@ const char kReplyFormats[] LAZO_FLASH =
 
 /// What the reply lines show, gathered when a line is formatted.
 struct Status {
-  uint16_t version;  ///< x 10
+  uint16_t half;  ///< the square wave's half period, samples (tenths of a second)
   uint8_t reset;
   uint8_t start;
   uint16_t gain;  ///< K x 1e4
@@ -501,7 +512,7 @@ struct FieldSpec {
 #define LAZO_FIELD(member, format) \
   { uint8_t(__builtin_offsetof(Status, member)), uint8_t(format) }
 const FieldSpec kFields[] LAZO_FLASH = {
-    LAZO_FIELD(version, k2 | 1),
+    LAZO_FIELD(half, k2 | 1),
     LAZO_FIELD(reset, k1 | kName | 0),
     LAZO_FIELD(start, k1 | kName | 1),
     LAZO_FIELD(gain, k2 | 4),
@@ -534,6 +545,8 @@ const FieldSpec kFields[] LAZO_FLASH = {
     LAZO_FIELD(supply, k2 | 2),
 };
 static_assert(sizeof(kFields) / sizeof(kFields[0]) <= 31, "field codes are bytes 1..31");
+// The boot line's version is text (the field table is full): the descriptor's numbers.
+static_assert(kFirmwareVersionMajor == 0 && kFirmwareVersionMinor == 5, "#boot says v=0.5");
 #undef LAZO_FIELD
 
 uint8_t flashU8(const void* p) {
@@ -545,7 +558,7 @@ uint8_t flashU8(const void* p) {
 uint8_t Application::formatReply(uint8_t reply, uint8_t arg, char* out) const {
   const ControllerRecord& record = live().controller;
   Status s;
-  s.version = kFirmwareVersionMajor * 10 + kFirmwareVersionMinor;
+  s.half = live().squareHalfPeriodSamples;
   s.reset = uint8_t(resetCause_);
   s.start = warmStart_;
   s.gain = gainTimes1e4(record.piG0Q15);  // z0 = -g1 / g0 (g1 <= 0 < g0)

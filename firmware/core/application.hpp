@@ -4,8 +4,8 @@
 ///   every 100 ms  control step: r, y (A2) -> u (pin 6); then the PI's update
 ///   every 100 ms  telemetry line r/y/u (plain or checked)
 ///   between samples (background): received bytes -> commands -> reply lines; EEPROM saves
-/// The square wave is a function of the sample number: 3.5 V for the first 6 s, then 1 V, 12-s
-/// period, exactly 60 samples a half period.
+/// The square wave is a function of the sample number: 3.5 V for the first half period, then 1 V;
+/// the seed's 6 s (60 samples) by default, a setting (`half S`, saved with the others).
 ///
 /// Start, and what survives which reset:
 ///   power-on         the newest valid EEPROM slot, else the image's defaults; the loop from rest
@@ -66,6 +66,7 @@ enum class Reply : uint8_t {
   kLoop,           ///< "#loop ctl=... lim=0..255" (the law and its PWM limits)
   kOutput,         ///< "#out mode=auto|manual u=..." (the output held or written last)
   kReference,      ///< "#ref src=... now=... r=..."
+  kSquare,         ///< "#sq half=..." (the square wave's half period, s)
   kCounters,       ///< "#cnt n=... drop=... miss=..." (samples, lines dropped, samples missed)
   kLink,           ///< "#link tm=plain|checked rx=... bad=..." (receive errors, refused lines)
   kEeprom,         ///< "#ee status=... slot=... seq=..."
@@ -195,6 +196,7 @@ class Application {
   hal::ResetCause resetCause_ = hal::ResetCause::kPowerOn;
   uint32_t tick_ = 0;
   uint32_t tickOffset_ = 0;
+  uint16_t squarePhase_ = 0;  ///< tick_ mod 2 x the half period (reference.hpp)
   uint8_t lineBytes_ = 0;     ///< bytes sent in this sample period
   bool replyWindow_ = false;  ///< from the telemetry line until the transmit queue runs empty
   LoopSnapshot snapshot_;

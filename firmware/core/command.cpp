@@ -1,32 +1,34 @@
 #include "command.hpp"
 
+#include "reference.hpp"
 #include "state_feedback.hpp"
 
 namespace lazo {
 namespace core {
 
 const char kCommandWords[] LAZO_FLASH =
-    "?\0k\0aw\0ref\0u\0auto\0tm\0save\0load\0defaults\0clear\0ctl\0sf";
+    "?\0k\0aw\0ref\0u\0auto\0tm\0save\0load\0defaults\0clear\0ctl\0sf\0half";
 
 namespace {
 
 // What each command takes after its word, in CommandId order. Decimal kinds first.
 enum Argument : uint8_t {
   kNone,
-  kGain,   // K, 4 decimals
-  kZero,   // z0, 5 decimals
-  kVolts,  // 2 decimals
-  kIndex,  // 0..13, an integer
-  kQ,      // -32768..32767, an integer
-  kPi,     // kGain kZero
-  kPair,   // kIndex kQ
+  kGain,    // K, 4 decimals
+  kZero,    // z0, 5 decimals
+  kVolts,   // 2 decimals
+  kIndex,   // 0..13, an integer
+  kQ,       // -32768..32767, an integer
+  kTenths,  // the square wave's half period, 1 decimal
+  kPi,      // kGain kZero
+  kPair,    // kIndex kQ
   kPolicy,
   kFormat,
   kSource,
   kKind,
 };
 const uint8_t kArguments[] LAZO_FLASH = {kNone, kPi,   kPolicy, kSource, kVolts, kNone, kFormat,
-                                         kNone, kNone, kNone,   kNone,   kKind,  kPair};
+                                         kNone, kNone, kNone,   kNone,   kKind,  kPair, kTenths};
 static_assert(sizeof(kArguments) == uint8_t(CommandId::kCount), "one entry per command");
 
 // The words of the name arguments, kPolicy .. kKind; in program memory, read field by field.
@@ -35,22 +37,23 @@ const NameTable kArgumentNames[] LAZO_FLASH = {kAntiWindupNames, kTelemetryForma
 static_assert(kKind - kPolicy + 1 == sizeof(kArgumentNames) / sizeof(kArgumentNames[0]),
               "one table per name kind");
 
-// Digits after the point and the range of each number argument, kGain .. kQ.
+// Digits after the point and the range of each number argument, kGain .. kTenths.
 struct NumberSpec {
   int32_t lo;
   int32_t hi;
   uint8_t decimals;
 };
 const NumberSpec kNumbers[] LAZO_FLASH = {
-    {1, kMaxGainTimes1e4, 4},                                 // kGain
-    {0, 100000, 5},                                           // kZero
-    {0, 500, 2},                                              // kVolts
-    {0, int32_t(sizeof(StateFeedbackConstants) / 2 - 1), 0},  // kIndex
-    {-32768, 32767, 0},                                       // kQ
+    {1, kMaxGainTimes1e4, 4},                                       // kGain
+    {0, 100000, 5},                                                 // kZero
+    {0, 500, 2},                                                    // kVolts
+    {0, int32_t(sizeof(StateFeedbackConstants) / 2 - 1), 0},        // kIndex
+    {-32768, 32767, 0},                                             // kQ
+    {kSquareHalfPeriodMinSamples, kSquareHalfPeriodMaxSamples, 1},  // kTenths
 };
-static_assert(sizeof(kNumbers) / sizeof(kNumbers[0]) == kQ, "one entry per number kind");
+static_assert(sizeof(kNumbers) / sizeof(kNumbers[0]) == kTenths, "one entry per number kind");
 
-// A number argument of a kind (kGain .. kQ), range-checked.
+// A number argument of a kind (kGain .. kTenths), range-checked.
 CommandError decimal(uint8_t kind, const char* text, uint8_t length, int32_t& value) {
   NumberSpec spec;
   copyFromFlash(&spec, &kNumbers[kind - kGain], sizeof spec);

@@ -12,6 +12,7 @@
 ///   sf <i> <q>            state-feedback constant i (0..13, StateFeedbackConstants' order) in its
 ///                         fixed-point format; refused while the state feedback runs
 ///   ref <source|volts>    reference: switch | square | pot | a fixed value 0..5 V
+///   half <seconds>        the square wave's half period, 1.0..600.0 s (1 decimal; the seed's 6.0)
 ///   u <volts>             manual mode: the output held at this value, loop open (step tests)
 ///   auto                  back to closed loop, bumpless (the integrator starts from the output)
 ///   tm <format>           telemetry: plain | checked
@@ -41,6 +42,7 @@ enum class CommandId : uint8_t {
   kClear,
   kController,
   kStateFeedback,
+  kHalfPeriod,
   kCount
 };
 
@@ -65,7 +67,8 @@ constexpr int32_t kMaxGainTimes1e4 = 40117;
 struct Command {
   CommandId id = CommandId::kState;
   int32_t a = 0;  ///< kGain: K x 1e4; kManual and a fixed kReference: centivolts; kAntiWindup,
-                  ///< kReference, kTelemetry, kController: the name's index; kStateFeedback: i
+                  ///< kReference, kTelemetry, kController: the name's index; kStateFeedback: i;
+                  ///< kHalfPeriod: tenths of a second, i.e. samples
   int32_t b = 0;  ///< kGain: z0 x 1e5; kReference: 1 for a fixed value in a; kStateFeedback: q
 };
 

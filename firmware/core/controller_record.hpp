@@ -11,14 +11,17 @@
 #include "board.hpp"
 #include "controller_config.hpp"
 #include "controller_kinds.hpp"
+#include "reference.hpp"
 #include "signal_format.hpp"
 #include "state_feedback.hpp"
 
 namespace lazo {
 namespace core {
 
-/// Format version of ControllerRecord and Settings; a record of another version is not read.
-constexpr uint8_t kRecordFormat = 2;
+/// Format version of ControllerRecord and Settings; a record of another version is not read. 3:
+/// Settings::squareHalfPeriodSamples (an EEPROM slot of version 2 fails its CRC, whose place
+/// moved, or else its format: the board starts as from a corrupt or invalid EEPROM).
+constexpr uint8_t kRecordFormat = 3;
 
 struct ControllerRecord {
   uint8_t format;          ///< kRecordFormat
@@ -37,11 +40,12 @@ struct Settings {
   ControllerRecord controller;
   ReferenceSource reference;
   TelemetryFormat telemetry;
-  int16_t fixedReferenceQ1;  ///< ReferenceSource::kFixed: SignalQ1
+  int16_t fixedReferenceQ1;          ///< ReferenceSource::kFixed: SignalQ1
+  uint16_t squareHalfPeriodSamples;  ///< the square wave's, kSquareHalfPeriodMin..MaxSamples
 };
 
 static_assert(sizeof(ControllerRecord) == 38, "no padding: the same bytes on AVR and host");
-static_assert(sizeof(Settings) == 42, "no padding: the same bytes on AVR and host");
+static_assert(sizeof(Settings) == 44, "no padding: the same bytes on AVR and host");
 
 /// The image's default record, from controller_config.hpp (the seed's PI or a designed header).
 constexpr ControllerRecord defaultControllerRecord() {
@@ -63,7 +67,7 @@ static_assert(board::kSamplePeriodMs < 256, "the record stores Ts in one byte");
 
 constexpr Settings defaultSettings() {
   return Settings{defaultControllerRecord(), ReferenceSource::kSwitch, TelemetryFormat::kPlain,
-                  voltsToSignalQ1(2.5)};
+                  voltsToSignalQ1(2.5), kSquareHalfPeriodSamples};
 }
 
 /// The PI's coefficients from the bench link's `k K z0` (K x 1e4 in 1..40117, z0 x 1e5 in
@@ -91,7 +95,8 @@ enum class RecordProblem : uint8_t {
   kSamplePeriod,  ///< made for another Ts
   kLimits,        ///< pwmMin >= pwmMax
   kPi,            ///< not 0 < K and 0 <= z0 <= 1 (g0 > 0, -g0 <= g1 <= 0)
-  kReference,     ///< unknown reference source or a fixed reference outside 0..5 V
+  kReference,     ///< unknown reference source, a fixed reference outside 0..5 V, or a square
+                  ///< wave's half period outside 1..600 s
   kTelemetry,     ///< unknown telemetry format
 };
 
@@ -110,7 +115,9 @@ inline RecordProblem checkSettings(const Settings& s) {
   const RecordProblem p = checkRecord(s.controller);
   if (p != RecordProblem::kOk) return p;
   if (uint8_t(s.reference) > uint8_t(ReferenceSource::kFixed)) return RecordProblem::kReference;
-  if (s.fixedReferenceQ1 < 0 || s.fixedReferenceQ1 > 2 * int16_t(kAdcMaxCounts)) {
+  if (s.fixedReferenceQ1 < 0 || s.fixedReferenceQ1 > 2 * int16_t(kAdcMaxCounts) ||
+      uint16_t(s.squareHalfPeriodSamples - kSquareHalfPeriodMinSamples) >
+          kSquareHalfPeriodMaxSamples - kSquareHalfPeriodMinSamples) {
     return RecordProblem::kReference;
   }
   if (uint8_t(s.telemetry) > uint8_t(TelemetryFormat::kChecked)) return RecordProblem::kTelemetry;

@@ -11,9 +11,10 @@ namespace core {
 
 /// 0.3: the state in ten lines, each short enough to share a period with a checked telemetry line;
 /// 0.4: the answer to "?" opens with "#fw", "#boot" is only printed at a start (host/board's
-/// BenchLink refuses a board of another version by either line).
+/// BenchLink refuses a board of another version by either line); 0.5: the square wave's half
+/// period, `half S` and the "#sq" line (the boot line's text says the version too).
 constexpr uint8_t kFirmwareVersionMajor = 0;
-constexpr uint8_t kFirmwareVersionMinor = 4;
+constexpr uint8_t kFirmwareVersionMinor = 5;
 
 /// 8 bytes that open the descriptor; the marker is not text that the image prints.
 constexpr char kImageMarker[8] = {'l', 'a', 'z', 'o', '-', 'i', 'm', 'g'};

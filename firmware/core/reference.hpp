@@ -11,30 +11,37 @@ namespace core {
 constexpr int16_t kReferenceHighQ1 = voltsToSignalQ1(3.5);  ///< 716.1 ADC counts -> 716.0
 constexpr int16_t kReferenceLowQ1 = voltsToSignalQ1(1.0);   ///< 204.6 ADC counts -> 204.5
 
-/// Samples in a half period of the square wave (6 s).
+/// Samples in a half period of the square wave: the seed's 6 s by default; a setting
+/// (Settings::squareHalfPeriodSamples, the bench link's `half S`) of 1..600 s, for plants slower
+/// than the lab's. At Ts = 100 ms a sample is a tenth of a second: the command's and the reply's
+/// one decimal.
 constexpr uint16_t kSquareHalfPeriodSamples = 6000 / board::kSamplePeriodMs;
+constexpr uint16_t kSquareHalfPeriodMinSamples = 1000 / board::kSamplePeriodMs;
+constexpr uint16_t kSquareHalfPeriodMaxSamples = 600000u / board::kSamplePeriodMs;
 static_assert(6000 % board::kSamplePeriodMs == 0, "a half period is a whole number of samples");
+static_assert(board::kSamplePeriodMs == 100, "`half S` takes tenths of a second as samples");
 
-/// tick mod 120, the sample's place in the 12-s period, without the 580 cycles of the AVR's 32-bit
-/// division: 2^8 = 2 x 120 + 16, so each byte of tick above the lowest counts as 16 times its
-/// value; folding the sum twice more the same way and subtracting leaves the remainder in a few
-/// 8- and 16-bit steps. Other periods divide.
-inline uint16_t squarePhaseOf(uint32_t tick) {
-  constexpr uint16_t kPeriod = 2 * kSquareHalfPeriodSamples;
-  if (kPeriod != 120) return uint16_t(tick % kPeriod);
-  uint16_t x =
-      uint16_t(16u * (uint16_t(uint8_t(tick >> 8)) + uint8_t(tick >> 16) + uint8_t(tick >> 24)) +
-               uint8_t(tick));                     // <= 16 x 765 + 255 = 12,495
-  x = uint16_t(16u * (x >> 8) + uint8_t(x));       // <= 16 x 48 + 255 = 1,023
-  x = uint16_t(16u * (x >> 8) + uint8_t(x));       // <= 16 x 3 + 255 = 303
-  while (x >= kPeriod) x = uint16_t(x - kPeriod);  // twice at most
-  return x;
+/// The square wave at a place in its period (phase 0..2 x halfPeriod - 1): high for the first
+/// half period, then low.
+inline int16_t squareLevelQ1(uint16_t phase, uint16_t halfPeriod) {
+  return phase >= halfPeriod ? kReferenceLowQ1 : kReferenceHighQ1;
 }
 
-/// Square wave: high for the first half period from sample 0, then low, 12-s period. A function
-/// of the sample number, so the phase survives a warm reset with the sample count.
-inline int16_t squareWaveQ1(uint32_t tick) {
-  return squarePhaseOf(tick) >= kSquareHalfPeriodSamples ? kReferenceLowQ1 : kReferenceHighQ1;
+/// Square wave: high for the first half period from sample 0, then low. A function of the sample
+/// number, so the phase survives a warm reset with the sample count. The firmware divides only
+/// when the settings change (Application::applySettings) and then advances the phase a sample at
+/// a time (advanceSquarePhase): a 32-bit division costs the AVR about 580 cycles.
+inline int16_t squareWaveQ1(uint32_t tick, uint16_t halfPeriod = kSquareHalfPeriodSamples) {
+  return squareLevelQ1(uint16_t(tick % (2u * halfPeriod)), halfPeriod);
+}
+
+/// The phase `samples` samples later (one, or a few after missed samples: the watchdog ends a
+/// longer gap), in 0..2 x halfPeriod - 1; phase + samples stays within 16 bits.
+inline uint16_t advanceSquarePhase(uint16_t phase, uint16_t samples, uint16_t halfPeriod) {
+  const uint16_t period = uint16_t(2 * halfPeriod);
+  phase = uint16_t(phase + samples);
+  while (phase >= period) phase = uint16_t(phase - period);
+  return phase;
 }
 
 /// Potentiometer ADC counts 0..1023 to the reference 1..3.5 V (the seed's map()), in SignalQ1:

@@ -13,6 +13,7 @@
 #include "firmware/core/state_feedback.hpp"
 #include "host/record/record_json.hpp"
 #include "host/text/join.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace board {
@@ -36,7 +37,8 @@ std::string seconds(double s) {
 const std::string kFirmwareVersion =
     std::to_string(core::kFirmwareVersionMajor) + "." + std::to_string(core::kFirmwareVersionMinor);
 
-const char* const kStateTags[] = {"fw", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf"};
+const char* const kStateTags[] = {"fw", "pi",  "loop", "out", "ref",
+                                  "sq", "cnt", "link", "ee",  "sf"};
 
 bool allDigits(const std::string& s) {
   return !s.empty() &&
@@ -69,6 +71,11 @@ std::string explainRefusal(const std::string& reply) {
       {"ref",
        "ref " + joined(sources, " | ") + ", or a fixed value 0..5 V (2 decimals), e.g. ref 2.5"},
       {"u", "u V, 0..5 V (2 decimals), e.g. u 2.5"},
+      {"half", "half S, the square wave's half period, " +
+                   text::formatNumber(core::kSquareHalfPeriodMinSamples * board::kSamplePeriodS) +
+                   ".." +
+                   text::formatNumber(core::kSquareHalfPeriodMaxSamples * board::kSamplePeriodS) +
+                   " s (1 decimal), e.g. half 6.0"},
       {"tm", "tm " + joined(record::namesOf(core::kTelemetryFormatNames), " | ")}};
   const auto it = usage.find(command);
   const std::string form =
@@ -102,18 +109,11 @@ std::string explainRefusal(const std::string& reply) {
 
 bool replyAnswers(const std::string& command, const std::string& reply) {
   // The line each command is acknowledged with (firmware/core/application.cpp, execute()).
-  static const std::map<std::string, std::string> kAckTag = {{"k", "pi"},
-                                                             {"aw", "pi"},
-                                                             {"ctl", "loop"},
-                                                             {"sf", "sf"},
-                                                             {"ref", "ref"},
-                                                             {"tm", "link"},
-                                                             {"u", "out"},
-                                                             {"auto", "out"},
-                                                             {"save", "save"},
-                                                             {"load", "load"},
-                                                             {"defaults", "defaults"},
-                                                             {"clear", "fault"}};
+  static const std::map<std::string, std::string> kAckTag = {
+      {"k", "pi"},       {"aw", "pi"},     {"ctl", "loop"},  {"sf", "sf"},
+      {"ref", "ref"},    {"half", "sq"},   {"tm", "link"},   {"u", "out"},
+      {"auto", "out"},   {"save", "save"}, {"load", "load"}, {"defaults", "defaults"},
+      {"clear", "fault"}};
   const std::string word = command.substr(0, command.find(' '));
   const auto known = kAckTag.find(word);
   if (reply.rfind("#ok ", 0) == 0) {

@@ -22,6 +22,10 @@ struct BoardState {
   std::map<std::string, ReplyFields> lines;
   /// The field of a line; throws std::runtime_error naming both when the board did not report it.
   const std::string& at(const std::string& tag, const std::string& key) const;
+  bool has(const std::string& tag, const std::string& key) const {
+    const auto line = lines.find(tag);
+    return line != lines.end() && line->second.count(key) > 0;
+  }
 };
 
 /// The tag of a line of the board's answer to `?` ("fw", "pi", ... "sf").

@@ -15,6 +15,8 @@ namespace board {
 
 namespace {
 
+constexpr double kTelemetryStepVolts = 0.01;  // the telemetry's resolution: one printed digit
+
 std::string volts(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", v);
@@ -39,6 +41,45 @@ void checkStepTestRequest(const StepTestRequest& q) {
   if (!(q.settle > 0) || !(q.record >= 2) || !(q.maxHold >= q.settle)) {
     throw std::invalid_argument("step-test: --settle > 0, --record >= 2 s, --max-hold >= --settle");
   }
+  if (!(q.still > 0 && q.still < 1)) {
+    throw std::invalid_argument("step-test: --still must lie between 0 and 100 % of the step");
+  }
+}
+
+Stillness holdStillness(const std::vector<double>& y, double step, double settle, double fraction) {
+  Stillness r;
+  const size_t n = y.size();
+  const size_t settleSamples = size_t(std::lround(settle / kSamplePeriodS));
+  if (n < std::max<size_t>(settleSamples, 6)) return r;
+  r.tau = double(n) * kSamplePeriodS;
+  const size_t third = n / 3;
+  const auto mean = [&](size_t from) {
+    double sum = 0;
+    for (size_t i = from; i < from + third; ++i) sum += y[i];
+    return sum / double(third);
+  };
+  const double a = mean(n - 3 * third), b = mean(n - 2 * third), c = mean(n - third);
+  const double rho = (c - b) / (b - a);
+  if (std::fabs(b - a) >= 2 * kTelemetryStepVolts && rho > 0 && rho < 1) {
+    r.tau = -double(third) * kSamplePeriodS / std::log(rho);
+    r.estimated = true;
+  }
+  // The least-squares slope over the last max(settle, tau) of the hold.
+  const size_t w =
+      std::min(n, std::max(settleSamples, size_t(std::lround(r.tau / kSamplePeriodS))));
+  double st = 0, sy = 0, stt = 0, sty = 0;
+  for (size_t i = n - w; i < n; ++i) {
+    const double t = double(i) * kSamplePeriodS;
+    st += t;
+    sy += y[i];
+    stt += t * t;
+    sty += t * y[i];
+  }
+  const double den = double(w) * stt - st * st;
+  r.slope = den > 0 ? (double(w) * sty - st * sy) / den : 0;
+  r.left = std::fabs(r.slope) * r.tau;
+  r.still = r.left <= fraction * step;
+  return r;
 }
 
 StepTestResult runStepTest(BenchLink& link, const StepTestRequest& q) {
@@ -57,22 +98,23 @@ StepTestResult runStepTest(BenchLink& link, const StepTestRequest& q) {
   try {
     link.command("u " + volts(q.from));
     const size_t holdStart = s.size() + 1;  // the sample after the acknowledgement's
-    const size_t window = size_t(std::lround(q.settle / kSamplePeriodS));
+    const double step = std::fabs(q.to - q.from);
     for (;;) {
       link.collect(1);
       const size_t held = s.size() > holdStart ? s.size() - holdStart : 0;
-      if (held >= window) {
-        double lo = 1e9, hi = -1e9;
-        for (size_t i = s.size() - window; i < s.size(); ++i) {
-          lo = std::min(lo, s[i].y);
-          hi = std::max(hi, s[i].y);
-        }
-        if (hi - lo <= kSettledBand) break;
-      }
+      std::vector<double> hold;
+      for (size_t i = s.size() - held; i < s.size(); ++i) hold.push_back(s[i].y);
+      r.stillness = holdStillness(hold, step, q.settle, q.still);
+      if (r.stillness.still) break;
       if (double(held) * kSamplePeriodS > q.maxHold) {
-        throw std::runtime_error("step-test: the output did not settle at u = " + volts(q.from) +
-                                 " V within " + text::formatNumber(q.maxHold) +
-                                 " s (--max-hold); is the plant connected?");
+        throw std::runtime_error(
+            "step-test: the output was not still at u = " + volts(q.from) + " V within " +
+            text::formatNumber(q.maxHold) + " s (--max-hold): it still moved " +
+            text::formatNumber(r.stillness.slope * 1e3, 3) + " mV/s, " +
+            text::formatNumber(r.stillness.left * 1e3, 3) + " mV in a time constant of " +
+            text::formatNumber(r.stillness.tau, 3) + " s (still: below " +
+            text::formatNumber(q.still * step * 1e3, 3) +
+            " mV, --still of the step); is the plant connected, or slower than --max-hold?");
       }
     }
     r.holdSeconds = double(s.size() - holdStart) * kSamplePeriodS;
@@ -116,6 +158,10 @@ nlohmann::json modelJson(const StepTestResult& r) {
   const auto& f = r.fit;
   nlohmann::json stepJson = identify::stepSegmentJson(f.step);
   stepJson["hold"] = r.holdSeconds;
+  stepJson["hold_stillness"] = {{"time_constant", r.stillness.tau},
+                                {"time_constant_estimated", r.stillness.estimated},
+                                {"slope", r.stillness.slope},
+                                {"left_to_move", r.stillness.left}};
   const auto& e = f.estimate;
   nlohmann::json model = identify::ladderTermsJson(e);
   model["num"] = {f.k * e.tau3, f.k};

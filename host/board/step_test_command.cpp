@@ -51,7 +51,7 @@ void addStepTestCommand(CLI::App& app) {
     std::string port, output = "out/step-test.json", csv, plot;
     std::vector<std::string> globs;
     board::StepTestRequest request;
-    double timeout = 3;
+    double timeout = 3, stillPercent = 0.1;
     int baud = int(board::kUartBaud);
     bool json = false;
   };
@@ -70,8 +70,13 @@ void addStepTestCommand(CLI::App& app) {
       ->transform(cli::number(0, 5, "V"))
       ->required();
   c->add_option("--settle", opts->request.settle,
-                "Settled at --from: y within 10 mV over this many seconds")
+                "The shortest hold at --from, s (and the shortest window of its slope)")
       ->transform(cli::number(0.1, 3600, "s"))
+      ->capture_default_str();
+  c->add_option("--still", opts->stillPercent,
+                "Still at --from: the slope times the time constant estimated from the hold "
+                "(what is left to move) below this % of the step")
+      ->transform(cli::number(0.001, 50, "%"))
       ->capture_default_str();
   c->add_option("--max-hold", opts->request.maxHold, "Give up when not settled after this, s")
       ->transform(cli::number(0.1, 86400, "s"))
@@ -91,6 +96,7 @@ void addStepTestCommand(CLI::App& app) {
   c->add_option("--plot", opts->plot, "PNG of the data against the fit")->check(cli::outputFile());
   c->add_flag("--json", opts->json, "Print the model JSON");
   c->callback([opts] {
+    opts->request.still = opts->stillPercent / 100;
     // Everything that can be refused is, before the port opens (that resets a UNO).
     board::checkStepTestRequest(opts->request);
     cli::requireOutputFile("--output", opts->output);
@@ -131,12 +137,15 @@ void addStepTestCommand(CLI::App& app) {
     std::ostringstream text;
     text << "step-test: " << path << ": u " << formatNumber(r.fit.step.u0) << " -> "
          << formatNumber(r.fit.step.u0 + r.fit.step.amplitude) << " V (held "
-         << formatNumber(r.holdSeconds, 3) << " s to settle), y " << formatNumber(r.fit.step.y0)
-         << " -> " << formatNumber(r.fit.step.yFinal) << " V; restored: " << r.restoreCommand
-         << "\n  G(s) = " << formatNumber(r.fit.k) << " (" << formatNumber(e.tau3) << " s + 1) / (("
-         << formatNumber(e.tau1) << " s + 1)(" << formatNumber(e.tau2) << " s + 1));  poles "
-         << formatNumber(-1 / e.tau1) << ", " << formatNumber(-1 / e.tau2)
-         << " 1/s; t1 = " << formatNumber(e.t1) << " s; fit RMS "
+         << formatNumber(r.holdSeconds, 3)
+         << " s until still: " << formatNumber(r.stillness.left * 1e3, 3)
+         << " mV left to move in a time constant of " << formatNumber(r.stillness.tau, 3) << " s"
+         << (r.stillness.estimated ? "" : " (the time held: no decay measurable)") << "), y "
+         << formatNumber(r.fit.step.y0) << " -> " << formatNumber(r.fit.step.yFinal)
+         << " V; restored: " << r.restoreCommand << "\n  G(s) = " << formatNumber(r.fit.k) << " ("
+         << formatNumber(e.tau3) << " s + 1) / ((" << formatNumber(e.tau1) << " s + 1)("
+         << formatNumber(e.tau2) << " s + 1));  poles " << formatNumber(-1 / e.tau1) << ", "
+         << formatNumber(-1 / e.tau2) << " 1/s; t1 = " << formatNumber(e.t1) << " s; fit RMS "
          << formatNumber(100 * r.fit.rmsRelative, 3) << " % of the response\n";
     printReport(opts->json, j, text.str(), {opts->output, opts->csv, opts->plot});
   });

@@ -76,10 +76,22 @@ std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardSta
     if (filePi && !policy) policy = file->controller.antiWindup;
     if (!kind) kind = file->controller.kind;
   }
-  if (!gain && !zero && !policy && !kind) {
+  // The half period: the flag's, else the file's when the board runs another (a board that does
+  // not report one runs the seed's 6 s).
+  std::optional<uint16_t> half;
+  if (request.halfPeriod) {
+    half = record::halfPeriodSamples(*request.halfPeriod, "tune: --half-period");
+  }
+  const std::string boardHalf = before.has("sq", "half")
+                                    ? before.at("sq", "half")
+                                    : decimals(core::kSquareHalfPeriodSamples, 1);
+  if (!half && file && decimals(file->squareHalfPeriodSamples, 1) != boardHalf) {
+    half = file->squareHalfPeriodSamples;
+  }
+  if (!gain && !zero && !policy && !kind && !half) {
     throw std::invalid_argument(
         "tune: nothing to send: give --gain, --zero, --anti-windup, "
-        "--controller or --settings");
+        "--controller, --half-period or --settings");
   }
   std::vector<std::string> out;
   // The PI: K and z0 go together; one given alone keeps the board's other.
@@ -132,6 +144,10 @@ std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardSta
   } else if (kind && wantSf != boardSf) {
     out.push_back("ctl " + expected.controller);
   }
+  if (half) {
+    expected.halfPeriod = decimals(*half, 1);  // samples are tenths of a second
+    out.push_back("half " + expected.halfPeriod);
+  }
   if (file && !filePi && !gain && !zero && !policy) {
     expected.left = "the board's PI (K = " + expected.gain + ", z0 = " + expected.zero +
                     ", anti-windup " + expected.antiWindup + "): " + request.settingsFile +
@@ -174,6 +190,7 @@ TuneResult runTune(BenchLink& link, const TuneRequest& request) {
   check("pi", "aw", result.antiWindup);
   check("loop", "ctl", result.controller);
   check("sf", "crc", result.stateFeedbackCrc);
+  if (!result.halfPeriod.empty()) check("sq", "half", result.halfPeriod);
   if (request.save) {
     const std::string reply = link.command("save");
     if (reply.rfind("#ok save", 0) != 0) {

@@ -18,6 +18,7 @@ struct TuneRequest {
   std::optional<double> zero;  ///< PI z0
   std::optional<core::AntiWindup> antiWindup;
   std::optional<core::ControllerKind> controller;
+  std::optional<double> halfPeriod;  ///< s, the square wave's (`half S`)
   bool save = false;
 };
 
@@ -31,7 +32,8 @@ struct TuneResult {
   /// What the board must report: the PI as the `k` command rounds it, the policy, the law, the
   /// state feedback's constants CRC.
   std::string gain, zero, antiWindup, controller, stateFeedbackCrc;
-  std::string saveReply;  ///< "#ok save slot=1 seq=3" with save
+  std::string halfPeriod;  ///< s, as the board prints it ("6.0")
+  std::string saveReply;   ///< "#ok save slot=1 seq=3" with save
   /// The PI of the settings file as the board holds it differs by a Q15 count from the file's
   /// (the `k` command carries 4 + 5 decimals): said here, empty otherwise.
   std::string note;

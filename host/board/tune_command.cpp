@@ -24,11 +24,12 @@ void addTuneCommand(CLI::App& app) {
     std::string port, controller, antiWindup;
     std::vector<std::string> globs;
     board::TuneRequest request;
-    double gain = 0, zero = 0, timeout = 3;
+    double gain = 0, zero = 0, halfPeriod = 6, timeout = 3;
     int baud = int(board::kUartBaud);
     bool json = false;
     CLI::Option* gainOption = nullptr;
     CLI::Option* zeroOption = nullptr;
+    CLI::Option* halfPeriodOption = nullptr;
   };
   auto opts = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand(
@@ -50,6 +51,11 @@ void addTuneCommand(CLI::App& app) {
       ->check(CLI::IsMember(record::antiWindupNames()));
   c->add_option("--controller", opts->controller, "The law that runs: pi or state-feedback")
       ->check(CLI::IsMember({"pi", "state-feedback"}));
+  opts->halfPeriodOption =
+      c->add_option(
+           "--half-period", opts->halfPeriod,
+           "The square wave's half period, s (0.1-s steps, 1..600; the seed's 6): `half S`")
+          ->transform(cli::number(1, 600, "s"));
   c->add_option("--settings", opts->request.settingsFile,
                 "Settings JSON: the output of `lazo design --json` (its record) or a record; "
                 "flags given beside it override it")
@@ -63,6 +69,10 @@ void addTuneCommand(CLI::App& app) {
     board::TuneRequest request = opts->request;
     if (opts->gainOption->count()) request.gain = opts->gain;
     if (opts->zeroOption->count()) request.zero = opts->zero;
+    if (opts->halfPeriodOption->count()) {
+      record::halfPeriodSamples(opts->halfPeriod, "tune: --half-period");  // before the port opens
+      request.halfPeriod = opts->halfPeriod;
+    }
     if (!opts->antiWindup.empty())
       request.antiWindup = record::antiWindupFromName(opts->antiWindup);
     if (!opts->controller.empty()) {
@@ -72,9 +82,10 @@ void addTuneCommand(CLI::App& app) {
     // Refused before the port opens (that resets a UNO): nothing to send, a settings file that
     // does not read.
     if (!request.gain && !request.zero && !request.antiWindup && !request.controller &&
-        request.settingsFile.empty()) {
+        !request.halfPeriod && request.settingsFile.empty()) {
       throw std::invalid_argument(
-          "tune: nothing to send: give --gain, --zero, --anti-windup, --controller or --settings");
+          "tune: nothing to send: give --gain, --zero, --anti-windup, --controller, "
+          "--half-period or --settings");
     }
     if (!request.settingsFile.empty()) {
       record::readSettingsFile(request.settingsFile, core::defaultSettings());
@@ -98,7 +109,7 @@ void addTuneCommand(CLI::App& app) {
     }
     text << "board reports: ctl=" << r.controller << ", PI K = " << r.gain << ", z0 = " << r.zero
          << ", anti-windup " << r.antiWindup << ", state-feedback constants CRC "
-         << r.stateFeedbackCrc << ": as sent\n";
+         << r.stateFeedbackCrc << ", square wave's half period " << r.halfPeriod << " s: as sent\n";
     if (!r.note.empty()) text << "note: " << r.note << "\n";
     if (!r.left.empty()) text << "left as it was: " << r.left << "\n";
     if (request.save) text << "saved: " << r.saveReply << "\n";
@@ -110,6 +121,7 @@ void addTuneCommand(CLI::App& app) {
         {"zero", board::boardNumber(r.after, "pi", "z")},
         {"anti_windup", r.antiWindup},
         {"state_feedback_crc", int(board::boardNumber(r.after, "sf", "crc", true))},
+        {"square_half_period", board::boardNumber(r.after, "sq", "half")},
         {"checked", true},
         {"saved", request.save},
         {"save_reply", r.saveReply},

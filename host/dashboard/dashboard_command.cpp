@@ -137,27 +137,13 @@ void addDashboardCommand(CLI::App& app) {
       // Three seconds of wall time, or three of simulated time when that is longer.
       config.replyTimeout = std::max(3.0, 3.0 / opts->pace);
     } else {
-      for (const char* name : {"--duration",
-                               "--v1",
-                               "--v2",
-                               "--pot",
-                               "--switch",
-                               "--settings",
-                               "--anti-windup",
-                               "--gain",
-                               "--zero",
-                               "--send",
-                               "--reset-at",
-                               "--pace",
-                               "--firmware",
-                               "--eeprom",
-                               "--no-bootloader",
-                               "--power-cycle-at",
-                               "--vcc",
-                               "--wiring",
-                               "--load",
-                               "--input-offset",
-                               "--part"}) {
+      for (const char* name :
+           {"--duration",       "--v1",          "--v2",          "--pot",
+            "--switch",         "--settings",    "--anti-windup", "--gain",
+            "--zero",           "--half-period", "--send",        "--reset-at",
+            "--pace",           "--firmware",    "--eeprom",      "--no-bootloader",
+            "--power-cycle-at", "--vcc",         "--wiring",      "--load",
+            "--input-offset",   "--part"}) {
         if (c->count(name) > 0) {
           throw std::invalid_argument(std::string("dashboard: ") + name +
                                       " is for --sim (the board runs what it was flashed "

@@ -45,6 +45,8 @@ struct DesignArgs {
   double gain = 0, zero = 0;
   std::string emitHeader, plots;
   double experimentDuration = 48;
+  double halfPeriod = 6;  ///< s, the square wave's
+  CLI::Option *durationOpt = nullptr, *halfPeriodOpt = nullptr;
   double tolerance = 0;
   size_t samples = 1000;
   uint64_t seed = 1;
@@ -65,7 +67,7 @@ void runStateFeedback(const DesignArgs& a) {
         "--load, --input-offset and --part apply to --controller pi's prediction (the state "
         "feedback's is run by `lazo sim|hil --controller state-feedback`)");
   }
-  for (auto* o : {a.gainOpt, a.zeroOpt, a.umaxOpt}) {
+  for (auto* o : {a.gainOpt, a.zeroOpt, a.umaxOpt, a.halfPeriodOpt}) {
     if (o->count()) {
       throw std::invalid_argument(o->get_name() + " applies to --controller pi");
     }
@@ -244,10 +246,9 @@ void printSeedComparison(const design::Design& d, const design::LoopMetrics& sc,
 }
 
 void printExperiment(const sim::Prediction& p, const design::Specs& specs, double duration,
-                     const plant::Disturbances& disturbances) {
-  std::cout << "\nPredicted on the lab's experiment (the firmware's square wave 3.5 V / 1 V, 12 s "
-               "period, "
-            << fmt(duration)
+                     const plant::Disturbances& disturbances, double halfPeriod) {
+  std::cout << "\nPredicted on the lab's experiment (the firmware's square wave 3.5 V / 1 V, "
+            << fmt(2 * halfPeriod) << " s period, " << fmt(duration)
             << " s, u limited, the core's own law in its fixed point (host-native); "
                "settling "
             << "within 2 % of the new reference, overshoot in % of the step):\n";
@@ -271,7 +272,7 @@ void printExperiment(const sim::Prediction& p, const design::Specs& specs, doubl
 }
 
 nlohmann::json experimentJson(const sim::Prediction& p, const design::Specs& specs,
-                              const plant::Disturbances& disturbances) {
+                              const plant::Disturbances& disturbances, double halfPeriod) {
   nlohmann::json edges = nlohmann::json::array();
   bool all = true;
   for (const auto& e : p.edges) {
@@ -288,7 +289,8 @@ nlohmann::json experimentJson(const sim::Prediction& p, const design::Specs& spe
                      {"meets_settling", v.settlingOk},
                      {"meets_overshoot", v.overshootOk}});
   }
-  return {{"experiment", "square wave 3.5 V / 1 V, 12 s period"},
+  return {{"experiment", "square wave 3.5 V / 1 V, " + fmt(2 * halfPeriod) + " s period"},
+          {"half_period", halfPeriod},
           {"disturbances", sim::toJson(disturbances)},
           {"edges", edges},
           {"meets_specs", all}};
@@ -404,7 +406,8 @@ void runDesign(const DesignArgs& a) {
   // actuator limits and the anti-windup policy.
   std::optional<core::Settings> record;
   std::optional<sim::Prediction> experiment;
-  std::optional<design::PiSearch> search;  // the best PI on that experiment
+  std::optional<design::PiSearch> search;   // the best PI on that experiment
+  std::optional<sim::Prediction> searched;  // its prediction
   // Why the firmware cannot run this design, when it cannot (the JSON says so in place of the
   // record, and a settings reader repeats it).
   std::string recordProblem;
@@ -420,6 +423,7 @@ void runDesign(const DesignArgs& a) {
                     " V are outside the UNO's 0.." + fmt(core::kFullScaleVolts) + " V";
   } else {
     core::Settings s = core::defaultSettings();
+    s.squareHalfPeriodSamples = record::halfPeriodSamples(a.halfPeriod, "--half-period");
     s.controller = record::piRecord(d.constants.g0, d.constants.zero, o.evaluation.antiWindup);
     s.controller.pwmMin = uint8_t(std::lround(a.uMin * core::kPwmMaxCounts / 5.0));
     s.controller.pwmMax = uint8_t(std::lround(a.uMax * core::kPwmMaxCounts / 5.0));
@@ -436,7 +440,14 @@ void runDesign(const DesignArgs& a) {
       const lti::StateSpace model = lti::toStateSpace(plant.tf);
       experiment = sim::predictExperiment(scenario, 0.2, plant.ladder ? nullptr : &model);
       if (plant.ladder) {
+        // The searched PI is the design's record, the analytic one shown beside it; a PI given
+        // by --gain or --zero stays the record.
         search = design::searchPiForExperiment(scenario, specs.settlingTime, specs.overshoot);
+        if (!o.gain && !o.zero) {
+          record = design::searchedSettings(*search, s);
+          scenario.image = *record;
+          searched = sim::predictExperiment(scenario);
+        }
       }
     }
   }
@@ -495,7 +506,11 @@ void runDesign(const DesignArgs& a) {
     } else {
       j["record_problem"] = recordProblem;
     }
-    if (experiment) j["experiment"] = experimentJson(*experiment, specs, a.disturbances);
+    if (experiment)
+      j["experiment"] = experimentJson(*experiment, specs, a.disturbances, a.halfPeriod);
+    if (searched)
+      j["experiment_record"] = experimentJson(*searched, specs, a.disturbances, a.halfPeriod);
+    j["record_source"] = searched ? "experiment_search" : "analytic";
     if (search) {
       const auto& b = search->best;
       j["experiment_search"] = {
@@ -591,8 +606,17 @@ void runDesign(const DesignArgs& a) {
       std::cout << "Note: the given gain does not meet every spec (see FAILS above)\n";
     }
     if (margins) std::cout << "\n" << design::loopMarginsText(*margins, a.ts, bool(plant.ladder));
-    if (experiment) printExperiment(*experiment, specs, a.experimentDuration, a.disturbances);
+    if (experiment)
+      printExperiment(*experiment, specs, a.experimentDuration, a.disturbances, a.halfPeriod);
     if (search) std::cout << design::piSearchText(*search, specs.settlingTime, specs.overshoot);
+    if (searched) {
+      std::cout << "\nThe record (--json's record, --emit-header, `lazo tune --settings`): the "
+                   "searched PI, "
+                << record::describe(record->controller) << "; predicted:";
+      printExperiment(*searched, specs, a.experimentDuration, a.disturbances, a.halfPeriod);
+      std::cout << "(The analytic design above is shown for reference; the record is the "
+                   "searched PI.)\n";
+    }
     if (compare) printSeedComparison(d, seedCont, seedDisc, seedCzZero, seedKCont, seedKDisc);
     if (mc) {
       const double n = static_cast<double>(mc->samples);
@@ -618,7 +642,12 @@ void runDesign(const DesignArgs& a) {
                 << fmt(mc->phaseMarginContinuous.min, 4) << " deg\n";
     }
   }
-  if (!a.emitHeader.empty()) {
+  if (!a.emitHeader.empty() && searched) {
+    design::writeRecordHeader(record->controller,
+                              plant.description + "; the PI searched on the square wave",
+                              a.emitHeader);
+    if (!a.json) std::cout << "Firmware header: " << a.emitHeader << "\n";
+  } else if (!a.emitHeader.empty()) {
     design::writeControllerHeader(d, plant.description, a.emitHeader);
     if (!a.json) std::cout << "Firmware header: " << a.emitHeader << "\n";
   }
@@ -721,10 +750,17 @@ void addDesignCommand(CLI::App& app) {
              "use this continuous zero a (rad/s, C(s) = K (s + a)/s) instead of the slow pole "
              "(not the discrete z0 of sim, hil and tune --zero: the design prints C(z)'s)")
           ->transform(cli::number(1e-6, 1e6, "rad/s"));
-  cmd->add_option("--experiment-duration", a->experimentDuration,
-                  "length of the predicted square-wave experiment, s")
-      ->transform(cli::number(12, 600, "s"))
-      ->capture_default_str();
+  a->durationOpt = cmd->add_option("--experiment-duration", a->experimentDuration,
+                                   "length of the predicted square-wave experiment, s (default 8 "
+                                   "half periods)")
+                       ->transform(cli::number(12, 4800, "s"))
+                       ->capture_default_str();
+  a->halfPeriodOpt =
+      cmd->add_option("--half-period", a->halfPeriod,
+                      "the square wave's half period, s (0.1-s steps, 1..600; the seed's 6): the "
+                      "experiment predicted and the PI searched on it; the record carries it")
+          ->transform(cli::number(1, 600, "s"))
+          ->capture_default_str();
   cmd->add_option("--emit-header", a->emitHeader,
                   "write the firmware's controller constants (controller_config.hpp format) here")
       ->check(cli::outputFile());
@@ -755,6 +791,8 @@ void addDesignCommand(CLI::App& app) {
   design::addStateFeedbackOptions(*cmd, a->stateFeedback);
   a->disturbanceOptions.add(*cmd);  // on the predicted experiment
   cmd->callback([a] {
+    record::halfPeriodSamples(a->halfPeriod, "--half-period");  // a whole number of samples
+    if (!a->durationOpt->count()) a->experimentDuration = 8 * a->halfPeriod;
     a->disturbances = a->disturbanceOptions.resolve(a->experimentDuration);
     // Bounded before any work: the step is evaluated at every sample over at least three settling
     // times for each candidate (12,000 samples take about 40 s and 400 MB), the experiment once

@@ -51,6 +51,7 @@ ExperimentScore scoreOnExperiment(const sim::Scenario& scenario,
                                   const core::ControllerRecord& controller, double settlingSpec,
                                   double overshootSpec) {
   sim::Scenario s = scenario;
+  s.image = scenario.settings();  // its half period, reference and limits
   s.saved.reset();
   s.image.controller = controller;
   const sim::Prediction p = sim::predictExperiment(s);
@@ -72,6 +73,7 @@ ExperimentScore scoreOnExperiment(const sim::Scenario& scenario,
 PiSearch searchPiForExperiment(const sim::Scenario& scenario, double settlingSpec,
                                double overshootSpec) {
   PiSearch s;
+  s.halfPeriod = record::halfPeriodSeconds(scenario.settings().squareHalfPeriodSamples);
   control::BoundTable bounds(scenario.plant.model());
   s.riseBound = bounds.bound(1.0, 3.5);
   s.fallBound = bounds.bound(3.5, 1.0);
@@ -79,9 +81,10 @@ PiSearch searchPiForExperiment(const sim::Scenario& scenario, double settlingSpe
        {std::pair<const char*, double>{"rising", s.riseBound}, {"falling", s.fallBound}}) {
     if (bound > s.halfPeriod) {
       s.limits.push_back(std::string("the ") + name +
-                         " edge cannot settle within the square wave's 6-s half period: its "
-                         "time-optimal bound under 0..5 V is " +
-                         text::formatNumber(bound, 3) + " s");
+                         " edge cannot settle within the square wave's " +
+                         text::formatNumber(s.halfPeriod, 4) +
+                         "-s half period: its time-optimal bound under 0..5 V is " +
+                         text::formatNumber(bound, 3) + " s (--half-period)");
     } else if (bound > settlingSpec) {
       s.limits.push_back(std::string("no controller settles the ") + name + " edge within " +
                          text::formatNumber(settlingSpec, 3) +
@@ -101,8 +104,10 @@ PiSearch searchPiForExperiment(const sim::Scenario& scenario, double settlingSpe
       for (int j = 0; j < kZeros; ++j) {
         const double zero = kZeroMin + (kZeroMax - kZeroMin) * j / double(kZeros - 1);
         PiCandidate c{gain, zero, policy, {}};
-        c.score = scoreOnExperiment(scenario, record::piRecord(gain, zero, policy), settlingSpec,
-                                    overshootSpec);
+        core::ControllerRecord candidate = record::piRecord(gain, zero, policy);
+        candidate.pwmMin = scenario.settings().controller.pwmMin;
+        candidate.pwmMax = scenario.settings().controller.pwmMax;
+        c.score = scoreOnExperiment(scenario, candidate, settlingSpec, overshootSpec);
         ++s.evaluated;
         if (!first && !better(c.score, s.best.score)) continue;
         const auto m = control::loopMargins(model, board::kSamplePeriodS, delay,
@@ -119,11 +124,25 @@ PiSearch searchPiForExperiment(const sim::Scenario& scenario, double settlingSpe
   return s;
 }
 
+core::Settings searchedSettings(const PiSearch& search, const core::Settings& base) {
+  core::Settings s = base;
+  const core::ControllerRecord pi =
+      record::piRecord(search.best.gain, search.best.zero, search.best.policy);
+  s.controller.kind = core::ControllerKind::kPi;
+  s.controller.antiWindup = pi.antiWindup;
+  s.controller.piG0Q15 = pi.piG0Q15;
+  s.controller.piG1Q15 = pi.piG1Q15;
+  return s;
+}
+
 std::string piSearchText(const PiSearch& s, double settlingSpec, double overshootSpec) {
   const PiCandidate& b = s.best;
   std::string out =
-      "\nSearched on the lab's experiment (the host-native run, the specs above): K 0.3..4 V/V, "
-      "z0 0.80..0.99, anti-windup none / clamp-state / conditional: " +
+      "\nSearched on the lab's experiment (the host-native run, the specs above, the square "
+      "wave's " +
+      text::formatNumber(s.halfPeriod, 4) +
+      "-s half period): K 0.3..4 V/V, z0 0.80..0.99, anti-windup none / clamp-state / "
+      "conditional: " +
       std::to_string(s.evaluated) +
       " PIs, those below the margin floor (45 deg, 6 dB, 2 samples) "
       "passed over\n";

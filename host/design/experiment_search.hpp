@@ -51,11 +51,16 @@ ExperimentScore scoreOnExperiment(const sim::Scenario& scenario,
                                   double overshootSpec);
 
 /// Searches K (0.3..4 V/V, 16 log-spaced), z0 (0.80..0.99, 12) and the three anti-windup
-/// policies on the scenario's plant (a ladder) and experiment: the best meets both specs with
+/// policies on the scenario's plant (a ladder) and experiment (the square wave of its settings'
+/// half period, the output limits of its record): the best meets both specs with
 /// the shortest worst settling, or else misses on the fewest edges by the least; never one whose
 /// sampled loop is below the margin floor (loop_margins.hpp).
 PiSearch searchPiForExperiment(const sim::Scenario& scenario, double settlingSpec,
                                double overshootSpec);
+
+/// The searched PI as the design's record: base (the limits, the half period, the reference and
+/// telemetry choices) with the best candidate's K, z0 and policy.
+core::Settings searchedSettings(const PiSearch& search, const core::Settings& base);
 
 /// "none", "clamp-state", "conditional": the bench link's words.
 const char* antiWindupName(core::AntiWindup policy);

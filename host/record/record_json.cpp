@@ -11,6 +11,7 @@
 #include "firmware/core/crc16.hpp"
 #include "firmware/core/names.hpp"
 #include "host/io/json_file.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace record {
@@ -189,7 +190,27 @@ nlohmann::json toJson(const core::Settings& s) {
           {"state_feedback", stateFeedbackJson(c.stateFeedback)},
           {"reference", referenceSourceName(s.reference)},
           {"fixed_reference", s.fixedReferenceQ1 * core::kFullScaleVolts / 2 / core::kAdcMaxCounts},
-          {"telemetry", telemetryFormatName(s.telemetry)}};
+          {"telemetry", telemetryFormatName(s.telemetry)},
+          {"square_half_period", halfPeriodSeconds(s.squareHalfPeriodSamples)}};
+}
+
+double halfPeriodSeconds(uint16_t samples) {
+  return samples * board::kSamplePeriodS;
+}
+
+uint16_t halfPeriodSamples(double seconds, const std::string& what) {
+  const double samples = seconds / board::kSamplePeriodS;
+  const double whole = std::round(samples);
+  if (!std::isfinite(seconds) || std::fabs(samples - whole) > 1e-6 ||
+      whole < core::kSquareHalfPeriodMinSamples || whole > core::kSquareHalfPeriodMaxSamples) {
+    throw std::invalid_argument(what + " " + text::formatNumber(seconds, 6) +
+                                " s is not a whole number of 0.1-s samples in " +
+                                fixed(halfPeriodSeconds(core::kSquareHalfPeriodMinSamples), 1) +
+                                ".." +
+                                fixed(halfPeriodSeconds(core::kSquareHalfPeriodMaxSamples), 1) +
+                                " s (the firmware's square wave)");
+  }
+  return uint16_t(whole);
 }
 
 core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& base) {
@@ -197,11 +218,16 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
   if (!j.contains("format") || j["format"] != "lazo-settings") {
     throw std::invalid_argument("settings: \"format\" must be \"lazo-settings\"");
   }
+  // Version 2 is version 3 without the square wave's half period: read, keeping the base's.
+  const auto versionIs = [&](uint64_t v) {
+    return j["version"].is_number_unsigned() ? j["version"].get<uint64_t>() == v
+                                             : j["version"].get<int64_t>() == int64_t(v);
+  };
   if (!j.contains("version") || !j["version"].is_number_integer() ||
-      !(j["version"].is_number_unsigned() ? j["version"].get<uint64_t>() == core::kRecordFormat
-                                          : j["version"].get<int64_t>() == core::kRecordFormat)) {
-    throw std::invalid_argument("settings: \"version\" must be " +
-                                std::to_string(core::kRecordFormat));
+      !(versionIs(core::kRecordFormat) || versionIs(core::kRecordFormat - 1))) {
+    throw std::invalid_argument(
+        "settings: \"version\" must be " + std::to_string(core::kRecordFormat) + " (or " +
+        std::to_string(core::kRecordFormat - 1) + ", before the square wave's half period)");
   }
   core::Settings s = base;
   core::ControllerRecord& c = s.controller;
@@ -326,6 +352,10 @@ core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& b
   if (j.contains("telemetry")) {
     s.telemetry = core::TelemetryFormat(
         indexOf(core::kTelemetryFormatNames, j["telemetry"].get<std::string>(), "telemetry"));
+  }
+  if (j.contains("square_half_period")) {
+    s.squareHalfPeriodSamples = halfPeriodSamples(number(j, "square_half_period", "settings: "),
+                                                  "settings: square_half_period");
   }
   const std::string why = whyFirmwareCannotRun(s.controller, board::kSamplePeriodS);
   if (!why.empty()) throw std::invalid_argument("settings: " + why);

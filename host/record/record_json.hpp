@@ -4,11 +4,13 @@
 /// sends), a one-line description for every report, and the EEPROM bytes of a saved record.
 ///
 /// JSON form (format "lazo-settings", version = core::kRecordFormat):
-///   {"format": "lazo-settings", "version": 2, "controller": "pi", "ts": 0.1,
+///   {"format": "lazo-settings", "version": 3, "controller": "pi", "ts": 0.1,
 ///    "anti_windup": "none", "u_min": 0.0, "u_max": 5.0,
 ///    "pi": {"gain": 1.5996, "zero": 0.9594, "g0": 1.5996, "g1": -1.53465,
 ///           "g0_q15": 13065, "g1_q15": -12535},
-///    "reference": "switch", "fixed_reference": 2.5, "telemetry": "plain"}
+///    "reference": "switch", "fixed_reference": 2.5, "telemetry": "plain",
+///    "square_half_period": 6.0}
+/// (Version 2, before "square_half_period", is read too.)
 /// Reading needs "controller" and that law's constants ("pi" or "state_feedback"); the PI's are
 /// "gain" and "zero" (or "g0" and "g1"), and "g0_q15"/"g1_q15", when present, must be what they
 /// give. Everything else is optional and keeps its value from the base settings.
@@ -42,6 +44,10 @@ std::string whyFirmwareCannotRun(const core::ControllerRecord& r, double ts);
 std::string whyFirmwareCannotSample(double ts);
 
 nlohmann::json toJson(const core::Settings& s);
+/// The square wave's half period: samples to seconds, and seconds (a whole number of samples in
+/// 1..600 s) to samples; throws std::invalid_argument starting with `what` otherwise.
+double halfPeriodSeconds(uint16_t samples);
+uint16_t halfPeriodSamples(double seconds, const std::string& what);
 /// Settings from JSON over base; throws std::invalid_argument naming the member that is wrong.
 core::Settings settingsFromJson(const nlohmann::json& j, const core::Settings& base);
 /// Reads a settings file: a JSON object that is a record, or has one in its "record" member (the

@@ -285,6 +285,12 @@ void ControllerOptions::add(CLI::App& c) {
                    ->transform(cli::number(1e-4, core::kMaxGainTimes1e4 * 1e-4, "V/V"));
   zeroOption = c.add_option("--zero", zero, "The PI's zero z0 of C(z) = K (z - z0)/(z - 1)")
                    ->transform(cli::number(0, 1));
+  halfPeriodOption =
+      c.add_option("--half-period", halfPeriod,
+                   "The square wave's half period, s (0.1-s steps, 1..600; the seed's 6): saved "
+                   "with the settings, as the bench link's `half S`; without --duration the run "
+                   "lasts 8 half periods")
+          ->transform(cli::number(1, 600, "s"));
 }
 
 std::optional<core::Settings> ControllerOptions::resolve(const core::Settings& image) const {
@@ -312,6 +318,10 @@ std::optional<core::Settings> ControllerOptions::resolve(const core::Settings& i
     const core::ControllerRecord pi = record::piRecord(k, z, settings.controller.antiWindup);
     settings.controller.piG0Q15 = pi.piG0Q15;
     settings.controller.piG1Q15 = pi.piG1Q15;
+    saved = true;
+  }
+  if (halfPeriodOption && halfPeriodOption->count() > 0) {
+    settings.squareHalfPeriodSamples = record::halfPeriodSamples(halfPeriod, "--half-period");
     saved = true;
   }
   if (!saved) return std::nullopt;
@@ -344,9 +354,10 @@ std::string LadderOptions::resolve(plant::RcLadder& l) const {
 }
 
 void ScenarioOptions::add(CLI::App& c) {
-  c.add_option("--duration", scenario.duration, "Simulated time, s")
-      ->transform(cli::number(0.1, kMaxDurationS, "s"))
-      ->capture_default_str();
+  durationOption = c.add_option("--duration", scenario.duration,
+                                "Simulated time, s (default 8 half periods of the square wave)")
+                       ->transform(cli::number(0.1, kMaxDurationS, "s"))
+                       ->capture_default_str();
   ladder.add(c, scenario.plant);
   c.add_option("--v1", scenario.v1Initial, "Initial voltage on C1, V")
       ->transform(cli::number(-10, 10, "V"))
@@ -414,6 +425,10 @@ Scenario ScenarioOptions::resolve(const core::Settings& image) const {
     }
   }
   s.saved = controller.resolve(image);
+  // Four periods of the square wave the board runs (48 s for the seed's 6-s half period).
+  if (!(durationOption && durationOption->count() > 0)) {
+    s.duration = 8 * record::halfPeriodSeconds(s.settings().squareHalfPeriodSamples);
+  }
   for (const auto& text : sendTexts) s.sends.push_back(parseTimedBytes(text, "--send"));
   for (const auto& send : s.sends) {
     if (send.t > s.duration) {

@@ -100,13 +100,15 @@ struct Scenario {
 };
 
 /// The controller options of `lazo sim`, `lazo hil` and `lazo compare`: --settings FILE,
-/// --controller, --anti-windup, --gain/--zero, applied over the image's record in that order. Given
-/// any, the run starts with the result saved in the board's EEPROM (as if tuned and saved).
+/// --controller, --anti-windup, --gain/--zero, --half-period, applied over the image's record in
+/// that order. Given any, the run starts with the result saved in the board's EEPROM (as if tuned
+/// and saved).
 struct ControllerOptions {
   std::string controllerText, antiWindupText, settingsFile;
-  double gain = 0, zero = 0;
+  double gain = 0, zero = 0, halfPeriod = 6;
   CLI::Option* gainOption = nullptr;
   CLI::Option* zeroOption = nullptr;
+  CLI::Option* halfPeriodOption = nullptr;
   void add(CLI::App& command);
   /// The settings to save, or nothing when no option was given; throws std::invalid_argument.
   std::optional<core::Settings> resolve(const core::Settings& image) const;
@@ -127,6 +129,7 @@ struct LadderOptions {
 /// Options shared by `lazo sim` and `lazo hil`; call resolve() in the callback.
 struct ScenarioOptions {
   Scenario scenario;
+  CLI::Option* durationOption = nullptr;  ///< unset: 8 half periods of the square wave
   ControllerOptions controller;
   std::string potentiometerText, switchText;
   std::vector<std::string> sendTexts;

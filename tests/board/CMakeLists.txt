@@ -19,3 +19,6 @@ lazo_test(board_doctor_test doctor_test.cpp LIBS lazo_board)
 
 # The controller a recording names (its header comments) and what compare simulates from them.
 lazo_test(board_recorded_controller_test recorded_controller_test.cpp LIBS lazo_board)
+
+# `lazo step-test`'s stillness rule on closed-form holds.
+lazo_test(board_step_test_test step_test_test.cpp LIBS lazo_board)

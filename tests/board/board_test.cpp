@@ -229,7 +229,7 @@ TEST(BoardBenchLink, ChecksLinesByTheirSampleNumbers) {
   std::string corrupted = checkedLine(350, 120, 500, 8);
   corrupted[11] = corrupted[11] == '2' ? '3' : '2';  // a digit of y
   // A board's first line after the open is its boot line (a UNO resets when the port opens).
-  pty.send("#boot lazo v=0.4 reset=external start=warm\r\nr:3.50\ty:1.00\tu:5.00\r\n" +
+  pty.send("#boot lazo v=0.5 reset=external start=warm\r\nr:3.50\ty:1.00\tu:5.00\r\n" +
            checkedLine(350, 110, 500, 5) + checkedLine(350, 115, 500, 7) + corrupted +
            checkedLine(350, 125, 500, 9) +
            "#ok link tm=plain rx=0 bad=0\r\nr:3.50\ty:1.30\tu:5.00\r\n");
@@ -245,10 +245,10 @@ TEST(BoardBenchLink, ChecksLinesByTheirSampleNumbers) {
 
 // The firmware's answer to `?` (its state lines), with the #pi line given.
 std::string boardState(const std::string& piLine) {
-  return "#fw lazo v=0.4 reset=power-on start=cold\r\n" + piLine +
+  return "#fw lazo v=0.5 reset=power-on start=cold\r\n" + piLine +
          "\r\n"
          "#loop ctl=pi lim=0..255\r\n#out mode=auto u=1.00\r\n"
-         "#ref src=switch now=square r=2.50\r\n#cnt n=2 drop=0 miss=0\r\n"
+         "#ref src=switch now=square r=2.50\r\n#sq half=6.0\r\n#cnt n=2 drop=0 miss=0\r\n"
          "#link tm=plain rx=0 bad=0\r\n#ee status=blank slot=-1 seq=0\r\n"
          "#sf crc=26861 rec=55861\r\n";
 }
@@ -262,7 +262,7 @@ std::string tuneAgainstFakeBoard(const std::string& state, const std::string& ac
   lazo::board::BenchLink link(port, 0.5);
   std::atomic<bool> done{false};
   std::thread board([&] {
-    pty.send("#boot lazo v=0.4 reset=external start=warm\r\nr:1.00\ty:1.00\tu:1.00\r\n");
+    pty.send("#boot lazo v=0.5 reset=external start=warm\r\nr:1.00\ty:1.00\tu:1.00\r\n");
     std::string in;
     while (!done) {
       pollfd fd{pty.master, POLLIN, 0};
@@ -335,7 +335,7 @@ TEST(BoardFirstLineGate, DropsWhatThePortHeldAndTheLineItCutInto) {
   {
     FirstLineGate gate;  // a board that has just reset starts with its boot line
     EXPECT_EQ(gate.pass("#bo"), "");
-    EXPECT_EQ(gate.pass("ot lazo v=0.4\r"), "#boot lazo v=0.4\r");
+    EXPECT_EQ(gate.pass("ot lazo v=0.5\r"), "#boot lazo v=0.5\r");
     EXPECT_TRUE(gate.talked());
   }
   {
@@ -361,9 +361,9 @@ TEST(BoardBenchLink, StaleBytesAtTheOpenAreNotTheBoardTalking) {
   std::atomic<bool> done{false}, wroteEarly{false};
   std::thread board([&] {
     const std::string state =
-        "#fw lazo v=0.4 reset=external start=warm\r\n#pi k=1.5995 z=0.95943 aw=none\r\n"
+        "#fw lazo v=0.5 reset=external start=warm\r\n#pi k=1.5995 z=0.95943 aw=none\r\n"
         "#loop ctl=pi lim=0..255\r\n#out mode=auto u=1.00\r\n"
-        "#ref src=switch now=square r=2.50\r\n#cnt n=2 drop=0 miss=0\r\n"
+        "#ref src=switch now=square r=2.50\r\n#sq half=6.0\r\n#cnt n=2 drop=0 miss=0\r\n"
         "#link tm=plain rx=0 bad=0\r\n#ee status=blank slot=-1 seq=0\r\n"
         "#sf crc=26861 rec=55861\r\n";
     const auto quiet = [&](int ms) {  // true when the host wrote nothing meanwhile
@@ -373,7 +373,7 @@ TEST(BoardBenchLink, StaleBytesAtTheOpenAreNotTheBoardTalking) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     pty.send("8\tu:1.00\r\n");  // the rest of the old line
     if (!quiet(300)) wroteEarly = true;
-    pty.send("#boot lazo v=0.4 reset=external start=warm\r\n");
+    pty.send("#boot lazo v=0.5 reset=external start=warm\r\n");
     std::string in;
     while (!done) {
       if (quiet(20)) continue;
@@ -398,7 +398,7 @@ TEST(BoardBenchLink, StaleBytesAtTheOpenAreNotTheBoardTalking) {
   EXPECT_EQ(state.at("fw", "reset"), "external");
   EXPECT_EQ(link.droppedAtOpen(), 47u + 10u);
   ASSERT_FALSE(link.log().empty());
-  EXPECT_EQ(link.log().front(), "0\t#boot lazo v=0.4 reset=external start=warm");
+  EXPECT_EQ(link.log().front(), "0\t#boot lazo v=0.5 reset=external start=warm");
   EXPECT_TRUE(link.samples().empty());
   EXPECT_EQ(link.rejectedLines(), 0u);
 }
@@ -421,7 +421,7 @@ TEST(BoardMonitor, SendsNoCommandBeforeTheFirstWholeLine) {
     pty.send("8\tu:1.00\r\n");
     pollfd fd{pty.master, POLLIN, 0};
     if (::poll(&fd, 1, 300) != 0) wroteEarly = true;
-    pty.send("#boot lazo v=0.4 reset=external start=warm\r\nr:1.00\ty:1.00\tu:1.00\r\n");
+    pty.send("#boot lazo v=0.5 reset=external start=warm\r\nr:1.00\ty:1.00\tu:1.00\r\n");
     // The typed command, and the monitor's own "?" (the board's state, for the recording).
     for (int i = 0; i < 50 && std::count(received.begin(), received.end(), '\n') < 2; ++i) {
       if (::poll(&fd, 1, 20) <= 0) continue;
@@ -482,7 +482,7 @@ TEST(BoardDoctor, ABoardWithoutTheLazoFirmwareGetsTheFlashCommand) {
       << other;
   EXPECT_NE(other.find("flash it: lazo flash --port /dev/ttyACM7"), std::string::npos) << other;
   const std::string older = firstFinding("#boot lazo v=0.3 reset=power-on start=cold\r\n");
-  EXPECT_NE(older.find("runs lazo firmware v0.3, this lazo talks to v0.4: flash it: lazo flash "
+  EXPECT_NE(older.find("runs lazo firmware v0.3, this lazo talks to v0.5: flash it: lazo flash "
                        "--port /dev/ttyACM7"),
             std::string::npos)
       << older;
@@ -496,7 +496,7 @@ TEST(BoardBenchLink, NamesAnOlderFirmware) {
   // v0.3 answered "?" with a "#boot" line, as a start: named by that line too.
   pty.send("#boot lazo v=0.3 reset=power-on start=cold\r\n");
   const std::string why = messageOf([&] { link.state(); });
-  EXPECT_NE(why.find("runs lazo firmware v0.3, this lazo talks to v0.4"), std::string::npos) << why;
+  EXPECT_NE(why.find("runs lazo firmware v0.3, this lazo talks to v0.5"), std::string::npos) << why;
 }
 
 TEST(BoardSerialPort, ReadsAPtyAndSeesItVanish) {

@@ -17,7 +17,7 @@ using Line = telemetry::LineAssembler::Line;
 
 // The state lines of the image's defaults, as `?` or a start prints them (docs/bench-link.md).
 std::vector<Line> bootState(double t, const std::string& ctl) {
-  return {{"#boot lazo v=0.4 reset=power-on start=cold", t},
+  return {{"#boot lazo v=0.5 reset=power-on start=cold", t},
           {"#pi k=1.5995 z=0.95943 aw=none", t + 0.1},
           {"#loop ctl=" + ctl + " lim=0..255", t + 0.2},
           {"#out mode=auto u=0.00 vcc=5.01", t + 0.3},

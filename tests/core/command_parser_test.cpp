@@ -2,11 +2,13 @@
 // fuzz_command_parser: a NUL matched a name's terminator and the search read past the table).
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <string>
 #include <vector>
 
 #include "firmware/core/command.hpp"
 #include "firmware/core/names.hpp"
+#include "firmware/core/reference.hpp"
 
 namespace {
 
@@ -52,4 +54,27 @@ TEST(LineReader, LfCrAndCrlfEachEndALine) {
   }
 }
 
+}  // namespace
+
+namespace {
+// The square wave's half period, `half S`: tenths of a second (samples), 1.0..600.0 s.
+TEST(CommandParser, HalfPeriodInTenthsOfASecond) {
+  using namespace lazo::core;
+  Command c;
+  const auto parse = [&](const char* text) { return parseCommand(text, uint8_t(strlen(text)), c); };
+  ASSERT_EQ(parse("half 30"), CommandError::kNone);
+  EXPECT_EQ(c.id, CommandId::kHalfPeriod);
+  EXPECT_EQ(c.a, 300);
+  ASSERT_EQ(parse("half 6.0"), CommandError::kNone);
+  EXPECT_EQ(c.a, int32_t(kSquareHalfPeriodSamples));
+  ASSERT_EQ(parse("half 1"), CommandError::kNone);
+  EXPECT_EQ(c.a, 10);
+  ASSERT_EQ(parse("half 600.0"), CommandError::kNone);
+  EXPECT_EQ(c.a, 6000);
+  EXPECT_EQ(parse("half 0.9"), CommandError::kRange);
+  EXPECT_EQ(parse("half 600.1"), CommandError::kRange);
+  EXPECT_EQ(parse("half 6.05"), CommandError::kSyntax);
+  EXPECT_EQ(parse("half"), CommandError::kSyntax);
+  EXPECT_EQ(parse("half -6"), CommandError::kRange);
+}
 }  // namespace

@@ -37,18 +37,38 @@ TEST(Reference, SquareWaveLevels) {
   EXPECT_NEAR(q1ToVolts(core::squareWaveQ1(120)), 3.5, 0.1001 * 5 / 1023);
 }
 
-TEST(Reference, SquarePhaseIsTheRemainderOfTheDivision) {
-  // Against the integer division: every tick of the first 2^24 (19 days of samples), the last
-  // 2^20 of the 32-bit range and a stride through all of it.
-  for (uint32_t t = 0; t < (1u << 24); ++t) {
-    ASSERT_EQ(core::squarePhaseOf(t), t % (2 * core::kSquareHalfPeriodSamples)) << t;
+TEST(Reference, SquarePhaseAdvancedSampleBySampleIsTheRemainderOfTheDivision) {
+  // Against tick mod 2 x half, from a division at any tick, one sample at a time and in gaps of
+  // up to 3 (missed samples), for the seed's 60, the extremes and an odd half period.
+  for (uint16_t half : {uint16_t(60), core::kSquareHalfPeriodMinSamples, uint16_t(37),
+                        core::kSquareHalfPeriodMaxSamples}) {
+    for (uint32_t start : {0u, 119u, 4000000000u}) {
+      uint32_t tick = start;
+      uint16_t phase = uint16_t(tick % (2u * half));
+      for (int i = 0; i < 30000; ++i) {
+        const uint16_t gap = uint16_t(1 + (i % 7 == 0) * (i % 3));
+        tick += gap;
+        phase = core::advanceSquarePhase(phase, gap, half);
+        ASSERT_EQ(phase, tick % (2u * half)) << half << " " << tick;
+        ASSERT_EQ(core::squareLevelQ1(phase, half), core::squareWaveQ1(tick, half));
+      }
+    }
   }
-  for (uint32_t t = 0xFFFFFFFFu; t > 0xFFFFFFFFu - (1u << 20); --t) {
-    ASSERT_EQ(core::squarePhaseOf(t), t % (2 * core::kSquareHalfPeriodSamples)) << t;
-  }
-  for (uint64_t t = 0; t <= 0xFFFFFFFFu; t += 65521) {
-    ASSERT_EQ(core::squarePhaseOf(uint32_t(t)), uint32_t(t) % (2 * core::kSquareHalfPeriodSamples))
-        << t;
+}
+
+TEST(Reference, TheHalfPeriodSettingHoldsOverAWarmReset) {
+  // A 3.7-s half period as the image's setting: high for samples 0..36 of each 74, through an
+  // external reset at sample 500 (the phase goes on from the retained sample count).
+  core::Settings image = core::defaultSettings();
+  image.squareHalfPeriodSamples = 37;
+  test::HostApp host({}, image);
+  for (int k = 0; k < 1000; ++k) {
+    if (k == 500) host.reset(hal::ResetCause::kExternal);
+    host.step();
+    const uint32_t tick = host.app->tick();
+    ASSERT_EQ(host.app->snapshot().referenceQ1,
+              tick % 74 < 37 ? core::kReferenceHighQ1 : core::kReferenceLowQ1)
+        << k << " " << tick;
   }
 }
 

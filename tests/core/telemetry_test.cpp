@@ -234,7 +234,8 @@ TEST(Application, EveryReplyLineFitsBesideTheLongestTelemetryLine) {
   host.board.send(3.55, "aw conditional\n");
   host.board.send(3.85, "u 5\n");
   host.board.send(4.15, "?\n");
-  host.steps(60);
+  host.board.send(5.95, "half 600\n");
+  host.steps(70);
   const auto t = host.board.finishTelemetry();
   // Without its "\r\n", with its check.
   const size_t budget = core::Application::kMaxReplyLine - 2 - core::kLineCheckBytes;
@@ -245,7 +246,7 @@ TEST(Application, EveryReplyLineFitsBesideTheLongestTelemetryLine) {
         << r.text << " at its widest: " << w;
     seen.insert(telemetry::replyFields(r.text).at("tag"));
   }
-  for (const char* tag : {"boot", "fw", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf",
+  for (const char* tag : {"boot", "fw", "pi", "loop", "out", "ref", "sq", "cnt", "link", "ee", "sf",
                           "fault", "save", "defaults", "err"}) {
     EXPECT_TRUE(seen.count(tag)) << tag;
   }
@@ -255,8 +256,8 @@ TEST(Application, EveryReplyLineFitsBesideTheLongestTelemetryLine) {
 }
 
 // In checked mode the whole state, asked for under the state feedback in manual mode, arrives
-// in the ten periods after the one it was asked in: ten lines, each with its check, one a period
-// beside the checked telemetry line (two checked state lines never fit one period's budget
+// in the eleven periods after the one it was asked in: eleven lines, each with its check, one a
+// period beside the checked telemetry line (two checked state lines never fit one period's budget
 // together), none dropped.
 TEST(Application, TheStateArrivesInCheckedMode) {
   core::Settings image = core::defaultSettings();
@@ -269,10 +270,10 @@ TEST(Application, TheStateArrivesInCheckedMode) {
   const auto t = host.board.finishTelemetry();
   std::set<std::string> state;
   for (const auto& r : t.replies) {
-    if (r.t > 3.05 && r.t < 4.15) state.insert(telemetry::replyFields(r.text).at("tag"));
+    if (r.t > 3.05 && r.t < 4.25) state.insert(telemetry::replyFields(r.text).at("tag"));
   }
-  EXPECT_EQ(state, (std::set<std::string>{"fw", "pi", "loop", "out", "ref", "cnt", "link", "ee",
-                                          "sf", "fault"}));
+  EXPECT_EQ(state, (std::set<std::string>{"fw", "pi", "loop", "out", "ref", "sq", "cnt", "link",
+                                          "ee", "sf", "fault"}));
   EXPECT_EQ(t.records.size(), 50u);
   EXPECT_TRUE(t.rejected.empty());
 }
@@ -407,7 +408,7 @@ TEST(Application, InCheckedModeEveryReplyCarriesTheCheck) {
     (hasCheck ? checked : plain) += 1;
   }
   EXPECT_EQ(boots, 2u);
-  EXPECT_GE(checked, 12u);  // "k", the ten state lines, "#err unknown"
+  EXPECT_GE(checked, 13u);  // "k", the eleven state lines, "#err unknown"
   EXPECT_GE(plain, 2u);     // "aw", the state after the reset
   // The parser takes them back without their checks.
   const auto t = host.board.finishTelemetry();

@@ -194,7 +194,7 @@ TEST(DashboardSession, AsksTheStateAfterAResetAndWritesTheControllerIntoTheCsv) 
   dashboard::Session& session = rest.session;
   EXPECT_EQ(session.takeBytes(), "?\n");  // at the connection's first line, answered
   for (const char* line :
-       {"#boot lazo v=0.4 reset=power-on start=cold", "#pi k=2.2000 z=0.95000 aw=none",
+       {"#boot lazo v=0.5 reset=power-on start=cold", "#pi k=2.2000 z=0.95000 aw=none",
         "#loop ctl=state-feedback lim=0..255", "#sf crc=26861 rec=1"}) {
     feedLine(session, line, 0.3);
   }
@@ -509,7 +509,7 @@ TEST(DashboardPortLink, NothingIsSentBeforeTheBoardsFirstWholeLine) {
   pollfd fd{pty.master, POLLIN, 0};
   pty.send("8\tu:1.00\r\n");  // the rest of the old line
   const bool wroteEarly = ::poll(&fd, 1, 300) != 0;
-  pty.send("#boot lazo v=0.4 reset=external start=warm\r\nr:1.00\ty:1.00\tu:1.00\r\n");
+  pty.send("#boot lazo v=0.5 reset=external start=warm\r\nr:1.00\ty:1.00\tu:1.00\r\n");
   std::string received;
   for (int i = 0; i < 100 && received.find("k 2.4") == std::string::npos; ++i) {
     if (::poll(&fd, 1, 20) <= 0) continue;

@@ -212,8 +212,11 @@ TEST(DesignCommand, EmitHeader) {
   std::ifstream f(path);
   const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("constexpr double kGain = "), std::string::npos);
-  EXPECT_NE(text.find("constexpr AntiWindup kAntiWindup = AntiWindup::kNone;"), std::string::npos);
-  EXPECT_NE(text.find("constexpr double kZero = 0.959"), std::string::npos);
+  // The design's record, the PI searched on the square wave (K 3.366, z0 0.921, clamp-state).
+  EXPECT_NE(text.find("constexpr AntiWindup kAntiWindup = AntiWindup::kClampState;"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("constexpr double kZero = 0.92"), std::string::npos) << text;
   std::remove(path.c_str());
 }
 
@@ -249,6 +252,14 @@ TEST(DesignCommand, SearchesThePiOnTheExperimentTheFirmwareAgrees) {
   const auto j = lazoJson("design");
   const auto& best = j["experiment_search"]["best"];
   ASSERT_TRUE(best["meets_specs"].get<bool>()) << best.dump();
+  // The searched PI is the design's record (what --settings files and `lazo tune` carry): its
+  // K and z0 within the Q15 rounding (half a step, 1023 / (255 x 32768) / 2 V/V).
+  EXPECT_EQ(j["record_source"], "experiment_search");
+  EXPECT_NEAR(j["record"]["pi"]["gain"].get<double>(), best["gain"].get<double>(), 6.2e-5);
+  EXPECT_NEAR(j["record"]["pi"]["zero"].get<double>(), best["zero"].get<double>(), 1e-4);
+  EXPECT_EQ(j["record"]["anti_windup"], best["anti_windup"]);
+  EXPECT_EQ(j["record"]["square_half_period"], 6.0);
+  EXPECT_EQ(j["experiment_record"]["meets_specs"], true);
   char args[160];
   std::snprintf(args, sizeof args,
                 "hil --no-plot --no-compare --gain %.6f --zero %.6f --anti-windup %s",

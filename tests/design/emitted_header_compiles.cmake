@@ -13,9 +13,10 @@ endif()
 file(WRITE "${WORK}/check.cpp" [=[
 #include "firmware/core/controller_record.hpp"
 namespace cc = lazo::core::controller_constants;
-static_assert(cc::kGain > 1.5 && cc::kGain < 1.75, "K about 1.6");
-static_assert(cc::kZero > 0.959 && cc::kZero < 0.960, "z0 = 1 - a Ts");
-static_assert(cc::kAntiWindup == lazo::core::AntiWindup::kNone, "the seed's policy by default");
+// The design's record: the PI searched on the square wave (README: K 3.366, z0 0.921, clamp-state).
+static_assert(cc::kGain > 3.36 && cc::kGain < 3.37, "K about 3.366");
+static_assert(cc::kZero > 0.9205 && cc::kZero < 0.9215, "z0 about 0.921");
+static_assert(cc::kAntiWindup == lazo::core::AntiWindup::kClampState, "the search's policy");
 static_assert(lazo::core::defaultControllerRecord().piG0Q15 ==
                   lazo::core::voltsPerVoltToGainQ15(cc::kGain),
               "the record's Q15 of K");

@@ -6,7 +6,7 @@ gtest_discover_tests(hil_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOU
 
 # The controllers on the real .hex against their bounds, their double models and the predictions.
 add_executable(hil_controller_tests state_feedback_test.cpp prediction_test.cpp)
-target_link_libraries(hil_controller_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
+target_link_libraries(hil_controller_tests PRIVATE lazo_hil lazo_sim lazo_design GTest::gtest_main)
 add_dependencies(hil_controller_tests firmware_avr)
 gtest_discover_tests(hil_controller_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
 

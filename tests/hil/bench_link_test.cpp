@@ -193,7 +193,8 @@ void expectEveryCommandAnswered(bool checked) {
   const auto state = repliesAfter(r.telemetry, stateAt);
   std::map<std::string, Fields> lines;
   for (const auto& f : state) lines[f.at("tag")] = f;
-  for (const char* tag : {"fw", "pi", "loop", "out", "ref", "cnt", "link", "ee", "sf", "fault"}) {
+  for (const char* tag :
+       {"fw", "pi", "loop", "out", "ref", "sq", "cnt", "link", "ee", "sf", "fault"}) {
     EXPECT_TRUE(lines.count(tag)) << tag;
   }
   EXPECT_EQ(lines["pi"]["k"], reportedGain(2.4));
@@ -749,16 +750,19 @@ TEST_F(BenchLink, StepTestDesignTuneOnTheSimulatedUno) {
   std::ofstream(design) << r.out;
   const auto d = parseJson(r.out);
   ASSERT_TRUE(d.contains("record")) << r.out.substr(0, 2000);
-  // The design's prediction of the square wave's rising edge (1 -> 3.5 V).
+  // The design's prediction of the square wave's rising edge (1 -> 3.5 V), for its record (the
+  // PI searched on the square wave when the model is a ladder).
   double predicted = -1;
-  for (const auto& e : d["experiment"]["edges"]) {
+  const auto& experiment =
+      d.contains("experiment_record") ? d["experiment_record"] : d["experiment"];
+  for (const auto& e : experiment["edges"]) {
     if (!e.value("start", false) && e.value("from", 0.0) < e.value("to", 0.0) &&
         e["settling_time"].is_number()) {
       predicted = e["settling_time"];
       break;
     }
   }
-  ASSERT_GT(predicted, 0) << d["experiment"].dump();
+  ASSERT_GT(predicted, 0) << experiment.dump();
 
   r = runLazo("tune --port " + quote(link) + " --timeout 10 --settings " + quote(design.string()) +
                   " --json",

@@ -24,7 +24,7 @@ constexpr double kBootloaderWaitS = 6 * 976 / 15625.0 + (2048 << 6) / 128000.0; 
 // The application's start before its boot line: the supply's eight conversions (the first of 25
 // ADC clocks, then 13, at 125 kHz).
 constexpr double kStartS = (25 + 7 * 13) / 125e3;
-// The boot line's end: "\r\n#boot lazo v=0.4 reset=external start=warm\r\n", 46 bytes of simavr
+// The boot line's end: "\r\n#boot lazo v=0.5 reset=external start=warm\r\n", 46 bytes of simavr
 // 1.6's 18,311 cycles (toolchain.md).
 constexpr double kBootLineS = 46 * 18311 / 16e6;
 

@@ -197,14 +197,19 @@ TEST_F(HilCommand, AResetInTheHostNativeRunShowsItsLostSample) {
 }
 
 TEST_F(HilCommand, DesignPredictionOfThreeSecondsFivePercentMatchesTheHilRun) {
-  // `lazo design --settling 3 --overshoot 5` predicts the lab's experiment (its "experiment"
-  // edges); the same record in simavr (`lazo hil --settings`) must show the same edges: settling
-  // within 0.1 s (or both never), overshoot within 0.5 % of the step.
+  // `lazo design --settling 3 --overshoot 5` predicts the lab's experiment for its analytic PI
+  // (its "experiment" edges; the record is the searched PI, sample by sample in
+  // HilPrediction.TheDesignsSearchedPi...); the same PI in simavr (`lazo hil --gain --zero`) must
+  // show the same edges: settling within 0.1 s (or both never), overshoot within 0.5 % of the step.
   const std::string settings = designJson("--settling 3 --overshoot 5", "d3s5.json");
   std::ifstream in(settings);
   const auto design = nlohmann::json::parse(in);
   const auto& predicted = design["experiment"]["edges"];
-  const auto hil = lazoJson("hil --settings " + settings + " --no-compare" + outputs("d3s5_hil"));
+  const auto& analytic = design["controller"]["difference_equation"];
+  char pi[96];
+  std::snprintf(pi, sizeof pi, " --gain %.6f --zero %.6f --anti-windup none",
+                analytic["g0"].get<double>(), analytic["z0"].get<double>());
+  const auto hil = lazoJson("hil" + std::string(pi) + " --no-compare" + outputs("d3s5_hil"));
   std::vector<nlohmann::json> measured;
   for (const auto& e : hil["edges"]) {
     if (!e["start"].get<bool>()) measured.push_back(e);

@@ -366,17 +366,17 @@ TEST(TelemetryParser, ForgedLinesAreRejectedWhileTheBoardSendsCheckedLines) {
   const Telemetry t = tracked({
       "r:1.00\ty:1.00\tu:1.00",  // plain: taken
       checkedReply("#ok link tm=checked rx=0 bad=0"), unended(checkedLine(100, 100, 100, 10)),
-      "#boot lazo v=0.4 reset=external start=warm",  // forged
+      "#boot lazo v=0.5 reset=external start=warm",  // forged
       "#fault f=rail n=12",                          // forged
       "#fault f=rail n=12\tc:0000",                  // forged, a check that fails
       "r:1.00\ty:1.00\tu:5.00",                      // forged
       unended(checkedLine(100, 100, 100, 11)),
-      checkedReply("#boot lazo v=0.4 reset=external start=warm"),
+      checkedReply("#boot lazo v=0.5 reset=external start=warm"),
       "r:1.00\ty:1.00\tu:1.00",  // the board, plain after its reset
   });
   ASSERT_EQ(t.replies.size(), 2u);
   EXPECT_EQ(t.replies[0].text, "#ok link tm=checked rx=0 bad=0");
-  EXPECT_EQ(t.replies[1].text, "#boot lazo v=0.4 reset=external start=warm");
+  EXPECT_EQ(t.replies[1].text, "#boot lazo v=0.5 reset=external start=warm");
   EXPECT_EQ(t.rejectedReplies, 3u);
   EXPECT_EQ(t.rejected.size(), 4u);
   EXPECT_EQ(t.records.size(), 4u);
