@@ -17,13 +17,16 @@ bool Supervisor::check(uint16_t y, uint8_t u) {
   const uint16_t apart = level > y ? uint16_t(level - y) : uint16_t(y - level);
   Fault found = Fault::kNone;
 
-  // Stuck: one code although the input is far from it (the output stays within a code only
-  // near the input's level).
+  // Stuck: one code although the output is far from where the plant could rest under this
+  // input. At rest a ladder holds y between kStuckMinGain x level (a load across C2) and the
+  // level itself; outside that by kStuckOffset the output moves a code within 3 samples.
   if (y != uint16_t(~stuckCodeInverted_)) {
     stuckCodeInverted_ = uint16_t(~y);
     stuckCount_ = 0;
   }
-  if (apart >= kStuckOffset && ++stuckCount_ >= kStuckSamples) found = Fault::kStuck;
+  const bool farFromRest =
+      y >= level + kStuckOffset || y + kStuckOffset <= (level >> kStuckMinGainShift);
+  if (farFromRest && ++stuckCount_ >= kStuckSamples) found = Fault::kStuck;
 
   // Still: windows of kStillPeriods periods under an input held at a rail.
   if (uint8_t(input ^ kNoWindow) == stillWindow_) {

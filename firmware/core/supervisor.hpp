@@ -14,9 +14,12 @@
 ///          kStillPeriods + 1 samples at most headroom / 256. The ladder moves at least 1.1 % of
 ///          the headroom in 0.4 s from any state 0..5 V inputs reach (3.3 % from rest).
 ///   stuck  the same ADC code for kStuckSamples samples (not necessarily in a row) with the
-///          input at least kStuckOffset codes (0.5 V) away from it: the output stays within one
-///          code only near the input's level. From rest, 0.5 V moves the slowest corner's output
-///          by one code within 3 samples.
+///          output at least kStuckOffset codes (0.5 V) above the input's level, or that far below
+///          half of it: at rest the ladder's output lies between its input's level and, with a
+///          load across C2 of R1 + R2 or more (DC gain 1/2; 100 kOhm gives 0.835, 47 kOhm 0.70),
+///          half of it, and it stays within one code only near where it rests. From rest, an
+///          input that moves the resting output 0.5 V moves the slowest corner's output (loaded
+///          or not) by one code within 3 samples.
 /// Every fault is detected within 1 s of the moment it becomes observable: a sensor stuck at
 /// its value while the loop is at rest is, until the input changes.
 #include <stdint.h>
@@ -34,7 +37,9 @@ class Supervisor {
   static constexpr uint8_t kStillPeriods = 4;         ///< 0.4 s
   static constexpr uint16_t kStillMinHeadroom = 256;  ///< codes: 1.25 V
   static constexpr uint16_t kStuckOffset = 102;       ///< codes: 0.5 V
-  static constexpr uint8_t kStuckSamples = 6;         ///< the slowest corner needs 3
+  /// The smallest DC gain a legitimately loaded ladder has, 2^-shift: a load of R1 + R2.
+  static constexpr uint8_t kStuckMinGainShift = 1;
+  static constexpr uint8_t kStuckSamples = 6;  ///< the slowest corner needs 3
 
   /// This sample's ADC code and the PWM count just written; true when a fault is found now.
   /// Once latched, nothing more is checked until clear().

@@ -14,6 +14,7 @@
 #include "firmware/core/difference_equation.hpp"
 #include "firmware/core/state_feedback.hpp"
 #include "hal/host/uno_converters.hpp"
+#include "host/plant/disturbances.hpp"
 #include "host/plant/rc_ladder.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
@@ -40,9 +41,11 @@ std::vector<plant::RcLadder> corners() {
   return out;
 }
 
-// ADC codes at samples 0, 1, ... from state x under a constant PWM count, sampled every 100 ms.
-std::vector<uint16_t> codesUnder(const plant::RcLadder& p, Eigen::Vector2d x, uint8_t pwm, int n) {
-  plant::PlantSimulator sim(p.model());
+// ADC codes at samples 0, 1, ... from state x under a constant PWM count, sampled every 100 ms,
+// with a load across C2 (0: none).
+std::vector<uint16_t> codesUnder(const plant::RcLadder& p, Eigen::Vector2d x, uint8_t pwm, int n,
+                                 double loadOhm = 0) {
+  plant::PlantSimulator sim(plant::loadedModel(p, loadOhm));
   sim.setState(x);
   std::vector<uint16_t> codes;
   for (int k = 0; k < n; ++k) {
@@ -135,6 +138,46 @@ TEST(SupervisorThresholds, StuckDriveMovesTheOutputByACodeWithinHalfTheStuckCoun
   RecordProperty("worst_samples_same_code", worst);
 }
 
+// The same premise for the rule that lets a loaded ladder rest: from rest at y0 under a load
+// across C2 (none, 100 kOhm, 47 kOhm, R1 + R2: the smallest DC gain the check allows, 1/2), the
+// nearest input the check counts under (the output kStuckOffset above its level, or that far
+// below half of it) moves the output by a code within 3 samples at every corner.
+TEST(SupervisorThresholds, StuckDriveMovesALoadedOutputByACodeWithinHalfTheStuckCount) {
+  int worst = 0, cases = 0;
+  const auto level = [](int c) { return c == 0 ? 0 : (c == 255 ? 1023 : 4 * (c + 1)); };
+  for (const auto& p : corners()) {
+    for (double load : {0.0, 100e3, 47e3, p.r1 + p.r2}) {
+      const lti::StateSpace m = plant::loadedModel(p, load);
+      const double gain = load > 0 ? load / (load + p.r1 + p.r2) : 1.0;
+      for (int u0 = 20; u0 <= 250; u0 += 10) {
+        // At rest under u0: x = -A^-1 B u.
+        const double u = pwmMeanVolts(uint8_t(u0));
+        const Eigen::Vector2d x = -m.a.inverse() * m.b * u;
+        ASSERT_NEAR(x(1), gain * u, 1e-9);
+        const int y0 = adcCode(x(1));
+        // The counts nearest u0 that the check counts under, each way.
+        int up = u0, down = u0;
+        while (up < 255 && !(y0 + Supervisor::kStuckOffset <= (level(up) >> 1))) ++up;
+        while (down > 0 && !(y0 >= level(down) + Supervisor::kStuckOffset)) --down;
+        for (int c : {up, down}) {
+          const bool counted = y0 + Supervisor::kStuckOffset <= (level(c) >> 1) ||
+                               y0 >= level(c) + Supervisor::kStuckOffset;
+          if (!counted) continue;  // no such input from this rest (near a rail)
+          const auto codes = codesUnder(p, x, uint8_t(c), 20, load);
+          int same = 0;
+          while (same + 1 < int(codes.size()) && codes[same + 1] == codes[0]) ++same;
+          worst = std::max(worst, same);
+          ++cases;
+        }
+      }
+    }
+  }
+  EXPECT_GT(cases, 1000);
+  EXPECT_LE(worst, 3);
+  EXPECT_GE(Supervisor::kStuckSamples, 2 * worst);
+  RecordProperty("worst_samples_same_code", worst);
+}
+
 // Logic on constructed sequences: `n` samples of (y, u); the sample index of the first fault.
 int firstFault(Supervisor& s, int n, const std::function<uint16_t(int)>& y,
                const std::function<uint8_t(int)>& u) {
@@ -153,14 +196,16 @@ TEST(Supervisor, ShortedSensorUnderFullDriveIsARailFault) {
   EXPECT_EQ(s.fault(), Fault::kRail);
 }
 
-// A short while the loop holds a low output (u at 0.74 V: 152 codes from 0, within the stuck
-// check's 102 but not the rail check's 204): the stuck check finds it, and it is named for the
-// rail, as the docs say (it was reported as f=stuck).
-TEST(Supervisor, ShortedSensorUnderALowInputIsNamedARailFault) {
+// An open sensor while the loop holds a high output (u at 4.26 V, count 217, level 872: 151 codes
+// below full scale, within the stuck check's 102 but not the rail check's 204): the stuck check
+// finds it (from the first sample, under the input 0 before it), and it is named for the rail,
+// as the docs say. (The short under a low input, its mirror image, the stuck check no longer
+// counts: a loaded plant may rest there; the rail check finds it once u reaches 1 V.)
+TEST(Supervisor, OpenSensorUnderAHighInputIsNamedARailFault) {
   Supervisor s;
   EXPECT_EQ(firstFault(
-                s, 20, [](int) { return 0; }, [](int) { return 37; }),
-            Supervisor::kStuckSamples);
+                s, 20, [](int) { return 1023; }, [](int) { return 217; }),
+            Supervisor::kStuckSamples - 1);
   EXPECT_EQ(s.fault(), Fault::kRail);
 }
 
@@ -201,15 +246,40 @@ TEST(Supervisor, OutputMovingAtTheLimitRateUnderSaturationIsNotStill) {
 
 TEST(Supervisor, StuckCodeWhileTheInputIsFarFromItIsStuck) {
   Supervisor s;
-  // At rest at code 600 under 149 (level 600), then the input ramps by 8 counts a sample from
-  // sample 10 on: 0.5 V (102 codes) away from the code from the input written at 13 (level
-  // 4 x (149 + 32 + 1) = 728), seen at 14. The very first sample counts too: the input before
-  // it was 0.
+  // At rest at code 600 under 149 (level 600), then the input ramps down by 8 counts a sample
+  // from sample 10 on: the code 0.5 V (102 codes) above the input's level from the input written
+  // at 13 (level 4 x (149 - 32 + 1) = 472), seen at 14. The very first sample counts too: the
+  // input before it was 0. (Ramping up, no level reaches twice the code plus 0.5 V: a loaded
+  // plant may rest there, and the still check speaks once u is at 5 V.)
   const int k = firstFault(
       s, 40, [](int) { return 600; },
-      [](int k) { return uint8_t(k < 10 ? 149 : 149 + 8 * (k - 9)); });
+      [](int k) { return uint8_t(k < 10 ? 149 : 149 - 8 * (k - 9)); });
   EXPECT_EQ(s.fault(), Fault::kStuck);
   EXPECT_EQ(k, 14 + Supervisor::kStuckSamples - 2);
+}
+
+// A loaded ladder at rest: 2.5 V (code 512) under 3.0 V (count 152, level 612, a 100 kOhm
+// load) or under 3.75 V (47 kOhm at a corner), and 2 V under 4 V: no fault however long it
+// rests; the same codes under an input that no load explains are stuck.
+TEST(Supervisor, LoadedPlantAtRestIsNoFault) {
+  for (const auto rest : {std::pair<uint16_t, uint8_t>{512, 152}, {512, 191}, {409, 203}}) {
+    Supervisor s;
+    EXPECT_EQ(firstFault(
+                  s, 600, [&](int) { return rest.first; }, [&](int) { return rest.second; }),
+              -1)
+        << rest.first << " under " << int(rest.second);
+  }
+  // Code 300 (1.46 V) under 4.5 V (level 924, half of it 462: 162 codes above the code), and
+  // code 512 under 1.93 V (level 396, 116 codes below the code): stuck after kStuckSamples
+  // (the first sample counts: the input before it was 0, level 0).
+  for (const auto stuck : {std::pair<uint16_t, uint8_t>{300, 230}, {512, 98}}) {
+    Supervisor s;
+    EXPECT_EQ(firstFault(
+                  s, 40, [&](int) { return stuck.first; }, [&](int) { return stuck.second; }),
+              Supervisor::kStuckSamples - 1)
+        << stuck.first << " under " << int(stuck.second);
+    EXPECT_EQ(s.fault(), Fault::kStuck);
+  }
 }
 
 TEST(Supervisor, FaultLatchesUntilCleared) {
@@ -334,6 +404,61 @@ TEST(SupervisorClosedLoop, NoFalseAlarmOverTheNormalRuns) {
       EXPECT_TRUE(faultLines(run).empty()) << "manual steps, noise " << noise;
       ++runs;
     }
+  }
+  RecordProperty("runs", runs);
+}
+
+// Issue 25: a load across C2 (100 kOhm: DC gain 0.835, u 0.5 V above y at 2.5 V; 47 kOhm: 0.70)
+// latched `stuck` under both controllers. Now no fault: at a constant 2.5 V with the load from
+// 20 s, and on the square wave with 100 kOhm from the start, at every corner, with and without
+// noise; a sensor stuck under the 100 kOhm load is still found within 1 s of the next edge.
+TEST(SupervisorClosedLoop, NoFalseAlarmUnderALoadAndAStuckSensorIsStillFound) {
+  using plant::Disturbance;
+  int runs = 0;
+  for (const auto kind : {core::ControllerKind::kPi, core::ControllerKind::kStateFeedback}) {
+    std::vector<plant::RcLadder> plants = corners();
+    plants.push_back(plant::RcLadder());
+    for (const auto& p : plants) {
+      for (double noise : {0.0, 2.0}) {
+        for (double load : {100e3, 47e3}) {
+          sim::Scenario s;
+          s.plant = p;
+          s.saved = withController(kind);
+          s.adcNoiseLsb = noise;
+          s.duration = 60;
+          s.sends = {{0, "ref 2.5\n"}};
+          s.disturbances.events = {{Disturbance::Kind::kLoad, 20, load}};
+          const auto run = sim::runHostNative(s);
+          EXPECT_TRUE(faultLines(run).empty())
+              << "controller " << int(kind) << " load " << load << " noise " << noise << ": "
+              << faultLines(run).front().text << " at " << faultLines(run).front().t;
+          ++runs;
+        }
+        sim::Scenario s;  // the square wave, 48 s, loaded from the start
+        s.plant = p;
+        s.saved = withController(kind);
+        s.adcNoiseLsb = noise;
+        s.disturbances.events = {{Disturbance::Kind::kLoad, 0, 100e3}};
+        const auto run = sim::runHostNative(s);
+        EXPECT_TRUE(faultLines(run).empty())
+            << "controller " << int(kind) << " square wave, 100 kOhm, noise " << noise << ": "
+            << faultLines(run).front().text << " at " << faultLines(run).front().t;
+        ++runs;
+      }
+    }
+    sim::Scenario s;
+    s.duration = 20;
+    s.saved = withController(kind);
+    s.disturbances.events = {{Disturbance::Kind::kLoad, 0, 100e3}};
+    s.sensorFaults = {{sim::SensorFault::Kind::kStuck, 10.05, 0}};
+    const auto faults = faultLines(sim::runHostNative(s));
+    ASSERT_EQ(faults.size(), 1u) << "controller " << int(kind);
+    EXPECT_GT(faults[0].t, 12.0);
+    EXPECT_LT(faults[0].t - 12.0, 1.0) << "controller " << int(kind);
+    // The edge drives u to 5 V: the still check (4 periods) or the stuck check (6 samples).
+    EXPECT_TRUE(faults[0].text.find("f=still") != std::string::npos ||
+                faults[0].text.find("f=stuck") != std::string::npos)
+        << faults[0].text;
   }
   RecordProperty("runs", runs);
 }
