@@ -23,7 +23,7 @@ constexpr ControllerKind kKind = ControllerKind::kPi;
 /// C2 94.7 uF), its default weights; tests/core/state_feedback_test.cpp checks that the design
 /// still gives these.
 constexpr StateFeedbackConstants kStateFeedback = {
-    {-3072, 1501, 1498, -1582}, {3141, 168}, {7735, 32754}, 4736, {-8599, 2310, -1024}, 5683, 4763};
+    {-3072, 1501, 1498, -1582}, {3141, 168}, {3282, 32754}, 197, {-8599, 846, -1024}, 5683, 4580};
 }  // namespace controller_constants
 }  // namespace core
 }  // namespace lazo

@@ -18,8 +18,7 @@ namespace lazo {
 namespace core {
 
 /// Format version of ControllerRecord and Settings; a record of another version is not read.
-/// 3: the state feedback's md in Q14 (was Q18).
-constexpr uint8_t kRecordFormat = 3;
+constexpr uint8_t kRecordFormat = 2;
 
 struct ControllerRecord {
   uint8_t format;          ///< kRecordFormat

@@ -10,11 +10,11 @@ static_assert(offsetof(StateFeedbackConstants, md) == offsetof(StateFeedbackCons
 
 namespace {
 constexpr int32_t kStateBound = int32_t(4096) << 16;  // LSB Q16: far outside 0..1024
-// The disturbance estimate: an unloaded ladder needs a few LSB, a load across C2 up to
-// (1 - its DC gain) u (47 kOhm at the +20 % corner: 1.27 V at 2.5 V). It holds while u is at a
-// limit (see update()), so a lying sensor, which drives u to a rail, does not wind it up; 512
-// LSB (2.5 V) is what the law may add or take away at most.
-constexpr int32_t kDisturbanceBound = int32_t(512) << 16;
+// The disturbance estimate: the ladder's DC gain is 1 whatever its parts, so a healthy plant
+// needs a few LSB; a sensor that lies for an hour would push it towards a whole span, and the
+// law would then hold u at a rail long after the sensor recovered. 256 LSB (1.25 V) is what
+// the law may add or take away at most.
+constexpr int32_t kDisturbanceBound = int32_t(256) << 16;
 // A restart's plant counts as at rest when its output is within this of the input's level: the
 // PWM's 4-LSB steps and a few LSB of disturbance (LSB Q16).
 constexpr int32_t kRestBand = int32_t(8) << 16;
@@ -100,19 +100,14 @@ uint8_t StateFeedback::output(int16_t referenceQ1, uint16_t adc) {
 
 void StateFeedback::update() {
   // Correction with the innovation of the output read at this sample: v1, v2 by m (Q15), d by md
-  // (Q14, the next constant), then d bounded. Loops rather than unrolled products: this phase is
+  // (Q18, the next constant), then d bounded. Loops rather than unrolled products: this phase is
   // off the ADC-to-PWM path and the loops keep the image small.
   const int32_t innovation = (int32_t(yHalf_) << 15) - z_[1];
   // m[0], m[1], then md, read as one row of the constants (no padding: checked above).
   const int16_t* m =
       reinterpret_cast<const int16_t*>(k_) + offsetof(StateFeedbackConstants, m) / sizeof(int16_t);
   for (uint8_t i = 0; i < 2; ++i) z_[i] += mulShift<15>(m[i], innovation);
-  // The anti-windup of the integral action: d holds while u is at a limit. There the innovation
-  // is mostly the model's error over a bang of the edge (a corner's other time constants), which
-  // a fast estimate would take for a disturbance and carry into the edge's tail.
-  if (pwm_ != lo_ && pwm_ != hi_) {
-    z_[2] = bounded(z_[2] + mulShift<14>(m[2], innovation), kDisturbanceBound);
-  }
+  z_[2] = bounded(z_[2] + mulShift<18>(m[2], innovation), kDisturbanceBound);
   // Prediction in delta form, x + (A - I) x + B (u + d): the small A - I keeps its precision.
   const int32_t input = pwmToLsbQ16(pwm_) + z_[2];
   int32_t next[2];
@@ -130,9 +125,9 @@ void StateFeedback::restart(uint16_t adc, uint8_t pwm) {
   // v1 = v2 = y. A plant at rest (y within kRestBand of the input's level) has d = y - u, which
   // makes the start bumpless (a warm reset, a switch between edges). In mid-edge y - u is no
   // disturbance but the edge itself (u at a rail: up to 5 V): d = 0 there, since a ladder's DC
-  // gain is 1 (a loaded plant's d the estimate finds within seconds once u leaves the rail).
-  // (Taken as d, clamped to 1.25 V, it left an offset of 0.14 V that the estimate of d of then,
-  // time constant 45 min, kept.) v1, wrong in mid-edge, the observer corrects within a second.
+  // gain is 1. (Taken as d, clamped to 1.25 V, it left an offset of 0.14 V that the slow estimate
+  // of d, time constant 45 min, kept.) v1, wrong in mid-edge, the observer corrects within a
+  // second.
   const int32_t y = (int32_t(2 * adc + 1)) << 15;
   z_[0] = y;
   z_[1] = y;

@@ -7,9 +7,7 @@
 ///   update phase  z^(k) = z^-(k) + M (y(k) - v2^-(k))          (after the PWM write)
 ///                 z^-(k+1) = z^ + (A - I) x^ + B (u_applied + d^)   (x = [v1, v2], d constant)
 ///                 P(k+1) = p . z^-(k+1)
-/// The observer sees the applied input (after clamping and quantisation), and d^ takes no
-/// correction while the count written is at a limit (lo or hi): no windup of the integral
-/// action, and no kick of d^ by the model's error over an edge's bang. The design
+/// The observer sees the applied input (after clamping and quantisation): no windup. The design
 /// is made on the host (host/control, `lazo design --controller state-feedback`) and converted to
 /// these constants by host/record.
 ///
@@ -18,16 +16,16 @@
 /// or 1024 LSB (255), the UNO's (c + 1)/256 duty.
 // clang-format off
 ///   quantity        format                         range used (nominal design)
-///   z^-, z^         int32, LSB x 2^16 (Q16)        v 0..1024 (clamped to +-4096), d +-2 LSB
-///                                                  unloaded (clamped to +-512 LSB: 2.5 V)
+///   z^-, z^         int32, LSB x 2^16 (Q16)        v 0..1024 (clamped to +-4096), d +-0.1 LSB
+///                                                  (clamped to +-256: no lasting windup)
 ///   P, u_req        int32, LSB x 2^8 (Q8)          -30000..+32000 LSB
 ///   aMinusI[4]      int16, Q14 (+-2)               A - I = [[-0.187, 0.092], [0.091, -0.097]]
 ///   b[2]            int16, Q15 (+-1)               [0.096, 0.005]
-///   m[2]            int16, Q15 (+-1)               [0.236, 0.9996]
-///   md              int16, Q14 (+-2)               0.289 (d's time constant 6.9 s)
-///   p[3]            int16, Q10 (+-32)              [-8.40, 2.26, -1.00]
+///   m[2]            int16, Q15 (+-1)               [0.100, 0.9996]
+///   md              int16, Q18 (+-0.125)           7.5e-4
+///   p[3]            int16, Q10 (+-32)              [-8.40, 0.83, -1.00]
 ///   kr              int16, Q8, LSB per SignalQ1    Kr x 1024/2046 = 22.2
-///   gy              int16, Q8, LSB per half LSB    gy / 2 = 18.6
+///   gy              int16, Q8, LSB per half LSB    gy / 2 = 17.9
 // clang-format on
 /// Products are 16 x 32 bits (mulShift: on the AVR eight 8 x 8 multiplies), floor(c v / 2^16)
 /// exact, then shifted to the result's format: exact for shifts of 16 and more, within
@@ -41,7 +39,7 @@ struct StateFeedbackConstants {
   int16_t aMinusI[4];  ///< Q14: a11 - 1, a12, a21, a22 - 1 of the ZOH plant at Ts
   int16_t b[2];        ///< Q15
   int16_t m[2];        ///< Q15: correction of v1, v2 per LSB of innovation
-  int16_t md;          ///< Q14: correction of d
+  int16_t md;          ///< Q18: correction of d
   int16_t p[3];        ///< Q10: P = p . z^-
   int16_t kr;          ///< Q8: LSB of u per SignalQ1 of reference
   int16_t gy;          ///< Q8: LSB of u per half LSB of output (2 n + 1 for ADC code n)

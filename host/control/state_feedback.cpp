@@ -177,10 +177,6 @@ double StateFeedbackLaw::output(double r, double y) {
 void StateFeedbackLaw::update(double uApplied) {
   innovation_ = y_ - d_.ca.dot(zPred_);
   zCorr_ = zPred_ + d_.m * innovation_;
-  // The firmware's anti-windup: d takes no correction while u is at a limit.
-  if (uApplied <= d_.uMin || uApplied >= d_.uMax) {
-    zCorr_(zCorr_.size() - 1) = zPred_(zPred_.size() - 1);
-  }
   scratch_.noalias() = d_.aa * zCorr_;
   zPred_ = scratch_ + d_.ba * uApplied;
   p_ = d_.pRow.dot(zPred_);

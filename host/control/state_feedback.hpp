@@ -11,8 +11,6 @@
 ///   control     u_req(k) = Kr r(k) - Kaug z^(k),  Kaug = [K, 1],  Kr = Nu + K Nx
 ///               u(k)     = clamp(u_req(k), uMin, uMax)  (the firmware also quantises to the PWM)
 ///   prediction  z^-(k+1) = Aa z^(k) + Ba u(k)   (the observer sees the APPLIED input: no windup)
-///   (while u(k) is at uMin or uMax the correction leaves d as it was: the integral action's
-///   anti-windup, as the firmware does)
 /// Split for a short ADC-to-PWM path:
 ///   output phase  u_req(k) = P(k) + Kr r(k) - gy y(k),  gy = Kaug M,  P(k) = pRow z^-(k),
 ///                 pRow = -Kaug (I - M Ca)

@@ -4,7 +4,7 @@
 /// sends), a one-line description for every report, and the EEPROM bytes of a saved record.
 ///
 /// JSON form (format "lazo-settings", version = core::kRecordFormat):
-///   {"format": "lazo-settings", "version": 3, "controller": "pi", "ts": 0.1,
+///   {"format": "lazo-settings", "version": 2, "controller": "pi", "ts": 0.1,
 ///    "anti_windup": "none", "u_min": 0.0, "u_max": 5.0,
 ///    "pi": {"gain": 1.5996, "zero": 0.9594, "g0": 1.5996, "g1": -1.53465,
 ///           "g0_q15": 13065, "g1_q15": -12535},

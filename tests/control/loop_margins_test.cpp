@@ -45,24 +45,21 @@ TEST(LoopMargins, TheImagesStateFeedbackWithItsActuationDelay) {
   const plant::RcLadder ladder;
   const StateFeedbackDesign d = designStateFeedback(ladder.model(), defaultLadderWeights());
   const RobustMargins r = robustMargins(ladder, 0.2, kTs, kDelay, stateFeedbackController(d));
-  // The image's design since issue 25's faster disturbance estimate (W_d 0.005 V^2): 78.2 deg,
-  // 15.2 dB, 392 ms nominal; 61.1 deg, 8.53 dB, 136 ms at the worst corner; about 66 V/V from y
-  // to u at high frequency (the design of before, 81.5 deg, 15.5 dB, 421 ms; 63.6 deg, 8.8 dB,
-  // 145 ms, were issue 25's own sweep; lti::margins checks the method above). Tolerance: their
-  // last digit.
+  // Issue 25's figures: 81.5 deg, 15.5 dB, 421 ms nominal; 63.6 deg, 8.8 dB, 145 ms at the worst
+  // corner; about 64 V/V from y to u at high frequency. Tolerance: their last digit.
   ASSERT_TRUE(r.allStable);
-  EXPECT_NEAR(*r.nominal.phaseMarginDeg, 78.2, 0.06);
-  EXPECT_NEAR(*r.nominal.gainMarginDb, 15.2, 0.006);
-  EXPECT_NEAR(*r.nominal.delayMarginS, 0.392, 0.0006);
-  EXPECT_NEAR(*r.worst.phaseMarginDeg, 61.1, 0.06);
-  EXPECT_NEAR(*r.worst.gainMarginDb, 8.53, 0.006);
-  EXPECT_NEAR(*r.worst.delayMarginS, 0.136, 0.0006);
-  EXPECT_NEAR(r.nominal.noiseGain, 66, 1);
-  // 1.36 samples of delay at the worst corner: below the house's 2, and said so.
+  EXPECT_NEAR(*r.nominal.phaseMarginDeg, 81.5, 0.06);
+  EXPECT_NEAR(*r.nominal.gainMarginDb, 15.5, 0.06);
+  EXPECT_NEAR(*r.nominal.delayMarginS, 0.421, 0.0006);
+  EXPECT_NEAR(*r.worst.phaseMarginDeg, 63.6, 0.06);
+  EXPECT_NEAR(*r.worst.gainMarginDb, 8.8, 0.06);
+  EXPECT_NEAR(*r.worst.delayMarginS, 0.145, 0.0006);
+  EXPECT_NEAR(r.nominal.noiseGain, 64, 1);
+  // 1.45 samples of delay at the worst corner: below the house's 2, and said so.
   EXPECT_TRUE(marginShortfalls(r.nominal, kTs).empty());
   const auto s = marginShortfalls(r.worst, kTs);
   ASSERT_EQ(s.size(), 1u);
-  EXPECT_EQ(s[0], "delay margin 136 ms < 2 samples (200 ms)");
+  EXPECT_EQ(s[0], "delay margin 145 ms < 2 samples (200 ms)");
 }
 
 TEST(LoopMargins, ShortfallsAreNamed) {
