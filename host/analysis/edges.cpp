@@ -3,16 +3,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "host/text/number_format.hpp"
+
 namespace lazo {
 namespace analysis {
 
 namespace {
 
-std::string fmt(const char* format, double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
+constexpr auto fmt = &text::formatted;  // a number through a printf format
 
 }  // namespace
 

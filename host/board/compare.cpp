@@ -17,6 +17,7 @@
 #include "firmware/core/telemetry.hpp"
 #include "host/hil/simavr_board.hpp"
 #include "host/sim/host_run.hpp"
+#include "host/text/number_format.hpp"
 
 namespace lazo {
 namespace board {
@@ -38,11 +39,7 @@ const std::array<uint16_t, kAdcSteps>& printedCentivolts() {
   return table;
 }
 
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
+constexpr auto fmt = &text::formatted;  // a number through a printf format
 
 }  // namespace
 

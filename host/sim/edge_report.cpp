@@ -5,16 +5,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "host/text/number_format.hpp"
+
 namespace lazo {
 namespace sim {
 
 namespace {
 
-std::string fmt(const char* format, double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
+constexpr auto fmt = &text::formatted;  // a number through a printf format
 
 }  // namespace
 
