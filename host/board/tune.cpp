@@ -56,6 +56,33 @@ void reportedPi(int32_t gainTimes1e4, int32_t zeroTimes1e5, std::string& gain, s
   zero = decimals((uint32_t(-g1) * 100000u + uint16_t(g0) / 2) / uint16_t(g0), 5);
 }
 
+/// The `k` command for K and z0 (refused beyond the board's fixed point), and what the board
+/// will report for them; a note when the board's Q15 differs from the file's.
+std::string piCommand(double k, double z, const std::optional<core::Settings>& file,
+                      TuneResult& expected) {
+  const int32_t k4 = scaled(k, 1e4, 1, core::kMaxGainTimes1e4, "tune: the gain K");
+  const int32_t z5 = scaled(z, 1e5, 0, 100000, "tune: the zero z0");
+  if (k4 * int64_t(z5) / 100000 > core::kMaxGainTimes1e4) {
+    throw std::invalid_argument(
+        "tune: K z0 is above 4.01 V/V (what the board's fixed point "
+        "holds)");
+  }
+  reportedPi(k4, z5, expected.gain, expected.zero);
+  if (file) {
+    int16_t g0 = 0, g1 = 0;
+    core::piFromCommand(k4, z5, g0, g1);
+    if (g0 != file->controller.piG0Q15 || g1 != file->controller.piG1Q15) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "the board holds the PI as Q15 %d, %d (the k command's 4 + 5 decimals); "
+                    "the file has %d, %d",
+                    g0, g1, file->controller.piG0Q15, file->controller.piG1Q15);
+      expected.note = buf;
+    }
+  }
+  return "k " + decimals(uint32_t(k4), 4) + " " + decimals(uint32_t(z5), 5);
+}
+
 std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardState& before,
                                       TuneResult& expected) {
   std::optional<core::Settings> file;
@@ -95,37 +122,14 @@ std::vector<std::string> tuneCommands(const TuneRequest& request, const BoardSta
         "--controller, --half-period or --settings");
   }
   std::vector<std::string> out;
-  // The PI: K and z0 go together; one given alone keeps the board's other.
-  // What the board said is checked before it is used or reported (a k=abc said "lazo: stod").
+  // K and z0 go together (one alone keeps the board's other); the board's words checked first.
   const double boardGain = boardNumber(before, "pi", "k");
   const double boardZero = boardNumber(before, "pi", "z");
   boardNumber(before, "sf", "crc", true);
   expected.gain = before.at("pi", "k");
   expected.zero = before.at("pi", "z");
   if (gain || zero) {
-    const double k = gain ? *gain : boardGain;
-    const double z = zero ? *zero : boardZero;
-    const int32_t k4 = scaled(k, 1e4, 1, core::kMaxGainTimes1e4, "tune: the gain K");
-    const int32_t z5 = scaled(z, 1e5, 0, 100000, "tune: the zero z0");
-    if (k4 * int64_t(z5) / 100000 > core::kMaxGainTimes1e4) {
-      throw std::invalid_argument(
-          "tune: K z0 is above 4.01 V/V (what the board's fixed point "
-          "holds)");
-    }
-    out.push_back("k " + decimals(uint32_t(k4), 4) + " " + decimals(uint32_t(z5), 5));
-    reportedPi(k4, z5, expected.gain, expected.zero);
-    if (file) {
-      int16_t g0 = 0, g1 = 0;
-      core::piFromCommand(k4, z5, g0, g1);
-      if (g0 != file->controller.piG0Q15 || g1 != file->controller.piG1Q15) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf,
-                      "the board holds the PI as Q15 %d, %d (the k command's 4 + 5 decimals); "
-                      "the file has %d, %d",
-                      g0, g1, file->controller.piG0Q15, file->controller.piG1Q15);
-        expected.note = buf;
-      }
-    }
+    out.push_back(piCommand(gain ? *gain : boardGain, zero ? *zero : boardZero, file, expected));
   }
   expected.antiWindup = policy ? record::antiWindupName(*policy) : before.at("pi", "aw");
   if (policy) out.push_back("aw " + expected.antiWindup);
