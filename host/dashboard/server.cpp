@@ -150,6 +150,15 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
   s.set_read_timeout(0, kReadTimeoutMs * 1000);
   s.set_write_timeout(2, 0);
   s.set_keep_alive_timeout(kKeepAliveSeconds);
+  addRequestChecks();
+  addPageRoutes();
+  addEventRoute();
+  addCommandRoute();
+  bindAddress(address);
+}
+
+void WebServer::addRequestChecks() {
+  httplib::Server& s = *server_;
   // Every route, reads included, answers only requests addressed to this server: exactly one
   // Host, the address it listens on (a DNS-rebinding page names its own host), and at most one
   // Origin, ours. Two headers of a kind, one of them good, are refused, not read as the good one.
@@ -178,7 +187,11 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
     int yes = 1;
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
+}
 
+// The page, Chart.js, the state and the recording.
+void WebServer::addPageRoutes() {
+  httplib::Server& s = *server_;
   s.Get("/", [](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
     res.set_content(kPageHtml, "text/html; charset=utf-8");
@@ -204,6 +217,11 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
       sendJson(res, 404, {{"error", "no recording written yet (" + path + ")"}});
     }
   });
+}
+
+// Server-Sent Events: the snapshot as "hello", then the session's events as they come.
+void WebServer::addEventRoute() {
+  httplib::Server& s = *server_;
   s.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
     if (streams_ >= kMaxEventStreams) {
       sendJson(res, 503,
@@ -245,6 +263,11 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
           return sink.write(text.data(), text.size());
         });
   });
+}
+
+// The page's commands for the board.
+void WebServer::addCommandRoute() {
+  httplib::Server& s = *server_;
   s.Post("/api/command", [this](const httplib::Request& req, httplib::Response& res) {
     // Only the page served here (the Host and Origin checked before routing) and a JSON body,
     // which another site's page cannot send without asking first (a CORS preflight, which this
@@ -270,7 +293,10 @@ WebServer::WebServer(Session& session, const ListenAddress& address)
     }
     sendJson(res, 200, {{"id", s.id}});
   });
+}
 
+void WebServer::bindAddress(const ListenAddress& address) {
+  httplib::Server& s = *server_;
   if (address.port == 0) {
     port_ = s.bind_to_any_port(host_);
   } else {

@@ -57,6 +57,14 @@ class WebServer {
   void stop();
 
  private:
+  // The constructor's parts: the checks every request passes before routing, the routes in
+  // groups, the address bound (throws std::runtime_error when it cannot be).
+  void addRequestChecks();
+  void addPageRoutes();
+  void addEventRoute();
+  void addCommandRoute();
+  void bindAddress(const ListenAddress& address);
+
   Session& session_;
   std::unique_ptr<httplib::Server> server_;
   std::string host_, chartJs_;
