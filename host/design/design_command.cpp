@@ -61,6 +61,13 @@ struct DesignArgs {
   plant::Disturbances disturbances;  ///< resolved in the callback, applied to the prediction
 };
 
+void checkSamplePeriod(double ts) {
+  if (!(ts > 0) || !std::isfinite(ts)) {
+    throw std::invalid_argument("--ts: the sampling period must be positive, got " + fmt(ts) +
+                                " s");
+  }
+}
+
 // --controller state-feedback: the PI-only options make no sense there.
 void runStateFeedback(const DesignArgs& a) {
   if (!a.disturbances.empty()) {
@@ -83,10 +90,7 @@ void runStateFeedback(const DesignArgs& a) {
   s.seed = a.seed;
   s.json = a.json;
   s.plots = a.plots;
-  if (!(a.ts > 0) || !std::isfinite(a.ts)) {
-    throw std::invalid_argument("--ts: the sampling period must be positive, got " + fmt(a.ts) +
-                                " s");
-  }
+  checkSamplePeriod(a.ts);
   if (!(a.uMin < a.uMax)) throw std::invalid_argument("--umin must be below --ulimit");
   design::runStateFeedbackDesign(a.stateFeedback, s);
 }
@@ -301,8 +305,43 @@ nlohmann::json experimentJson(const sim::Prediction& p, const design::Specs& spe
 constexpr double kMaxStepSamples = 12000;
 constexpr double kMaxExperimentSamples = 600000;
 
-void runDesign(const DesignArgs& a) {
-  const design::PlantChoice plant = design::resolvePlant(a.plant);
+/// The seed's own controller evaluated by lazo on this plant, for the side-by-side table: only
+/// for the seed's plant, specs, sample period and discretisation (ZOH), where it means something.
+struct SeedEvaluation {
+  bool compare = false;
+  design::LoopMetrics cont, disc;    ///< the seed's C(s), and its C(z) as printed
+  design::LoopMetrics kCont, kDisc;  ///< the seed's gain with lazo's zero
+  double czZero = 0;                 ///< the zero of the seed's C(s) discretised here
+};
+
+/// The design's record and its predictions on the lab's experiment: the firmware's square wave on
+/// this plant, with the core's own difference equation, the actuator limits and the anti-windup.
+struct RecordPrediction {
+  std::optional<core::Settings> record;
+  std::optional<sim::Prediction> experiment;  // the analytic PI's
+  std::optional<design::PiSearch> search;     // the best PI on that experiment
+  std::optional<sim::Prediction> searched;    // its prediction
+  // Why the firmware cannot run this design, when it cannot (the JSON says so in place of the
+  // record, and a settings reader repeats it).
+  std::string problem;
+};
+
+/// What `lazo design --controller pi` finds, computed first (computeDesign), then rendered as
+/// text or JSON, the firmware header and the plots.
+struct PiDesignResult {
+  design::PlantChoice plant;
+  design::Specs specs;
+  design::DesignOptions options;
+  design::Design design;  ///< the analytic PI
+  SeedEvaluation seed;
+  std::optional<design::MonteCarloResult> monteCarlo;
+  RecordPrediction prediction;
+  std::optional<control::RobustMargins> margins;  ///< as the firmware closes the loop
+  bool q15 = false;                               ///< g0 and g1 fit the firmware's Q15
+  int16_t g0Q15 = 0, g1Q15 = 0;
+};
+
+design::Specs specsOf(const DesignArgs& a) {
   design::Specs specs;
   specs.settlingTime = a.settling;
   specs.overshoot = a.overshootPercent / 100;
@@ -316,10 +355,10 @@ void runDesign(const DesignArgs& a) {
       "--band-basis", a.basis,
       {{"final", analysis::SettlingBand::kFinalValue}, {"span", analysis::SettlingBand::kSpan}});
   specs.validate();
-  if (!(a.ts > 0) || !std::isfinite(a.ts)) {
-    throw std::invalid_argument("--ts: the sampling period must be positive, got " + fmt(a.ts) +
-                                " s");
-  }
+  return specs;
+}
+
+design::DesignOptions designOptionsOf(const DesignArgs& a) {
   design::DesignOptions o;
   o.evaluation.ts = a.ts;
   o.evaluation.method =
@@ -339,184 +378,192 @@ void runDesign(const DesignArgs& a) {
                                        {"highest", design::GainChoice::kHighest}});
   if (a.gainOpt->count()) o.gain = a.gain;
   if (a.zeroOpt->count()) o.zero = a.zero;
-  const bool monteCarlo = a.tolOpt->count() > 0;
-  if (monteCarlo) {
-    if (!plant.ladder)
-      throw std::invalid_argument("--tolerance works on the RC ladder's components");
-    if (!(a.tolerance > 0 && a.tolerance < 100)) {
-      throw std::invalid_argument("--tolerance must be in (0, 100) %, got " + fmt(a.tolerance));
-    }
-    if (a.samples == 0) throw std::invalid_argument("--samples must be >= 1");
-  }
+  return o;
+}
 
-  const design::Design d = design::designPi(plant.tf, specs, o);
-  // Refuse a header before printing or writing anything.
-  if (!a.emitHeader.empty()) {
-    if (!d.feasibleSpecs && !o.gain) {
-      throw std::runtime_error("--emit-header: no gain meets every spec, nothing written: " +
-                               (d.conflicts.empty() ? std::string() : d.conflicts.front()));
-    }
-    design::headerConstants(d);
+void checkMonteCarlo(const DesignArgs& a, const design::PlantChoice& plant) {
+  if (!a.tolOpt->count()) return;
+  if (!plant.ladder) throw std::invalid_argument("--tolerance works on the RC ladder's components");
+  if (!(a.tolerance > 0 && a.tolerance < 100)) {
+    throw std::invalid_argument("--tolerance must be in (0, 100) %, got " + fmt(a.tolerance));
   }
-  const design::EvaluationOptions& ev = o.evaluation;
-  // The seed's own controller, evaluated by lazo on this plant.
+  if (a.samples == 0) throw std::invalid_argument("--samples must be >= 1");
+}
+
+// Refuses a header before anything is printed or written.
+void checkHeader(const DesignArgs& a, const design::Design& d) {
+  if (a.emitHeader.empty()) return;
+  if (!d.feasibleSpecs && !d.options.gain) {
+    throw std::runtime_error("--emit-header: no gain meets every spec, nothing written: " +
+                             (d.conflicts.empty() ? std::string() : d.conflicts.front()));
+  }
+  design::headerConstants(d);
+}
+
+SeedEvaluation evaluateSeed(const DesignArgs& a, const design::PlantChoice& plant,
+                            const design::Specs& specs, const design::Design& d) {
+  const design::EvaluationOptions& ev = d.options.evaluation;
   const SeedDesign seed;
   const design::PiController seedC{seed.gain, seed.zero};
-  const lti::TransferFunction seedCz =
-      lti::TransferFunction::fromCoefficients({seed.gain, -seed.gain * seed.zeroZ}, {1, -1}, a.ts);
-  design::LoopMetrics seedCont, seedDisc, seedKCont, seedKDisc;
-  // The side-by-side table only means something for the seed's plant, specs, sample period and
-  // discretisation (ZOH).
   const design::Specs seedSpecs;
-  const bool compare =
+  SeedEvaluation r;
+  r.compare =
       plant.seedNominal && std::fabs(a.ts - board::kSamplePeriodS) < 1e-12 &&
       ev.method == lti::Discretization::kZoh && specs.settlingTime == seedSpecs.settlingTime &&
       specs.overshoot == seedSpecs.overshoot && specs.phaseMargin == seedSpecs.phaseMargin &&
       specs.gainMarginDb == seedSpecs.gainMarginDb && !specs.peakControl &&
       specs.stepAmplitude == 1 && specs.band == seedSpecs.band;
-  if (compare) {
-    seedCont = design::evaluate(plant.tf, seedC, specs, design::Domain::kContinuous, ev);
-    seedDisc = design::evaluateDiscrete(plant.tf, seedCz, specs, ev);
+  if (r.compare) {
+    const lti::TransferFunction seedCz = lti::TransferFunction::fromCoefficients(
+        {seed.gain, -seed.gain * seed.zeroZ}, {1, -1}, a.ts);
+    r.cont = design::evaluate(plant.tf, seedC, specs, design::Domain::kContinuous, ev);
+    r.disc = design::evaluateDiscrete(plant.tf, seedCz, specs, ev);
     const design::PiController seedK{seed.gain, d.controller.zero};
-    seedKCont = design::evaluate(plant.tf, seedK, specs, design::Domain::kContinuous, ev);
-    seedKDisc = design::evaluate(plant.tf, seedK, specs, design::Domain::kDiscrete, ev);
+    r.kCont = design::evaluate(plant.tf, seedK, specs, design::Domain::kContinuous, ev);
+    r.kDisc = design::evaluate(plant.tf, seedK, specs, design::Domain::kDiscrete, ev);
   }
-  const double seedCzZero = design::differenceEquation(seedC.discrete(a.ts, ev.method)).zero;
+  r.czZero = design::differenceEquation(seedC.discrete(a.ts, ev.method)).zero;
+  return r;
+}
 
-  std::optional<design::MonteCarloResult> mc;
-  if (monteCarlo) {
-    design::MonteCarloOptions mo;
-    mo.tolerance = a.tolerance / 100;
-    mo.samples = a.samples;
-    mo.seed = a.seed;
-    mo.threads = a.threads;
-    mo.distribution = parseChoice<design::ToleranceDistribution>(
-        "--distribution", a.distribution,
-        {{"uniform", design::ToleranceDistribution::kUniform},
-         {"normal", design::ToleranceDistribution::kNormal}});
-    const unsigned threads = a.threads ? a.threads : design::defaultThreads();
-    mo.progress = [threads](size_t done, size_t total) {
-      std::cerr << "\rmonte carlo: " << done << "/" << total << " plants (" << threads
-                << " threads)" << std::flush;
-      if (done == total) std::cerr << "\n";
-    };
-    mc = design::monteCarlo(*plant.ladder, d, mo);
+std::optional<design::MonteCarloResult> monteCarloOf(const DesignArgs& a,
+                                                     const design::PlantChoice& plant,
+                                                     const design::Design& d) {
+  if (!a.tolOpt->count()) return std::nullopt;
+  design::MonteCarloOptions mo;
+  mo.tolerance = a.tolerance / 100;
+  mo.samples = a.samples;
+  mo.seed = a.seed;
+  mo.threads = a.threads;
+  mo.distribution = parseChoice<design::ToleranceDistribution>(
+      "--distribution", a.distribution,
+      {{"uniform", design::ToleranceDistribution::kUniform},
+       {"normal", design::ToleranceDistribution::kNormal}});
+  const unsigned threads = a.threads ? a.threads : design::defaultThreads();
+  mo.progress = [threads](size_t done, size_t total) {
+    std::cerr << "\rmonte carlo: " << done << "/" << total << " plants (" << threads << " threads)"
+              << std::flush;
+    if (done == total) std::cerr << "\n";
+  };
+  return design::monteCarlo(*plant.ladder, d, mo);
+}
+
+// Why the firmware cannot run the analytic PI's constants and limits; empty when it can.
+std::string recordProblemOf(const DesignArgs& a, const design::Design& d) {
+  const std::string sampling = record::whyFirmwareCannotSample(a.ts);
+  if (!sampling.empty()) return sampling;
+  if (!core::fitsGainQ15(d.constants.g0) || d.constants.g0 <= 0) {
+    return "K = " + fmt(d.constants.g0) +
+           " does not fit the firmware's gains (0 < K and |K| < 4.01 V/V, GainQ15)";
   }
+  if (d.constants.zero < 0 || d.constants.zero > 1) {
+    return "z0 = " + fmt(d.constants.zero) + " is outside the firmware's 0..1";
+  }
+  if (a.uMin < 0 || a.uMax > core::kFullScaleVolts) {
+    return "the output limits " + fmt(a.uMin) + ".." + fmt(a.uMax) +
+           " V are outside the UNO's 0.." + fmt(core::kFullScaleVolts) + " V";
+  }
+  return "";
+}
 
-  // The record of this design, and its prediction on the lab's experiment: the firmware's square
-  // wave on this plant, with the core's own difference equation in double arithmetic, the
-  // actuator limits and the anti-windup policy.
-  std::optional<core::Settings> record;
-  std::optional<sim::Prediction> experiment;
-  std::optional<design::PiSearch> search;   // the best PI on that experiment
-  std::optional<sim::Prediction> searched;  // its prediction
-  // Why the firmware cannot run this design, when it cannot (the JSON says so in place of the
-  // record, and a settings reader repeats it).
-  std::string recordProblem;
-  if (!record::whyFirmwareCannotSample(a.ts).empty()) {
-    recordProblem = record::whyFirmwareCannotSample(a.ts);
-  } else if (!core::fitsGainQ15(d.constants.g0) || d.constants.g0 <= 0) {
-    recordProblem = "K = " + fmt(d.constants.g0) +
-                    " does not fit the firmware's gains (0 < K and |K| < 4.01 V/V, GainQ15)";
-  } else if (d.constants.zero < 0 || d.constants.zero > 1) {
-    recordProblem = "z0 = " + fmt(d.constants.zero) + " is outside the firmware's 0..1";
-  } else if (a.uMin < 0 || a.uMax > core::kFullScaleVolts) {
-    recordProblem = "the output limits " + fmt(a.uMin) + ".." + fmt(a.uMax) +
-                    " V are outside the UNO's 0.." + fmt(core::kFullScaleVolts) + " V";
-  } else {
-    core::Settings s = core::defaultSettings();
-    s.squareHalfPeriodSamples = record::halfPeriodSamples(a.halfPeriod, "--half-period");
-    s.controller = record::piRecord(d.constants.g0, d.constants.zero, o.evaluation.antiWindup);
-    s.controller.pwmMin = uint8_t(std::lround(a.uMin * core::kPwmMaxCounts / board::kSupplyVolts));
-    s.controller.pwmMax = uint8_t(std::lround(a.uMax * core::kPwmMaxCounts / board::kSupplyVolts));
-    if (s.controller.pwmMin >= s.controller.pwmMax) {
-      recordProblem = "the output limits " + fmt(a.uMin) + ".." + fmt(a.uMax) +
-                      " V leave no PWM count between them";
-    } else {
-      record = s;
-      sim::Scenario scenario;
-      scenario.image = s;
-      scenario.duration = a.experimentDuration;
-      scenario.disturbances = a.disturbances;
-      if (plant.ladder) scenario.plant = *plant.ladder;
-      const lti::StateSpace model = lti::toStateSpace(plant.tf);
-      experiment = sim::predictExperiment(scenario, 0.2, plant.ladder ? nullptr : &model);
-      if (plant.ladder) {
-        // The searched PI is the design's record, the analytic one shown beside it; a PI given
-        // by --gain or --zero stays the record.
-        search = design::searchPiForExperiment(scenario, specs.settlingTime, specs.overshoot);
-        if (!o.gain && !o.zero) {
-          record = design::searchedSettings(*search, s);
-          scenario.image = *record;
-          searched = sim::predictExperiment(scenario);
-        }
-      }
+RecordPrediction predictRecord(const DesignArgs& a, const design::PlantChoice& plant,
+                               const design::Specs& specs, const design::Design& d) {
+  RecordPrediction r;
+  r.problem = recordProblemOf(a, d);
+  if (!r.problem.empty()) return r;
+  core::Settings s = core::defaultSettings();
+  s.squareHalfPeriodSamples = record::halfPeriodSamples(a.halfPeriod, "--half-period");
+  s.controller =
+      record::piRecord(d.constants.g0, d.constants.zero, d.options.evaluation.antiWindup);
+  s.controller.pwmMin = uint8_t(std::lround(a.uMin * core::kPwmMaxCounts / board::kSupplyVolts));
+  s.controller.pwmMax = uint8_t(std::lround(a.uMax * core::kPwmMaxCounts / board::kSupplyVolts));
+  if (s.controller.pwmMin >= s.controller.pwmMax) {
+    r.problem = "the output limits " + fmt(a.uMin) + ".." + fmt(a.uMax) +
+                " V leave no PWM count between them";
+    return r;
+  }
+  r.record = s;
+  sim::Scenario scenario;
+  scenario.image = s;
+  scenario.duration = a.experimentDuration;
+  scenario.disturbances = a.disturbances;
+  if (plant.ladder) scenario.plant = *plant.ladder;
+  const lti::StateSpace model = lti::toStateSpace(plant.tf);
+  r.experiment = sim::predictExperiment(scenario, 0.2, plant.ladder ? nullptr : &model);
+  if (plant.ladder) {
+    // The searched PI is the design's record, the analytic one shown beside it; a PI given by
+    // --gain or --zero stays the record.
+    r.search = design::searchPiForExperiment(scenario, specs.settlingTime, specs.overshoot);
+    if (!d.options.gain && !d.options.zero) {
+      r.record = design::searchedSettings(*r.search, s);
+      scenario.image = *r.record;
+      r.searched = sim::predictExperiment(scenario);
     }
   }
+  return r;
+}
 
+PiDesignResult computeDesign(const DesignArgs& a) {
+  PiDesignResult r;
+  r.plant = design::resolvePlant(a.plant);
+  r.specs = specsOf(a);
+  checkSamplePeriod(a.ts);
+  r.options = designOptionsOf(a);
+  checkMonteCarlo(a, r.plant);
+  r.design = design::designPi(r.plant.tf, r.specs, r.options);
+  checkHeader(a, r.design);
+  const design::Design& d = r.design;
+  r.seed = evaluateSeed(a, r.plant, r.specs, d);
+  r.monteCarlo = monteCarloOf(a, r.plant, d);
+  r.prediction = predictRecord(a, r.plant, r.specs, d);
   // The loop as the firmware closes it: with its actuation delay, at the +-20 % corners.
-  const auto margins =
-      control::designMargins(plant.ladder, lti::toStateSpace(plant.tf), a.ts,
-                             control::piController(d.constants.g0, d.constants.zero));
+  r.margins = control::designMargins(r.plant.ladder, lti::toStateSpace(r.plant.tf), a.ts,
+                                     control::piController(d.constants.g0, d.constants.zero));
+  r.q15 = core::fitsGainQ15(d.constants.g0) && core::fitsGainQ15(d.constants.g1);
+  r.g0Q15 = r.q15 ? core::voltsPerVoltToGainQ15(d.constants.g0) : 0;
+  r.g1Q15 = r.q15 ? core::voltsPerVoltToGainQ15(d.constants.g1) : 0;
+  return r;
+}
 
-  const bool q15 = core::fitsGainQ15(d.constants.g0) && core::fitsGainQ15(d.constants.g1);
-  const int16_t e0 = q15 ? core::voltsPerVoltToGainQ15(d.constants.g0) : 0;
-  const int16_t e1 = q15 ? core::voltsPerVoltToGainQ15(d.constants.g1) : 0;
+nlohmann::json gainRangesJson(const PiDesignResult& r) {
+  const design::Design& d = r.design;
+  nlohmann::json ranges;
+  for (design::Spec s : design::kAllSpecs) {
+    if (!r.specs.active(s)) continue;
+    ranges["continuous"][design::specKey(s)] =
+        design::toJson(d.continuousScan.perSpec[static_cast<size_t>(s)]);
+    ranges["discrete"][design::specKey(s)] =
+        design::toJson(d.discreteScan.perSpec[static_cast<size_t>(s)]);
+  }
+  ranges["continuous"]["all"] = design::toJson(d.continuousScan.feasible);
+  ranges["discrete"]["all"] = design::toJson(d.discreteScan.feasible);
+  ranges["both"] = design::toJson(d.feasible);
+  ranges["both_overdamped"] = design::toJson(d.feasibleOverdamped);
+  return ranges;
+}
 
-  if (a.json) {
-    nlohmann::json j;
-    j["plant"] = {{"description", plant.description},
-                  {"tf", design::toJson(plant.tf)},
-                  {"poles", design::polesJson(plant.tf)}};
-    j["specs"] = design::toJson(specs);
-    j["cancelled_pole"] = d.cancelledPole;
-    j["feasible"] = d.feasibleSpecs;
-    j["conflicts"] = d.conflicts;
-    nlohmann::json ranges;
-    for (design::Spec s : design::kAllSpecs) {
-      if (!specs.active(s)) continue;
-      ranges["continuous"][design::specKey(s)] =
-          design::toJson(d.continuousScan.perSpec[static_cast<size_t>(s)]);
-      ranges["discrete"][design::specKey(s)] =
-          design::toJson(d.discreteScan.perSpec[static_cast<size_t>(s)]);
-    }
-    ranges["continuous"]["all"] = design::toJson(d.continuousScan.feasible);
-    ranges["discrete"]["all"] = design::toJson(d.discreteScan.feasible);
-    ranges["both"] = design::toJson(d.feasible);
-    ranges["both_overdamped"] = design::toJson(d.feasibleOverdamped);
-    j["gain_ranges"] = ranges;
-    j["controller"] = {{"gain", d.controller.gain},
-                       {"zero", d.controller.zero},
-                       {"choice", o.gain ? "given" : design::toString(o.choice)},
-                       {"reason", d.reason},
-                       {"continuous", design::toJson(d.controller.continuous())},
-                       {"discrete", design::toJson(d.cz)},
-                       {"method", lti::toString(ev.method)},
-                       {"ts", a.ts},
-                       {"difference_equation",
-                        {{"g0", d.constants.g0},
-                         {"g1", d.constants.g1},
-                         {"z0", d.constants.zero},
-                         {"g0_q15", q15 ? nlohmann::json(e0) : nlohmann::json(nullptr)},
-                         {"g1_q15", q15 ? nlohmann::json(e1) : nlohmann::json(nullptr)},
-                         {"fits_q15", q15}}}};
-    j["continuous"] = design::toJson(d.continuous, specs);
-    j["discrete"] = design::toJson(d.discrete, specs);
-    j["anti_windup"] = a.antiWindup;
-    if (record) {
-      j["record"] = record::toJson(*record);
-    } else {
-      j["record_problem"] = recordProblem;
-    }
-    if (experiment)
-      j["experiment"] = experimentJson(*experiment, specs, a.disturbances, a.halfPeriod);
-    if (searched)
-      j["experiment_record"] = experimentJson(*searched, specs, a.disturbances, a.halfPeriod);
-    j["record_source"] = searched ? "experiment_search" : "analytic";
-    if (search) {
-      const auto& b = search->best;
-      j["experiment_search"] = {
-          {"evaluated", search->evaluated},
+nlohmann::json controllerJson(const DesignArgs& a, const PiDesignResult& r) {
+  const design::Design& d = r.design;
+  return {{"gain", d.controller.gain},
+          {"zero", d.controller.zero},
+          {"choice", r.options.gain ? "given" : design::toString(r.options.choice)},
+          {"reason", d.reason},
+          {"continuous", design::toJson(d.controller.continuous())},
+          {"discrete", design::toJson(d.cz)},
+          {"method", lti::toString(r.options.evaluation.method)},
+          {"ts", a.ts},
+          {"difference_equation",
+           {{"g0", d.constants.g0},
+            {"g1", d.constants.g1},
+            {"z0", d.constants.zero},
+            {"g0_q15", r.q15 ? nlohmann::json(r.g0Q15) : nlohmann::json(nullptr)},
+            {"g1_q15", r.q15 ? nlohmann::json(r.g1Q15) : nlohmann::json(nullptr)},
+            {"fits_q15", r.q15}}}};
+}
+
+nlohmann::json searchJson(const design::PiSearch& search) {
+  const auto& b = search.best;
+  return {{"evaluated", search.evaluated},
           {"best",
            {{"gain", b.gain},
             {"zero", b.zero},
@@ -527,153 +574,231 @@ void runDesign(const DesignArgs& a) {
                                      ? nlohmann::json()
                                      : nlohmann::json(b.score.worstSettling)},
             {"worst_overshoot_percent", b.score.worstOvershootPercent}}},
-          {"bounds_s", {{"rising", search->riseBound}, {"falling", search->fallBound}}},
-          {"limits", search->limits}};
-    }
-    if (margins) j["loop_margins"] = design::toJson(*margins, a.ts, bool(plant.ladder));
-    if (compare) {
-      j["seed"] = {{"published",
-                    {{"gain", seed.gain},
-                     {"zero", seed.zero},
-                     {"zero_z", seed.zeroZ},
-                     {"phase_margin_deg", seed.pm},
-                     {"gain_margin_infinite", true},
-                     {"settling_time_continuous", seed.settlingC},
-                     {"overshoot_percent_stepinfo_continuous", seed.overshootC},
-                     {"peak_control_continuous", seed.peakC},
-                     {"settling_time_discrete", seed.settlingD},
-                     {"overshoot_percent_stepinfo_discrete", seed.overshootD},
-                     {"peak_control_discrete", seed.peakD}}},
-                   {"lazo_with_seed_controller",
-                    {{"zero_z", seedCzZero},
-                     {"continuous", design::toJson(seedCont, specs)},
-                     {"discrete", design::toJson(seedDisc, specs)}}},
-                   {"lazo_with_seed_gain",
-                    {{"gain", seed.gain},
-                     {"zero", d.controller.zero},
-                     {"continuous", design::toJson(seedKCont, specs)},
-                     {"discrete", design::toJson(seedKDisc, specs)}}}};
-    }
-    if (mc) {
-      j["monte_carlo"] = design::toJson(*mc);
-      j["monte_carlo"]["tolerance_percent"] = a.tolerance;
-      j["monte_carlo"]["distribution"] = a.distribution;
-    }
-    std::cout << j.dump(2) << "\n";
+          {"bounds_s", {{"rising", search.riseBound}, {"falling", search.fallBound}}},
+          {"limits", search.limits}};
+}
+
+nlohmann::json seedJson(const PiDesignResult& r) {
+  const SeedDesign seed;
+  const SeedEvaluation& e = r.seed;
+  return {{"published",
+           {{"gain", seed.gain},
+            {"zero", seed.zero},
+            {"zero_z", seed.zeroZ},
+            {"phase_margin_deg", seed.pm},
+            {"gain_margin_infinite", true},
+            {"settling_time_continuous", seed.settlingC},
+            {"overshoot_percent_stepinfo_continuous", seed.overshootC},
+            {"peak_control_continuous", seed.peakC},
+            {"settling_time_discrete", seed.settlingD},
+            {"overshoot_percent_stepinfo_discrete", seed.overshootD},
+            {"peak_control_discrete", seed.peakD}}},
+          {"lazo_with_seed_controller",
+           {{"zero_z", e.czZero},
+            {"continuous", design::toJson(e.cont, r.specs)},
+            {"discrete", design::toJson(e.disc, r.specs)}}},
+          {"lazo_with_seed_gain",
+           {{"gain", seed.gain},
+            {"zero", r.design.controller.zero},
+            {"continuous", design::toJson(e.kCont, r.specs)},
+            {"discrete", design::toJson(e.kDisc, r.specs)}}}};
+}
+
+nlohmann::json designJson(const DesignArgs& a, const PiDesignResult& r) {
+  const design::Design& d = r.design;
+  const RecordPrediction& p = r.prediction;
+  nlohmann::json j;
+  j["plant"] = {{"description", r.plant.description},
+                {"tf", design::toJson(r.plant.tf)},
+                {"poles", design::polesJson(r.plant.tf)}};
+  j["specs"] = design::toJson(r.specs);
+  j["cancelled_pole"] = d.cancelledPole;
+  j["feasible"] = d.feasibleSpecs;
+  j["conflicts"] = d.conflicts;
+  j["gain_ranges"] = gainRangesJson(r);
+  j["controller"] = controllerJson(a, r);
+  j["continuous"] = design::toJson(d.continuous, r.specs);
+  j["discrete"] = design::toJson(d.discrete, r.specs);
+  j["anti_windup"] = a.antiWindup;
+  if (p.record) {
+    j["record"] = record::toJson(*p.record);
   } else {
-    using design::Spec;
-    const double zeta = design::dampingForOvershoot(specs.overshoot);
-    std::cout << "Plant: " << plant.description << "\n  G(s) = " << plant.tf.toString(6) << "\n"
-              << "Specs: ";
-    bool first = true;
-    for (Spec s : design::kAllSpecs) {
-      if (!specs.active(s)) continue;
-      std::cout << (first ? "" : ", ") << specs.describe(s);
-      first = false;
-    }
-    std::cout << "\n  s-plane: Re s < -" << fmt(design::sigmaForSettling(specs.settlingTime))
-              << " (4 / the settling time), zeta > " << fmt(zeta, 4) << " (angle "
-              << fmt(design::dampingAngleDeg(zeta), 5) << " deg)\n"
-              << "Method: C(s) = K (s + a)/s, a cancels the slow plant pole "
-              << fmt(d.cancelledPole, 6) << "\nGain ranges (V/V; * = edge of the scanned range):\n";
-    for (Spec s : design::kAllSpecs) {
-      if (!specs.active(s)) continue;
-      std::cout << "  " << std::left << std::setw(44) << specs.describe(s) << "continuous "
-                << intervalsText(d.continuousScan.perSpec[static_cast<size_t>(s)]) << ", discrete "
-                << intervalsText(d.discreteScan.perSpec[static_cast<size_t>(s)]) << "\n";
-    }
-    std::cout << "  every spec: continuous " << intervalsText(d.continuousScan.feasible)
-              << ", discrete " << intervalsText(d.discreteScan.feasible) << ", both "
-              << intervalsText(d.feasible) << "\n"
-              << "  ... and no overshoot in the design model (real closed-loop poles): "
-              << intervalsText(d.feasibleOverdamped) << "\n";
-    if (!d.feasibleSpecs) {
-      std::cout << "The specs cannot all be met:\n";
-      for (const auto& c : d.conflicts) std::cout << "  - " << c << "\n";
-    }
-    std::cout << "Gain: K = " << fmt(d.controller.gain, 6) << " V/V: " << d.reason << "\n"
-              << "Controller:\n  C(s) = " << d.controller.continuous().toString(6) << "\n"
-              << "  C(z) = " << d.cz.toString(6) << "  (" << lti::toString(ev.method)
-              << ", Ts = " << fmt(a.ts) << " s) = " << fmt(d.constants.g0, 6) << " (z - "
-              << fmt(d.constants.zero, 6) << ")/(z - 1)\n"
-              << "  u(k) = u(k-1) + " << fmt(d.constants.g0, 6) << " e(k) - "
-              << fmt(-d.constants.g1, 6) << " e(k-1), u clamped to [" << fmt(ev.uMin) << ", "
-              << fmt(ev.uMax) << "] V, anti-windup " << a.antiWindup
-              << "\n  firmware Q15 (PWM counts per ADC count * 32768): "
-              << (q15 ? "g0 = " + std::to_string(e0) + ", g1 = " + std::to_string(e1)
+    j["record_problem"] = p.problem;
+  }
+  if (p.experiment)
+    j["experiment"] = experimentJson(*p.experiment, r.specs, a.disturbances, a.halfPeriod);
+  if (p.searched)
+    j["experiment_record"] = experimentJson(*p.searched, r.specs, a.disturbances, a.halfPeriod);
+  j["record_source"] = p.searched ? "experiment_search" : "analytic";
+  if (p.search) j["experiment_search"] = searchJson(*p.search);
+  if (r.margins) j["loop_margins"] = design::toJson(*r.margins, a.ts, bool(r.plant.ladder));
+  if (r.seed.compare) j["seed"] = seedJson(r);
+  if (r.monteCarlo) {
+    j["monte_carlo"] = design::toJson(*r.monteCarlo);
+    j["monte_carlo"]["tolerance_percent"] = a.tolerance;
+    j["monte_carlo"]["distribution"] = a.distribution;
+  }
+  return j;
+}
+
+// The plant, the specs, their s-plane region and the gains that meet each.
+void printSpecsAndRanges(const PiDesignResult& r) {
+  using design::Spec;
+  const design::Design& d = r.design;
+  const design::Specs& specs = r.specs;
+  const double zeta = design::dampingForOvershoot(specs.overshoot);
+  std::cout << "Plant: " << r.plant.description << "\n  G(s) = " << r.plant.tf.toString(6) << "\n"
+            << "Specs: ";
+  bool first = true;
+  for (Spec s : design::kAllSpecs) {
+    if (!specs.active(s)) continue;
+    std::cout << (first ? "" : ", ") << specs.describe(s);
+    first = false;
+  }
+  std::cout << "\n  s-plane: Re s < -" << fmt(design::sigmaForSettling(specs.settlingTime))
+            << " (4 / the settling time), zeta > " << fmt(zeta, 4) << " (angle "
+            << fmt(design::dampingAngleDeg(zeta), 5) << " deg)\n"
+            << "Method: C(s) = K (s + a)/s, a cancels the slow plant pole "
+            << fmt(d.cancelledPole, 6) << "\nGain ranges (V/V; * = edge of the scanned range):\n";
+  for (Spec s : design::kAllSpecs) {
+    if (!specs.active(s)) continue;
+    std::cout << "  " << std::left << std::setw(44) << specs.describe(s) << "continuous "
+              << intervalsText(d.continuousScan.perSpec[static_cast<size_t>(s)]) << ", discrete "
+              << intervalsText(d.discreteScan.perSpec[static_cast<size_t>(s)]) << "\n";
+  }
+  std::cout << "  every spec: continuous " << intervalsText(d.continuousScan.feasible)
+            << ", discrete " << intervalsText(d.discreteScan.feasible) << ", both "
+            << intervalsText(d.feasible) << "\n"
+            << "  ... and no overshoot in the design model (real closed-loop poles): "
+            << intervalsText(d.feasibleOverdamped) << "\n";
+  if (!d.feasibleSpecs) {
+    std::cout << "The specs cannot all be met:\n";
+    for (const auto& c : d.conflicts) std::cout << "  - " << c << "\n";
+  }
+}
+
+// The chosen gain, C(s), C(z), the difference equation and its Q15 constants.
+void printController(const DesignArgs& a, const PiDesignResult& r) {
+  const design::Design& d = r.design;
+  const design::EvaluationOptions& ev = r.options.evaluation;
+  std::cout << "Gain: K = " << fmt(d.controller.gain, 6) << " V/V: " << d.reason << "\n"
+            << "Controller:\n  C(s) = " << d.controller.continuous().toString(6) << "\n"
+            << "  C(z) = " << d.cz.toString(6) << "  (" << lti::toString(ev.method)
+            << ", Ts = " << fmt(a.ts) << " s) = " << fmt(d.constants.g0, 6) << " (z - "
+            << fmt(d.constants.zero, 6) << ")/(z - 1)\n"
+            << "  u(k) = u(k-1) + " << fmt(d.constants.g0, 6) << " e(k) - "
+            << fmt(-d.constants.g1, 6) << " e(k-1), u clamped to [" << fmt(ev.uMin) << ", "
+            << fmt(ev.uMax) << "] V, anti-windup " << a.antiWindup
+            << "\n  firmware Q15 (PWM counts per ADC count * 32768): "
+            << (r.q15 ? "g0 = " + std::to_string(r.g0Q15) + ", g1 = " + std::to_string(r.g1Q15)
                       : std::string("does not fit (|K| must be < 4.01 V/V)"))
-              << "\n";
-    printMetrics(d);
-    if (o.gain && !(d.continuous.meetsAll() && d.discrete.meetsAll())) {
-      std::cout << "Note: the given gain does not meet every spec (see FAILS above)\n";
-    }
-    if (margins) std::cout << "\n" << design::loopMarginsText(*margins, a.ts, bool(plant.ladder));
-    if (experiment)
-      printExperiment(*experiment, specs, a.experimentDuration, a.disturbances, a.halfPeriod);
-    if (search) std::cout << design::piSearchText(*search, specs.settlingTime, specs.overshoot);
-    if (searched) {
-      std::cout << "\nThe record (--json's record, --emit-header, `lazo tune --settings`): the "
-                   "searched PI, "
-                << record::describe(record->controller) << "; predicted:";
-      printExperiment(*searched, specs, a.experimentDuration, a.disturbances, a.halfPeriod);
-      std::cout << "(The analytic design above is shown for reference; the record is the "
-                   "searched PI.)\n";
-    }
-    if (compare) printSeedComparison(d, seedCont, seedDisc, seedCzZero, seedKCont, seedKDisc);
-    if (mc) {
-      const double n = static_cast<double>(mc->samples);
-      std::cout << "\nMonte Carlo: " << mc->samples << " plants, components " << a.distribution
-                << " within +-" << fmt(a.tolerance) << " %, the controller above fixed\n"
-                << "  share meeting              continuous   discrete\n";
-      for (Spec s : design::kAllSpecs) {
-        if (!specs.active(s)) continue;
-        std::cout << "  " << std::left << std::setw(27) << design::specKey(s) << std::setw(13)
-                  << fmt(100 * mc->meetsContinuous[static_cast<size_t>(s)] / n, 4) + " %"
-                  << fmt(100 * mc->meetsDiscrete[static_cast<size_t>(s)] / n, 4) << " %\n";
-      }
-      std::cout << "  " << std::left << std::setw(27) << "every spec" << std::setw(13)
-                << fmt(100 * mc->allContinuous / n, 4) + " %" << fmt(100 * mc->allDiscrete / n, 4)
-                << " %   (both: " << fmt(100 * mc->allBoth / n, 4) << " %)\n"
-                << "  discrete settling: median " << fmt(mc->settlingDiscrete.median, 4)
-                << " s, 5-95 % " << fmt(mc->settlingDiscrete.p05, 4) << "-"
-                << fmt(mc->settlingDiscrete.p95, 4) << " s, worst "
-                << fmt(mc->settlingDiscrete.max, 4) << " s\n"
-                << "  discrete overshoot: median " << fmt(mc->overshootDiscrete.median, 3)
-                << " %, worst " << fmt(mc->overshootDiscrete.max, 3) << " %; peak control worst "
-                << fmt(mc->peakControlDiscrete.max, 4) << " V; continuous PM worst "
-                << fmt(mc->phaseMarginContinuous.min, 4) << " deg\n";
-    }
+            << "\n";
+}
+
+void printMonteCarlo(const DesignArgs& a, const design::Specs& specs,
+                     const design::MonteCarloResult& mc) {
+  using design::Spec;
+  const double n = static_cast<double>(mc.samples);
+  std::cout << "\nMonte Carlo: " << mc.samples << " plants, components " << a.distribution
+            << " within +-" << fmt(a.tolerance) << " %, the controller above fixed\n"
+            << "  share meeting              continuous   discrete\n";
+  for (Spec s : design::kAllSpecs) {
+    if (!specs.active(s)) continue;
+    std::cout << "  " << std::left << std::setw(27) << design::specKey(s) << std::setw(13)
+              << fmt(100 * mc.meetsContinuous[static_cast<size_t>(s)] / n, 4) + " %"
+              << fmt(100 * mc.meetsDiscrete[static_cast<size_t>(s)] / n, 4) << " %\n";
   }
-  if (!a.emitHeader.empty() && searched) {
-    design::writeRecordHeader(record->controller,
-                              plant.description + "; the PI searched on the square wave",
+  std::cout << "  " << std::left << std::setw(27) << "every spec" << std::setw(13)
+            << fmt(100 * mc.allContinuous / n, 4) + " %" << fmt(100 * mc.allDiscrete / n, 4)
+            << " %   (both: " << fmt(100 * mc.allBoth / n, 4) << " %)\n"
+            << "  discrete settling: median " << fmt(mc.settlingDiscrete.median, 4) << " s, 5-95 % "
+            << fmt(mc.settlingDiscrete.p05, 4) << "-" << fmt(mc.settlingDiscrete.p95, 4)
+            << " s, worst " << fmt(mc.settlingDiscrete.max, 4) << " s\n"
+            << "  discrete overshoot: median " << fmt(mc.overshootDiscrete.median, 3)
+            << " %, worst " << fmt(mc.overshootDiscrete.max, 3) << " %; peak control worst "
+            << fmt(mc.peakControlDiscrete.max, 4) << " V; continuous PM worst "
+            << fmt(mc.phaseMarginContinuous.min, 4) << " deg\n";
+}
+
+void printDesign(const DesignArgs& a, const PiDesignResult& r) {
+  const design::Design& d = r.design;
+  const design::Specs& specs = r.specs;
+  const RecordPrediction& p = r.prediction;
+  printSpecsAndRanges(r);
+  printController(a, r);
+  printMetrics(d);
+  if (r.options.gain && !(d.continuous.meetsAll() && d.discrete.meetsAll())) {
+    std::cout << "Note: the given gain does not meet every spec (see FAILS above)\n";
+  }
+  if (r.margins)
+    std::cout << "\n" << design::loopMarginsText(*r.margins, a.ts, bool(r.plant.ladder));
+  if (p.experiment)
+    printExperiment(*p.experiment, specs, a.experimentDuration, a.disturbances, a.halfPeriod);
+  if (p.search) std::cout << design::piSearchText(*p.search, specs.settlingTime, specs.overshoot);
+  if (p.searched) {
+    std::cout << "\nThe record (--json's record, --emit-header, `lazo tune --settings`): the "
+                 "searched PI, "
+              << record::describe(p.record->controller) << "; predicted:";
+    printExperiment(*p.searched, specs, a.experimentDuration, a.disturbances, a.halfPeriod);
+    std::cout << "(The analytic design above is shown for reference; the record is the "
+                 "searched PI.)\n";
+  }
+  if (r.seed.compare) {
+    const SeedEvaluation& e = r.seed;
+    printSeedComparison(d, e.cont, e.disc, e.czZero, e.kCont, e.kDisc);
+  }
+  if (r.monteCarlo) printMonteCarlo(a, specs, *r.monteCarlo);
+}
+
+// --emit-header: the record's constants when the PI was searched, else the analytic design's.
+void writeHeader(const DesignArgs& a, const PiDesignResult& r) {
+  if (a.emitHeader.empty()) return;
+  if (r.prediction.searched) {
+    design::writeRecordHeader(r.prediction.record->controller,
+                              r.plant.description + "; the PI searched on the square wave",
                               a.emitHeader);
-    if (!a.json) std::cout << "Firmware header: " << a.emitHeader << "\n";
-  } else if (!a.emitHeader.empty()) {
-    design::writeControllerHeader(d, plant.description, a.emitHeader);
-    if (!a.json) std::cout << "Firmware header: " << a.emitHeader << "\n";
+  } else {
+    design::writeControllerHeader(r.design, r.plant.description, a.emitHeader);
   }
-  if (!a.plots.empty()) {
-    const lti::TransferFunction loopC = lti::series(d.controller.continuous(), plant.tf);
-    const lti::TransferFunction loopZ = lti::series(d.cz, lti::c2d(plant.tf, a.ts));
-    // Every figure names the plant and the controller it shows.
-    design::PlotLabels labels;
-    labels.seed = plant.seedNominal;
-    labels.subtitle = plant.description + "\nC(s) = K (s + a)/s, K = " + fmt(d.controller.gain) +
-                      " V/V, a = " + fmt(d.controller.zero) + " rad/s";
-    design::plotBode(loopC, labels.title("Loop L = C P with margins; dashed: discrete", 8),
-                     a.plots + "/loop_bode.png", &loopZ);
-    design::plotRootLocus(d, a.plots + "/root_locus.png", labels);
-    design::plotClosedLoopStep(d, design::Domain::kContinuous,
-                               a.plots + "/closed_loop_continuous.png", labels);
-    design::plotClosedLoopStep(d, design::Domain::kDiscrete, a.plots + "/closed_loop_discrete.png",
-                               labels);
-    if (!a.json) {
-      std::cout << "Plots: " << a.plots
-                << "/{loop_bode,root_locus,closed_loop_continuous,closed_loop_discrete}.png\n";
-    }
+  if (!a.json) std::cout << "Firmware header: " << a.emitHeader << "\n";
+}
+
+void writePlots(const DesignArgs& a, const PiDesignResult& r) {
+  if (a.plots.empty()) return;
+  const design::Design& d = r.design;
+  const lti::TransferFunction loopC = lti::series(d.controller.continuous(), r.plant.tf);
+  const lti::TransferFunction loopZ = lti::series(d.cz, lti::c2d(r.plant.tf, a.ts));
+  // Every figure names the plant and the controller it shows.
+  design::PlotLabels labels;
+  labels.seed = r.plant.seedNominal;
+  labels.subtitle = r.plant.description + "\nC(s) = K (s + a)/s, K = " + fmt(d.controller.gain) +
+                    " V/V, a = " + fmt(d.controller.zero) + " rad/s";
+  design::plotBode(loopC, labels.title("Loop L = C P with margins; dashed: discrete", 8),
+                   a.plots + "/loop_bode.png", &loopZ);
+  design::plotRootLocus(d, a.plots + "/root_locus.png", labels);
+  design::plotClosedLoopStep(d, design::Domain::kContinuous,
+                             a.plots + "/closed_loop_continuous.png", labels);
+  design::plotClosedLoopStep(d, design::Domain::kDiscrete, a.plots + "/closed_loop_discrete.png",
+                             labels);
+  if (!a.json) {
+    std::cout << "Plots: " << a.plots
+              << "/{loop_bode,root_locus,closed_loop_continuous,closed_loop_discrete}.png\n";
   }
-  if (!d.feasibleSpecs && !o.gain) {
+}
+
+// --controller pi: compute, then render (text or JSON, the header, the plots); unmeetable specs
+// fail after the report, unless the gain was given.
+void runDesign(const DesignArgs& a) {
+  const PiDesignResult r = computeDesign(a);
+  if (a.json) {
+    std::cout << designJson(a, r).dump(2) << "\n";
+  } else {
+    printDesign(a, r);
+  }
+  writeHeader(a, r);
+  writePlots(a, r);
+  const design::Design& d = r.design;
+  if (!d.feasibleSpecs && !r.options.gain) {
     throw std::runtime_error("the specs cannot all be met: " + (d.conflicts.empty()
                                                                     ? std::string("see above")
                                                                     : d.conflicts.front()));

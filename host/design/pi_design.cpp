@@ -497,9 +497,8 @@ const Interval& widest(const std::vector<Interval>& v) {
   });
 }
 
-}  // namespace
-
-Design designPi(const lti::TransferFunction& plant, const Specs& specs,
+// Bad input, refused before any work.
+void checkInput(const lti::TransferFunction& plant, const Specs& specs,
                 const DesignOptions& options) {
   plant.validate();
   if (plant.isDiscrete()) throw std::invalid_argument("design: the plant must be continuous");
@@ -510,23 +509,22 @@ Design designPi(const lti::TransferFunction& plant, const Specs& specs,
                                 " s");
   }
   if (!(ev.uMin < ev.uMax)) throw std::invalid_argument("design: need uMin < uMax");
-  Design d;
-  d.plant = plant;
-  d.specs = specs;
-  d.options = options;
-  if (options.zero) {
-    if (!(*options.zero > 0) || !std::isfinite(*options.zero)) {
-      throw std::invalid_argument("design: the PI zero must be positive (s = -a), got " +
-                                  fmt(*options.zero));
-    }
-    d.cancelledPole = -*options.zero;
-  } else {
-    d.cancelledPole = slowPole(plant);
+}
+
+// The pole the zero cancels (rad/s, negative): the given zero's, or the slowest plant pole.
+double cancelledPoleOf(const lti::TransferFunction& plant, const DesignOptions& options) {
+  if (!options.zero) return slowPole(plant);
+  if (!(*options.zero > 0) || !std::isfinite(*options.zero)) {
+    throw std::invalid_argument("design: the PI zero must be positive (s = -a), got " +
+                                fmt(*options.zero));
   }
-  const double a = -d.cancelledPole;
-  // The seed's C(z) (ZOH of C(s)) has its zero at 1 - a Ts, which cancels the plant's sampled pole
-  // e^(-a Ts) only while a Ts is small: past 1 it is at or left of the origin and the design means
-  // nothing (a plant of 1 Ohm and 1 pF sampled at 0.1 s: a Ts = 1e10).
+  return -*options.zero;
+}
+
+// The seed's C(z) (ZOH of C(s)) has its zero at 1 - a Ts, which cancels the plant's sampled pole
+// e^(-a Ts) only while a Ts is small: past 1 it is at or left of the origin and the design means
+// nothing (a plant of 1 Ohm and 1 pF sampled at 0.1 s: a Ts = 1e10).
+void checkZohZero(double a, const EvaluationOptions& ev) {
   if (ev.method == lti::Discretization::kZoh && a * ev.ts > 1) {
     throw std::invalid_argument(
         "design: the zero a = " + fmt(a) + " rad/s (time constant " + fmt(1 / a) +
@@ -535,13 +533,97 @@ Design designPi(const lti::TransferFunction& plant, const Specs& specs,
         " no longer cancels the sampled pole e^(-a Ts) = " + fmt(std::exp(-a * ev.ts)) +
         "; sample faster, or discretise with the matched method");
   }
-  double kMin = options.kMin, kMax = options.kMax;
-  if (!(kMin > 0) || !(kMax > kMin)) {
-    const double dc = std::fabs(plant.dcGain());
-    const double k0 = std::isfinite(dc) && dc > 0 ? 1 / dc : 1;
-    kMin = 1e-2 * k0;
-    kMax = 1e2 * k0;
+}
+
+// The gains scanned: the options', or 1e-2 .. 1e2 over |DC gain of the plant|.
+std::pair<double, double> scanRange(const lti::TransferFunction& plant,
+                                    const DesignOptions& options) {
+  if (options.kMin > 0 && options.kMax > options.kMin) return {options.kMin, options.kMax};
+  const double dc = std::fabs(plant.dcGain());
+  const double k0 = std::isfinite(dc) && dc > 0 ? 1 / dc : 1;
+  return {1e-2 * k0, 1e2 * k0};
+}
+
+// The gain options.choice picks within the range that meets every spec (d.feasible not empty),
+// and d.reason.
+double feasibleGain(Design& d, GainChoice choice) {
+  switch (choice) {
+    case GainChoice::kCentreOverdamped:
+    case GainChoice::kCentre: {
+      const bool overdamped =
+          choice == GainChoice::kCentreOverdamped && !d.feasibleOverdamped.empty();
+      const Interval& range = overdamped ? widest(d.feasibleOverdamped) : widest(d.feasible);
+      const double factor = std::sqrt(range.hi / range.lo);
+      d.reason = "geometric centre of " + intervalText(range) + ", the gains that meet every " +
+                 "spec in both domains" +
+                 (overdamped ? " with real closed-loop poles (no overshoot in the design model, "
+                               "the seed's over-damped result)"
+                             : "") +
+                 ": K can be off by the same factor " + fmt(factor) + " (" +
+                 fmt(20 * std::log10(factor), 3) + " dB) either way before that fails";
+      if (choice == GainChoice::kCentreOverdamped && !overdamped) {
+        d.reason += " (no gain in that range gives real closed-loop poles)";
+      }
+      return std::sqrt(range.lo * range.hi);
+    }
+    case GainChoice::kLowest:
+      d.reason = "least control effort: 0.1 % above the lowest gain that meets every spec (" +
+                 fmt(d.feasible.front().lo) + ")";
+      return d.feasible.front().lo * 1.001;
+    case GainChoice::kHighest:
+      d.reason = "fastest: 0.1 % below the highest gain that meets every spec (" +
+                 fmt(d.feasible.back().hi) + ")";
+      return d.feasible.back().hi / 1.001;
   }
+  return 0;
+}
+
+// When no gain meets every spec: d.conflicts, and the grid gain that comes closest (most specs
+// met in both domains, then the fastest settling), with d.reason.
+double closestMiss(Design& d, double ts) {
+  d.conflicts = conflictsOf(d.continuousScan, d.specs);
+  if (!d.continuousScan.feasible.empty()) {
+    const auto more = conflictsOf(d.discreteScan, d.specs);
+    d.conflicts.insert(d.conflicts.end(), more.begin(), more.end());
+    d.conflicts.push_back("the continuous design meets every spec for K in " +
+                          intervalsText(d.continuousScan.feasible) + " but the discrete loop at " +
+                          fmt(ts) + " s does not");
+  }
+  size_t best = 0;
+  int bestCount = -1;
+  double bestSettling = kInf;
+  for (size_t i = 0; i < d.continuousScan.gains.size(); ++i) {
+    int count = 0;
+    for (size_t s = 0; s < kSpecCount; ++s) {
+      count += d.continuousScan.metrics[i].meets[s] + d.discreteScan.metrics[i].meets[s];
+    }
+    const double settling = d.continuousScan.metrics[i].value(Spec::kSettling);
+    if (count > bestCount || (count == bestCount && settling < bestSettling)) {
+      best = i;
+      bestCount = count;
+      bestSettling = settling;
+    }
+  }
+  d.reason = "no gain meets every spec; this grid gain meets the most (" +
+             std::to_string(bestCount) + " of " + std::to_string(2 * kSpecCount) +
+             " spec checks over both domains)";
+  return d.continuousScan.gains[best];
+}
+
+}  // namespace
+
+Design designPi(const lti::TransferFunction& plant, const Specs& specs,
+                const DesignOptions& options) {
+  checkInput(plant, specs, options);
+  const EvaluationOptions& ev = options.evaluation;
+  Design d;
+  d.plant = plant;
+  d.specs = specs;
+  d.options = options;
+  d.cancelledPole = cancelledPoleOf(plant, options);
+  const double a = -d.cancelledPole;
+  checkZohZero(a, ev);
+  const auto [kMin, kMax] = scanRange(plant, options);
   if (options.gain && (!(*options.gain > 0) || !std::isfinite(*options.gain))) {
     throw std::invalid_argument("design: the gain must be positive, got " + fmt(*options.gain));
   }
@@ -550,72 +632,14 @@ Design designPi(const lti::TransferFunction& plant, const Specs& specs,
   d.feasible = intersect(d.continuousScan.feasible, d.discreteScan.feasible);
   d.feasibleOverdamped = intersect(d.continuousScan.feasibleOverdamped, d.discreteScan.feasible);
   d.feasibleSpecs = !d.feasible.empty();
-
   double k = 0;
   if (options.gain) {
     k = *options.gain;
     d.reason = "given (--gain)";
   } else if (d.feasibleSpecs) {
-    const bool overdamped =
-        options.choice == GainChoice::kCentreOverdamped && !d.feasibleOverdamped.empty();
-    const Interval& range = overdamped ? widest(d.feasibleOverdamped) : widest(d.feasible);
-    switch (options.choice) {
-      case GainChoice::kCentreOverdamped:
-      case GainChoice::kCentre: {
-        k = std::sqrt(range.lo * range.hi);
-        const double factor = std::sqrt(range.hi / range.lo);
-        d.reason = "geometric centre of " + intervalText(range) + ", the gains that meet every " +
-                   "spec in both domains" +
-                   (overdamped ? " with real closed-loop poles (no overshoot in the design model, "
-                                 "the seed's over-damped result)"
-                               : "") +
-                   ": K can be off by the same factor " + fmt(factor) + " (" +
-                   fmt(20 * std::log10(factor), 3) + " dB) either way before that fails";
-        if (options.choice == GainChoice::kCentreOverdamped && !overdamped) {
-          d.reason += " (no gain in that range gives real closed-loop poles)";
-        }
-        break;
-      }
-      case GainChoice::kLowest:
-        k = d.feasible.front().lo * 1.001;
-        d.reason = "least control effort: 0.1 % above the lowest gain that meets every spec (" +
-                   fmt(d.feasible.front().lo) + ")";
-        break;
-      case GainChoice::kHighest:
-        k = d.feasible.back().hi / 1.001;
-        d.reason = "fastest: 0.1 % below the highest gain that meets every spec (" +
-                   fmt(d.feasible.back().hi) + ")";
-        break;
-    }
+    k = feasibleGain(d, options.choice);
   } else {
-    d.conflicts = conflictsOf(d.continuousScan, specs);
-    if (!d.continuousScan.feasible.empty()) {
-      const auto more = conflictsOf(d.discreteScan, specs);
-      d.conflicts.insert(d.conflicts.end(), more.begin(), more.end());
-      d.conflicts.push_back("the continuous design meets every spec for K in " +
-                            intervalsText(d.continuousScan.feasible) +
-                            " but the discrete loop at " + fmt(ev.ts) + " s does not");
-    }
-    // The closest miss: most specs met in both domains, then the fastest settling.
-    size_t best = 0;
-    int bestCount = -1;
-    double bestSettling = kInf;
-    for (size_t i = 0; i < d.continuousScan.gains.size(); ++i) {
-      int count = 0;
-      for (size_t s = 0; s < kSpecCount; ++s) {
-        count += d.continuousScan.metrics[i].meets[s] + d.discreteScan.metrics[i].meets[s];
-      }
-      const double settling = d.continuousScan.metrics[i].value(Spec::kSettling);
-      if (count > bestCount || (count == bestCount && settling < bestSettling)) {
-        best = i;
-        bestCount = count;
-        bestSettling = settling;
-      }
-    }
-    k = d.continuousScan.gains[best];
-    d.reason = "no gain meets every spec; this grid gain meets the most (" +
-               std::to_string(bestCount) + " of " + std::to_string(2 * kSpecCount) +
-               " spec checks over both domains)";
+    k = closestMiss(d, ev.ts);
   }
   d.controller = PiController{k, a};
   d.cz = d.controller.discrete(ev.ts, ev.method);
