@@ -805,6 +805,136 @@ void runDesign(const DesignArgs& a) {
   }
 }
 
+// The specs: settling, overshoot, margins, peak control, step and band.
+void addSpecOptions(CLI::App* cmd, DesignArgs& a) {
+  cmd->add_option("--settling", a.settling, "2 % settling time must be <= this, s")
+      ->transform(cli::number(0.01, 3600, "s"))
+      ->capture_default_str();
+  // The specs' own ranges (design/specs.cpp: the overshoot below 100 %, the margin below 180 deg),
+  // so that --help says what is enforced.
+  cmd->add_option("--overshoot", a.overshootPercent, "overshoot must be < this, %")
+      ->transform(cli::number(0, 99.9, "%"))
+      ->capture_default_str();
+  cmd->add_option("--pm", a.phaseMargin, "phase margin must be > this, deg")
+      ->transform(cli::number(0, 179.9, "deg"))
+      ->capture_default_str();
+  cmd->add_option("--gm", a.gainMarginDb, "gain margin must be > this, dB")
+      ->transform(cli::number(0, 200, "dB"))
+      ->capture_default_str();
+  a.umaxOpt =
+      cmd->add_option(
+             "--peak-control", a.umax,
+             "spec: the peak control of the step must be <= this, V (the actuator limits are "
+             "--umin/--ulimit)")
+          ->transform(cli::number(0.001, 1000, "V"));
+  cmd->add_option("--step", a.step, "reference step, V")
+      ->transform(cli::number(0.001, 1000, "V"))
+      ->capture_default_str();
+  cmd->add_option("--band", a.bandPercent, "settling band, %")
+      ->transform(cli::number(0.01, 50, "%"))
+      ->capture_default_str();
+  cmd->add_option("--band-basis", a.basis,
+                  "band on the final value (final, as the lab) or on |yf - yi| (span, MATLAB)")
+      ->check(CLI::IsMember({"final", "span"}))
+      ->capture_default_str();
+  cmd->add_flag("--allow-error", a.allowError, "drop the zero steady-state error spec");
+}
+
+// The controller: sampling, discretisation, anti-windup, limits, the gain and its zero.
+void addControllerOptions(CLI::App* cmd, DesignArgs& a) {
+  cmd->add_option("--ts", a.ts, "controller sampling period, s (firmware: 0.1)")
+      ->transform(cli::number(1e-4, 10, "s"))
+      ->capture_default_str();
+  cmd->add_option("--method", a.method, "discretisation of C(s): zoh (the lab's), tustin, matched")
+      ->check(CLI::IsMember({"zoh", "tustin", "matched"}))
+      ->capture_default_str();
+  cmd->add_option("--anti-windup", a.antiWindup,
+                  "the PI's anti-windup policy: none (the lab's firmware: u(k-1) stored before "
+                  "clamping), clamp-state, conditional")
+      ->check(CLI::IsMember(record::antiWindupNames()))
+      ->capture_default_str();
+  cmd->add_option("--umin", a.uMin, "actuator lower limit, V")
+      ->transform(cli::number(-1000, 1000, "V"))
+      ->capture_default_str();
+  cmd->add_option("--ulimit", a.uMax, "actuator upper limit, V")
+      ->transform(cli::number(-1000, 1000, "V"))
+      ->capture_default_str();
+  cmd->add_option(
+         "--choose", a.choose,
+         "gain choice: centre-overdamped, centre, lowest (least effort), highest (fastest)")
+      ->check(CLI::IsMember({"centre-overdamped", "centre", "lowest", "highest"}))
+      ->capture_default_str();
+  a.gainOpt = cmd->add_option("--gain", a.gain, "use this K (V/V) instead of choosing one")
+                  ->transform(cli::number(1e-6, 1e4, "V/V"));
+  a.zeroOpt =
+      cmd->add_option("--continuous-zero", a.zero,
+                      "use this zero a of C(s) = K (s + a)/s, rad/s, instead of the slow pole (the "
+                      "design prints the z0 of C(z) that sim, hil and tune take as --zero)")
+          ->transform(cli::number(1e-6, 1e6, "rad/s"));
+}
+
+// The predicted square wave and the header of its record.
+void addExperimentOptions(CLI::App* cmd, DesignArgs& a) {
+  a.durationOpt = cmd->add_option("--experiment-duration", a.experimentDuration,
+                                  "length of the predicted square-wave experiment, s (default 8 "
+                                  "half periods)")
+                      ->transform(cli::number(12, 4800, "s"))
+                      ->capture_default_str();
+  a.halfPeriodOpt =
+      cmd->add_option("--half-period", a.halfPeriod,
+                      "the square wave's half period, s (0.1-s steps, 1..600; the lab's 6): the "
+                      "experiment predicted and the PI searched on it; the record carries it")
+          ->transform(cli::number(1, 600, "s"))
+          ->capture_default_str();
+  cmd->add_option("--emit-header", a.emitHeader,
+                  "write the firmware's controller constants (controller_config.hpp format) here")
+      ->check(cli::outputFile());
+}
+
+// --tolerance: the Monte Carlo over the ladder's components.
+void addMonteCarloOptions(CLI::App* cmd, DesignArgs& a) {
+  a.tolOpt = cmd->add_option("--tolerance", a.tolerance,
+                             "Monte Carlo over the components within +- this, %")
+                 ->transform(cli::number(0.01, 99, "%"));
+  cmd->add_option("--samples", a.samples, "Monte Carlo plants")
+      ->check(cli::integer(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--random-seed", a.seed, "Monte Carlo random seed")
+      ->check(cli::integer(0, int64_t(1) << 53))
+      ->capture_default_str();
+  cmd->add_option("--threads", a.threads, "Monte Carlo threads (0: every core)")
+      ->check(cli::integer(0, board::kPwmSteps))
+      ->capture_default_str();
+  cmd->add_option("--distribution", a.distribution, "uniform or normal (tolerance = 3 sigma)")
+      ->check(CLI::IsMember({"uniform", "normal"}))
+      ->capture_default_str();
+}
+
+// The command's callback: the work bounded first, then the controller kind's design.
+void runDesignCommand(DesignArgs& a) {
+  record::halfPeriodSamples(a.halfPeriod, "--half-period");  // a whole number of samples
+  if (!a.durationOpt->count()) a.experimentDuration = 8 * a.halfPeriod;
+  a.disturbances = a.disturbanceOptions.resolve(a.experimentDuration);
+  // Bounded before any work: the step is evaluated at every sample over at least three settling
+  // times for each candidate (12,000 samples take about 40 s and 400 MB), the experiment once
+  // per candidate over its duration.
+  cli::requireWork(3 * a.settling / a.ts, kMaxStepSamples, "3 x --settling / --ts",
+                   "a shorter --settling or a longer --ts");
+  cli::requireWork(a.experimentDuration / a.ts, kMaxExperimentSamples,
+                   "--experiment-duration / --ts",
+                   "a shorter --experiment-duration or a longer --ts");
+  // One case per kind of the table (firmware/core/controller_kinds.hpp): -Wswitch names a new
+  // one.
+  switch (record::controllerKindFromName(a.controller)) {
+    case core::ControllerKind::kStateFeedback:
+      runStateFeedback(a);
+      break;
+    case core::ControllerKind::kPi:
+      runDesign(a);
+      break;
+  }
+}
+
 }  // namespace
 
 void addDesignCommand(CLI::App& app) {
@@ -816,95 +946,10 @@ void addDesignCommand(CLI::App& app) {
       "state-feedback, a Kalman filter and LQR at the 0..5 V limit; predicted square-wave edges "
       "and the controller record (--json, --emit-header)");
   design::addPlantOptions(*cmd, a->plant);
-  cmd->add_option("--settling", a->settling, "2 % settling time must be <= this, s")
-      ->transform(cli::number(0.01, 3600, "s"))
-      ->capture_default_str();
-  // The specs' own ranges (design/specs.cpp: the overshoot below 100 %, the margin below 180 deg),
-  // so that --help says what is enforced.
-  cmd->add_option("--overshoot", a->overshootPercent, "overshoot must be < this, %")
-      ->transform(cli::number(0, 99.9, "%"))
-      ->capture_default_str();
-  cmd->add_option("--pm", a->phaseMargin, "phase margin must be > this, deg")
-      ->transform(cli::number(0, 179.9, "deg"))
-      ->capture_default_str();
-  cmd->add_option("--gm", a->gainMarginDb, "gain margin must be > this, dB")
-      ->transform(cli::number(0, 200, "dB"))
-      ->capture_default_str();
-  a->umaxOpt =
-      cmd->add_option(
-             "--peak-control", a->umax,
-             "spec: the peak control of the step must be <= this, V (the actuator limits are "
-             "--umin/--ulimit)")
-          ->transform(cli::number(0.001, 1000, "V"));
-  cmd->add_option("--step", a->step, "reference step, V")
-      ->transform(cli::number(0.001, 1000, "V"))
-      ->capture_default_str();
-  cmd->add_option("--band", a->bandPercent, "settling band, %")
-      ->transform(cli::number(0.01, 50, "%"))
-      ->capture_default_str();
-  cmd->add_option("--band-basis", a->basis,
-                  "band on the final value (final, as the lab) or on |yf - yi| (span, MATLAB)")
-      ->check(CLI::IsMember({"final", "span"}))
-      ->capture_default_str();
-  cmd->add_flag("--allow-error", a->allowError, "drop the zero steady-state error spec");
-  cmd->add_option("--ts", a->ts, "controller sampling period, s (firmware: 0.1)")
-      ->transform(cli::number(1e-4, 10, "s"))
-      ->capture_default_str();
-  cmd->add_option("--method", a->method, "discretisation of C(s): zoh (the lab's), tustin, matched")
-      ->check(CLI::IsMember({"zoh", "tustin", "matched"}))
-      ->capture_default_str();
-  cmd->add_option("--anti-windup", a->antiWindup,
-                  "the PI's anti-windup policy: none (the lab's firmware: u(k-1) stored before "
-                  "clamping), clamp-state, conditional")
-      ->check(CLI::IsMember(record::antiWindupNames()))
-      ->capture_default_str();
-  cmd->add_option("--umin", a->uMin, "actuator lower limit, V")
-      ->transform(cli::number(-1000, 1000, "V"))
-      ->capture_default_str();
-  cmd->add_option("--ulimit", a->uMax, "actuator upper limit, V")
-      ->transform(cli::number(-1000, 1000, "V"))
-      ->capture_default_str();
-  cmd->add_option(
-         "--choose", a->choose,
-         "gain choice: centre-overdamped, centre, lowest (least effort), highest (fastest)")
-      ->check(CLI::IsMember({"centre-overdamped", "centre", "lowest", "highest"}))
-      ->capture_default_str();
-  a->gainOpt = cmd->add_option("--gain", a->gain, "use this K (V/V) instead of choosing one")
-                   ->transform(cli::number(1e-6, 1e4, "V/V"));
-  a->zeroOpt =
-      cmd->add_option("--continuous-zero", a->zero,
-                      "use this zero a of C(s) = K (s + a)/s, rad/s, instead of the slow pole (the "
-                      "design prints the z0 of C(z) that sim, hil and tune take as --zero)")
-          ->transform(cli::number(1e-6, 1e6, "rad/s"));
-  a->durationOpt = cmd->add_option("--experiment-duration", a->experimentDuration,
-                                   "length of the predicted square-wave experiment, s (default 8 "
-                                   "half periods)")
-                       ->transform(cli::number(12, 4800, "s"))
-                       ->capture_default_str();
-  a->halfPeriodOpt =
-      cmd->add_option("--half-period", a->halfPeriod,
-                      "the square wave's half period, s (0.1-s steps, 1..600; the lab's 6): the "
-                      "experiment predicted and the PI searched on it; the record carries it")
-          ->transform(cli::number(1, 600, "s"))
-          ->capture_default_str();
-  cmd->add_option("--emit-header", a->emitHeader,
-                  "write the firmware's controller constants (controller_config.hpp format) here")
-      ->check(cli::outputFile());
-  a->tolOpt = cmd->add_option("--tolerance", a->tolerance,
-                              "Monte Carlo over the components within +- this, %")
-                  ->transform(cli::number(0.01, 99, "%"));
-  cmd->add_option("--samples", a->samples, "Monte Carlo plants")
-      ->check(cli::integer(1, 100000))
-      ->capture_default_str();
-  cmd->add_option("--random-seed", a->seed, "Monte Carlo random seed")
-      ->check(cli::integer(0, int64_t(1) << 53))
-      ->capture_default_str();
-  cmd->add_option("--threads", a->threads, "Monte Carlo threads (0: every core)")
-      ->check(cli::integer(0, board::kPwmSteps))
-      ->capture_default_str();
-  cmd->add_option("--distribution", a->distribution, "uniform or normal (tolerance = 3 sigma)")
-      ->check(CLI::IsMember({"uniform", "normal"}))
-      ->capture_default_str();
+  addSpecOptions(cmd, *a);
+  addControllerOptions(cmd, *a);
+  addExperimentOptions(cmd, *a);
+  addMonteCarloOptions(cmd, *a);
   cmd->add_option("--plots", a->plots,
                   "write loop_bode.png, root_locus.png, closed_loop_{continuous,discrete}.png here")
       ->check(cli::outputFolder());
@@ -921,29 +966,7 @@ void addDesignCommand(CLI::App& app) {
                   "the zero of C(s) in rad/s (--zero is z0 of C(z), in sim, hil and tune)");
   cli::addRenamed(*cmd, "--seed", "--random-seed", "the Monte Carlo's random seed");
   a->disturbanceOptions.add(*cmd);  // on the predicted experiment
-  cmd->callback([a] {
-    record::halfPeriodSamples(a->halfPeriod, "--half-period");  // a whole number of samples
-    if (!a->durationOpt->count()) a->experimentDuration = 8 * a->halfPeriod;
-    a->disturbances = a->disturbanceOptions.resolve(a->experimentDuration);
-    // Bounded before any work: the step is evaluated at every sample over at least three settling
-    // times for each candidate (12,000 samples take about 40 s and 400 MB), the experiment once
-    // per candidate over its duration.
-    cli::requireWork(3 * a->settling / a->ts, kMaxStepSamples, "3 x --settling / --ts",
-                     "a shorter --settling or a longer --ts");
-    cli::requireWork(a->experimentDuration / a->ts, kMaxExperimentSamples,
-                     "--experiment-duration / --ts",
-                     "a shorter --experiment-duration or a longer --ts");
-    // One case per kind of the table (firmware/core/controller_kinds.hpp): -Wswitch names a new
-    // one.
-    switch (record::controllerKindFromName(a->controller)) {
-      case core::ControllerKind::kStateFeedback:
-        runStateFeedback(*a);
-        break;
-      case core::ControllerKind::kPi:
-        runDesign(*a);
-        break;
-    }
-  });
+  cmd->callback([a] { runDesignCommand(*a); });
 }
 
 }  // namespace cli
