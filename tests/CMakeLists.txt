@@ -4,6 +4,11 @@ include(GoogleTest)
 # -O1 compiles a test file up to a third faster than Release's -O3 (tests/core/supervisor_test.cpp:
 # 16.5 s -> 11.0 s).
 add_compile_options($<$<CONFIG:Release>:-O1>)
+# Unity builds here too (LAZO_UNITY_BUILD, host/CMakeLists.txt): a test executable's files
+# compiled eight at a time, GoogleTest's and the libraries' headers once per batch; an area's
+# tests of one label are one executable (docs/build.md). Names in the anonymous namespaces of
+# one executable's files must differ.
+set(CMAKE_UNITY_BUILD ${LAZO_UNITY_BUILD})
 
 # lazo_test(name sources... LIBS libs...): one GoogleTest executable, its tests discovered by ctest.
 # Every test ends in seconds (minutes under the sanitizers): TIMEOUT turns a hang into a failure

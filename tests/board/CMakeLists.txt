@@ -2,24 +2,16 @@
 # without hardware (a pty from the test or `lazo hil --pty` is the board, a script is avrdude).
 # Every test here also carries the label board (ctest -L board).
 set_property(DIRECTORY PROPERTY LABELS board)
-lazo_test(board_test board_test.cpp LIBS lazo_board)
-
-# flash, monitor, compare, tune and doctor as a bench user runs them, on one pty harness
-# (board_test_support.hpp; needs the lazo binary and the firmware .hex).
-lazo_test(board_command_test board_commands_test.cpp LIBS nlohmann_json::nlohmann_json lazo_telemetry
-          lazo_board)
-target_compile_definitions(board_command_test PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>"
-                                                      LAZO_FIRMWARE_HEX="${LAZO_FIRMWARE_HEX}")
-add_dependencies(board_command_test lazo firmware_avr)
-
-# `lazo tune`'s commands and checks for a request, without a board.
-lazo_test(board_tune_test tune_test.cpp LIBS lazo_board)
-
-# `lazo doctor`'s judgements on synthetic pulses (closed-form ladder responses).
-lazo_test(board_doctor_test doctor_test.cpp LIBS lazo_board)
-
-# The controller a recording names (its header comments) and what compare simulates from them.
-lazo_test(board_recorded_controller_test recorded_controller_test.cpp LIBS lazo_board)
-
-# `lazo step-test`'s stillness rule on closed-form holds.
-lazo_test(board_step_test_test step_test_test.cpp LIBS lazo_board)
+# The serial port, the recorder and the replay (board_test.cpp); flash, monitor, compare, tune
+# and doctor as a bench user runs them, on one pty harness (board_commands_test.cpp,
+# board_test_support.hpp; needs the lazo binary and the firmware .hex); `lazo tune`'s commands
+# and checks for a request, without a board (tune_test.cpp); `lazo doctor`'s judgements on
+# synthetic pulses (closed-form ladder responses, doctor_test.cpp); the controller a recording
+# names (its header comments) and what compare simulates from them (recorded_controller_test.cpp);
+# `lazo step-test`'s stillness rule on closed-form holds (step_test_test.cpp).
+lazo_test(board_tests board_test.cpp board_commands_test.cpp tune_test.cpp doctor_test.cpp
+          recorded_controller_test.cpp step_test_test.cpp
+          LIBS nlohmann_json::nlohmann_json lazo_telemetry lazo_board)
+target_compile_definitions(board_tests PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>"
+                                               LAZO_FIRMWARE_HEX="${LAZO_FIRMWARE_HEX}")
+add_dependencies(board_tests lazo firmware_avr)

@@ -41,7 +41,7 @@ namespace fs = std::filesystem;
 using lazo::board_test::Pty;
 using lazo::board_test::slurp;
 
-fs::path scratch(const std::string& name) {
+fs::path commandScratch(const std::string& name) {
   return lazo::board_test::scratch("lazo_board_cmd_", name);
 }
 
@@ -204,7 +204,7 @@ TEST(BoardCommands, FlashDryRunWithoutABoardShowsTheCommandForOne) {
 
 TEST(BoardCommands, FlashWithAFakeAvrdude) {
   requireBuild();
-  const fs::path dir = scratch("flash");
+  const fs::path dir = commandScratch("flash");
   Pty pty;
   const std::string common = " --port " + pty.slave + " --hex " + quote(LAZO_FIRMWARE_HEX);
   const fs::path ok = fakeAvrdude(dir, "avrdude: 2030 bytes of flash verified\\n", 0);
@@ -239,7 +239,7 @@ TEST(BoardCommands, FlashWithAFakeAvrdude) {
 
 TEST(BoardCommands, FlashFailuresAreOneLine) {
   requireBuild();
-  const fs::path dir = scratch("flash_bad");
+  const fs::path dir = commandScratch("flash_bad");
   Pty pty;
   const std::string hex = " --hex " + quote(LAZO_FIRMWARE_HEX);
   expectFailure("flash --avrdude lazo-no-such-avrdude --port " + pty.slave + hex,
@@ -259,7 +259,7 @@ TEST(BoardCommands, FlashFailuresAreOneLine) {
 
 TEST(BoardCommands, MonitorAndCompareBadInput) {
   requireBuild();
-  const fs::path dir = scratch("bad");
+  const fs::path dir = commandScratch("bad");
   std::ofstream(dir / "file") << "x";
   expectFailure("monitor --port " + quote((dir / "file").string()) + " --csv " +
                     quote((dir / "m.csv").string()),
@@ -309,7 +309,7 @@ TEST(BoardCommands, MonitorAndCompareBadInput) {
 // by the harness.)
 TEST(BoardCommands, MonitorKeepsEveryLineThroughGarbageAndReset) {
   requireBuild();
-  const fs::path dir = scratch("monitor");
+  const fs::path dir = commandScratch("monitor");
   const PtyRun run = runOnPty(dir,
                               "--duration 4 --pace 10 --inject-garbage '1.55:\\x01gar\\xffbage\\n' "
                               "--inject-garbage '2.55:noise' --reset-at 3.03",
@@ -374,7 +374,7 @@ TEST(BoardCommands, MonitorKeepsEveryLineThroughGarbageAndReset) {
 // printed step (0.01 V) per line and per edge, host-native and simavr.
 TEST(BoardCommands, CompareAPtyRunWithItsReplay) {
   requireBuild();
-  const fs::path dir = scratch("compare");
+  const fs::path dir = commandScratch("compare");
   // --plain: the harness stamps each line when its last byte leaves, so the longer checked lines
   // the monitor would switch to after the first line would move the later edges by 14 ms.
   const PtyRun run =
@@ -432,7 +432,7 @@ TEST(BoardCommands, CompareAPtyRunWithItsReplay) {
 // 7.1 s (mid-edge), whose second line already differs from a start at rest.
 TEST(BoardCommands, CompareSaysWhenALogBeginsMidRun) {
   requireBuild();
-  const fs::path dir = scratch("midrun");
+  const fs::path dir = commandScratch("midrun");
   const fs::path full = dir / "full.csv", tail = dir / "tail.csv";
   ASSERT_EQ(runLazo("sim --duration 24 --no-plot --csv " + quote(full.string())).status, 0);
   {
@@ -474,7 +474,7 @@ TEST(BoardCommands, CompareSaysWhenALogBeginsMidRun) {
 // square wave when the log starts, at a phase set by wall-clock time).
 TEST(BoardCommands, CompareTakesTheControllerFromTheRecording) {
   requireBuild();
-  const fs::path dir = scratch("recorded_sf");
+  const fs::path dir = commandScratch("recorded_sf");
   const std::string link = (dir / "uno").string();
   Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
                  " --controller state-feedback --duration 45 --pace 20 --no-compare --no-plot "
@@ -513,7 +513,7 @@ TEST(BoardCommands, CompareTakesTheControllerFromTheRecording) {
 // A dashboard that cannot listen (the port is taken) fails before it writes its CSV.
 TEST(BoardCommands, ADashboardOnATakenPortWritesNothing) {
   requireBuild();
-  const fs::path dir = scratch("dashboard_port");
+  const fs::path dir = commandScratch("dashboard_port");
   const int taken = ::socket(AF_INET, SOCK_STREAM, 0);
   ASSERT_GE(taken, 0);
   sockaddr_in address{};
@@ -538,7 +538,7 @@ TEST(BoardCommands, ADashboardOnATakenPortWritesNothing) {
 // with --save it does not.
 TEST(BoardCommands, TuneWithoutSaveSaysWhatUndoesIt) {
   requireBuild();
-  const fs::path dir = scratch("tune_note");
+  const fs::path dir = commandScratch("tune_note");
   const std::string link = (dir / "uno").string();
   Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
                  " --duration 60 --pace 20 --no-compare --no-plot --json --csv " +
@@ -562,7 +562,7 @@ TEST(BoardCommands, TuneWithoutSaveSaysWhatUndoesIt) {
 // live and saved, and tune says what it left. Read back with `?` after `load` (the EEPROM's).
 TEST(BoardCommands, TuneWithAStateFeedbackRecordLeavesTheSavedPi) {
   requireBuild();
-  const fs::path dir = scratch("tune_sf");
+  const fs::path dir = commandScratch("tune_sf");
   const fs::path sf = dir / "sf.json";
   const Result design = runLazo("design --controller state-feedback --json");
   ASSERT_EQ(design.status, 0) << design.err;
@@ -611,7 +611,7 @@ TEST(BoardCommands, TuneWithAStateFeedbackRecordLeavesTheSavedPi) {
 // 10: a host's delay counts ten times); its run time printed.
 TEST(BoardCommands, DoctorAllWellOnTheSimulatedBoard) {
   requireBuild();
-  const fs::path dir = scratch("doctor");
+  const fs::path dir = commandScratch("doctor");
   const std::string link = (dir / "uno").string();
   Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
                  " --duration 40 --pace 10 --adc-noise 2 --no-compare --no-plot --json --csv " +
@@ -643,7 +643,7 @@ struct DoctorRun {
 };
 
 DoctorRun doctorOnSim(const std::string& name, const std::string& hilArgs) {
-  const fs::path dir = scratch("doctor_" + name);
+  const fs::path dir = commandScratch("doctor_" + name);
   const std::string link = (dir / "uno").string();
   Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
                  " --duration 40 --pace 20 --no-compare --no-plot --json --csv " +
@@ -734,7 +734,7 @@ TEST(BoardCommands, DoctorNamesEachWiringFault) {
 
 TEST(BoardCommands, MonitorReconnects) {
   requireBuild();
-  const fs::path dir = scratch("reconnect");
+  const fs::path dir = commandScratch("reconnect");
   const std::string link = (dir / "uno").string();
   Background monitor("monitor --reconnect --port " + quote(link) + " --csv " +
                      quote((dir / "monitor.csv").string()) +
@@ -763,7 +763,7 @@ TEST(BoardCommands, MonitorReconnects) {
 // sent), the journal and every temporary gone, metrics printed, exit 0.
 void monitorStopsCleanlyOn(int signal, const std::string& name) {
   requireBuild();
-  const fs::path dir = scratch("signal_" + name);
+  const fs::path dir = commandScratch("signal_" + name);
   const std::string link = (dir / "uno").string();
   // --reconnect keeps the monitor waiting after the run, until the signal.
   Background monitor("monitor --reconnect --port " + quote(link) + " --csv " +
@@ -812,7 +812,7 @@ TEST(BoardCommands, StepTestWaitsForStillnessOnASlowLadder) {
   const double a2 = r1 * c1 * r2 * c2, a1 = r1 * c1 + r1 * c2 + r2 * c2;
   const double disc = std::sqrt(a1 * a1 - 4 * a2);
   const double truth[2] = {(-a1 + disc) / (2 * a2), (-a1 - disc) / (2 * a2)};
-  const fs::path dir = scratch("step_slow");
+  const fs::path dir = commandScratch("step_slow");
   const std::string link = (dir / "uno").string();
   Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
                      " --duration 600 --pace 20 --no-compare --no-plot --json --r1 22e3 --r2 22e3 "

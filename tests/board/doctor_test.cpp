@@ -47,8 +47,8 @@ Circuit firstOrder(double tau, double gain = 1) {
 // at rest: before that it rested at 0 V), 20 samples, then u1 for 70; y read at each sample
 // before that sample's output as the firmware reads it (the mean of 4 conversions, each with
 // Gaussian noise of noiseLsb rms, rounded to ADC steps), in the telemetry's 10 mV.
-doctor::Pulse record(const Circuit& c, double u0, double u1, double noiseLsb, unsigned seed,
-                     double scale = 1, bool rounded = true) {
+doctor::Pulse recordPulse(const Circuit& c, double u0, double u1, double noiseLsb, unsigned seed,
+                          double scale = 1, bool rounded = true) {
   std::mt19937 gen(seed);
   std::normal_distribution<double> noise(0, noiseLsb);
   doctor::Pulse p;
@@ -89,7 +89,7 @@ TEST(Doctor, AllWellOnLadders) {
     const double slow = (b + d) / 2, fast = (b - d) / 2;  // time constants, s
     for (double noise : {0.0, 2.0}) {
       for (unsigned seed = 1; seed <= 5; ++seed) {
-        const auto an = doctor::analysePulse(record(ladder(l), 2.51, 3.51, noise, seed), l);
+        const auto an = doctor::analysePulse(recordPulse(ladder(l), 2.51, 3.51, noise, seed), l);
         const auto& f = plantFinding(an);
         SCOPED_TRACE("R1 " + std::to_string(l.r1) + " noise " + std::to_string(noise));
         EXPECT_EQ(f.level, doctor::Level::kOk) << f.text;
@@ -102,7 +102,8 @@ TEST(Doctor, AllWellOnLadders) {
     }
   }
   // Downwards from near the top, as the doctor steps when u + 1 V would pass 4 V.
-  const auto an = doctor::analysePulse(record(ladder(RcLadder{}), 4.31, 3.31, 2, 7), RcLadder{});
+  const auto an =
+      doctor::analysePulse(recordPulse(ladder(RcLadder{}), 4.31, 3.31, 2, 7), RcLadder{});
   EXPECT_EQ(plantFinding(an).level, doctor::Level::kOk) << plantFinding(an).text;
 }
 
@@ -111,7 +112,7 @@ TEST(Doctor, FitIsExactOnExactSamples) {
   const RcLadder l{22000, 22000, 100e-6, 100e-6};
   const double a = l.r1 * l.r2 * l.c1 * l.c2, b = l.r1 * l.c1 + l.r1 * l.c2 + l.r2 * l.c2;
   const double d = std::sqrt(b * b - 4 * a);
-  const auto fit = doctor::fitPulse(record(ladder(l), 2.51, 3.51, 0, 1, 1, false), 2, false);
+  const auto fit = doctor::fitPulse(recordPulse(ladder(l), 2.51, 3.51, 0, 1, 1, false), 2, false);
   EXPECT_NEAR(fit.k, 1, 0.01);
   EXPECT_NEAR(fit.t1 / ((b + d) / 2), 1, 0.01);
   EXPECT_NEAR(fit.t2 / ((b - d) / 2), 1, 0.01);
@@ -127,7 +128,7 @@ TEST(Doctor, NamesEachMiswiring) {
   const auto text = [&](const Circuit& c, double scale = 1) {
     std::string first;
     for (unsigned seed = 11; seed < 16; ++seed) {
-      const auto an = doctor::analysePulse(record(c, 2.51, 3.51, 2, seed, scale), lab);
+      const auto an = doctor::analysePulse(recordPulse(c, 2.51, 3.51, 2, seed, scale), lab);
       const auto& f = plantFinding(an);
       EXPECT_EQ(f.level, doctor::Level::kProblem) << f.text;
       if (first.empty()) first = f.text;
@@ -144,7 +145,7 @@ TEST(Doctor, NamesEachMiswiring) {
   // An open input that reads anything between 0 and 5 V.
   std::mt19937 gen(5);
   std::uniform_real_distribution<double> anything(0, 5);
-  doctor::Pulse open = record(ladder(lab), 2.51, 3.51, 0, 1);
+  doctor::Pulse open = recordPulse(ladder(lab), 2.51, 3.51, 0, 1);
   for (double& y : open.y) y = std::round(anything(gen) * 100) / 100;
   const auto an = doctor::analysePulse(open, lab);
   EXPECT_NE(plantFinding(an).text.find("A2 does not follow the output"), std::string::npos)

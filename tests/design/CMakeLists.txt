@@ -1,15 +1,12 @@
 # Design tests: the seed's numbers, closed forms, the firmware header, the commands.
-lazo_test(design_test design_test.cpp controller_header_test.cpp LIBS lazo_design lazo_core)
-
-# The commands as a user runs them (needs the lazo binary).
-lazo_test(design_command_test design_command_test.cpp LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(design_command_test PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")
-add_dependencies(design_command_test lazo firmware_avr)
-
-# `lazo model --time-optimal` and `lazo design --controller state-feedback` as a user runs them.
-lazo_test(control_command_test state_feedback_command_test.cpp LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(control_command_test PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")
-add_dependencies(control_command_test lazo)
+# The seed's numbers, closed forms and the firmware header (design_test.cpp,
+# controller_header_test.cpp); the commands as a user runs them (design_command_test.cpp), and
+# `lazo model --time-optimal` and `lazo design --controller state-feedback`
+# (state_feedback_command_test.cpp), which need the lazo binary.
+lazo_test(design_tests design_test.cpp controller_header_test.cpp design_command_test.cpp
+          state_feedback_command_test.cpp LIBS lazo_design lazo_core nlohmann_json::nlohmann_json)
+target_compile_definitions(design_tests PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")
+add_dependencies(design_tests lazo firmware_avr)
 
 # A header written by `lazo design --emit-header` must compile in place of the firmware's default
 # constants, with the host compiler and with avr-gcc (the firmware's own flags and core).

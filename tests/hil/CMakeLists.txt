@@ -1,22 +1,21 @@
 # HIL tests: the production .hex in simavr. They need the AVR build (firmware_avr).
-add_executable(hil_tests hil_test.cpp reply_budget_test.cpp)
-target_link_libraries(hil_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
-add_dependencies(hil_tests firmware_avr)
+# One executable, label hil: the production .hex in simavr (hil_test.cpp, reply_budget_test.cpp);
+# the controllers on the real .hex against their bounds, their double models and the predictions
+# (state_feedback_test.cpp, prediction_test.cpp); the commands as a user runs them with a designed
+# controller (hil_command_test.cpp, needs the lazo binary); the bench link: commands through the
+# harness, and the host commands through `lazo hil --pty` (bench_link_test.cpp); faults in
+# simavr: sensor faults, hangs, resets, garbage (fault_test.cpp, bootloader_test.cpp,
+# firmware/core/supervisor.hpp); foreign images (tests/hil/foreign, built in the AVR tree)
+# measured and graded as sketches (foreign_test.cpp).
+add_executable(hil_tests hil_test.cpp reply_budget_test.cpp state_feedback_test.cpp
+               prediction_test.cpp hil_command_test.cpp bench_link_test.cpp fault_test.cpp
+               bootloader_test.cpp foreign_test.cpp)
+target_link_libraries(hil_tests PRIVATE lazo_board lazo_hil lazo_sim lazo_design lazo_record
+                      lazo_telemetry nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(hil_tests PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>"
+                           LAZO_FOREIGN_DIR="${PROJECT_BINARY_DIR}/avr/foreign")
+add_dependencies(hil_tests firmware_avr lazo)
 gtest_discover_tests(hil_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
-
-# The controllers on the real .hex against their bounds, their double models and the predictions.
-add_executable(hil_controller_tests state_feedback_test.cpp prediction_test.cpp)
-target_link_libraries(hil_controller_tests PRIVATE lazo_hil lazo_sim lazo_design GTest::gtest_main)
-add_dependencies(hil_controller_tests firmware_avr)
-gtest_discover_tests(hil_controller_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
-
-# The commands as a user runs them with a designed controller (needs the lazo binary).
-add_executable(hil_command_tests hil_command_test.cpp)
-target_link_libraries(hil_command_tests PRIVATE lazo_telemetry nlohmann_json::nlohmann_json
-                      GTest::gtest_main)
-target_compile_definitions(hil_command_tests PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")
-add_dependencies(hil_command_tests lazo firmware_avr)
-gtest_discover_tests(hil_command_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
 
 # The firmware built with a K = 2.4 header (an extra AVR build at test time), against its
 # host-native run and its reports.
@@ -29,14 +28,6 @@ add_test(NAME hil_header_image
                  -DROOT=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/header_image
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/header_image.cmake)
 set_tests_properties(hil_header_image PROPERTIES LABELS hil)
-
-# The bench link: commands through the harness, and the host commands through `lazo hil --pty`.
-add_executable(bench_link_tests bench_link_test.cpp)
-target_link_libraries(bench_link_tests PRIVATE lazo_board lazo_hil lazo_sim lazo_record
-                      GTest::gtest_main)
-target_compile_definitions(bench_link_tests PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>")
-add_dependencies(bench_link_tests firmware_avr lazo)
-gtest_discover_tests(bench_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
 
 # Bad input to the bench link's commands: one line on stderr, exit 1 (usage errors 2).
 function(lazo_bench_link_refuses name regex)
@@ -57,19 +48,6 @@ lazo_bench_link_refuses(design_cli_plant_and_components "give one plant" design 
                         ${PROJECT_SOURCE_DIR}/docs/bench-link.md --r1 4700)
 lazo_bench_link_refuses(hil_cli_pty_link_needs_pty "need --pty" hil --pty-link
                         ${CMAKE_CURRENT_BINARY_DIR}/no-such-link --duration 1)
-
-# Faults in simavr: sensor faults, hangs, resets, garbage (firmware/core/supervisor.hpp).
-add_executable(hil_fault_tests fault_test.cpp bootloader_test.cpp)
-target_link_libraries(hil_fault_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
-add_dependencies(hil_fault_tests firmware_avr)
-gtest_discover_tests(hil_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
-
-# Foreign images (tests/hil/foreign, built in the AVR tree): measured and graded as sketches.
-add_executable(foreign_tests foreign_test.cpp)
-target_link_libraries(foreign_tests PRIVATE lazo_hil lazo_sim GTest::gtest_main)
-target_compile_definitions(foreign_tests PRIVATE LAZO_FOREIGN_DIR="${PROJECT_BINARY_DIR}/avr/foreign")
-add_dependencies(foreign_tests firmware_avr)
-gtest_discover_tests(foreign_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS hil TIMEOUT 600)
 
 # Arduino sketches graded (the students' of tests/sketches, the library's SeedExperiment).
 add_executable(sketch_grade_tests sketch_grade_test.cpp spin_fast_forward_test.cpp)

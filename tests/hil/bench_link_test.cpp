@@ -511,7 +511,7 @@ TEST_F(BenchLink, AFloodOfCommandsIsEachAnsweredOrCountedAsDropped) {
 using test::shellQuote;
 const auto& quote = shellQuote;
 using Background = test::BackgroundLazo;
-using Result = test::LazoRun;
+using test::LazoRun;
 
 fs::path scratch(const std::string& name) {
   const fs::path p = fs::path(::testing::TempDir()) /
@@ -521,7 +521,7 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-Result runLazo(const std::string& args, const fs::path& dir) {
+LazoRun runLazo(const std::string& args, const fs::path& dir) {
   return test::runLazoIn(args, dir);
 }
 
@@ -578,7 +578,7 @@ TEST_F(BenchLink, TunedSettingsSurviveTheNextOpenSavedOnesAPowerCycle) {
   {
     Background hil(board, dir / "hil.err");
     ASSERT_NE(test::waitForLine(dir / "hil.err", "pty: "), "");
-    Result r = runLazo("tune --port " + quote(link) + " --gain 2.4 --zero 0.9594", dir);
+    LazoRun r = runLazo("tune --port " + quote(link) + " --gain 2.4 --zero 0.9594", dir);
     ASSERT_EQ(r.status, 0) << r.err;
     {
       board::SerialPort port(link, 9600);  // a second program: the board resets
@@ -592,7 +592,7 @@ TEST_F(BenchLink, TunedSettingsSurviveTheNextOpenSavedOnesAPowerCycle) {
     r = runLazo("tune --port " + quote(link) + " --gain 2.2 --zero 0.95 --save", dir);
     ASSERT_EQ(r.status, 0) << r.err;
     hil.stop();  // the simulated board's power off: its EEPROM goes into the file
-    const Result h = hil.finish();
+    const LazoRun h = hil.finish();
     const auto j = parseJson(h.out);
     ASSERT_FALSE(j.is_discarded()) << h.out << h.err;
     EXPECT_GE(j["port_opens"].get<int>(), 2) << h.out;
@@ -643,7 +643,7 @@ TEST_F(BenchLink, PtyCarriesCommandsBothWaysAndWaitsForItsClient) {
     }
     got = bench.samples();
   }
-  const Result r = hil.finish();
+  const LazoRun r = hil.finish();
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = parseJson(r.out);
   ASSERT_FALSE(j.is_discarded()) << r.out;
@@ -679,7 +679,7 @@ TEST_F(BenchLink, PtyLinkNeverReplacesAFileAndAClientMayNeverCome) {
   const fs::path dir = scratch("link");
   const fs::path file = dir / "notes.txt";
   std::ofstream(file) << "keep me\n";
-  Result r = runLazo("hil --pty --pty-link " + quote(file.string()) + " --duration 1", dir);
+  LazoRun r = runLazo("hil --pty --pty-link " + quote(file.string()) + " --duration 1", dir);
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("is not a symlink"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -723,11 +723,11 @@ TEST_F(BenchLink, StepTestDesignTuneOnTheSimulatedUno) {
     bench.collect(250);
   }
   const fs::path model = dir / "step.json";
-  Result r = runLazo("step-test --port " + quote(link) +
-                         " --from 0 --to 4.8 --settle 3 --record 40 --timeout 10 " + "--output " +
-                         quote(model.string()) + " --csv " + quote((dir / "step.csv").string()) +
-                         " --plot " + quote((dir / "step.png").string()) + " --json",
-                     dir);
+  LazoRun r = runLazo("step-test --port " + quote(link) +
+                          " --from 0 --to 4.8 --settle 3 --record 40 --timeout 10 " + "--output " +
+                          quote(model.string()) + " --csv " + quote((dir / "step.csv").string()) +
+                          " --plot " + quote((dir / "step.png").string()) + " --json",
+                      dir);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto st = parseJson(r.out);
   ASSERT_FALSE(st.is_discarded()) << r.out;
@@ -810,11 +810,11 @@ TEST_F(BenchLink, MonitorRecordsEverythingWhileCommandsAreSent) {
                      quote((dir / "hil.txt").string()),
                  dir / "hil.err");
   EXPECT_NE(test::waitForLine(dir / "hil.err", "pty: "), "");
-  const Result m = runLazo("monitor --port " + quote(link) + " --commands --json --no-status " +
-                               "--duration 60 --csv " + quote((dir / "monitor.csv").string()) +
-                               " < " + quote((dir / "commands.txt").string()),
-                           dir);
-  const Result h = hil.finish();
+  const LazoRun m = runLazo("monitor --port " + quote(link) + " --commands --json --no-status " +
+                                "--duration 60 --csv " + quote((dir / "monitor.csv").string()) +
+                                " < " + quote((dir / "commands.txt").string()),
+                            dir);
+  const LazoRun h = hil.finish();
   ASSERT_EQ(h.status, 0) << h.err;
   ASSERT_EQ(m.status, 0) << m.err;
   const auto j = parseJson(m.out);

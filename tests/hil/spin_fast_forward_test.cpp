@@ -29,7 +29,7 @@ std::string sketchHex(const std::string& name) {
   return path;
 }
 
-hil::HilResult runOf(const std::string& image, bool fastForward) {
+hil::HilResult fastForwardRun(const std::string& image, bool fastForward) {
   sim::Scenario s;
   s.duration = 8;  // the first edge, its settling, and the start of the second
   hil::HilConfig c = hil::hilConfigFor(s, image);
@@ -39,8 +39,8 @@ hil::HilResult runOf(const std::string& image, bool fastForward) {
 }
 
 void expectTheSameRun(const std::string& image, double minimumShare) {
-  const hil::HilResult fast = runOf(image, true);
-  const hil::HilResult every = runOf(image, false);
+  const hil::HilResult fast = fastForwardRun(image, true);
+  const hil::HilResult every = fastForwardRun(image, false);
   ASSERT_GT(fast.outputSampleCycles.size(), 70u) << image;
   EXPECT_EQ(every.fastForwardedCycles, 0u);
   EXPECT_EQ(fast.cycles, every.cycles);

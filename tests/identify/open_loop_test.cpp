@@ -14,14 +14,14 @@ namespace lazo {
 namespace identify {
 namespace {
 
-struct Log {
+struct StepSamples {
   std::vector<double> t, u, y;
 };
 
 // The seed-001 ladder's step of `amplitude` at 1 s, exact, sampled every 50 ms for 20 s.
-Log ladderStep(double amplitude = 1.0) {
+StepSamples ladderStep(double amplitude = 1.0) {
   plant::PlantSimulator sim(plant::RcLadder().model());
-  Log log;
+  StepSamples log;
   for (int k = 0; k <= 400; ++k) {
     const double t = 0.05 * k, u = t >= 1 - 1e-12 ? amplitude : 0.0;
     log.t.push_back(t);
@@ -32,14 +32,14 @@ Log ladderStep(double amplitude = 1.0) {
   return log;
 }
 
-OpenLoopCheck check(const Log& log, std::size_t index = 0) {
+OpenLoopCheck check(const StepSamples& log, std::size_t index = 0) {
   return checkOpenLoopStep(log.t, log.u, log.y, findSteps(log.t, log.u, log.y), index);
 }
 
 TEST(IdentifyOpenLoop, RefusesClosedLoopTelemetry) {
   // The seed's square-wave run (48 s, host-native): u is the PI's command.
   const sim::RunResult run = sim::runHostNative(sim::Scenario());
-  Log log;
+  StepSamples log;
   for (const auto& r : run.telemetry.records) {
     log.t.push_back(r.t);
     log.u.push_back(r.u);
@@ -68,7 +68,7 @@ TEST(IdentifyOpenLoop, RefusesClosedLoopTelemetry) {
 }
 
 TEST(IdentifyOpenLoop, AcceptsTheLaddersOpenLoopStep) {
-  const Log log = ladderStep();
+  const StepSamples log = ladderStep();
   const OpenLoopCheck c = check(log);
   EXPECT_TRUE(c.openLoop) << c.reason;
   EXPECT_TRUE(c.reason.empty());
@@ -80,7 +80,7 @@ TEST(IdentifyOpenLoop, AcceptsTheLaddersOpenLoopStep) {
 
 TEST(IdentifyOpenLoop, InputToleranceIsOnePwmCount) {
   // Half a count of dither on the input passes; a 2-count wobble after the step does not.
-  Log log = ladderStep(2.5);
+  StepSamples log = ladderStep(2.5);
   const double count = 5.0 / 255.0;
   for (std::size_t k = 0; k < log.u.size(); ++k) log.u[k] += (k % 2 ? 0.5 : -0.5) * count;
   EXPECT_TRUE(check(log).openLoop) << check(log).reason;
@@ -91,7 +91,7 @@ TEST(IdentifyOpenLoop, InputToleranceIsOnePwmCount) {
 }
 
 TEST(IdentifyOpenLoop, InputMustBeConstantBeforeTheStep) {
-  Log log = ladderStep();
+  StepSamples log = ladderStep();
   log.u[5] = 0.05;  // 2.5 PWM counts, below findSteps' 10 % threshold: not a step of its own
   const OpenLoopCheck c = check(log);
   EXPECT_FALSE(c.openLoop);
@@ -101,7 +101,7 @@ TEST(IdentifyOpenLoop, InputMustBeConstantBeforeTheStep) {
 TEST(IdentifyOpenLoop, AStepThatTakesTwoSamplesIsStillOneStep) {
   // u goes 0 -> 0.5 -> 1: findSteps starts the segment at the second sample; the intermediate
   // one belongs to neither the level before nor the level after.
-  Log log = ladderStep();
+  StepSamples log = ladderStep();
   const auto onset = findSteps(log.t, log.u, log.y)[0].onset;
   log.u[onset] = 0.5;
   EXPECT_EQ(findSteps(log.t, log.u, log.y)[0].onset, onset + 1);
@@ -112,7 +112,7 @@ TEST(IdentifyOpenLoop, OutputMustBeAtRestBeforeTheStep) {
   // y still ramping at 0.1 V/s when u steps: over the 20 samples (1 s) before the step, the
   // mean of the later half exceeds the earlier one's by 0.1 V/s x 0.5 s = 0.05 V, 5 % of the
   // ~1 V response (limit 2 %).
-  Log log = ladderStep();
+  StepSamples log = ladderStep();
   for (std::size_t k = 0; k < log.t.size(); ++k) log.y[k] += 0.1 * std::min(log.t[k], 1.0) - 0.1;
   const OpenLoopCheck c = check(log);
   EXPECT_FALSE(c.openLoop);

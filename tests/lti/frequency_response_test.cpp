@@ -12,7 +12,6 @@ namespace lti {
 namespace {
 
 using Tf = TransferFunction;
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(LtiMargins, PublishedThirdOrderLoop) {
   // tf(24, [1 6 11 6]) (MATLAB/Octave margin example): GM 2.50 at 3.32 rad/s, PM 35.43 deg at

@@ -14,7 +14,6 @@ namespace lti {
 namespace {
 
 using Tf = TransferFunction;
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(LtiSimulation, FirstOrderStepAndMetrics) {
   // y = 1 - e^{-t/tau}: rise (10-90 %) tau ln 9, 2 % settling tau ln 50.
