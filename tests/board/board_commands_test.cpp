@@ -17,10 +17,12 @@
 #include "tests/support/wait_for_line.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -73,7 +75,7 @@ class Background {
  public:
   /// withPid: the first line of stdout is the command's process id (to signal it).
   explicit Background(const std::string& args, bool withPid = false) {
-    static int serial = 0;
+    static std::atomic<int> serial{0};  // the doctor cases start them from several threads
     err_ = fs::path(::testing::TempDir()) /
            ("lazo_board_cmd_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(serial++));
     const std::string cmd = std::string(withPid ? "echo $$; exec " : "") + quote(LAZO_BINARY) +
@@ -660,6 +662,19 @@ DoctorRun doctorOnSim(const std::string& name, const std::string& hilArgs) {
   return run;
 }
 
+// doctorOnSim for each (name, hil options), all at once: each is a paced simulation (--pace 20)
+// and a doctor that mostly wait on it, a few seconds of wall time and a few % of a core each;
+// one after the other they took 17-21 s. The runs in the order given.
+std::vector<DoctorRun> doctorsOnSim(const std::vector<std::pair<std::string, std::string>>& cases) {
+  std::vector<std::future<DoctorRun>> pending;
+  for (const auto& [name, hilArgs] : cases) {
+    pending.push_back(std::async(std::launch::async, doctorOnSim, name, hilArgs));
+  }
+  std::vector<DoctorRun> runs;
+  for (auto& p : pending) runs.push_back(p.get());
+  return runs;
+}
+
 // The problems a report names, "step: text" each.
 std::vector<std::string> problems(const DoctorRun& run) {
   std::vector<std::string> out;
@@ -675,14 +690,17 @@ std::vector<std::string> problems(const DoctorRun& run) {
 // 2 LSB of ADC noise: exit 0, no problem, Vcc as simulated.
 TEST(BoardCommands, DoctorAllWellOnLaddersAndSupplies) {
   requireBuild();
-  const std::pair<std::string, std::string> cases[] = {
+  std::vector<std::pair<std::string, std::string>> cases = {
       {"lab", ""},
       {"ladder_4k7", "--r1 4700 --c1 220e-6 --r2 10000 --c2 100e-6"},
       {"ladder_22k", "--r1 22000 --c1 100e-6 --r2 22000 --c2 100e-6"},
       {"vcc_4v75", "--vcc 4.75"},
       {"vcc_5v25", "--vcc 5.25"}};
-  for (const auto& [name, args] : cases) {
-    const DoctorRun run = doctorOnSim(name, args + " --adc-noise 2");
+  for (auto& c : cases) c.second += " --adc-noise 2";
+  const std::vector<DoctorRun> runs = doctorsOnSim(cases);
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string& name = cases[i].first;
+    const DoctorRun& run = runs[i];
     EXPECT_EQ(run.status, 0) << name << "\n" << run.report.dump(2) << run.err;
     EXPECT_TRUE(problems(run).empty()) << name << ": " << run.report.dump(2);
     if (name.rfind("vcc_", 0) == 0 && run.report.contains("vcc")) {
@@ -720,8 +738,12 @@ TEST(BoardCommands, DoctorNamesEachWiringFault) {
       {"c2-missing", "C2 is missing"},
       {"c1-missing", "C1 is missing"},
       {"switch-floating", "switch: the switch on pin 7 changed"}};
-  for (const auto& [wiring, expected] : cases) {
-    const DoctorRun run = doctorOnSim(wiring, "--wiring " + wiring);
+  std::vector<std::pair<std::string, std::string>> wirings;
+  for (const auto& [wiring, expected] : cases) wirings.push_back({wiring, "--wiring " + wiring});
+  const std::vector<DoctorRun> runs = doctorsOnSim(wirings);
+  for (size_t i = 0; i < std::size(cases); ++i) {
+    const auto& [wiring, expected] = cases[i];
+    const DoctorRun& run = runs[i];
     EXPECT_EQ(run.status, 1) << wiring << "\n" << run.err;
     const auto found = problems(run);
     bool named = false;
