@@ -32,9 +32,11 @@ foreach(name telemetry_parser csv_reader hex_loader command_parser)
   endif()
   if(LAZO_CLANGXX)
     set(exe ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${name})
+    # Through the compiler launcher like every other compile (ccache, or tools/time-compile.sh,
+    # which counts it in tools/build-times.sh's report).
     add_custom_command(
       OUTPUT ${exe}
-      COMMAND ${LAZO_CLANGXX} ${fuzz_flags} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp
+      COMMAND ${CMAKE_CXX_COMPILER_LAUNCHER} ${LAZO_CLANGXX} ${fuzz_flags} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp
               ${fuzz_${name}_sources} ${fuzz_${name}_libs} -o ${exe}
       DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_require.hpp
               ${fuzz_${name}_sources}
