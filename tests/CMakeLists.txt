@@ -66,3 +66,6 @@ set_tests_properties(function_lengths_refuses_planted_long_functions PROPERTIES
   PASS_REGULAR_EXPRESSION
     "grown is 83 lines, longer than its ceiling of 82.*plantedLong is 81 lines, over the limit of 80.*2 problem"
   FAIL_REGULAR_EXPRESSION "atTheLimit is")
+
+# Last: the COST of the longest tests, for ctest's first run on a fresh tree (tests/costs).
+add_subdirectory(costs)
