@@ -27,11 +27,11 @@ for arg in "$@"; do
   esac
 done
 
-# The main job's: the host compiler and CMake, the AVR toolchain, simavr, the host libraries the
+# The main job's: the host compiler, CMake and Ninja, the AVR toolchain, simavr, the host libraries the
 # lazo program links, matplotlib for its plots, and Debian's Arduino core (the source of the UNO's
 # bootloader, which the simulated UNO runs); avrdude and Chart.js for `lazo flash` and
 # `lazo dashboard`, which are small.
-packages=(cmake make g++ pkg-config gcc-avr binutils-avr avr-libc simavr libsimavr-dev libelf-dev
+packages=(cmake make ninja-build g++ pkg-config gcc-avr binutils-avr avr-libc simavr libsimavr-dev libelf-dev
           libeigen3-dev libcli11-dev nlohmann-json3-dev libglpk-dev libcpp-httplib-dev python3
           python3-matplotlib arduino-core-avr avrdude libjs-chart.js)
 # The tests' and benchmarks' only.
@@ -60,17 +60,23 @@ if ((${#missing[@]})); then
 fi
 
 ((build)) || exit 0
+# A fresh tree is configured for Ninja, which compiles a library's files without waiting for the
+# libraries it links (make's Makefiles wait: one core idled at each step of that chain,
+# docs/build.md); a tree configured before keeps its generator.
+generator=()
+[ -f build/CMakeCache.txt ] || generator=(-G Ninja)
 if ((main)); then
   # A fresh tree without the tests and benchmarks; one configured for them before keeps them.
   # Either way only the program and the images are built.
   if [ -f build/CMakeCache.txt ]; then
     cmake -S . -B build >/dev/null
   else
-    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DLAZO_BENCHMARKS=OFF \
-      >/dev/null
+    cmake -S . -B build "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
+      -DLAZO_BENCHMARKS=OFF >/dev/null
   fi
   cmake --build build -j"$(nproc)" --target lazo
 else
-  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON -DLAZO_BENCHMARKS=ON >/dev/null
+  cmake -S . -B build "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON \
+    -DLAZO_BENCHMARKS=ON >/dev/null
   cmake --build build -j"$(nproc)"
 fi
