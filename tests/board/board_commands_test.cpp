@@ -17,10 +17,12 @@
 #include "tests/support/wait_for_line.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -41,7 +43,7 @@ namespace fs = std::filesystem;
 using lazo::board_test::Pty;
 using lazo::board_test::slurp;
 
-fs::path scratch(const std::string& name) {
+fs::path commandScratch(const std::string& name) {
   return lazo::board_test::scratch("lazo_board_cmd_", name);
 }
 
@@ -73,7 +75,7 @@ class Background {
  public:
   /// withPid: the first line of stdout is the command's process id (to signal it).
   explicit Background(const std::string& args, bool withPid = false) {
-    static int serial = 0;
+    static std::atomic<int> serial{0};  // the doctor cases start them from several threads
     err_ = fs::path(::testing::TempDir()) /
            ("lazo_board_cmd_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(serial++));
     const std::string cmd = std::string(withPid ? "echo $$; exec " : "") + quote(LAZO_BINARY) +
@@ -204,7 +206,7 @@ TEST(BoardCommands, FlashDryRunWithoutABoardShowsTheCommandForOne) {
 
 TEST(BoardCommands, FlashWithAFakeAvrdude) {
   requireBuild();
-  const fs::path dir = scratch("flash");
+  const fs::path dir = commandScratch("flash");
   Pty pty;
   const std::string common = " --port " + pty.slave + " --hex " + quote(LAZO_FIRMWARE_HEX);
   const fs::path ok = fakeAvrdude(dir, "avrdude: 2030 bytes of flash verified\\n", 0);
@@ -239,7 +241,7 @@ TEST(BoardCommands, FlashWithAFakeAvrdude) {
 
 TEST(BoardCommands, FlashFailuresAreOneLine) {
   requireBuild();
-  const fs::path dir = scratch("flash_bad");
+  const fs::path dir = commandScratch("flash_bad");
   Pty pty;
   const std::string hex = " --hex " + quote(LAZO_FIRMWARE_HEX);
   expectFailure("flash --avrdude lazo-no-such-avrdude --port " + pty.slave + hex,
@@ -259,7 +261,7 @@ TEST(BoardCommands, FlashFailuresAreOneLine) {
 
 TEST(BoardCommands, MonitorAndCompareBadInput) {
   requireBuild();
-  const fs::path dir = scratch("bad");
+  const fs::path dir = commandScratch("bad");
   std::ofstream(dir / "file") << "x";
   expectFailure("monitor --port " + quote((dir / "file").string()) + " --csv " +
                     quote((dir / "m.csv").string()),
@@ -309,7 +311,7 @@ TEST(BoardCommands, MonitorAndCompareBadInput) {
 // by the harness.)
 TEST(BoardCommands, MonitorKeepsEveryLineThroughGarbageAndReset) {
   requireBuild();
-  const fs::path dir = scratch("monitor");
+  const fs::path dir = commandScratch("monitor");
   const PtyRun run = runOnPty(dir,
                               "--duration 4 --pace 10 --inject-garbage '1.55:\\x01gar\\xffbage\\n' "
                               "--inject-garbage '2.55:noise' --reset-at 3.03",
@@ -374,7 +376,7 @@ TEST(BoardCommands, MonitorKeepsEveryLineThroughGarbageAndReset) {
 // printed step (0.01 V) per line and per edge, host-native and simavr.
 TEST(BoardCommands, CompareAPtyRunWithItsReplay) {
   requireBuild();
-  const fs::path dir = scratch("compare");
+  const fs::path dir = commandScratch("compare");
   // --plain: the harness stamps each line when its last byte leaves, so the longer checked lines
   // the monitor would switch to after the first line would move the later edges by 14 ms.
   const PtyRun run =
@@ -432,7 +434,7 @@ TEST(BoardCommands, CompareAPtyRunWithItsReplay) {
 // 7.1 s (mid-edge), whose second line already differs from a start at rest.
 TEST(BoardCommands, CompareSaysWhenALogBeginsMidRun) {
   requireBuild();
-  const fs::path dir = scratch("midrun");
+  const fs::path dir = commandScratch("midrun");
   const fs::path full = dir / "full.csv", tail = dir / "tail.csv";
   ASSERT_EQ(runLazo("sim --duration 24 --no-plot --csv " + quote(full.string())).status, 0);
   {
@@ -474,7 +476,7 @@ TEST(BoardCommands, CompareSaysWhenALogBeginsMidRun) {
 // square wave when the log starts, at a phase set by wall-clock time).
 TEST(BoardCommands, CompareTakesTheControllerFromTheRecording) {
   requireBuild();
-  const fs::path dir = scratch("recorded_sf");
+  const fs::path dir = commandScratch("recorded_sf");
   const std::string link = (dir / "uno").string();
   Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
                  " --controller state-feedback --duration 45 --pace 20 --no-compare --no-plot "
@@ -513,7 +515,7 @@ TEST(BoardCommands, CompareTakesTheControllerFromTheRecording) {
 // A dashboard that cannot listen (the port is taken) fails before it writes its CSV.
 TEST(BoardCommands, ADashboardOnATakenPortWritesNothing) {
   requireBuild();
-  const fs::path dir = scratch("dashboard_port");
+  const fs::path dir = commandScratch("dashboard_port");
   const int taken = ::socket(AF_INET, SOCK_STREAM, 0);
   ASSERT_GE(taken, 0);
   sockaddr_in address{};
@@ -538,7 +540,7 @@ TEST(BoardCommands, ADashboardOnATakenPortWritesNothing) {
 // with --save it does not.
 TEST(BoardCommands, TuneWithoutSaveSaysWhatUndoesIt) {
   requireBuild();
-  const fs::path dir = scratch("tune_note");
+  const fs::path dir = commandScratch("tune_note");
   const std::string link = (dir / "uno").string();
   Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
                  " --duration 60 --pace 20 --no-compare --no-plot --json --csv " +
@@ -562,7 +564,7 @@ TEST(BoardCommands, TuneWithoutSaveSaysWhatUndoesIt) {
 // live and saved, and tune says what it left. Read back with `?` after `load` (the EEPROM's).
 TEST(BoardCommands, TuneWithAStateFeedbackRecordLeavesTheSavedPi) {
   requireBuild();
-  const fs::path dir = scratch("tune_sf");
+  const fs::path dir = commandScratch("tune_sf");
   const fs::path sf = dir / "sf.json";
   const Result design = runLazo("design --controller state-feedback --json");
   ASSERT_EQ(design.status, 0) << design.err;
@@ -611,7 +613,7 @@ TEST(BoardCommands, TuneWithAStateFeedbackRecordLeavesTheSavedPi) {
 // 10: a host's delay counts ten times); its run time printed.
 TEST(BoardCommands, DoctorAllWellOnTheSimulatedBoard) {
   requireBuild();
-  const fs::path dir = scratch("doctor");
+  const fs::path dir = commandScratch("doctor");
   const std::string link = (dir / "uno").string();
   Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
                  " --duration 40 --pace 10 --adc-noise 2 --no-compare --no-plot --json --csv " +
@@ -643,7 +645,7 @@ struct DoctorRun {
 };
 
 DoctorRun doctorOnSim(const std::string& name, const std::string& hilArgs) {
-  const fs::path dir = scratch("doctor_" + name);
+  const fs::path dir = commandScratch("doctor_" + name);
   const std::string link = (dir / "uno").string();
   Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
                  " --duration 40 --pace 20 --no-compare --no-plot --json --csv " +
@@ -658,6 +660,19 @@ DoctorRun doctorOnSim(const std::string& name, const std::string& hilArgs) {
   run.report = nlohmann::json::parse(r.out, nullptr, false);
   EXPECT_FALSE(run.report.is_discarded()) << r.out << r.err;
   return run;
+}
+
+// doctorOnSim for each (name, hil options), all at once: each is a paced simulation (--pace 20)
+// and a doctor that mostly wait on it, a few seconds of wall time and a few % of a core each;
+// one after the other they took 17-21 s. The runs in the order given.
+std::vector<DoctorRun> doctorsOnSim(const std::vector<std::pair<std::string, std::string>>& cases) {
+  std::vector<std::future<DoctorRun>> pending;
+  for (const auto& [name, hilArgs] : cases) {
+    pending.push_back(std::async(std::launch::async, doctorOnSim, name, hilArgs));
+  }
+  std::vector<DoctorRun> runs;
+  for (auto& p : pending) runs.push_back(p.get());
+  return runs;
 }
 
 // The problems a report names, "step: text" each.
@@ -675,14 +690,17 @@ std::vector<std::string> problems(const DoctorRun& run) {
 // 2 LSB of ADC noise: exit 0, no problem, Vcc as simulated.
 TEST(BoardCommands, DoctorAllWellOnLaddersAndSupplies) {
   requireBuild();
-  const std::pair<std::string, std::string> cases[] = {
+  std::vector<std::pair<std::string, std::string>> cases = {
       {"lab", ""},
       {"ladder_4k7", "--r1 4700 --c1 220e-6 --r2 10000 --c2 100e-6"},
       {"ladder_22k", "--r1 22000 --c1 100e-6 --r2 22000 --c2 100e-6"},
       {"vcc_4v75", "--vcc 4.75"},
       {"vcc_5v25", "--vcc 5.25"}};
-  for (const auto& [name, args] : cases) {
-    const DoctorRun run = doctorOnSim(name, args + " --adc-noise 2");
+  for (auto& c : cases) c.second += " --adc-noise 2";
+  const std::vector<DoctorRun> runs = doctorsOnSim(cases);
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string& name = cases[i].first;
+    const DoctorRun& run = runs[i];
     EXPECT_EQ(run.status, 0) << name << "\n" << run.report.dump(2) << run.err;
     EXPECT_TRUE(problems(run).empty()) << name << ": " << run.report.dump(2);
     if (name.rfind("vcc_", 0) == 0 && run.report.contains("vcc")) {
@@ -720,8 +738,12 @@ TEST(BoardCommands, DoctorNamesEachWiringFault) {
       {"c2-missing", "C2 is missing"},
       {"c1-missing", "C1 is missing"},
       {"switch-floating", "switch: the switch on pin 7 changed"}};
-  for (const auto& [wiring, expected] : cases) {
-    const DoctorRun run = doctorOnSim(wiring, "--wiring " + wiring);
+  std::vector<std::pair<std::string, std::string>> wirings;
+  for (const auto& [wiring, expected] : cases) wirings.push_back({wiring, "--wiring " + wiring});
+  const std::vector<DoctorRun> runs = doctorsOnSim(wirings);
+  for (size_t i = 0; i < std::size(cases); ++i) {
+    const auto& [wiring, expected] = cases[i];
+    const DoctorRun& run = runs[i];
     EXPECT_EQ(run.status, 1) << wiring << "\n" << run.err;
     const auto found = problems(run);
     bool named = false;
@@ -734,7 +756,7 @@ TEST(BoardCommands, DoctorNamesEachWiringFault) {
 
 TEST(BoardCommands, MonitorReconnects) {
   requireBuild();
-  const fs::path dir = scratch("reconnect");
+  const fs::path dir = commandScratch("reconnect");
   const std::string link = (dir / "uno").string();
   Background monitor("monitor --reconnect --port " + quote(link) + " --csv " +
                      quote((dir / "monitor.csv").string()) +
@@ -763,7 +785,7 @@ TEST(BoardCommands, MonitorReconnects) {
 // sent), the journal and every temporary gone, metrics printed, exit 0.
 void monitorStopsCleanlyOn(int signal, const std::string& name) {
   requireBuild();
-  const fs::path dir = scratch("signal_" + name);
+  const fs::path dir = commandScratch("signal_" + name);
   const std::string link = (dir / "uno").string();
   // --reconnect keeps the monitor waiting after the run, until the signal.
   Background monitor("monitor --reconnect --port " + quote(link) + " --csv " +
@@ -812,7 +834,7 @@ TEST(BoardCommands, StepTestWaitsForStillnessOnASlowLadder) {
   const double a2 = r1 * c1 * r2 * c2, a1 = r1 * c1 + r1 * c2 + r2 * c2;
   const double disc = std::sqrt(a1 * a1 - 4 * a2);
   const double truth[2] = {(-a1 + disc) / (2 * a2), (-a1 - disc) / (2 * a2)};
-  const fs::path dir = scratch("step_slow");
+  const fs::path dir = commandScratch("step_slow");
   const std::string link = (dir / "uno").string();
   Background hil("hil --pty --wait-client 60 --pty-link " + quote(link) +
                      " --duration 600 --pace 20 --no-compare --no-plot --json --r1 22e3 --r2 22e3 "
