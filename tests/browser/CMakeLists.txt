@@ -10,5 +10,8 @@ foreach(mode sim port)
   add_test(NAME ${name}
            COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}
                    -DWORK=${work} -DLAZO=$<TARGET_FILE:lazo> -P ${driver})
-  set_tests_properties(${name} PROPERTIES LABELS browser RESOURCE_LOCK browser TIMEOUT 180)
+  # Alone (RUN_SERIAL): the sim mode compares the page's u with the paced run's prediction,
+  # which two tests a core (tools/test-all.sh) once put 2 counts off (docs/build.md).
+  set_tests_properties(${name} PROPERTIES LABELS browser RESOURCE_LOCK browser RUN_SERIAL TRUE
+                                          TIMEOUT 180)
 endforeach()
