@@ -234,7 +234,7 @@ void Application::prepareNextControl() {
   if (loopMode_ == LoopMode::kAuto && live().controller.kind == ControllerKind::kPi) {
     pi_.update();
   } else {
-    sf_.update();
+    sf_.update(snapshot_.referenceQ1);
   }
 }
 

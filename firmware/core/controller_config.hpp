@@ -22,8 +22,13 @@ constexpr ControllerKind kKind = ControllerKind::kPi;
 /// `lazo design --controller state-feedback` on the seed's plant (R1 9.96 k, C1 94.5 uF, R2 9.86 k,
 /// C2 94.7 uF), its default weights; tests/core/state_feedback_test.cpp checks that the design
 /// still gives these.
-constexpr StateFeedbackConstants kStateFeedback = {
-    {-3072, 1501, 1498, -1582}, {3141, 168}, {3282, 32754}, 197, {-8599, 846, -1024}, 5683, 4580};
+constexpr StateFeedbackConstants kStateFeedback = {{-3072, 1501, 1498, -1582},
+                                                   {3141, 168},
+                                                   {15197, 32754},
+                                                   26477,
+                                                   {-8599, 4800, -1024},
+                                                   5683,
+                                                   5075};
 }  // namespace controller_constants
 }  // namespace core
 }  // namespace lazo

@@ -20,8 +20,9 @@ namespace core {
 
 /// Format version of ControllerRecord and Settings; a record of another version is not read. 3:
 /// Settings::squareHalfPeriodSamples (an EEPROM slot of version 2 fails its CRC, whose place
-/// moved, or else its format: the board starts as from a corrupt or invalid EEPROM).
-constexpr uint8_t kRecordFormat = 3;
+/// moved, or else its format: the board starts as from a corrupt or invalid EEPROM). 4: the state
+/// feedback's md in Q15 (was Q18) and its rest at the edges of the reference.
+constexpr uint8_t kRecordFormat = 4;
 
 struct ControllerRecord {
   uint8_t format;          ///< kRecordFormat

@@ -10,11 +10,11 @@ static_assert(offsetof(StateFeedbackConstants, md) == offsetof(StateFeedbackCons
 
 namespace {
 constexpr int32_t kStateBound = int32_t(4096) << 16;  // LSB Q16: far outside 0..1024
-// The disturbance estimate: the ladder's DC gain is 1 whatever its parts, so a healthy plant
-// needs a few LSB; a sensor that lies for an hour would push it towards a whole span, and the
-// law would then hold u at a rail long after the sensor recovered. 256 LSB (1.25 V) is what
-// the law may add or take away at most.
-constexpr int32_t kDisturbanceBound = int32_t(256) << 16;
+// The disturbance estimate: an unloaded ladder needs a few LSB, a load across C2 up to
+// (1 - its DC gain) u (47 kOhm at the +20 % corner: 1.27 V at 2.5 V). It holds while u is at a
+// limit (see update()), so a lying sensor, which drives u to a rail, does not wind it up; 512
+// LSB (2.5 V) is what the law may add or take away at most.
+constexpr int32_t kDisturbanceBound = int32_t(512) << 16;
 // A restart's plant counts as at rest when its output is within this of the input's level: the
 // PWM's 4-LSB steps and a few LSB of disturbance (LSB Q16).
 constexpr int32_t kRestBand = int32_t(8) << 16;
@@ -98,16 +98,27 @@ uint8_t StateFeedback::output(int16_t referenceQ1, uint16_t adc) {
   return c;
 }
 
-void StateFeedback::update() {
-  // Correction with the innovation of the output read at this sample: v1, v2 by m (Q15), d by md
-  // (Q18, the next constant), then d bounded. Loops rather than unrolled products: this phase is
-  // off the ADC-to-PWM path and the loops keep the image small.
+void StateFeedback::update(int16_t referenceQ1) {
+  // The integral action rests through an edge of the reference (a step of kIntegralRestStepQ1 or
+  // more, as one unsigned compare): over the bang and kIntegralRestSamples of the tail after it,
+  // the innovation is mostly a corner's model error (its other time constants), which an estimate
+  // fast enough for a load would take for a disturbance and carry past the edge. Outside an edge
+  // d needs no anti-windup of its own: the prediction uses the count written, so the estimate
+  // stays the plant's under saturation, and kDisturbanceBound limits it.
+  const uint16_t step = uint16_t(referenceQ1 - lastReferenceQ1_ + (kIntegralRestStepQ1 - 1));
+  lastReferenceQ1_ = referenceQ1;
+  if (step > uint16_t(2 * kIntegralRestStepQ1 - 2)) integralRest_ = kIntegralRestSamples;
+  // Correction with the innovation of the output read at this sample: v1, v2 and (outside a rest)
+  // d by m and md (Q15, read as one row of the constants: no padding, checked above), then d
+  // bounded. Loops rather than unrolled products: this phase is off the ADC-to-PWM path and the
+  // loops keep the image small.
   const int32_t innovation = (int32_t(yHalf_) << 15) - z_[1];
-  // m[0], m[1], then md, read as one row of the constants (no padding: checked above).
   const int16_t* m =
       reinterpret_cast<const int16_t*>(k_) + offsetof(StateFeedbackConstants, m) / sizeof(int16_t);
-  for (uint8_t i = 0; i < 2; ++i) z_[i] += mulShift<15>(m[i], innovation);
-  z_[2] = bounded(z_[2] + mulShift<18>(m[2], innovation), kDisturbanceBound);
+  const uint8_t corrected = integralRest_ != 0 ? 2 : 3;
+  for (uint8_t i = 0; i < corrected; ++i) z_[i] += mulShift<15>(m[i], innovation);
+  z_[2] = bounded(z_[2], kDisturbanceBound);
+  if (integralRest_ != 0 && pwm_ != lo_ && pwm_ != hi_) --integralRest_;
   // Prediction in delta form, x + (A - I) x + B (u + d): the small A - I keeps its precision.
   const int32_t input = pwmToLsbQ16(pwm_) + z_[2];
   int32_t next[2];
@@ -125,14 +136,14 @@ void StateFeedback::restart(uint16_t adc, uint8_t pwm) {
   // v1 = v2 = y. A plant at rest (y within kRestBand of the input's level) has d = y - u, which
   // makes the start bumpless (a warm reset, a switch between edges). In mid-edge y - u is no
   // disturbance but the edge itself (u at a rail: up to 5 V): d = 0 there, since a ladder's DC
-  // gain is 1. (Taken as d, clamped to 1.25 V, it left an offset of 0.14 V that the slow estimate
-  // of d, time constant 45 min, kept.) v1, wrong in mid-edge, the observer corrects within a
-  // second.
+  // gain is 1 (a loaded plant's d the estimate finds within seconds once u leaves the rail).
+  // (Taken as d, clamped to 1.25 V, it left an offset of 0.14 V that the estimate of d of then,
+  // time constant 45 min, kept.) v1, wrong in mid-edge, the observer corrects within a second.
   const int32_t y = (int32_t(2 * adc + 1)) << 15;
   z_[0] = y;
   z_[1] = y;
   const int32_t atRest = y - pwmToLsbQ16(pwm);
-  z_[2] = atRest <= kRestBand && atRest >= -kRestBand ? atRest : 0;
+  z_[2] = uint32_t(atRest + kRestBand) <= uint32_t(2 * kRestBand) ? atRest : 0;  // |atRest| <= band
   pwm_ = pwm;
   prepare();
 }

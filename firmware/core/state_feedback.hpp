@@ -7,7 +7,9 @@
 ///   update phase  z^(k) = z^-(k) + M (y(k) - v2^-(k))          (after the PWM write)
 ///                 z^-(k+1) = z^ + (A - I) x^ + B (u_applied + d^)   (x = [v1, v2], d constant)
 ///                 P(k+1) = p . z^-(k+1)
-/// The observer sees the applied input (after clamping and quantisation): no windup. The design
+/// The observer sees the applied input (after clamping and quantisation): no windup, d^ included.
+/// d^ (time constant 2.4 s) takes no correction through an edge of the reference (its bang and
+/// 3 s of its tail), where the innovation is mostly a corner's model error. The design
 /// is made on the host (host/control, `lazo design --controller state-feedback`) and converted to
 /// these constants by host/record.
 ///
@@ -16,21 +18,23 @@
 /// or 1024 LSB (255), the UNO's (c + 1)/256 duty.
 // clang-format off
 ///   quantity        format                         range used (nominal design)
-///   z^-, z^         int32, LSB x 2^16 (Q16)        v 0..1024 (clamped to +-4096), d +-0.1 LSB
-///                                                  (clamped to +-256: no lasting windup)
+///   z^-, z^         int32, LSB x 2^16 (Q16)        v 0..1024 (clamped to +-4096), d +-2 LSB
+///                                                  unloaded (clamped to +-512 LSB: 2.5 V)
 ///   P, u_req        int32, LSB x 2^8 (Q8)          -30000..+32000 LSB
 ///   aMinusI[4]      int16, Q14 (+-2)               A - I = [[-0.187, 0.092], [0.091, -0.097]]
 ///   b[2]            int16, Q15 (+-1)               [0.096, 0.005]
-///   m[2]            int16, Q15 (+-1)               [0.100, 0.9996]
-///   md              int16, Q18 (+-0.125)           7.5e-4
-///   p[3]            int16, Q10 (+-32)              [-8.40, 0.83, -1.00]
+///   m[2]            int16, Q15 (+-1)               [0.464, 0.9996]
+///   md              int16, Q15 (+-1)               0.808 (d's time constant 2.4 s)
+///   p[3]            int16, Q10 (+-32)              [-8.40, 4.69, -1.00]
 ///   kr              int16, Q8, LSB per SignalQ1    Kr x 1024/2046 = 22.2
-///   gy              int16, Q8, LSB per half LSB    gy / 2 = 17.9
+///   gy              int16, Q8, LSB per half LSB    gy / 2 = 19.8
 // clang-format on
 /// Products are 16 x 32 bits (mulShift: on the AVR eight 8 x 8 multiplies), floor(c v / 2^16)
 /// exact, then shifted to the result's format: exact for shifts of 16 and more, within
 /// 2^(16 - shift) - 1 units below (3 units of Q16 at most, 5e-5 LSB).
 #include <stdint.h>
+
+#include "signal_format.hpp"
 
 namespace lazo {
 namespace core {
@@ -39,7 +43,7 @@ struct StateFeedbackConstants {
   int16_t aMinusI[4];  ///< Q14: a11 - 1, a12, a21, a22 - 1 of the ZOH plant at Ts
   int16_t b[2];        ///< Q15
   int16_t m[2];        ///< Q15: correction of v1, v2 per LSB of innovation
-  int16_t md;          ///< Q18: correction of d
+  int16_t md;          ///< Q15: correction of d
   int16_t p[3];        ///< Q10: P = p . z^-
   int16_t kr;          ///< Q8: LSB of u per SignalQ1 of reference
   int16_t gy;          ///< Q8: LSB of u per half LSB of output (2 n + 1 for ADC code n)
@@ -72,6 +76,14 @@ inline int32_t pwmToLsbQ16(uint8_t counts) {
   return counts == 0 ? 0 : int32_t(counts == 255 ? 1024 : 4 * (int16_t(counts) + 1)) << 16;
 }
 
+/// The rest of the integral action at an edge of the reference (StateFeedback::update): a step
+/// of kIntegralRestStepVolts or more (the edge engine's threshold) starts it; it lasts while the
+/// count written is at a limit, then kIntegralRestSamples samples more (3 s: the tails of the
+/// +-20 % corners' edges, `lazo hil --table --adc-noise 2 --noise-seeds 10`).
+constexpr double kIntegralRestStepVolts = 0.2;
+constexpr int16_t kIntegralRestStepQ1 = voltsToSignalQ1(kIntegralRestStepVolts);
+constexpr uint8_t kIntegralRestSamples = 30;
+
 class StateFeedback {
  public:
   /// The constants are read where they are (the live settings); lo..hi: PWM limits.
@@ -84,7 +96,7 @@ class StateFeedback {
   /// Output phase: the PWM count for this sample's reference (SignalQ1) and ADC code.
   uint8_t output(int16_t referenceQ1, uint16_t adc);
   /// Update phase: correction with this sample's output, prediction with the count written.
-  void update();
+  void update(int16_t referenceQ1);
   /// Instead of output() when another law (or manual mode) drives the plant: the estimate follows
   /// it with this sample's ADC code and the count written.
   void observe(uint16_t adc, uint8_t pwm) {
@@ -104,9 +116,11 @@ class StateFeedback {
   const StateFeedbackConstants* k_ = nullptr;
   int32_t z_[3] = {};  // v1, v2, d
   int32_t p_ = 0;
-  int16_t yHalf_ = 0;        // 2 n + 1 of the last output()
-  uint8_t pwm_ = 0;          // the count of the last output()
-  uint8_t lo_ = 0, hi_ = 0;  // configure() sets them; zero: the instance needs no .data
+  int16_t yHalf_ = 0;            // 2 n + 1 of the last output()
+  uint8_t pwm_ = 0;              // the count of the last output()
+  int16_t lastReferenceQ1_ = 0;  // the reference of the last update()
+  uint8_t integralRest_ = 0;     // samples left in which d takes no correction
+  uint8_t lo_ = 0, hi_ = 0;      // configure() sets them; zero: the instance needs no .data
 };
 
 }  // namespace core

@@ -120,7 +120,7 @@ std::vector<EdgeMetrics> squareWaveEdges(const ExperimentResult& res, const Expe
   return edges;
 }
 
-ExperimentResult run(SampledController& law, const lti::StateSpace& plantModel,
+ExperimentResult run(SampledController& law, const plant::PlantSchedule& plantModel,
                      const ExperimentOptions& o, const std::function<void()>& afterStart,
                      const std::function<void(double)>& afterSample) {
   validate(o);
@@ -217,12 +217,12 @@ std::optional<double> EdgeMetrics::ratioDense() const {
   return *settlingDense / *bound;
 }
 
-ExperimentResult runExperiment(SampledController& controller, const lti::StateSpace& plant,
+ExperimentResult runExperiment(SampledController& controller, const plant::PlantSchedule& plant,
                                const ExperimentOptions& options) {
   return run(controller, plant, options, {}, {});
 }
 
-ExperimentResult runExperiment(const StateFeedbackDesign& design, const lti::StateSpace& plant,
+ExperimentResult runExperiment(const StateFeedbackDesign& design, const plant::PlantSchedule& plant,
                                const ExperimentOptions& options) {
   StateFeedbackLaw law(design);
   LawRanges ranges;
@@ -244,6 +244,30 @@ ExperimentResult runExperiment(const StateFeedbackDesign& design, const lti::Sta
   });
   r.ranges = ranges;
   return r;
+}
+
+Rejection rejection(const ExperimentResult& result, double from) {
+  Rejection j;
+  const size_t n = result.t.size();
+  size_t begin = 0;
+  while (begin < n && result.t[begin] < from - 1e-9) ++begin;
+  if (begin == n) throw std::invalid_argument("rejection: no sample after the disturbance");
+  // The first index after which every sample is within `band` of r; n when the last is outside.
+  const auto within = [&](auto band) -> std::optional<double> {
+    size_t first = begin;
+    for (size_t i = begin; i < n; ++i) {
+      if (std::fabs(result.y[i] - result.r[i]) > band(i)) first = i + 1;
+    }
+    if (first == n) return std::nullopt;
+    return first == begin ? 0.0 : result.t[first] - result.t[begin];
+  };
+  for (size_t i = begin; i < n; ++i) {
+    j.peakError = std::max(j.peakError, std::fabs(result.y[i] - result.r[i]));
+  }
+  j.backInBand = within([&](size_t i) { return analysis::kBand * std::fabs(result.r[i]); });
+  j.withinOneCount = within([](size_t) { return kLsb; });
+  j.finalError = result.r[n - 1] - result.y[n - 1];
+  return j;
 }
 
 BoundTable::BoundTable(lti::StateSpace plant, TimeOptimalOptions options)

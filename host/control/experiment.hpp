@@ -13,6 +13,7 @@
 #include "host/control/state_feedback.hpp"
 #include "host/control/time_optimal.hpp"
 #include "host/lti/state_space.hpp"
+#include "host/plant/rc_ladder.hpp"
 
 namespace lazo {
 namespace control {
@@ -93,13 +94,27 @@ struct ExperimentResult {
   std::optional<LawRanges> ranges;  ///< state feedback only
 };
 
-/// Runs `controller` on `plant` (continuous SISO model, exact between input changes).
-ExperimentResult runExperiment(SampledController& controller, const lti::StateSpace& plant,
+/// Runs `controller` on `plant` (continuous SISO model, exact between input changes; a schedule
+/// switches it, or adds an input offset, at given times: plant/disturbances.hpp). A half period
+/// longer than the duration holds the reference at `high` throughout.
+ExperimentResult runExperiment(SampledController& controller, const plant::PlantSchedule& plant,
                                const ExperimentOptions& options);
 /// Runs the state-feedback law of `design` on `plant` (which may differ from design.plant) and
 /// records the law's ranges.
-ExperimentResult runExperiment(const StateFeedbackDesign& design, const lti::StateSpace& plant,
+ExperimentResult runExperiment(const StateFeedbackDesign& design, const plant::PlantSchedule& plant,
                                const ExperimentOptions& options);
+
+/// How a loop held at a constant reference answers a disturbance from time `from` on (a run of
+/// runExperiment whose plant schedule changes at `from`), on the true output at the samples.
+struct Rejection {
+  double peakError = 0;  ///< V, largest |y - r| from `from` on
+  /// s from `from` to the first sample after which every sample is within 2 % of r (0: it never
+  /// left the band); empty: the last sample is outside.
+  std::optional<double> backInBand;
+  std::optional<double> withinOneCount;  ///< the same within one ADC count (5/1024 V)
+  double finalError = 0;                 ///< V, r - y at the last sample
+};
+Rejection rejection(const ExperimentResult& result, double from);
 
 /// Bounds of a plant's edges, computed once per distinct (from, to).
 class BoundTable {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "firmware/core/state_feedback.hpp"
 #include "host/control/riccati.hpp"
 #include "host/lti/eigenvalues.hpp"
 
@@ -172,12 +173,24 @@ void StateFeedbackLaw::initialise(double y, double u) {
 
 double StateFeedbackLaw::output(double r, double y) {
   y_ = y;
+  r_ = r;
   return p_ + d_.kr * r - d_.gy * y;
 }
 
 void StateFeedbackLaw::update(double uApplied) {
   innovation_ = y_ - d_.ca.dot(zPred_);
   zCorr_ = zPred_ + d_.m * innovation_;
+  // The firmware's rest of the integral action (core::StateFeedback::update): a reference step
+  // of core::kIntegralRestStepVolts or more starts it; it lasts while u is at a limit and
+  // core::kIntegralRestSamples samples more, in which d takes no correction.
+  if (std::fabs(r_ - lastR_) >= core::kIntegralRestStepVolts)
+    integralRest_ = core::kIntegralRestSamples;
+  lastR_ = r_;
+  const bool rest = integralRest_ > 0;
+  if (rest && uApplied > d_.uMin && uApplied < d_.uMax) --integralRest_;
+  if (rest) {
+    zCorr_(zCorr_.size() - 1) = zPred_(zPred_.size() - 1);
+  }
   scratch_.noalias() = d_.aa * zCorr_;
   zPred_ = scratch_ + d_.ba * uApplied;
   p_ = d_.pRow.dot(zPred_);

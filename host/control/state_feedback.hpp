@@ -11,6 +11,9 @@
 ///   control     u_req(k) = Kr r(k) - Kaug z^(k),  Kaug = [K, 1],  Kr = Nu + K Nx
 ///               u(k)     = clamp(u_req(k), uMin, uMax)  (the firmware also quantises to the PWM)
 ///   prediction  z^-(k+1) = Aa z^(k) + Ba u(k)   (the observer sees the APPLIED input: no windup)
+///   (through a rest of the integral action, as the firmware's: a reference step of 0.2 V or
+///   more, the samples at uMin or uMax after it and core::kIntegralRestSamples more, the
+///   prediction keeps d as it was; the output still uses the whole correction)
 /// Split for a short ADC-to-PWM path:
 ///   output phase  u_req(k) = P(k) + Kr r(k) - gy y(k),  gy = Kaug M,  P(k) = pRow z^-(k),
 ///                 pRow = -Kaug (I - M Ca)
@@ -120,6 +123,8 @@ class StateFeedbackLaw : public SampledController {
   StateFeedbackDesign d_;
   Eigen::VectorXd zPred_, zCorr_, scratch_;
   double p_ = 0, y_ = 0, innovation_ = 0;
+  double r_ = 0, lastR_ = 0;  // the reference of the last output() and of the last update()
+  int integralRest_ = 0;      // as the firmware's: samples left in which d takes no correction
 };
 
 }  // namespace control

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "firmware/core/board.hpp"
+#include "host/plant/disturbances.hpp"
 
 namespace lazo {
 namespace control {
@@ -44,7 +45,7 @@ StateFeedbackWeights ladderWeights(double q1, double q2, double w1, double w2, d
 }
 
 StateFeedbackWeights defaultLadderWeights() {
-  return ladderWeights(124, 8610, 0.0275, 0.0583, 3.32e-8, 1);
+  return ladderWeights(124, 8610, 0.0275, 0.0583, 0.04, 1);
 }
 
 RobustEvaluator::RobustEvaluator(const plant::RcLadder& nominal, const RobustTuningOptions& o)
@@ -77,6 +78,27 @@ RobustEvaluator::RobustEvaluator(const plant::RcLadder& nominal, const RobustTun
   if (o.stressNoiseLsb > 0) {
     for (int s = 0; s < o.stressSeeds; ++s) add(nominal, -1, 1, o.stressNoiseLsb);
   }
+  // The disturbances: the circuit as `lazo sim --load R@T` or `--input-offset V@T` wires it.
+  if (!(o.rejectionReference > 0 && o.rejectionReference < 5 && o.rejectionStart > 0 &&
+        o.rejectionAfter > 0)) {
+    throw std::invalid_argument(
+        "robust evaluation: the rejection runs need a reference in (0, 5) V and positive times");
+  }
+  std::vector<plant::Disturbance> events;
+  for (double load : o.rejectionLoads) {
+    events.push_back({plant::Disturbance::Kind::kLoad, o.rejectionStart, load});
+  }
+  for (double v : o.rejectionOffsets) {
+    events.push_back({plant::Disturbance::Kind::kInputOffset, o.rejectionStart, v});
+  }
+  for (const auto& e : events) {
+    for (const auto& p : plants) {
+      const plant::Disturbances d{{e}};
+      disturbances_.push_back({p.second, e.kind == plant::Disturbance::Kind::kLoad ? e.value : 0,
+                               e.kind == plant::Disturbance::Kind::kLoad ? 0 : e.value,
+                               d.schedule(p.first)});
+    }
+  }
   TimeOptimalOptions bound = o.bound;
   bound.uMin = o.design.uMin;
   bound.uMax = o.design.uMax;
@@ -102,6 +124,27 @@ RobustEvaluator::RobustEvaluator(const plant::RcLadder& nominal, const RobustTun
     }
     cases_[i].bounds = j;
     if (o.progress) o.progress("time-optimal bounds", int(i + 1), int(cases_.size()), 0);
+  }
+}
+
+void RobustEvaluator::evaluateRejections(const StateFeedbackDesign& design,
+                                         RobustEvaluation& ev) const {
+  ExperimentOptions x = options_.experiment;
+  x.noiseLsb = 0;
+  x.duration = options_.rejectionStart + options_.rejectionAfter;
+  x.high = options_.rejectionReference;
+  x.low = x.high + 1;             // never reached:
+  x.halfPeriod = 2 * x.duration;  // the reference held throughout
+  x.x0.resize(0);
+  x.denseSubsteps = 1;  // no edge to time on the dense grid
+  for (const auto& c : disturbances_) {
+    RejectionEvaluation j{c.corner, c.loadOhm, c.inputOffset,
+                          rejection(runExperiment(design, c.schedule, x), options_.rejectionStart)};
+    ev.worstBackInBand =
+        std::max(ev.worstBackInBand, j.rejection.backInBand.value_or(options_.rejectionAfter));
+    ev.worstWithinOneCount = std::max(ev.worstWithinOneCount,
+                                      j.rejection.withinOneCount.value_or(options_.rejectionAfter));
+    ev.rejections.push_back(j);
   }
 }
 
@@ -143,6 +186,7 @@ RobustEvaluation RobustEvaluator::evaluate(const StateFeedbackDesign& design) co
     p.edges = std::move(r.edges);
     ev.plants.push_back(std::move(p));
   }
+  evaluateRejections(design, ev);
   // The constraints as penalties that start at margin x their limits: a ratio point is worth
   // two percent of overshoot or two ADC counts of steady error; the noise and observer limits
   // count their excess as a fraction.
@@ -169,7 +213,9 @@ RobustEvaluation RobustEvaluator::evaluate(const StateFeedbackDesign& design) co
            : 0.0) +
       0.5 * std::max(0.0, ev.worstOvershootPercent - m * options_.overshootLimitPercent) +
       0.5 * std::max(0.0, ev.nominalOvershootPercent - m * options_.nominalOvershootPercent) +
-      0.5 * std::max(0.0, ev.worstSteadyErrorCounts - m * options_.steadyErrorLimitCounts);
+      0.5 * std::max(0.0, ev.worstSteadyErrorCounts - m * options_.steadyErrorLimitCounts) +
+      std::max(0.0, ev.worstBackInBand / (m * options_.rejectionBandTime) - 1) +
+      std::max(0.0, ev.worstWithinOneCount / (m * options_.rejectionCountTime) - 1);
   return ev;
 }
 

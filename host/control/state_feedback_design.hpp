@@ -24,9 +24,14 @@ std::vector<plant::RcLadder> toleranceCorners(const plant::RcLadder& nominal, do
 StateFeedbackWeights ladderWeights(double q1, double q2, double w1, double w2, double wd,
                                    double noiseLsb, int adcAverage = 1);
 
-/// The weights tuneRobust finds with its default options for the seed's nominal ladder
-/// (`lazo design --controller state-feedback --robust`), rounded to three digits: Q = diag(124,
-/// 8610), R = 1, W = diag(0.0275, 0.0583, 3.32e-8) V^2, v for 1 LSB rms of noise.
+/// Q = diag(124, 8610), R = 1, W = diag(0.0275, 0.0583, 0.04) V^2, v for 1 LSB rms of noise:
+/// the weights tuneRobust found before it ran the disturbances (Q, w1, w2; three digits), with
+/// the disturbance's process noise raised from 3.32e-8 to 0.04 V^2 (issue 25, chosen on the real
+/// .hex): the estimate's time constant 2.4 s instead of 45 min, so that a 47-kOhm load is back in
+/// the 2 % band within 5 s at every +-20 % corner. It rests through the reference's edges
+/// (core::kIntegralRestSamples); the price is the fastest corner's falling edge under 2 LSB of
+/// noise: 1.19x its bound on the worst of 10 noise sequences, 1.05x their median
+/// (`lazo hil --table --adc-noise 2 --noise-seeds 10`; 1.10x with the 45-min estimate).
 StateFeedbackWeights defaultLadderWeights();
 
 /// One plant's run of the experiment with a given design.
@@ -40,12 +45,27 @@ struct PlantEvaluation {
   ExperimentSummary summary;
 };
 
+/// One plant's answer to one disturbance at a constant reference (RobustTuningOptions).
+struct RejectionEvaluation {
+  int corner = -1;         ///< as PlantEvaluation
+  double loadOhm = 0;      ///< the load switched across C2 (0: none)
+  double inputOffset = 0;  ///< V, the offset added to the input
+  Rejection rejection;
+};
+
 /// The design applied to the nominal plant and every corner: exactly at the experiment's noise,
 /// exactly without noise (when the experiment has noise), with the input gain off by
-/// +-inputGainError (alternating; when > 0); then the nominal plant at the stress noise.
+/// +-inputGainError (alternating; when > 0); then the nominal plant at the stress noise. Then
+/// each disturbance on the nominal plant and every corner.
 struct RobustEvaluation {
   /// In that order; each group has the nominal plant first, then the 16 corners.
   std::vector<PlantEvaluation> plants;
+  /// Each disturbance in turn (loads, then offsets), the nominal plant first, then the corners.
+  std::vector<RejectionEvaluation> rejections;
+  /// s, the slowest return into the 2 % band / within one ADC count over the rejections (the
+  /// run's length after the disturbance when one never returns).
+  double worstBackInBand = 0;
+  double worstWithinOneCount = 0;
   double worstRatio = 0;       ///< settling / bound at the sample instants, every plant and edge
   double worstRatioDense = 0;  ///< the same on the dense (10-ms) grid
   size_t worstPlant = 0;       ///< index in plants of worstRatio
@@ -75,9 +95,21 @@ struct RobustTuningOptions {
   double denseWeight = 0.5;
   double margin = 0.85;  ///< the penalties start at margin x each limit, to keep clear of them
   /// Fraction: every plant runs a second time seeing (1 + e) u or (1 - e) u (alternately), an
-  /// actuator or load error. Every ladder has DC gain 1, so without these runs the steady-error
-  /// constraint would not see a loop that cannot reject a disturbance. 0: not run.
-  double inputGainError = 0.01;
+  /// actuator error. 0: not run (the disturbance runs below test the integral action itself).
+  double inputGainError = 0;
+  /// Disturbance runs (issue 25): every plant, noise-free with the experiment's converters, at
+  /// the constant reference rejectionReference from rest, each load (Ohm, across C2) and each
+  /// input offset (V) switched in at rejectionStart and recorded rejectionAfter s; the output
+  /// must be back within 2 % of r within rejectionBandTime and within one ADC count within
+  /// rejectionCountTime (penalised from margin x each on). Every ladder has DC gain 1, so
+  /// without them a law without working integral action passes every edge.
+  std::vector<double> rejectionLoads = {100e3, 47e3};
+  std::vector<double> rejectionOffsets = {0.2, -0.2};
+  double rejectionReference = 2.5;  ///< V
+  double rejectionStart = 15;       ///< s
+  double rejectionAfter = 35;       ///< s
+  double rejectionBandTime = 5;     ///< s
+  double rejectionCountTime = 30;   ///< s
   /// s; slower observers are penalised; 0: no limit. The tuned designs keep the disturbance
   /// estimate slow (the model mismatch of the corners kicks a fast one at every edge) and reject
   /// input disturbances mostly by their high proportional gain; this trades that for a faster
@@ -104,6 +136,9 @@ class RobustEvaluator {
   size_t plants() const { return cases_.size(); }
 
  private:
+  /// The disturbance runs at a constant reference: ev's rejections and their worst times.
+  void evaluateRejections(const StateFeedbackDesign& design, RobustEvaluation& ev) const;
+
   struct Case {
     plant::RcLadder ladder;
     int corner;
@@ -113,8 +148,14 @@ class RobustEvaluator {
     lti::StateSpace model;  // with the input gain
     size_t bounds;          // index in bounds_
   };
+  struct DisturbanceCase {
+    int corner;
+    double loadOhm, inputOffset;
+    plant::PlantSchedule schedule;
+  };
   RobustTuningOptions options_;
   std::vector<Case> cases_;
+  std::vector<DisturbanceCase> disturbances_;
   mutable std::vector<BoundTable> bounds_;
 };
 

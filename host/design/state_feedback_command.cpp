@@ -133,6 +133,10 @@ std::string orNever(const std::optional<double>& v, int digits = 3) {
   return v ? fmt(*v, digits) : std::string("never");
 }
 
+std::string seconds(const std::optional<double>& v) {
+  return v ? fmt(*v, 3) + " s" : std::string("never");
+}
+
 std::string after(const std::optional<double>& v) {
   return v ? "after " + fmt(*v, 3) + " s" : std::string("not within 120 s");
 }
@@ -191,6 +195,39 @@ GroupSummary summariseGroup(const control::RobustEvaluation& ev, size_t begin, s
     g.settled = g.settled && p.summary.allSettled;
   }
   return g;
+}
+
+// One disturbance of the robust evaluation over the nominal plant and the corners: the nominal
+// plant's figures and the slowest corner's (never back: the run's length).
+struct RejectionSummary {
+  double loadOhm = 0, inputOffset = 0;
+  control::Rejection nominal;
+  double worstBand = 0, worstCount = 0, worstError = 0;  // s, s, V (|r - y| at the end)
+  int worstCorner = -1;
+};
+
+std::vector<RejectionSummary> summariseRejections(const control::RobustEvaluation& ev,
+                                                  double never) {
+  std::vector<RejectionSummary> out;
+  for (const auto& j : ev.rejections) {
+    if (out.empty() || out.back().loadOhm != j.loadOhm || out.back().inputOffset != j.inputOffset) {
+      out.push_back({j.loadOhm, j.inputOffset, j.rejection, 0, 0, 0, -1});
+    }
+    RejectionSummary& r = out.back();
+    if (j.corner < 0) r.nominal = j.rejection;
+    const double band = j.rejection.backInBand.value_or(never);
+    const double count = j.rejection.withinOneCount.value_or(never);
+    if (count > r.worstCount || r.worstCorner < 0) r.worstCorner = j.corner;
+    r.worstBand = std::max(r.worstBand, band);
+    r.worstCount = std::max(r.worstCount, count);
+    r.worstError = std::max(r.worstError, std::fabs(j.rejection.finalError));
+  }
+  return out;
+}
+
+std::string disturbanceName(const RejectionSummary& r) {
+  return r.loadOhm > 0 ? fmt(r.loadOhm / 1e3, 3) + " kOhm load"
+                       : (r.inputOffset > 0 ? "+" : "") + fmt(r.inputOffset, 3) + " V offset";
 }
 
 nlohmann::json groupJson(const GroupSummary& g) {
@@ -550,6 +587,28 @@ void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& 
                         {"max_steady_error_counts", p.summary.maxSteadyErrorCounts}});
       }
       c["noise_free_plants"] = list;
+      nlohmann::json rejections = nlohmann::json::array();
+      for (const auto& r : summariseRejections(*corners, ro.rejectionAfter)) {
+        rejections.push_back({{"load_ohm", r.loadOhm},
+                              {"input_offset_v", r.inputOffset},
+                              {"nominal",
+                               {{"back_in_band_s", optionalJson(r.nominal.backInBand)},
+                                {"within_one_count_s", optionalJson(r.nominal.withinOneCount)},
+                                {"peak_error_v", r.nominal.peakError},
+                                {"final_error_v", r.nominal.finalError}}},
+                              {"worst",
+                               {{"back_in_band_s", r.worstBand},
+                                {"within_one_count_s", r.worstCount},
+                                {"abs_final_error_v", r.worstError},
+                                {"corner", r.worstCorner}}}});
+      }
+      c["rejections"] = {{"reference_v", ro.rejectionReference},
+                         {"at_s", ro.rejectionStart},
+                         {"recorded_s", ro.rejectionAfter},
+                         {"band",
+                          "2 % of r, on the true output at the samples; never back: "
+                          "the recorded time"},
+                         {"runs", rejections}};
       c["objective"] = corners->objective;
       j["corners"] = c;
     }
@@ -633,6 +692,14 @@ void runStateFeedbackDesign(const StateFeedbackArgs& a, const SharedDesignArgs& 
         line("nominal, " + fmt(ro.stressNoiseLsb) + " LSB, " + std::to_string(ro.stressSeeds) +
                  " seeds:",
              summariseGroup(*corners, stressBegin, corners->plants.size()));
+      }
+      std::cout << "Disturbances at a constant " << fmt(ro.rejectionReference)
+                << " V (no noise), back within 2 % / within one count (nominal; worst corner):\n";
+      for (const auto& r : summariseRejections(*corners, ro.rejectionAfter)) {
+        std::cout << "  " << std::left << std::setw(18) << disturbanceName(r) << std::right
+                  << seconds(r.nominal.backInBand) << " / " << seconds(r.nominal.withinOneCount)
+                  << "; " << fmt(r.worstBand, 3) << " s / " << fmt(r.worstCount, 3) << " s ("
+                  << cornerName(r.worstCorner) << ")\n";
       }
     }
     const auto r = [](const control::ValueRange& v) {

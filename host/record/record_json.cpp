@@ -93,7 +93,7 @@ core::StateFeedbackConstants toFixedPoint(const StateFeedbackValues& v) {
   for (int i = 0; i < 4; ++i) c.aMinusI[i] = quantise(v.aMinusI[i], 14, "A - I");
   for (int i = 0; i < 2; ++i) c.b[i] = quantise(v.b[i], 15, "B");
   for (int i = 0; i < 2; ++i) c.m[i] = quantise(v.m[i], 15, "M");
-  c.md = quantise(v.m[2], 18, "M (disturbance)");
+  c.md = quantise(v.m[2], 15, "M (disturbance)");
   for (int i = 0; i < 3; ++i) c.p[i] = quantise(v.p[i], 10, "P row");
   c.kr = quantise(v.kr * kReferenceLsbPerQ1, 8, "Kr");
   c.gy = quantise(v.gy / 2, 8, "gy");
@@ -105,7 +105,7 @@ StateFeedbackValues fromFixedPoint(const core::StateFeedbackConstants& c) {
   for (int i = 0; i < 4; ++i) v.aMinusI[i] = std::ldexp(c.aMinusI[i], -14);
   for (int i = 0; i < 2; ++i) v.b[i] = std::ldexp(c.b[i], -15);
   for (int i = 0; i < 2; ++i) v.m[i] = std::ldexp(c.m[i], -15);
-  v.m[2] = std::ldexp(c.md, -18);
+  v.m[2] = std::ldexp(c.md, -15);
   for (int i = 0; i < 3; ++i) v.p[i] = std::ldexp(c.p[i], -10);
   v.kr = std::ldexp(c.kr, -8) / kReferenceLsbPerQ1;
   v.gy = std::ldexp(c.gy, -8) * 2;

@@ -21,7 +21,7 @@ std::vector<Line> bootState(double t, const std::string& ctl) {
           {"#pi k=1.5995 z=0.95943 aw=none", t + 0.1},
           {"#loop ctl=" + ctl + " lim=0..255", t + 0.2},
           {"#out mode=auto u=0.00 vcc=5.01", t + 0.3},
-          {"#sf crc=26861 rec=55861", t + 0.9}};
+          {"#sf crc=64254 rec=55861", t + 0.9}};
 }
 
 TEST(RecordedController, OneForEachChangeOnceTheStateIsWhole) {
@@ -33,12 +33,12 @@ TEST(RecordedController, OneForEachChangeOnceTheStateIsWhole) {
   const auto c = board::recordedControllers(replies);
   ASSERT_EQ(c.size(), 3u);
   EXPECT_DOUBLE_EQ(c[0].t, 0.9);
-  EXPECT_EQ(c[0].text(), "ctl=pi k=1.5995 z=0.95943 aw=none sf_crc=26861");
+  EXPECT_EQ(c[0].text(), "ctl=pi k=1.5995 z=0.95943 aw=none sf_crc=64254");
   EXPECT_DOUBLE_EQ(c[1].t, 3.0);
   EXPECT_EQ(c[1].gain, "2.2000");
   EXPECT_DOUBLE_EQ(c[2].t, 5.9);
   EXPECT_EQ(c[2].law, "state-feedback");
-  EXPECT_EQ(board::controllersToJson(c)[2]["state_feedback_crc"], 26861);
+  EXPECT_EQ(board::controllersToJson(c)[2]["state_feedback_crc"], 64254);
 }
 
 TEST(RecordedController, TheCsvHeaderRoundTrips) {
@@ -50,7 +50,7 @@ TEST(RecordedController, TheCsvHeaderRoundTrips) {
   const telemetry::Table back = telemetry::readCsv(path.string());
   ASSERT_EQ(back.comments.size(), 1u);
   EXPECT_EQ(back.comments[0],
-            "controller t=1.150 ctl=state-feedback k=1.5995 z=0.95943 aw=none sf_crc=26861");
+            "controller t=1.150 ctl=state-feedback k=1.5995 z=0.95943 aw=none sf_crc=64254");
   EXPECT_EQ(back.rows(), 2u);
   const auto read = board::controllersFromComments(back.comments, path.string());
   ASSERT_EQ(read.size(), 1u);

@@ -531,16 +531,16 @@ void makeFixtures(const fs::path& dir) {
   const std::string eof = ":00000001FF\n";
   write("log.csv", "t,r,y,u\n0,1,0.98,1.23\n0.1,1,0.99,1.2\n");
   const std::string pi = R"("pi": {"gain": 1.5996, "zero": 0.9594})";
-  write("no_pi.json", R"({"format": "lazo-settings", "version": 2, "controller": "pi"})");
+  write("no_pi.json", R"({"format": "lazo-settings", "version": 3, "controller": "pi"})");
   write("no_sf.json",
-        R"({"format": "lazo-settings", "version": 2, "controller": "state-feedback", )" + pi + "}");
-  write("no_controller.json", R"({"format": "lazo-settings", "version": 2, )" + pi + "}");
+        R"({"format": "lazo-settings", "version": 3, "controller": "state-feedback", )" + pi + "}");
+  write("no_controller.json", R"({"format": "lazo-settings", "version": 3, )" + pi + "}");
   write("plant.json", R"({"model": {"num": [1], "den": [0.879, 2.818, 1]}})");
   write("huge_y.csv", "t,r,y,u\n0,1,1e300,1\n0.1,1,1,1\n0.2,1,1,1\n");
   write("zero_gain.json", R"({"chen": {"K": 0, "T1": 1, "T2": 2, "T3": 0}})");
   write("empty_den.json", R"({"model": {"num": [1], "den": []}})");
   write("cut.json", R"({"model": {"num": [1], )");
-  write("g0_text.json", R"({"format": "lazo-settings", "version": 2, "controller": "pi", )"
+  write("g0_text.json", R"({"format": "lazo-settings", "version": 3, "controller": "pi", )"
                         R"("pi": {"gain": 1.5996, "zero": 0.9594, "g0": "abc"}})");
   write("complex_plant.json", R"({"model": {"num": [1], "den": [1, 0.2, 1]}})");
   write("keep.txt", "a file that must survive\n");
@@ -635,7 +635,7 @@ class BadInput : public ::testing::TestWithParam<Case> {
     std::ofstream(root_ / "big.hex") << ":";
     fs::resize_file(root_ / "big.hex", 2u << 20);
     // One file under two names (a hard link), shared like ../big.*: a copy would be two files.
-    std::ofstream(root_ / "shared.json") << R"({"format": "lazo-settings", "version": 2})";
+    std::ofstream(root_ / "shared.json") << R"({"format": "lazo-settings", "version": 3})";
     fs::create_hard_link(root_ / "shared.json", root_ / "hard.json");
     fixtures_ = snapshot(root_ / "template");
   }

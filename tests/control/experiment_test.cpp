@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "firmware/core/state_feedback.hpp"
 #include "host/control/state_feedback_design.hpp"
 #include "host/plant/rc_ladder.hpp"
 
@@ -107,11 +108,18 @@ TEST(Experiment, DisturbanceStep) {
   Eigen::Vector2d x(2, 2);
   Eigen::Vector3d z(2, 2, 0);
   double peak = 0;
+  // The law starts from a reference of 0: its first r = 2 V is an edge, and the integral action
+  // rests (state_feedback.hpp) while u is at a limit and core::kIntegralRestSamples more.
+  int rest = lazo::core::kIntegralRestSamples;
   for (int k = 0; k < 100; ++k) {
     const double y = slow.c.dot(x);
     peak = std::max(peak, std::fabs(y - 2));
-    const Eigen::Vector3d zc = z + slow.m * (y - slow.ca.dot(z));
+    Eigen::Vector3d zc = z + slow.m * (y - slow.ca.dot(z));
     const double u = std::min(5.0, std::max(0.0, slow.kr * 2 - slow.kaug.dot(zc)));
+    if (rest > 0) {
+      zc(2) = z(2);
+      if (u > 0 && u < 5) --rest;
+    }
     z = slow.aa * zc + slow.ba * u;
     x = slow.a * x + slow.b * (u + 0.05);
   }

@@ -45,21 +45,24 @@ TEST(LoopMargins, TheImagesStateFeedbackWithItsActuationDelay) {
   const plant::RcLadder ladder;
   const StateFeedbackDesign d = designStateFeedback(ladder.model(), defaultLadderWeights());
   const RobustMargins r = robustMargins(ladder, 0.2, kTs, kDelay, stateFeedbackController(d));
-  // Issue 25's figures: 81.5 deg, 15.5 dB, 421 ms nominal; 63.6 deg, 8.8 dB, 145 ms at the worst
-  // corner; about 64 V/V from y to u at high frequency. Tolerance: their last digit.
+  // The image's design since issue 25's integral action (W_d 0.04 V^2, the estimate's time
+  // constant 2.4 s): 73.2 deg, 14.7 dB, 350 ms nominal; 57.2 deg, 8.08 dB, 122 ms at the worst
+  // corner; about 70 V/V from y to u at high frequency (the 45-min estimate of before: 81.5 deg,
+  // 15.5 dB, 421 ms; 63.6 deg, 8.8 dB, 145 ms, issue 25's own sweep; lti::margins checks the
+  // method above). Tolerance: their last digit.
   ASSERT_TRUE(r.allStable);
-  EXPECT_NEAR(*r.nominal.phaseMarginDeg, 81.5, 0.06);
-  EXPECT_NEAR(*r.nominal.gainMarginDb, 15.5, 0.06);
-  EXPECT_NEAR(*r.nominal.delayMarginS, 0.421, 0.0006);
-  EXPECT_NEAR(*r.worst.phaseMarginDeg, 63.6, 0.06);
-  EXPECT_NEAR(*r.worst.gainMarginDb, 8.8, 0.06);
-  EXPECT_NEAR(*r.worst.delayMarginS, 0.145, 0.0006);
-  EXPECT_NEAR(r.nominal.noiseGain, 64, 1);
-  // 1.45 samples of delay at the worst corner: below the house's 2, and said so.
+  EXPECT_NEAR(*r.nominal.phaseMarginDeg, 73.2, 0.06);
+  EXPECT_NEAR(*r.nominal.gainMarginDb, 14.7, 0.06);
+  EXPECT_NEAR(*r.nominal.delayMarginS, 0.350, 0.0006);
+  EXPECT_NEAR(*r.worst.phaseMarginDeg, 57.2, 0.06);
+  EXPECT_NEAR(*r.worst.gainMarginDb, 8.08, 0.006);
+  EXPECT_NEAR(*r.worst.delayMarginS, 0.122, 0.0006);
+  EXPECT_NEAR(r.nominal.noiseGain, 70, 1);
+  // 1.22 samples of delay at the worst corner: below the house's 2, and said so.
   EXPECT_TRUE(marginShortfalls(r.nominal, kTs).empty());
   const auto s = marginShortfalls(r.worst, kTs);
   ASSERT_EQ(s.size(), 1u);
-  EXPECT_EQ(s[0], "delay margin 145 ms < 2 samples (200 ms)");
+  EXPECT_EQ(s[0], "delay margin 122 ms < 2 samples (200 ms)");
 }
 
 TEST(LoopMargins, ShortfallsAreNamed) {

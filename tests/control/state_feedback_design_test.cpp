@@ -58,14 +58,16 @@ TEST(StateFeedbackDesign, NominalSquareWaveTargets) {
 
 TEST(StateFeedbackDesign, EveryCornerWithinTenPercentOfItsBound) {
   // Targets: at the 16 corners of +-20 % parts, the nominal design: each edge within 1.10x of
-  // that corner's own bound, overshoot < 2 %, steady error <= 2 counts.
+  // that corner's own bound, overshoot < 2 %, steady error <= 2.5 counts (2 until issue 25: the
+  // disturbance estimate, now with a 6.9-s time constant, still carries a corner's model error
+  // into the last second of a 6-s edge: 2.3 counts at worst).
   for (const auto& corner : toleranceCorners(RcLadder(), 0.2)) {
     const auto r = run(nominalDesign(), corner);
     for (const auto& e : r.edges) {
       ASSERT_TRUE(e.ratio()) << corner.r1 << " " << e.time;
       EXPECT_LE(*e.ratio(), 1.10) << "R1 " << corner.r1 << " C2 " << corner.c2 << " t " << e.time;
       EXPECT_LT(e.overshootPercent, 2.0);
-      EXPECT_LE(std::fabs(e.steadyErrorCounts), 2.0);
+      EXPECT_LE(std::fabs(e.steadyErrorCounts), 2.5);
     }
   }
 }
@@ -99,7 +101,10 @@ TEST(StateFeedbackDesign, AnotherLadderWithinFifteenPercent) {
 TEST(StateFeedbackDesign, NoiseGainsAgreeWithTheImpulseResponse) {
   // Independent: the rms gains as the root of the summed squares of the loop's impulse response
   // from the noise to y and to u, simulated sample by sample with the law itself.
-  const auto& d = nominalDesign();
+  // The linear loop: no limit, so that the law's hold of d at a limit never acts.
+  StateFeedbackDesign d = nominalDesign();
+  d.uMin = -1e9;
+  d.uMax = 1e9;
   const NoiseGains g = noiseGains(d);
   StateFeedbackLaw law(d);
   law.initialise(0, 0);

@@ -57,16 +57,31 @@ TEST(StateFeedback, SplitFormEqualsTheTextbookForm) {
   Eigen::Vector3d z(1.0, 1.0, 1.0 - 0.7);
   std::mt19937_64 gen(7);
   std::uniform_real_distribution<double> volts(0, 5);
-  for (int k = 0; k < 200; ++k) {
-    const double y = volts(gen), r = volts(gen);
-    const Eigen::Vector3d zc = z + d.m * (y - d.ca.dot(z));
+  // The integral action's rest (header): a reference step of 0.2 V or more starts it; while it
+  // lasts d keeps its prediction; it counts down the samples whose u is inside the limits. The
+  // reference jumps only now and then, so that both states are exercised.
+  double r = 1, lastR = 0;
+  int rest = 0, rested = 0;
+  for (int k = 0; k < 400; ++k) {
+    if (k % 80 == 0) r = volts(gen);
+    const double y = volts(gen);
+    Eigen::Vector3d zc = z + d.m * (y - d.ca.dot(z));
     const double expected = d.kr * r - d.kaug.dot(zc);
     EXPECT_NEAR(law.output(r, y), expected, 1e-10 * std::max(1.0, std::fabs(expected)));
-    const double applied = volts(gen);
+    const double applied = k % 3 == 0 ? d.uMax : volts(gen);
     law.update(applied);
+    if (std::fabs(r - lastR) >= 0.2) rest = 30;
+    lastR = r;
+    if (rest > 0) {
+      zc(2) = z(2);
+      ++rested;
+      if (applied > d.uMin && applied < d.uMax) --rest;
+    }
     z = d.aa * zc + d.ba * applied;
     EXPECT_LT((law.predicted() - z).norm(), 1e-10 * std::max(1.0, z.norm()));
   }
+  EXPECT_GT(rested, 50);
+  EXPECT_LT(rested, 350);
 }
 
 TEST(StateFeedback, BumplessStart) {

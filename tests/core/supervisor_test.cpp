@@ -318,7 +318,7 @@ int samplesAtTheFaultsRail(core::ControllerKind kind, core::AntiWindup policy, b
       u = uint8_t(pi.step(int16_t(r - core::adcToSignalQ1(y))));
     } else {
       u = sf.output(r, y);
-      sf.update();
+      sf.update(r);
     }
     if (k >= 50 + faultSamples && u == rail) ++atRail;
     if (failed && u == rail) ++railedDuringFault;

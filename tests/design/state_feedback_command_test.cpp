@@ -43,14 +43,14 @@ TEST(ControlCommand, TimeOptimalReferenceNumbers) {
 TEST(ControlCommand, DesignPrintsTheSampledLoopsMargins) {
   const auto sf = lazoJson("design --controller state-feedback");
   const auto& m = sf["loop_margins"];
-  EXPECT_NEAR(m["nominal"]["phase_margin_deg"].get<double>(), 81.5, 0.06);
-  EXPECT_NEAR(m["worst_corner"]["delay_margin_s"].get<double>(), 0.145, 0.0006);
+  EXPECT_NEAR(m["nominal"]["phase_margin_deg"].get<double>(), 73.2, 0.06);
+  EXPECT_NEAR(m["worst_corner"]["delay_margin_s"].get<double>(), 0.122, 0.0006);
   EXPECT_NEAR(m["actuation_delay_s"].get<double>(), 0.001032, 1e-9);
   ASSERT_EQ(m["shortfalls"].size(), 1u);
-  EXPECT_EQ(m["shortfalls"][0], "delay margin 145 ms < 2 samples (200 ms)");
+  EXPECT_EQ(m["shortfalls"][0], "delay margin 122 ms < 2 samples (200 ms)");
   const Result text = runLazo("design --controller state-feedback");
   EXPECT_NE(text.out.find("BELOW the floor of 45 deg, 6 dB, 2 samples of delay (at a corner): "
-                          "delay margin 145 ms"),
+                          "delay margin 122 ms"),
             std::string::npos)
       << text.out;
   const auto pi = lazoJson("design");

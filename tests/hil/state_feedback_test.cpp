@@ -15,7 +15,9 @@
 #include "host/control/state_feedback_design.hpp"
 #include "host/hil/bounded_edges.hpp"
 #include "host/hil/controller_table.hpp"
+#include "host/plant/disturbances.hpp"
 #include "host/record/record_json.hpp"
+#include "host/telemetry/telemetry_parser.hpp"
 #include "tests/support/state_feedback_model.hpp"
 
 namespace {
@@ -117,8 +119,8 @@ TEST_F(HilStateFeedback, ASwitchInMidEdgeLeavesNoOffset) {
 }
 
 // The 16 corners of +-20 % parts with the nominal design (the image's constants): every edge
-// within 1.10x of that corner's bound, overshoot < 2 % of the step; returns the worst ratio.
-double expectEveryCornerWithinTenPercent(double noiseLsb, uint64_t seed = 1) {
+// within `limit` x that corner's bound, overshoot < 2 % of the step; returns the worst ratio.
+double expectEveryCornerWithinTenPercent(double noiseLsb, uint64_t seed = 1, double limit = 1.10) {
   double worst = 0;
   for (const auto& corner : control::toleranceCorners(plant::RcLadder(), 0.2)) {
     const hil::HilResult r =
@@ -135,7 +137,7 @@ double expectEveryCornerWithinTenPercent(double noiseLsb, uint64_t seed = 1) {
         ADD_FAILURE() << where << ": never settles";
         continue;
       }
-      EXPECT_LE(*e.ratio, 1.10) << where;
+      EXPECT_LE(*e.ratio, limit) << where;
       EXPECT_LT(e.edge.metrics.overshootPercent, 2.0) << where;
       worst = std::max(worst, *e.ratio);
     }
@@ -150,11 +152,15 @@ TEST_F(HilStateFeedback, EveryCornerWithinTenPercentOfItsOwnBound) {
 
 // The same with 2 LSB rms of noise on A2 (`--adc-noise 2`) over ten noise sequences: the
 // firmware averages a burst of four conversions a sample (board::kOutputConversions), which
-// halves it. With one conversion a sample the worst corner's low edge took 1.17x its bound.
-TEST_F(HilStateFeedback, EveryCornerWithinTenPercentWithTwoLsbOfNoiseOverTenSeeds) {
+// halves it. Within 1.25x, not the 1.10x of the noise-free runs: the price of the integral
+// action (disturbance estimate 2.4 s; with the 45-min one of before 1.10x held, and a 47-kOhm
+// load stayed 112 mV low): the fastest corner's falling edge took 1.23x on the worst of these
+// sequences (1.19x on the table's, 1.05x their median: `lazo hil --table --adc-noise 2
+// --noise-seeds 10`).
+TEST_F(HilStateFeedback, EveryCornerWithinTwentyFivePercentWithTwoLsbOfNoiseOverTenSeeds) {
   std::vector<double> worst;
   for (uint64_t seed = 1; seed <= 10; ++seed) {
-    worst.push_back(expectEveryCornerWithinTenPercent(2.0, seed));
+    worst.push_back(expectEveryCornerWithinTenPercent(2.0, seed, 1.25));
   }
   std::sort(worst.begin(), worst.end());
   RecordProperty("worst_ratio_permille", int(std::lround(worst.back() * 1000)));
@@ -278,3 +284,122 @@ TEST_F(HilStateFeedback, DesignForAnotherLadderWithinFifteenPercent) {
 }
 
 }  // namespace
+
+// Issue 25: integral action that rejects loads and offsets. At a constant 2.5 V (`ref 2.5` at
+// 0 s), a disturbance switched in at 20 s (`--load R@20`, `--input-offset V@20`), 40 s recorded
+// after it: back within 2 % of r within 5 s and within one ADC count (5/1024 V) within 30 s,
+// staying there to the end, on the plant's true output at the samples (control::rejection), at
+// the nominal parts and the 16 corners of +-20 %. Before: 100 kOhm left 54 mV after 60 s,
+// 47 kOhm 112 mV, an offset of -0.2 V 24 mV for good.
+namespace {
+constexpr double kDisturbedAt = 20;
+
+control::Rejection rejectionOn(const plant::RcLadder& ladder, const plant::Disturbance& d) {
+  sim::Scenario s = stateFeedbackOn(ladder);
+  s.duration = kDisturbedAt + 40.05;
+  s.sends = {{0, "ref 2.5\n"}};
+  s.disturbances.events = {d};
+  const hil::HilResult run = hil::runHil(hil::hilConfigFor(s));
+  control::ExperimentResult r;
+  for (const auto& x : hil::samplesOf(run)) {
+    r.t.push_back(x.t);
+    r.r.push_back(2.5);
+    r.y.push_back(x.y);
+  }
+  EXPECT_EQ(r.t.size(), 600u);
+  for (const auto& line : run.telemetry.replies) {  // no fault latched (it would drive u to 0)
+    const auto f = telemetry::replyFields(line.text);
+    EXPECT_FALSE(f.at("tag") == "fault" && !f.count("ok") && f.at("f") != "none") << line.text;
+  }
+  return control::rejection(r, kDisturbedAt);
+}
+}  // namespace
+
+TEST_F(HilStateFeedback, RejectsLoadsAndOffsetsAtEveryCorner) {
+  using plant::Disturbance;
+  std::vector<plant::RcLadder> plants{plant::RcLadder()};
+  for (const auto& c : control::toleranceCorners(plant::RcLadder(), 0.2)) plants.push_back(c);
+  const std::vector<std::pair<const char*, Disturbance>> cases = {
+      {"load_100k", {Disturbance::Kind::kLoad, kDisturbedAt, 100e3}},
+      {"load_47k", {Disturbance::Kind::kLoad, kDisturbedAt, 47e3}},
+      {"offset_plus", {Disturbance::Kind::kInputOffset, kDisturbedAt, 0.2}},
+      {"offset_minus", {Disturbance::Kind::kInputOffset, kDisturbedAt, -0.2}}};
+  for (const auto& c : cases) {
+    double worstBand = 0, worstCount = 0, nominalBand = 0, nominalCount = 0;
+    for (size_t i = 0; i < plants.size(); ++i) {
+      const control::Rejection j = rejectionOn(plants[i], c.second);
+      const std::string where = std::string(c.first) + (i == 0 ? " nominal" : " corner ") +
+                                (i == 0 ? "" : std::to_string(i - 1));
+      ASSERT_TRUE(j.backInBand && j.withinOneCount) << where << ": never back";
+      EXPECT_LE(*j.backInBand, 5.0) << where;
+      EXPECT_LE(*j.withinOneCount, 30.0) << where;
+      if (i == 0) nominalBand = *j.backInBand, nominalCount = *j.withinOneCount;
+      worstBand = std::max(worstBand, *j.backInBand);
+      worstCount = std::max(worstCount, *j.withinOneCount);
+    }
+    RecordProperty(std::string(c.first) + "_nominal_band_ms", int(std::lround(nominalBand * 1e3)));
+    RecordProperty(std::string(c.first) + "_nominal_count_ms",
+                   int(std::lround(nominalCount * 1e3)));
+    RecordProperty(std::string(c.first) + "_worst_band_ms", int(std::lround(worstBand * 1e3)));
+    RecordProperty(std::string(c.first) + "_worst_count_ms", int(std::lround(worstCount * 1e3)));
+    std::printf(
+        "[ rejection ] %s: back in the 2 %% band %.1f s nominal, %.1f s worst corner; within one "
+        "count %.1f s / %.1f s\n",
+        c.first, nominalBand, worstBand, nominalCount, worstCount);
+  }
+}
+
+// The square wave with a 100 kOhm load across C2 from the start (DC gain 0.835: 3.5 V needs
+// 4.19 V): at the nominal parts every edge settles within 2 % before the next one, the first
+// (from rest, while the estimate learns the load) included; before, no edge settled (the output
+// 54 mV low). At the corners the edges that do not settle are counted and printed, not
+// asserted: at the slow ones (R up, C down) the rising edge's bang and the integral action's
+// rest after it (3 s) fill the half period, so the estimate carried from 1 V (a load's d
+// scales with the level) leaves 3.5 V about 70 mV low, on the band's edge.
+TEST_F(HilStateFeedback, SquareWaveUnderAHundredKiloOhmLoadSettlesEveryEdge) {
+  std::vector<plant::RcLadder> plants{plant::RcLadder()};
+  for (const auto& c : control::toleranceCorners(plant::RcLadder(), 0.2)) plants.push_back(c);
+  double worst = 0;
+  int unsettledAtCorners = 0;
+  for (size_t i = 0; i < plants.size(); ++i) {
+    sim::Scenario s = stateFeedbackOn(plants[i]);
+    s.duration = 48;
+    s.disturbances.events = {{plant::Disturbance::Kind::kLoad, 0, 100e3}};
+    const hil::HilResult run = hil::runHil(hil::hilConfigFor(s));
+    control::BoundTable bounds(plant::loadedModel(plants[i], 100e3));
+    const auto edges = hil::boundedEdges(hil::samplesOf(run), bounds);
+    ASSERT_EQ(edges.size(), 8u);
+    for (const auto& e : edges) {
+      if (i > 0) {
+        unsettledAtCorners += !e.ratio;
+        continue;
+      }
+      ASSERT_TRUE(e.ratio) << "nominal edge at " << e.edge.t << ": never settles";
+      worst = std::max(worst, *e.ratio);
+    }
+  }
+  RecordProperty("nominal_worst_ratio_to_loaded_bound_permille", int(std::lround(worst * 1000)));
+  RecordProperty("corner_edges_unsettled", unsettledAtCorners);
+  std::printf(
+      "[ 100 kOhm square wave ] nominal: every edge settles, worst %.3fx the loaded plant's "
+      "bound; corners: %d of 128 edges unsettled\n",
+      worst, unsettledAtCorners);
+}
+
+// The nominal tracking figures of issue 25: the steady rising edge within 1.03x of its bound,
+// the falling within 1.05x, noise-free; with 2 LSB of noise over ten sequences the worst printed.
+TEST_F(HilStateFeedback, NominalEdgesWithinThreeAndFivePercentOfTheBound) {
+  for (uint64_t seed = 0; seed <= 10; ++seed) {
+    const Checked c = run(stateFeedbackOn(plant::RcLadder(), seed == 0 ? 0.0 : 2.0, seed));
+    const hil::SteadyEdges steady = hil::steadyEdges(c.edges);
+    ASSERT_TRUE(steady.high && steady.low && steady.high->ratio && steady.low->ratio);
+    if (seed == 0) {
+      EXPECT_LE(*steady.high->ratio, 1.03);
+      EXPECT_LE(*steady.low->ratio, 1.05);
+      RecordProperty("high_permille", int(std::lround(*steady.high->ratio * 1000)));
+      RecordProperty("low_permille", int(std::lround(*steady.low->ratio * 1000)));
+    }
+    std::printf("[ nominal ] noise %s seed %d: rising %.3fx, falling %.3fx\n",
+                seed == 0 ? "0" : "2 LSB", int(seed), *steady.high->ratio, *steady.low->ratio);
+  }
+}
