@@ -149,12 +149,10 @@ Timebase timebaseFromName(const std::string& name) {
   throw std::invalid_argument("timebase: '" + name + "' is not one of auto, host, samples");
 }
 
-Comparison compareRecords(const std::vector<telemetry::Record>& log, const CompareConfig& config) {
-  if (log.size() < 2) {
-    throw std::invalid_argument("the log holds " + std::to_string(log.size()) +
-                                " telemetry line(s); a comparison needs at least two");
-  }
-  // The board prints volts of a 0..5 V UNO: anything far outside is not its log.
+namespace {
+
+// The board prints volts of a 0..5 V UNO: anything far outside is not its log.
+void requireUnoVolts(const std::vector<telemetry::Record>& log) {
   for (size_t i = 0; i < log.size(); ++i) {
     const telemetry::Record& r = log[i];
     for (const auto& [name, v] :
@@ -166,15 +164,10 @@ Comparison compareRecords(const std::vector<telemetry::Record>& log, const Compa
       }
     }
   }
-  Comparison c;
-  const Retimed retimed = retime(log, config.timebase);
-  c.timebase = timebaseName(retimed.timebase);
-  c.measured = retimed.records;
-  if (!retimed.note.empty()) c.notes.push_back(retimed.note);
+}
 
-  sim::Scenario base = config.base;
-  if (!config.initialGiven) base.v1Initial = base.v2Initial = log.front().y;
-  c.scenario = replayScenario(c.measured, base, &c.notes);
+// The replay of c.scenario, host-native or in simavr, its first line at the measured first.
+void simulateReplay(Comparison& c, const CompareConfig& config) {
   if (config.hil) {
     c.simulation = "simavr";
     c.simulated = hil::runHil(hil::hilConfigFor(c.scenario, config.firmware)).telemetry.records;
@@ -186,49 +179,47 @@ Comparison compareRecords(const std::vector<telemetry::Record>& log, const Compa
     const double shift = c.measured.front().t - c.simulated.front().t;
     for (auto& rec : c.simulated) rec.t += shift;
   }
-  c.measuredEdges = sim::findEdges(c.measured, config.edgeThreshold);
-  c.simulatedEdges = sim::findEdges(c.simulated, config.edgeThreshold);
-  const std::string controller = record::describe(c.scenario.settings().controller);
-  if (!config.controllerNote.empty()) {
-    c.notes.push_back(config.controllerNote);
-  } else if (!config.controllerGiven) {
-    c.notes.push_back("the controller simulated is the image's, " + controller +
-                      ": the log does not say which the board ran (give --settings or --gain "
-                      "and --zero if it ran another)");
-  }
-  // The simulation starts the firmware cold (its PI from u = 0) on a plant at rest at the first
-  // y. A board that started there too gives the same first lines: within 0.1 V (five PWM steps)
-  // in u and 0.05 V in y for the first half second. Else the board was running before the log
-  // began (its plant not at rest, its integrator elsewhere), or ran another controller.
-  c.matchedFrom = c.measured.front().t;
-  std::string startDiffers;
+}
+
+// The simulation starts the firmware cold (its PI from u = 0) on a plant at rest at the first
+// y. A board that started there too gives the same first lines: within 0.1 V (five PWM steps)
+// in u and 0.05 V in y for the first half second. Else the board was running before the log
+// began (its plant not at rest, its integrator elsewhere), or ran another controller: what
+// differs, or "" when nothing does.
+std::string coldStartDifference(const Comparison& c) {
   for (size_t k = 0; k < std::min<size_t>({5, c.measured.size(), c.simulated.size()}); ++k) {
     const telemetry::Record &m = c.measured[k], &s = c.simulated[k];
     if (std::fabs(m.u - s.u) > 0.1 || std::fabs(m.y - s.y) > 0.05) {
-      startDiffers = "the log's line " + std::to_string(k + 1) + " has y " + fmt("%.2f", m.y) +
-                     " V, u " + fmt("%.2f", m.u) + " V where a cold start of this controller on " +
-                     "a plant at rest gives y " + fmt("%.2f", s.y) + " V, u " + fmt("%.2f V", s.u);
+      return "the log's line " + std::to_string(k + 1) + " has y " + fmt("%.2f", m.y) + " V, u " +
+             fmt("%.2f", m.u) + " V where a cold start of this controller on " +
+             "a plant at rest gives y " + fmt("%.2f", s.y) + " V, u " + fmt("%.2f V", s.u);
+    }
+  }
+  return "";
+}
+
+// A start that is not comparable: the lines are matched from the first edge after it, and a
+// note says why.
+void matchFromFirstEdge(Comparison& c, const std::string& startDiffers) {
+  const sim::Edge* next = nullptr;
+  for (const auto& e : c.measuredEdges) {
+    if (!e.isStart) {
+      next = &e;
       break;
     }
   }
-  if (!startDiffers.empty()) {
-    const sim::Edge* next = nullptr;
-    for (const auto& e : c.measuredEdges) {
-      if (!e.isStart) {
-        next = &e;
-        break;
-      }
-    }
-    if (next) c.matchedFrom = next->t;
-    c.notes.push_back(
-        startDiffers +
-        ": the board was running before the log began (or ran another "
-        "controller), so its start is not comparable" +
-        (next ? "; lines are matched from the first edge on (t = " + fmt("%.1f s)", next->t)
-              : "; the log has no edge after it"));
-  }
-  // Each logged line against the simulated sample at its time (the simulation has one a sample),
-  // so that a line lost on the way shifts nothing after it.
+  if (next) c.matchedFrom = next->t;
+  c.notes.push_back(
+      startDiffers +
+      ": the board was running before the log began (or ran another "
+      "controller), so its start is not comparable" +
+      (next ? "; lines are matched from the first edge on (t = " + fmt("%.1f s)", next->t)
+            : "; the log has no edge after it"));
+}
+
+// Each logged line from c.matchedFrom on against the simulated sample at its time (the
+// simulation has one a sample), so that a line lost on the way shifts nothing after it.
+void matchLines(Comparison& c) {
   double sum = 0;
   for (const auto& m : c.measured) {
     if (c.simulated.empty()) break;
@@ -241,6 +232,40 @@ Comparison compareRecords(const std::vector<telemetry::Record>& log, const Compa
     ++c.matchedLines;
   }
   if (c.matchedLines > 0) c.rmsOutputDifference = std::sqrt(sum / double(c.matchedLines));
+}
+
+}  // namespace
+
+Comparison compareRecords(const std::vector<telemetry::Record>& log, const CompareConfig& config) {
+  if (log.size() < 2) {
+    throw std::invalid_argument("the log holds " + std::to_string(log.size()) +
+                                " telemetry line(s); a comparison needs at least two");
+  }
+  requireUnoVolts(log);
+  Comparison c;
+  const Retimed retimed = retime(log, config.timebase);
+  c.timebase = timebaseName(retimed.timebase);
+  c.measured = retimed.records;
+  if (!retimed.note.empty()) c.notes.push_back(retimed.note);
+
+  sim::Scenario base = config.base;
+  if (!config.initialGiven) base.v1Initial = base.v2Initial = log.front().y;
+  c.scenario = replayScenario(c.measured, base, &c.notes);
+  simulateReplay(c, config);
+  c.measuredEdges = sim::findEdges(c.measured, config.edgeThreshold);
+  c.simulatedEdges = sim::findEdges(c.simulated, config.edgeThreshold);
+  const std::string controller = record::describe(c.scenario.settings().controller);
+  if (!config.controllerNote.empty()) {
+    c.notes.push_back(config.controllerNote);
+  } else if (!config.controllerGiven) {
+    c.notes.push_back("the controller simulated is the image's, " + controller +
+                      ": the log does not say which the board ran (give --settings or --gain "
+                      "and --zero if it ran another)");
+  }
+  c.matchedFrom = c.measured.front().t;
+  const std::string startDiffers = coldStartDifference(c);
+  if (!startDiffers.empty()) matchFromFirstEdge(c, startDiffers);
+  matchLines(c);
   return c;
 }
 
