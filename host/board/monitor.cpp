@@ -254,193 +254,268 @@ void Recorder::finish() {
   if (telemetry_.records.empty()) io::removeEmptyFolders(createdFolders_);
 }
 
-MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
-  using Clock = std::chrono::steady_clock;
-  MonitorResult result;
-  std::string note;
-  StatusLine status(config.status);
-  std::unique_ptr<SerialPort> port;
-  FirstLineGate gate;  // per opening: what the port held, and the line it cut into, are dropped
-  try {
-    result.port = config.port.empty() ? choosePort(config.portGlobs, &note) : config.port;
-    if (!note.empty()) status.note(note);
-    try {
-      port = std::make_unique<SerialPort>(result.port, config.baud);
-      gate = FirstLineGate(port->takeWaiting());
-      result.bytes += gate.dropped();
-      result.droppedAtOpen += gate.dropped();
-    } catch (const std::runtime_error& e) {
-      // Only a port that is not there yet is worth waiting for; a file that is no tty is not.
-      if (!config.reconnect || ::access(result.port.c_str(), F_OK) == 0) throw;
-      status.note(std::string(e.what()) + "; waiting for it (--reconnect)");
-    }
-  } catch (...) {
-    // Nothing was received: leave an earlier CSV of the same name alone.
-    recorder.discard();
-    throw;
-  }
-  io::StopOnSignal signals;  // Ctrl-C ends the run; the previous handlers come back after
-  bool everOpened = port != nullptr;
-  const auto start = Clock::now();
-  bool haveFirstByte = false;
-  Clock::time_point firstByte;
-  auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
-  auto durationOver = [&] {
-    return config.duration > 0 && seconds(Clock::now() - start) >= config.duration;
-  };
-  std::string chunk, typed;
-  int commandFd = config.commandFd;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsOf(Clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+/// One run of runMonitor: the port (opened again after it vanished, with reconnect), the commands
+/// typed, and the board's format and state, asked anew at each opening and after each reset.
+class MonitorRun {
+ public:
+  MonitorRun(const MonitorConfig& config, Recorder& recorder)
+      : config_(config), recorder_(recorder), status_(config.status) {}
+  /// Opens the port (with reconnect, one not there yet is waited for); throws having discarded
+  /// the recorder.
+  void openFirst();
+  /// Records until one of the ends; the recorder's files are complete when it returns or throws.
+  MonitorResult record(const io::StopOnSignal& signals);
+
+ private:
+  void openPort();
+  bool reopen();
+  bool sendLine(const std::string& line);
+  void sendTyped();
+  bool ended(const io::StopOnSignal& signals);
+  bool step(const io::StopOnSignal& signals);
+  void received();
+  void noteResets();
+  void askBoard();
+  double elapsed() const { return haveFirstByte_ ? secondsOf(Clock::now() - firstByte_) : 0.0; }
+
+  const MonitorConfig& config_;
+  Recorder& recorder_;
+  StatusLine status_;
+  MonitorResult result_;
+  std::unique_ptr<SerialPort> port_;
+  FirstLineGate gate_;  // per opening: what the port held, and the line it cut into, are dropped
+  bool everOpened_ = false;
+  Clock::time_point start_;
+  bool haveFirstByte_ = false;
+  Clock::time_point firstByte_;
+  std::string chunk_, typed_;
+  int commandFd_ = config_.commandFd;
   // Checked telemetry: decided on the first line of each opening and after each reset (a UNO
   // resets when its port opens and comes back plain unless it saved checked lines).
-  size_t recordsAtOpen = 0, repliesSeen = 0;
-  bool formatDecided = !config.checked, switchedToChecked = false;
+  size_t recordsAtOpen_ = 0, repliesSeen_ = 0;
+  bool formatDecided_ = !config_.checked, switchedToChecked_ = false;
   // The board's state ("?"), asked on the first line of each opening and after each reset, so
   // that the recording names the controller it ran (a board that was running when the port
   // opened prints it no more; recorded_controller.hpp).
-  size_t recordsAtState = 0;
-  bool stateAsked = false;
+  size_t recordsAtState_ = 0;
+  bool stateAsked_ = false;
   // Checked lines only while the board sends them: plain lines and unchecked replies then are
   // rejected and counted, so that noise forming "#boot" or "#fault" counts no reset or fault.
-  recorder.trackFormat();
-  uint64_t formatLosses = 0;
-  const auto sendLine = [&](const std::string& line) {
-    std::string why;
-    if (!port->write(line + "\n", 500, &why)) {
-      status.note("cannot send '" + line + "': " + why);
+  uint64_t formatLosses_ = 0;
+};
+
+void MonitorRun::openPort() {
+  port_ = std::make_unique<SerialPort>(result_.port, config_.baud);
+  gate_ = FirstLineGate(port_->takeWaiting());
+  result_.bytes += gate_.dropped();
+  result_.droppedAtOpen += gate_.dropped();
+}
+
+void MonitorRun::openFirst() {
+  std::string note;
+  try {
+    result_.port = config_.port.empty() ? choosePort(config_.portGlobs, &note) : config_.port;
+    if (!note.empty()) status_.note(note);
+    try {
+      openPort();
+    } catch (const std::runtime_error& e) {
+      // Only a port that is not there yet is worth waiting for; a file that is no tty is not.
+      if (!config_.reconnect || ::access(result_.port.c_str(), F_OK) == 0) throw;
+      status_.note(std::string(e.what()) + "; waiting for it (--reconnect)");
+    }
+  } catch (...) {
+    // Nothing was received: leave an earlier CSV of the same name alone.
+    recorder_.discard();
+    throw;
+  }
+}
+
+// Reconnecting: a UNO unplugged and plugged in comes back under the same name (usually).
+bool MonitorRun::reopen() {
+  try {
+    openPort();
+    if (everOpened_) ++result_.reconnects;
+    status_.note((everOpened_ ? "reopened " : "opened ") + result_.port);
+    everOpened_ = true;
+    recordsAtOpen_ = recordsAtState_ = recorder_.telemetry().records.size();
+    formatDecided_ = !config_.checked;
+    stateAsked_ = false;
+    recorder_.reopened();
+    return true;
+  } catch (const std::exception&) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    return false;
+  }
+}
+
+bool MonitorRun::sendLine(const std::string& line) {
+  std::string why;
+  if (!port_->write(line + "\n", 500, &why)) {
+    status_.note("cannot send '" + line + "': " + why);
+    return false;
+  }
+  recorder_.noteSent(line, elapsed());
+  return true;
+}
+
+// Commands typed (or piped) while recording: whole lines to the board, each logged. Sent once
+// the board has talked (a whole line since the open): a UNO resets when its port opens and its
+// bootloader listens for a second, and the simulated one starts with its first client, so
+// earlier bytes would meet a UART not yet enabled.
+void MonitorRun::sendTyped() {
+  if (commandFd_ < 0 || !port_ || !gate_.talked()) return;
+  char buf[256];
+  const ssize_t n = ::read(commandFd_, buf, sizeof buf);
+  if (n == 0) commandFd_ = -1;  // end of input: go on recording
+  if (n > 0) typed_.append(buf, size_t(n));
+  for (size_t end; (end = typed_.find('\n')) != std::string::npos;) {
+    std::string line = typed_.substr(0, end);
+    typed_.erase(0, end + 1);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    sendLine(line);
+  }
+}
+
+bool MonitorRun::ended(const io::StopOnSignal& signals) {
+  if (signals.raised()) {
+    result_.ended = std::string("interrupted by ") + io::StopOnSignal::name();
+    return true;
+  }
+  if (config_.duration > 0 && secondsOf(Clock::now() - start_) >= config_.duration) {
+    result_.ended = "duration";
+    return true;
+  }
+  // Also after a vanished port: its partial last line may have been the one that counts.
+  if (config_.maxLines > 0 && recorder_.linesReceived() >= config_.maxLines) {
+    result_.ended = "lines";
+    return true;
+  }
+  return false;
+}
+
+// A reset brings the board back in its saved format: decided again after its boot line.
+void MonitorRun::noteResets() {
+  const auto& records = recorder_.telemetry().records;
+  const auto& replies = recorder_.telemetry().replies;
+  for (; repliesSeen_ < replies.size(); ++repliesSeen_) {
+    if (replies[repliesSeen_].text.compare(0, 5, "#boot") != 0) continue;
+    // Asked at the first record after the boot line, which may have come in this chunk.
+    const double bootT = replies[repliesSeen_].t;
+    stateAsked_ = false;
+    recordsAtState_ =
+        size_t(std::partition_point(records.begin(), records.end(),
+                                    [&](const telemetry::Record& r) { return r.t < bootT; }) -
+               records.begin());
+    if (config_.checked) {
+      formatDecided_ = false;
+      recordsAtOpen_ = records.size();
+    }
+  }
+  // Plain lines for a second where checked ones were due, without a checked boot line (a power
+  // cycle's is plain): decided again too.
+  if (recorder_.telemetry().formatLosses != formatLosses_) {
+    formatLosses_ = recorder_.telemetry().formatLosses;
+    formatDecided_ = !config_.checked;
+    recordsAtOpen_ = records.size();
+  }
+}
+
+void MonitorRun::askBoard() {
+  const auto& records = recorder_.telemetry().records;
+  if (!formatDecided_ && records.size() > recordsAtOpen_) {
+    formatDecided_ = true;
+    if (records.back().sequence < 0 && sendLine("tm checked")) switchedToChecked_ = true;
+  }
+  if (!stateAsked_ && records.size() > recordsAtState_) {
+    stateAsked_ = true;  // once: a port that refused it would refuse it again
+    sendLine("?");
+  }
+}
+
+void MonitorRun::received() {
+  result_.bytes += chunk_.size();
+  const size_t dropped = gate_.dropped();
+  chunk_ = gate_.pass(chunk_);
+  result_.droppedAtOpen += gate_.dropped() - dropped;
+  if (chunk_.empty()) return;
+  const auto now = Clock::now();
+  if (!haveFirstByte_) {
+    haveFirstByte_ = true;
+    firstByte_ = now;
+  }
+  recorder_.feed(chunk_, secondsOf(now - firstByte_));
+  chunk_.clear();
+  noteResets();
+  askBoard();
+  status_.show(secondsOf(now - firstByte_), recorder_);
+}
+
+// One read of the port (or one attempt to reopen it); false when the run ends.
+bool MonitorRun::step(const io::StopOnSignal& signals) {
+  sendTyped();
+  if (ended(signals)) return false;
+  if (!port_ && !reopen()) return true;
+  std::string why;
+  const auto state = port_->read(chunk_, 100, &why);
+  if (state == SerialPort::Status::kData) {
+    received();
+  } else if (state == SerialPort::Status::kVanished) {
+    recorder_.endPartialLine();
+    port_.reset();
+    if (!config_.reconnect) {
+      result_.ended = "port closed (" + why + ")";
       return false;
     }
-    recorder.noteSent(line, haveFirstByte ? seconds(Clock::now() - firstByte) : 0.0);
-    return true;
-  };
+    status_.note(result_.port + " vanished (" + why + "); waiting for it to come back");
+  } else {
+    status_.show(elapsed(), recorder_);
+  }
+  return true;
+}
+
+MonitorResult MonitorRun::record(const io::StopOnSignal& signals) {
+  everOpened_ = port_ != nullptr;
+  start_ = Clock::now();
+  recorder_.trackFormat();
   // Non-blocking for the run only: a terminal's stdin stays shared with the shell.
   struct Flags {
     int fd, saved;
     ~Flags() {
       if (fd >= 0) ::fcntl(fd, F_SETFL, saved);
     }
-  } restore{commandFd, commandFd >= 0 ? ::fcntl(commandFd, F_GETFL) : 0};
-  if (commandFd >= 0) ::fcntl(commandFd, F_SETFL, restore.saved | O_NONBLOCK);
+  } restore{commandFd_, commandFd_ >= 0 ? ::fcntl(commandFd_, F_GETFL) : 0};
+  if (commandFd_ >= 0) ::fcntl(commandFd_, F_SETFL, restore.saved | O_NONBLOCK);
   try {
-    for (;;) {
-      // Commands typed (or piped) while recording: whole lines to the board, each logged.
-      // Sent once the board has talked (a whole line since the open): a UNO resets when its
-      // port opens and its bootloader listens for a second, and the simulated one starts with
-      // its first client, so earlier bytes would meet a UART not yet enabled.
-      if (commandFd >= 0 && port && gate.talked()) {
-        char buf[256];
-        const ssize_t n = ::read(commandFd, buf, sizeof buf);
-        if (n == 0) commandFd = -1;  // end of input: go on recording
-        if (n > 0) typed.append(buf, size_t(n));
-        for (size_t end; (end = typed.find('\n')) != std::string::npos;) {
-          std::string line = typed.substr(0, end);
-          typed.erase(0, end + 1);
-          if (!line.empty() && line.back() == '\r') line.pop_back();
-          sendLine(line);
-        }
-      }
-      if (signals.raised()) {
-        result.ended = std::string("interrupted by ") + io::StopOnSignal::name();
-        break;
-      }
-      if (durationOver()) {
-        result.ended = "duration";
-        break;
-      }
-      // Also after a vanished port: its partial last line may have been the one that counts.
-      if (config.maxLines > 0 && recorder.linesReceived() >= config.maxLines) {
-        result.ended = "lines";
-        break;
-      }
-      if (!port) {
-        // Reconnecting: a UNO unplugged and plugged in comes back under the same name (usually).
-        try {
-          port = std::make_unique<SerialPort>(result.port, config.baud);
-          gate = FirstLineGate(port->takeWaiting());
-          result.bytes += gate.dropped();
-          result.droppedAtOpen += gate.dropped();
-          if (everOpened) ++result.reconnects;
-          status.note((everOpened ? "reopened " : "opened ") + result.port);
-          everOpened = true;
-          recordsAtOpen = recordsAtState = recorder.telemetry().records.size();
-          formatDecided = !config.checked;
-          stateAsked = false;
-          recorder.reopened();
-        } catch (const std::exception&) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(50));
-          continue;
-        }
-      }
-      std::string why;
-      const auto state = port->read(chunk, 100, &why);
-      if (state == SerialPort::Status::kData) {
-        result.bytes += chunk.size();
-        const size_t dropped = gate.dropped();
-        chunk = gate.pass(chunk);
-        result.droppedAtOpen += gate.dropped() - dropped;
-        if (chunk.empty()) continue;
-        const auto now = Clock::now();
-        if (!haveFirstByte) {
-          haveFirstByte = true;
-          firstByte = now;
-        }
-        recorder.feed(chunk, seconds(now - firstByte));
-        chunk.clear();
-        const auto& records = recorder.telemetry().records;
-        // A reset brings the board back in its saved format: decided again after its boot line.
-        const auto& replies = recorder.telemetry().replies;
-        for (; repliesSeen < replies.size(); ++repliesSeen) {
-          if (replies[repliesSeen].text.compare(0, 5, "#boot") != 0) continue;
-          // Asked at the first record after the boot line, which may have come in this chunk.
-          const double bootT = replies[repliesSeen].t;
-          stateAsked = false;
-          recordsAtState =
-              size_t(std::partition_point(records.begin(), records.end(),
-                                          [&](const telemetry::Record& r) { return r.t < bootT; }) -
-                     records.begin());
-          if (config.checked) {
-            formatDecided = false;
-            recordsAtOpen = records.size();
-          }
-        }
-        // Plain lines for a second where checked ones were due, without a checked boot line
-        // (a power cycle's is plain): decided again too.
-        if (recorder.telemetry().formatLosses != formatLosses) {
-          formatLosses = recorder.telemetry().formatLosses;
-          formatDecided = !config.checked;
-          recordsAtOpen = records.size();
-        }
-        if (!formatDecided && records.size() > recordsAtOpen) {
-          formatDecided = true;
-          if (records.back().sequence < 0 && sendLine("tm checked")) switchedToChecked = true;
-        }
-        if (!stateAsked && records.size() > recordsAtState) {
-          stateAsked = true;  // once: a port that refused it would refuse it again
-          sendLine("?");
-        }
-        status.show(seconds(now - firstByte), recorder);
-      } else if (state == SerialPort::Status::kVanished) {
-        recorder.endPartialLine();
-        port.reset();
-        if (!config.reconnect) {
-          result.ended = "port closed (" + why + ")";
-          break;
-        }
-        status.note(result.port + " vanished (" + why + "); waiting for it to come back");
-      } else {
-        status.show(haveFirstByte ? seconds(Clock::now() - firstByte) : 0.0, recorder);
-      }
+    while (step(signals)) {
     }
   } catch (...) {
-    status.endLine();
-    recorder.finish();
+    status_.endLine();
+    recorder_.finish();
     throw;
   }
-  if (switchedToChecked && port) sendLine("tm plain");
-  status.show(haveFirstByte ? seconds(Clock::now() - firstByte) : 0.0, recorder, true);
-  status.endLine();
-  result.seconds = seconds(Clock::now() - start);
-  recorder.finish();
-  return result;
+  if (switchedToChecked_ && port_) sendLine("tm plain");
+  status_.show(elapsed(), recorder_, true);
+  status_.endLine();
+  result_.seconds = secondsOf(Clock::now() - start_);
+  recorder_.finish();
+  return result_;
+}
+
+}  // namespace
+
+MonitorResult runMonitor(const MonitorConfig& config, Recorder& recorder) {
+  MonitorRun run(config, recorder);
+  run.openFirst();
+  io::StopOnSignal signals;  // Ctrl-C ends the run; the previous handlers come back after
+  return run.record(signals);
 }
 
 }  // namespace board
