@@ -4,6 +4,7 @@
 
 #include "crc16.hpp"
 #include "image_descriptor.hpp"
+#include "reply_tags.hpp"
 #include "telemetry.hpp"
 #include "text_format.hpp"
 
@@ -18,13 +19,13 @@ const char kStartWords[] LAZO_FLASH = "cold\0warm";
 const char kFaultWords[] LAZO_FLASH = "none\0rail\0still\0stuck";
 // The first line of the state: "#boot" only at a start (a reader counts resets by it), "#fw" in
 // the answer to "?".
-const char kBannerWords[] LAZO_FLASH = "boot\0fw";
+const char kBannerWords[] LAZO_FLASH = LAZO_TAG_BOOT "\0" LAZO_TAG_FW;
 // The EEPROM slot + 1 (0: none, printed -1), so that a signed number is a name.
 const char kSlotWords[] LAZO_FLASH =
     "-1\0"
     "0\0"
     "1";
-const char kOkText[] LAZO_FLASH = "#ok ";
+const char kOkText[] LAZO_FLASH = LAZO_REPLY_OK " ";
 const char kHashText[] LAZO_FLASH = "#";
 
 /// Retained over a warm reset (hal::retainedRam()): the loop's state, with a check cheap enough
@@ -438,24 +439,27 @@ void Application::sendReplies() {
 namespace {
 
 // Reply lines as text with field codes (bytes 1..31, an index into kFields + 1), in Reply order;
-// the state lines open with '#' when sent as the state, acknowledgements with "#ok ".
+// the state lines open with '#' when sent as the state, acknowledgements with "#ok ". The tags
+// are reply_tags.hpp's: one format a line, after its tag.
+// clang-format off
 const char kReplyFormats[] LAZO_FLASH =
     "#\x1e lazo v=0.5 reset=\x02 start=\x03\0"
-    "pi k=\x04 z=\x05 aw=\x06\0"
-    "loop ctl=\x07 lim=\x0a..\x0b\0"
-    "out mode=\x08 u=\x09 vcc=\x1f\0"
-    "ref src=\x0c now=\x0d r=\x0e\0"
-    "sq half=\x01\0"
-    "#cnt n=\x10 drop=\x11 miss=\x12\0"
-    "link tm=\x0f rx=\x13 bad=\x14\0"
-    "#ee status=\x15 slot=\x16 seq=\x17\0"
-    "sf crc=\x1a rec=\x1b\0"
-    "fault f=\x1c n=\x1d\0"
-    "save slot=\x16 seq=\x17\0"
-    "load slot=\x16 seq=\x17\0"
-    "defaults\0"
-    "#err \x18 \x19\0"
-    "#err busy \x11";
+    LAZO_TAG_PI " k=\x04 z=\x05 aw=\x06\0"
+    LAZO_TAG_LOOP " ctl=\x07 lim=\x0a..\x0b\0"
+    LAZO_TAG_OUT " mode=\x08 u=\x09 vcc=\x1f\0"
+    LAZO_TAG_REF " src=\x0c now=\x0d r=\x0e\0"
+    LAZO_TAG_SQUARE " half=\x01\0"
+    "#" LAZO_TAG_COUNTERS " n=\x10 drop=\x11 miss=\x12\0"
+    LAZO_TAG_LINK " tm=\x0f rx=\x13 bad=\x14\0"
+    "#" LAZO_TAG_EEPROM " status=\x15 slot=\x16 seq=\x17\0"
+    LAZO_TAG_STATE_FEEDBACK " crc=\x1a rec=\x1b\0"
+    LAZO_TAG_FAULT " f=\x1c n=\x1d\0"
+    LAZO_TAG_SAVED " slot=\x16 seq=\x17\0"
+    LAZO_TAG_LOADED " slot=\x16 seq=\x17\0"
+    LAZO_TAG_DEFAULTS "\0"
+    LAZO_REPLY_ERR " \x18 \x19\0"
+    LAZO_REPLY_ERR " busy \x11";
+// clang-format on
 
 /// What the reply lines show, gathered when a line is formatted.
 struct Status {

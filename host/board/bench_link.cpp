@@ -10,6 +10,7 @@
 #include "firmware/core/board.hpp"
 #include "firmware/core/command.hpp"
 #include "firmware/core/image_descriptor.hpp"
+#include "firmware/core/reply_tags.hpp"
 #include "firmware/core/state_feedback.hpp"
 #include "host/record/record_json.hpp"
 #include "host/text/join.hpp"
@@ -32,13 +33,12 @@ std::string seconds(double s) {
   return buf;
 }
 
-// The lines of the state, in the order the board sends them, up to "sf", which ends the ones
-// waited for ("#fault" follows).
 const std::string kFirmwareVersion =
     std::to_string(core::kFirmwareVersionMajor) + "." + std::to_string(core::kFirmwareVersionMinor);
 
-const char* const kStateTags[] = {"fw", "pi",  "loop", "out", "ref",
-                                  "sq", "cnt", "link", "ee",  "sf"};
+// The openings of the board's replies (firmware/core/reply_tags.hpp).
+const std::string kOk = LAZO_REPLY_OK " ", kErr = LAZO_REPLY_ERR " ", kBusy = kErr + "busy ",
+                  kBootReply = "#" LAZO_TAG_BOOT " ";
 
 bool allDigits(const std::string& s) {
   return !s.empty() &&
@@ -48,8 +48,8 @@ bool allDigits(const std::string& s) {
 }  // namespace
 
 std::string explainRefusal(const std::string& reply) {
-  if (reply.rfind("#err ", 0) != 0) return "";
-  const std::string rest = reply.substr(5);
+  if (reply.rfind(kErr, 0) != 0) return "";
+  const std::string rest = reply.substr(kErr.size());
   const size_t space = rest.find(' ');
   const std::string error = rest.substr(0, space);
   const std::string command = space == std::string::npos ? "" : rest.substr(space + 1);
@@ -110,19 +110,22 @@ std::string explainRefusal(const std::string& reply) {
 bool replyAnswers(const std::string& command, const std::string& reply) {
   // The line each command is acknowledged with (firmware/core/application.cpp, execute()).
   static const std::map<std::string, std::string> kAckTag = {
-      {"k", "pi"},       {"aw", "pi"},     {"ctl", "loop"},  {"sf", "sf"},
-      {"ref", "ref"},    {"half", "sq"},   {"tm", "link"},   {"u", "out"},
-      {"auto", "out"},   {"save", "save"}, {"load", "load"}, {"defaults", "defaults"},
-      {"clear", "fault"}};
+      {"k", LAZO_TAG_PI},        {"aw", LAZO_TAG_PI},
+      {"ctl", LAZO_TAG_LOOP},    {"sf", LAZO_TAG_STATE_FEEDBACK},
+      {"ref", LAZO_TAG_REF},     {"half", LAZO_TAG_SQUARE},
+      {"tm", LAZO_TAG_LINK},     {"u", LAZO_TAG_OUT},
+      {"auto", LAZO_TAG_OUT},    {"save", LAZO_TAG_SAVED},
+      {"load", LAZO_TAG_LOADED}, {"defaults", LAZO_TAG_DEFAULTS},
+      {"clear", LAZO_TAG_FAULT}};
   const std::string word = command.substr(0, command.find(' '));
   const auto known = kAckTag.find(word);
-  if (reply.rfind("#ok ", 0) == 0) {
-    const size_t end = reply.find(' ', 4);
-    return known != kAckTag.end() && reply.substr(4, end - 4) == known->second;
+  if (reply.rfind(kOk, 0) == 0) {
+    const size_t end = reply.find(' ', kOk.size());
+    return known != kAckTag.end() && reply.substr(kOk.size(), end - kOk.size()) == known->second;
   }
-  if (reply.rfind("#err ", 0) == 0) {
+  if (reply.rfind(kErr, 0) == 0) {
     // "#err <error> <word>"; no word for an unknown command or an overlong line.
-    const size_t space = reply.find(' ', 5);
+    const size_t space = reply.find(' ', kErr.size());
     const std::string named = space == std::string::npos ? "" : reply.substr(space + 1);
     if (named.empty()) return known == kAckTag.end() || command.size() > core::kMaxCommandLine;
     return named == word;
@@ -131,7 +134,7 @@ bool replyAnswers(const std::string& command, const std::string& reply) {
 }
 
 bool isStateTag(const std::string& tag) {
-  for (const char* known : kStateTags) {
+  for (const char* known : core::kStateTags) {
     if (tag == known) return true;
   }
   return false;
@@ -176,7 +179,7 @@ std::vector<std::string> BenchLink::pump(int timeoutMs) {
       text = verified->text;
       // A cold reset or `tm plain` starts the board's line numbers afresh.
       if (telemetry::restartsNumbering(text)) grid_.restart();
-      if (text.rfind("#boot ", 0) == 0) bootVersion_ = telemetry::replyFields(text)["v"];
+      if (text.rfind(kBootReply, 0) == 0) bootVersion_ = telemetry::replyFields(text)["v"];
       replies.push_back(text);
       replies_.push_back({text, double(samples_.size()) * kSamplePeriodS});
     } else if (auto record = telemetry::parseLine(text, nullptr, grid_.checked())) {
@@ -229,13 +232,13 @@ std::string BenchLink::command(const std::string& line) {
   uint64_t dropped = 0;  // "#err busy N": lines the board had no room for, ours perhaps
   while (since(start) < timeout_) {
     for (const auto& reply : pump(20)) {
-      if (reply.rfind("#err busy ", 0) == 0) {
-        const std::string n = reply.substr(10);
+      if (reply.rfind(kBusy, 0) == 0) {
+        const std::string n = reply.substr(kBusy.size());
         if (allDigits(n) && n.size() <= 5) dropped += std::stoull(n);
       }
       if (!replyAnswers(line, reply)) continue;  // the state's lines, a late answer
-      if (reply.rfind("#ok", 0) == 0) return reply;
-      if (reply.rfind("#err", 0) == 0) {
+      if (reply.rfind(LAZO_REPLY_OK, 0) == 0) return reply;
+      if (reply.rfind(LAZO_REPLY_ERR, 0) == 0) {
         const std::string why = explainRefusal(reply);
         throw std::runtime_error("the board refused '" + line + "': " + reply +
                                  (why.empty() ? "" : " (" + why + ")"));
@@ -271,7 +274,7 @@ BoardState BenchLink::state() {
   const auto start = Clock::now();
   while (since(start) < timeout_) {
     for (const auto& reply : pump(20)) {
-      if (reply.rfind("#err", 0) == 0) {
+      if (reply.rfind(LAZO_REPLY_ERR, 0) == 0) {
         throw std::runtime_error("the board refused '?': " + reply);
       }
       auto fields = telemetry::replyFields(reply);
@@ -279,9 +282,10 @@ BoardState BenchLink::state() {
       const std::string tag = fields["tag"];
       // The state's lines are those of this build's firmware: an older image answers with
       // others, so say which it is instead of waiting for lines that never come.
-      if (tag == "fw" || tag == "boot") requireVersion(fields["v"], port_.path());
+      if (tag == LAZO_TAG_FW || tag == LAZO_TAG_BOOT) requireVersion(fields["v"], port_.path());
       if (isStateTag(tag)) state.lines[tag] = fields;
-      if (tag == "sf" && state.lines.size() == sizeof kStateTags / sizeof *kStateTags) {
+      if (tag == LAZO_TAG_STATE_FEEDBACK &&
+          state.lines.size() == sizeof core::kStateTags / sizeof *core::kStateTags) {
         return state;
       }
     }
@@ -306,7 +310,7 @@ void BenchLink::collect(size_t samples) {
 }
 
 CheckedTelemetry::CheckedTelemetry(BenchLink& link, const BoardState& state) : link_(link) {
-  if (state.at("link", "tm") == "plain") {
+  if (state.at(LAZO_TAG_LINK, "tm") == "plain") {
     link_.command("tm checked");
     switched_ = true;
   }

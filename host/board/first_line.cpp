@@ -1,11 +1,13 @@
 #include "host/board/first_line.hpp"
 
+#include "firmware/core/reply_tags.hpp"
+
 namespace lazo {
 namespace board {
 
 namespace {
 
-const std::string kBoot = "#boot ";
+const std::string kBoot = "#" LAZO_TAG_BOOT " ";
 
 bool isLineEnd(char c) {
   return c == '\n' || c == '\r';

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "firmware/core/reply_tags.hpp"
 #include "host/board/recorded_controller.hpp"
 #include "host/board/serial_port.hpp"
 #include "host/cli/options.hpp"
@@ -406,7 +407,7 @@ void MonitorRun::noteResets() {
   const auto& records = recorder_.telemetry().records;
   const auto& replies = recorder_.telemetry().replies;
   for (; repliesSeen_ < replies.size(); ++repliesSeen_) {
-    if (replies[repliesSeen_].text.compare(0, 5, "#boot") != 0) continue;
+    if (replies[repliesSeen_].text.rfind("#" LAZO_TAG_BOOT, 0) != 0) continue;
     // Asked at the first record after the boot line, which may have come in this chunk.
     const double bootT = replies[repliesSeen_].t;
     stateAsked_ = false;

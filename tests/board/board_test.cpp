@@ -31,6 +31,7 @@
 #include "host/board/tune.hpp"
 #include "host/sim/host_run.hpp"
 #include "host/telemetry/csv.hpp"
+#include "tests/support/host_app.hpp"
 
 namespace fs = std::filesystem;
 using lazo::board_test::Pty;
@@ -591,5 +592,30 @@ TEST(BoardFlash, AvrdudeCommandAndDiagnoses) {
             std::string::npos);
   for (const auto& out : {std::string("x"), std::string("not in sync")}) {
     EXPECT_EQ(diagnose(out).find('\n'), std::string::npos);  // one line
+  }
+}
+
+// Each command the firmware acknowledges is answered, for the bench link, by the line the firmware
+// sends for it (board::replyAnswers on the replies of the host-compiled firmware), so that the
+// tags of firmware/core/reply_tags.hpp and the host's table of acknowledgements agree. Reference:
+// the firmware's own replies, one command every 1.5 s of the board's time (a save at most once a
+// second).
+TEST(BenchLinkReplies, EveryAcknowledgementAnswersItsCommand) {
+  const std::vector<std::string> commands = {
+      "k 2.0000 0.95000", "aw clamp-state", "ctl pi", "sf 0 100", "ref 2.50", "half 5.0",
+      "tm checked",       "tm plain",       "u 2.50", "auto",     "save",     "load",
+      "defaults",         "clear"};
+  lazo::test::HostApp host;
+  for (size_t i = 0; i < commands.size(); ++i) host.board.send(1.0 + 1.5 * i, commands[i] + "\n");
+  host.steps(int(10 * (1.5 * commands.size() + 2)));
+  const auto replies = host.board.finishTelemetry().replies;
+  for (size_t i = 0; i < commands.size(); ++i) {
+    const double from = 1.0 + 1.5 * i, to = from + 1.5;
+    std::string answer;
+    for (const auto& r : replies) {
+      if (r.t >= from && r.t < to && lazo::board::replyAnswers(commands[i], r.text))
+        answer = r.text;
+    }
+    EXPECT_EQ(answer.rfind("#ok ", 0), 0u) << commands[i] << " was answered by '" << answer << "'";
   }
 }
