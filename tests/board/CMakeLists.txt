@@ -4,13 +4,17 @@
 set_property(DIRECTORY PROPERTY LABELS board)
 lazo_test(board_test board_test.cpp LIBS lazo_board)
 
-# flash, monitor, compare, tune and doctor as a bench user runs them, on one pty harness
-# (board_test_support.hpp; needs the lazo binary and the firmware .hex).
-lazo_test(board_command_test board_commands_test.cpp LIBS nlohmann_json::nlohmann_json lazo_telemetry
-          lazo_board)
-target_compile_definitions(board_command_test PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>"
-                                                      LAZO_FIRMWARE_HEX="${LAZO_FIRMWARE_HEX}")
-add_dependencies(board_command_test lazo firmware_avr)
+# flash, monitor, compare, tune, doctor, step-test and the dashboard's port as a bench user runs
+# them, on one pty harness (board_command_support.hpp; needs the lazo binary and the firmware
+# .hex): a test file and a binary per command.
+foreach(command flash monitor compare tune doctor step_test dashboard)
+  set(test board_${command}_command_test)
+  lazo_test(${test} ${command}_command_test.cpp LIBS nlohmann_json::nlohmann_json lazo_telemetry
+            lazo_board)
+  target_compile_definitions(${test} PRIVATE LAZO_BINARY="$<TARGET_FILE:lazo>"
+                                             LAZO_FIRMWARE_HEX="${LAZO_FIRMWARE_HEX}")
+  add_dependencies(${test} lazo firmware_avr)
+endforeach()
 
 # `lazo tune`'s commands and checks for a request, without a board.
 lazo_test(board_tune_test tune_test.cpp LIBS lazo_board)
