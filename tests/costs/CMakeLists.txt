@@ -10,7 +10,9 @@
 # includes the file written here, is read after every test was added (the GoogleTest cases too,
 # which gtest_discover_tests adds when ctest reads its directory).
 set(costs
-    HilStateFeedback.EveryCornerWithinTenPercentWithTwoLsbOfNoiseOverTenSeeds 33
+    HilStateFeedback.EveryCornerWithinTwentyFivePercentWithTwoLsbOfNoiseOverTenSeeds 33
+    HilStateFeedback.RejectsLoadsAndOffsetsAtEveryCorner 20
+    HilStateFeedback.SquareWaveUnderAHundredKiloOhmLoadSettlesEveryEdge 10
     HilStateFeedback.TheTablesNoisyFiguresAreTheWorstOfTheirSeeds 24
     DashboardServer.HeldAndTricklingSocketsDoNotStallThePage 21
     Browser.DashboardSim 17
