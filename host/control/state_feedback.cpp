@@ -28,11 +28,9 @@ void requirePositive(double v, const char* what) {
   }
 }
 
-}  // namespace
-
-StateFeedbackDesign designStateFeedback(const lti::StateSpace& plant,
-                                        const StateFeedbackWeights& weights,
-                                        const StateFeedbackOptions& options) {
+// The plant (SISO, strictly proper), the options and the weights' sizes and signs.
+void validate(const lti::StateSpace& plant, const StateFeedbackWeights& weights,
+              const StateFeedbackOptions& options) {
   plant.validate();
   if (plant.inputs() != 1 || plant.outputs() != 1) {
     throw std::invalid_argument("state feedback: the plant must be SISO");
@@ -59,18 +57,10 @@ StateFeedbackDesign designStateFeedback(const lti::StateSpace& plant,
   requirePositive(weights.r, "R");
   requirePositive(weights.v, "the measurement noise");
   requirePositive(weights.w(n), "the disturbance's process noise");
+}
 
-  StateFeedbackDesign d;
-  d.plant = plant;
-  d.ts = options.ts;
-  d.uMin = options.uMin;
-  d.uMax = options.uMax;
-  d.weights = weights;
-  const lti::DiscreteStateSpace dz = lti::c2dZoh(plant, options.ts);
-  d.a = dz.a;
-  d.b = dz.b.col(0);
-  d.c = dz.c.row(0);
-
+// The discrete model with the input disturbance d as an extra state: z = [x; d].
+void augment(StateFeedbackDesign& d, Eigen::Index n) {
   d.aa = Eigen::MatrixXd::Zero(n + 1, n + 1);
   d.aa.topLeftCorner(n, n) = d.a;
   d.aa.topRightCorner(n, 1) = d.b;
@@ -79,8 +69,10 @@ StateFeedbackDesign designStateFeedback(const lti::StateSpace& plant,
   d.ba.head(n) = d.b;
   d.ca = Eigen::RowVectorXd::Zero(n + 1);
   d.ca.head(n) = d.c;
+}
 
-  // Steady state per volt of output: [A - I, B; C, 0] [Nx; Nu] = [0; 1].
+// Steady state per volt of output: [A - I, B; C, 0] [Nx; Nu] = [0; 1].
+void steadyState(StateFeedbackDesign& d, Eigen::Index n) {
   Eigen::MatrixXd ss = Eigen::MatrixXd::Zero(n + 1, n + 1);
   ss.topLeftCorner(n, n) = d.a - Eigen::MatrixXd::Identity(n, n);
   ss.topRightCorner(n, 1) = d.b;
@@ -96,23 +88,52 @@ StateFeedbackDesign designStateFeedback(const lti::StateSpace& plant,
   const Eigen::VectorXd nxu = lu.solve(rhs);
   d.nx = nxu.head(n);
   d.nu = nxu(n);
+}
 
-  const LqrSolution lqr = dlqr(d.a, dz.b, weights.q.asDiagonal().toDenseMatrix(),
-                               Eigen::MatrixXd::Constant(1, 1, weights.r));
+// The LQR gain on x, and the reference gain that holds the steady state.
+void controllerGains(StateFeedbackDesign& d, const Eigen::MatrixXd& b, Eigen::Index n) {
+  const LqrSolution lqr = dlqr(d.a, b, d.weights.q.asDiagonal().toDenseMatrix(),
+                               Eigen::MatrixXd::Constant(1, 1, d.weights.r));
   d.k = lqr.k.row(0);
   d.lqrCost = lqr.dare.x;
   d.controllerPoles = lqr.closedLoopPoles;
   d.kaug = Eigen::RowVectorXd::Ones(n + 1);
   d.kaug.head(n) = d.k;
   d.kr = d.nu + (d.k * d.nx)(0);
+}
 
-  const KalmanSolution kf = steadyStateKalman(d.aa, d.ca, weights.w.asDiagonal().toDenseMatrix(),
-                                              Eigen::MatrixXd::Constant(1, 1, weights.v));
+// The current estimator's gain on z, and the split law's gy and pRow built from it.
+void observerGains(StateFeedbackDesign& d, Eigen::Index n) {
+  const KalmanSolution kf = steadyStateKalman(d.aa, d.ca, d.weights.w.asDiagonal().toDenseMatrix(),
+                                              Eigen::MatrixXd::Constant(1, 1, d.weights.v));
   d.m = kf.m.col(0);
   d.covariance = kf.p;
   d.observerPoles = kf.observerPoles;
   d.gy = (d.kaug * d.m)(0);
   d.pRow = -d.kaug * (Eigen::MatrixXd::Identity(n + 1, n + 1) - d.m * d.ca);
+}
+
+}  // namespace
+
+StateFeedbackDesign designStateFeedback(const lti::StateSpace& plant,
+                                        const StateFeedbackWeights& weights,
+                                        const StateFeedbackOptions& options) {
+  validate(plant, weights, options);
+  const Eigen::Index n = plant.states();
+  StateFeedbackDesign d;
+  d.plant = plant;
+  d.ts = options.ts;
+  d.uMin = options.uMin;
+  d.uMax = options.uMax;
+  d.weights = weights;
+  const lti::DiscreteStateSpace dz = lti::c2dZoh(plant, options.ts);
+  d.a = dz.a;
+  d.b = dz.b.col(0);
+  d.c = dz.c.row(0);
+  augment(d, n);
+  steadyState(d, n);
+  controllerGains(d, dz.b, n);
+  observerGains(d, n);
   return d;
 }
 
