@@ -97,6 +97,13 @@ board::TuneRequest tuneRequestFor(const TuneOptions& o) {
   return request;
 }
 
+/// The half period sent ("30.0 s: as sent"), else the board's own, left as it was.
+std::string halfPeriodText(const board::TuneResult& r) {
+  if (!r.halfPeriod.empty()) return r.halfPeriod + " s: as sent";
+  if (r.after.has("sq", "half")) return r.after.at("sq", "half") + " s (not sent: as it was)";
+  return "not reported (not sent)";
+}
+
 std::string tuneText(const board::TuneResult& r, const board::TuneRequest& request,
                      const std::string& path) {
   std::ostringstream text;
@@ -104,7 +111,7 @@ std::string tuneText(const board::TuneResult& r, const board::TuneRequest& reque
   for (const auto& s : r.steps) text << "  > " << s.sent << "\n    " << s.reply << "\n";
   text << "board reports: ctl=" << r.controller << ", PI K = " << r.gain << ", z0 = " << r.zero
        << ", anti-windup " << r.antiWindup << ", state-feedback constants CRC "
-       << r.stateFeedbackCrc << ", square wave's half period " << r.halfPeriod << " s: as sent\n";
+       << r.stateFeedbackCrc << ", square wave's half period " << halfPeriodText(r) << "\n";
   if (!r.note.empty()) text << "note: " << r.note << "\n";
   if (!r.left.empty()) text << "left as it was: " << r.left << "\n";
   if (request.save) text << "saved: " << r.saveReply << "\n";

@@ -20,6 +20,10 @@ TEST(BoardCommands, TuneWithoutSaveSaysWhatUndoesIt) {
             "opens its port) but a power cycle starts it from the settings saved in its EEPROM; "
             "--save keeps them\n");
   EXPECT_NE(unsaved.out.find("PI K = 2.4000"), std::string::npos) << unsaved.out;
+  // No --half-period: the board's own (the lab's 6 s) is named as kept, not an empty "as sent".
+  EXPECT_NE(unsaved.out.find("square wave's half period 6.0 s (not sent: as it was)"),
+            std::string::npos)
+      << unsaved.out;
   ASSERT_EQ(saved.status, 0) << saved.err;
   EXPECT_EQ(saved.err, "");
   EXPECT_NE(saved.out.find("saved: #ok save"), std::string::npos) << saved.out;
