@@ -11,6 +11,12 @@ namespace core {
 constexpr int16_t kReferenceHighQ1 = voltsToSignalQ1(3.5);  ///< 716.1 ADC counts -> 716.0
 constexpr int16_t kReferenceLowQ1 = voltsToSignalQ1(1.0);   ///< 204.6 ADC counts -> 204.5
 
+/// V: a change of the reference this large or larger is an edge. One threshold for the firmware
+/// (the state feedback's integral rests through an edge) and every host report that finds edges
+/// (host/analysis/edges: sim, hil, monitor, compare, the dashboard, design's prediction). The
+/// potentiometer's noise (a count is 2.4 mV of reference) stays far below it.
+constexpr double kEdgeStepVolts = 0.2;
+
 /// Samples in a half period of the square wave: the seed's 6 s by default; a setting
 /// (Settings::squareHalfPeriodSamples, the bench link's `half S`) of 1..600 s, for plants slower
 /// than the lab's. At Ts = 100 ms a sample is a tenth of a second: the command's and the reply's

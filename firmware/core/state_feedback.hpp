@@ -34,6 +34,7 @@
 /// 2^(16 - shift) - 1 units below (3 units of Q16 at most, 5e-5 LSB).
 #include <stdint.h>
 
+#include "reference.hpp"
 #include "signal_format.hpp"
 
 namespace lazo {
@@ -77,11 +78,10 @@ inline int32_t pwmToLsbQ16(uint8_t counts) {
 }
 
 /// The rest of the integral action at an edge of the reference (StateFeedback::update): a step
-/// of kIntegralRestStepVolts or more (the edge engine's threshold) starts it; it lasts while the
+/// of kEdgeStepVolts or more (an edge, reference.hpp) starts it; it lasts while the
 /// count written is at a limit, then kIntegralRestSamples samples more (3 s: the tails of the
 /// +-20 % corners' edges, `lazo hil --table --adc-noise 2 --noise-seeds 10`).
-constexpr double kIntegralRestStepVolts = 0.2;
-constexpr int16_t kIntegralRestStepQ1 = voltsToSignalQ1(kIntegralRestStepVolts);
+constexpr int16_t kIntegralRestStepQ1 = voltsToSignalQ1(kEdgeStepVolts);
 constexpr uint8_t kIntegralRestSamples = 30;
 
 class StateFeedback {

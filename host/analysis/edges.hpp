@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/reference.hpp"
 #include "host/analysis/step_metrics.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
 
@@ -64,7 +65,8 @@ struct Edge {
 /// Every edge of the records (see above). The start is an edge only when the first reference is
 /// threshold away from the first output (a log that begins at rest on its reference has no step
 /// there). Throws what stepMetrics throws for a non-increasing time.
-std::vector<Edge> findEdges(const std::vector<telemetry::Record>& records, double threshold = 0.2);
+std::vector<Edge> findEdges(const std::vector<telemetry::Record>& records,
+                            double threshold = core::kEdgeStepVolts);
 
 /// Had the output held the band for kHoldS by tEnd (the instant the edge ended)?
 bool heldBand(const Edge& edge, double tEnd);

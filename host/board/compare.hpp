@@ -46,9 +46,9 @@ struct CompareConfig {
   sim::Scenario base;         ///< plant, anti-windup; initial state when initialGiven
   bool initialGiven = false;  ///< false: v1 = v2 = the first logged y (the board at rest there)
   Timebase timebase = Timebase::kAuto;
-  bool hil = false;            ///< the real .hex in simavr instead of the host-native run
-  std::string firmware;        ///< with hil; empty: this build's image for the anti-windup policy
-  double edgeThreshold = 0.2;  ///< V
+  bool hil = false;      ///< the real .hex in simavr instead of the host-native run
+  std::string firmware;  ///< with hil; empty: this build's image for the anti-windup policy
+  double edgeThreshold = core::kEdgeStepVolts;  ///< V
   /// The controller was given (--settings, --gain, ...), not assumed to be the image's.
   bool controllerGiven = false;
   /// Given by the log itself (its header names what the board ran): the note that says so.

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "firmware/core/board.hpp"
+#include "firmware/core/reference.hpp"
 #include "host/board/command_options.hpp"
 #include "host/board/compare.hpp"
 #include "host/board/monitor.hpp"
@@ -28,7 +29,7 @@ struct MonitorOptions {
   board::MonitorConfig config;
   std::string plot, title, timebase = "auto";
   bool json = false, status = false, noStatus = false, commands = false, plain = false;
-  double edgeThreshold = 0.2;
+  double edgeThreshold = core::kEdgeStepVolts;
 };
 
 void addMonitorOptions(CLI::App& c, MonitorOptions& o) {

@@ -202,10 +202,9 @@ void StateFeedbackLaw::update(double uApplied) {
   innovation_ = y_ - d_.ca.dot(zPred_);
   zCorr_ = zPred_ + d_.m * innovation_;
   // The firmware's rest of the integral action (core::StateFeedback::update): a reference step
-  // of core::kIntegralRestStepVolts or more starts it; it lasts while u is at a limit and
+  // of core::kEdgeStepVolts or more starts it; it lasts while u is at a limit and
   // core::kIntegralRestSamples samples more, in which d takes no correction.
-  if (std::fabs(r_ - lastR_) >= core::kIntegralRestStepVolts)
-    integralRest_ = core::kIntegralRestSamples;
+  if (std::fabs(r_ - lastR_) >= core::kEdgeStepVolts) integralRest_ = core::kIntegralRestSamples;
   lastR_ = r_;
   const bool rest = integralRest_ > 0;
   if (rest && uApplied > d_.uMin && uApplied < d_.uMax) --integralRest_;

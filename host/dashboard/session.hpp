@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/reference.hpp"
 #include "host/plant/rc_ladder.hpp"
 #include "host/sim/edge_report.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
@@ -48,11 +49,11 @@ struct SessionConfig {
   std::string source;  ///< shown on the page: "simulated UNO (...)" or "port /dev/ttyACM0"
   /// The plant, when known: each edge then gets the time-optimal bound (host/control).
   std::optional<plant::RcLadder> plant;
-  double windowSeconds = 60;   ///< the page's rolling window, s
-  double pace = 0;             ///< simulated seconds per wall second (simulator only; 0: a port)
-  double edgeThreshold = 0.2;  ///< V: a reference change this large starts an edge
-  double replyTimeout = 3;     ///< host s: a command without reply by then is marked "timeout"
-  double csvEvery = 2;         ///< host s between atomic rewrites of the CSV while running
+  double windowSeconds = 60;  ///< the page's rolling window, s
+  double pace = 0;            ///< simulated seconds per wall second (simulator only; 0: a port)
+  double edgeThreshold = core::kEdgeStepVolts;  ///< V: a reference change this large starts an edge
+  double replyTimeout = 3;  ///< host s: a command without reply by then is marked "timeout"
+  double csvEvery = 2;      ///< host s between atomic rewrites of the CSV while running
   /// A board that sends plain lines is switched to checked ones on each connection's first line
   /// (`tm checked`: dropped and corrupted lines counted) and back at the end (restorePlain()).
   /// `lazo dashboard --port` does (not --sim: the simulator's bytes cannot be lost).

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "firmware/core/board.hpp"
+#include "firmware/core/reference.hpp"
 #include "firmware/core/signal_format.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/options.hpp"
@@ -489,7 +490,8 @@ RecordPrediction predictRecord(const DesignArgs& a, const design::PlantChoice& p
   scenario.disturbances = a.disturbances;
   if (plant.ladder) scenario.plant = *plant.ladder;
   const lti::StateSpace model = lti::toStateSpace(plant.tf);
-  r.experiment = sim::predictExperiment(scenario, 0.2, plant.ladder ? nullptr : &model);
+  r.experiment =
+      sim::predictExperiment(scenario, core::kEdgeStepVolts, plant.ladder ? nullptr : &model);
   if (plant.ladder) {
     // The searched PI is the design's record, the analytic one shown beside it; a PI given by
     // --gain or --zero stays the record.

@@ -4,6 +4,7 @@
 /// on the scenario's ladder or any SISO model; the edges by the one engine on its samples.
 #include <vector>
 
+#include "firmware/core/reference.hpp"
 #include "host/sim/edge_report.hpp"
 #include "host/sim/scenario.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
@@ -19,7 +20,7 @@ struct Prediction {
 /// Runs scenario.settings() on the scenario's plant with its disturbances (runHostNative), or on
 /// `plant` when given (any SISO model, from rest, input offsets only). Throws
 /// std::invalid_argument for an invalid scenario.
-Prediction predictExperiment(const Scenario& scenario, double edgeThreshold = 0.2,
+Prediction predictExperiment(const Scenario& scenario, double edgeThreshold = core::kEdgeStepVolts,
                              const lti::StateSpace* plant = nullptr);
 
 }  // namespace sim

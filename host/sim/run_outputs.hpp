@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/reference.hpp"
 #include "host/cli/cli_fwd.hpp"
 #include "host/sim/edge_report.hpp"
 #include "host/sim/scenario.hpp"
@@ -54,7 +55,7 @@ struct RunOutputs {
   std::string csv, lines, plot, title;
   bool json = false;
   bool noPlot = false;
-  double edgeThreshold = 0.2;
+  double edgeThreshold = core::kEdgeStepVolts;
   void add(CLI::App& command);
   /// Refuses outputs that cannot be written (before the run); throws std::invalid_argument.
   void validate() const;

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/reference.hpp"
 #include "host/plot/plot.hpp"
 #include "host/sim/scenario.hpp"
 #include "host/telemetry/telemetry_parser.hpp"
@@ -17,8 +18,9 @@ struct TelemetryTrace {
 };
 
 struct TelemetryPlotOptions {
-  double edgeThreshold = 0.2;  ///< V: a reference change this large is an edge (findEdges)
-  double band = 0.02;          ///< settling band, shaded: |y - r| <= band |r| (the edge reports')
+  double edgeThreshold =
+      core::kEdgeStepVolts;  ///< V: a reference change this large is an edge (findEdges)
+  double band = 0.02;        ///< settling band, shaded: |y - r| <= band |r| (the edge reports')
   /// When given, its potentiometer (A1, V) and switch (pin 7, drawn as 0 or 5 V) profiles are
   /// drawn in a third panel if they change within the run; otherwise that panel is left out. Its
   /// disturbances are marked in every panel (a labelled dash-dot line at each).

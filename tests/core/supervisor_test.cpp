@@ -262,7 +262,7 @@ TEST(Supervisor, StuckCodeWhileTheInputIsFarFromItIsStuck) {
 // load) or under 3.75 V (47 kOhm at a corner), and 2 V under 4 V: no fault however long it
 // rests; the same codes under an input that no load explains are stuck.
 TEST(Supervisor, LoadedPlantAtRestIsNoFault) {
-  for (const auto rest : {std::pair<uint16_t, uint8_t>{512, 152}, {512, 191}, {409, 203}}) {
+  for (const auto& rest : {std::pair<uint16_t, uint8_t>{512, 152}, {512, 191}, {409, 203}}) {
     Supervisor s;
     EXPECT_EQ(firstFault(
                   s, 600, [&](int) { return rest.first; }, [&](int) { return rest.second; }),
@@ -272,7 +272,7 @@ TEST(Supervisor, LoadedPlantAtRestIsNoFault) {
   // Code 300 (1.46 V) under 4.5 V (level 924, half of it 462: 162 codes above the code), and
   // code 512 under 1.93 V (level 396, 116 codes below the code): stuck after kStuckSamples
   // (the first sample counts: the input before it was 0, level 0).
-  for (const auto stuck : {std::pair<uint16_t, uint8_t>{300, 230}, {512, 98}}) {
+  for (const auto& stuck : {std::pair<uint16_t, uint8_t>{300, 230}, {512, 98}}) {
     Supervisor s;
     EXPECT_EQ(firstFault(
                   s, 40, [&](int) { return stuck.first; }, [&](int) { return stuck.second; }),

@@ -116,7 +116,9 @@ TEST(DesignCommand, ThePredictionTakesDisturbancesAndNamesThem) {
     const double t = a[k]["t"].get<double>();
     const double moved =
         std::fabs(a[k]["final_value"].get<double>() - b[k]["final_value"].get<double>());
-    if (t < 17.95) EXPECT_EQ(moved, 0.0) << t;
+    if (t < 17.95) {
+      EXPECT_EQ(moved, 0.0) << t;
+    }
     if (std::fabs(t - 18) < 0.05) {
       EXPECT_GT(moved, 1e-3) << t;
       ++disturbedEdges;

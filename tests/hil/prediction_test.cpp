@@ -142,7 +142,9 @@ TEST(HilPrediction, ALoadIsPredictedAsTheLoadedLadderAndAsSimavrRunsIt) {
     const auto& a = d.edges[k].metrics;
     const auto& b = measured[k].metrics;
     ASSERT_EQ(bool(a.settlingTime), bool(b.settlingTime)) << d.edges[k].t;
-    if (a.settlingTime) EXPECT_NEAR(*a.settlingTime, *b.settlingTime, 0.1001) << d.edges[k].t;
+    if (a.settlingTime) {
+      EXPECT_NEAR(*a.settlingTime, *b.settlingTime, 0.1001) << d.edges[k].t;
+    }
     EXPECT_NEAR(a.overshootPercent, b.overshootPercent, 0.5) << d.edges[k].t;
   }
 }

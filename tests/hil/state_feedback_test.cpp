@@ -313,7 +313,6 @@ control::Rejection rejectionOn(const plant::RcLadder& ladder, const plant::Distu
   }
   return control::rejection(r, kDisturbedAt);
 }
-}  // namespace
 
 TEST_F(HilStateFeedback, RejectsLoadsAndOffsetsAtEveryCorner) {
   using plant::Disturbance;
@@ -403,3 +402,5 @@ TEST_F(HilStateFeedback, NominalEdgesWithinThreeAndFivePercentOfTheBound) {
                 seed == 0 ? "0" : "2 LSB", int(seed), *steady.high->ratio, *steady.low->ratio);
   }
 }
+
+}  // namespace
