@@ -40,7 +40,7 @@ add_library(lazo_record STATIC record/firmware_image.cpp record/record_json.cpp)
 target_link_libraries(lazo_record PUBLIC lazo_core nlohmann_json::nlohmann_json PRIVATE lazo_io ${LIBELF})
 
 add_library(lazo_sim STATIC sim/scenario.cpp sim/host_run.cpp sim/edge_report.cpp
-            sim/telemetry_plot.cpp sim/run_outputs.cpp sim/core_law.cpp sim/prediction.cpp
+            sim/telemetry_plot.cpp sim/run_outputs.cpp sim/prediction.cpp
             sim/disturbance_options.cpp)
 target_link_libraries(lazo_sim PUBLIC lazo_hal_host lazo_plant lazo_analysis lazo_telemetry lazo_plot
                       lazo_record lazo_lti lazo_options CLI11::CLI11 nlohmann_json::nlohmann_json)

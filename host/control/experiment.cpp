@@ -336,14 +336,30 @@ DisturbanceResponse disturbanceStep(const StateFeedbackDesign& design, const lti
 }
 
 PiLaw::PiLaw(double gain, double zero, double uMin, double uMax, core::AntiWindup policy)
-    : pi_({gain, -gain * zero, 0}, uMin, uMax, policy) {}
+    : PiLaw(Taps{gain, -gain * zero}, uMin, uMax, policy) {}
+
+PiLaw PiLaw::withTaps(double g0, double g1, double uMin, double uMax, core::AntiWindup policy) {
+  return PiLaw(Taps{g0, g1}, uMin, uMax, policy);
+}
+
+PiLaw::PiLaw(Taps taps, double uMin, double uMax, core::AntiWindup policy)
+    : pi_({taps.g0, taps.g1, 0}, uMin, uMax, policy), taps_(taps), policy_(policy) {}
 
 void PiLaw::initialise(double, double u) {
   pi_.restart(u, 0);
+  lastError_ = 0;
 }
 
 double PiLaw::output(double r, double y) {
-  return pi_.output(r - y);
+  const double e = r - y;
+  // Before the limits: the stored state and the error terms (the positional form of the
+  // conditional policy keeps its past errors in the state, the new one in g0).
+  const double requested =
+      pi_.state() + taps_.g0 * e +
+      (policy_ == core::AntiWindup::kConditional ? 0.0 : taps_.g1 * lastError_);
+  lastError_ = e;
+  pi_.output(e);
+  return requested;
 }
 
 void PiLaw::update(double) {

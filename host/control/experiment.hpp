@@ -158,17 +158,28 @@ DisturbanceResponse disturbanceStep(const StateFeedbackDesign& design, const lti
 /// The PI as the firmware runs it, u(k) = u(k-1) + K e(k) - K z e(k-1): the core's own
 /// difference equation in double arithmetic, with its anti-windup policy (kNone: u(k-1) stored
 /// before clamping, as the seed's firmware; the stored state bounded one output span beyond the
-/// limits, as in the firmware).
+/// limits, as in the firmware). output() returns what the law asks for before the limits, as
+/// every SampledController does; the run clamps it.
 class PiLaw : public SampledController {
  public:
   PiLaw(double gain, double zero, double uMin, double uMax,
         core::AntiWindup policy = core::AntiWindup::kNone);
+  /// From the taps of C(z) = (g0 z + g1) / (z - 1) (g0 may be 0: a pure integrator's delay).
+  static PiLaw withTaps(double g0, double g1, double uMin, double uMax,
+                        core::AntiWindup policy = core::AntiWindup::kNone);
   void initialise(double y, double u) override;
   double output(double r, double y) override;
   void update(double uApplied) override;
 
  private:
+  struct Taps {
+    double g0, g1;
+  };
+  PiLaw(Taps taps, double uMin, double uMax, core::AntiWindup policy);
   core::DifferenceEquation<core::RealArithmetic, 2> pi_;
+  Taps taps_;
+  core::AntiWindup policy_;
+  double lastError_ = 0;
 };
 
 }  // namespace control

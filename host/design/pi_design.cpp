@@ -1,6 +1,6 @@
 #include "host/design/pi_design.hpp"
 
-#include "host/sim/core_law.hpp"
+#include "host/control/experiment.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -196,6 +196,51 @@ LoopMetrics evaluate(const lti::TransferFunction& plant, const PiController& con
   return m;
 }
 
+namespace {
+
+// The step of a sampled loop, as design plots and measures it: dense (the held input), and at
+// the `samples` sampling instants.
+struct StepRun {
+  std::vector<double> t, y, u;                  // dense, 0 .. samples ts
+  std::vector<double> tk, yk, uk, ukRequested;  // at the samples
+};
+
+// The firmware core's difference equation in double arithmetic (control::PiLaw), with its
+// limits and policy, on the continuous plant as the experiment runs it (ideal converters, no
+// delay) at a constant reference, up to tEnd; one sample more, so that the dense record ends on
+// the last instant.
+StepRun runStep(const lti::TransferFunction& plant, const lti::TransferFunction& cz, double tEnd,
+                const Specs& specs, const EvaluationOptions& options) {
+  const double ts = cz.ts;
+  const auto samples = static_cast<size_t>(std::ceil(tEnd / ts - 1e-9));
+  control::ExperimentOptions e;
+  e.ts = ts;
+  e.duration = (double(samples) + 1.5) * ts;
+  e.high = specs.stepAmplitude;
+  e.low = -specs.stepAmplitude;  // never reached: the half period outlasts the run
+  e.halfPeriod = 2 * e.duration;
+  e.uMin = options.uMin;
+  e.uMax = options.uMax;
+  e.denseSubsteps =
+      std::max(1, static_cast<int>(std::lround(ts / denseStep(tEnd, specs, options))));
+  const auto substeps = static_cast<size_t>(e.denseSubsteps);
+  const DifferenceEquationConstants de = differenceEquation(cz);
+  control::PiLaw law =
+      control::PiLaw::withTaps(de.g0, de.g1, options.uMin, options.uMax, options.antiWindup);
+  const control::ExperimentResult x = control::runExperiment(law, lti::toStateSpace(plant), e);
+  StepRun r;
+  r.t.assign(x.tDense.begin(), x.tDense.begin() + long(samples * substeps + 1));
+  r.y.assign(x.yDense.begin(), x.yDense.begin() + long(samples * substeps + 1));
+  for (size_t i = 0; i < r.t.size(); ++i) r.u.push_back(x.u[std::min(i / substeps, samples - 1)]);
+  r.tk.assign(x.t.begin(), x.t.begin() + long(samples));
+  r.yk.assign(x.y.begin(), x.y.begin() + long(samples));
+  r.uk.assign(x.u.begin(), x.u.begin() + long(samples));
+  r.ukRequested.assign(x.uRequested.begin(), x.uRequested.begin() + long(samples));
+  return r;
+}
+
+}  // namespace
+
 LoopMetrics evaluateDiscrete(const lti::TransferFunction& plant, const lti::TransferFunction& cz,
                              const Specs& specs, const EvaluationOptions& options,
                              LoopResponse* response) {
@@ -216,17 +261,8 @@ LoopMetrics evaluateDiscrete(const lti::TransferFunction& plant, const lti::Tran
   }
   m.margins = lti::margins(loop);
   m.steadyStateError = specs.stepAmplitude * (1 - lti::feedback(loop).dcGain());
-  lti::HybridOptions h;
-  h.tEnd = horizon(m.closedLoopPoles, cz.ts, specs, options);
-  h.substeps =
-      std::max(1, static_cast<int>(std::lround(cz.ts / denseStep(h.tEnd, specs, options))));
-  const double a = specs.stepAmplitude;
-  // The firmware core's difference equation, in double arithmetic, with its limits and policy.
-  const DifferenceEquationConstants de = differenceEquation(cz);
-  const lti::DiscreteLaw law =
-      sim::piLaw(de.g0, de.g1, options.uMin, options.uMax, options.antiWindup);
-  const lti::HybridResponse r = lti::simulateHybrid(
-      lti::toStateSpace(plant), cz.ts, law, [a](double) { return a; }, h);
+  const StepRun r =
+      runStep(plant, cz, horizon(m.closedLoopPoles, cz.ts, specs, options), specs, options);
   stepFigures(m, r.t, r.y, specs);
   const analysis::ControlEffort asked = analysis::controlEffort(r.tk, r.ukRequested, 0);
   m.peakControl = asked.peak;

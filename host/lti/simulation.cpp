@@ -149,66 +149,6 @@ TimeResponse stepResponse(const TransferFunction& g, double tEnd, double dt, dou
   return simulate(toStateSpace(g), t, std::vector<double>(t.size(), amplitude), InputHold::kZero);
 }
 
-HybridResponse simulateHybrid(const StateSpace& plant, double ts, const DiscreteLaw& law,
-                              const std::function<double(double)>& reference,
-                              const HybridOptions& options, const Eigen::VectorXd& x0) {
-  plant.validate();
-  if (plant.inputs() != 1 || plant.outputs() != 1) {
-    throw std::invalid_argument("hybrid simulation: the plant must be SISO");
-  }
-  if (options.substeps < 1) throw std::invalid_argument("hybrid simulation: substeps must be >= 1");
-  if (!(options.tEnd > 0) || !std::isfinite(options.tEnd)) {
-    throw std::invalid_argument("hybrid simulation: the final time must be positive");
-  }
-  if (!(ts > 0) || !std::isfinite(ts)) {
-    throw std::invalid_argument("hybrid simulation: the sample period must be positive");
-  }
-  const double h = ts / options.substeps;
-  const DiscreteStateSpace step = c2dZoh(plant, h);
-  Eigen::VectorXd x = x0.size() ? x0 : Eigen::VectorXd::Zero(plant.states());
-  if (x.size() != plant.states()) throw std::invalid_argument("hybrid simulation: bad x0 size");
-  const auto samples = static_cast<long>(std::ceil(options.tEnd / ts - 1e-9));
-  HybridResponse out;
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(1);
-  const Eigen::VectorXd bcol = step.b.col(0);
-  Eigen::VectorXd next(plant.states());
-  const double d0 = plant.d(0, 0);
-  const auto outputOf = [&](const Eigen::VectorXd& state) {
-    return plant.c.row(0).dot(state) + d0 * u(0);
-  };
-  const auto expected = static_cast<size_t>(samples * options.substeps + 1);
-  for (auto* v : {&out.t, &out.y, &out.r, &out.u}) v->reserve(expected);
-  for (long k = 0; k < samples; ++k) {
-    const double tk = static_cast<double>(k) * ts;
-    const double yk = outputOf(x);  // with the input still held from the previous period
-    const double rk = reference(tk);
-    const ControllerOutput c = law(rk, yk);
-    u(0) = c.applied;
-    out.tk.push_back(tk);
-    out.yk.push_back(yk);
-    out.rk.push_back(rk);
-    out.ek.push_back(rk - yk);
-    out.uk.push_back(u(0));
-    out.ukRequested.push_back(c.requested);
-    for (int j = 0; j < options.substeps; ++j) {
-      const double t = static_cast<double>(k * options.substeps + j) * h;
-      out.t.push_back(t);
-      out.y.push_back(outputOf(x));
-      out.r.push_back(rk);
-      out.u.push_back(u(0));
-      next.noalias() = step.a * x;
-      next += bcol * u(0);
-      x.swap(next);
-    }
-  }
-  const double tLast = static_cast<double>(samples) * ts;
-  out.t.push_back(tLast);
-  out.y.push_back(outputOf(x));
-  out.r.push_back(reference(tLast));
-  out.u.push_back(u(0));
-  return out;
-}
-
 StateSpace unityFeedback(const StateSpace& plant, const StateSpace& controller) {
   plant.validate();
   controller.validate();

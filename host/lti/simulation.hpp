@@ -1,10 +1,9 @@
 #pragma once
-/// Time responses: continuous (exact for inputs held or linearly interpolated between samples),
-/// discrete, and hybrid (continuous plant, discrete controller with output limits, the plant
-/// integrated exactly between samples and sampled densely for plotting).
+/// Time responses: continuous (exact for inputs held or linearly interpolated between samples)
+/// and discrete. A sampled law in closed loop with a continuous plant is the experiment's
+/// (host/control/experiment.hpp); the firmware's own core in closed loop is the host-native run
+/// (host/sim/host_run.hpp).
 #include <Eigen/Dense>
-#include <functional>
-#include <limits>
 #include <vector>
 
 #include "host/lti/state_space.hpp"
@@ -47,37 +46,6 @@ TimeResponse stepResponse(const TransferFunction& g, double tEnd, double dt = 0,
 /// A uniform grid 0, dt, ..., up to and including tEnd (last point exactly tEnd when tEnd is a
 /// multiple of dt within rounding).
 std::vector<double> timeGrid(double tEnd, double dt);
-
-/// One sample of a discrete controller in a hybrid run: the input it applies, and the one it
-/// asked for before the actuator limits.
-struct ControllerOutput {
-  double applied = 0;
-  double requested = 0;
-};
-/// A discrete control law: given the reference and the sampled output at sample k, u(k). Stateful
-/// (it is called once per sample, in order). lazo's laws are the firmware core's, in double
-/// arithmetic (host/sim/core_law.hpp).
-using DiscreteLaw = std::function<ControllerOutput(double reference, double output)>;
-
-struct HybridOptions {
-  double tEnd = 10;    ///< s; the controller runs at k ts for k ts < tEnd
-  int substeps = 100;  ///< dense output points per sample period (>= 1)
-};
-
-struct HybridResponse {
-  /// Dense: plant output, reference and applied input at t (the input is held from t on).
-  std::vector<double> t, y, r, u;
-  /// At the sample instants: the sampled output, reference, error, applied and requested input.
-  std::vector<double> tk, yk, rk, ek, uk, ukRequested;
-};
-
-/// Continuous SISO plant under a discrete law of sample period ts: at t = k ts the output is
-/// sampled, u(k) computed and applied at once (no computation delay), and held to (k+1) ts
-/// (zero-order hold, integrated exactly). Reference r(t) is sampled at k ts.
-HybridResponse simulateHybrid(const StateSpace& plant, double ts, const DiscreteLaw& law,
-                              const std::function<double(double)>& reference,
-                              const HybridOptions& options,
-                              const Eigen::VectorXd& x0 = Eigen::VectorXd());
 
 /// Negative unity feedback of a SISO plant and controller in state space, states [plant;
 /// controller], input r, outputs [y; u]. Throws std::invalid_argument when 1 + Dc Dp = 0.

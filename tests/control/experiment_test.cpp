@@ -8,6 +8,9 @@
 
 #include "firmware/core/state_feedback.hpp"
 #include "host/control/state_feedback_design.hpp"
+#include "host/lti/conversions.hpp"
+#include "host/lti/discretize.hpp"
+#include "host/lti/simulation.hpp"
 #include "host/plant/rc_ladder.hpp"
 
 namespace {
@@ -34,6 +37,53 @@ TEST(Experiment, SeedPiReproducesTheCheckedSquareWave) {
   EXPECT_NEAR(*high.settlingDense, 4.09, 0.011);
   EXPECT_FALSE(low.settling);
   EXPECT_NEAR(low.overshootPercent * 2.5 / 1.0, 6.13, 0.02);  // % of the step -> % of 1 V
+}
+
+TEST(Experiment, APiWithoutLimitsIsTheDiscreteClosedLoopAtTheSamples) {
+  // Without limits the sampled plant is exactly its ZOH equivalent, so y(kT) must equal the step
+  // response of feedback(C(z) Gzoh(z)) (an independent path: polynomials instead of a time loop).
+  using lazo::lti::TransferFunction;
+  const TransferFunction plant = TransferFunction::fromCoefficients({1}, {0.87886, 2.81817, 1});
+  const double ts = 0.1;
+  const TransferFunction cz =
+      lazo::lti::c2d(TransferFunction::fromCoefficients({1.6, 1.6 * 0.4063}, {1, 0}), ts);
+  const auto closed = lazo::lti::stepResponse(
+      lazo::lti::feedback(lazo::lti::series(cz, lazo::lti::c2d(plant, ts))), 8.0);
+  const double g0 = cz.num(0) / cz.den(0), g1 = cz.num(1) / cz.den(0);
+  PiLaw pi = PiLaw::withTaps(g0, g1, -1e6, 1e6);
+  ExperimentOptions o;
+  o.duration = 8.1;  // 81 samples, 0 .. 8 s
+  o.high = 1;
+  o.low = -1;
+  o.halfPeriod = 100;  // a step: the reference holds `high`
+  o.uMin = -1e6;
+  o.uMax = 1e6;
+  o.denseSubsteps = 7;
+  const auto r = runExperiment(pi, lazo::lti::toStateSpace(plant), o);
+  ASSERT_EQ(r.t.size(), 81u);
+  ASSERT_GE(closed.t.size(), r.t.size());
+  for (size_t k = 0; k < r.t.size(); ++k) {
+    EXPECT_NEAR(r.y[k], closed.output()[k], 1e-10) << k;  // 9e-12: the rounding of 567 substeps
+    EXPECT_EQ(r.uRequested[k], r.u[k]) << k;              // nothing clamped
+  }
+  EXPECT_EQ(r.tDense.size(), r.t.size() * 7);
+}
+
+TEST(Experiment, APiAsksBeforeTheLimitsAndTheRunClampsIt) {
+  // u(0) = g0 e(0) = K x 1 V from rest (the difference equation's first sample); the plant gets
+  // the clamped 1 V, the law's own state the same (kClampState).
+  PiLaw pi(2.5, 0.9, 0, 1, lazo::core::AntiWindup::kClampState);
+  ExperimentOptions o;
+  o.duration = 0.55;
+  o.high = 1;
+  o.low = -1;
+  o.halfPeriod = 100;
+  o.uMax = 1;
+  const auto r = runExperiment(pi, RcLadder().model(), o);
+  EXPECT_DOUBLE_EQ(r.uRequested[0], 2.5);
+  EXPECT_EQ(r.u[0], 1.0);
+  // Next: the state is clamped to 1 V, so u_req(1) = 1 + K e(1) - K z e(0), y(1) from the plant.
+  EXPECT_NEAR(r.uRequested[1], 1 + 2.5 * (1 - r.y[1]) - 2.5 * 0.9 * 1.0, 1e-12);
 }
 
 TEST(Experiment, UnoConverters) {

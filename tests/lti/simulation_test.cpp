@@ -1,4 +1,4 @@
-// Time responses against closed forms, and the hybrid loop against the discrete closed loop.
+// Time responses against closed forms.
 #include "host/lti/simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -68,34 +68,6 @@ TEST(LtiSimulation, DiscreteStepOfAnAccumulator) {
   ASSERT_EQ(r.t.size(), 5u);
   EXPECT_EQ(r.output()[4], 4.0);
   EXPECT_EQ(r.t[4], 2.0);
-}
-
-TEST(LtiSimulation, HybridLoopEqualsTheDiscreteClosedLoopAtTheSamples) {
-  // Without limits the sampled plant is exactly its ZOH equivalent, so y(kT) must equal the step
-  // response of feedback(C(z) Gzoh(z)) (independent path: polynomials instead of a time loop).
-  const Tf plant = Tf::fromCoefficients({1}, {0.87886, 2.81817, 1});
-  const double ts = 0.1;
-  const Tf cz = c2d(Tf::fromCoefficients({1.6, 1.6 * 0.4063}, {1, 0}), ts);
-  const auto ref = stepResponse(feedback(series(cz, c2d(plant, ts))), 8.0);
-  HybridOptions o;
-  o.tEnd = 8.0;
-  o.substeps = 7;
-  // C(z) = (g0 z + g1)/(z - 1) as the difference equation u(k) = u(k-1) + g0 e(k) + g1 e(k-1).
-  const double g0 = cz.num(0) / cz.den(0), g1 = cz.num(1) / cz.den(0);
-  double uPrev = 0, ePrev = 0;
-  const DiscreteLaw law = [&](double r, double y) {
-    const double e = r - y;
-    const double u = uPrev + g0 * e + g1 * ePrev;
-    uPrev = u;
-    ePrev = e;
-    return ControllerOutput{u, u};
-  };
-  const auto h = simulateHybrid(
-      toStateSpace(plant), ts, law, [](double) { return 1.0; }, o);
-  ASSERT_GE(ref.t.size(), h.tk.size());
-  for (size_t k = 0; k < h.tk.size(); ++k) EXPECT_NEAR(h.yk[k], ref.output()[k], 1e-12);
-  EXPECT_EQ(h.t.size(), h.tk.size() * 7 + 1);
-  EXPECT_NEAR(h.t.back(), 8.0, 1e-12);
 }
 
 TEST(LtiSimulation, UnityFeedbackStateSpaceGivesYAndU) {
