@@ -305,7 +305,7 @@ json speedJson(const SpeedArgs& a, const SpeedResult& r) {
 /// The plot of the search's and the seed's runs; notes gets a line per trace that leaves its view.
 plot::Figure speedFigure(const SpeedArgs& a, const SpeedResult& result, std::string& notes) {
   plot::Figure fig;
-  fig.title = "DC motor speed PI (seed 000, item 4)";
+  fig.title = "DC motor speed PI (the course's exercise 4)";
   fig.sharex = false;
   auto panels = [&](const cases::SpeedRampResult& r, const std::string& name, bool withBound) {
     plot::Panel pw = plot::makePanel("w (rad/s)", "", name + ": speed w");
@@ -506,7 +506,7 @@ void runIdentify(const IdentifyArgs& a) {
   }
   if (!a.png.empty()) {
     plot::Figure fig;
-    fig.title = "DC motor identification (seed 000, item 5), Chen three-point";
+    fig.title = "DC motor identification (the course's exercise 5), Chen three-point";
     plot::Panel pw = plot::makePanel("w (rad/s)", "", "speed after the Va step: fit of w/Va");
     pw.series.push_back({ts, ws, "log", "-", false, "tab:blue"});
     pw.series.push_back({ts, r.speed.model, "Chen model", "--", false, "tab:red"});
@@ -719,7 +719,7 @@ telemetry::Table angleTable(const std::vector<AngleRun>& runs) {
 plot::Figure angleFigure(const AngleArgs& a, const std::vector<AngleRun>& runs,
                          std::string& notes) {
   plot::Figure fig;
-  fig.title = "DC motor angle PID (seed 000, item 6)";
+  fig.title = "DC motor angle PID (the course's exercise 6)";
   plot::Panel pth = plot::makePanel("theta (rad)", "", ""),
               ptl = plot::makePanel("TL (N m)", "", ""), pu = plot::makePanel("u (V)", "t (s)", "");
   pth.hlines.push_back({{"y", a.o.ref}, {"label", "reference"}, {"style", ":"}});

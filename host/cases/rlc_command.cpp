@@ -142,7 +142,7 @@ RlcResult simulateRlc(const RlcArgs& a) {
 /// The circuit, its matrices and poles, the step rule and Euler's stability bound.
 void printModel(std::ostream& t, const RlcArgs& a, const RlcResult& r) {
   const auto& p = r.p;
-  t << "lazo rlc: series RLC" << (r.seedCircuit ? " (seed 000, item 1)" : "")
+  t << "lazo rlc: series RLC" << (r.seedCircuit ? " (the course's exercise 1)" : "")
     << ", R = " << formatNumber(a.rlc.r) << " Ohm, L = " << formatNumber(a.rlc.l * 1e3)
     << " mH, C = " << formatNumber(a.rlc.c * 1e6) << " uF\n"
     << "  x = [i, vC], u = ve, dx/dt = A x + B u; outputs y = [vR, vC, i] = Cy x (the seed's C = "
@@ -247,7 +247,7 @@ telemetry::Table rlcTable(const RlcResult& r) {
 plot::Figure rlcFigure(const RlcArgs& a, const RlcResult& r) {
   const cases::Trajectory &euler = r.euler, &exact = r.exact;
   plot::Figure fig;
-  fig.title = "Series RLC" + std::string(r.seedCircuit ? " (seed 000, item 1)" : "") +
+  fig.title = "Series RLC" + std::string(r.seedCircuit ? " (the course's exercise 1)" : "") +
               ": R = " + formatNumber(a.rlc.r) + " Ohm, L = " + formatNumber(a.rlc.l * 1e3) +
               " mH, C = " + formatNumber(a.rlc.c * 1e6) +
               " uF; Euler h = " + formatNumber(r.h * 1e6, 4) + " us vs exact";

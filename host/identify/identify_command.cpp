@@ -341,9 +341,8 @@ void printRlc(std::ostream& text, const IdentifyArgs& a, const IdentifyResult& r
 void printLadder(std::ostream& text, const IdentifyArgs& a, const IdentifyResult& r) {
   const IdentifyResult::Ladder& l = *r.ladder;
   const identify::ChenFit& fit = r.fit;
-  text << "RC ladder (seed 001; R1 = " << formatNumber(a.truth.r1)
-       << ", R2 = " << formatNumber(a.truth.r2) << ", C1 = " << formatNumber(a.truth.c1)
-       << ", C2 = " << formatNumber(a.truth.c2) << "):\n"
+  text << "RC ladder (R1 = " << formatNumber(a.truth.r1) << ", R2 = " << formatNumber(a.truth.r2)
+       << ", C1 = " << formatNumber(a.truth.c1) << ", C2 = " << formatNumber(a.truth.c2) << "):\n"
        << "  true        H(s) = 1 / (" << formatNumber(l.den(0)) << " s^2 + "
        << formatNumber(l.den(1)) << " s + 1);  poles " << formatNumber(-1 / l.tt1) << ", "
        << formatNumber(-1 / l.tt2) << " 1/s\n"
@@ -547,7 +546,7 @@ void addIdentifyCommand(CLI::App& app) {
               "next step's current against C dvC/dt; needs --current-column");
   c->add_option("--current-column", args->current, "current column for --rlc (A)");
   c->add_flag("--compare-ladder", args->ladder,
-              "print the true RC-ladder H(s) (seed 001 values or --r1 ...) next to the fit");
+              "print the true RC-ladder H(s) (the lab's parts or --r1 ...) next to the fit");
   c->add_option("--r1", args->truth.r1, "ladder R1 (Ohm)")
       ->transform(cli::number(cli::kMinOhm, cli::kMaxOhm, "Ohm"))
       ->capture_default_str();

@@ -50,7 +50,8 @@ TEST(Help, EveryLineWithinOneHundredColumnsAndInPlainWords) {
     std::string line;
     while (std::getline(in, line)) {
       EXPECT_LE(line.size(), 100u) << "lazo " << command << " --help:\n" << line;
-      for (const char* jargon : {"seed 000", "item 1", "item 2", "item 4", "item 5", "item 6"}) {
+      for (const char* jargon :
+           {"seed 000", "seed 001", "item 1", "item 2", "item 4", "item 5", "item 6"}) {
         EXPECT_EQ(line.find(jargon), std::string::npos) << "lazo " << command << ": " << line;
       }
     }
