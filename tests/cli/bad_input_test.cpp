@@ -507,10 +507,14 @@ std::vector<Case> cases() {
   return all;
 }
 
-// The fixtures of every case's folder: what a case must leave as it was.
-void makeFixtures(const fs::path& dir) {
-  const auto write = [&dir](const std::string& name, const std::string& text) {
+// The fixtures of every case's folder, written into `dir`: what a case must leave as it was.
+// Returns them as snapshot() names them (path -> text, "-> target" for a link, "(folder)"), so
+// that the folder is read once, after the case.
+std::map<std::string, std::string> makeFixtures(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  const auto write = [&dir, &files](const std::string& name, const std::string& text) {
     std::ofstream(dir / name, std::ios::binary) << text;
+    files[name] = text;
   };
   const auto record = [](unsigned count, unsigned address, unsigned type,
                          const std::vector<unsigned>& data) {
@@ -546,8 +550,11 @@ void makeFixtures(const fs::path& dir) {
   write("keep.txt", "a file that must survive\n");
   write("target.txt", "the target of a planted link\n");
   fs::create_symlink("target.txt", dir / "link.csv");
-  fs::create_directory(dir / "dir");
-  fs::create_directory(dir / "out");
+  files["link.csv"] = "-> target.txt";
+  for (const char* folder : {"dir", "out"}) {
+    fs::create_directory(dir / folder);
+    files[folder] = "(folder)";
+  }
   write("out/sim.csv", "t,r,y,u\n0,1,0.98,1.23\n");  // where `lazo sim` writes by default
   write("journal.csv.part", "t,r,y,u\n0,1,1,1\n");
   write("bad_checksum.hex", ":040000000C94340019\n" + eof);
@@ -561,12 +568,14 @@ void makeFixtures(const fs::path& dir) {
   write("bad.elf",
         "\x7f"
         "ELF garbage");
+  return files;
 }
 
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::map<std::string, std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const std::string name = fs::relative(e.path(), dir).string();
+    // Lexically: fs::relative() resolves a link, so link.csv was named as its target.
+    const std::string name = e.path().lexically_relative(dir).string();
     if (e.is_symlink()) {
       files[name] = "-> " + fs::read_symlink(e.path()).string();
     } else if (e.is_regular_file()) {
@@ -621,14 +630,14 @@ Outcome runLazo(const std::vector<std::string>& args, const fs::path& dir) {
   return o;
 }
 
-class BadInput : public ::testing::TestWithParam<Case> {
+// The cases' suite: the files they share, made once per process.
+class BadInput : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = fs::temp_directory_path() / ("lazo-bad-input-" + std::to_string(::getpid()));
     fs::remove_all(root_);
-    fs::create_directories(root_ / "template");
-    makeFixtures(root_ / "template");
-    // Oversize inputs, shared by every case (as ../big.*) rather than copied into each folder.
+    fs::create_directories(root_);
+    // Oversize inputs, shared by every case (as ../big.*) rather than made in each folder.
     // Sparse: the size is what is checked, and nothing of it is written to the disk.
     std::ofstream(root_ / "big.csv") << "t,r,y,u\n";
     fs::resize_file(root_ / "big.csv", 65u << 20);
@@ -637,21 +646,29 @@ class BadInput : public ::testing::TestWithParam<Case> {
     // One file under two names (a hard link), shared like ../big.*: a copy would be two files.
     std::ofstream(root_ / "shared.json") << R"({"format": "lazo-settings", "version": 3})";
     fs::create_hard_link(root_ / "shared.json", root_ / "hard.json");
-    fixtures_ = snapshot(root_ / "template");
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
   static fs::path root_;
-  static std::map<std::string, std::string> fixtures_;
 };
 
 fs::path BadInput::root_;
-std::map<std::string, std::string> BadInput::fixtures_;
 
-TEST_P(BadInput, OneLineOnStderrTheRightExitCodeAndNothingWritten) {
-  const Case& c = GetParam();
+// One case: `lazo` in a fresh folder of fixtures.
+class BadInputCase : public BadInput {
+ public:
+  explicit BadInputCase(Case c) : c_(std::move(c)) {}
+  void TestBody() override;
+
+ private:
+  Case c_;
+};
+
+void BadInputCase::TestBody() {
+  const Case& c = c_;
   const fs::path dir = root_ / "case";
   fs::remove_all(dir);
-  fs::copy(root_ / "template", dir, fs::copy_options::recursive | fs::copy_options::copy_symlinks);
+  fs::create_directory(dir);
+  const std::map<std::string, std::string> fixtures = makeFixtures(dir);
   const Outcome o = runLazo(c.args, dir);
   ASSERT_FALSE(o.timedOut) << c << ": still running after 60 s";
   EXPECT_EQ(o.exitCode, c.exitCode) << c << "\n" << o.stderrText;
@@ -664,19 +681,44 @@ TEST_P(BadInput, OneLineOnStderrTheRightExitCodeAndNothingWritten) {
         << c << ": the line does not name " << c.names << "\n"
         << o.stderrText;
   }
-  EXPECT_EQ(snapshot(dir), fixtures_) << c << ": a file was created, changed or removed";
+  EXPECT_EQ(snapshot(dir), fixtures) << c << ": a file was created, changed or removed";
 }
 
-std::string caseName(const ::testing::TestParamInfo<Case>& info) {
-  std::string name = std::to_string(info.index);
-  for (const auto& a : info.param.args) {
+// The names GoogleTest gave these cases as a value-parameterised suite (AllCommands/BadInput),
+// which ctest's test names are.
+const char kCaseSuite[] = "AllCommands/BadInput";
+const char kCaseTest[] = "OneLineOnStderrTheRightExitCodeAndNothingWritten";
+
+std::string caseName(const Case& c, size_t index) {
+  std::string name = std::to_string(index);
+  for (const auto& a : c.args) {
     name += "_";
     for (char ch : a) name += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
   }
-  return name.substr(0, 120);
+  return std::string(kCaseTest) + "/" + name.substr(0, 120);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllCommands, BadInput, ::testing::ValuesIn(cases()), caseName);
+// Registers the cases, or only the one that `filter` names exactly: ctest runs each case in a
+// process of its own (--gtest_filter=its name), and registering the other 1,500 there was most
+// of that process's start-up (docs/build.md). Any other filter gets them all.
+void registerCases(const std::string& filter) {
+  const std::vector<Case> all = cases();
+  const std::string prefix = std::string(kCaseSuite) + "." + kCaseTest + "/";
+  size_t only = all.size();  // none singled out
+  if (filter.rfind(prefix, 0) == 0 &&
+      filter.find_first_of("*?:-", prefix.size()) == std::string::npos) {
+    const size_t index = std::strtoul(filter.c_str() + prefix.size(), nullptr, 10);
+    if (index < all.size() && filter == std::string(kCaseSuite) + "." + caseName(all[index], index))
+      only = index;
+  }
+  for (size_t i = 0; i < all.size(); ++i) {
+    if (only != all.size() && i != only) continue;
+    const Case& c = all[i];
+    ::testing::RegisterTest(kCaseSuite, caseName(c, i).c_str(), nullptr,
+                            ::testing::PrintToString(c).c_str(), __FILE__, __LINE__,
+                            [c]() -> BadInput* { return new BadInputCase(c); });
+  }
+}
 
 // `lazo hil --pty ARGS... --pty-link tty.link` in a folder of its own, sent `signal` `settle`
 // seconds after its pty link appeared (lazo installs its handlers before it makes the pty; a
@@ -842,3 +884,9 @@ TEST(BadInputTable, HoldsAtLeast300Cases) {
 }
 
 }  // namespace
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  registerCases(GTEST_FLAG_GET(filter));
+  return RUN_ALL_TESTS();
+}
