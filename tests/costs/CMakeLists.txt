@@ -10,16 +10,17 @@
 # includes the file written here, is read after every test was added (the GoogleTest cases too,
 # which gtest_discover_tests adds when ctest reads its directory).
 set(costs
+    # The browser tests first of all (17 and 10 s; see below).
+    Browser.DashboardSim 99
+    Browser.DashboardPort 98
     HilStateFeedback.EveryCornerWithinTwentyFivePercentWithTwoLsbOfNoiseOverTenSeeds 33
     HilStateFeedback.RejectsLoadsAndOffsetsAtEveryCorner 20
     HilStateFeedback.SquareWaveUnderAHundredKiloOhmLoadSettlesEveryEdge 10
     HilStateFeedback.TheTablesNoisyFiguresAreTheWorstOfTheirSeeds 24
     DashboardServer.HeldAndTricklingSocketsDoNotStallThePage 21
-    Browser.DashboardSim 17
     BenchLink.StepTestDesignTuneOnTheSimulatedUno 15
     hil_header_image 13
     DesignPlots.ModelAndDesignWritePngs 13
-    Browser.DashboardPort 10
     arduino_sketch_compiles 9
     BoardCommands.StepTestWaitsForStillnessOnASlowLadder 8
     DesignCommand.ThePredictionTakesDisturbancesAndNamesThem 7
@@ -46,5 +47,13 @@ while(costs)
   list(POP_FRONT costs name seconds)
   string(APPEND text "set_tests_properties([=[${name}]=] PROPERTIES COST ${seconds})\n")
 endwhile()
+# The browser tests keep a core of their own (PROCESSORS, tests/browser): ctest starts such a test
+# only when that many slots are free at once, which the short tests filling each freed slot never
+# leave, so they ran alone at the end with the cores mostly idle (24 s). ctest starts the tests
+# that others depend on first (the sketch builds, a fixture's setup), by COST among them: a
+# dependency of function_lengths (DEPENDS orders only: function_lengths waits for them, whatever
+# they return), the browser tests start first too, beside the sketch builds.
+string(APPEND text "set_tests_properties(function_lengths PROPERTIES DEPENDS "
+                   "\"Browser.DashboardSim;Browser.DashboardPort\")\n")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/costs.cmake "${text}")
 set_property(DIRECTORY PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/costs.cmake)
