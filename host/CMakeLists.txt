@@ -66,10 +66,12 @@ add_subdirectory(identify)
 add_subdirectory(board)
 add_subdirectory(dashboard)
 
-# The libraries that parse options, talk to a port, serve a page or write files, at -O2 rather
-# than Release's -O3: 10-15 % less CPU to compile (docs/build.md), and nothing of their time is
-# computing. The simulation, the HIL harness, the design and control code, whose speed the
-# figures are (bench/speed: the host-native loop runs 10 % slower at -O2), stay at -O3.
-foreach(target lazo_board lazo_dashboard lazo_options lazo_record lazo_io lazo_plot lazo)
+# The libraries that parse options, talk to a port, serve a page or write files, and those that
+# design (PI, state feedback, identification, the motor and RLC cases), at -O2 rather than
+# Release's -O3: 7-15 % less CPU to compile each (docs/build.md), their tests as fast. The
+# simulation and the HIL harness, whose speed the figures are (bench/speed: the host-native loop
+# ran 10 % slower with the whole tree at -O2), stay at -O3.
+foreach(target lazo_board lazo_dashboard lazo_options lazo_record lazo_io lazo_plot lazo lazo_design
+               lazo_control lazo_cases lazo_identify)
   target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O2>)
 endforeach()
