@@ -164,14 +164,26 @@ double maxOvershoot(const SteadyEdges& s) {
 
 namespace {
 
+// The plant's corners and the bounds of every plant, computed once for all noise sequences (a
+// bound is a linear program: most of a ten-sequence table's time when each sequence solved its
+// own).
+struct TablePlants {
+  std::vector<plant::RcLadder> corners;
+  control::BoundTable nominalBounds;
+  std::vector<control::BoundTable> cornerBounds;
+  TablePlants(const plant::RcLadder& nominal, double tolerance)
+      : corners(control::toleranceCorners(nominal, tolerance)), nominalBounds(nominal.model()) {
+    for (const auto& c : corners) cornerBounds.emplace_back(c.model());
+  }
+};
+
 // The table for one noise sequence.
 std::vector<TableRow> tableForSeed(const std::vector<Contender>& contenders,
                                    const sim::Scenario& scenario, const std::string& firmware,
-                                   const TableOptions& options) {
-  const auto corners = control::toleranceCorners(scenario.plant, options.tolerance);
-  control::BoundTable nominalBounds(scenario.plant.model());
-  std::vector<control::BoundTable> cornerBounds;
-  for (const auto& c : corners) cornerBounds.emplace_back(c.model());
+                                   TablePlants& plants) {
+  const auto& corners = plants.corners;
+  control::BoundTable& nominalBounds = plants.nominalBounds;
+  std::vector<control::BoundTable>& cornerBounds = plants.cornerBounds;
   std::vector<TableRow> rows;
   for (const auto& contender : contenders) {
     TableRow row;
@@ -242,10 +254,11 @@ std::vector<TableRow> controllerTable(const std::vector<Contender>& contenders,
   sim::Scenario scenario = base;
   scenario.duration = options.duration;
   scenario.adcNoiseLsb = options.adcNoiseLsb;
+  TablePlants plants(scenario.plant, options.tolerance);
   std::vector<TableRow> rows;
   for (int k = 0; k < options.seeds; ++k) {
     scenario.noiseSeed = base.noiseSeed + uint64_t(k);
-    const auto seedRows = tableForSeed(contenders, scenario, firmware, options);
+    const auto seedRows = tableForSeed(contenders, scenario, firmware, plants);
     if (rows.empty()) rows = seedRows;
     for (size_t i = 0; i < rows.size(); ++i) {
       const bool first = k == 0;

@@ -118,15 +118,27 @@ TEST_F(HilStateFeedback, ASwitchInMidEdgeLeavesNoOffset) {
   }
 }
 
-// The 16 corners of +-20 % parts with the nominal design (the image's constants): every edge
-// within `limit` x that corner's bound, overshoot < 2 % of the step; returns the worst ratio.
+// The 16 corners of +-20 % parts and their time-optimal bounds, computed once a process: the
+// bounds' linear programs were 60 % of the ten-sequence test below when each run solved its own.
+struct Corners {
+  std::vector<plant::RcLadder> ladders = control::toleranceCorners(plant::RcLadder(), 0.2);
+  std::vector<control::BoundTable> bounds;
+  Corners() {
+    for (const auto& c : ladders) bounds.emplace_back(c.model());
+  }
+};
+
+// The 16 corners with the nominal design (the image's constants): every edge within `limit` x
+// that corner's bound, overshoot < 2 % of the step; returns the worst ratio.
 double expectEveryCornerWithinTenPercent(double noiseLsb, uint64_t seed = 1, double limit = 1.10) {
+  static Corners corners;
   double worst = 0;
-  for (const auto& corner : control::toleranceCorners(plant::RcLadder(), 0.2)) {
+  for (size_t i = 0; i < corners.ladders.size(); ++i) {
+    const plant::RcLadder& corner = corners.ladders[i];
     const hil::HilResult r =
         hil::runHil(hil::hilConfigFor(stateFeedbackOn(corner, noiseLsb, seed)));
-    control::BoundTable bounds(corner.model());
-    const std::vector<hil::BoundedEdge> edges = hil::boundedEdges(hil::samplesOf(r), bounds);
+    const std::vector<hil::BoundedEdge> edges =
+        hil::boundedEdges(hil::samplesOf(r), corners.bounds[i]);
     EXPECT_EQ(edges.size(), 4u);
     for (const auto& e : edges) {
       const std::string where = "R1 " + std::to_string(corner.r1) + " R2 " +
