@@ -90,6 +90,8 @@ std::vector<EdgeMetrics> squareWaveEdges(const ExperimentResult& res, const Expe
   const int sub = o.denseSubsteps;
   std::vector<EdgeMetrics> edges;
   std::vector<telemetry::Record> samplesRecord, denseRecord;
+  samplesRecord.reserve(res.t.size());
+  denseRecord.reserve(res.tDense.size());
   for (size_t i = 0; i < res.t.size(); ++i) samplesRecord.push_back({res.t[i], res.r[i], res.y[i]});
   for (size_t i = 0; i < res.tDense.size(); ++i) {
     denseRecord.push_back({res.tDense[i], res.r[i / size_t(sub)], res.yDense[i]});
@@ -148,6 +150,11 @@ ExperimentResult run(SampledController& law, const plant::PlantSchedule& plantMo
   const int sub = o.denseSubsteps;
   const double h = o.ts / sub;
   ExperimentResult res;
+  for (auto* v : {&res.t, &res.r, &res.y, &res.yMeasured, &res.uRequested, &res.u}) {
+    v->reserve(size_t(samples));
+  }
+  res.tDense.reserve(size_t(samples * sub));
+  res.yDense.reserve(size_t(samples * sub));
   double uPrev = 0;
   law.initialise(measure(plant.output()), uPrev);
   if (afterStart) afterStart();
@@ -181,7 +188,7 @@ ExperimentResult run(SampledController& law, const plant::PlantSchedule& plantMo
     uPrev = u;
   }
 
-  res.edges = squareWaveEdges(res, o);
+  if (o.measureEdges) res.edges = squareWaveEdges(res, o);
   return res;
 }
 

@@ -50,6 +50,9 @@ struct ExperimentOptions {
   Eigen::VectorXd x0;
   /// Points per sample period in the dense record (the settling on the bound's 10-ms grid).
   int denseSubsteps = 10;
+  /// The square wave's per-edge metrics (ExperimentResult::edges); off for a step response that
+  /// is measured otherwise (lazo design's PI), which then skips that work.
+  bool measureEdges = true;
   /// The converters, delay and PWM levels of the UNO, as the firmware will run them.
   static ExperimentOptions uno(double noiseLsb = 0);
 };

@@ -221,6 +221,7 @@ StepRun runStep(const lti::TransferFunction& plant, const lti::TransferFunction&
   e.halfPeriod = 2 * e.duration;
   e.uMin = options.uMin;
   e.uMax = options.uMax;
+  e.measureEdges = false;  // a step: measured by stepFigures on the dense record
   e.denseSubsteps =
       std::max(1, static_cast<int>(std::lround(ts / denseStep(tEnd, specs, options))));
   const auto substeps = static_cast<size_t>(e.denseSubsteps);

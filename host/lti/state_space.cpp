@@ -107,7 +107,11 @@ void ZohPropagator::advance(Eigen::VectorXd& x, const Eigen::VectorXd& u, double
     if (cache_.size() > 4096) cache_.clear();  // an unbounded variety of steps: start over
     it = cache_.emplace(key, c2dZoh(sys_, double(key) * 1e-12)).first;
   }
-  x = it->second.a * x + it->second.b * u;
+  // Into a kept buffer: the expression's temporary was an allocation a step (most of a design's
+  // closed-loop runs).
+  next_.noalias() = it->second.a * x;
+  next_.noalias() += it->second.b * u;
+  x.swap(next_);
 }
 
 }  // namespace lti

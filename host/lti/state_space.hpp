@@ -40,6 +40,7 @@ class ZohPropagator {
  private:
   StateSpace sys_;
   std::map<long long, DiscreteStateSpace> cache_;  // by step length in picoseconds
+  Eigen::VectorXd next_;                           // the next state, before it is swapped in
 };
 
 }  // namespace lti

@@ -94,7 +94,7 @@ void PlantSimulator::advance(double dt, double u) {
 
 double PlantSimulator::output() const {
   const auto& m = segments_[segment_].model;
-  return (m.c * x_ + m.d * u_)(0);
+  return m.c.row(0).dot(x_) + m.d.row(0).dot(u_);  // no temporary: called every step
 }
 
 void PlantSimulator::setState(const Eigen::VectorXd& x) {
