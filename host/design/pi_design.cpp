@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "host/design/parallel.hpp"
 #include "host/lti/conversions.hpp"
@@ -198,11 +199,11 @@ LoopMetrics evaluate(const lti::TransferFunction& plant, const PiController& con
 
 namespace {
 
-// The step of a sampled loop, as design plots and measures it: dense (the held input), and at
-// the `samples` sampling instants.
+// The step of a sampled loop, as design plots and measures it (dense 0 .. samples ts, and at the
+// samples), with what the law asked for at the samples before the limits.
 struct StepRun {
-  std::vector<double> t, y, u;                  // dense, 0 .. samples ts
-  std::vector<double> tk, yk, uk, ukRequested;  // at the samples
+  LoopResponse response;
+  std::vector<double> ukRequested;
 };
 
 // The firmware core's difference equation in double arithmetic (control::PiLaw), with its
@@ -230,12 +231,13 @@ StepRun runStep(const lti::TransferFunction& plant, const lti::TransferFunction&
       control::PiLaw::withTaps(de.g0, de.g1, options.uMin, options.uMax, options.antiWindup);
   const control::ExperimentResult x = control::runExperiment(law, lti::toStateSpace(plant), e);
   StepRun r;
-  r.t.assign(x.tDense.begin(), x.tDense.begin() + long(samples * substeps + 1));
-  r.y.assign(x.yDense.begin(), x.yDense.begin() + long(samples * substeps + 1));
-  for (size_t i = 0; i < r.t.size(); ++i) r.u.push_back(x.u[std::min(i / substeps, samples - 1)]);
-  r.tk.assign(x.t.begin(), x.t.begin() + long(samples));
-  r.yk.assign(x.y.begin(), x.y.begin() + long(samples));
-  r.uk.assign(x.u.begin(), x.u.begin() + long(samples));
+  LoopResponse& d = r.response;
+  d.t.assign(x.tDense.begin(), x.tDense.begin() + long(samples * substeps + 1));
+  d.y.assign(x.yDense.begin(), x.yDense.begin() + long(samples * substeps + 1));
+  for (size_t i = 0; i < d.t.size(); ++i) d.u.push_back(x.u[std::min(i / substeps, samples - 1)]);
+  d.tk.assign(x.t.begin(), x.t.begin() + long(samples));
+  d.yk.assign(x.y.begin(), x.y.begin() + long(samples));
+  d.uk.assign(x.u.begin(), x.u.begin() + long(samples));
   r.ukRequested.assign(x.uRequested.begin(), x.uRequested.begin() + long(samples));
   return r;
 }
@@ -262,22 +264,15 @@ LoopMetrics evaluateDiscrete(const lti::TransferFunction& plant, const lti::Tran
   }
   m.margins = lti::margins(loop);
   m.steadyStateError = specs.stepAmplitude * (1 - lti::feedback(loop).dcGain());
-  const StepRun r =
-      runStep(plant, cz, horizon(m.closedLoopPoles, cz.ts, specs, options), specs, options);
-  stepFigures(m, r.t, r.y, specs);
-  const analysis::ControlEffort asked = analysis::controlEffort(r.tk, r.ukRequested, 0);
+  StepRun r = runStep(plant, cz, horizon(m.closedLoopPoles, cz.ts, specs, options), specs, options);
+  const LoopResponse& d = r.response;
+  stepFigures(m, d.t, d.y, specs);
+  const analysis::ControlEffort asked = analysis::controlEffort(d.tk, r.ukRequested, 0);
   m.peakControl = asked.peak;
   m.peakControlTime = asked.peakTime;
-  m.peakControlApplied = analysis::controlEffort(r.tk, r.uk, 0).peak;
+  m.peakControlApplied = analysis::controlEffort(d.tk, d.uk, 0).peak;
   judge(m, specs);
-  if (response) {
-    response->t = r.t;
-    response->y = r.y;
-    response->u = r.u;
-    response->tk = r.tk;
-    response->yk = r.yk;
-    response->uk = r.uk;
-  }
+  if (response) *response = std::move(r.response);
   return m;
 }
 

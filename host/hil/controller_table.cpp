@@ -164,40 +164,24 @@ double maxOvershoot(const SteadyEdges& s) {
 
 namespace {
 
-// The plant's corners and the bounds of every plant, computed once for all noise sequences (a
-// bound is a linear program: most of a ten-sequence table's time when each sequence solved its
-// own).
-struct TablePlants {
-  std::vector<plant::RcLadder> corners;
-  control::BoundTable nominalBounds;
-  std::vector<control::BoundTable> cornerBounds;
-  TablePlants(const plant::RcLadder& nominal, double tolerance)
-      : corners(control::toleranceCorners(nominal, tolerance)), nominalBounds(nominal.model()) {
-    for (const auto& c : corners) cornerBounds.emplace_back(c.model());
-  }
-};
-
 // The table for one noise sequence.
 std::vector<TableRow> tableForSeed(const std::vector<Contender>& contenders,
                                    const sim::Scenario& scenario, const std::string& firmware,
-                                   TablePlants& plants) {
-  const auto& corners = plants.corners;
-  control::BoundTable& nominalBounds = plants.nominalBounds;
-  std::vector<control::BoundTable>& cornerBounds = plants.cornerBounds;
+                                   PlantCorners& plants) {
   std::vector<TableRow> rows;
   for (const auto& contender : contenders) {
     TableRow row;
     row.contender = contender;
     const SteadyEdges nominal =
-        steadyEdges(runContender(contender, scenario, firmware, nominalBounds).edges);
+        steadyEdges(runContender(contender, scenario, firmware, plants.nominalBounds).edges);
     row.high.nominal = nominal.high;
     row.low.nominal = nominal.low;
     row.maxOvershootPercent = maxOvershoot(nominal);
-    for (size_t i = 0; i < corners.size(); ++i) {
+    for (size_t i = 0; i < plants.corners.size(); ++i) {
       sim::Scenario s = scenario;
-      s.plant = corners[i];
+      s.plant = plants.corners[i];
       const SteadyEdges e =
-          steadyEdges(runContender(contender, s, firmware, cornerBounds[i]).edges);
+          steadyEdges(runContender(contender, s, firmware, plants.cornerBounds[i]).edges);
       worse(row.high, e.high, int(i));
       worse(row.low, e.low, int(i));
       row.maxOvershootPercent = std::max(row.maxOvershootPercent, maxOvershoot(e));
@@ -231,6 +215,11 @@ void merge(TableEdge& into, const TableEdge& seed, bool first) {
 
 }  // namespace
 
+PlantCorners::PlantCorners(const plant::RcLadder& nominal, double tolerance)
+    : corners(control::toleranceCorners(nominal, tolerance)), nominalBounds(nominal.model()) {
+  for (const auto& c : corners) cornerBounds.emplace_back(c.model());
+}
+
 double medianRatio(std::vector<double> ratios) {
   if (ratios.empty()) return std::nan("");
   for (double& r : ratios) {
@@ -254,7 +243,7 @@ std::vector<TableRow> controllerTable(const std::vector<Contender>& contenders,
   sim::Scenario scenario = base;
   scenario.duration = options.duration;
   scenario.adcNoiseLsb = options.adcNoiseLsb;
-  TablePlants plants(scenario.plant, options.tolerance);
+  PlantCorners plants(scenario.plant, options.tolerance);
   std::vector<TableRow> rows;
   for (int k = 0; k < options.seeds; ++k) {
     scenario.noiseSeed = base.noiseSeed + uint64_t(k);

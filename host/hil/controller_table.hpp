@@ -57,6 +57,16 @@ struct TableRow {
   TableEdge high, low;
   double maxOvershootPercent = 0;  ///< every steady edge, nominal and corners
 };
+/// A plant's corners of +-tolerance parts and the time-optimal bounds of the plant and of each
+/// corner, made once for every run on them: a bound is a linear program, most of a ten-sequence
+/// table's time when each sequence solved its own.
+struct PlantCorners {
+  std::vector<plant::RcLadder> corners;
+  control::BoundTable nominalBounds;
+  std::vector<control::BoundTable> cornerBounds;
+  PlantCorners(const plant::RcLadder& nominal, double tolerance);
+};
+
 struct TableOptions {
   double tolerance = 0.2;  ///< +-, of every part: 16 corners
   double duration = 24;    ///< s: edges at 6, 12, 18 s; the steady ones at 12 s (high), 18 s (low)

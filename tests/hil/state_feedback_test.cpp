@@ -118,27 +118,18 @@ TEST_F(HilStateFeedback, ASwitchInMidEdgeLeavesNoOffset) {
   }
 }
 
-// The 16 corners of +-20 % parts and their time-optimal bounds, computed once a process: the
-// bounds' linear programs were 60 % of the ten-sequence test below when each run solved its own.
-struct Corners {
-  std::vector<plant::RcLadder> ladders = control::toleranceCorners(plant::RcLadder(), 0.2);
-  std::vector<control::BoundTable> bounds;
-  Corners() {
-    for (const auto& c : ladders) bounds.emplace_back(c.model());
-  }
-};
-
 // The 16 corners with the nominal design (the image's constants): every edge within `limit` x
 // that corner's bound, overshoot < 2 % of the step; returns the worst ratio.
 double expectEveryCornerWithinTenPercent(double noiseLsb, uint64_t seed = 1, double limit = 1.10) {
-  static Corners corners;
+  // Their bounds once a process (hil::PlantCorners): the ten-sequence test below reuses them.
+  static hil::PlantCorners plants(plant::RcLadder(), 0.2);
   double worst = 0;
-  for (size_t i = 0; i < corners.ladders.size(); ++i) {
-    const plant::RcLadder& corner = corners.ladders[i];
+  for (size_t i = 0; i < plants.corners.size(); ++i) {
+    const plant::RcLadder& corner = plants.corners[i];
     const hil::HilResult r =
         hil::runHil(hil::hilConfigFor(stateFeedbackOn(corner, noiseLsb, seed)));
     const std::vector<hil::BoundedEdge> edges =
-        hil::boundedEdges(hil::samplesOf(r), corners.bounds[i]);
+        hil::boundedEdges(hil::samplesOf(r), plants.cornerBounds[i]);
     EXPECT_EQ(edges.size(), 4u);
     for (const auto& e : edges) {
       const std::string where = "R1 " + std::to_string(corner.r1) + " R2 " +
